@@ -1,0 +1,237 @@
+//! The second-order sliding-mode controller (SOSMC) with the exponential
+//! reaching law ṡ = −ε·sat(s/Φ) − n·s on each of its four surfaces.
+//!
+//! This is the consistent reading of the paper's eqs. 8–17 (see docs/model.md
+//! for the errata): errors are desired minus actual, e = x_d − x.
+//!
+//! ```text
+//! s1 = cz·e_z + ė_z
+//! u1 = m (g + z̈_d + cz·ė_z − a11·ż + ε1·sat(s1/Φ) + n1·s1) / (cφ cθ)
+//! s2 = cψ·e_ψ + ė_ψ
+//! u4 = Jz (ψ̈_d + cψ·ė_ψ − a7·φ̇θ̇ − a8·ψ̇ + ε2·sat(s2/Φ) + n2·s2)
+//! s3 = c1·ė_x + c2·e_x − c3·θ̇ − c4·θ
+//! u3 = (Jy/l) [ (c1(ẍ_d − ẍ) + c2·ė_x − c4·θ̇ + ε3·sat(s3/Φ) + n3·s3)/c3 − a4·φ̇ψ̇ − a5·φ̇ − a6·θ̇ ]
+//! s4 = c5·ė_y + c6·e_y − c7·φ̇ − c8·φ
+//! u2 = (Jx/l) [ (c5(ÿ_d − ÿ) + c6·ė_y − c8·φ̇ + ε4·sat(s4/Φ) + n4·s4)/c7 − a1·θ̇ψ̇ − a2·θ̇ − a3·φ̇ ]
+//! ```
+//! ẍ, ÿ are the model's eq. 6 at the current state and the unguarded u1.
+
+use super::placement::{Cubic, Design, channel_coefficients};
+use super::{ControlOutput, Controller};
+use crate::params::{Derived, QuadParams};
+use crate::plant::horizontal_accel;
+use crate::reference::RefSample;
+use crate::state::{State, Trig, idx};
+use serde::{Deserialize, Serialize};
+
+/// Lower guard on |cos| terms and on the scheduled thrust (as a fraction of m·g).
+pub const COS_GUARD: f64 = 0.1;
+pub const THRUST_GUARD: f64 = 0.1;
+
+/// Gains of the reaching laws and the fully-actuated surfaces (paper Table 1).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Gains {
+    pub cz: f64,
+    pub cpsi: f64,
+    /// ε1…ε4 of the reaching laws (z, ψ, x–θ, y–φ).
+    pub eps: [f64; 4],
+    /// n1…n4 of the reaching laws.
+    pub n: [f64; 4],
+    /// Boundary layer Φ of sat(s/Φ); 0 gives the pure sign function.
+    pub boundary_layer: f64,
+}
+
+impl Default for Gains {
+    fn default() -> Self {
+        Self {
+            cz: 1.0,
+            cpsi: 1.0,
+            eps: [0.8, 0.8, 0.5, 0.5],
+            n: [2.0, 2.0, 5.0, 5.0],
+            boundary_layer: 0.05,
+        }
+    }
+}
+
+/// Which thrust the c1, c2, c5, c6 schedule uses.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Schedule {
+    /// The current u1, guarded from below at 0.1·m·g (the paper's design).
+    #[default]
+    Guarded,
+    /// The hover thrust m·g: no chattering of the coefficients with u1.
+    Hover,
+}
+
+/// Pole placement per channel, and the three optional fixes to the paper's design.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Placement {
+    /// The x–θ channel's poles.
+    pub x_theta: Design,
+    /// The y–φ channel's poles; `None` links it to x–θ.
+    pub y_phi: Option<Design>,
+    /// Account for drag a9, a10 when placing (c4 = p2 + a9, c1 = (p1 + a9 p2 + a9²)/gx).
+    pub drag_aware: bool,
+    /// Write the position errors in the yaw-aligned frame, which decouples x and y at ψ ≠ 0
+    /// (neglects ψ̇ terms of the rotation).
+    pub yaw_frame: bool,
+    pub schedule: Schedule,
+}
+
+impl Default for Placement {
+    fn default() -> Self {
+        Self {
+            x_theta: Design::default(),
+            y_phi: None,
+            drag_aware: false,
+            yaw_frame: false,
+            schedule: Schedule::Guarded,
+        }
+    }
+}
+
+impl Placement {
+    pub fn y_design(&self) -> Design {
+        self.y_phi.unwrap_or(self.x_theta)
+    }
+}
+
+/// sat(s/Φ): clamps to [−1, 1]; Φ = 0 is sign(s) with sign(0) = 0.
+#[inline]
+pub fn sat(s: f64, phi: f64) -> f64 {
+    if phi > 0.0 {
+        (s / phi).clamp(-1.0, 1.0)
+    } else if s > 0.0 {
+        1.0
+    } else if s < 0.0 {
+        -1.0
+    } else {
+        0.0
+    }
+}
+
+/// |c| guarded from below at [`COS_GUARD`], keeping its sign (0 counts as +).
+#[inline]
+fn guard_cos(c: f64) -> f64 {
+    if c >= 0.0 {
+        c.max(COS_GUARD)
+    } else {
+        c.min(-COS_GUARD)
+    }
+}
+
+/// The SOSMC with its own model of the quadrotor.
+#[derive(Clone, Debug)]
+pub struct Sosmc {
+    model: Derived,
+    gains: Gains,
+    placement: Placement,
+    cubic_x: Cubic,
+    cubic_y: Cubic,
+}
+
+impl Sosmc {
+    pub fn new(model: &QuadParams, gains: Gains, placement: Placement) -> Self {
+        Self {
+            model: model.derived(),
+            gains,
+            placement,
+            cubic_x: placement.x_theta.cubic(),
+            cubic_y: placement.y_design().cubic(),
+        }
+    }
+
+    /// Surface coefficients c1…c8 for a thrust u1 and the given angles.
+    #[inline]
+    pub fn coefficients(&self, u1: f64, t: &Trig) -> [f64; 8] {
+        let d = &self.model;
+        let m = d.p.m;
+        let u1s = match self.placement.schedule {
+            Schedule::Guarded => u1.max(THRUST_GUARD * m * d.p.g),
+            Schedule::Hover => m * d.p.g,
+        };
+        let (gx, gy) = if self.placement.yaw_frame {
+            (u1s * guard_cos(t.cphi) * d.inv_m, -u1s * d.inv_m)
+        } else {
+            let cpsi = guard_cos(t.cpsi);
+            (u1s * guard_cos(t.cphi) * cpsi * d.inv_m, -u1s * cpsi * d.inv_m)
+        };
+        let (ax, ay) = if self.placement.drag_aware {
+            (d.a9, d.a10)
+        } else {
+            (0.0, 0.0)
+        };
+        let [c1, c2, c3, c4] = channel_coefficients(&self.cubic_x, gx, ax);
+        let [c5, c6, c7, c8] = channel_coefficients(&self.cubic_y, gy, ay);
+        [c1, c2, c3, c4, c5, c6, c7, c8]
+    }
+}
+
+impl Controller for Sosmc {
+    fn compute(&mut self, x: &State, t: &Trig, r: &RefSample) -> ControlOutput {
+        let d = &self.model;
+        let g = &self.gains;
+        let phi_bl = g.boundary_layer;
+        let (dphi, dtheta, dpsi) = (x[idx::DPHI], x[idx::DTHETA], x[idx::DPSI]);
+
+        // z: u1 first, everything else uses it.
+        let ez = r.pos[2] - x[idx::Z];
+        let dez = r.vel[2] - x[idx::DZ];
+        let s1 = g.cz * ez + dez;
+        let cc = (t.cphi * t.ctheta).max(COS_GUARD);
+        let u1 = d.p.m
+            * (d.p.g + r.acc[2] + g.cz * dez - d.a11 * x[idx::DZ]
+                + g.eps[0] * sat(s1, phi_bl)
+                + g.n[0] * s1)
+            / cc;
+
+        // ψ.
+        let epsi = r.pos[3] - x[idx::PSI];
+        let depsi = r.vel[3] - dpsi;
+        let s2 = g.cpsi * epsi + depsi;
+        let u4 = d.p.jz
+            * (r.acc[3] + g.cpsi * depsi - d.a7 * dphi * dtheta - d.a8 * dpsi
+                + g.eps[1] * sat(s2, phi_bl)
+                + g.n[1] * s2);
+
+        // x–θ and y–φ.
+        let c = self.coefficients(u1, t);
+        let [c1, c2, c3, c4, c5, c6, c7, c8] = c;
+        let (xdd, ydd) = horizontal_accel(d, x, t, u1);
+        let mut ex = r.pos[0] - x[idx::X];
+        let mut dex = r.vel[0] - x[idx::DX];
+        let mut eax = r.acc[0] - xdd;
+        let mut ey = r.pos[1] - x[idx::Y];
+        let mut dey = r.vel[1] - x[idx::DY];
+        let mut eay = r.acc[1] - ydd;
+        if self.placement.yaw_frame {
+            let rot = |a: f64, b: f64| (t.cpsi * a + t.spsi * b, -t.spsi * a + t.cpsi * b);
+            (ex, ey) = rot(ex, ey);
+            (dex, dey) = rot(dex, dey);
+            (eax, eay) = rot(eax, eay);
+        }
+        let s3 = c1 * dex + c2 * ex - c3 * dtheta - c4 * x[idx::THETA];
+        let u3 = d.jy_l
+            * ((c1 * eax + c2 * dex - c4 * dtheta + g.eps[2] * sat(s3, phi_bl) + g.n[2] * s3)
+                / c3
+                - d.a4 * dphi * dpsi
+                - d.a5 * dphi
+                - d.a6 * dtheta);
+        let s4 = c5 * dey + c6 * ey - c7 * dphi - c8 * x[idx::PHI];
+        let u2 = d.jx_l
+            * ((c5 * eay + c6 * dey - c8 * dphi + g.eps[3] * sat(s4, phi_bl) + g.n[3] * s4)
+                / c7
+                - d.a1 * dtheta * dpsi
+                - d.a2 * dtheta
+                - d.a3 * dphi);
+
+        ControlOutput {
+            u: [u1, u2, u3, u4],
+            s: [s1, s2, s3, s4],
+            c,
+        }
+    }
+}

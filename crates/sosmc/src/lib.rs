@@ -1,0 +1,44 @@
+//! # sosmc
+//!
+//! A nonlinear quadrotor (Newton–Euler, 12 states) under a second-order
+//! sliding-mode controller whose under-actuated sliding surfaces come from
+//! placing the poles of a third-order characteristic equation.
+//!
+//! No UI, threads, file system or clock: the same code runs natively and on
+//! `wasm32-unknown-unknown`, and gives bit-identical trajectories on both
+//! (trigonometry goes through the `libm` crate).
+//!
+//! ```
+//! let scenario = sosmc::Scenario::default().with_preset(sosmc::Preset::S33);
+//! let result = sosmc::run(&scenario).expect("valid scenario");
+//! assert!(!result.outcome.is_diverged());
+//! assert!(result.metrics.rmse.x < 0.2);
+//! ```
+
+pub mod complex;
+pub mod control;
+pub mod disturbance;
+pub mod integrate;
+pub mod metrics;
+pub mod mixer;
+pub mod noise;
+pub mod params;
+pub mod plant;
+pub mod reference;
+pub mod scenario;
+pub mod sim;
+pub mod state;
+
+pub use complex::Complex;
+pub use control::placement::{Cubic, Design, Preset};
+pub use control::sosmc::{Gains, Placement, Schedule, Sosmc};
+pub use control::{ControlOutput, Controller};
+pub use metrics::{Axes, Metrics};
+pub use params::QuadParams;
+pub use reference::{ReferenceConfig, Shape, Waypoint};
+pub use scenario::{Scenario, ScenarioError};
+pub use sim::{ChannelDesign, Outcome, RunOptions, Sample, SimResult, run, run_with};
+pub use state::{Inputs, State};
+
+/// The paper's scenario file, as shipped in `assets/scenarios/paper.json`.
+pub const PAPER_SCENARIO_JSON: &str = include_str!("../../../assets/scenarios/paper.json");

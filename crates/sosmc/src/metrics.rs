@@ -1,0 +1,340 @@
+//! Performance metrics of a run, accumulated online at every step so the
+//! trajectory can be stored decimated.
+//!
+//! Per axis (x, y, z, ψ), with e = reference − state:
+//! - RMSE over the whole run, √(Σe²/N);
+//! - steady-state error: mean |e| over the last 1 s before each setpoint switch
+//!   (every waypoint time after the first, and the end of the run);
+//! - per step of the setpoint: overshoot (% of the step) and 2 % settling time
+//!   (time after the switch when |y − target| last left the 2 % band);
+//! - peak |φ|, |θ|; effort ∫u²dt per input; chattering as the total variation
+//!   Σ|u_k − u_{k−1}| of u2 and u3; count of steps whose rotor command needs ω² < 0.
+
+use crate::reference::Track;
+use crate::state::{Inputs, State, idx};
+use serde::{Deserialize, Serialize};
+
+/// One number per tracked axis.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Axes {
+    pub x: f64,
+    pub y: f64,
+    pub z: f64,
+    pub psi: f64,
+}
+
+impl Axes {
+    pub fn from_array(a: [f64; 4]) -> Self {
+        Self {
+            x: a[0],
+            y: a[1],
+            z: a[2],
+            psi: a[3],
+        }
+    }
+    pub fn to_array(self) -> [f64; 4] {
+        [self.x, self.y, self.z, self.psi]
+    }
+}
+
+/// Axis names in the order of [`Axes::to_array`].
+pub const AXES: [&str; 4] = ["x", "y", "z", "psi"];
+const AXIS_STATE: [usize; 4] = [idx::X, idx::Y, idx::Z, idx::PSI];
+
+/// Optional number per axis (settling time may never come).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct AxesOpt {
+    pub x: Option<f64>,
+    pub y: Option<f64>,
+    pub z: Option<f64>,
+    pub psi: Option<f64>,
+}
+
+impl AxesOpt {
+    pub fn to_array(self) -> [Option<f64>; 4] {
+        [self.x, self.y, self.z, self.psi]
+    }
+}
+
+/// Steady-state error in the 1 s before one switch.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SwitchError {
+    /// Switch time, s.
+    pub t: f64,
+    pub error: Axes,
+}
+
+/// The response to one setpoint step on one axis.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct StepResponse {
+    pub axis: String,
+    /// Time of the step, s.
+    pub t: f64,
+    /// Signed size of the step.
+    pub size: f64,
+    /// Overshoot past the target, % of |size|.
+    pub overshoot_pct: f64,
+    /// 2 % settling time after the step, s; None if not settled before the next one.
+    pub settling_time: Option<f64>,
+}
+
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Tilt {
+    pub phi: f64,
+    pub theta: f64,
+}
+
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Chattering {
+    pub u2: f64,
+    pub u3: f64,
+}
+
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Metrics {
+    pub rmse: Axes,
+    /// Mean over the switches of the per-switch steady-state error.
+    pub steady_state_error: Axes,
+    pub steady_state_per_switch: Vec<SwitchError>,
+    /// Worst overshoot over the steps, % (0 where an axis has no step).
+    pub overshoot_pct: Axes,
+    /// Worst settling time over the steps, s (None if some step never settled).
+    pub settling_time: AxesOpt,
+    pub steps: Vec<StepResponse>,
+    pub peak_tilt: Tilt,
+    /// ∫u_i² dt for u1…u4.
+    pub effort: [f64; 4],
+    pub chattering: Chattering,
+    /// Control steps whose rotor command needs some ω² < 0.
+    pub unrealisable_steps: u64,
+    /// States the metrics were computed over.
+    pub samples: u64,
+}
+
+#[derive(Clone, Debug)]
+struct StepTrack {
+    axis: usize,
+    k_start: u64,
+    target: f64,
+    size: f64,
+    peak: f64,
+    last_outside: Option<u64>,
+}
+
+#[derive(Clone, Debug)]
+struct Window {
+    t: f64,
+    k0: u64,
+    k1: u64,
+    sum: [f64; 4],
+    n: u64,
+}
+
+/// Accumulates [`Metrics`] one step at a time.
+#[derive(Clone, Debug)]
+pub struct Accumulator {
+    dt: f64,
+    sq: [f64; 4],
+    n: u64,
+    windows: Vec<Window>,
+    win_cursor: usize,
+    seg: Option<Option<usize>>,
+    active: Vec<StepTrack>,
+    done: Vec<StepResponse>,
+    prev_target: [f64; 4],
+    peak_tilt: Tilt,
+    effort: [f64; 4],
+    prev_u: Option<Inputs>,
+    tv: [f64; 2],
+    unrealisable: u64,
+}
+
+impl Accumulator {
+    /// `start` is the pose before the first waypoint; `n_steps` the run's step count.
+    pub fn new(track: &Track, dt: f64, start: [f64; 4], n_steps: u64) -> Self {
+        let mut ends: Vec<u64> = track.switch_steps().filter(|&k| k > 0).collect();
+        ends.push(n_steps);
+        ends.dedup();
+        let win = (1.0 / dt).round() as u64;
+        let windows = ends
+            .into_iter()
+            .filter(|&k| k <= n_steps)
+            .map(|k1| Window {
+                t: k1 as f64 * dt,
+                k0: k1.saturating_sub(win),
+                k1,
+                sum: [0.0; 4],
+                n: 0,
+            })
+            .collect();
+        Self {
+            dt,
+            sq: [0.0; 4],
+            n: 0,
+            windows,
+            win_cursor: 0,
+            seg: None,
+            active: Vec::with_capacity(4),
+            done: Vec::new(),
+            prev_target: start,
+            peak_tilt: Tilt::default(),
+            effort: [0.0; 4],
+            prev_u: None,
+            tv: [0.0; 2],
+            unrealisable: 0,
+        }
+    }
+
+    fn close_active(&mut self, k_end: u64) {
+        for s in self.active.drain(..) {
+            let settled = match s.last_outside {
+                None => Some(0.0),
+                Some(k) if k + 1 >= k_end => None,
+                Some(k) => Some((k + 1 - s.k_start) as f64 * self.dt),
+            };
+            self.done.push(StepResponse {
+                axis: AXES[s.axis].to_string(),
+                t: s.k_start as f64 * self.dt,
+                size: s.size,
+                overshoot_pct: 100.0 * s.peak.max(0.0) / s.size.abs(),
+                settling_time: settled,
+            });
+        }
+    }
+
+    /// Records the state at step k, the reference position, the active
+    /// segment's target pose, and (for k < N) the control applied over the step.
+    #[inline]
+    pub fn record(
+        &mut self,
+        k: u64,
+        x: &State,
+        ref_pos: &[f64; 4],
+        seg: Option<usize>,
+        target: &[f64; 4],
+        control: Option<(&Inputs, bool)>,
+    ) {
+        if self.seg != Some(seg) {
+            self.close_active(k);
+            if self.seg.is_some() || seg.is_some() {
+                for a in 0..4 {
+                    let size = target[a] - self.prev_target[a];
+                    if size.abs() > 1e-9 {
+                        self.active.push(StepTrack {
+                            axis: a,
+                            k_start: k,
+                            target: target[a],
+                            size,
+                            peak: f64::NEG_INFINITY,
+                            last_outside: None,
+                        });
+                    }
+                }
+            }
+            self.prev_target = *target;
+            self.seg = Some(seg);
+        }
+        let mut e = [0.0; 4];
+        for a in 0..4 {
+            e[a] = ref_pos[a] - x[AXIS_STATE[a]];
+            self.sq[a] += e[a] * e[a];
+        }
+        self.n += 1;
+        for s in &mut self.active {
+            let y = x[AXIS_STATE[s.axis]];
+            let dev = y - s.target;
+            s.peak = s.peak.max(dev * s.size.signum());
+            if dev.abs() > 0.02 * s.size.abs() {
+                s.last_outside = Some(k);
+            }
+        }
+        while let Some(w) = self.windows.get_mut(self.win_cursor) {
+            if k >= w.k1 {
+                self.win_cursor += 1;
+                continue;
+            }
+            if k >= w.k0 {
+                for a in 0..4 {
+                    w.sum[a] += e[a].abs();
+                }
+                w.n += 1;
+            }
+            break;
+        }
+        self.peak_tilt.phi = self.peak_tilt.phi.max(x[idx::PHI].abs());
+        self.peak_tilt.theta = self.peak_tilt.theta.max(x[idx::THETA].abs());
+        if let Some((u, realisable)) = control {
+            for i in 0..4 {
+                self.effort[i] += u[i] * u[i] * self.dt;
+            }
+            if let Some(p) = &self.prev_u {
+                self.tv[0] += (u[1] - p[1]).abs();
+                self.tv[1] += (u[2] - p[2]).abs();
+            }
+            self.prev_u = Some(*u);
+            if !realisable {
+                self.unrealisable += 1;
+            }
+        }
+    }
+
+    /// The metrics; `k_end` is one past the last recorded step.
+    pub fn finish(mut self, k_end: u64) -> Metrics {
+        self.close_active(k_end);
+        let n = self.n.max(1) as f64;
+        let rmse = Axes::from_array(self.sq.map(|s| libm::sqrt(s / n)));
+        let per_switch: Vec<SwitchError> = self
+            .windows
+            .iter()
+            .filter(|w| w.n > 0)
+            .map(|w| SwitchError {
+                t: w.t,
+                error: Axes::from_array(w.sum.map(|s| s / w.n as f64)),
+            })
+            .collect();
+        let mut sse = [0.0; 4];
+        for w in &per_switch {
+            for (a, v) in w.error.to_array().iter().enumerate() {
+                sse[a] += v / per_switch.len() as f64;
+            }
+        }
+        let mut over = [0.0f64; 4];
+        let mut settle: [Option<f64>; 4] = [Some(0.0); 4];
+        let mut any = [false; 4];
+        for s in &self.done {
+            let a = AXES.iter().position(|n| *n == s.axis).unwrap_or(0);
+            any[a] = true;
+            over[a] = over[a].max(s.overshoot_pct);
+            settle[a] = match (settle[a], s.settling_time) {
+                (Some(p), Some(q)) => Some(p.max(q)),
+                _ => None,
+            };
+        }
+        for a in 0..4 {
+            if !any[a] {
+                settle[a] = None;
+            }
+        }
+        Metrics {
+            rmse,
+            steady_state_error: Axes::from_array(sse),
+            steady_state_per_switch: per_switch,
+            overshoot_pct: Axes::from_array(over),
+            settling_time: AxesOpt {
+                x: settle[0],
+                y: settle[1],
+                z: settle[2],
+                psi: settle[3],
+            },
+            steps: self.done,
+            peak_tilt: self.peak_tilt,
+            effort: self.effort,
+            chattering: Chattering {
+                u2: self.tv[0],
+                u3: self.tv[1],
+            },
+            unrealisable_steps: self.unrealisable,
+            samples: self.n,
+        }
+    }
+}

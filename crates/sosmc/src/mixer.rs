@@ -1,0 +1,117 @@
+//! The rotor mixer (paper eq. 7, with l counted once).
+//!
+//! ```text
+//! [u1]   [ b  b  b  b] [ω1²]
+//! [u2] = [ b  0 −b  0] [ω2²]
+//! [u3]   [ 0 −b  0  b] [ω3²]
+//! [u4]   [−k  k −k  k] [ω4²]
+//! ```
+//! u2 and u3 already enter the plant multiplied by l, so rows 2 and 3 carry
+//! no l (the paper's printed eq. 7 counts it twice).
+
+use crate::state::Inputs;
+use serde::{Deserialize, Serialize};
+
+/// Rotor limits. With `saturate` the commanded ω² is clamped to [0, ω²max]
+/// and the realised u (from the clamped ω²) is what the plant receives.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct MixerConfig {
+    pub saturate: bool,
+    /// Upper bound on ω² (rad²/s²) when saturating.
+    pub omega_sq_max: f64,
+}
+
+impl Default for MixerConfig {
+    fn default() -> Self {
+        Self {
+            saturate: false,
+            omega_sq_max: 10.0,
+        }
+    }
+}
+
+/// Result of mixing one command.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Mixed {
+    /// Commanded ω² of the four rotors (before any clamp).
+    pub omega_sq: [f64; 4],
+    /// False when some ω² < 0: the command cannot be produced by real rotors.
+    pub realisable: bool,
+    /// The u the plant receives: the command itself, or the clamped rotors' u.
+    pub u: Inputs,
+}
+
+/// ω² = M⁻¹ u, solved in closed form:
+/// with A = (u1/b − u4/k)/2 = ω1²+ω3² and B = (u1/b + u4/k)/2 = ω2²+ω4²,
+/// ω1² = (A + u2/b)/2, ω3² = (A − u2/b)/2, ω4² = (B + u3/b)/2, ω2² = (B − u3/b)/2.
+#[inline]
+pub fn omega_sq(b: f64, k: f64, u: &Inputs) -> [f64; 4] {
+    let [u1, u2, u3, u4] = *u;
+    let (ib, ik) = (1.0 / b, 1.0 / k);
+    let a = 0.5 * (u1 * ib - u4 * ik);
+    let bb = 0.5 * (u1 * ib + u4 * ik);
+    [
+        0.5 * (a + u2 * ib),
+        0.5 * (bb - u3 * ib),
+        0.5 * (a - u2 * ib),
+        0.5 * (bb + u3 * ib),
+    ]
+}
+
+/// u = M ω².
+#[inline]
+pub fn inputs_from_omega_sq(b: f64, k: f64, w: &[f64; 4]) -> Inputs {
+    [
+        b * (w[0] + w[1] + w[2] + w[3]),
+        b * (w[0] - w[2]),
+        b * (w[3] - w[1]),
+        k * (-w[0] + w[1] - w[2] + w[3]),
+    ]
+}
+
+/// Mixes a command: rotor ω², the realisability flag and the realised u.
+#[inline]
+pub fn mix(cfg: &MixerConfig, b: f64, k: f64, u: &Inputs) -> Mixed {
+    let w = omega_sq(b, k, u);
+    let realisable = w.iter().all(|&v| v >= 0.0);
+    let u_real = if cfg.saturate {
+        let c = w.map(|v| v.clamp(0.0, cfg.omega_sq_max));
+        inputs_from_omega_sq(b, k, &c)
+    } else {
+        *u
+    };
+    Mixed {
+        omega_sq: w,
+        realisable,
+        u: u_real,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn mixer_inverts() {
+        let u = [10.0, 0.3, -0.2, 0.1];
+        let w = omega_sq(5.0, 2.0, &u);
+        let back = inputs_from_omega_sq(5.0, 2.0, &w);
+        for i in 0..4 {
+            assert!((back[i] - u[i]).abs() < 1e-12, "{back:?} vs {u:?}");
+        }
+    }
+
+    #[test]
+    fn unrealisable_flagged_and_clamped() {
+        let cfg = MixerConfig {
+            saturate: true,
+            omega_sq_max: 100.0,
+        };
+        // A large roll moment with tiny thrust needs ω3² < 0.
+        let m = mix(&cfg, 5.0, 2.0, &[1.0, 5.0, 0.0, 0.0]);
+        assert!(!m.realisable);
+        assert!(m.u[1] < 5.0, "clamped roll moment must shrink: {:?}", m.u);
+        assert!(m.u.iter().all(|v| v.is_finite()));
+    }
+}

@@ -1,0 +1,304 @@
+//! A scenario: everything one simulation needs, as serde JSON.
+//!
+//! Every field has a default (the paper's run), so a file only needs what it
+//! changes. Unknown fields are refused, so a typo is an error, not a silent default.
+
+use crate::control::placement::{Design, Preset};
+use crate::control::sosmc::{Gains, Placement};
+use crate::disturbance::DisturbanceConfig;
+use crate::integrate::{Method, Rk45Tolerances};
+use crate::mixer::MixerConfig;
+use crate::noise::NoiseConfig;
+use crate::params::QuadParams;
+use crate::reference::ReferenceConfig;
+use crate::state::{N_STATES, STATE_NAMES, State};
+use serde::{Deserialize, Serialize};
+
+/// The controller part of a scenario: its own model of the quadrotor, gains, poles.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ControllerConfig {
+    /// The controller's model. Equal to the plant by default; change it to study
+    /// robustness to a mass or inertia error.
+    pub model: QuadParams,
+    pub gains: Gains,
+    pub placement: Placement,
+}
+
+/// Limits beyond which a run is declared diverged and stopped.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Limits {
+    /// Largest |position| (m) and |velocity| (m/s).
+    pub max_translation: f64,
+    /// Largest |angular rate| (rad/s).
+    pub max_rate: f64,
+}
+
+impl Default for Limits {
+    fn default() -> Self {
+        Self {
+            max_translation: 1.0e3,
+            max_rate: 1.0e3,
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Scenario {
+    pub name: String,
+    /// Simulated time, s.
+    pub duration: f64,
+    /// Control period and RK4 step, s.
+    pub dt: f64,
+    pub integrator: Method,
+    pub rk45: Rk45Tolerances,
+    /// Keep one trajectory sample every this many steps (metrics use every step).
+    pub record_every: u32,
+    /// Initial state, in the order of [`State`].
+    pub initial: State,
+    pub plant: QuadParams,
+    pub controller: ControllerConfig,
+    pub reference: ReferenceConfig,
+    pub disturbance: DisturbanceConfig,
+    pub noise: NoiseConfig,
+    pub mixer: MixerConfig,
+    pub limits: Limits,
+}
+
+impl Default for Scenario {
+    /// The paper's scenario (§4, Tables 1–3) with the reference study's poles.
+    fn default() -> Self {
+        Self {
+            name: "paper".into(),
+            duration: 50.0,
+            dt: 0.001,
+            integrator: Method::Rk4,
+            rk45: Rk45Tolerances::default(),
+            record_every: 10,
+            initial: [0.0; N_STATES],
+            plant: QuadParams::default(),
+            controller: ControllerConfig::default(),
+            reference: ReferenceConfig::default(),
+            disturbance: DisturbanceConfig::default(),
+            noise: NoiseConfig::default(),
+            mixer: MixerConfig::default(),
+            limits: Limits::default(),
+        }
+    }
+}
+
+/// Why a scenario was refused.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum ScenarioError {
+    /// The JSON did not parse or did not match the schema.
+    #[error("{path}: {message} (line {line}, column {column})")]
+    Parse {
+        /// Dotted path of the offending field, e.g. `plant.m` (`.` for the top level).
+        path: String,
+        message: String,
+        line: usize,
+        column: usize,
+    },
+    /// A value parsed but is not usable.
+    #[error("{field}: {problem}")]
+    Invalid { field: String, problem: String },
+}
+
+fn invalid(field: impl Into<String>, problem: impl Into<String>) -> ScenarioError {
+    ScenarioError::Invalid {
+        field: field.into(),
+        problem: problem.into(),
+    }
+}
+
+fn finite(field: &str, v: f64) -> Result<(), ScenarioError> {
+    if v.is_finite() {
+        Ok(())
+    } else {
+        Err(invalid(field, format!("must be a finite number, got {v}")))
+    }
+}
+
+fn positive(field: &str, v: f64) -> Result<(), ScenarioError> {
+    finite(field, v)?;
+    if v > 0.0 {
+        Ok(())
+    } else {
+        Err(invalid(field, format!("must be > 0, got {v}")))
+    }
+}
+
+fn non_negative(field: &str, v: f64) -> Result<(), ScenarioError> {
+    finite(field, v)?;
+    if v >= 0.0 {
+        Ok(())
+    } else {
+        Err(invalid(field, format!("must be >= 0, got {v}")))
+    }
+}
+
+fn all_finite(field: &str, vs: &[f64]) -> Result<(), ScenarioError> {
+    for (i, v) in vs.iter().enumerate() {
+        finite(&format!("{field}[{i}]"), *v)?;
+    }
+    Ok(())
+}
+
+fn check_params(prefix: &str, p: &QuadParams) -> Result<(), ScenarioError> {
+    positive(&format!("{prefix}.m"), p.m)?;
+    positive(&format!("{prefix}.l"), p.l)?;
+    positive(&format!("{prefix}.jx"), p.jx)?;
+    positive(&format!("{prefix}.jy"), p.jy)?;
+    positive(&format!("{prefix}.jz"), p.jz)?;
+    positive(&format!("{prefix}.g"), p.g)?;
+    positive(&format!("{prefix}.b"), p.b)?;
+    positive(&format!("{prefix}.k"), p.k)?;
+    finite(&format!("{prefix}.omega_r_jr"), p.omega_r_jr)?;
+    for (i, k) in p.drag.iter().enumerate() {
+        non_negative(&format!("{prefix}.drag[{i}]"), *k)?;
+    }
+    Ok(())
+}
+
+fn check_design(field: &str, d: &Design) -> Result<(), ScenarioError> {
+    if !d.is_finite() {
+        return Err(invalid(field, "poles and coefficients must be finite numbers"));
+    }
+    if let Design::RealAndPair { im, .. } = d
+        && *im == 0.0
+    {
+        return Err(invalid(
+            field,
+            "the pair's imaginary part is 0: use real_poles for three real poles",
+        ));
+    }
+    Ok(())
+}
+
+impl Scenario {
+    /// Parses and validates a scenario. Errors name the field and the line.
+    pub fn from_json(text: &str) -> Result<Scenario, ScenarioError> {
+        let de = &mut serde_json::Deserializer::from_str(text);
+        let s: Scenario = serde_path_to_error::deserialize(de).map_err(|e| {
+            let path = e.path().to_string();
+            let inner = e.into_inner();
+            // serde_json appends " at line L column C"; we report those separately.
+            let msg = inner.to_string();
+            let message = match msg.rfind(" at line ") {
+                Some(i) => msg[..i].to_string(),
+                None => msg,
+            };
+            ScenarioError::Parse {
+                path,
+                message,
+                line: inner.line(),
+                column: inner.column(),
+            }
+        })?;
+        s.validate()?;
+        Ok(s)
+    }
+
+    pub fn to_json_pretty(&self) -> String {
+        // Serialising plain data with finite floats cannot fail.
+        serde_json::to_string_pretty(self).unwrap_or_default()
+    }
+
+    /// Sets both channels to a preset's poles (y–φ linked to x–θ).
+    pub fn with_preset(mut self, p: Preset) -> Self {
+        self.controller.placement.x_theta = p.design();
+        self.controller.placement.y_phi = None;
+        self
+    }
+
+    /// Number of RK4/control steps: round(duration/dt).
+    pub fn steps(&self) -> u64 {
+        (self.duration / self.dt).round() as u64
+    }
+
+    /// Refuses values the simulation cannot run with. Non-Hurwitz poles are
+    /// allowed (a user may want to see instability); [`crate::sim`] reports them.
+    pub fn validate(&self) -> Result<(), ScenarioError> {
+        positive("dt", self.dt)?;
+        positive("duration", self.duration)?;
+        if self.duration / self.dt > 5.0e7 {
+            return Err(invalid(
+                "dt",
+                format!(
+                    "duration/dt = {:.0} steps is more than 50 million",
+                    self.duration / self.dt
+                ),
+            ));
+        }
+        if self.record_every == 0 {
+            return Err(invalid("record_every", "must be >= 1"));
+        }
+        for (i, v) in self.initial.iter().enumerate() {
+            finite(&format!("initial[{i}] ({})", STATE_NAMES[i]), *v)?;
+        }
+        check_params("plant", &self.plant)?;
+        check_params("controller.model", &self.controller.model)?;
+        let g = &self.controller.gains;
+        finite("controller.gains.cz", g.cz)?;
+        finite("controller.gains.cpsi", g.cpsi)?;
+        all_finite("controller.gains.eps", &g.eps)?;
+        all_finite("controller.gains.n", &g.n)?;
+        non_negative("controller.gains.boundary_layer", g.boundary_layer)?;
+        let pl = &self.controller.placement;
+        check_design("controller.placement.x_theta", &pl.x_theta)?;
+        if let Some(y) = &pl.y_phi {
+            check_design("controller.placement.y_phi", y)?;
+        }
+        positive("rk45.rtol", self.rk45.rtol)?;
+        positive("rk45.atol", self.rk45.atol)?;
+
+        let r = &self.reference;
+        non_negative("reference.transition", r.transition)?;
+        if r.waypoints.is_empty() {
+            return Err(invalid("reference.waypoints", "needs at least one waypoint"));
+        }
+        let mut prev = f64::NEG_INFINITY;
+        for (i, w) in r.waypoints.iter().enumerate() {
+            let f = |n: &str| format!("reference.waypoints[{i}].{n}");
+            finite(&f("t"), w.t)?;
+            finite(&f("x"), w.x)?;
+            finite(&f("y"), w.y)?;
+            finite(&f("z"), w.z)?;
+            finite(&f("psi"), w.psi)?;
+            if w.t < 0.0 {
+                return Err(invalid(f("t"), format!("must be >= 0, got {}", w.t)));
+            }
+            if w.t <= prev {
+                return Err(invalid(
+                    f("t"),
+                    format!(
+                        "waypoint times must increase: {} follows {}",
+                        w.t, prev
+                    ),
+                ));
+            }
+            prev = w.t;
+        }
+
+        let d = &self.disturbance;
+        all_finite("disturbance.wind_force", &d.wind_force)?;
+        all_finite("disturbance.wind_torque", &d.wind_torque)?;
+        if let Some(gu) = &d.gust {
+            finite("disturbance.gust.start", gu.start)?;
+            non_negative("disturbance.gust.duration", gu.duration)?;
+            all_finite("disturbance.gust.force", &gu.force)?;
+            all_finite("disturbance.gust.torque", &gu.torque)?;
+        }
+        let n = &self.noise;
+        non_negative("noise.sigma_angle", n.sigma_angle)?;
+        non_negative("noise.sigma_rate", n.sigma_rate)?;
+        non_negative("noise.sigma_position", n.sigma_position)?;
+        non_negative("noise.sigma_velocity", n.sigma_velocity)?;
+        positive("mixer.omega_sq_max", self.mixer.omega_sq_max)?;
+        positive("limits.max_translation", self.limits.max_translation)?;
+        positive("limits.max_rate", self.limits.max_rate)?;
+        Ok(())
+    }
+}

@@ -1,0 +1,290 @@
+//! The simulation loop: reference → controller → mixer → plant, with
+//! divergence detection and online metrics.
+//!
+//! Conventions: t_k = k·dt; the control is computed from the (measured) state
+//! at t_k and held over [t_k, t_k+1); waypoint segments switch at integer step
+//! indices; the disturbance is sampled at t_k and held like the control.
+
+use crate::complex::Complex;
+use crate::control::placement::{Cubic, settling_estimate, zeta_wn};
+use crate::control::sosmc::{COS_GUARD, Sosmc};
+use crate::control::Controller;
+use crate::integrate::{Method, rk4_step, rk45_interval};
+use crate::metrics::{Accumulator, Metrics};
+use crate::mixer::mix;
+use crate::noise::{Pcg32, corrupt};
+use crate::plant::Wrench;
+use crate::reference::Track;
+use crate::scenario::{Scenario, ScenarioError};
+use crate::state::{Inputs, State, Trig, idx};
+use serde::{Deserialize, Serialize};
+
+/// One stored trajectory sample.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Sample {
+    pub t: f64,
+    pub x: State,
+    /// Commanded u1…u4 at this sample.
+    pub u: Inputs,
+    pub s: [f64; 4],
+    /// Reference (x, y, z, ψ).
+    pub r: [f64; 4],
+    /// Commanded rotor ω².
+    pub omega_sq: [f64; 4],
+}
+
+/// How a run ended.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "status", rename_all = "snake_case")]
+pub enum Outcome {
+    Completed,
+    /// Stopped at `t` (step `step`) for `reason`; the result holds the run up to there.
+    Diverged { t: f64, step: u64, reason: String },
+}
+
+impl Outcome {
+    pub fn is_diverged(&self) -> bool {
+        matches!(self, Outcome::Diverged { .. })
+    }
+}
+
+/// The designed characteristic polynomial of one under-actuated channel.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ChannelDesign {
+    pub cubic: Cubic,
+    pub poles: [Complex; 3],
+    pub hurwitz: bool,
+    /// ζ and ωn of the complex pair, if there is one.
+    pub zeta: Option<f64>,
+    pub wn: Option<f64>,
+    /// Predicted 2 % settling time from the slowest pole, s.
+    pub settling_estimate: Option<f64>,
+}
+
+impl ChannelDesign {
+    pub fn of(d: &crate::control::placement::Design) -> Self {
+        let cubic = d.cubic();
+        let poles = d.poles();
+        let pair = poles.iter().find(|p| p.im > 0.0).copied();
+        let zw = pair.map(zeta_wn);
+        Self {
+            cubic,
+            poles,
+            hurwitz: cubic.is_hurwitz(),
+            zeta: zw.map(|z| z.0),
+            wn: zw.map(|z| z.1),
+            settling_estimate: settling_estimate(&poles),
+        }
+    }
+}
+
+/// What a run returns.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SimResult {
+    pub outcome: Outcome,
+    pub metrics: Metrics,
+    /// x–θ and y–φ designs.
+    pub design: [ChannelDesign; 2],
+    /// Decimated trajectory (every `record_every` steps, plus the last state).
+    pub samples: Vec<Sample>,
+    /// Steps integrated.
+    pub steps: u64,
+    /// FNV-1a hash of the bits of every state at every step, if asked for.
+    pub checksum: Option<u64>,
+}
+
+impl SimResult {
+    /// True when both channels' designed polynomials are Hurwitz.
+    pub fn design_stable(&self) -> bool {
+        self.design.iter().all(|d| d.hurwitz)
+    }
+    pub fn final_state(&self) -> Option<&State> {
+        self.samples.last().map(|s| &s.x)
+    }
+}
+
+/// Options that change what is recorded, not what is simulated.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct RunOptions {
+    /// Hash every state at every step (for cross-platform determinism checks).
+    pub checksum: bool,
+}
+
+/// Steps between fresh sin/cos evaluations of the step-start angles. In between,
+/// sin(a+δ) = sin a·cos δ + cos a·sin δ carries them on; the rounding that adds
+/// up over 16 such rotations stays within a few ulp.
+const TRIG_REFRESH: u64 = 16;
+
+const FNV_OFFSET: u64 = 0xcbf2_9ce4_8422_2325;
+const FNV_PRIME: u64 = 0x0000_0100_0000_01b3;
+
+#[inline]
+fn fnv_state(mut h: u64, x: &State) -> u64 {
+    for v in x {
+        for b in v.to_bits().to_le_bytes() {
+            h ^= u64::from(b);
+            h = h.wrapping_mul(FNV_PRIME);
+        }
+    }
+    h
+}
+
+fn divergence(x: &State, trig: &Trig, sc: &Scenario) -> Option<String> {
+    if let Some(i) = x.iter().position(|v| !v.is_finite()) {
+        return Some(format!(
+            "state {} is not finite",
+            crate::state::STATE_NAMES[i]
+        ));
+    }
+    let lim = &sc.limits;
+    for i in [idx::X, idx::DX, idx::Y, idx::DY, idx::Z, idx::DZ] {
+        if x[i].abs() > lim.max_translation {
+            return Some(format!(
+                "|{}| = {:.3e} exceeds {}",
+                crate::state::STATE_NAMES[i],
+                x[i].abs(),
+                lim.max_translation
+            ));
+        }
+    }
+    for i in [idx::DPHI, idx::DTHETA, idx::DPSI] {
+        if x[i].abs() > lim.max_rate {
+            return Some(format!(
+                "|{}| = {:.3e} rad/s exceeds {}",
+                crate::state::STATE_NAMES[i],
+                x[i].abs(),
+                lim.max_rate
+            ));
+        }
+    }
+    let cc = trig.cphi * trig.ctheta;
+    if cc < COS_GUARD {
+        return Some(format!(
+            "tilted past the guard: cos(phi)·cos(theta) = {cc:.3} < {COS_GUARD}"
+        ));
+    }
+    None
+}
+
+/// Validates and runs a scenario.
+pub fn run(sc: &Scenario) -> Result<SimResult, ScenarioError> {
+    run_with(sc, RunOptions::default())
+}
+
+/// Validates and runs a scenario with options.
+pub fn run_with(sc: &Scenario, opts: RunOptions) -> Result<SimResult, ScenarioError> {
+    sc.validate()?;
+    Ok(simulate(sc, opts))
+}
+
+/// Runs an already validated scenario.
+fn simulate(sc: &Scenario, opts: RunOptions) -> SimResult {
+    let plant = sc.plant.derived();
+    let pl = sc.controller.placement;
+    let mut ctl = Sosmc::new(&sc.controller.model, sc.controller.gains, pl);
+    let dt = sc.dt;
+    let n = sc.steps();
+    let x0 = sc.initial;
+    let start = [x0[idx::X], x0[idx::Y], x0[idx::Z], x0[idx::PSI]];
+    let track = Track::new(&sc.reference, dt, start, n as f64 * dt);
+    let mut acc = Accumulator::new(&track, dt, start, n);
+    let noisy = sc.noise.is_active();
+    let sigma = sc.noise.sigmas();
+    let mut rng = Pcg32::new(sc.noise.seed, 0);
+    let disturbed = !sc.disturbance.is_zero();
+    let every = u64::from(sc.record_every);
+    let mut samples = Vec::with_capacity((n / every + 2) as usize);
+    let mut checksum = opts.checksum.then_some(FNV_OFFSET);
+    let (b, kk) = (sc.plant.b, sc.plant.k);
+
+    let mut x = x0;
+    let mut hint = 0usize;
+    let mut outcome = Outcome::Completed;
+    let mut k_end = 0;
+    let mut prev: Option<(State, Trig)> = None;
+    for k in 0..=n {
+        // sin/cos of the step-start angles: fresh every TRIG_REFRESH steps, in
+        // between rotated on from the previous step's by the (small) increment.
+        let trig = match &prev {
+            Some((xp, tp)) if k % TRIG_REFRESH != 0 => tp.shifted(xp, &x),
+            _ => Trig::of(&x),
+        };
+        if let Some(reason) = divergence(&x, &trig, sc) {
+            outcome = Outcome::Diverged {
+                t: k as f64 * dt,
+                step: k,
+                reason,
+            };
+            break;
+        }
+        if let Some(h) = checksum.as_mut() {
+            *h = fnv_state(*h, &x);
+        }
+        let seg = track.segment_at(k, hint);
+        if let Some(s) = seg {
+            hint = s;
+        }
+        let r = track.sample(k, seg);
+        let out = if noisy {
+            let xm = corrupt(&mut rng, &x, &sigma);
+            ctl.compute(&xm, &Trig::of(&xm), &r)
+        } else {
+            ctl.compute(&x, &trig, &r)
+        };
+        let mixed = mix(&sc.mixer, b, kk, &out.u);
+        let last = k == n;
+        acc.record(
+            k,
+            &x,
+            &r.pos,
+            seg,
+            &track.target(seg),
+            (!last).then_some((&out.u, mixed.realisable)),
+        );
+        k_end = k + 1;
+        if k % every == 0 || last {
+            samples.push(Sample {
+                t: k as f64 * dt,
+                x,
+                u: out.u,
+                s: out.s,
+                r: r.pos,
+                omega_sq: mixed.omega_sq,
+            });
+        }
+        if last {
+            break;
+        }
+        let w = if disturbed {
+            sc.disturbance.at(k as f64 * dt)
+        } else {
+            Wrench::default()
+        };
+        prev = Some((x, trig));
+        x = match sc.integrator {
+            Method::Rk4 => rk4_step(&plant, &x, &trig, &mixed.u, &w, dt),
+            Method::Rk45 => match rk45_interval(&plant, &x, &mixed.u, &w, dt, &sc.rk45) {
+                Some((y, _)) => y,
+                None => {
+                    outcome = Outcome::Diverged {
+                        t: k as f64 * dt,
+                        step: k,
+                        reason: "adaptive step size collapsed".into(),
+                    };
+                    break;
+                }
+            },
+        };
+    }
+    SimResult {
+        outcome,
+        metrics: acc.finish(k_end),
+        design: [
+            ChannelDesign::of(&pl.x_theta),
+            ChannelDesign::of(&pl.y_design()),
+        ],
+        samples,
+        steps: k_end.saturating_sub(1),
+        checksum,
+    }
+}
