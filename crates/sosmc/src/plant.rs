@@ -10,7 +10,8 @@ pub struct Wrench {
     pub torque: [f64; 3],
 }
 
-/// Time derivative of the state, eq. 6:
+/// The second-order part of eq. 6: angular accelerations (φ̈, θ̈, ψ̈) and
+/// linear accelerations (ẍ, ÿ, z̈) from the rates, the velocities and the angles:
 ///
 /// ```text
 /// φ̈ = a1 θ̇ψ̇ + a2 θ̇ + a3 φ̇ + (l/Jx) u2 + τx/Jx
@@ -21,37 +22,76 @@ pub struct Wrench {
 /// z̈ = a11 ż + (u1/m) cφ cθ − g + Fz/m
 /// ```
 ///
-/// `trig` must hold sin/cos of `x`'s angles; the caller computes it so it can
-/// be shared with the controller.
+/// Positions never enter, which lets RK4 skip them in its stages; the terms
+/// that depend only on the held u and disturbance come precomputed in `drive`.
+/// `rate` = (φ̇, θ̇, ψ̇), `vel` = (ẋ, ẏ, ż); `t` holds sin/cos of the angles.
+#[inline(always)]
+pub fn accelerations(
+    d: &Derived,
+    drive: &Drive,
+    rate: &[f64; 3],
+    vel: &[f64; 3],
+    t: &Trig,
+) -> ([f64; 3], [f64; 3]) {
+    let [dphi, dtheta, dpsi] = *rate;
+    let b = &drive.ang;
+    let ang = [
+        d.a1 * dtheta * dpsi + d.a2 * dtheta + d.a3 * dphi + b[0],
+        d.a4 * dphi * dpsi + d.a5 * dphi + d.a6 * dtheta + b[1],
+        d.a7 * dphi * dtheta + d.a8 * dpsi + b[2],
+    ];
+    let u1m = drive.u1m;
+    let f = &drive.lin;
+    let lin = [
+        d.a9 * vel[0] + u1m * (t.cphi * t.stheta * t.cpsi + t.sphi * t.spsi) + f[0],
+        d.a10 * vel[1] + u1m * (t.cphi * t.stheta * t.spsi - t.sphi * t.cpsi) + f[1],
+        d.a11 * vel[2] + u1m * t.cphi * t.ctheta + f[2],
+    ];
+    (ang, lin)
+}
+
+/// The parts of eq. 6 fixed by the held inputs over one step:
+/// (l/Jx)u2 + τx/Jx, (l/Jy)u3 + τy/Jy, u4/Jz + τz/Jz; u1/m; and F/m − (0, 0, g).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Drive {
+    pub ang: [f64; 3],
+    pub u1m: f64,
+    pub lin: [f64; 3],
+}
+
+impl Drive {
+    #[inline]
+    pub fn new(d: &Derived, u: &Inputs, w: &Wrench) -> Self {
+        Self {
+            ang: [
+                d.l_jx * u[1] + w.torque[0] * d.inv_jx,
+                d.l_jy * u[2] + w.torque[1] * d.inv_jy,
+                d.inv_jz * u[3] + w.torque[2] * d.inv_jz,
+            ],
+            u1m: u[0] * d.inv_m,
+            lin: [
+                w.force[0] * d.inv_m,
+                w.force[1] * d.inv_m,
+                w.force[2] * d.inv_m - d.p.g,
+            ],
+        }
+    }
+}
+
+/// Time derivative of the whole state, eq. 6 (see [`accelerations`]);
+/// `trig` must hold sin/cos of `x`'s angles.
 #[inline]
 pub fn derivative(d: &Derived, x: &State, trig: &Trig, u: &Inputs, w: &Wrench) -> State {
-    let [u1, u2, u3, u4] = *u;
-    let (dphi, dtheta, dpsi) = (x[idx::DPHI], x[idx::DTHETA], x[idx::DPSI]);
-    let t = trig;
-    let u1m = u1 * d.inv_m;
+    let rate = [x[idx::DPHI], x[idx::DTHETA], x[idx::DPSI]];
+    let vel = [x[idx::DX], x[idx::DY], x[idx::DZ]];
+    let (ang, lin) = accelerations(d, &Drive::new(d, u, w), &rate, &vel, trig);
     let mut dx = [0.0; N_STATES];
-    dx[idx::PHI] = dphi;
-    dx[idx::DPHI] = d.a1 * dtheta * dpsi
-        + d.a2 * dtheta
-        + d.a3 * dphi
-        + d.l_jx * u2
-        + w.torque[0] * d.inv_jx;
-    dx[idx::THETA] = dtheta;
-    dx[idx::DTHETA] =
-        d.a4 * dphi * dpsi + d.a5 * dphi + d.a6 * dtheta + d.l_jy * u3 + w.torque[1] * d.inv_jy;
-    dx[idx::PSI] = dpsi;
-    dx[idx::DPSI] = d.a7 * dphi * dtheta + d.a8 * dpsi + d.inv_jz * u4 + w.torque[2] * d.inv_jz;
-    dx[idx::X] = x[idx::DX];
-    dx[idx::DX] = d.a9 * x[idx::DX]
-        + u1m * (t.cphi * t.stheta * t.cpsi + t.sphi * t.spsi)
-        + w.force[0] * d.inv_m;
-    dx[idx::Y] = x[idx::DY];
-    dx[idx::DY] = d.a10 * x[idx::DY]
-        + u1m * (t.cphi * t.stheta * t.spsi - t.sphi * t.cpsi)
-        + w.force[1] * d.inv_m;
-    dx[idx::Z] = x[idx::DZ];
-    dx[idx::DZ] =
-        d.a11 * x[idx::DZ] + u1m * t.cphi * t.ctheta - d.p.g + w.force[2] * d.inv_m;
+    for i in 0..3 {
+        dx[2 * i] = rate[i];
+        dx[2 * i + 1] = ang[i];
+        dx[6 + 2 * i] = vel[i];
+        dx[6 + 2 * i + 1] = lin[i];
+    }
     dx
 }
 

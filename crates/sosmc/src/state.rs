@@ -48,9 +48,15 @@ impl Trig {
     /// wasm32 builds give bit-identical trajectories.
     #[inline]
     pub fn of(x: &State) -> Self {
-        let (sphi, cphi) = libm::sincos(x[idx::PHI]);
-        let (stheta, ctheta) = libm::sincos(x[idx::THETA]);
-        let (spsi, cpsi) = libm::sincos(x[idx::PSI]);
+        Self::of_angles(&[x[idx::PHI], x[idx::THETA], x[idx::PSI]])
+    }
+
+    /// sin/cos of (φ, θ, ψ).
+    #[inline]
+    pub fn of_angles(a: &[f64; 3]) -> Self {
+        let (sphi, cphi) = libm::sincos(a[0]);
+        let (stheta, ctheta) = libm::sincos(a[1]);
+        let (spsi, cpsi) = libm::sincos(a[2]);
         Self {
             sphi,
             cphi,
@@ -62,41 +68,54 @@ impl Trig {
     }
 }
 
-/// sin δ and cos δ by their Taylor series, for |δ| ≤ [`SMALL_ANGLE`]: the first
-/// omitted terms are below 1e-20, so the result is as accurate as `libm`'s,
-/// and it is plain arithmetic, identical on every target.
-#[inline]
+/// sin δ and cos δ by their Taylor series, for |δ| ≤ [`SMALL_ANGLE`]:
+/// sin δ = δ − δ³/6 + δ⁵/120 and cos δ = 1 − δ²/2 + δ⁴/24, whose first omitted
+/// terms (δ⁷/5040 ≈ 3e-23·δ/δ and δ⁶/720 ≈ 9e-20 at |δ| = 2e-3) are far below one
+/// ulp. Plain arithmetic, so identical on every target.
+#[inline(always)]
 fn sincos_small(d: f64) -> (f64, f64) {
     const S3: f64 = -1.0 / 6.0;
     const S5: f64 = 1.0 / 120.0;
-    const S7: f64 = -1.0 / 5040.0;
     const C2: f64 = -0.5;
     const C4: f64 = 1.0 / 24.0;
-    const C6: f64 = -1.0 / 720.0;
-    const C8: f64 = 1.0 / 40320.0;
     let d2 = d * d;
-    let s = d + d * d2 * (S3 + d2 * (S5 + d2 * S7));
-    let c = 1.0 + d2 * (C2 + d2 * (C4 + d2 * (C6 + d2 * C8)));
+    let s = d + d * d2 * (S3 + d2 * S5);
+    let c = 1.0 + d2 * (C2 + d2 * C4);
     (s, c)
 }
 
-/// Largest angle increment handled by the angle-addition path of [`Trig::shifted`].
-pub const SMALL_ANGLE: f64 = 1e-2;
+/// Largest angle increment handled by the angle-addition path of [`Trig::shifted`]
+/// (one RK4 step moves an angle by dt·rate: 1e-3 rad at 1 rad/s and dt = 1 ms).
+pub const SMALL_ANGLE: f64 = 2e-3;
 
 impl Trig {
+    #[cold]
+    #[inline(never)]
+    fn of_angles_cold(a: &[f64; 3]) -> Self {
+        Self::of_angles(a)
+    }
+
     /// sin/cos of `x`'s angles, where `x`'s angles are `base_x`'s plus small increments.
     ///
     /// An RK stage's angles differ from the step start's by h·(rate), typically
     /// 1e-4 rad; sin(a+δ) = sin a·cos δ + cos a·sin δ with a short series for δ
     /// costs a fraction of three fresh sincos calls. Falls back to [`Trig::of`]
     /// when an increment is not small.
-    #[inline]
+    #[inline(always)]
     pub fn shifted(&self, base_x: &State, x: &State) -> Self {
-        let dp = x[idx::PHI] - base_x[idx::PHI];
-        let dt = x[idx::THETA] - base_x[idx::THETA];
-        let ds = x[idx::PSI] - base_x[idx::PSI];
+        self.shifted_by(
+            x[idx::PHI] - base_x[idx::PHI],
+            x[idx::THETA] - base_x[idx::THETA],
+            x[idx::PSI] - base_x[idx::PSI],
+            &[x[idx::PHI], x[idx::THETA], x[idx::PSI]],
+        )
+    }
+
+    /// As [`Trig::shifted`], with the increments (dp, dt, ds) and the new angles given.
+    #[inline(always)]
+    pub fn shifted_by(&self, dp: f64, dt: f64, ds: f64, angles: &[f64; 3]) -> Self {
         if dp.abs() > SMALL_ANGLE || dt.abs() > SMALL_ANGLE || ds.abs() > SMALL_ANGLE {
-            return Self::of(x);
+            return Self::of_angles_cold(angles);
         }
         let rot = |s0: f64, c0: f64, d: f64| {
             let (sd, cd) = sincos_small(d);
@@ -124,7 +143,7 @@ mod tests {
     fn shifted_trig_matches_direct() {
         let base = [0.3, 0.0, -0.7, 0.0, 2.5, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
         let t0 = Trig::of(&base);
-        for d in [0.0, 1e-7, -3e-4, 5e-3, -9.9e-3] {
+        for d in [0.0, 1e-7, -3e-4, 1.5e-3, -1.99e-3, 5e-3, -9.9e-3] {
             let mut x = base;
             x[idx::PHI] += d;
             x[idx::THETA] -= d;
