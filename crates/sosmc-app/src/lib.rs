@@ -1,0 +1,1 @@
+//! The SOSMC lab front end (placeholder until the front end lands).
