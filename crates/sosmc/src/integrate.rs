@@ -48,8 +48,10 @@ pub fn rk4_step(d: &Derived, x: &State, trig: &Trig, u: &Inputs, w: &Wrench, h: 
     let rate0 = [x[idx::DPHI], x[idx::DTHETA], x[idx::DPSI]];
     let pos0 = [x[idx::X], x[idx::Y], x[idx::Z]];
     let vel0 = [x[idx::DX], x[idx::DY], x[idx::DZ]];
-    let add = |a: &[f64; 3], s: f64, k: &[f64; 3]| [a[0] + s * k[0], a[1] + s * k[1], a[2] + s * k[2]];
-    let trig_at = |ang: &[f64; 3]| trig.shifted_by(ang[0] - ang0[0], ang[1] - ang0[1], ang[2] - ang0[2], ang);
+    let add =
+        |a: &[f64; 3], s: f64, k: &[f64; 3]| [a[0] + s * k[0], a[1] + s * k[1], a[2] + s * k[2]];
+    let trig_at =
+        |ang: &[f64; 3]| trig.shifted_by(ang[0] - ang0[0], ang[1] - ang0[1], ang[2] - ang0[2], ang);
 
     let dr = Drive::new(d, u, w);
     // k1
@@ -72,7 +74,8 @@ pub fn rk4_step(d: &Derived, x: &State, trig: &Trig, u: &Inputs, w: &Wrench, h: 
     let (aa4, la4) = accelerations(d, &dr, &rate4, &vel4, &trig_at(&ang4));
 
     let h6 = h / 6.0;
-    let comb = |y: f64, k1: f64, k2: f64, k3: f64, k4: f64| y + h6 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    let comb =
+        |y: f64, k1: f64, k2: f64, k3: f64, k4: f64| y + h6 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
     let mut y = [0.0; N_STATES];
     for i in 0..3 {
         y[2 * i] = comb(ang0[i], rate0[i], rate2[i], rate3[i], rate4[i]);
@@ -238,18 +241,30 @@ pub fn rk45_interval(
 #[cfg(test)]
 mod tests {
     use super::*;
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
 
     /// The specialised step must agree with the textbook one to rounding.
     #[test]
     fn specialised_rk4_matches_textbook() {
         let d = crate::params::QuadParams::default().derived();
-        let x = [0.05, 0.3, -0.04, 0.2, 0.5, 0.1, 0.2, 0.4, 0.3, -0.2, 0.5, 0.1];
+        let x = [
+            0.05, 0.3, -0.04, 0.2, 0.5, 0.1, 0.2, 0.4, 0.3, -0.2, 0.5, 0.1,
+        ];
         let u = [11.0, 0.05, -0.03, 0.02];
-        let w = Wrench { force: [0.1, 0.0, -0.2], torque: [0.0, 0.01, 0.0] };
+        let w = Wrench {
+            force: [0.1, 0.0, -0.2],
+            torque: [0.0, 0.01, 0.0],
+        };
         let a = rk4_step(&d, &x, &Trig::of(&x), &u, &w, 1e-3);
         let b = rk4_step_reference(&d, &x, &u, &w, 1e-3);
         for i in 0..N_STATES {
-            assert!((a[i] - b[i]).abs() <= 1e-15 * (1.0 + b[i].abs()), "state {i}: {} vs {}", a[i], b[i]);
+            assert!(
+                (a[i] - b[i]).abs() <= 1e-15 * (1.0 + b[i].abs()),
+                "state {i}: {} vs {}",
+                a[i],
+                b[i]
+            );
         }
     }
 
@@ -268,6 +283,9 @@ mod tests {
         let (e1, e2, e3) = (err(20), err(40), err(80));
         let o1 = libm::log2(e1 / e2);
         let o2 = libm::log2(e2 / e3);
-        assert!((o1 - 4.0).abs() < 0.15 && (o2 - 4.0).abs() < 0.15, "orders {o1} {o2}");
+        assert!(
+            (o1 - 4.0).abs() < 0.15 && (o2 - 4.0).abs() < 0.15,
+            "orders {o1} {o2}"
+        );
     }
 }

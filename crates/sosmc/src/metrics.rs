@@ -338,3 +338,65 @@ impl Accumulator {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::reference::{ReferenceConfig, Waypoint};
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    /// A synthetic second-order response y = 1 − e^{−t}(cos 3t + sin 3t/3) to a
+    /// unit step in x: its overshoot is e^{−π/3} and it settles in about 4 s.
+    #[test]
+    fn overshoot_settling_and_steady_state_of_a_known_response() {
+        let dt = 1e-3;
+        let n = 10_000u64;
+        let cfg = ReferenceConfig {
+            waypoints: vec![Waypoint {
+                t: 0.0,
+                x: 1.0,
+                y: 0.0,
+                z: 0.0,
+                psi: 0.0,
+            }],
+            ..Default::default()
+        };
+        let track = Track::new(&cfg, dt, [0.0; 4], n as f64 * dt);
+        let mut acc = Accumulator::new(&track, dt, [0.0; 4], n);
+        for k in 0..=n {
+            let t = k as f64 * dt;
+            let y = 1.0 - (-t).exp() * ((3.0 * t).cos() + (3.0 * t).sin() / 3.0);
+            let mut x = [0.0; 12];
+            x[idx::X] = y;
+            let seg = track.segment_at(k, 0);
+            let r = track.sample(k, seg);
+            let u = [1.0, 0.5 * (k % 2) as f64, 0.0, 0.0];
+            acc.record(
+                k,
+                &x,
+                &r.pos,
+                seg,
+                &track.target(seg),
+                (k < n).then_some((&u, k != 3)),
+            );
+        }
+        let m = acc.finish(n + 1);
+        assert_eq!(m.steps.len(), 1);
+        let over = 100.0 * (-std::f64::consts::PI / 3.0).exp();
+        assert!(
+            (m.overshoot_pct.x - over).abs() < 0.05,
+            "{} vs {over}",
+            m.overshoot_pct.x
+        );
+        let ts = m.settling_time.x.expect("settles");
+        // |y − 1| ≤ 0.02 once e^{−t}·√(1+1/9) ≤ 0.02: t ≈ 3.96 s, at the last peak before.
+        assert!(ts > 3.0 && ts < 4.0, "settling {ts}");
+        assert!(m.steady_state_error.x < 1e-4);
+        assert_eq!(m.steady_state_per_switch.len(), 1);
+        assert_eq!(m.unrealisable_steps, 1);
+        assert!((m.chattering.u2 - 0.5 * (n - 1) as f64).abs() < 1e-9);
+        assert!((m.effort[0] - n as f64 * dt).abs() < 1e-9);
+        assert!(m.settling_time.y.is_none(), "no step on y");
+    }
+}

@@ -91,6 +91,8 @@ pub fn mix(cfg: &MixerConfig, b: f64, k: f64, u: &Inputs) -> Mixed {
 #[cfg(test)]
 mod tests {
     use super::*;
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
 
     #[test]
     fn mixer_inverts() {

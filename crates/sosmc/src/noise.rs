@@ -117,6 +117,8 @@ pub fn corrupt(rng: &mut Pcg32, x: &State, sigma: &State) -> State {
 #[cfg(test)]
 mod tests {
     use super::*;
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
 
     #[test]
     fn same_seed_same_numbers_and_unit_variance() {

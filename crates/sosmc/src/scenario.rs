@@ -164,7 +164,10 @@ fn check_params(prefix: &str, p: &QuadParams) -> Result<(), ScenarioError> {
 
 fn check_design(field: &str, d: &Design) -> Result<(), ScenarioError> {
     if !d.is_finite() {
-        return Err(invalid(field, "poles and coefficients must be finite numbers"));
+        return Err(invalid(
+            field,
+            "poles and coefficients must be finite numbers",
+        ));
     }
     if let Design::RealAndPair { im, .. } = d
         && *im == 0.0
@@ -257,7 +260,10 @@ impl Scenario {
         let r = &self.reference;
         non_negative("reference.transition", r.transition)?;
         if r.waypoints.is_empty() {
-            return Err(invalid("reference.waypoints", "needs at least one waypoint"));
+            return Err(invalid(
+                "reference.waypoints",
+                "needs at least one waypoint",
+            ));
         }
         let mut prev = f64::NEG_INFINITY;
         for (i, w) in r.waypoints.iter().enumerate() {
@@ -273,10 +279,7 @@ impl Scenario {
             if w.t <= prev {
                 return Err(invalid(
                     f("t"),
-                    format!(
-                        "waypoint times must increase: {} follows {}",
-                        w.t, prev
-                    ),
+                    format!("waypoint times must increase: {} follows {}", w.t, prev),
                 ));
             }
             prev = w.t;

@@ -6,9 +6,9 @@
 //! indices; the disturbance is sampled at t_k and held like the control.
 
 use crate::complex::Complex;
+use crate::control::Controller;
 use crate::control::placement::{Cubic, settling_estimate, zeta_wn};
 use crate::control::sosmc::{COS_GUARD, Sosmc};
-use crate::control::Controller;
 use crate::integrate::{Method, rk4_step, rk45_interval};
 use crate::metrics::{Accumulator, Metrics};
 use crate::mixer::mix;
@@ -39,7 +39,11 @@ pub struct Sample {
 pub enum Outcome {
     Completed,
     /// Stopped at `t` (step `step`) for `reason`; the result holds the run up to there.
-    Diverged { t: f64, step: u64, reason: String },
+    Diverged {
+        t: f64,
+        step: u64,
+        reason: String,
+    },
 }
 
 impl Outcome {

@@ -55,7 +55,11 @@ impl Design {
                 p1: r1 * r2 + r1 * r3 + r2 * r3,
                 p0: -r1 * r2 * r3,
             },
-            Design::RealAndPair { real: r, re: a, im: b } => {
+            Design::RealAndPair {
+                real: r,
+                re: a,
+                im: b,
+            } => {
                 let q = a * a + b * b;
                 Cubic {
                     p2: -2.0 * a - r,
@@ -171,11 +175,7 @@ impl Cubic {
 
     pub fn eval(&self, l: Complex) -> Complex {
         // Horner: ((λ + p2)λ + p1)λ + p0
-        l.add(Complex::real(self.p2))
-            .mul(l)
-            .add(Complex::real(self.p1))
-            .mul(l)
-            .add(Complex::real(self.p0))
+        ((l + Complex::real(self.p2)) * l + Complex::real(self.p1)) * l + Complex::real(self.p0)
     }
 
     /// The three roots: one real root by Newton from a safe bracket start,
@@ -345,6 +345,8 @@ impl Preset {
 #[cfg(test)]
 mod tests {
     use super::*;
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
 
     #[test]
     fn eq19_complex_polynomial() {
@@ -367,7 +369,15 @@ mod tests {
     fn hurwitz() {
         assert!(Preset::ALL.iter().all(|p| p.design().cubic().is_hurwitz()));
         assert!(!Design::RealPoles([-1.0, -2.0, 0.5]).cubic().is_hurwitz());
-        assert!(!Design::RealAndPair { real: -1.0, re: 0.1, im: 1.0 }.cubic().is_hurwitz());
+        assert!(
+            !Design::RealAndPair {
+                real: -1.0,
+                re: 0.1,
+                im: 1.0
+            }
+            .cubic()
+            .is_hurwitz()
+        );
     }
 
     #[test]

@@ -157,7 +157,10 @@ impl Sosmc {
             (u1s * guard_cos(t.cphi) * d.inv_m, -u1s * d.inv_m)
         } else {
             let cpsi = guard_cos(t.cpsi);
-            (u1s * guard_cos(t.cphi) * cpsi * d.inv_m, -u1s * cpsi * d.inv_m)
+            (
+                u1s * guard_cos(t.cphi) * cpsi * d.inv_m,
+                -u1s * cpsi * d.inv_m,
+            )
         };
         let (ax, ay) = if self.placement.drag_aware {
             (d.a9, d.a10)
@@ -215,15 +218,13 @@ impl Controller for Sosmc {
         }
         let s3 = c1 * dex + c2 * ex - c3 * dtheta - c4 * x[idx::THETA];
         let u3 = d.jy_l
-            * ((c1 * eax + c2 * dex - c4 * dtheta + g.eps[2] * sat(s3, phi_bl) + g.n[2] * s3)
-                / c3
+            * ((c1 * eax + c2 * dex - c4 * dtheta + g.eps[2] * sat(s3, phi_bl) + g.n[2] * s3) / c3
                 - d.a4 * dphi * dpsi
                 - d.a5 * dphi
                 - d.a6 * dtheta);
         let s4 = c5 * dey + c6 * ey - c7 * dphi - c8 * x[idx::PHI];
         let u2 = d.jx_l
-            * ((c5 * eay + c6 * dey - c8 * dphi + g.eps[3] * sat(s4, phi_bl) + g.n[3] * s4)
-                / c7
+            * ((c5 * eay + c6 * dey - c8 * dphi + g.eps[3] * sat(s4, phi_bl) + g.n[3] * s4) / c7
                 - d.a1 * dtheta * dpsi
                 - d.a2 * dtheta
                 - d.a3 * dphi);
