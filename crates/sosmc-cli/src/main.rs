@@ -1,1 +1,37 @@
-fn main() {}
+//! `sosmc`: the headless front end of the lab. Parsing is in [`args`], each
+//! command in its own file; every number printed comes from the `sosmc` library.
+//!
+//! Exit codes: 0 ok, 2 bad input (clap's code for a bad command line too),
+//! 3 a run diverged.
+
+mod args;
+mod bench;
+mod compare;
+mod csv;
+mod exit;
+mod overrides;
+mod presets;
+mod report;
+mod run;
+mod table;
+
+use clap::Parser;
+use std::process::ExitCode;
+
+fn main() -> ExitCode {
+    // clap prints its own message and exits: 0 for --help/--version, 2 for a bad command line.
+    let cli = args::Cli::parse();
+    let result = match &cli.command {
+        args::Command::Run(a) => run::run(a),
+        args::Command::Compare(a) => compare::compare(a),
+        args::Command::Presets(a) => Ok(presets::presets(a)),
+        args::Command::Bench(a) => bench::bench(a),
+    };
+    match result {
+        Ok(status) => ExitCode::from(status.code()),
+        Err(exit::BadInput(msg)) => {
+            exit::warn(&format!("error: {msg}"));
+            ExitCode::from(exit::BAD_INPUT)
+        }
+    }
+}

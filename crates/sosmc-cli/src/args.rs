@@ -1,0 +1,231 @@
+//! Command-line definitions (clap derive).
+//!
+//! Two kinds of flags: those that change the *simulation* (`--preset`, `--poles`,
+//! `--poles-y`, `--phi`, `--dt`, `--every`) are fields of the scenario and override
+//! what the `--scenario` file says; those that only choose the *output*
+//! (`--csv`, `--json`, `--checksum`) exist on the command line only.
+//!
+//! Flag values are checked here, while parsing, so that a bad value is refused
+//! with exit code 2 and a message naming the flag before anything runs.
+
+use clap::{Args, Parser, Subcommand};
+use sosmc::{Design, Preset};
+use std::path::PathBuf;
+
+#[derive(Debug, Parser)]
+#[command(
+    name = "sosmc",
+    version,
+    about = "Second-order sliding-mode control of a quadrotor: run, compare, list presets, benchmark.",
+    long_about = None
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Run one simulation and print its metrics.
+    Run(RunArgs),
+    /// Run the same scenario with several pole designs, metrics side by side.
+    Compare(CompareArgs),
+    /// List the pole presets: polynomial, roots, Hurwitz, ζ and ωn, settling estimate.
+    Presets(PresetsArgs),
+    /// Time the run in-process (default: the paper's scenario).
+    Bench(BenchArgs),
+}
+
+/// Where the scenario comes from and the simulation flags every command shares.
+#[derive(Debug, Args)]
+pub struct ScenarioArgs {
+    /// Scenario JSON file (default: the paper's run, as in assets/scenarios/paper.json).
+    #[arg(long, value_name = "FILE")]
+    pub scenario: Option<PathBuf>,
+    /// Boundary layer Φ of sat(s/Φ), ≥ 0 (0 = pure sign). Sets controller.gains.boundary_layer.
+    #[arg(long, value_name = "X", value_parser = non_negative, allow_negative_numbers = true)]
+    pub phi: Option<f64>,
+    /// Control period and RK4 step in seconds, > 0. Sets dt.
+    #[arg(long, value_name = "S", value_parser = positive, allow_negative_numbers = true)]
+    pub dt: Option<f64>,
+}
+
+/// The pole design of one run.
+#[derive(Debug, Args)]
+pub struct DesignArgs {
+    /// Pole preset for both channels: reference, table1, s33, eq19, eq19-complex.
+    /// Sets controller.placement (y–φ linked to x–θ).
+    #[arg(long, value_name = "NAME", value_parser = preset, conflicts_with = "poles")]
+    pub preset: Option<Preset>,
+    /// Three poles of the x–θ channel, e.g. -2,-2,-2 or -2.2+2.2j,-2.2-2.2j,-0.5.
+    /// Sets controller.placement.x_theta and links y–φ to it.
+    #[arg(long, value_name = "P1,P2,P3", value_parser = poles, allow_hyphen_values = true)]
+    pub poles: Option<PoleSet>,
+    /// Three poles of the y–φ channel alone (applied after --preset/--poles).
+    /// Sets controller.placement.y_phi.
+    #[arg(long, value_name = "P1,P2,P3", value_parser = poles, allow_hyphen_values = true)]
+    pub poles_y: Option<PoleSet>,
+}
+
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    #[command(flatten)]
+    pub design: DesignArgs,
+    /// Keep one trajectory row every N steps (≥ 1). Sets record_every (default 10).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..))]
+    pub every: Option<u32>,
+    /// Write the trajectory to this CSV file (output only).
+    #[arg(long, value_name = "PATH")]
+    pub csv: Option<PathBuf>,
+    /// Print one JSON object instead of the table (output only).
+    #[arg(long)]
+    pub json: bool,
+    /// Hash every state of every step and print the hash (output only).
+    #[arg(long)]
+    pub checksum: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct CompareArgs {
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    /// A preset to compare (repeat: --preset reference --preset s33).
+    #[arg(long = "preset", value_name = "NAME", value_parser = preset)]
+    pub presets: Vec<Preset>,
+    /// A pole set to compare, as for `run --poles` (repeatable; runs after the presets).
+    #[arg(long = "poles", value_name = "P1,P2,P3", value_parser = poles, allow_hyphen_values = true)]
+    pub poles: Vec<PoleSet>,
+    /// Print one JSON object {"runs": [...], "best": {...}} instead of the table.
+    #[arg(long)]
+    pub json: bool,
+    /// Hash every state of every step of each run.
+    #[arg(long)]
+    pub checksum: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct PresetsArgs {
+    /// Print a JSON array instead of the table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct BenchArgs {
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    #[command(flatten)]
+    pub design: DesignArgs,
+    /// Timed runs (≥ 1), after 3 untimed warm-up runs.
+    #[arg(long, value_name = "N", default_value_t = 50, value_parser = clap::value_parser!(u32).range(1..))]
+    pub runs: u32,
+    /// Print one JSON object instead of text.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Three poles as the user wrote them (the text labels `compare`'s columns).
+#[derive(Clone, Debug)]
+pub struct PoleSet {
+    pub text: String,
+    pub design: Design,
+}
+
+fn number(s: &str) -> Result<f64, String> {
+    let v: f64 = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{s}` is not a number"))?;
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(format!("must be a finite number, got `{s}`"))
+    }
+}
+
+fn positive(s: &str) -> Result<f64, String> {
+    let v = number(s)?;
+    if v > 0.0 {
+        Ok(v)
+    } else {
+        Err(format!("must be > 0, got {v}"))
+    }
+}
+
+fn non_negative(s: &str) -> Result<f64, String> {
+    let v = number(s)?;
+    if v >= 0.0 {
+        Ok(v)
+    } else {
+        Err(format!("must be >= 0, got {v}"))
+    }
+}
+
+fn preset(s: &str) -> Result<Preset, String> {
+    Preset::from_name(s.trim())
+}
+
+fn poles(s: &str) -> Result<PoleSet, String> {
+    let items: Vec<&str> = s.split(',').map(str::trim).collect();
+    let design = Design::parse_poles(&items)?;
+    Ok(PoleSet {
+        text: items.join(","),
+        design,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::CommandFactory;
+
+    #[test]
+    fn definitions_are_consistent() {
+        Cli::command().debug_assert();
+    }
+
+    #[test]
+    fn flag_values_are_checked() {
+        assert!(positive("0").is_err());
+        assert!(positive("-1").is_err());
+        assert!(positive("inf").is_err());
+        assert_eq!(positive("1e-3"), Ok(1e-3));
+        assert!(non_negative("nan").is_err());
+        assert_eq!(non_negative("0"), Ok(0.0));
+        assert!(poles("1,2").is_err());
+        assert!(poles("-1,-2,x").is_err());
+        let p = poles(" -2.2+2.2j, -2.2-2.2j ,-0.5").expect("a valid pole set");
+        assert_eq!(p.design, Preset::Eq19Complex.design());
+        assert_eq!(p.text, "-2.2+2.2j,-2.2-2.2j,-0.5");
+    }
+
+    #[test]
+    fn negative_poles_are_values_not_flags() {
+        let cli = Cli::try_parse_from(["sosmc", "run", "--poles", "-1,-2,-3", "--dt", "0.002"])
+            .expect("hyphenated poles parse");
+        let Command::Run(r) = cli.command else {
+            panic!("parsed as another command")
+        };
+        let p = r.design.poles.expect("poles given");
+        assert_eq!(p.design, Design::RealPoles([-1.0, -2.0, -3.0]));
+        assert_eq!(r.scenario.dt, Some(0.002));
+    }
+
+    #[test]
+    fn negative_numbers_reach_the_value_check() {
+        let e = Cli::try_parse_from(["sosmc", "run", "--dt", "-1"]).expect_err("dt < 0");
+        assert!(e.to_string().contains("must be > 0"), "{e}");
+        let e = Cli::try_parse_from(["sosmc", "run", "--phi", "-0.1"]).expect_err("phi < 0");
+        assert!(e.to_string().contains("must be >= 0"), "{e}");
+    }
+
+    #[test]
+    fn preset_and_poles_conflict() {
+        assert!(
+            Cli::try_parse_from(["sosmc", "run", "--preset", "s33", "--poles", "-1,-1,-1"])
+                .is_err()
+        );
+    }
+}

@@ -1,0 +1,163 @@
+//! Builds the scenario of a command: the `--scenario` file (or the paper's
+//! default), then the command-line flags on top of it, then validation.
+//!
+//! Flags override the file because they are applied after it; each flag sets
+//! exactly one scenario field, so anything a flag does a file can do too:
+//!
+//! | flag        | scenario field                                    |
+//! |-------------|---------------------------------------------------|
+//! | `--preset`  | `controller.placement.x_theta`, `y_phi = null`    |
+//! | `--poles`   | `controller.placement.x_theta`, `y_phi = null`    |
+//! | `--poles-y` | `controller.placement.y_phi`                      |
+//! | `--phi`     | `controller.gains.boundary_layer`                 |
+//! | `--dt`      | `dt`                                              |
+//! | `--every`   | `record_every`                                    |
+
+use crate::args::{DesignArgs, ScenarioArgs};
+use crate::exit::BadInput;
+use sosmc::{Design, Scenario};
+
+/// The file's scenario, or [`Scenario::default`] (the paper's run) without `--scenario`.
+pub fn load(args: &ScenarioArgs) -> Result<Scenario, BadInput> {
+    let Some(path) = &args.scenario else {
+        return Ok(Scenario::default());
+    };
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        BadInput::new(format!(
+            "cannot read scenario file `{}`: {e}",
+            path.display()
+        ))
+    })?;
+    Scenario::from_json(&text)
+        .map_err(|e| BadInput::new(format!("scenario file `{}`: {e}", path.display())))
+}
+
+/// Applies `--phi` and `--dt`.
+pub fn apply_common(mut sc: Scenario, args: &ScenarioArgs) -> Scenario {
+    if let Some(phi) = args.phi {
+        sc.controller.gains.boundary_layer = phi;
+    }
+    if let Some(dt) = args.dt {
+        sc.dt = dt;
+    }
+    sc
+}
+
+/// Sets both channels to one design, y–φ linked to x–θ (as `--preset` and `--poles` do).
+pub fn with_design(mut sc: Scenario, d: Design) -> Scenario {
+    sc.controller.placement.x_theta = d;
+    sc.controller.placement.y_phi = None;
+    sc
+}
+
+/// Applies `--preset`, then `--poles`, then `--poles-y`.
+pub fn apply_design(mut sc: Scenario, args: &DesignArgs) -> Scenario {
+    if let Some(p) = args.preset {
+        sc = sc.with_preset(p);
+    }
+    if let Some(p) = &args.poles {
+        sc = with_design(sc, p.design);
+    }
+    if let Some(p) = &args.poles_y {
+        sc.controller.placement.y_phi = Some(p.design);
+    }
+    sc
+}
+
+/// Re-validates after the flags: a flag can make a valid file invalid
+/// (e.g. `--dt 1e-9` asks for more steps than the core allows).
+pub fn checked(sc: Scenario) -> Result<Scenario, BadInput> {
+    sc.validate()
+        .map_err(|e| BadInput::new(format!("scenario after command-line flags: {e}")))?;
+    Ok(sc)
+}
+
+/// The whole chain for a command with one design.
+pub fn scenario(
+    args: &ScenarioArgs,
+    design: &DesignArgs,
+    every: Option<u32>,
+) -> Result<Scenario, BadInput> {
+    let mut sc = apply_design(apply_common(load(args)?, args), design);
+    if let Some(n) = every {
+        sc.record_every = n;
+    }
+    checked(sc)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::args::PoleSet;
+    use sosmc::Preset;
+
+    fn no_files() -> ScenarioArgs {
+        ScenarioArgs {
+            scenario: None,
+            phi: None,
+            dt: None,
+        }
+    }
+
+    #[test]
+    fn without_flags_the_default_is_the_shipped_paper_file() {
+        let file =
+            Scenario::from_json(sosmc::PAPER_SCENARIO_JSON).expect("the shipped file is valid");
+        let design = DesignArgs {
+            preset: None,
+            poles: None,
+            poles_y: None,
+        };
+        assert_eq!(scenario(&no_files(), &design, None).ok(), Some(file));
+    }
+
+    #[test]
+    fn each_flag_sets_its_field() {
+        let args = ScenarioArgs {
+            phi: Some(0.0),
+            dt: Some(0.002),
+            ..no_files()
+        };
+        let design = DesignArgs {
+            preset: Some(Preset::S33),
+            poles: None,
+            poles_y: Some(PoleSet {
+                text: "-1,-2,-3".into(),
+                design: Design::RealPoles([-1.0, -2.0, -3.0]),
+            }),
+        };
+        let sc = scenario(&args, &design, Some(7)).expect("valid flags");
+        assert_eq!(sc.controller.gains.boundary_layer, 0.0);
+        assert_eq!(sc.dt, 0.002);
+        assert_eq!(sc.record_every, 7);
+        assert_eq!(sc.controller.placement.x_theta, Preset::S33.design());
+        assert_eq!(
+            sc.controller.placement.y_phi,
+            Some(Design::RealPoles([-1.0, -2.0, -3.0]))
+        );
+    }
+
+    #[test]
+    fn poles_link_the_y_channel() {
+        let mut sc = Scenario::default();
+        sc.controller.placement.y_phi = Some(Preset::Eq19.design());
+        let d = Design::RealPoles([-3.0, -3.0, -3.0]);
+        let sc = with_design(sc, d);
+        assert_eq!(sc.controller.placement.y_design(), d);
+    }
+
+    #[test]
+    fn a_flag_that_breaks_the_scenario_is_refused() {
+        let args = ScenarioArgs {
+            dt: Some(1e-9),
+            ..no_files()
+        };
+        let design = DesignArgs {
+            preset: None,
+            poles: None,
+            poles_y: None,
+        };
+        let err = scenario(&args, &design, None).expect_err("too many steps");
+        assert!(err.0.contains("dt"), "{}", err.0);
+    }
+}

@@ -1,0 +1,234 @@
+//! What a run reports, in the two forms the commands print: labelled metric
+//! rows (for the tables of `run` and `compare`) and a JSON object.
+//!
+//! Every number comes from [`sosmc::SimResult`]; this file only names and orders them.
+
+use crate::table::{num, pole, polynomial};
+use serde_json::{Value, json};
+use sosmc::metrics::AXES;
+use sosmc::{ChannelDesign, Outcome, Scenario, SimResult};
+
+/// Channel names, in the order of `SimResult::design`.
+pub const CHANNELS: [&str; 2] = ["x–θ", "y–φ"];
+/// Their JSON keys.
+const CHANNEL_KEYS: [&str; 2] = ["x_theta", "y_phi"];
+
+/// Unit of each tracked axis, in the order of [`AXES`].
+const AXIS_UNIT: [&str; 4] = ["m", "m", "m", "rad"];
+
+/// One line of a metrics table.
+#[derive(Clone, Debug)]
+pub struct Row {
+    /// Stable name, e.g. `rmse.x` (also the key of `compare --json`'s `best`).
+    pub key: String,
+    /// What the table shows on the left, with the unit.
+    pub label: String,
+    /// The value as shown.
+    pub shown: String,
+    /// The value to compare, lower is better; `None` for rows that are not a score.
+    pub score: Option<f64>,
+}
+
+fn scored(key: String, label: String, v: f64) -> Row {
+    Row {
+        key,
+        label,
+        shown: num(v),
+        score: Some(v),
+    }
+}
+
+fn text(key: &str, label: &str, shown: String) -> Row {
+    Row {
+        key: key.into(),
+        label: label.into(),
+        shown,
+        score: None,
+    }
+}
+
+/// `completed`, or `diverged at t = … s (step …): reason`.
+pub fn outcome_text(o: &Outcome) -> String {
+    match o {
+        Outcome::Completed => "completed".into(),
+        Outcome::Diverged { t, step, reason } => {
+            format!("diverged at t = {t:.3} s (step {step}): {reason}")
+        }
+    }
+}
+
+/// `completed` or `diverged at … s`, short enough for a table cell.
+pub fn outcome_short(o: &Outcome) -> String {
+    match o {
+        Outcome::Completed => "completed".into(),
+        Outcome::Diverged { t, .. } => format!("DIVERGED at {t:.3} s"),
+    }
+}
+
+/// The three poles, comma-separated, as `--poles` reads them.
+pub fn poles_text(d: &ChannelDesign) -> String {
+    d.poles.map(pole).join(", ")
+}
+
+/// The metric rows of a run, in display order.
+pub fn rows(r: &SimResult) -> Vec<Row> {
+    let m = &r.metrics;
+    let mut v = vec![text("outcome", "outcome", outcome_short(&r.outcome))];
+    for (i, d) in r.design.iter().enumerate() {
+        v.push(text(
+            &format!("design.{}", CHANNEL_KEYS[i]),
+            &format!("{} polynomial", CHANNELS[i]),
+            polynomial(&d.cubic),
+        ));
+        v.push(text(
+            &format!("hurwitz.{}", CHANNEL_KEYS[i]),
+            &format!("{} Hurwitz", CHANNELS[i]),
+            if d.hurwitz { "yes" } else { "NO (unstable)" }.into(),
+        ));
+    }
+    let per_axis =
+        |v: &mut Vec<Row>, key: &str, label: &str, unit: Option<&str>, vals: [f64; 4]| {
+            for (a, x) in vals.iter().enumerate() {
+                let u = unit.unwrap_or(AXIS_UNIT[a]);
+                v.push(scored(
+                    format!("{key}.{}", AXES[a]),
+                    format!("{label} {} ({u})", AXES[a]),
+                    *x,
+                ));
+            }
+        };
+    per_axis(&mut v, "rmse", "RMSE", None, m.rmse.to_array());
+    per_axis(
+        &mut v,
+        "steady_state_error",
+        "steady-state error",
+        None,
+        m.steady_state_error.to_array(),
+    );
+    per_axis(
+        &mut v,
+        "overshoot_pct",
+        "overshoot",
+        Some("%"),
+        m.overshoot_pct.to_array(),
+    );
+    for (a, s) in m.settling_time.to_array().iter().enumerate() {
+        let stepped = m.steps.iter().any(|st| st.axis == AXES[a]);
+        let (shown, score) = match (s, stepped) {
+            (Some(t), _) => (num(*t), Some(*t)),
+            // A step that never settled is worse than any that did.
+            (None, true) => ("not settled".into(), Some(f64::INFINITY)),
+            (None, false) => ("no step".into(), None),
+        };
+        v.push(Row {
+            key: format!("settling_time.{}", AXES[a]),
+            label: format!("2 % settling {} (s)", AXES[a]),
+            shown,
+            score,
+        });
+    }
+    v.push(scored(
+        "peak_tilt.phi".into(),
+        "peak |phi| (rad)".into(),
+        m.peak_tilt.phi,
+    ));
+    v.push(scored(
+        "peak_tilt.theta".into(),
+        "peak |theta| (rad)".into(),
+        m.peak_tilt.theta,
+    ));
+    for (i, e) in m.effort.iter().enumerate() {
+        v.push(scored(
+            format!("effort.u{}", i + 1),
+            format!("effort ∫u{}² dt", i + 1),
+            *e,
+        ));
+    }
+    v.push(scored(
+        "chattering.u2".into(),
+        "chattering Σ|Δu2|".into(),
+        m.chattering.u2,
+    ));
+    v.push(scored(
+        "chattering.u3".into(),
+        "chattering Σ|Δu3|".into(),
+        m.chattering.u3,
+    ));
+    v.push(Row {
+        key: "unrealisable_steps".into(),
+        label: "steps needing ω² < 0".into(),
+        shown: m.unrealisable_steps.to_string(),
+        score: Some(m.unrealisable_steps as f64),
+    });
+    v.push(text("steps", "steps integrated", r.steps.to_string()));
+    if let Some(c) = r.checksum {
+        v.push(text("checksum", "checksum (FNV-1a)", checksum_hex(c)));
+    }
+    v
+}
+
+/// The checksum as 16 lowercase hex digits.
+pub fn checksum_hex(c: u64) -> String {
+    format!("{c:016x}")
+}
+
+fn design_json(d: &ChannelDesign) -> Value {
+    json!({
+        "polynomial": polynomial(&d.cubic),
+        "cubic": d.cubic,
+        "poles": d.poles.map(pole),
+        "hurwitz": d.hurwitz,
+        "zeta": d.zeta,
+        "wn": d.wn,
+        "settling_estimate": d.settling_estimate,
+    })
+}
+
+/// One run as a JSON object: `rmse` and `steady_state_error` at the top (m, rad),
+/// then the whole metrics, the outcome, the designs, and the checksum if asked for.
+pub fn json(sc: &Scenario, r: &SimResult, label: Option<&str>) -> Value {
+    let mut o = json!({
+        "scenario": sc.name,
+        "duration": sc.duration,
+        "dt": sc.dt,
+        "integrator": sc.integrator,
+        "boundary_layer": sc.controller.gains.boundary_layer,
+        "outcome": r.outcome,
+        "diverged": r.outcome.is_diverged(),
+        "rmse": r.metrics.rmse,
+        "steady_state_error": r.metrics.steady_state_error,
+        "metrics": r.metrics,
+        "design": {
+            "x_theta": design_json(&r.design[0]),
+            "y_phi": design_json(&r.design[1]),
+        },
+        "steps": r.steps,
+        "samples": r.samples.len(),
+    });
+    if let Some(map) = o.as_object_mut() {
+        if let Some(l) = label {
+            map.insert("label".into(), Value::from(l));
+        }
+        if let Some(c) = r.checksum {
+            map.insert("checksum".into(), Value::from(checksum_hex(c)));
+        }
+    }
+    o
+}
+
+/// Warning lines for designs that are not Hurwitz (allowed, but unstable).
+pub fn stability_warnings(r: &SimResult) -> Vec<String> {
+    r.design
+        .iter()
+        .enumerate()
+        .filter(|(_, d)| !d.hurwitz)
+        .map(|(i, d)| {
+            format!(
+                "warning: the {} design {} (poles {}) is not Hurwitz: the surface is unstable",
+                CHANNELS[i],
+                polynomial(&d.cubic),
+                poles_text(d)
+            )
+        })
+        .collect()
+}
