@@ -99,7 +99,8 @@ fn better(rows: &[Vec<Row>], completed: &[bool]) -> Vec<Vec<bool>> {
             continue;
         }
         let lo = present.iter().copied().fold(f64::INFINITY, f64::min);
-        let tie = |v: f64| v == lo || (v - lo).abs() <= TIE * v.abs().max(lo.abs());
+        let tie =
+            |v: f64| v == lo || (v.is_finite() && (v - lo).abs() <= TIE * v.abs().max(lo.abs()));
         if present.iter().all(|v| tie(*v)) {
             continue;
         }

@@ -1,0 +1,123 @@
+//! Each kind of bad input is refused with exit code 2 and a message naming the problem.
+
+mod common;
+use common::{Out, scenario_file, sosmc};
+
+fn refused(out: &Out, needles: &[&str]) {
+    assert_eq!(out.code, Some(2), "exit code 2 expected:\n{}", out.all());
+    assert!(!out.stderr.contains("panicked"), "{}", out.stderr);
+    for n in needles {
+        assert!(
+            out.stderr.contains(n),
+            "`{n}` not in stderr:\n{}",
+            out.stderr
+        );
+    }
+}
+
+fn with_file(name: &str, json: &str, needles: &[&str]) {
+    let sc = scenario_file(name, json);
+    refused(&sosmc(&["run", "--scenario", &sc]), needles);
+}
+
+#[test]
+fn negative_mass_names_the_field() {
+    with_file("bad-mass", r#"{"plant": {"m": -1}}"#, &["plant.m", "> 0"]);
+    with_file(
+        "bad-inertia",
+        r#"{"controller": {"model": {"jx": 0}}}"#,
+        &["controller.model.jx"],
+    );
+}
+
+#[test]
+fn syntax_error_names_the_line() {
+    with_file(
+        "bad-syntax",
+        "{\n  \"dt\": 0.001,\n  \"plant\": {\"m\": 1.1,,}\n}",
+        &["line 3"],
+    );
+}
+
+#[test]
+fn unknown_field_is_named() {
+    with_file(
+        "bad-field",
+        r#"{"plant": {"mass": 1.1}}"#,
+        &["unknown field `mass`", "line 1"],
+    );
+}
+
+#[test]
+fn empty_waypoints() {
+    with_file(
+        "bad-empty",
+        r#"{"reference": {"waypoints": []}}"#,
+        &["reference.waypoints", "at least one"],
+    );
+}
+
+#[test]
+fn times_out_of_order() {
+    with_file(
+        "bad-order",
+        r#"{"reference": {"waypoints": [
+            {"t": 0, "x": 0, "y": 0, "z": 1, "psi": 0},
+            {"t": 5, "x": 1, "y": 0, "z": 1, "psi": 0},
+            {"t": 5, "x": 1, "y": 1, "z": 1, "psi": 0}]}}"#,
+        &["reference.waypoints[2].t", "increase"],
+    );
+}
+
+#[test]
+fn wrong_type_names_field_and_line() {
+    with_file("bad-type", "{\n\"dt\": \"fast\"\n}", &["dt", "line 2"]);
+}
+
+#[test]
+fn missing_file() {
+    refused(
+        &sosmc(&["run", "--scenario", "/nonexistent/scenario.json"]),
+        &["cannot read", "/nonexistent/scenario.json"],
+    );
+}
+
+#[test]
+fn bad_flag_values() {
+    refused(&sosmc(&["run", "--dt", "0"]), &["--dt", "> 0"]);
+    refused(&sosmc(&["run", "--dt", "-1"]), &["--dt", "> 0"]);
+    refused(&sosmc(&["run", "--dt", "abc"]), &["--dt", "not a number"]);
+    refused(&sosmc(&["run", "--phi", "nan"]), &["--phi", "finite"]);
+    refused(&sosmc(&["run", "--phi", "-0.1"]), &["--phi", ">= 0"]);
+    refused(&sosmc(&["run", "--every", "0"]), &["--every"]);
+    refused(&sosmc(&["bench", "--runs", "0"]), &["--runs"]);
+    refused(&sosmc(&["run", "--dt", "1e-9"]), &["dt", "50 million"]);
+}
+
+#[test]
+fn bad_presets_and_poles() {
+    refused(
+        &sosmc(&["run", "--preset", "fast"]),
+        &["unknown preset `fast`", "eq19-complex"],
+    );
+    refused(
+        &sosmc(&["compare", "--preset", "s33", "--preset", "nope"]),
+        &["unknown preset `nope`"],
+    );
+    refused(
+        &sosmc(&["run", "--poles", "1,2"]),
+        &["--poles", "expected 3 poles, got 2"],
+    );
+    refused(
+        &sosmc(&["run", "--poles", "-1,-2,abc"]),
+        &["--poles", "`abc` is not a pole"],
+    );
+    refused(
+        &sosmc(&["run", "--poles", "-1+1j,-1+1j,-2"]),
+        &["--poles", "conjugate"],
+    );
+    refused(
+        &sosmc(&["run", "--preset", "s33", "--poles", "-1,-1,-1"]),
+        &["cannot be used with"],
+    );
+}

@@ -1,0 +1,89 @@
+//! `sosmc compare`: runs side by side, the better value marked.
+
+mod common;
+use common::{json, sosmc};
+
+#[test]
+fn the_lower_rmse_is_marked() {
+    let out = sosmc(&["compare", "--preset", "reference", "--preset", "s33"]);
+    assert_eq!(out.code, Some(0), "{}", out.all());
+    let line = out
+        .stdout
+        .lines()
+        .find(|l| l.starts_with("RMSE x"))
+        .expect("an RMSE x row");
+    // "RMSE x (m)  0.1253 *  0.1446": two numbers, the lower one followed by the mark.
+    let cells: Vec<&str> = line["RMSE x (m)".len()..].split_whitespace().collect();
+    let nums: Vec<(usize, f64)> = cells
+        .iter()
+        .enumerate()
+        .filter_map(|(i, c)| c.parse().ok().map(|v| (i, v)))
+        .collect();
+    assert_eq!(nums.len(), 2, "{line}");
+    let (lo, hi) = if nums[0].1 < nums[1].1 {
+        (nums[0], nums[1])
+    } else {
+        (nums[1], nums[0])
+    };
+    assert_eq!(
+        cells.get(lo.0 + 1),
+        Some(&"*"),
+        "lower value marked: {line}"
+    );
+    assert_ne!(
+        cells.get(hi.0 + 1),
+        Some(&"*"),
+        "higher value unmarked: {line}"
+    );
+    // The header names both runs.
+    assert!(
+        out.stdout
+            .lines()
+            .any(|l| l.contains("reference") && l.contains("s33"))
+    );
+}
+
+#[test]
+fn json_lists_runs_and_the_better_one() {
+    let out = sosmc(&[
+        "compare",
+        "--preset",
+        "reference",
+        "--poles",
+        "-1,-1,-1",
+        "--dt",
+        "0.002",
+        "--json",
+    ]);
+    assert_eq!(out.code, Some(0), "{}", out.all());
+    let v = json(&out);
+    let runs = v["runs"].as_array().expect("a runs array");
+    assert_eq!(runs.len(), 2);
+    assert_eq!(runs[0]["label"], "reference");
+    assert_eq!(runs[1]["label"], "-1,-1,-1");
+    for key in ["x", "y"] {
+        let a = runs[0]["rmse"][key].as_f64().expect("rmse number");
+        let b = runs[1]["rmse"][key].as_f64().expect("rmse number");
+        let winner = if a < b { "reference" } else { "-1,-1,-1" };
+        assert_eq!(
+            v["best"][format!("rmse.{key}")][0],
+            winner,
+            "a = {a}, b = {b}"
+        );
+    }
+}
+
+#[test]
+fn a_diverged_run_makes_compare_fail_but_still_prints() {
+    let out = sosmc(&["compare", "--preset", "s33", "--poles=0.5,-2,-2"]);
+    assert_eq!(out.code, Some(3), "{}", out.all());
+    assert!(out.stdout.contains("DIVERGED"), "{}", out.stdout);
+    assert!(out.stderr.contains("not Hurwitz"), "{}", out.stderr);
+}
+
+#[test]
+fn one_design_is_not_a_comparison() {
+    let out = sosmc(&["compare", "--preset", "s33"]);
+    assert_eq!(out.code, Some(2), "{}", out.all());
+    assert!(out.stderr.contains("at least two"), "{}", out.stderr);
+}
