@@ -18,7 +18,9 @@
 pub mod complex;
 pub mod control;
 pub mod disturbance;
+pub mod eigen;
 pub mod integrate;
+pub mod linearize;
 pub mod metrics;
 pub mod mixer;
 pub mod noise;
@@ -33,6 +35,7 @@ pub use complex::Complex;
 pub use control::placement::{Cubic, Design, Preset};
 pub use control::sosmc::{Gains, Placement, Schedule, Sosmc};
 pub use control::{ControlOutput, Controller};
+pub use linearize::{RealisedPoles, realised_poles};
 pub use metrics::{Axes, Metrics};
 pub use params::QuadParams;
 pub use reference::{ReferenceConfig, Shape, Waypoint};
