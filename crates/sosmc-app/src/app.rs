@@ -1,0 +1,347 @@
+//! The eframe app: the lab, playback and view state, and the frame layout.
+//!
+//! Every frame: apply queued changes (browser hook, uploads), draw the panels,
+//! apply what the user edited (re-running the controller it touches,
+//! synchronously), and time the frame for the status line.
+
+use crate::clock::now_ms;
+use crate::files::FileAction;
+use crate::lab::{Lab, Side};
+use crate::panels::controls::{Edit, controls_ui};
+use crate::panels::plots::{PlotTab, plots_ui};
+use crate::panels::{banner, metrics::metrics_ui, splane::splane_ui, timeline::timeline_ui};
+use crate::playback::Playback;
+use crate::scene::SceneCache;
+use crate::view3d::View3d;
+use egui::{Align, Layout, RichText, ScrollArea, Ui};
+use sosmc::Scenario;
+
+/// A path typed by hand when no file dialog is available.
+#[derive(Clone, Debug)]
+pub struct PathPrompt {
+    pub action: FileAction,
+    pub path: String,
+}
+
+pub struct SosmcApp {
+    pub lab: Lab,
+    /// The controller the pole and gain editors act on.
+    pub editing: Side,
+    pub playback: Playback,
+    pub plot_tab: PlotTab,
+    pub dark: bool,
+    /// A message for the user, and whether it reports an error.
+    pub notice: Option<(String, bool)>,
+    pub prompt: Option<PathPrompt>,
+    view3d: View3d,
+    scene: SceneCache,
+    /// Time to build the previous frame (including any re-run), ms.
+    pub frame_ms: f64,
+    pub frames: u64,
+}
+
+impl SosmcApp {
+    /// The paper's comparison (or, on the web, the experiment in the URL hash).
+    pub fn new(cc: &eframe::CreationContext<'_>) -> Self {
+        let dark = cc.egui_ctx.theme() == egui::Theme::Dark;
+        #[allow(unused_mut)]
+        let mut app = Self {
+            lab: Lab::default(),
+            editing: Side::B,
+            playback: Playback::default(),
+            plot_tab: PlotTab::default(),
+            dark,
+            notice: None,
+            prompt: None,
+            view3d: View3d::new(cc),
+            scene: SceneCache::default(),
+            frame_ms: 0.0,
+            frames: 0,
+        };
+        #[cfg(target_arch = "wasm32")]
+        crate::web::restore_from_hash(&mut app, &cc.egui_ctx);
+        app
+    }
+
+    /// Applies one edit from the panels. An invalid scenario changes nothing.
+    pub fn apply_edit(&mut self, e: Edit) {
+        match e {
+            Edit::Preset(side, p) => {
+                self.lab.set_preset(side, p);
+            }
+            Edit::Set(side, sc) => {
+                if let Err(err) = self.lab.set(side, *sc) {
+                    self.notice = Some((format!("Refused: {err}"), true));
+                }
+            }
+        }
+    }
+
+    /// Applies a `{"a"|"b"|"both": merge patch}` change (the browser hook's `set`).
+    pub fn apply_change(&mut self, change: &str) -> Result<(), String> {
+        crate::patch::apply(&mut self.lab, change).map(|_| ())
+    }
+
+    /// Imports a scenario file's text into a side. A file that does not parse
+    /// shows the core's error (field and line) and changes nothing.
+    pub fn import_text(&mut self, side: Side, text: &str) {
+        match Scenario::from_json(text) {
+            Ok(sc) => match self.lab.set(side, sc) {
+                Ok(_) => self.notice = Some((format!("Imported a scenario into {}.", side.name()), false)),
+                Err(e) => self.notice = Some((format!("Import refused: {e}"), true)),
+            },
+            Err(e) => self.notice = Some((format!("Import failed, nothing changed: {e}"), true)),
+        }
+    }
+
+    /// The text a file action writes.
+    pub fn export_text(&self, action: FileAction) -> Option<String> {
+        match action {
+            FileAction::ExportScenario(s) => Some(self.lab.scenario(s).to_json_pretty()),
+            FileAction::ExportCsv(s) => self.lab.result(s).map(crate::csv::trajectory_csv),
+            FileAction::Import(_) => None,
+        }
+    }
+
+    /// Starts a file action: native dialog (or the typed-path prompt), browser download/upload.
+    fn file_action(&mut self, action: FileAction) {
+        #[cfg(not(target_arch = "wasm32"))]
+        match crate::files::dialog_path(action) {
+            Some(path) => self.file_action_at(action, &path),
+            None => {
+                self.prompt = Some(PathPrompt {
+                    action,
+                    path: action.default_name(),
+                });
+            }
+        }
+        #[cfg(target_arch = "wasm32")]
+        match action {
+            FileAction::Import(side) => crate::web::upload(side),
+            _ => {
+                if let Some(text) = self.export_text(action) {
+                    let mime = if matches!(action, FileAction::ExportCsv(_)) {
+                        "text/csv"
+                    } else {
+                        "application/json"
+                    };
+                    if let Err(e) = crate::web::download(&action.default_name(), mime, &text) {
+                        self.notice = Some((format!("Download failed: {e}"), true));
+                    }
+                }
+            }
+        }
+    }
+
+    /// Performs a file action on a path.
+    #[cfg(not(target_arch = "wasm32"))]
+    pub fn file_action_at(&mut self, action: FileAction, path: &std::path::Path) {
+        if let FileAction::Import(side) = action {
+            match crate::files::read_text(path) {
+                Ok(text) => self.import_text(side, &text),
+                Err(e) => self.notice = Some((e, true)),
+            }
+            return;
+        }
+        let Some(text) = self.export_text(action) else {
+            self.notice = Some(("Nothing to export: that run has no result.".into(), true));
+            return;
+        };
+        self.notice = Some(match crate::files::write_text(path, &text) {
+            Ok(()) => (format!("Wrote {}.", path.display()), false),
+            Err(e) => (e, true),
+        });
+    }
+
+    fn prompt_ui(&mut self, ctx: &egui::Context) {
+        let Some(mut p) = self.prompt.take() else {
+            return;
+        };
+        let mut keep = true;
+        #[allow(unused_mut)]
+        let mut go = false;
+        egui::Window::new(p.action.title())
+            .collapsible(false)
+            .resizable(false)
+            .anchor(egui::Align2::CENTER_CENTER, [0.0, 0.0])
+            .show(ctx, |ui| {
+                ui.label("No file dialog could open (or it was cancelled): type a path.");
+                let r = ui.add(egui::TextEdit::singleline(&mut p.path).desired_width(320.0));
+                let enter = r.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
+                ui.horizontal(|ui| {
+                    go = ui.button("OK").clicked() || enter;
+                    if ui.button("Cancel").clicked() {
+                        keep = false;
+                    }
+                });
+            });
+        #[cfg(not(target_arch = "wasm32"))]
+        if go {
+            let path = std::path::PathBuf::from(p.path.trim());
+            self.file_action_at(p.action, &path);
+            keep = false;
+        }
+        if keep {
+            self.prompt = Some(p);
+        }
+    }
+
+    fn menu_ui(&mut self, ui: &mut Ui) {
+        egui::MenuBar::new().ui(ui, |ui| {
+            ui.menu_button("File", |ui| {
+                let mut act = None;
+                for side in Side::BOTH {
+                    if ui.button(FileAction::Import(side).title() + "…").clicked() {
+                        act = Some(FileAction::Import(side));
+                    }
+                }
+                ui.separator();
+                for side in Side::BOTH {
+                    if ui.button(FileAction::ExportScenario(side).title() + "…").clicked() {
+                        act = Some(FileAction::ExportScenario(side));
+                    }
+                }
+                for side in Side::BOTH {
+                    if ui.button(FileAction::ExportCsv(side).title() + "…").clicked() {
+                        act = Some(FileAction::ExportCsv(side));
+                    }
+                }
+                #[cfg(target_arch = "wasm32")]
+                {
+                    ui.separator();
+                    if ui.button("Copy link to this experiment").clicked() {
+                        ui.ctx().copy_text(crate::web::page_url_with_hash(&crate::hash::encode(&self.lab)));
+                        self.notice = Some(("Link copied.".into(), false));
+                    }
+                }
+                ui.separator();
+                if ui.button("Reset to the paper's comparison").clicked() {
+                    self.lab = Lab::default();
+                    self.playback = Playback::default();
+                }
+                if let Some(a) = act {
+                    ui.close();
+                    self.file_action(a);
+                }
+            });
+            let theme = if self.dark { "☀ light" } else { "🌙 dark" };
+            if ui.button(theme).on_hover_text("switch theme").clicked() {
+                self.dark = !self.dark;
+            }
+            if ui.button("⟲ reset view").clicked() {
+                self.view3d.reset_view();
+            }
+            ui.label(RichText::new("SOSMC lab: A vs B on the same quadrotor").weak());
+            ui.with_layout(Layout::right_to_left(Align::Center), |ui| {
+                let ms = |s: Side| self.lab.run(s).map_or(f64::NAN, |r| r.sim_ms);
+                ui.label(
+                    RichText::new(format!(
+                        "sim {:.1} ms · frame {:.1} ms",
+                        self.lab.last_sim_ms, self.frame_ms
+                    ))
+                    .monospace(),
+                )
+                .on_hover_text(format!(
+                    "last simulation run {:.2} ms (A {:.2} ms, B {:.2} ms); time to build the previous frame {:.2} ms",
+                    self.lab.last_sim_ms,
+                    ms(Side::A),
+                    ms(Side::B),
+                    self.frame_ms
+                ));
+            });
+        });
+    }
+
+    /// The whole UI, one frame.
+    pub fn lab_ui(&mut self, ui: &mut Ui) {
+        let ctx = ui.ctx().clone();
+        ctx.set_theme(if self.dark { egui::Theme::Dark } else { egui::Theme::Light });
+        let duration = self.lab.scenario(Side::A).duration;
+        let dt = f64::from(ui.input(|i| i.stable_dt)).min(0.1);
+        self.playback.advance(dt, duration);
+        if self.playback.playing {
+            ctx.request_repaint();
+        }
+
+        egui::Panel::top("sosmc_menu").show(ui, |ui| self.menu_ui(ui));
+        egui::Panel::bottom("sosmc_timeline").show(ui, |ui| {
+            timeline_ui(ui, &mut self.playback, duration);
+        });
+
+        let mut edits = Vec::new();
+        egui::Panel::left("sosmc_controls")
+            .resizable(true)
+            .default_size(370.0)
+            .min_size(300.0)
+            .show(ui, |ui| {
+                ScrollArea::vertical().show(ui, |ui| {
+                    edits = controls_ui(ui, &self.lab, &mut self.editing);
+                });
+            });
+
+        egui::Panel::right("sosmc_results")
+            .resizable(true)
+            .default_size(310.0)
+            .min_size(260.0)
+            .show(ui, |ui| {
+                let splane_h = (ui.available_height() * 0.36).clamp(170.0, 320.0);
+                ui.label(RichText::new("Metrics").strong());
+                let r = ScrollArea::vertical()
+                    .id_salt("metrics_scroll")
+                    .max_height(ui.available_height() - splane_h - 30.0)
+                    .show(ui, |ui| metrics_ui(ui, &self.lab));
+                crate::widgets::record(ui, "metrics", r.inner_rect);
+                ui.separator();
+                ui.label(RichText::new(format!("s-plane (drag {}'s poles)", self.editing.name())).strong());
+                let side = self.editing;
+                let mut pl = self.lab.scenario(side).controller.placement;
+                if splane_ui(ui, &self.lab, side, &mut pl, splane_h) {
+                    let mut sc = self.lab.scenario(side).clone();
+                    sc.controller.placement = pl;
+                    edits.push(Edit::Set(side, Box::new(sc)));
+                }
+            });
+
+        egui::CentralPanel::default().show(ui, |ui| {
+            banner::notice_ui(ui, &mut self.notice);
+            banner::banner_ui(ui, &self.lab);
+            let h = (ui.available_height() * 0.45).max(120.0);
+            let dark = self.dark;
+            let t = self.playback.t;
+            let scene = self.scene.scene(&self.lab, t, dark);
+            let r = ui
+                .allocate_ui(egui::vec2(ui.available_width(), h), |ui| {
+                    self.view3d.ui(ui, &scene)
+                })
+                .inner;
+            crate::widgets::record(ui, "canvas3d", r.rect);
+            let r = plots_ui(ui, &self.lab, t, &mut self.plot_tab);
+            crate::widgets::record(ui, "plots", r.rect);
+        });
+
+        self.prompt_ui(&ctx);
+        for e in edits {
+            self.apply_edit(e);
+        }
+    }
+}
+
+impl eframe::App for SosmcApp {
+    fn ui(&mut self, ui: &mut Ui, _frame: &mut eframe::Frame) {
+        let t0 = now_ms();
+        #[cfg(target_arch = "wasm32")]
+        crate::web::drain(self);
+        self.lab_ui(ui);
+        self.frame_ms = now_ms() - t0;
+        self.frames += 1;
+        #[cfg(target_arch = "wasm32")]
+        crate::web::publish(self, ui.ctx());
+        #[cfg(not(target_arch = "wasm32"))]
+        let _ = crate::widgets::take(ui.ctx());
+    }
+
+    #[cfg(target_arch = "wasm32")]
+    fn as_any_mut(&mut self) -> Option<&mut dyn std::any::Any> {
+        Some(self)
+    }
+}

@@ -1,0 +1,254 @@
+//! The lab's model: controller A and B flying the same scenario, and their runs.
+//!
+//! A and B share everything except their gains and pole placement: plant,
+//! reference, disturbance, noise, mixer and the controller's model of the
+//! quadrotor (its mass/inertia error is a property of the experiment, set for
+//! both). An edit of one controller re-runs that controller; an edit of the
+//! shared part re-runs both. Runs are synchronous: the paper's 50 s run takes a
+//! few milliseconds, well inside one frame.
+
+use crate::clock::now_ms;
+use sosmc::{Preset, Scenario, SimResult};
+
+/// Which controller.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Side {
+    A,
+    B,
+}
+
+impl Side {
+    pub const BOTH: [Side; 2] = [Side::A, Side::B];
+    pub fn index(self) -> usize {
+        match self {
+            Side::A => 0,
+            Side::B => 1,
+        }
+    }
+    pub fn other(self) -> Side {
+        match self {
+            Side::A => Side::B,
+            Side::B => Side::A,
+        }
+    }
+    pub fn name(self) -> &'static str {
+        match self {
+            Side::A => "A",
+            Side::B => "B",
+        }
+    }
+    /// Lower-case key used in JSON (`"a"`, `"b"`).
+    pub fn key(self) -> &'static str {
+        match self {
+            Side::A => "a",
+            Side::B => "b",
+        }
+    }
+}
+
+/// One controller's latest run.
+#[derive(Clone, Debug)]
+pub struct Run {
+    pub result: SimResult,
+    /// Wall time of `sosmc::run`, ms.
+    pub sim_ms: f64,
+}
+
+/// The two scenarios and their runs.
+#[derive(Clone, Debug)]
+pub struct Lab {
+    scenarios: [Scenario; 2],
+    runs: [Option<Run>; 2],
+    /// Why the last run of a side produced no result (should not happen: scenarios are validated before they are stored).
+    errors: [Option<String>; 2],
+    /// Wall time of the most recent run, ms.
+    pub last_sim_ms: f64,
+    /// Bumped whenever a run replaces a trajectory, so views rebuild caches only then.
+    pub version: u64,
+}
+
+impl Default for Lab {
+    /// The paper's comparison: A = `reference` poles, B = the §3.3 coefficients.
+    fn default() -> Self {
+        let base = Scenario::default();
+        Self::new(
+            base.clone().with_preset(Preset::Reference),
+            base.with_preset(Preset::S33),
+        )
+    }
+}
+
+/// The parts of a scenario A and B share: all but gains and placement.
+pub fn shared_part(sc: &Scenario) -> Scenario {
+    let mut s = sc.clone();
+    s.controller.gains = Default::default();
+    s.controller.placement = Default::default();
+    s
+}
+
+/// `target` with `from`'s shared part and its own gains and placement.
+pub fn with_shared(target: &Scenario, from: &Scenario) -> Scenario {
+    let mut s = from.clone();
+    s.controller.gains = target.controller.gains;
+    s.controller.placement = target.controller.placement;
+    s
+}
+
+/// The preset a placement equals, if any (both channels linked to its design).
+pub fn preset_of(sc: &Scenario) -> Option<Preset> {
+    let pl = &sc.controller.placement;
+    if pl.y_phi.is_some() {
+        return None;
+    }
+    Preset::ALL.into_iter().find(|p| p.design() == pl.x_theta)
+}
+
+impl Lab {
+    /// Runs both scenarios. `b`'s shared part is replaced by `a`'s.
+    pub fn new(a: Scenario, b: Scenario) -> Self {
+        let b = with_shared(&b, &a);
+        let mut lab = Self {
+            scenarios: [a, b],
+            runs: [None, None],
+            errors: [None, None],
+            last_sim_ms: 0.0,
+            version: 0,
+        };
+        lab.rerun(Side::A);
+        lab.rerun(Side::B);
+        lab
+    }
+
+    pub fn scenario(&self, side: Side) -> &Scenario {
+        &self.scenarios[side.index()]
+    }
+
+    pub fn run(&self, side: Side) -> Option<&Run> {
+        self.runs[side.index()].as_ref()
+    }
+
+    pub fn result(&self, side: Side) -> Option<&SimResult> {
+        self.run(side).map(|r| &r.result)
+    }
+
+    pub fn error(&self, side: Side) -> Option<&str> {
+        self.errors[side.index()].as_deref()
+    }
+
+    pub fn preset(&self, side: Side) -> Option<Preset> {
+        preset_of(self.scenario(side))
+    }
+
+    /// Runs one side again and times it.
+    pub fn rerun(&mut self, side: Side) {
+        let t0 = now_ms();
+        let out = sosmc::run(&self.scenarios[side.index()]);
+        let ms = now_ms() - t0;
+        self.last_sim_ms = ms;
+        self.version += 1;
+        match out {
+            Ok(result) => {
+                self.runs[side.index()] = Some(Run { result, sim_ms: ms });
+                self.errors[side.index()] = None;
+            }
+            Err(e) => {
+                self.runs[side.index()] = None;
+                self.errors[side.index()] = Some(e.to_string());
+            }
+        }
+    }
+
+    /// Checks a proposed new scenario for `side` without storing it.
+    ///
+    /// Returns the pair of scenarios that would result: the shared part of the
+    /// edited one is copied to the other side.
+    pub fn propose(&self, side: Side, sc: Scenario) -> Result<[Scenario; 2], String> {
+        sc.validate().map_err(|e| e.to_string())?;
+        let other = with_shared(self.scenario(side.other()), &sc);
+        let mut pair = self.scenarios.clone();
+        pair[side.index()] = sc;
+        pair[side.other().index()] = other;
+        Ok(pair)
+    }
+
+    /// Stores a validated pair of scenarios and re-runs what changed.
+    /// Returns which sides were re-run.
+    pub fn commit(&mut self, pair: [Scenario; 2]) -> Vec<Side> {
+        let mut changed = Vec::new();
+        for side in Side::BOTH {
+            let i = side.index();
+            if pair[i] != self.scenarios[i] {
+                changed.push(side);
+            }
+        }
+        let [a, b] = pair;
+        self.scenarios = [a, b];
+        for side in &changed {
+            self.rerun(*side);
+        }
+        changed
+    }
+
+    /// Replaces one side's scenario (validated; the shared part goes to both).
+    /// An invalid scenario changes nothing and returns the reason.
+    pub fn set(&mut self, side: Side, sc: Scenario) -> Result<Vec<Side>, String> {
+        let pair = self.propose(side, sc)?;
+        Ok(self.commit(pair))
+    }
+
+    /// Sets a side's poles to a preset (both channels linked).
+    pub fn set_preset(&mut self, side: Side, p: Preset) -> Vec<Side> {
+        let sc = self.scenario(side).clone().with_preset(p);
+        // A preset only changes the placement, which is always valid.
+        self.set(side, sc).unwrap_or_default()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn default_is_the_papers_comparison() {
+        let lab = Lab::default();
+        assert_eq!(lab.preset(Side::A), Some(Preset::Reference));
+        assert_eq!(lab.preset(Side::B), Some(Preset::S33));
+        let (a, b) = (lab.result(Side::A).unwrap(), lab.result(Side::B).unwrap());
+        assert_ne!(a.metrics.rmse.x, b.metrics.rmse.x);
+    }
+
+    #[test]
+    fn controller_edit_reruns_only_its_side() {
+        let mut lab = Lab::default();
+        let a_before = lab.result(Side::A).unwrap().metrics.clone();
+        let mut sc = lab.scenario(Side::B).clone();
+        sc.controller.gains.boundary_layer = 0.2;
+        let rerun = lab.set(Side::B, sc).unwrap();
+        assert_eq!(rerun, vec![Side::B]);
+        assert_eq!(lab.result(Side::A).unwrap().metrics, a_before);
+    }
+
+    #[test]
+    fn shared_edit_goes_to_both() {
+        let mut lab = Lab::default();
+        let mut sc = lab.scenario(Side::B).clone();
+        sc.noise.sigma_angle = 0.01;
+        let rerun = lab.set(Side::B, sc).unwrap();
+        assert_eq!(rerun, vec![Side::A, Side::B]);
+        assert_eq!(lab.scenario(Side::A).noise.sigma_angle, 0.01);
+        // B kept its own poles.
+        assert_eq!(lab.preset(Side::B), Some(Preset::S33));
+    }
+
+    #[test]
+    fn invalid_scenario_changes_nothing() {
+        let mut lab = Lab::default();
+        let version = lab.version;
+        let mut sc = lab.scenario(Side::A).clone();
+        sc.plant.m = -1.0;
+        let err = lab.set(Side::A, sc).unwrap_err();
+        assert!(err.contains("plant.m"), "{err}");
+        assert_eq!(lab.version, version);
+        assert_eq!(lab.scenario(Side::A).plant.m, 1.1);
+    }
+}

@@ -1,0 +1,60 @@
+//! Banners over the views: a run that diverged (when, why), and notices.
+
+use super::{side_color, warn_color};
+use crate::lab::{Lab, Side};
+use egui::{Frame, RichText, Ui};
+use sosmc::Outcome;
+
+/// The divergence text of a side, if its run diverged or failed.
+pub fn divergence_text(lab: &Lab, side: Side) -> Option<String> {
+    if let Some(e) = lab.error(side) {
+        return Some(format!("Controller {} could not run: {e}", side.name()));
+    }
+    match &lab.result(side)?.outcome {
+        Outcome::Completed => None,
+        Outcome::Diverged { t, step, reason } => Some(format!(
+            "Controller {} diverged at t = {t:.3} s (step {step}): {reason}",
+            side.name()
+        )),
+    }
+}
+
+/// Shows one banner per diverged side. Returns true if any was shown.
+pub fn banner_ui(ui: &mut Ui, lab: &Lab) -> bool {
+    let mut any = false;
+    for side in Side::BOTH {
+        if let Some(text) = divergence_text(lab, side) {
+            any = true;
+            Frame::group(ui.style())
+                .fill(warn_color(ui).gamma_multiply(0.18))
+                .stroke(egui::Stroke::new(1.5, warn_color(ui)))
+                .show(ui, |ui| {
+                    ui.set_width(ui.available_width());
+                    ui.horizontal_wrapped(|ui| {
+                        ui.label(RichText::new("⚠ DIVERGED").strong().color(warn_color(ui)));
+                        ui.label(RichText::new(text).color(side_color(side)));
+                    });
+                    let r = lab.result(side);
+                    if r.is_some_and(|r| !r.design_stable()) {
+                        ui.label("The designed poles are not Hurwitz: move them into the left half-plane.");
+                    }
+                });
+        }
+    }
+    any
+}
+
+/// A dismissable notice (import errors, link that did not decode, file written).
+pub fn notice_ui(ui: &mut Ui, notice: &mut Option<(String, bool)>) {
+    let mut close = false;
+    if let Some((text, is_error)) = notice.as_ref() {
+        ui.horizontal_wrapped(|ui| {
+            let color = if *is_error { warn_color(ui) } else { ui.visuals().text_color() };
+            ui.label(RichText::new(text).color(color));
+            close = ui.small_button("✕").on_hover_text("dismiss").clicked();
+        });
+    }
+    if close {
+        *notice = None;
+    }
+}

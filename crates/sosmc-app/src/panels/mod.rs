@@ -1,0 +1,59 @@
+//! The lab's panels. Each is one `fn ..._ui(ui, ..)` in its own file; panels
+//! edit drafts and return them, the app decides what to re-run.
+
+pub mod banner;
+pub mod controls;
+pub mod field;
+pub mod gains;
+pub mod metrics;
+pub mod plots;
+pub mod poles;
+pub mod scenario;
+pub mod splane;
+pub mod timeline;
+
+use crate::lab::Side;
+use egui::Color32;
+
+/// Controller A's colour in every view.
+pub const COLOR_A: Color32 = Color32::from_rgb(60, 130, 240);
+/// Controller B's colour in every view.
+pub const COLOR_B: Color32 = Color32::from_rgb(235, 120, 30);
+/// The reference, in plots.
+pub const COLOR_REF: Color32 = Color32::from_rgb(140, 140, 140);
+
+pub fn side_color(side: Side) -> Color32 {
+    match side {
+        Side::A => COLOR_A,
+        Side::B => COLOR_B,
+    }
+}
+
+/// Red used for warnings (unstable design, refused input, divergence).
+pub fn warn_color(ui: &egui::Ui) -> Color32 {
+    if ui.visuals().dark_mode {
+        Color32::from_rgb(255, 110, 100)
+    } else {
+        Color32::from_rgb(190, 20, 20)
+    }
+}
+
+/// Green used for "good" marks (Hurwitz, better metric).
+pub fn good_color(ui: &egui::Ui) -> Color32 {
+    if ui.visuals().dark_mode {
+        Color32::from_rgb(110, 210, 120)
+    } else {
+        Color32::from_rgb(20, 130, 40)
+    }
+}
+
+/// A number with up to `digits` decimals, trailing zeros dropped ("-2", "0.05").
+pub fn fmt_num(v: f64, digits: usize) -> String {
+    let s = format!("{v:.digits$}");
+    if s.contains('.') {
+        let t = s.trim_end_matches('0').trim_end_matches('.');
+        if t == "-0" { "0".into() } else { t.into() }
+    } else {
+        s
+    }
+}

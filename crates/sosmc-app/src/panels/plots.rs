@@ -1,0 +1,151 @@
+//! Time plots of both runs overlaid, x-axes linked, the playback time marked.
+
+use super::{COLOR_REF, side_color};
+use crate::lab::{Lab, Side};
+use egui::{Id, Ui};
+use egui_plot::{Legend, Line, Plot, PlotPoints, VLine};
+use sosmc::Sample;
+use sosmc::state::idx;
+
+/// The groups of plots, one shown at a time.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum PlotTab {
+    #[default]
+    Position,
+    Attitude,
+    Velocity,
+    Inputs,
+    Surfaces,
+    Rotors,
+}
+
+impl PlotTab {
+    pub const ALL: [PlotTab; 6] = [
+        PlotTab::Position,
+        PlotTab::Attitude,
+        PlotTab::Velocity,
+        PlotTab::Inputs,
+        PlotTab::Surfaces,
+        PlotTab::Rotors,
+    ];
+    pub fn name(self) -> &'static str {
+        match self {
+            PlotTab::Position => "x, y, z, ψ",
+            PlotTab::Attitude => "φ, θ",
+            PlotTab::Velocity => "velocities",
+            PlotTab::Inputs => "u1…u4",
+            PlotTab::Surfaces => "s1…s4",
+            PlotTab::Rotors => "rotor ω²",
+        }
+    }
+}
+
+/// One plotted quantity, read from a sample; `reference` is its setpoint if it has one.
+struct Quantity {
+    title: &'static str,
+    get: fn(&Sample) -> f64,
+    reference: Option<fn(&Sample) -> f64>,
+}
+
+const fn q(title: &'static str, get: fn(&Sample) -> f64) -> Quantity {
+    Quantity {
+        title,
+        get,
+        reference: None,
+    }
+}
+
+fn quantities(tab: PlotTab) -> Vec<Quantity> {
+    match tab {
+        PlotTab::Position => vec![
+            Quantity { title: "x (m)", get: |s| s.x[idx::X], reference: Some(|s| s.r[0]) },
+            Quantity { title: "y (m)", get: |s| s.x[idx::Y], reference: Some(|s| s.r[1]) },
+            Quantity { title: "z (m)", get: |s| s.x[idx::Z], reference: Some(|s| s.r[2]) },
+            Quantity { title: "ψ (rad)", get: |s| s.x[idx::PSI], reference: Some(|s| s.r[3]) },
+        ],
+        PlotTab::Attitude => vec![q("φ (rad)", |s| s.x[idx::PHI]), q("θ (rad)", |s| s.x[idx::THETA])],
+        PlotTab::Velocity => vec![
+            q("ẋ (m/s)", |s| s.x[idx::DX]),
+            q("ẏ (m/s)", |s| s.x[idx::DY]),
+            q("ż (m/s)", |s| s.x[idx::DZ]),
+            q("φ̇ (rad/s)", |s| s.x[idx::DPHI]),
+            q("θ̇ (rad/s)", |s| s.x[idx::DTHETA]),
+            q("ψ̇ (rad/s)", |s| s.x[idx::DPSI]),
+        ],
+        PlotTab::Inputs => vec![
+            q("u1 (N)", |s| s.u[0]),
+            q("u2", |s| s.u[1]),
+            q("u3", |s| s.u[2]),
+            q("u4", |s| s.u[3]),
+        ],
+        PlotTab::Surfaces => vec![
+            q("s1", |s| s.s[0]),
+            q("s2", |s| s.s[1]),
+            q("s3", |s| s.s[2]),
+            q("s4", |s| s.s[3]),
+        ],
+        PlotTab::Rotors => vec![
+            q("ω1² (rad²/s²)", |s| s.omega_sq[0]),
+            q("ω2²", |s| s.omega_sq[1]),
+            q("ω3²", |s| s.omega_sq[2]),
+            q("ω4²", |s| s.omega_sq[3]),
+        ],
+    }
+}
+
+fn series(samples: &[Sample], f: fn(&Sample) -> f64) -> PlotPoints<'static> {
+    PlotPoints::new(samples.iter().map(|s| [s.t, f(s)]).collect())
+}
+
+/// The tab bar and the plots of the chosen tab, filling the available space.
+pub fn plots_ui(ui: &mut Ui, lab: &Lab, t_play: f64, tab: &mut PlotTab) -> egui::Response {
+    ui.horizontal(|ui| {
+        for t in PlotTab::ALL {
+            ui.selectable_value(tab, t, t.name());
+        }
+    });
+    let qs = quantities(*tab);
+    let cols = 2usize;
+    let rows = qs.len().div_ceil(cols);
+    let avail = ui.available_size();
+    let gap = ui.spacing().item_spacing;
+    let w = ((avail.x - gap.x * (cols as f32 - 1.0)) / cols as f32).max(120.0);
+    let h = ((avail.y - gap.y * rows as f32) / rows as f32).max(70.0);
+    let group = Id::unique("sosmc_plots_x");
+    let longest = Side::BOTH
+        .into_iter()
+        .filter_map(|s| lab.result(s))
+        .max_by_key(|r| r.samples.len());
+    let resp = ui.scope(|ui| {
+        for row in qs.chunks(cols) {
+            ui.horizontal(|ui| {
+                for qu in row {
+                    Plot::new(("sosmc_plot", qu.title))
+                        .width(w)
+                        .height(h)
+                        .link_axis(group, [true, false])
+                        .link_cursor(group, [true, false])
+                        .y_axis_label(qu.title)
+                        .y_axis_min_width(36.0)
+                        .legend(Legend::default())
+                        .show(ui, |pui| {
+                            if let (Some(rf), Some(r)) = (qu.reference, longest) {
+                                pui.line(Line::new("ref", series(&r.samples, rf)).color(COLOR_REF).width(1.0));
+                            }
+                            for side in Side::BOTH {
+                                if let Some(r) = lab.result(side) {
+                                    pui.line(
+                                        Line::new(side.name(), series(&r.samples, qu.get))
+                                            .color(side_color(side))
+                                            .width(1.4),
+                                    );
+                                }
+                            }
+                            pui.vline(VLine::new("t", t_play).color(COLOR_REF).width(1.0));
+                        });
+                }
+            });
+        }
+    });
+    resp.response
+}
