@@ -27,7 +27,7 @@ fn read_csv(path: &std::path::Path) -> (Vec<String>, Vec<Vec<f64>>) {
 
 /// Rows for `n` steps kept every `every`: k = 0, every, 2·every, … ≤ n, plus k = n.
 fn expected_rows(n: u64, every: u64) -> usize {
-    (n / every + 1 + u64::from(n % every != 0)) as usize
+    (n / every + 1 + u64::from(!n.is_multiple_of(every))) as usize
 }
 
 #[test]
