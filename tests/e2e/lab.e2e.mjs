@@ -1,0 +1,406 @@
+// Browser end-to-end test of the lab's web page.
+//
+//   node tests/e2e/lab.e2e.mjs        (after `scripts/web --build-only`)
+//
+// Serves dist/ on a free 127.0.0.1 port (web/serve.py, stopped by its own PID),
+// drives Debian's Chromium headless through playwright-core, and talks to the app
+// through its test hook `window.sosmcLab` (`state()` / `set(json)`). egui draws
+// everything into one canvas, so the hook is the only way to read the UI; the
+// Φ slider is still dragged with real mouse events on the rectangle the hook
+// publishes for it.
+//
+// Each check prints one line; the first failure stops the run (the later checks
+// build on the earlier ones). Closing line: `e2e: N passed, N failed`.
+// Writes target/e2e/lab.png (the page at 1280×800) and target/e2e/report.json.
+
+import { spawn } from "node:child_process";
+import { mkdirSync, mkdtempSync, rmSync, writeFileSync, existsSync } from "node:fs";
+import { tmpdir } from "node:os";
+import path from "node:path";
+import { fileURLToPath } from "node:url";
+import { chromium } from "playwright-core";
+
+const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), "../..");
+const dist = path.resolve(process.env.SOSMC_E2E_DIST ?? path.join(root, "dist"));
+const outDir = path.join(root, "target", "e2e");
+const chromiumPath = process.env.CHROMIUM ?? "/usr/bin/chromium";
+const viewport = { width: 1280, height: 800 };
+/** Hard limit on a re-simulation inside the browser: one 60 Hz frame. */
+const simBudgetMs = Number(process.env.SOSMC_E2E_SIM_BUDGET_MS ?? 16.7);
+/** The goal the front end aims for (reported, not enforced). */
+const simGoalMs = 10;
+const firstFrameGoalMs = 2000;
+const hookTimeoutMs = Number(process.env.SOSMC_E2E_HOOK_TIMEOUT_MS ?? 20000);
+/** Whole-run guard so a stuck browser can never hang CI. */
+const overallTimeoutMs = Number(process.env.SOSMC_E2E_TIMEOUT_MS ?? 180000);
+/** Widget names the hook must publish (issue 3 / the delivery brief). */
+const requiredWidgets = ["phi", "preset_a", "preset_b", "pole_xtheta_1", "play", "timeline",
+    "canvas3d", "plots", "metrics"];
+
+const launchArgs = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+    "--disable-background-networking", "--disable-component-update", "--disable-sync",
+    "--use-angle=swiftshader", "--enable-unsafe-swiftshader"];
+
+const report = { checks: [], figures: {} };
+let passed = 0;
+let failed = 0;
+let server = null;
+let context = null;
+let profileDir = null;
+
+class CheckFailed extends Error {}
+
+function fail(msg) {
+    throw new CheckFailed(msg);
+}
+
+async function check(name, fn) {
+    const t0 = performance.now();
+    try {
+        const note = await fn();
+        passed += 1;
+        const ms = Math.round(performance.now() - t0);
+        console.log(`ok   ${name}${note ? `: ${note}` : ""} (${ms} ms)`);
+        report.checks.push({ name, ok: true, note: note ?? null });
+    } catch (err) {
+        failed += 1;
+        const msg = err instanceof CheckFailed ? err.message : (err?.stack ?? String(err));
+        console.log(`FAIL ${name}: ${msg}`);
+        report.checks.push({ name, ok: false, error: msg });
+        throw err;
+    }
+}
+
+// --- the static server ------------------------------------------------------
+
+function startServer() {
+    return new Promise((resolve, reject) => {
+        const proc = spawn("python3", [path.join(root, "web/serve.py"), "--port", "0",
+            "--dir", dist, "--quiet"], { stdio: ["ignore", "pipe", "pipe"] });
+        let out = "";
+        let errText = "";
+        const timer = setTimeout(() => reject(new Error(`server printed no URL in 10 s: ${errText}`)), 10000);
+        proc.stdout.on("data", (d) => {
+            out += d;
+            const m = out.match(/serving (http:\/\/127\.0\.0\.1:\d+\/)/);
+            if (m) {
+                clearTimeout(timer);
+                resolve({ proc, url: m[1] });
+            }
+        });
+        proc.stderr.on("data", (d) => { errText += d; });
+        proc.on("exit", (code) => {
+            clearTimeout(timer);
+            reject(new Error(`server exited (${code}) before serving: ${errText}`));
+        });
+    });
+}
+
+async function cleanup() {
+    if (context) {
+        await context.close().catch(() => {});
+        context = null;
+    }
+    if (server) {
+        // Only the server this test started, by its own PID.
+        try { process.kill(server.proc.pid, "SIGTERM"); } catch { /* already gone */ }
+        server = null;
+    }
+    if (profileDir) {
+        rmSync(profileDir, { recursive: true, force: true });
+        profileDir = null;
+    }
+}
+
+// --- talking to the app -------------------------------------------------------
+
+async function state(page) {
+    const raw = await page.evaluate(() => window.sosmcLab.state());
+    try {
+        return JSON.parse(raw);
+    } catch (err) {
+        fail(`state() did not return JSON (${err.message}): ${String(raw).slice(0, 200)}`);
+    }
+}
+
+async function setParams(page, patch) {
+    const raw = await page.evaluate((p) => window.sosmcLab.set(p), JSON.stringify(patch));
+    try {
+        return JSON.parse(raw);
+    } catch (err) {
+        fail(`set() did not return JSON (${err.message}): ${String(raw).slice(0, 200)}`);
+    }
+}
+
+/** Polls state() until `pred(state)` holds; returns that state. */
+async function waitState(page, what, pred, timeoutMs = 10000) {
+    const t0 = Date.now();
+    let last = null;
+    while (Date.now() - t0 < timeoutMs) {
+        last = await state(page);
+        if (pred(last)) return last;
+        // egui repaints on input: a mouse move in a corner nudges it.
+        await page.mouse.move(2 + (Date.now() % 5), 2);
+        await page.waitForTimeout(50);
+    }
+    fail(`timed out after ${timeoutMs} ms waiting for ${what}; last state: ${JSON.stringify(brief(last))}`);
+}
+
+function brief(s) {
+    if (!s) return s;
+    const { params, widgets, ...rest } = s;
+    return rest;
+}
+
+function metricsKey(m) {
+    return JSON.stringify(m);
+}
+
+/** Navigates and waits for the hook's first drawn frame; returns ms since navigation start. */
+async function openLab(page, url) {
+    await page.goto(url, { waitUntil: "load" });
+    const deadline = Date.now() + hookTimeoutMs;
+    while (Date.now() < deadline) {
+        const probe = await page.evaluate(() => {
+            const panic = document.getElementById("panic_message");
+            const panicText = panic && panic.textContent.trim();
+            if (panicText) return { panic: panicText };
+            if (!window.sosmcLab || typeof window.sosmcLab.state !== "function") return { hook: false };
+            const s = JSON.parse(window.sosmcLab.state());
+            return { hook: true, ready: s.ready && s.frames > 0, t: performance.now() };
+        });
+        if (probe.panic) fail(`the page shows an error: ${probe.panic}`);
+        if (probe.ready) {
+            // Sharper than this poll: wait for the first frame on the page's own clock.
+            return probe.t;
+        }
+        await page.waitForTimeout(probe.hook ? 10 : 50);
+    }
+    const hook = await page.evaluate(() => typeof window.sosmcLab);
+    if (hook === "undefined") {
+        fail(`window.sosmcLab is missing ${hookTimeoutMs} ms after load: the app does not export ` +
+            "its test hook (is crates/sosmc-app still a placeholder, or did init() fail?)");
+    }
+    fail(`state() never reported ready with frames > 0 within ${hookTimeoutMs} ms`);
+}
+
+/** Standard deviation of the luminance of a PNG, decoded by the browser itself. */
+async function pngStdDev(page, png) {
+    return page.evaluate(async (b64) => {
+        const img = new Image();
+        img.src = `data:image/png;base64,${b64}`;
+        await img.decode();
+        const c = document.createElement("canvas");
+        c.width = img.width;
+        c.height = img.height;
+        const g = c.getContext("2d");
+        g.drawImage(img, 0, 0);
+        const d = g.getImageData(0, 0, c.width, c.height).data;
+        let sum = 0;
+        let sum2 = 0;
+        const n = d.length / 4;
+        for (let i = 0; i < d.length; i += 4) {
+            const y = 0.2126 * d[i] + 0.7152 * d[i + 1] + 0.0722 * d[i + 2];
+            sum += y;
+            sum2 += y * y;
+        }
+        const mean = sum / n;
+        return Math.sqrt(Math.max(0, sum2 / n - mean * mean));
+    }, png.toString("base64"));
+}
+
+function inViewport(r) {
+    return r && r.w > 0 && r.h > 0 && r.x >= 0 && r.y >= 0 &&
+        r.x + r.w <= viewport.width + 1 && r.y + r.h <= viewport.height + 1;
+}
+
+// --- the test -------------------------------------------------------------------
+
+async function main() {
+    const guard = setTimeout(async () => {
+        console.log(`FAIL the whole run took longer than ${overallTimeoutMs} ms`);
+        await cleanup();
+        process.exit(1);
+    }, overallTimeoutMs);
+    guard.unref();
+
+    mkdirSync(outDir, { recursive: true });
+    if (!existsSync(path.join(dist, "index.html")) || !existsSync(path.join(dist, "pkg", "sosmc_app_bg.wasm"))) {
+        console.log(`FAIL no built site in ${dist}: run scripts/web --build-only first`);
+        failed += 1;
+        return;
+    }
+    if (!existsSync(chromiumPath)) {
+        console.log(`FAIL no Chromium at ${chromiumPath}: run scripts/install-deps`);
+        failed += 1;
+        return;
+    }
+
+    server = await startServer();
+    profileDir = mkdtempSync(path.join(tmpdir(), "sosmc-e2e-profile-"));
+    context = await chromium.launchPersistentContext(profileDir, {
+        executablePath: chromiumPath,
+        headless: true,
+        args: launchArgs,
+        viewport,
+        deviceScaleFactor: 1,
+    });
+    const page = context.pages()[0] ?? await context.newPage();
+    const consoleErrors = [];
+    page.on("console", (msg) => {
+        if (msg.type() === "error") consoleErrors.push(msg.text());
+    });
+    page.on("pageerror", (err) => consoleErrors.push(`uncaught: ${err.message}`));
+    page.on("requestfailed", (req) => consoleErrors.push(`request failed: ${req.url()} ${req.failure()?.errorText}`));
+    console.log(`serving ${dist} at ${server.url} (pid ${server.proc.pid}); Chromium ${context.browser()?.version() ?? ""}`);
+
+    let s0 = null;
+    await check("page loads and the first frame is drawn", async () => {
+        const t = await openLab(page, server.url);
+        report.figures.first_frame_ms = Math.round(t);
+        s0 = await state(page);
+        report.figures.frame_ms_at_start = s0.frame_ms;
+        report.figures.sim_ms_at_start = { a: s0.sim_ms_a, b: s0.sim_ms_b };
+        const goal = t <= firstFrameGoalMs ? "within" : "OVER";
+        return `${Math.round(t)} ms from navigation to first frame (${goal} the ${firstFrameGoalMs} ms goal), frames=${s0.frames}`;
+    });
+
+    await check("state() has both runs, their metrics and their parameters", async () => {
+        for (const side of ["a", "b"]) {
+            const m = s0.metrics?.[side];
+            if (!m) fail(`metrics.${side} missing`);
+            for (const group of ["rmse", "steady_state_error"]) {
+                for (const axis of ["x", "y", "z", "psi"]) {
+                    if (typeof m[group]?.[axis] !== "number" || !Number.isFinite(m[group][axis])) {
+                        fail(`metrics.${side}.${group}.${axis} is not a finite number: ${m[group]?.[axis]}`);
+                    }
+                }
+            }
+            if (typeof s0.params?.[side] !== "object") fail(`params.${side} is not a scenario object`);
+            if (s0.diverged?.[side] !== false) fail(`the default run ${side} diverged: ${JSON.stringify(s0.diverged)}`);
+        }
+        // The paper's comparison is the default: A on the reference study, B on s33.
+        if (s0.presets?.a !== "reference" || s0.presets?.b !== "s33") {
+            fail(`default presets are ${JSON.stringify(s0.presets)}, expected a=reference b=s33`);
+        }
+        return `rmse x: a=${s0.metrics.a.rmse.x.toFixed(4)} b=${s0.metrics.b.rmse.x.toFixed(4)}`;
+    });
+
+    await check("the hook publishes the widgets' rectangles", async () => {
+        const w = s0.widgets ?? {};
+        const missing = requiredWidgets.filter((n) => !w[n]);
+        if (missing.length) fail(`missing widget rectangles: ${missing.join(", ")} (have: ${Object.keys(w).join(", ")})`);
+        if (!inViewport(w.phi)) fail(`the Φ slider is not inside the 1280×800 window: ${JSON.stringify(w.phi)}`);
+        const outside = requiredWidgets.filter((n) => !inViewport(w[n]));
+        return outside.length ? `outside the window (scrolled?): ${outside.join(", ")}` : "all inside the window";
+    });
+
+    await check("the canvas is not blank", async () => {
+        const shot = await page.screenshot();
+        const sd = await pngStdDev(page, shot);
+        report.figures.screenshot_luma_stddev = Number(sd.toFixed(2));
+        if (!(sd > 8)) fail(`screenshot luminance std-dev ${sd.toFixed(2)} ≤ 8: the page looks blank`);
+        return `luminance std-dev ${sd.toFixed(1)}`;
+    });
+
+    await check("dragging the Φ slider re-runs B within the frame budget", async () => {
+        const before = await state(page);
+        const r = before.widgets.phi;
+        const y = r.y + r.h / 2;
+        const x0 = r.x + r.w * 0.15;
+        const x1 = r.x + r.w * 0.85;
+        await page.mouse.move(x0, y);
+        await page.mouse.down();
+        for (let i = 1; i <= 10; i++) {
+            await page.mouse.move(x0 + ((x1 - x0) * i) / 10, y);
+            await page.waitForTimeout(16);
+        }
+        await page.mouse.up();
+        const after = await waitState(page, "B's metrics to change after the drag",
+            (s) => metricsKey(s.metrics.b) !== metricsKey(before.metrics.b));
+        const phiBefore = before.params.b?.controller?.gains?.boundary_layer;
+        const phiAfter = after.params.b?.controller?.gains?.boundary_layer;
+        if (phiBefore === phiAfter) fail(`B's boundary layer did not change (${phiBefore})`);
+        const sim = after.sim_ms_b ?? after.sim_ms;
+        report.figures.sim_ms_after_drag = sim;
+        report.figures.frame_ms_after_drag = after.frame_ms;
+        if (!(typeof sim === "number" && sim > 0)) fail(`sim_ms is not a positive number: ${sim}`);
+        if (sim > simBudgetMs) fail(`the re-run took ${sim} ms, over the ${simBudgetMs} ms frame budget`);
+        const goal = sim <= simGoalMs ? "within" : "over";
+        return `Φ ${phiBefore} → ${phiAfter}; rmse x b ${before.metrics.b.rmse.x.toFixed(4)} → ` +
+            `${after.metrics.b.rmse.x.toFixed(4)}; sim ${sim} ms (${goal} the ${simGoalMs} ms goal), frame ${after.frame_ms} ms`;
+    });
+
+    await check("set() of a preset re-runs B", async () => {
+        const before = await state(page);
+        const res = await setParams(page, { b: { preset: "eq19" } });
+        if (res.ok !== true) fail(`set() refused the preset: ${JSON.stringify(res)}`);
+        const after = await waitState(page, "presets.b to become eq19 and B's metrics to change",
+            (s) => s.presets?.b === "eq19" && metricsKey(s.metrics.b) !== metricsKey(before.metrics.b));
+        if (metricsKey(after.metrics.a) !== metricsKey(before.metrics.a)) fail("changing B's preset changed A's metrics");
+        return `rmse x b ${before.metrics.b.rmse.x.toFixed(4)} → ${after.metrics.b.rmse.x.toFixed(4)}, sim ${after.sim_ms_b ?? after.sim_ms} ms`;
+    });
+
+    await check("set() refuses a bad value and changes nothing", async () => {
+        const before = await state(page);
+        const res = await setParams(page, { b: { dt: -1 } });
+        if (res.ok !== false || !res.error) fail(`set() accepted dt = -1: ${JSON.stringify(res)}`);
+        await page.waitForTimeout(100);
+        const after = await state(page);
+        if (JSON.stringify(after.params) !== JSON.stringify(before.params)) fail("a refused set() changed the parameters");
+        return `error: ${String(res.error).slice(0, 80)}`;
+    });
+
+    await check("the URL hash restores the same parameters in a new page", async () => {
+        const s = await waitState(page, "the URL hash to be written",
+            (st) => typeof st.hash === "string" && st.hash.length > 1);
+        const loc = await page.evaluate(() => location.hash);
+        const strip = (h) => h.replace(/^#/, "");
+        if (strip(loc) !== strip(s.hash)) fail(`state().hash and location.hash differ:\n  ${s.hash}\n  ${loc}`);
+        report.figures.hash_chars = loc.length;
+        const page2 = await context.newPage();
+        page2.on("console", (msg) => { if (msg.type() === "error") consoleErrors.push(`page 2: ${msg.text()}`); });
+        page2.on("pageerror", (err) => consoleErrors.push(`page 2 uncaught: ${err.message}`));
+        await openLab(page2, server.url + loc);
+        const s2 = await state(page2);
+        await page2.close();
+        for (const side of ["a", "b"]) {
+            const p1 = JSON.stringify(s.params[side]);
+            const p2 = JSON.stringify(s2.params[side]);
+            if (p1 !== p2) fail(`params.${side} differ after the round-trip:\n  before ${p1}\n  after  ${p2}`);
+        }
+        if (JSON.stringify(s.presets) !== JSON.stringify(s2.presets)) {
+            fail(`presets differ: ${JSON.stringify(s.presets)} vs ${JSON.stringify(s2.presets)}`);
+        }
+        if (metricsKey(s.metrics) !== metricsKey(s2.metrics)) fail("the restored page computed different metrics");
+        return `${loc.length} chars of hash; params, presets and metrics equal`;
+    });
+
+    await check("a screenshot is written to target/e2e/lab.png", async () => {
+        await page.mouse.move(viewport.width - 4, viewport.height - 4);
+        await page.waitForTimeout(200);
+        const file = path.join(outDir, "lab.png");
+        await page.screenshot({ path: file });
+        return path.relative(root, file);
+    });
+
+    await check("no console errors", async () => {
+        if (consoleErrors.length) fail(`${consoleErrors.length} console error(s):\n  ${consoleErrors.join("\n  ")}`);
+    });
+}
+
+try {
+    await main();
+} catch (err) {
+    if (!(err instanceof CheckFailed) && !report.checks.some((c) => !c.ok)) {
+        failed += 1;
+        console.log(`FAIL harness: ${err?.stack ?? err}`);
+    }
+} finally {
+    await cleanup();
+    mkdirSync(outDir, { recursive: true });
+    writeFileSync(path.join(outDir, "report.json"), JSON.stringify({ passed, failed, ...report }, null, 2));
+    if (Object.keys(report.figures).length) console.log(`figures: ${JSON.stringify(report.figures)}`);
+    console.log(`e2e: ${passed} passed, ${failed} failed`);
+    process.exitCode = failed > 0 ? 1 : 0;
+}
