@@ -120,7 +120,9 @@ fn sign(a: f64, b: f64) -> f64 {
     if b >= 0.0 { a.abs() } else { -a.abs() }
 }
 
-#[allow(clippy::many_single_char_names)]
+// p, q, r carry values between the shift search and the bulge chase; the
+// compiler cannot see that every path assigns them before reading.
+#[allow(clippy::many_single_char_names, unused_assignments)]
 fn hqr(a: &mut [Vec<f64>], n: usize) -> Option<Vec<Complex>> {
     let mut wr = vec![0.0; n + 1];
     let mut wi = vec![0.0; n + 1];
