@@ -147,3 +147,16 @@ fn table_names_every_section() {
         );
     }
 }
+
+#[test]
+fn default_run_is_the_shipped_paper_file() {
+    let file = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../assets/scenarios/paper.json"
+    );
+    let a = json(&sosmc(&["run", "--json", "--checksum"]));
+    let b = json(&sosmc(&["run", "--scenario", file, "--json", "--checksum"]));
+    assert!(a["checksum"].is_string());
+    assert_eq!(a["checksum"], b["checksum"]);
+    assert_eq!(a["metrics"], b["metrics"]);
+}
