@@ -17,10 +17,6 @@ pub mod playback;
 pub mod scene;
 pub mod widgets;
 
-#[cfg(sosmc_view3d)]
-pub mod view3d;
-#[cfg(not(sosmc_view3d))]
-#[path = "view3d_placeholder.rs"]
 pub mod view3d;
 
 #[cfg(target_arch = "wasm32")]

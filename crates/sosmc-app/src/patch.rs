@@ -81,6 +81,12 @@ pub fn patch_scenario(sc: &Scenario, patch: &Value) -> Result<Scenario, String> 
 /// `both` applies to both sides first, then `a`, then `b`; the shared part of
 /// the last side a patch touched wins (A and B always share it).
 pub fn propose(lab: &Lab, change: &str) -> Result<[Scenario; 2], String> {
+    propose_on(lab.scenario(Side::A), lab.scenario(Side::B), change)
+}
+
+/// [`propose`] on a copy of the two scenarios (the browser hook checks a
+/// change this way before queueing it for the next frame).
+pub fn propose_on(a: &Scenario, b: &Scenario, change: &str) -> Result<[Scenario; 2], String> {
     let v: Value = serde_json::from_str(change).map_err(|e| format!("not JSON: {e}"))?;
     let Value::Object(obj) = v else {
         return Err("expected an object like {\"b\": {...}}".into());
@@ -90,10 +96,7 @@ pub fn propose(lab: &Lab, change: &str) -> Result<[Scenario; 2], String> {
             return Err(format!("unknown key `{k}` (expected a, b or both)"));
         }
     }
-    let mut pair = [
-        lab.scenario(Side::A).clone(),
-        lab.scenario(Side::B).clone(),
-    ];
+    let mut pair = [a.clone(), b.clone()];
     if let Some(p) = obj.get("both") {
         for side in Side::BOTH {
             pair[side.index()] =
