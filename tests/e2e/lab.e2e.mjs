@@ -152,6 +152,11 @@ function brief(s) {
     return rest;
 }
 
+/** A browser timer reading (coarsened to 0.1 ms by the browser) as text. */
+function ms1(v) {
+    return typeof v === "number" ? v.toFixed(1) : String(v);
+}
+
 function metricsKey(m) {
     return JSON.stringify(m);
 }
@@ -251,6 +256,9 @@ async function main() {
         if (msg.type() === "error") consoleErrors.push(msg.text());
     });
     page.on("pageerror", (err) => consoleErrors.push(`uncaught: ${err.message}`));
+    page.on("response", (res) => {
+        if (res.status() >= 400) consoleErrors.push(`HTTP ${res.status()} for ${res.url()}`);
+    });
     page.on("requestfailed", (req) => consoleErrors.push(`request failed: ${req.url()} ${req.failure()?.errorText}`));
     console.log(`serving ${dist} at ${server.url} (pid ${server.proc.pid}); Chromium ${context.browser()?.version() ?? ""}`);
 
@@ -316,19 +324,23 @@ async function main() {
             await page.waitForTimeout(16);
         }
         await page.mouse.up();
+        const tUp = performance.now();
         const after = await waitState(page, "B's metrics to change after the drag",
             (s) => metricsKey(s.metrics.b) !== metricsKey(before.metrics.b));
         const phiBefore = before.params.b?.controller?.gains?.boundary_layer;
         const phiAfter = after.params.b?.controller?.gains?.boundary_layer;
         if (phiBefore === phiAfter) fail(`B's boundary layer did not change (${phiBefore})`);
+        const rerunMs = Math.round(performance.now() - tUp);
         const sim = after.sim_ms_b ?? after.sim_ms;
         report.figures.sim_ms_after_drag = sim;
+        report.figures.ms_from_release_to_new_metrics = rerunMs;
         report.figures.frame_ms_after_drag = after.frame_ms;
         if (!(typeof sim === "number" && sim > 0)) fail(`sim_ms is not a positive number: ${sim}`);
         if (sim > simBudgetMs) fail(`the re-run took ${sim} ms, over the ${simBudgetMs} ms frame budget`);
         const goal = sim <= simGoalMs ? "within" : "over";
         return `Φ ${phiBefore} → ${phiAfter}; rmse x b ${before.metrics.b.rmse.x.toFixed(4)} → ` +
-            `${after.metrics.b.rmse.x.toFixed(4)}; sim ${sim} ms (${goal} the ${simGoalMs} ms goal), frame ${after.frame_ms} ms`;
+            `${after.metrics.b.rmse.x.toFixed(4)}; sim ${ms1(sim)} ms (${goal} the ${simGoalMs} ms goal), frame ${ms1(after.frame_ms)} ms, ` +
+            `new metrics ${rerunMs} ms after release`;
     });
 
     await check("set() of a preset re-runs B", async () => {
@@ -338,7 +350,7 @@ async function main() {
         const after = await waitState(page, "presets.b to become eq19 and B's metrics to change",
             (s) => s.presets?.b === "eq19" && metricsKey(s.metrics.b) !== metricsKey(before.metrics.b));
         if (metricsKey(after.metrics.a) !== metricsKey(before.metrics.a)) fail("changing B's preset changed A's metrics");
-        return `rmse x b ${before.metrics.b.rmse.x.toFixed(4)} → ${after.metrics.b.rmse.x.toFixed(4)}, sim ${after.sim_ms_b ?? after.sim_ms} ms`;
+        return `rmse x b ${before.metrics.b.rmse.x.toFixed(4)} → ${after.metrics.b.rmse.x.toFixed(4)}, sim ${ms1(after.sim_ms_b ?? after.sim_ms)} ms`;
     });
 
     await check("set() refuses a bad value and changes nothing", async () => {
