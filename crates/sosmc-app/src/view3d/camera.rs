@@ -147,9 +147,59 @@ impl OrbitCamera {
         self.target += (-delta.x * right + delta.y * up) * metres_per_point;
     }
 
-    /// Look at the centre of `bounds` from far enough that its bounding sphere fits the
-    /// narrower of the two fields of view, keeping the current angles.
+    /// Look at the centre of `bounds`, keeping the current angles, from the nearest distance
+    /// at which all eight corners project inside 90 % of the viewport. The bounding sphere
+    /// fitted to the narrower field of view gives a distance that surely fits; bisection
+    /// then closes in, since a box is usually much smaller on screen than its sphere.
     pub fn frame(&mut self, bounds: Bounds, aspect: f32) {
+        self.frame_sphere(bounds, aspect);
+        let corners: [Vec3; 8] = std::array::from_fn(|i| {
+            Vec3::new(
+                if i & 1 == 0 {
+                    bounds.min.x
+                } else {
+                    bounds.max.x
+                },
+                if i & 2 == 0 {
+                    bounds.min.y
+                } else {
+                    bounds.max.y
+                },
+                if i & 4 == 0 {
+                    bounds.min.z
+                } else {
+                    bounds.max.z
+                },
+            )
+        });
+        let fits = |cam: &Self| {
+            let clip_from_world = cam.clip_from_world(aspect);
+            corners.iter().all(|c| {
+                let p = clip_from_world * c.extend(1.0);
+                p.w > 0.0 && {
+                    let ndc = p.truncate() / p.w;
+                    ndc.x.abs() <= 0.9 && ndc.y.abs() <= 0.9 && ndc.z > 0.0 && ndc.z < 1.0
+                }
+            })
+        };
+        let (mut lo, mut hi) = (self.distance * 0.1, self.distance);
+        for _ in 0..24 {
+            let mid = 0.5 * (lo + hi);
+            let probe = Self {
+                distance: mid,
+                ..*self
+            };
+            if fits(&probe) {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        self.distance = hi;
+    }
+
+    /// The bounding-sphere fit behind [`OrbitCamera::frame`].
+    fn frame_sphere(&mut self, bounds: Bounds, aspect: f32) {
         let radius = bounds.radius().max(0.05);
         let aspect = if aspect.is_finite() && aspect > 0.0 {
             aspect

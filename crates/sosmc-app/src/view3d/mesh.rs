@@ -176,7 +176,7 @@ pub fn waypoint_markers(
         if p.z > ground_z {
             let mut faint = palette.waypoint;
             for (c, bg) in faint.iter_mut().zip(palette.background).take(3) {
-                *c = 0.5 * *c + 0.5 * bg;
+                *c = 0.3 * *c + 0.7 * bg;
             }
             line(out, *p, Vec3::new(p.x, p.y, ground_z), faint);
         }
@@ -297,6 +297,17 @@ pub struct QuadShape {
     pub rotor_radius: f32,
     /// Half-extents of the central body.
     pub body_half: Vec3,
+    /// Uniform drawing scale. At 1 the model spans 0.57 m, more than the paper's 0.3 m
+    /// waypoint square, and the two controllers' models hide each other and the paths, so the
+    /// default draws it at 0.4 (set 1 for true size).
+    pub scale: f32,
+}
+
+impl QuadShape {
+    /// Farthest drawn point from the centre (m), scale included.
+    pub fn reach(&self) -> f32 {
+        (self.arm + self.rotor_radius) * self.scale
+    }
 }
 
 impl Default for QuadShape {
@@ -305,6 +316,7 @@ impl Default for QuadShape {
             arm: 0.21,
             rotor_radius: 0.075,
             body_half: Vec3::new(0.05, 0.05, 0.022),
+            scale: 0.4,
         }
     }
 }
@@ -324,8 +336,14 @@ pub fn quad_model(
     if !(position.is_finite() && euler.is_finite()) {
         return;
     }
+    let scale = if shape.scale.is_finite() && shape.scale > 0.0 {
+        shape.scale
+    } else {
+        1.0
+    };
+    // Uniform scale keeps the flat-shading normals (taken from the placed triangles) right.
     let world_from_body =
-        Affine3A::from_mat3_translation(world_from_body_rotation(euler), position);
+        Affine3A::from_mat3_translation(world_from_body_rotation(euler) * scale, position);
     cuboid(
         out,
         &world_from_body,
@@ -433,7 +451,7 @@ mod tests {
             let da = (Vec3::from(a.pos) - pos).length();
             let db = (Vec3::from(b.pos) - pos).length();
             assert!((da - db).abs() < 1e-5);
-            assert!(da <= shape.arm + shape.rotor_radius + 0.01);
+            assert!(da <= shape.reach() + 0.01 * shape.scale, "{da}");
         }
         // Rotor levels change only disc colours: idle and full differ.
         assert_ne!(rotor_color(0.0), rotor_color(1.0));

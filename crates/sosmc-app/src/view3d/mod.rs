@@ -21,6 +21,9 @@ use mesh::{Palette, QuadShape, Vertex};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicU32, Ordering};
 
+/// How far (0..1) a trajectory outside its trail fades towards the background.
+const TRAIL_FADE: f32 = 0.45;
+
 /// A quadrotor at the playback time.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct QuadPose {
@@ -70,7 +73,7 @@ pub struct View3d {
     frame_pending: bool,
     /// Longest path of the last scene, for the trail length.
     longest_path: usize,
-    /// Size of the drawn quadrotor (1×: the paper's arm l = 0.21 m).
+    /// Size and drawing scale of the quadrotor (see [`QuadShape::scale`]).
     pub shape: QuadShape,
     /// Trail length as a fraction of the longest path (0.04 of the paper's 50 s = 2 s).
     pub trail_fraction: f32,
@@ -218,7 +221,7 @@ impl View3d {
             .chain(scene.paths[0])
             .chain(scene.paths[1]);
         let quads = scene.quads.iter().flatten().map(|q| &q.position);
-        let reach = self.shape.arm + self.shape.rotor_radius;
+        let reach = self.shape.reach();
         let bounds = Bounds::from_points(points.chain(quads)).map(|b| b.padded(reach));
         self.longest_path = scene.paths.iter().map(|p| p.len()).max().unwrap_or(0);
         if self.bounds.is_none() && bounds.is_some() {
@@ -239,7 +242,7 @@ impl View3d {
         out.clear();
         let ground = b.min.z.min(0.0);
         let extent = b.max - b.min;
-        let half = 0.5 * extent.x.max(extent.y) + 0.25 * extent.x.max(extent.y).max(0.4);
+        let half = 0.5 * extent.x.max(extent.y) + 0.15 * extent.x.max(extent.y).max(0.4);
         let step = mesh::grid(out, b.center(), half, ground, &palette);
         mesh::axes(out, 2.0 * step, &palette);
         mesh::polyline(out, scene.reference, palette.reference, None);
@@ -272,7 +275,7 @@ impl View3d {
         let trail = (self.longest_path as f32 * self.trail_fraction).max(2.0);
         gpu.write_globals(&gpu::Globals {
             clip_from_world: self.camera.clip_from_world(aspect).to_cols_array_2d(),
-            playback: [now(0), now(1), trail, 0.6],
+            playback: [now(0), now(1), trail, TRAIL_FADE],
             background: palette.background,
         });
 
