@@ -117,6 +117,9 @@ struct StepTrack {
     k_start: u64,
     target: f64,
     size: f64,
+    /// sign(size) and the 2 % band 0.02·|size|, kept to spare the per-step loop.
+    dir: f64,
+    band: f64,
     peak: f64,
     last_outside: Option<u64>,
 }
@@ -143,6 +146,7 @@ pub struct Accumulator {
     done: Vec<StepResponse>,
     prev_target: [f64; 4],
     peak_tilt: Tilt,
+    /// Σu² over the steps; × dt at the end gives ∫u²dt.
     effort: [f64; 4],
     prev_u: Option<Inputs>,
     tv: [f64; 2],
@@ -204,7 +208,7 @@ impl Accumulator {
 
     /// Records the state at step k, the reference position, the active
     /// segment's target pose, and (for k < N) the control applied over the step.
-    #[inline]
+    #[inline(always)]
     pub fn record(
         &mut self,
         k: u64,
@@ -225,6 +229,8 @@ impl Accumulator {
                             k_start: k,
                             target: target[a],
                             size,
+                            dir: size.signum(),
+                            band: 0.02 * size.abs(),
                             peak: f64::NEG_INFINITY,
                             last_outside: None,
                         });
@@ -243,8 +249,8 @@ impl Accumulator {
         for s in &mut self.active {
             let y = x[AXIS_STATE[s.axis]];
             let dev = y - s.target;
-            s.peak = s.peak.max(dev * s.size.signum());
-            if dev.abs() > 0.02 * s.size.abs() {
+            s.peak = s.peak.max(dev * s.dir);
+            if dev.abs() > s.band {
                 s.last_outside = Some(k);
             }
         }
@@ -265,7 +271,7 @@ impl Accumulator {
         self.peak_tilt.theta = self.peak_tilt.theta.max(x[idx::THETA].abs());
         if let Some((u, realisable)) = control {
             for i in 0..4 {
-                self.effort[i] += u[i] * u[i] * self.dt;
+                self.effort[i] += u[i] * u[i];
             }
             if let Some(p) = &self.prev_u {
                 self.tv[0] += (u[1] - p[1]).abs();
@@ -328,7 +334,7 @@ impl Accumulator {
             },
             steps: self.done,
             peak_tilt: self.peak_tilt,
-            effort: self.effort,
+            effort: self.effort.map(|e| e * self.dt),
             chattering: Chattering {
                 u2: self.tv[0],
                 u3: self.tv[1],

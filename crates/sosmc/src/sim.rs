@@ -133,19 +133,36 @@ fn fnv_state(mut h: u64, x: &State) -> u64 {
     h
 }
 
+#[inline]
 fn divergence(x: &State, trig: &Trig, sc: &Scenario) -> Option<String> {
+    // One sum tells whether any state is NaN or infinite (both propagate);
+    // one max per group tells whether a bound is crossed. The slow path below
+    // only runs to name the culprit.
+    let sum: f64 = x.iter().sum();
+    let lim = &sc.limits;
+    let trans = [idx::X, idx::DX, idx::Y, idx::DY, idx::Z, idx::DZ];
+    let rates = [idx::DPHI, idx::DTHETA, idx::DPSI];
+    let max_t = trans.iter().fold(0.0f64, |m, &i| m.max(x[i].abs()));
+    let max_r = rates.iter().fold(0.0f64, |m, &i| m.max(x[i].abs()));
+    let cc = trig.cphi * trig.ctheta;
+    if sum.is_finite() && max_t <= lim.max_translation && max_r <= lim.max_rate && cc >= COS_GUARD {
+        return None;
+    }
+    divergence_reason(x, cc, sc)
+}
+
+#[cold]
+fn divergence_reason(x: &State, cc: f64, sc: &Scenario) -> Option<String> {
+    use crate::state::STATE_NAMES;
     if let Some(i) = x.iter().position(|v| !v.is_finite()) {
-        return Some(format!(
-            "state {} is not finite",
-            crate::state::STATE_NAMES[i]
-        ));
+        return Some(format!("state {} is not finite", STATE_NAMES[i]));
     }
     let lim = &sc.limits;
     for i in [idx::X, idx::DX, idx::Y, idx::DY, idx::Z, idx::DZ] {
         if x[i].abs() > lim.max_translation {
             return Some(format!(
                 "|{}| = {:.3e} exceeds {}",
-                crate::state::STATE_NAMES[i],
+                STATE_NAMES[i],
                 x[i].abs(),
                 lim.max_translation
             ));
@@ -155,18 +172,18 @@ fn divergence(x: &State, trig: &Trig, sc: &Scenario) -> Option<String> {
         if x[i].abs() > lim.max_rate {
             return Some(format!(
                 "|{}| = {:.3e} rad/s exceeds {}",
-                crate::state::STATE_NAMES[i],
+                STATE_NAMES[i],
                 x[i].abs(),
                 lim.max_rate
             ));
         }
     }
-    let cc = trig.cphi * trig.ctheta;
     if cc < COS_GUARD {
         return Some(format!(
             "tilted past the guard: cos(phi)·cos(theta) = {cc:.3} < {COS_GUARD}"
         ));
     }
+    // cos φ·cos θ can be NaN only if an angle is, which the first check caught.
     None
 }
 

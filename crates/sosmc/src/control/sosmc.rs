@@ -145,7 +145,7 @@ impl Sosmc {
     }
 
     /// Surface coefficients c1…c8 for a thrust u1 and the given angles.
-    #[inline]
+    #[inline(always)]
     pub fn coefficients(&self, u1: f64, t: &Trig) -> [f64; 8] {
         let d = &self.model;
         let m = d.p.m;
@@ -174,6 +174,7 @@ impl Sosmc {
 }
 
 impl Controller for Sosmc {
+    #[inline(always)]
     fn compute(&mut self, x: &State, t: &Trig, r: &RefSample) -> ControlOutput {
         let d = &self.model;
         let g = &self.gains;
