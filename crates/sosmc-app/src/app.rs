@@ -87,7 +87,10 @@ impl SosmcApp {
     pub fn import_text(&mut self, side: Side, text: &str) {
         match Scenario::from_json(text) {
             Ok(sc) => match self.lab.set(side, sc) {
-                Ok(_) => self.notice = Some((format!("Imported a scenario into {}.", side.name()), false)),
+                Ok(_) => {
+                    self.notice =
+                        Some((format!("Imported a scenario into {}.", side.name()), false))
+                }
                 Err(e) => self.notice = Some((format!("Import refused: {e}"), true)),
             },
             Err(e) => self.notice = Some((format!("Import failed, nothing changed: {e}"), true)),
@@ -224,11 +227,11 @@ impl SosmcApp {
                     self.file_action(a);
                 }
             });
-            let theme = if self.dark { "☀ light" } else { "🌙 dark" };
+            let theme = if self.dark { "light theme" } else { "dark theme" };
             if ui.button(theme).on_hover_text("switch theme").clicked() {
                 self.dark = !self.dark;
             }
-            if ui.button("⟲ reset view").clicked() {
+            if ui.button("reset 3D view").clicked() {
                 self.view3d.reset_view();
             }
             ui.label(RichText::new("SOSMC lab: A vs B on the same quadrotor").weak());
@@ -255,7 +258,11 @@ impl SosmcApp {
     /// The whole UI, one frame.
     pub fn lab_ui(&mut self, ui: &mut Ui) {
         let ctx = ui.ctx().clone();
-        ctx.set_theme(if self.dark { egui::Theme::Dark } else { egui::Theme::Light });
+        ctx.set_theme(if self.dark {
+            egui::Theme::Dark
+        } else {
+            egui::Theme::Light
+        });
         let duration = self.lab.scenario(Side::A).duration;
         let dt = f64::from(ui.input(|i| i.stable_dt)).min(0.1);
         self.playback.advance(dt, duration);
@@ -292,7 +299,10 @@ impl SosmcApp {
                     .show(ui, |ui| metrics_ui(ui, &self.lab));
                 crate::widgets::record(ui, "metrics", r.inner_rect);
                 ui.separator();
-                ui.label(RichText::new(format!("s-plane (drag {}'s poles)", self.editing.name())).strong());
+                ui.label(
+                    RichText::new(format!("s-plane (drag {}'s poles)", self.editing.name()))
+                        .strong(),
+                );
                 let side = self.editing;
                 let mut pl = self.lab.scenario(side).controller.placement;
                 if splane_ui(ui, &self.lab, side, &mut pl, splane_h) {

@@ -45,7 +45,10 @@ pub fn decode(hash: &str) -> Result<[Scenario; 2], String> {
         serde_json::from_str(&text).map_err(|e| format!("the link's state is not JSON: {e}"))?;
     let base = Scenario::default();
     let get = |side: Side| -> Result<Scenario, String> {
-        let p = v.get(side.key()).cloned().unwrap_or(Value::Object(Map::new()));
+        let p = v
+            .get(side.key())
+            .cloned()
+            .unwrap_or(Value::Object(Map::new()));
         patch_scenario(&base, &p).map_err(|e| format!("{}: {e}", side.key()))
     };
     Ok([get(Side::A)?, get(Side::B)?])

@@ -31,12 +31,12 @@ pub fn banner_ui(ui: &mut Ui, lab: &Lab) -> bool {
                 .show(ui, |ui| {
                     ui.set_width(ui.available_width());
                     ui.horizontal_wrapped(|ui| {
-                        ui.label(RichText::new("⚠ DIVERGED").strong().color(warn_color(ui)));
+                        ui.label(RichText::new("DIVERGED").strong().color(warn_color(ui)));
                         ui.label(RichText::new(text).color(side_color(side)));
                     });
                     let r = lab.result(side);
                     if r.is_some_and(|r| !r.design_stable()) {
-                        ui.label("The designed poles are not Hurwitz: move them into the left half-plane.");
+                        ui.label("Its designed polynomial is unstable: move the poles into the left half-plane.");
                     }
                 });
         }
@@ -49,9 +49,16 @@ pub fn notice_ui(ui: &mut Ui, notice: &mut Option<(String, bool)>) {
     let mut close = false;
     if let Some((text, is_error)) = notice.as_ref() {
         ui.horizontal_wrapped(|ui| {
-            let color = if *is_error { warn_color(ui) } else { ui.visuals().text_color() };
+            let color = if *is_error {
+                warn_color(ui)
+            } else {
+                ui.visuals().text_color()
+            };
             ui.label(RichText::new(text).color(color));
-            close = ui.small_button("✕").on_hover_text("dismiss").clicked();
+            close = ui
+                .small_button("dismiss")
+                .on_hover_text("dismiss")
+                .clicked();
         });
     }
     if close {

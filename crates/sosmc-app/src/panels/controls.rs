@@ -20,7 +20,8 @@ pub enum Edit {
 fn preset_picker(ui: &mut Ui, lab: &Lab, side: Side, edits: &mut Vec<Edit>) {
     let current = lab.preset(side);
     ui.horizontal(|ui| {
-        ui.label(RichText::new(format!("preset {}", side.name())).color(side_color(side)));
+        let label =
+            ui.label(RichText::new(format!("preset {}", side.name())).color(side_color(side)));
         let text = current.map_or("custom", |p| p.name());
         let resp = egui::ComboBox::from_id_salt(("preset", side.key()))
             .selected_text(text)
@@ -35,7 +36,8 @@ fn preset_picker(ui: &mut Ui, lab: &Lab, side: Side, edits: &mut Vec<Edit>) {
                     }
                 }
             });
-        let resp = resp.response.accessible_name(format!("preset {}", side.name()));
+        // The visible label names the picker (tests and screen readers find it by it).
+        let resp = resp.response.labelled_by(label.id);
         crate::widgets::record(
             ui,
             match side {

@@ -12,6 +12,8 @@ use std::ops::RangeInclusive;
 struct FieldState {
     /// Text being typed while the field has focus.
     buf: String,
+    /// The field had focus last frame: its text is the user's, not the value's.
+    editing: bool,
     /// Why the last typed value was refused.
     error: Option<String>,
 }
@@ -19,9 +21,7 @@ struct FieldState {
 /// Parses a typed number and checks it against `valid`.
 pub fn parse_in_range(text: &str, valid: &RangeInclusive<f64>) -> Result<f64, String> {
     let t = text.trim();
-    let v: f64 = t
-        .parse()
-        .map_err(|_| format!("`{t}` is not a number"))?;
+    let v: f64 = t.parse().map_err(|_| format!("`{t}` is not a number"))?;
     if !v.is_finite() {
         return Err(format!("`{t}` is not a finite number"));
     }
@@ -47,15 +47,20 @@ pub fn num_field(
     let id = Id::unique(("sosmc_num_field", name));
     let text_id = id.with("text");
     let mut st: FieldState = ui.data(|d| d.get_temp(id)).unwrap_or_default();
-    let focused = ui.memory(|m| m.has_focus(text_id));
-    if !focused {
+    if !st.editing {
         st.buf = fmt_num(*value, digits);
     }
     let resp = ui
-        .add(TextEdit::singleline(&mut st.buf).id(text_id).desired_width(54.0))
+        .add(
+            TextEdit::singleline(&mut st.buf)
+                .id(text_id)
+                .desired_width(54.0),
+        )
         .accessible_name(format!("{name} value"));
     let mut changed = false;
-    if resp.lost_focus() {
+    // Typing ends when the field loses focus (Enter, Tab, a click elsewhere):
+    // only then is the text checked, so a half-typed "-0." is never refused.
+    if st.editing && !resp.has_focus() {
         match parse_in_range(&st.buf, &valid) {
             Ok(v) => {
                 st.error = None;
@@ -68,6 +73,7 @@ pub fn num_field(
         }
         st.buf = fmt_num(*value, digits);
     }
+    st.editing = resp.has_focus();
     let resp = if let Some(e) = &st.error {
         resp.on_hover_text(e.clone())
     } else {
@@ -80,7 +86,8 @@ pub fn num_field(
 /// The hint shown under a field whose last typed value was refused, if any.
 pub fn field_error(ui: &Ui, name: &str) -> Option<String> {
     let id = Id::unique(("sosmc_num_field", name));
-    ui.data(|d| d.get_temp::<FieldState>(id)).and_then(|s| s.error)
+    ui.data(|d| d.get_temp::<FieldState>(id))
+        .and_then(|s| s.error)
 }
 
 /// Clears a field's refusal hint (when the value is changed another way).
@@ -129,9 +136,12 @@ pub fn slider_field(
     });
     if let Some(e) = field_error(ui, name) {
         ui.label(
-            RichText::new(format!("⚠ {label}: {e} (kept {})", fmt_num(*value, digits)))
-                .small()
-                .color(warn_color(ui)),
+            RichText::new(format!(
+                "refused {label}: {e} (kept {})",
+                fmt_num(*value, digits)
+            ))
+            .small()
+            .color(warn_color(ui)),
         );
     }
     (changed, inner.inner)

@@ -20,18 +20,58 @@ pub fn gains_ui(ui: &mut Ui, g: &mut Gains) -> bool {
     );
     crate::widgets::record(ui, "phi", r.rect);
     changed |= c;
-    changed |= slider_field(ui, "cz", "cz", &mut g.cz, 0.0..=5.0, 0.0..=100.0, 3, "s1 = cz·e_z + ė_z").0;
-    changed |= slider_field(ui, "cψ", "cψ", &mut g.cpsi, 0.0..=5.0, 0.0..=100.0, 3, "s2 = cψ·e_ψ + ė_ψ").0;
+    changed |= slider_field(
+        ui,
+        "cz",
+        "cz",
+        &mut g.cz,
+        0.0..=5.0,
+        0.0..=100.0,
+        3,
+        "s1 = cz·e_z + ė_z",
+    )
+    .0;
+    changed |= slider_field(
+        ui,
+        "cψ",
+        "cψ",
+        &mut g.cpsi,
+        0.0..=5.0,
+        0.0..=100.0,
+        3,
+        "s2 = cψ·e_ψ + ė_ψ",
+    )
+    .0;
     const AXIS: [&str; 4] = ["z", "ψ", "x–θ", "y–φ"];
     for i in 0..4 {
         let name = format!("ε{}", i + 1);
         let tip = format!("switching gain of the {} reaching law", AXIS[i]);
-        changed |= slider_field(ui, &name, &name, &mut g.eps[i], 0.0..=3.0, 0.0..=100.0, 3, &tip).0;
+        changed |= slider_field(
+            ui,
+            &name,
+            &name,
+            &mut g.eps[i],
+            0.0..=3.0,
+            0.0..=100.0,
+            3,
+            &tip,
+        )
+        .0;
     }
     for i in 0..4 {
         let name = format!("n{}", i + 1);
         let tip = format!("proportional gain of the {} reaching law", AXIS[i]);
-        changed |= slider_field(ui, &name, &name, &mut g.n[i], 0.0..=20.0, 0.0..=1000.0, 3, &tip).0;
+        changed |= slider_field(
+            ui,
+            &name,
+            &name,
+            &mut g.n[i],
+            0.0..=20.0,
+            0.0..=1000.0,
+            3,
+            &tip,
+        )
+        .0;
     }
     changed
 }

@@ -73,7 +73,10 @@ fn rows() -> Vec<(&'static str, Vec<Row>)> {
     });
     vec![
         ("RMSE", per_axis(|m| m.rmse.to_array(), "m")),
-        ("steady-state error", per_axis(|m| m.steady_state_error.to_array(), "m")),
+        (
+            "steady-state error",
+            per_axis(|m| m.steady_state_error.to_array(), "m"),
+        ),
         ("overshoot", overshoot),
         ("2% settling", settling),
         ("tilt, effort, chattering", other),

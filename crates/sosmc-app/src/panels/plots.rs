@@ -3,7 +3,7 @@
 use super::{COLOR_REF, side_color};
 use crate::lab::{Lab, Side};
 use egui::{Id, Ui};
-use egui_plot::{Legend, Line, Plot, PlotPoints, VLine};
+use egui_plot::{AxisHints, Legend, Line, Plot, PlotPoints, VLine};
 use sosmc::Sample;
 use sosmc::state::idx;
 
@@ -58,12 +58,31 @@ const fn q(title: &'static str, get: fn(&Sample) -> f64) -> Quantity {
 fn quantities(tab: PlotTab) -> Vec<Quantity> {
     match tab {
         PlotTab::Position => vec![
-            Quantity { title: "x (m)", get: |s| s.x[idx::X], reference: Some(|s| s.r[0]) },
-            Quantity { title: "y (m)", get: |s| s.x[idx::Y], reference: Some(|s| s.r[1]) },
-            Quantity { title: "z (m)", get: |s| s.x[idx::Z], reference: Some(|s| s.r[2]) },
-            Quantity { title: "ψ (rad)", get: |s| s.x[idx::PSI], reference: Some(|s| s.r[3]) },
+            Quantity {
+                title: "x (m)",
+                get: |s| s.x[idx::X],
+                reference: Some(|s| s.r[0]),
+            },
+            Quantity {
+                title: "y (m)",
+                get: |s| s.x[idx::Y],
+                reference: Some(|s| s.r[1]),
+            },
+            Quantity {
+                title: "z (m)",
+                get: |s| s.x[idx::Z],
+                reference: Some(|s| s.r[2]),
+            },
+            Quantity {
+                title: "ψ (rad)",
+                get: |s| s.x[idx::PSI],
+                reference: Some(|s| s.r[3]),
+            },
         ],
-        PlotTab::Attitude => vec![q("φ (rad)", |s| s.x[idx::PHI]), q("θ (rad)", |s| s.x[idx::THETA])],
+        PlotTab::Attitude => vec![
+            q("φ (rad)", |s| s.x[idx::PHI]),
+            q("θ (rad)", |s| s.x[idx::THETA]),
+        ],
         PlotTab::Velocity => vec![
             q("ẋ (m/s)", |s| s.x[idx::DX]),
             q("ẏ (m/s)", |s| s.x[idx::DY]),
@@ -126,11 +145,17 @@ pub fn plots_ui(ui: &mut Ui, lab: &Lab, t_play: f64, tab: &mut PlotTab) -> egui:
                         .link_axis(group, [true, false])
                         .link_cursor(group, [true, false])
                         .y_axis_label(qu.title)
+                        // Time labels every 10 s fit in a narrow plot.
+                        .custom_x_axes(vec![AxisHints::new_x().label_spacing(24.0..=36.0)])
                         .y_axis_min_width(36.0)
                         .legend(Legend::default())
                         .show(ui, |pui| {
                             if let (Some(rf), Some(r)) = (qu.reference, longest) {
-                                pui.line(Line::new("ref", series(&r.samples, rf)).color(COLOR_REF).width(1.0));
+                                pui.line(
+                                    Line::new("ref", series(&r.samples, rf))
+                                        .color(COLOR_REF)
+                                        .width(1.0),
+                                );
                             }
                             for side in Side::BOTH {
                                 if let Some(r) = lab.result(side) {
@@ -141,7 +166,7 @@ pub fn plots_ui(ui: &mut Ui, lab: &Lab, t_play: f64, tab: &mut PlotTab) -> egui:
                                     );
                                 }
                             }
-                            pui.vline(VLine::new("t", t_play).color(COLOR_REF).width(1.0));
+                            pui.vline(VLine::new("", t_play).color(COLOR_REF).width(1.0));
                         });
                 }
             });

@@ -74,7 +74,11 @@ pub fn move_pole(d: Design, i: usize, re: f64, im: f64) -> Design {
         }
         Design::RealAndPair { real, re: a, im: b } => {
             if i == 0 {
-                Design::RealAndPair { real: re, re: a, im: b }
+                Design::RealAndPair {
+                    real: re,
+                    re: a,
+                    im: b,
+                }
             } else {
                 Design::RealAndPair {
                     real,
@@ -102,9 +106,13 @@ pub fn design_info_ui(ui: &mut Ui, d: &Design) {
     );
     ui.horizontal_wrapped(|ui| {
         if cd.hurwitz {
-            ui.label(RichText::new("Hurwitz ✔").color(good_color(ui)));
+            ui.label(RichText::new("Hurwitz (stable)").color(good_color(ui)));
         } else {
-            ui.label(RichText::new("not Hurwitz: unstable").strong().color(warn_color(ui)));
+            ui.label(
+                RichText::new("not Hurwitz: unstable")
+                    .strong()
+                    .color(warn_color(ui)),
+            );
         }
         if let (Some(z), Some(w)) = (cd.zeta, cd.wn) {
             ui.label(format!("ζ {}  ωn {} rad/s", fmt_num(z, 3), fmt_num(w, 3)));
@@ -201,7 +209,9 @@ mod tests {
         let d = Preset::S33.design();
         let p = to_pole_form(d);
         let (a, b) = (d.cubic(), p.cubic());
-        assert!((a.p2 - b.p2).abs() < 1e-9 && (a.p1 - b.p1).abs() < 1e-9 && (a.p0 - b.p0).abs() < 1e-9);
+        assert!(
+            (a.p2 - b.p2).abs() < 1e-9 && (a.p1 - b.p1).abs() < 1e-9 && (a.p0 - b.p0).abs() < 1e-9
+        );
         assert!(matches!(p, Design::RealAndPair { .. }));
     }
 
@@ -211,6 +221,13 @@ mod tests {
         assert_eq!(d, Design::RealPoles([-2.0, 0.5, -2.0]));
         assert!(!d.cubic().is_hurwitz());
         let d = move_pole(Preset::Eq19Complex.design(), 2, -1.0, -0.0);
-        assert_eq!(d, Design::RealAndPair { real: -0.5, re: -1.0, im: 0.001 });
+        assert_eq!(
+            d,
+            Design::RealAndPair {
+                real: -0.5,
+                re: -1.0,
+                im: 0.001
+            }
+        );
     }
 }

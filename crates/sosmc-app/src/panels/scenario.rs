@@ -39,22 +39,77 @@ pub fn scenario_ui(ui: &mut Ui, sc: &mut Scenario) -> bool {
                 for s in Shape::ALL {
                     ui.selectable_value(&mut sc.reference.shape, s, s.name());
                 }
-            });
+            })
+            .response
+            .accessible_name("reference shape");
         changed |= sc.reference.shape != before;
     });
     if sc.reference.shape != Shape::Hold {
-        changed |= slider_field(ui, "transition", "transition", &mut sc.reference.transition, 0.0..=10.0, 0.0..=1000.0, 2, "time a smooth shape takes between waypoints, s").0;
+        changed |= slider_field(
+            ui,
+            "transition",
+            "transition",
+            &mut sc.reference.transition,
+            0.0..=10.0,
+            0.0..=1000.0,
+            2,
+            "time a smooth shape takes between waypoints, s",
+        )
+        .0;
     }
 
     ui.label(RichText::new("Measurement noise σ").strong());
     let n = &mut sc.noise;
-    changed |= slider_field(ui, "σ angle", "angle", &mut n.sigma_angle, 0.0..=0.02, 0.0..=1.0, 4, "rad").0;
-    changed |= slider_field(ui, "σ rate", "rate", &mut n.sigma_rate, 0.0..=0.1, 0.0..=10.0, 4, "rad/s").0;
-    changed |= slider_field(ui, "σ position", "position", &mut n.sigma_position, 0.0..=0.05, 0.0..=10.0, 4, "m").0;
-    changed |= slider_field(ui, "σ velocity", "velocity", &mut n.sigma_velocity, 0.0..=0.1, 0.0..=10.0, 4, "m/s").0;
+    changed |= slider_field(
+        ui,
+        "σ angle",
+        "angle",
+        &mut n.sigma_angle,
+        0.0..=0.02,
+        0.0..=1.0,
+        4,
+        "rad",
+    )
+    .0;
+    changed |= slider_field(
+        ui,
+        "σ rate",
+        "rate",
+        &mut n.sigma_rate,
+        0.0..=0.1,
+        0.0..=10.0,
+        4,
+        "rad/s",
+    )
+    .0;
+    changed |= slider_field(
+        ui,
+        "σ position",
+        "position",
+        &mut n.sigma_position,
+        0.0..=0.05,
+        0.0..=10.0,
+        4,
+        "m",
+    )
+    .0;
+    changed |= slider_field(
+        ui,
+        "σ velocity",
+        "velocity",
+        &mut n.sigma_velocity,
+        0.0..=0.1,
+        0.0..=10.0,
+        4,
+        "m/s",
+    )
+    .0;
     ui.horizontal(|ui| {
         ui.label("seed");
-        changed |= ui.add(egui::DragValue::new(&mut n.seed)).changed();
+        changed |= ui
+            .add(egui::DragValue::new(&mut n.seed))
+            .accessible_name("noise seed")
+            .changed();
     });
 
     ui.label(RichText::new("Plant").strong());
@@ -62,11 +117,51 @@ pub fn scenario_ui(ui: &mut Ui, sc: &mut Scenario) -> bool {
     let mut k_rot = sc.plant.drag[0];
     let mut k_tr = sc.plant.drag[3];
     let mut drag_changed = false;
-    drag_changed |= slider_field(ui, "drag K rotational", "K1..K3", &mut k_rot, 0.0..=3.0, 0.0..=100.0, 3, "rotational drag K1 = K2 = K3, N·s/m").0;
-    drag_changed |= slider_field(ui, "drag K translational", "K4..K6", &mut k_tr, 0.0..=3.0, 0.0..=100.0, 3, "translational drag K4 = K5 = K6, N·s/m").0;
+    drag_changed |= slider_field(
+        ui,
+        "drag K rotational",
+        "K1..K3",
+        &mut k_rot,
+        0.0..=3.0,
+        0.0..=100.0,
+        3,
+        "rotational drag K1 = K2 = K3, N·s/m",
+    )
+    .0;
+    drag_changed |= slider_field(
+        ui,
+        "drag K translational",
+        "K4..K6",
+        &mut k_tr,
+        0.0..=3.0,
+        0.0..=100.0,
+        3,
+        "translational drag K4 = K5 = K6, N·s/m",
+    )
+    .0;
     let mut model_changed = drag_changed;
-    model_changed |= slider_field(ui, "mass error", "m error", &mut em, -0.5..=1.0, -0.9..=10.0, 3, "controller's mass / plant's mass − 1").0;
-    model_changed |= slider_field(ui, "inertia error", "J error", &mut ej, -0.5..=1.0, -0.9..=10.0, 3, "controller's inertia / plant's inertia − 1").0;
+    model_changed |= slider_field(
+        ui,
+        "mass error",
+        "m error",
+        &mut em,
+        -0.5..=1.0,
+        -0.9..=10.0,
+        3,
+        "controller's mass / plant's mass − 1",
+    )
+    .0;
+    model_changed |= slider_field(
+        ui,
+        "inertia error",
+        "J error",
+        &mut ej,
+        -0.5..=1.0,
+        -0.9..=10.0,
+        3,
+        "controller's inertia / plant's inertia − 1",
+    )
+    .0;
     if drag_changed {
         sc.plant.drag = [k_rot, k_rot, k_rot, k_tr, k_tr, k_tr];
     }
@@ -75,18 +170,51 @@ pub fn scenario_ui(ui: &mut Ui, sc: &mut Scenario) -> bool {
         changed = true;
     }
     let mut sat = sc.mixer.saturate;
-    if ui.checkbox(&mut sat, "rotor saturation 0 ≤ ω² ≤ ω²max").changed() {
+    if ui
+        .checkbox(&mut sat, "rotor saturation 0 ≤ ω² ≤ ω²max")
+        .changed()
+    {
         sc.mixer.saturate = sat;
         changed = true;
     }
     if sc.mixer.saturate {
-        changed |= slider_field(ui, "ω² max", "ω²max", &mut sc.mixer.omega_sq_max, 0.5..=10.0, 0.01..=1e6, 3, "rad²/s²").0;
+        changed |= slider_field(
+            ui,
+            "ω² max",
+            "ω²max",
+            &mut sc.mixer.omega_sq_max,
+            0.5..=10.0,
+            0.01..=1e6,
+            3,
+            "rad²/s²",
+        )
+        .0;
     }
 
     ui.label(RichText::new("Wind and gust (world frame)").strong());
     let d = &mut sc.disturbance;
-    changed |= slider_field(ui, "wind x", "wind x", &mut d.wind_force[0], -2.0..=2.0, -100.0..=100.0, 3, "constant force, N").0;
-    changed |= slider_field(ui, "wind y", "wind y", &mut d.wind_force[1], -2.0..=2.0, -100.0..=100.0, 3, "constant force, N").0;
+    changed |= slider_field(
+        ui,
+        "wind x",
+        "wind x",
+        &mut d.wind_force[0],
+        -2.0..=2.0,
+        -100.0..=100.0,
+        3,
+        "constant force, N",
+    )
+    .0;
+    changed |= slider_field(
+        ui,
+        "wind y",
+        "wind y",
+        &mut d.wind_force[1],
+        -2.0..=2.0,
+        -100.0..=100.0,
+        3,
+        "constant force, N",
+    )
+    .0;
     let mut gust_on = d.gust.is_some();
     if ui.checkbox(&mut gust_on, "gust").changed() {
         d.gust = gust_on.then_some(Gust {
@@ -98,10 +226,50 @@ pub fn scenario_ui(ui: &mut Ui, sc: &mut Scenario) -> bool {
         changed = true;
     }
     if let Some(g) = &mut d.gust {
-        changed |= slider_field(ui, "gust start", "start", &mut g.start, 0.0..=50.0, 0.0..=1e4, 2, "s").0;
-        changed |= slider_field(ui, "gust duration", "duration", &mut g.duration, 0.0..=10.0, 0.0..=1e4, 2, "s").0;
-        changed |= slider_field(ui, "gust x", "force x", &mut g.force[0], -5.0..=5.0, -100.0..=100.0, 3, "N").0;
-        changed |= slider_field(ui, "gust y", "force y", &mut g.force[1], -5.0..=5.0, -100.0..=100.0, 3, "N").0;
+        changed |= slider_field(
+            ui,
+            "gust start",
+            "start",
+            &mut g.start,
+            0.0..=50.0,
+            0.0..=1e4,
+            2,
+            "s",
+        )
+        .0;
+        changed |= slider_field(
+            ui,
+            "gust duration",
+            "duration",
+            &mut g.duration,
+            0.0..=10.0,
+            0.0..=1e4,
+            2,
+            "s",
+        )
+        .0;
+        changed |= slider_field(
+            ui,
+            "gust x",
+            "force x",
+            &mut g.force[0],
+            -5.0..=5.0,
+            -100.0..=100.0,
+            3,
+            "N",
+        )
+        .0;
+        changed |= slider_field(
+            ui,
+            "gust y",
+            "force y",
+            &mut g.force[1],
+            -5.0..=5.0,
+            -100.0..=100.0,
+            3,
+            "N",
+        )
+        .0;
     }
     changed
 }

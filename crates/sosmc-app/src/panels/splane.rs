@@ -20,7 +20,13 @@ fn channels(pl: &Placement) -> Vec<(Channel, Design)> {
 }
 
 /// Shows the s-plane; a dragged pole is written into `draft`. Returns true when it moved.
-pub fn splane_ui(ui: &mut Ui, lab: &Lab, editing: Side, draft: &mut Placement, height: f32) -> bool {
+pub fn splane_ui(
+    ui: &mut Ui,
+    lab: &Lab,
+    editing: Side,
+    draft: &mut Placement,
+    height: f32,
+) -> bool {
     let grab_id = Id::unique("sosmc_splane_grab");
     let grabbed: Option<(Channel, usize)> = ui.data(|d| d.get_temp(grab_id)).flatten();
     let edit_channels = channels(draft);
@@ -38,9 +44,17 @@ pub fn splane_ui(ui: &mut Ui, lab: &Lab, editing: Side, draft: &mut Placement, h
         .y_axis_label("Im")
         .show(ui, |pui| {
             pui.vline(VLine::new("jω axis", 0.0).color(warn).width(1.0));
-            pui.hline(HLine::new("real axis", 0.0).color(egui::Color32::GRAY).width(0.5));
+            pui.hline(
+                HLine::new("real axis", 0.0)
+                    .color(egui::Color32::GRAY)
+                    .width(0.5),
+            );
             for side in Side::BOTH {
-                let pl = if side == editing { *draft } else { lab.scenario(side).controller.placement };
+                let pl = if side == editing {
+                    *draft
+                } else {
+                    lab.scenario(side).controller.placement
+                };
                 for (ch, d) in channels(&pl) {
                     let pts: Vec<[f64; 2]> = d.poles().iter().map(|p| [p.re, p.im]).collect();
                     let shape = match ch {

@@ -6,7 +6,7 @@ use egui::{Slider, Ui};
 /// The playback bar. `duration` is the run's length, s.
 pub fn timeline_ui(ui: &mut Ui, pb: &mut Playback, duration: f64) {
     ui.horizontal(|ui| {
-        let label = if pb.playing { "⏸ pause" } else { "▶ play" };
+        let label = if pb.playing { "pause" } else { "play" };
         let play = ui.add_sized([76.0, 20.0], egui::Button::new(label));
         crate::widgets::record(ui, "play", play.rect);
         if play.clicked() {
@@ -19,7 +19,9 @@ pub fn timeline_ui(ui: &mut Ui, pb: &mut Playback, duration: f64) {
                 for s in SPEEDS {
                     ui.selectable_value(&mut pb.speed, s, format!("×{s}"));
                 }
-            });
+            })
+            .response
+            .accessible_name("playback speed");
         ui.checkbox(&mut pb.looping, "loop");
         ui.label(format!("t = {:6.2} s", pb.t));
         let w = (ui.available_width() - 10.0).max(80.0);

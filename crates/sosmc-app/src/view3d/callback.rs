@@ -104,8 +104,9 @@ impl egui_wgpu::CallbackTrait for OffscreenPass {
         #[cfg(not(target_arch = "wasm32"))]
         self.cost_us
             .store(start.elapsed().as_micros() as u32, Ordering::Relaxed);
+        // No clock on the web without another dependency: the figure stays 0 there.
         #[cfg(target_arch = "wasm32")]
-        let _ = Ordering::Relaxed;
+        let _ = (&self.cost_us, Ordering::Relaxed);
         Vec::new()
     }
 

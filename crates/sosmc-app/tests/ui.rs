@@ -1,0 +1,146 @@
+//! The lab's UI driven headlessly through egui_kittest, by accessible label,
+//! as a user would: sliders, typed values, the preset picker, the banner.
+
+use egui::{Key, Modifiers};
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+use sosmc::Preset;
+use sosmc_app::{Side, SosmcApp};
+
+fn harness() -> Harness<'static, SosmcApp> {
+    let mut h = Harness::builder()
+        .with_size([1280.0, 800.0])
+        .build_eframe(|cc| SosmcApp::new(cc));
+    h.run();
+    h
+}
+
+fn rmse_x(h: &Harness<'_, SosmcApp>, side: Side) -> f64 {
+    h.state().lab.result(side).expect("a run").metrics.rmse.x
+}
+
+/// Replaces the text of the field `name` and presses Enter.
+fn type_into(h: &mut Harness<'_, SosmcApp>, name: &str, text: &str) {
+    h.get_by_label(name).focus();
+    h.run();
+    h.key_press_modifiers(Modifiers::COMMAND, Key::A);
+    h.get_by_label(name).type_text(text);
+    h.run();
+    h.key_press(Key::Enter);
+    h.run();
+}
+
+#[test]
+fn starts_on_the_papers_comparison() {
+    let h = harness();
+    let lab = &h.state().lab;
+    assert_eq!(lab.preset(Side::A), Some(Preset::Reference));
+    assert_eq!(lab.preset(Side::B), Some(Preset::S33));
+    assert!(lab.result(Side::A).is_some() && lab.result(Side::B).is_some());
+    // The status line shows the app's own timer.
+    assert!(h.query_by_label_contains("sim ").is_some());
+}
+
+#[test]
+fn moving_a_pole_slider_changes_bs_metrics_only() {
+    let mut h = harness();
+    let (a0, b0) = (rmse_x(&h, Side::A), rmse_x(&h, Side::B));
+    let version = h.state().lab.version;
+    h.get_by_label("x–θ pole 1").set_value_accesskit(-3.5);
+    h.run();
+    assert!(h.state().lab.version > version, "B was re-run");
+    assert_ne!(rmse_x(&h, Side::B), b0);
+    assert_eq!(rmse_x(&h, Side::A), a0, "A is untouched");
+    // B is no longer a preset: its poles were edited.
+    assert_eq!(h.state().lab.preset(Side::B), None);
+}
+
+#[test]
+fn switching_a_preset_reruns() {
+    let mut h = harness();
+    let b0 = rmse_x(&h, Side::B);
+    let version = h.state().lab.version;
+    h.get_by_label("preset B").click();
+    h.run();
+    h.get_by_label("eq19").click();
+    h.run();
+    let lab = &h.state().lab;
+    assert_eq!(lab.preset(Side::B), Some(Preset::Eq19));
+    assert!(lab.version > version);
+    assert_ne!(rmse_x(&h, Side::B), b0);
+}
+
+#[test]
+fn invalid_typed_values_are_refused_at_the_field() {
+    let mut h = harness();
+    let phi = |h: &Harness<'_, SosmcApp>| {
+        h.state()
+            .lab
+            .scenario(Side::B)
+            .controller
+            .gains
+            .boundary_layer
+    };
+    let before = phi(&h);
+    let version = h.state().lab.version;
+    for (text, hint) in [
+        ("abc", "not a number"),
+        ("NaN", "not a finite number"),
+        ("500", "must be in"),
+    ] {
+        type_into(&mut h, "Φ boundary layer value", text);
+        assert_eq!(phi(&h), before, "{text} was refused");
+        assert_eq!(h.state().lab.version, version, "nothing re-ran for {text}");
+        assert!(h.query_by_label_contains(hint).is_some(), "hint for {text}");
+    }
+    // A valid value is taken, and the hint goes away.
+    type_into(&mut h, "Φ boundary layer value", "0.2");
+    assert_eq!(phi(&h), 0.2);
+    assert!(h.state().lab.version > version);
+    assert!(h.query_by_label_contains("must be in").is_none());
+}
+
+#[test]
+fn an_unstable_pole_shows_the_divergence_banner_and_the_ui_keeps_working() {
+    let mut h = harness();
+    assert!(h.query_by_label_contains("DIVERGED").is_none());
+    // Three real poles, the first in the right half-plane.
+    h.get_by_label("3 real").click();
+    h.run();
+    type_into(&mut h, "x–θ pole 1 value", "0.5");
+    let lab = &h.state().lab;
+    let b = lab.result(Side::B).expect("a run");
+    assert!(b.outcome.is_diverged(), "{:?}", b.outcome);
+    assert!(!b.design_stable());
+    assert!(h.query_by_label_contains("DIVERGED").is_some());
+    assert!(h.query_by_label_contains("not Hurwitz").is_some());
+    assert!(
+        !h.state()
+            .lab
+            .result(Side::A)
+            .expect("a run")
+            .outcome
+            .is_diverged()
+    );
+    // Back to a preset: the banner goes.
+    h.get_by_label("preset B").click();
+    h.run();
+    h.get_by_label("s33").click();
+    h.run();
+    assert!(h.query_by_label_contains("DIVERGED").is_none());
+}
+
+#[test]
+fn a_model_mass_error_applies_to_both_controllers() {
+    let mut h = harness();
+    let (a0, b0) = (rmse_x(&h, Side::A), rmse_x(&h, Side::B));
+    type_into(&mut h, "mass error value", "-0.9");
+    assert_ne!(rmse_x(&h, Side::A), a0);
+    assert_ne!(rmse_x(&h, Side::B), b0);
+    let lab = &h.state().lab;
+    assert!((lab.scenario(Side::A).controller.model.m - 0.11).abs() < 1e-9);
+    assert_eq!(
+        lab.scenario(Side::A).controller.model,
+        lab.scenario(Side::B).controller.model
+    );
+}
