@@ -265,10 +265,8 @@ pub fn publish(app: &SosmcApp, ctx: &egui::Context) {
         };
         // Writing the address bar on every drag frame would hit the browser's
         // rate limit on history updates: wait until the pointer is released.
-        if !pointer_down && hash != h.written_hash {
-            if set_location_hash(&hash).is_ok() {
-                h.written_hash = hash;
-            }
+        if !pointer_down && hash != h.written_hash && set_location_hash(&hash).is_ok() {
+            h.written_hash = hash;
         }
         let head = json!({
             "ready": app.frames > 0,

@@ -43,9 +43,9 @@ pub fn gains_ui(ui: &mut Ui, g: &mut Gains) -> bool {
     )
     .0;
     const AXIS: [&str; 4] = ["z", "ψ", "x–θ", "y–φ"];
-    for i in 0..4 {
+    for (i, axis) in AXIS.iter().enumerate() {
         let name = format!("ε{}", i + 1);
-        let tip = format!("switching gain of the {} reaching law", AXIS[i]);
+        let tip = format!("switching gain of the {axis} reaching law");
         changed |= slider_field(
             ui,
             &name,
@@ -58,9 +58,9 @@ pub fn gains_ui(ui: &mut Ui, g: &mut Gains) -> bool {
         )
         .0;
     }
-    for i in 0..4 {
+    for (i, axis) in AXIS.iter().enumerate() {
         let name = format!("n{}", i + 1);
-        let tip = format!("proportional gain of the {} reaching law", AXIS[i]);
+        let tip = format!("proportional gain of the {axis} reaching law");
         changed |= slider_field(
             ui,
             &name,

@@ -5,11 +5,14 @@ use crate::lab::{Lab, Side};
 use egui::{Grid, RichText, Ui};
 use sosmc::Metrics;
 
+/// Reads one number of a run's metrics; None means "never" (e.g. not settled).
+type Getter = Box<dyn Fn(&Metrics) -> Option<f64>>;
+
 /// One table row: a label, a unit and a way to read the number (None = "never").
 struct Row {
     label: String,
     unit: &'static str,
-    get: Box<dyn Fn(&Metrics) -> Option<f64>>,
+    get: Getter,
 }
 
 fn rows() -> Vec<(&'static str, Vec<Row>)> {
