@@ -133,6 +133,13 @@ impl OrbitCamera {
             (self.distance * (-scroll * ZOOM_PER_POINT).exp()).clamp(MIN_DISTANCE, MAX_DISTANCE);
     }
 
+    /// Zoom by a factor (pinch: > 1 is closer).
+    pub fn zoom_by(&mut self, factor: f32) {
+        if factor.is_finite() && factor > 0.0 {
+            self.distance = (self.distance / factor).clamp(MIN_DISTANCE, MAX_DISTANCE);
+        }
+    }
+
     /// Pan so the scene follows a drag of `delta` points in a viewport `height` points tall:
     /// the target moves in the camera's right/up plane by the world length one point covers
     /// at the target's depth, 2·d·tan(fov/2)/height.
@@ -253,6 +260,7 @@ mod tests {
                 ..Default::default()
             };
             cam.frame(b, 1.5);
+            let mut widest = 0.0f32;
             for i in 0..8 {
                 let corner = Vec3::new(
                     if i & 1 == 0 { b.min.x } else { b.max.x },
@@ -262,7 +270,9 @@ mod tests {
                 let p = project(&cam, corner);
                 assert!(p.x.abs() <= 1.0 && p.y.abs() <= 1.0, "{corner} -> {p}");
                 assert!(p.z > 0.0 && p.z < 1.0);
+                widest = widest.max(p.x.abs()).max(p.y.abs());
             }
+            assert!(widest > 0.85, "framing is tight, not just safe: {widest}");
         }
     }
 

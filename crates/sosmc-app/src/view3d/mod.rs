@@ -71,6 +71,11 @@ pub struct View3d {
     bounds: Option<Bounds>,
     /// Frame the camera on the next `ui` (needs the viewport's aspect).
     frame_pending: bool,
+    /// Until the user moves the camera, re-frame whenever the viewport's aspect changes
+    /// (the first frames of a window often have a provisional size).
+    auto_frame: bool,
+    /// Aspect ratio of the last framing.
+    framed_aspect: Option<f32>,
     /// Longest path of the last scene, for the trail length.
     longest_path: usize,
     /// Size and drawing scale of the quadrotor (see [`QuadShape::scale`]).
@@ -109,6 +114,8 @@ impl View3d {
             built: None,
             bounds: None,
             frame_pending: true,
+            auto_frame: true,
+            framed_aspect: None,
             longest_path: 0,
             shape: QuadShape::default(),
             trail_fraction: 0.04,
@@ -125,6 +132,7 @@ impl View3d {
         self.camera.yaw = default.yaw;
         self.camera.pitch = default.pitch;
         self.frame_pending = true;
+        self.auto_frame = true;
     }
 
     /// The camera, e.g. for tests or to save a view.
@@ -164,11 +172,15 @@ impl View3d {
             self.built = Some(key);
         }
         let aspect = rect.width() / rect.height().max(1.0);
-        if self.frame_pending
+        let aspect_changed = self
+            .framed_aspect
+            .is_none_or(|a| (a - aspect).abs() > 1e-3 * aspect);
+        if (self.frame_pending || (self.auto_frame && aspect_changed))
             && let Some(b) = self.bounds
         {
             self.camera.frame(b, aspect);
             self.frame_pending = false;
+            self.framed_aspect = Some(aspect);
         }
 
         if ui.is_rect_visible(rect) {
@@ -192,19 +204,23 @@ impl View3d {
                 || (shift && response.dragged_by(egui::PointerButton::Primary));
             if pan {
                 self.camera.pan(d, rect.height());
+                self.auto_frame = false;
             } else if response.dragged_by(egui::PointerButton::Primary) {
                 self.camera.orbit(d);
+                self.auto_frame = false;
             }
         }
         if response.hovered() {
             let (scroll, pinch) = ui.input(|i| (i.smooth_scroll_delta.y, i.zoom_delta()));
             if scroll != 0.0 {
                 self.camera.zoom(scroll);
+                self.auto_frame = false;
                 // The view used the wheel: keep an enclosing scroll area from scrolling too.
                 ui.input_mut(|i| i.smooth_scroll_delta = egui::Vec2::ZERO);
             }
             if pinch != 1.0 && pinch.is_finite() && pinch > 0.0 {
-                self.camera.distance /= pinch;
+                self.camera.zoom_by(pinch);
+                self.auto_frame = false;
             }
         }
         if response.double_clicked() {
@@ -318,5 +334,71 @@ impl View3d {
                 );
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use egui_kittest::Harness;
+
+    fn square() -> (Vec<Vec3>, Vec<Vec3>) {
+        let reference: Vec<Vec3> = (0..=40)
+            .map(|i| Vec3::new(0.3 + 0.3 * (i as f32 / 40.0), 0.6, 0.5))
+            .collect();
+        let path: Vec<Vec3> = reference.iter().map(|p| *p - Vec3::Z * 0.02).collect();
+        (reference, path)
+    }
+
+    #[test]
+    fn without_gpu_the_view_takes_its_space_and_still_orbits() {
+        let (reference, path) = square();
+        let pose = QuadPose {
+            position: path[10],
+            euler: Vec3::new(0.05, -0.02, 0.5),
+            rotor_level: [0.5; 4],
+        };
+        let mut harness = Harness::builder()
+            .with_size(egui::vec2(400.0, 300.0))
+            .build_ui_state(
+                |ui, (view, rect): &mut (View3d, egui::Rect)| {
+                    let scene = Scene {
+                        version: 1,
+                        reference: &reference,
+                        waypoints: &reference[..1],
+                        paths: [&path, &[]],
+                        now: [10, 0],
+                        quads: [Some(pose), None],
+                        dark: false,
+                    };
+                    *rect = view.ui(ui, &scene).rect;
+                },
+                (View3d::with_render_state(None), egui::Rect::NOTHING),
+            );
+        harness.run();
+        let (view, rect) = harness.state();
+        assert!(!view.has_gpu());
+        assert!(rect.width() > 300.0 && rect.height() > 200.0, "{rect:?}");
+        // The first scene framed the camera on the path.
+        let target = view.camera().target;
+        assert!(
+            (target - Vec3::new(0.45, 0.6, 0.49)).length() < 0.05,
+            "{target}"
+        );
+
+        let yaw = view.camera().yaw;
+        let c = rect.center();
+        harness.drag_at(c);
+        harness.run();
+        harness.hover_at(c + egui::vec2(60.0, 0.0));
+        harness.run();
+        harness.drop_at(c + egui::vec2(60.0, 0.0));
+        harness.run();
+        let turned = harness.state().0.camera().yaw;
+        assert!((turned - yaw).abs() > 0.1, "drag orbits: {yaw} -> {turned}");
+
+        harness.state_mut().0.reset_view();
+        harness.run();
+        assert_eq!(harness.state().0.camera().yaw, OrbitCamera::default().yaw);
     }
 }
