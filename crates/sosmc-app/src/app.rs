@@ -38,6 +38,8 @@ pub struct SosmcApp {
     /// Time to build the previous frame (including any re-run), ms.
     pub frame_ms: f64,
     pub frames: u64,
+    /// Where the named widgets were drawn in the last frame (the browser hook publishes these).
+    pub widgets: crate::widgets::WidgetRects,
 }
 
 impl SosmcApp {
@@ -57,6 +59,7 @@ impl SosmcApp {
             scene: SceneCache::default(),
             frame_ms: 0.0,
             frames: 0,
+            widgets: Default::default(),
         };
         #[cfg(target_arch = "wasm32")]
         crate::web::restore_from_hash(&mut app, &cc.egui_ctx);
@@ -344,10 +347,9 @@ impl eframe::App for SosmcApp {
         self.lab_ui(ui);
         self.frame_ms = now_ms() - t0;
         self.frames += 1;
+        self.widgets = crate::widgets::take(ui.ctx());
         #[cfg(target_arch = "wasm32")]
         crate::web::publish(self, ui.ctx());
-        #[cfg(not(target_arch = "wasm32"))]
-        let _ = crate::widgets::take(ui.ctx());
     }
 
     #[cfg(target_arch = "wasm32")]

@@ -230,10 +230,9 @@ fn run_fragment(lab: &Lab) -> (String, String) {
 
 /// Writes this frame's snapshot for `state()` and keeps the URL hash current.
 pub fn publish(app: &SosmcApp, ctx: &egui::Context) {
-    let rects = crate::widgets::take(ctx);
     let (ox, oy) = canvas_offset();
     let mut widgets = serde_json::Map::new();
-    for (name, r) in &rects.0 {
+    for (name, r) in &app.widgets.0 {
         widgets.insert(
             (*name).to_string(),
             json!({

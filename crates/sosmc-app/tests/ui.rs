@@ -42,6 +42,34 @@ fn starts_on_the_papers_comparison() {
 }
 
 #[test]
+fn the_browser_hooks_widgets_are_on_screen() {
+    let h = harness();
+    let screen = egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(1280.0, 800.0));
+    let w = &h.state().widgets.0;
+    for name in [
+        "phi",
+        "preset_a",
+        "preset_b",
+        "pole_xtheta_1",
+        "pole_xtheta_2",
+        "pole_xtheta_3",
+        "play",
+        "timeline",
+        "canvas3d",
+        "plots",
+        "metrics",
+    ] {
+        let r = w
+            .get(name)
+            .unwrap_or_else(|| panic!("widget {name} not recorded"));
+        assert!(r.is_positive() && screen.contains_rect(*r), "{name}: {r:?}");
+    }
+    // The Φ rectangle really is the Φ slider.
+    let phi = h.get_by_label("Φ boundary layer").rect();
+    assert!(w["phi"].contains(phi.center()), "{phi:?} vs {:?}", w["phi"]);
+}
+
+#[test]
 fn moving_a_pole_slider_changes_bs_metrics_only() {
     let mut h = harness();
     let (a0, b0) = (rmse_x(&h, Side::A), rmse_x(&h, Side::B));
