@@ -154,10 +154,11 @@ impl OrbitCamera {
         self.target += (-delta.x * right + delta.y * up) * metres_per_point;
     }
 
-    /// Look at the centre of `bounds`, keeping the current angles, from the nearest distance
-    /// at which all eight corners project inside 90 % of the viewport. The bounding sphere
-    /// fitted to the narrower field of view gives a distance that surely fits; bisection
-    /// then closes in, since a box is usually much smaller on screen than its sphere.
+    /// Frame `bounds`, keeping the current angles: start from the bounding-sphere fit (sure
+    /// to contain the box), then three times bisect for the nearest distance at which all eight corners stay inside 90 % of
+    /// the viewport, moving the target between rounds so the box's projection is centred.
+    /// A box is usually much smaller on screen than its sphere, and an
+    /// off-centre one (its near corner looms) would otherwise waste half the view.
     pub fn frame(&mut self, bounds: Bounds, aspect: f32) {
         self.frame_sphere(bounds, aspect);
         let corners: [Vec3; 8] = std::array::from_fn(|i| {
@@ -179,34 +180,76 @@ impl OrbitCamera {
                 },
             )
         });
-        let fits = |cam: &Self| {
+        // NDC x/y extent of the corners, or None if one is behind the eye or out of depth.
+        let extent = |cam: &Self| {
             let clip_from_world = cam.clip_from_world(aspect);
-            corners.iter().all(|c| {
+            let mut lo = Vec2::splat(f32::MAX);
+            let mut hi = Vec2::splat(f32::MIN);
+            for c in &corners {
                 let p = clip_from_world * c.extend(1.0);
-                p.w > 0.0 && {
-                    let ndc = p.truncate() / p.w;
-                    ndc.x.abs() <= 0.9 && ndc.y.abs() <= 0.9 && ndc.z > 0.0 && ndc.z < 1.0
+                let ndc = p.truncate() / p.w;
+                if p.w <= 0.0 || ndc.z <= 0.0 || ndc.z >= 1.0 {
+                    return None;
                 }
+                lo = lo.min(ndc.truncate());
+                hi = hi.max(ndc.truncate());
+            }
+            Some((lo, hi))
+        };
+        let fits = |cam: &Self| {
+            extent(cam).is_some_and(|(lo, hi)| {
+                lo.cmpge(Vec2::splat(-0.9)).all() && hi.cmple(Vec2::splat(0.9)).all()
             })
         };
-        let (mut lo, mut hi) = (self.distance * 0.1, self.distance);
-        for _ in 0..24 {
-            let mid = 0.5 * (lo + hi);
-            let probe = Self {
-                distance: mid,
-                ..*self
+        for round in 0..3 {
+            let (mut near, mut far) = (self.distance * 0.1, self.distance);
+            if !fits(self) {
+                break;
+            }
+            for _ in 0..24 {
+                let mid = 0.5 * (near + far);
+                let probe = Self {
+                    distance: mid,
+                    ..*self
+                };
+                if fits(&probe) {
+                    far = mid;
+                } else {
+                    near = mid;
+                }
+            }
+            self.distance = far;
+            if round == 2 {
+                break;
+            }
+            // Centre the projection: move the target by the NDC offset of the box's middle,
+            // in metres at the target's depth, then back off to the sphere fit's distance
+            // for the next bisection (it still contains the box).
+            let Some((lo, hi)) = extent(self) else {
+                break;
             };
-            if fits(&probe) {
-                hi = mid;
-            } else {
-                lo = mid;
+            let mid = 0.5 * (lo + hi);
+            let half_h = self.distance * (0.5 * self.fov_y).tan();
+            let forward = (self.target - self.eye()).normalize_or_zero();
+            let right = forward.cross(Vec3::Z).normalize_or_zero();
+            let up = right.cross(forward);
+            self.target += right * (mid.x * half_h * aspect) + up * (mid.y * half_h);
+            let tight = self.distance;
+            self.frame_sphere_distance(bounds, aspect);
+            if !fits(self) {
+                self.distance = tight;
             }
         }
-        self.distance = hi;
     }
 
     /// The bounding-sphere fit behind [`OrbitCamera::frame`].
     fn frame_sphere(&mut self, bounds: Bounds, aspect: f32) {
+        self.target = bounds.center();
+        self.frame_sphere_distance(bounds, aspect);
+    }
+
+    /// Distance at which a sphere of the box's radius around the target fits the view.
+    fn frame_sphere_distance(&mut self, bounds: Bounds, aspect: f32) {
         let radius = bounds.radius().max(0.05);
         let aspect = if aspect.is_finite() && aspect > 0.0 {
             aspect
@@ -215,8 +258,8 @@ impl OrbitCamera {
         };
         let half_fov_x = ((0.5 * self.fov_y).tan() * aspect).atan();
         let half_fov = (0.5 * self.fov_y).min(half_fov_x);
-        self.target = bounds.center();
-        self.distance = (radius / half_fov.sin() * 1.05).clamp(MIN_DISTANCE, MAX_DISTANCE);
+        let off = (self.target - bounds.center()).length();
+        self.distance = ((radius + off) / half_fov.sin() * 1.05).clamp(MIN_DISTANCE, MAX_DISTANCE);
     }
 }
 

@@ -379,12 +379,10 @@ mod tests {
         let (view, rect) = harness.state();
         assert!(!view.has_gpu());
         assert!(rect.width() > 300.0 && rect.height() > 200.0, "{rect:?}");
-        // The first scene framed the camera on the path.
-        let target = view.camera().target;
-        assert!(
-            (target - Vec3::new(0.45, 0.6, 0.49)).length() < 0.05,
-            "{target}"
-        );
+        // The first scene framed the camera on the path: its middle is near the centre.
+        let mid = view.camera().clip_from_world(rect.aspect_ratio()) * path[20].extend(1.0);
+        let ndc = mid.truncate() / mid.w;
+        assert!(ndc.x.abs() < 0.3 && ndc.y.abs() < 0.3, "{ndc}");
 
         let yaw = view.camera().yaw;
         let c = rect.center();
