@@ -57,6 +57,21 @@ pub fn diff(from: &Value, to: &Value) -> Option<Value> {
     }
 }
 
+/// A pole design is one of `real_poles`, `real_and_pair` or `coefficients`
+/// (an externally tagged enum): a patch that names one form replaces the
+/// other, instead of merging into an object with two forms.
+fn replace_design_forms(v: &mut Value, patch: &Value) {
+    for key in ["x_theta", "y_phi"] {
+        let at = format!("/controller/placement/{key}");
+        let Some(p) = patch.pointer(&at).and_then(Value::as_object) else {
+            continue;
+        };
+        if let Some(t) = v.pointer_mut(&at).and_then(Value::as_object_mut) {
+            t.retain(|k, _| p.contains_key(k));
+        }
+    }
+}
+
 /// Applies a merge patch to a scenario, through the core's parser (so errors
 /// name the field). `preset` is taken out first and applied after.
 pub fn patch_scenario(sc: &Scenario, patch: &Value) -> Result<Scenario, String> {
@@ -68,6 +83,7 @@ pub fn patch_scenario(sc: &Scenario, patch: &Value) -> Result<Scenario, String> 
     };
     let mut v = serde_json::to_value(sc).map_err(|e| e.to_string())?;
     merge(&mut v, &patch);
+    replace_design_forms(&mut v, &patch);
     let text = serde_json::to_string(&v).map_err(|e| e.to_string())?;
     let out = Scenario::from_json(&text).map_err(|e| e.to_string())?;
     Ok(match preset {
@@ -149,6 +165,35 @@ mod tests {
         assert_eq!(lab.scenario(Side::B).controller.gains.boundary_layer, 0.1);
         apply(&mut lab, r#"{"b": {"preset": "eq19"}}"#).unwrap();
         assert_eq!(lab.preset(Side::B), Some(Preset::Eq19));
+    }
+
+    #[test]
+    fn a_design_patch_replaces_the_form() {
+        let mut lab = Lab::default();
+        // B is given as coefficients (s33); a patch in pole form replaces them.
+        apply(
+            &mut lab,
+            r#"{"b": {"controller": {"placement": {"x_theta": {"real_poles": [0.5, -2, -2]}}}}}"#,
+        )
+        .unwrap();
+        let pl = lab.scenario(Side::B).controller.placement;
+        assert_eq!(pl.x_theta, sosmc::Design::RealPoles([0.5, -2.0, -2.0]));
+        assert!(lab.result(Side::B).unwrap().outcome.is_diverged());
+        // Same form: fields merge.
+        apply(&mut lab, r#"{"a": {"preset": "eq19-complex"}}"#).unwrap();
+        apply(
+            &mut lab,
+            r#"{"a": {"controller": {"placement": {"x_theta": {"real_and_pair": {"im": 1.5}}}}}}"#,
+        )
+        .unwrap();
+        assert_eq!(
+            lab.scenario(Side::A).controller.placement.x_theta,
+            sosmc::Design::RealAndPair {
+                real: -0.5,
+                re: -2.2,
+                im: 1.5
+            }
+        );
     }
 
     #[test]
