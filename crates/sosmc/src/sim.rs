@@ -180,7 +180,7 @@ fn divergence_reason(x: &State, cc: f64, sc: &Scenario) -> Option<String> {
     }
     if cc < COS_GUARD {
         return Some(format!(
-            "tilted past the guard: cos(phi)·cos(theta) = {cc:.3} < {COS_GUARD}"
+            "tilted past the guard: cos(phi)·cos(theta) = {cc:.6} < {COS_GUARD}"
         ));
     }
     // cos φ·cos θ can be NaN only if an angle is, which the first check caught.
