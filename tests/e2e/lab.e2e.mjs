@@ -396,6 +396,23 @@ async function main() {
         return path.relative(root, file);
     });
 
+    await check("a bundle that cannot load shows the page's error message", async () => {
+        // A page of its own (its expected errors stay out of the console check below),
+        // with the app's JS module refused by the network layer.
+        const broken = await context.newPage();
+        await broken.route("**/pkg/sosmc_app.js", (route) => route.abort());
+        await broken.goto(server.url, { waitUntil: "load" });
+        const shown = await broken.waitForFunction(() => {
+            const box = document.getElementById("panic_message");
+            return box && !box.hidden && box.textContent.includes("failed to load") ? box.textContent : false;
+        }, null, { timeout: 10000 }).then((h) => h.jsonValue()).catch(() => null);
+        const loading = await broken.evaluate(() => getComputedStyle(document.getElementById("loading_text")).display);
+        await broken.close();
+        if (!shown) fail("no load-error message appeared in #panic_message");
+        if (loading !== "none") fail(`the loading text is still shown (display: ${loading})`);
+        return `"${shown.split("\n")[0]}"`;
+    });
+
     await check("no console errors", async () => {
         if (consoleErrors.length) fail(`${consoleErrors.length} console error(s):\n  ${consoleErrors.join("\n  ")}`);
     });
