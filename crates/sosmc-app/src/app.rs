@@ -16,6 +16,9 @@ use crate::view3d::View3d;
 use egui::{Align, Layout, RichText, ScrollArea, Ui};
 use sosmc::Scenario;
 
+/// Height of the realised-pole lines under the s-plane, points.
+const SPLANE_TEXT_H: f32 = 34.0;
+
 /// A path typed by hand when no file dialog is available.
 #[derive(Clone, Debug)]
 pub struct PathPrompt {
@@ -298,7 +301,8 @@ impl SosmcApp {
                 ui.label(RichText::new("Metrics").strong());
                 let r = ScrollArea::vertical()
                     .id_salt("metrics_scroll")
-                    .max_height(ui.available_height() - splane_h - 30.0)
+                    // Room below for the s-plane and its two lines of realised poles.
+                    .max_height(ui.available_height() - splane_h - 30.0 - SPLANE_TEXT_H)
                     .show(ui, |ui| metrics_ui(ui, &self.lab));
                 crate::widgets::record(ui, "metrics", r.inner_rect);
                 ui.separator();
@@ -308,7 +312,7 @@ impl SosmcApp {
                 );
                 let side = self.editing;
                 let mut pl = self.lab.scenario(side).controller.placement;
-                if splane_ui(ui, &self.lab, side, &mut pl, splane_h) {
+                if splane_ui(ui, &self.lab, side, &mut pl, splane_h - SPLANE_TEXT_H) {
                     let mut sc = self.lab.scenario(side).clone();
                     sc.controller.placement = pl;
                     edits.push(Edit::Set(side, Box::new(sc)));

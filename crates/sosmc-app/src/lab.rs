@@ -52,6 +52,9 @@ pub struct Run {
     pub result: SimResult,
     /// Wall time of `sosmc::run`, ms.
     pub sim_ms: f64,
+    /// Poles of the whole 12-state loop linearised at hover on the last
+    /// waypoint, to show beside the designed ones (None if it could not be computed).
+    pub realised: Option<sosmc::RealisedPoles>,
 }
 
 /// The two scenarios and their runs.
@@ -148,7 +151,14 @@ impl Lab {
         self.version += 1;
         match out {
             Ok(result) => {
-                self.runs[side.index()] = Some(Run { result, sim_ms: ms });
+                let sc = &self.scenarios[side.index()];
+                let pose = sc.reference.waypoints.last().map_or([0.0; 4], |w| w.pose());
+                let realised = sosmc::realised_poles(sc, pose).ok();
+                self.runs[side.index()] = Some(Run {
+                    result,
+                    sim_ms: ms,
+                    realised,
+                });
                 self.errors[side.index()] = None;
             }
             Err(e) => {

@@ -8,6 +8,9 @@ use egui::{Id, Ui};
 use egui_plot::{HLine, MarkerShape, Plot, PlotPoint, Points, VLine};
 use sosmc::{Design, Placement};
 
+/// Realised poles left of this are listed as text, not drawn (they would squash the plot).
+const REALISED_SHOWN: f64 = -8.0;
+
 /// Grab radius around a pole, points.
 const GRAB: f32 = 14.0;
 
@@ -70,6 +73,24 @@ pub fn splane_ui(
                     );
                 }
             }
+            // Realised poles of the linearised loop (slow ones; the surface
+            // poles near −(ε/Φ + n) are listed under the plot instead).
+            for side in Side::BOTH {
+                if let Some(rp) = lab.run(side).and_then(|r| r.realised.as_ref()) {
+                    let pts: Vec<[f64; 2]> = rp
+                        .poles
+                        .iter()
+                        .filter(|p| p.re > REALISED_SHOWN)
+                        .map(|p| [p.re, p.im])
+                        .collect();
+                    pui.points(
+                        Points::new(format!("{} realised", side.name()), pts)
+                            .shape(MarkerShape::Cross)
+                            .radius(5.0)
+                            .color(side_color(side)),
+                    );
+                }
+            }
             let r = pui.response().clone();
             let mut grab = grabbed;
             if r.drag_started()
@@ -99,6 +120,7 @@ pub fn splane_ui(
             (grab, moved)
         });
     let (grab, moved) = out.inner;
+    realised_summary_ui(ui, lab);
     ui.data_mut(|d| d.insert_temp(grab_id, grab));
     crate::widgets::record(ui, "splane", out.response.rect);
     if let Some(((ch, i), p)) = moved {
@@ -116,4 +138,50 @@ pub fn splane_ui(
         }
     }
     false
+}
+
+/// One line per side: the slowest realised pole and the fast ones not drawn.
+fn realised_summary_ui(ui: &mut Ui, lab: &Lab) {
+    for side in Side::BOTH {
+        let Some(rp) = lab.run(side).and_then(|r| r.realised.as_ref()) else {
+            continue;
+        };
+        let slowest = rp
+            .poles
+            .iter()
+            .map(|p| p.re)
+            .fold(f64::NEG_INFINITY, f64::max);
+        let mut fast: Vec<f64> = rp
+            .poles
+            .iter()
+            .filter(|p| p.re <= REALISED_SHOWN)
+            .map(|p| p.re)
+            .collect();
+        fast.sort_by(f64::total_cmp);
+        fast.dedup_by(|a, b| (*a - *b).abs() < 0.05);
+        let fast: Vec<String> = fast.iter().map(|v| format!("{v:.1}")).collect();
+        let text = format!(
+            "{} realised (×): slowest {slowest:.3}{}{}",
+            side.name(),
+            if fast.is_empty() {
+                String::new()
+            } else {
+                format!(", fast {}", fast.join(", "))
+            },
+            if rp.switching_included {
+                ""
+            } else {
+                " (Φ = 0: without the switching term)"
+            },
+        );
+        let color = if rp.stable() {
+            side_color(side)
+        } else {
+            warn_color(ui)
+        };
+        ui.label(egui::RichText::new(text).small().color(color))
+            .on_hover_text(
+                "eigenvalues of the whole 12-state loop linearised at hover on the last waypoint",
+            );
+    }
 }
