@@ -154,6 +154,16 @@ impl Track {
         Some(i)
     }
 
+    /// The first switch step after `k` (u64::MAX if none): until then
+    /// [`Self::segment_at`] keeps its answer.
+    pub fn next_switch_after(&self, k: u64) -> u64 {
+        self.segs
+            .iter()
+            .map(|s| s.start_step)
+            .find(|&st| st > k)
+            .unwrap_or(u64::MAX)
+    }
+
     /// The waypoint pose that segment `i` moves to.
     pub fn target(&self, seg: Option<usize>) -> [f64; 4] {
         seg.map_or(self.start, |i| self.segs[i].to)

@@ -220,6 +220,9 @@ fn simulate(sc: &Scenario, opts: RunOptions) -> SimResult {
 
     let mut x = x0;
     let mut hint = 0usize;
+    let mut seg = None;
+    let mut next_switch = 0u64;
+    let mut until_record = 0u64;
     let mut outcome = Outcome::Completed;
     let mut k_end = 0;
     let mut prev: Option<(State, Trig)> = None;
@@ -241,9 +244,13 @@ fn simulate(sc: &Scenario, opts: RunOptions) -> SimResult {
         if let Some(h) = checksum.as_mut() {
             *h = fnv_state(*h, &x);
         }
-        let seg = track.segment_at(k, hint);
-        if let Some(s) = seg {
-            hint = s;
+        // The active segment changes only at switch steps: look it up then.
+        if k >= next_switch {
+            seg = track.segment_at(k, hint);
+            if let Some(s) = seg {
+                hint = s;
+            }
+            next_switch = track.next_switch_after(k);
         }
         let r = track.sample(k, seg);
         let out = if noisy {
@@ -263,7 +270,8 @@ fn simulate(sc: &Scenario, opts: RunOptions) -> SimResult {
             (!last).then_some((&out.u, mixed.realisable)),
         );
         k_end = k + 1;
-        if k % every == 0 || last {
+        if until_record == 0 || last {
+            until_record = every;
             samples.push(Sample {
                 t: k as f64 * dt,
                 x,
@@ -273,6 +281,7 @@ fn simulate(sc: &Scenario, opts: RunOptions) -> SimResult {
                 omega_sq: mixed.omega_sq,
             });
         }
+        until_record -= 1;
         if last {
             break;
         }
