@@ -86,9 +86,15 @@ fn rows() -> Vec<(&'static str, Vec<Row>)> {
     ]
 }
 
-/// Which of two values is better: smaller wins, a missing value ("never") loses.
+/// Relative difference under which two values count as a tie (the table shows
+/// four significant digits; the CLI's compare uses the same rule).
+const TIE: f64 = 5e-4;
+
+/// Which of two values is better: smaller wins, a missing value ("never") loses,
+/// values within [`TIE`] of each other are a tie.
 pub fn better(a: Option<f64>, b: Option<f64>) -> Option<Side> {
     match (a, b) {
+        (Some(x), Some(y)) if (x - y).abs() <= TIE * x.abs().max(y.abs()) => None,
         (Some(x), Some(y)) if x < y => Some(Side::A),
         (Some(x), Some(y)) if y < x => Some(Side::B),
         (Some(_), None) => Some(Side::A),
@@ -99,7 +105,7 @@ pub fn better(a: Option<f64>, b: Option<f64>) -> Option<Side> {
 
 fn cell(ui: &mut Ui, v: Option<f64>, best: bool, diverged: bool) {
     let text = match v {
-        Some(x) if x.abs() >= 1e4 => format!("{x:.3e}"),
+        Some(x) if x.abs() >= 1e4 || (x != 0.0 && x.abs() < 1e-3) => format!("{x:.3e}"),
         Some(x) => fmt_num(x, 4),
         None => "never".into(),
     };
@@ -160,6 +166,8 @@ mod tests {
         assert_eq!(better(Some(1.0), Some(2.0)), Some(Side::A));
         assert_eq!(better(Some(3.0), Some(2.0)), Some(Side::B));
         assert_eq!(better(Some(2.0), Some(2.0)), None);
+        // 9.396e-6 against 9.397e-6 reads the same in the table: no winner.
+        assert_eq!(better(Some(9.396e-6), Some(9.397e-6)), None);
         assert_eq!(better(None, Some(2.0)), Some(Side::B));
         assert_eq!(better(None, None), None);
     }
