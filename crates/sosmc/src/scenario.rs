@@ -89,6 +89,10 @@ impl Default for Scenario {
     }
 }
 
+/// Most trajectory samples a run may store (each is ~230 bytes): a bound on
+/// memory, so a long run at a fine dt is refused instead of exhausting it.
+pub const MAX_SAMPLES: u64 = 500_000;
+
 /// Why a scenario was refused.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum ScenarioError {
@@ -237,6 +241,15 @@ impl Scenario {
         }
         if self.record_every == 0 {
             return Err(invalid("record_every", "must be >= 1"));
+        }
+        let stored = self.steps() / u64::from(self.record_every) + 1;
+        if stored > MAX_SAMPLES {
+            return Err(invalid(
+                "record_every",
+                format!(
+                    "{stored} trajectory samples would be stored (at most {MAX_SAMPLES}): raise record_every"
+                ),
+            ));
         }
         for (i, v) in self.initial.iter().enumerate() {
             finite(&format!("initial[{i}] ({})", STATE_NAMES[i]), *v)?;

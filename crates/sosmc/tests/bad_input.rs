@@ -111,3 +111,15 @@ fn non_hurwitz_poles_are_allowed_and_reported() {
     assert!(!r.design_stable());
     assert!(!r.design[0].hurwitz);
 }
+
+#[test]
+fn a_run_that_would_store_too_many_samples_is_refused() {
+    let mut s = Scenario::default();
+    s.dt = 1e-5;
+    s.record_every = 1;
+    let (f, p) = refused(&s);
+    assert_eq!(f, "record_every");
+    assert!(p.contains("raise record_every"), "{p}");
+    s.record_every = 100;
+    assert!(s.validate().is_ok());
+}
