@@ -10,57 +10,37 @@
 #[cfg(not(target_arch = "wasm32"))]
 mod native {
     use glam::Vec3;
-    use sosmc::state::idx;
     use sosmc::{Preset, Scenario, SimResult};
+    use sosmc_app::playback::index_at;
+    use sosmc_app::scene;
     use sosmc_app::view3d::{QuadPose, Scene, View3d};
 
     struct Run {
         result: SimResult,
         path: Vec<Vec3>,
-        /// ω² at which a rotor is drawn at level 1: twice the hover value m·g/(4b).
-        full_omega_sq: f64,
+        /// Hover ω² = m·g/(4b): the app's scale for rotor colours.
+        hover_omega_sq: f64,
     }
 
     impl Run {
         fn new(sc: &Scenario) -> Result<Self, String> {
             let result = sosmc::run(sc).map_err(|e| e.to_string())?;
-            let path = result
-                .samples
-                .iter()
-                .map(|s| Vec3::new(s.x[idx::X] as f32, s.x[idx::Y] as f32, s.x[idx::Z] as f32))
-                .collect();
+            let path = result.samples.iter().map(scene::position).collect();
             let p = &sc.plant;
             Ok(Self {
                 result,
                 path,
-                full_omega_sq: 2.0 * p.m * p.g / (4.0 * p.b),
+                hover_omega_sq: p.m * p.g / (4.0 * p.b),
             })
         }
 
-        /// Sample index at time `t` (samples are evenly spaced from 0).
         fn index_at(&self, t: f64) -> usize {
             let s = &self.result.samples;
-            match s.len() {
-                0 | 1 => 0,
-                n => {
-                    let dt = (s[n - 1].t - s[0].t) / (n - 1) as f64;
-                    (((t - s[0].t) / dt).round().max(0.0) as usize).min(n - 1)
-                }
-            }
+            index_at(|i| s[i].t, s.len(), t)
         }
 
         fn pose(&self, i: usize) -> Option<QuadPose> {
-            let s = self.result.samples.get(i)?;
-            let level = |w: f64| (w / self.full_omega_sq).clamp(0.0, 1.0) as f32;
-            Some(QuadPose {
-                position: self.path[i],
-                euler: Vec3::new(
-                    s.x[idx::PHI] as f32,
-                    s.x[idx::THETA] as f32,
-                    s.x[idx::PSI] as f32,
-                ),
-                rotor_level: s.omega_sq.map(level),
-            })
+            scene::pose(&self.result, i, self.hover_omega_sq)
         }
     }
 

@@ -16,13 +16,14 @@ pub struct SceneCache {
     paths: [Vec<Vec3>; 2],
 }
 
-fn position(s: &Sample) -> Vec3 {
+/// A sample's position in the world frame (x, y, z; z up).
+pub fn position(s: &Sample) -> Vec3 {
     Vec3::new(s.x[idx::X] as f32, s.x[idx::Y] as f32, s.x[idx::Z] as f32)
 }
 
 /// The quadrotor's pose at sample `i`. Rotor level is ω² relative to twice
 /// the hover value m·g/(4b), so hover shows as 0.5 and the colour range is used.
-fn pose(r: &SimResult, i: usize, hover_omega_sq: f64) -> Option<QuadPose> {
+pub fn pose(r: &SimResult, i: usize, hover_omega_sq: f64) -> Option<QuadPose> {
     let s = r.samples.get(i)?;
     let level = |w: f64| (w / (2.0 * hover_omega_sq)).clamp(0.0, 1.0) as f32;
     Some(QuadPose {
