@@ -1,4 +1,6 @@
 //! Save/load through the app (native paths) and playback, driven headlessly.
+// File paths are native only; on wasm32 the same actions go through downloads.
+#![cfg(not(target_arch = "wasm32"))]
 
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
