@@ -16,6 +16,7 @@
 //! assert!(result.metrics.rmse.x < 0.2);
 //! ```
 
+pub mod batch;
 pub mod complex;
 pub mod control;
 pub mod csv;
@@ -25,6 +26,7 @@ pub mod integrate;
 pub mod linearize;
 pub mod metrics;
 pub mod mixer;
+pub mod montecarlo;
 pub mod noise;
 pub mod params;
 pub mod patch;
@@ -43,6 +45,7 @@ pub use control::sosmc::{Gains, Placement, Schedule, Sosmc};
 pub use control::{ControlInput, ControlOutput, Controller};
 pub use linearize::{RealisedPoles, realised_poles, realised_poles_of};
 pub use metrics::{Axes, Metrics};
+pub use montecarlo::MonteCarlo;
 pub use params::QuadParams;
 pub use reference::{ReferenceConfig, Shape, Waypoint};
 pub use scenario::{ControlUpdate, ControllerKind, Scenario, ScenarioError};

@@ -1,0 +1,195 @@
+//! Monte Carlo robustness: the same controllers flown on plants drawn around
+//! nominal.
+//!
+//! Draw d scales the plant's mass, three inertias and six drag coefficients by
+//! independent factors uniform in [1 − s, 1 + s] (s the spread), optionally
+//! adds a constant horizontal wind force uniform over the disc of radius W, and
+//! optionally a fresh measurement-noise seed. The controller keeps its nominal
+//! model (`controller.model`), which is the point: it is designed for one
+//! plant and flies another.
+//!
+//! Every variant (a preset, a controller) flies every draw: run k is draw
+//! ⌊k / V⌋ of variant k mod V, so the variants meet the same plants. Draw d's
+//! numbers come from PCG32 stream d of the master seed alone, so any run can
+//! be recomputed on its own (a shard, a worker, a click in the lab) and a
+//! different spread or wind leaves the other draws' random numbers as they were.
+
+use crate::batch::{Job, Variant};
+use crate::noise::Pcg32;
+use serde::{Deserialize, Serialize};
+
+/// Largest spread, %: beyond it a factor 1 − s could make a mass or inertia
+/// vanish.
+pub const MAX_SPREAD_PCT: f64 = 90.0;
+
+/// Most runs (draws × variants) in one study.
+pub const MAX_RUNS: usize = 10_000_000;
+
+/// The parameter columns of a Monte Carlo row, in order.
+pub const PARAM_COLUMNS: [&str; 14] = [
+    "draw",
+    "m",
+    "jx",
+    "jy",
+    "jz",
+    "k1",
+    "k2",
+    "k3",
+    "k4",
+    "k5",
+    "k6",
+    "wind_x",
+    "wind_y",
+    "noise_seed",
+];
+
+/// A Monte Carlo study.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct MonteCarlo {
+    /// Plants drawn.
+    pub draws: usize,
+    /// ± % of nominal for mass, inertias and drag.
+    pub spread_pct: f64,
+    /// Master seed.
+    pub seed: u64,
+    /// Largest horizontal wind force drawn, N (0: none added).
+    pub wind: f64,
+    /// Give each draw its own measurement-noise seed (matters only when the
+    /// scenario's noise is on).
+    pub vary_noise: bool,
+    /// What flies each draw, in the order of their rows.
+    pub variants: Vec<Variant>,
+}
+
+/// One draw's plant changes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Draw {
+    /// Factors on m, Jx, Jy, Jz, K1…K6.
+    pub factors: [f64; 10],
+    /// Horizontal wind force (x, y), N.
+    pub wind: [f64; 2],
+    /// The noise seed drawn for it.
+    pub noise_seed: u32,
+}
+
+impl MonteCarlo {
+    /// A study of `variants` with no wind and the scenarios' own noise seeds.
+    pub fn new(draws: usize, spread_pct: f64, seed: u64, variants: Vec<Variant>) -> Self {
+        Self {
+            draws,
+            spread_pct,
+            seed,
+            wind: 0.0,
+            vary_noise: false,
+            variants,
+        }
+    }
+
+    /// Refuses a study that cannot run, naming the setting: (setting, problem).
+    pub fn validate(&self) -> Result<(), (&'static str, String)> {
+        if self.draws == 0 {
+            return Err(("runs", "must be at least 1".into()));
+        }
+        if !(self.spread_pct.is_finite() && (0.0..=MAX_SPREAD_PCT).contains(&self.spread_pct)) {
+            return Err((
+                "spread",
+                format!(
+                    "{} is outside 0..={MAX_SPREAD_PCT} %",
+                    crate::scenario::readable(self.spread_pct)
+                ),
+            ));
+        }
+        if !(self.wind.is_finite() && self.wind >= 0.0) {
+            return Err(("wind", "must be a force of 0 N or more".into()));
+        }
+        if self.variants.is_empty() {
+            return Err(("variants", "there is nothing to fly".into()));
+        }
+        if self.draws.saturating_mul(self.variants.len()) > MAX_RUNS {
+            return Err((
+                "runs",
+                format!(
+                    "{} runs × {} variants is more than {MAX_RUNS} runs",
+                    self.draws,
+                    self.variants.len()
+                ),
+            ));
+        }
+        for v in &self.variants {
+            if let Err(e) = v.scenario.validate() {
+                return Err(("scenario", format!("{}: {e}", v.name)));
+            }
+        }
+        Ok(())
+    }
+
+    /// Runs in the study: draws × variants.
+    pub fn len(&self) -> usize {
+        self.draws * self.variants.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Draw `d`'s random numbers, always drawn in the same order (factors,
+    /// wind radius and angle, noise seed) whatever is used.
+    pub fn draw(&self, d: usize) -> Draw {
+        let mut rng = Pcg32::new(self.seed, d as u64);
+        let s = self.spread_pct / 100.0;
+        let mut factors = [1.0; 10];
+        for f in &mut factors {
+            // u ∈ (0, 1] → factor ∈ (1 − s, 1 + s]; exactly 1 when s = 0.
+            *f = 1.0 + s * (2.0 * rng.next_f64() - 1.0);
+        }
+        // Uniform over the disc: radius W·√u1, angle 2π·u2.
+        let r = self.wind * libm::sqrt(rng.next_f64());
+        let (sa, ca) = libm::sincos(2.0 * core::f64::consts::PI * rng.next_f64());
+        let noise_seed = rng.next_u32();
+        Draw {
+            factors,
+            wind: if self.wind > 0.0 {
+                [r * ca, r * sa]
+            } else {
+                [0.0; 2]
+            },
+            noise_seed,
+        }
+    }
+
+    /// Run `index`: variant `index mod V` on draw `index / V`.
+    pub fn job(&self, index: usize) -> Job {
+        let v = &self.variants[index % self.variants.len()];
+        let d = index / self.variants.len();
+        let draw = self.draw(d);
+        let mut sc = v.scenario.clone();
+        let p = &mut sc.plant;
+        let f = draw.factors;
+        p.m *= f[0];
+        p.jx *= f[1];
+        p.jy *= f[2];
+        p.jz *= f[3];
+        for i in 0..6 {
+            p.drag[i] *= f[4 + i];
+        }
+        sc.disturbance.wind_force[0] += draw.wind[0];
+        sc.disturbance.wind_force[1] += draw.wind[1];
+        if self.vary_noise {
+            sc.noise.seed = u64::from(draw.noise_seed);
+        }
+        let p = &sc.plant;
+        let mut params = vec![d as f64, p.m, p.jx, p.jy, p.jz];
+        params.extend(p.drag);
+        params.extend([
+            sc.disturbance.wind_force[0],
+            sc.disturbance.wind_force[1],
+            sc.noise.seed as f64,
+        ]);
+        Job {
+            index,
+            group: v.name.clone(),
+            params,
+            scenario: Ok(sc),
+        }
+    }
+}
