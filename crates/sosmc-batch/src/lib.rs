@@ -1,0 +1,83 @@
+//! The thread pool of a batch: [`sosmc::batch::run_one`] on every core.
+//!
+//! The core has no threads (it builds for wasm32 as it is); this crate adds
+//! them natively. Rows come back in the order of the indices given, and each
+//! row depends only on the batch and its index, so the output is the same on
+//! one thread or many (tested).
+
+use rayon::prelude::*;
+use sosmc::batch::{Row, Spec, run_one};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+
+/// Shared between a running batch and whoever watches it (a progress bar, a
+/// Ctrl-C handler, the lab's cancel button).
+#[derive(Debug, Default)]
+pub struct Progress {
+    done: AtomicUsize,
+    cancel: AtomicBool,
+}
+
+impl Progress {
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Runs finished so far.
+    pub fn done(&self) -> usize {
+        self.done.load(Ordering::Relaxed)
+    }
+
+    /// Asks the batch to stop: runs under way finish, no new run starts.
+    pub fn cancel(&self) {
+        self.cancel.store(true, Ordering::Relaxed);
+    }
+
+    pub fn is_cancelled(&self) -> bool {
+        self.cancel.load(Ordering::Relaxed)
+    }
+}
+
+/// What a batch returns: the rows that ran, in the order of the indices given.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Outcome {
+    pub rows: Vec<Row>,
+    /// True when [`Progress::cancel`] stopped it before every index ran.
+    pub cancelled: bool,
+}
+
+/// Runs `indices` of `spec` on `threads` threads (0: one per core). Indices
+/// past the end of the batch are skipped.
+pub fn run(spec: &Spec, indices: &[usize], threads: usize, progress: &Progress) -> Outcome {
+    let work = || {
+        indices
+            .par_iter()
+            // One run is ~ms; let rayon split finely so a slow (or early
+            // diverging) run does not leave a core idle at the end.
+            .with_max_len(1)
+            .map(|&i| {
+                if progress.is_cancelled() {
+                    return None;
+                }
+                let row = run_one(spec, i);
+                progress.done.fetch_add(1, Ordering::Relaxed);
+                row
+            })
+            .collect::<Vec<Option<Row>>>()
+    };
+    let rows = match rayon::ThreadPoolBuilder::new().num_threads(threads).build() {
+        Ok(pool) => pool.install(work),
+        // No pool could be made (no threads on this platform): run here.
+        Err(_) => indices.iter().map(|&i| run_one(spec, i)).collect(),
+    };
+    let want = indices.iter().filter(|&&i| i < spec.len()).count();
+    let rows: Vec<Row> = rows.into_iter().flatten().collect();
+    Outcome {
+        cancelled: rows.len() < want,
+        rows,
+    }
+}
+
+/// The number of threads `threads = 0` stands for.
+pub fn default_threads() -> usize {
+    std::thread::available_parallelism().map_or(1, |n| n.get())
+}
