@@ -9,6 +9,7 @@
 //! with exit code 2 and a message naming the flag before anything runs.
 
 use clap::{Args, Parser, Subcommand};
+use sosmc::batch::Shard;
 use sosmc::{ControllerKind, Design, Preset};
 use std::path::PathBuf;
 
@@ -36,6 +37,11 @@ pub enum Command {
     Bench(BenchArgs),
     /// Designed poles and the realised poles of the linearised closed loop, per mode.
     Poles(PolesArgs),
+    /// Fly presets or controllers on the same plants drawn around nominal: per-run
+    /// rows and each metric's distribution, on all cores (shardable).
+    Montecarlo(MonteCarloArgs),
+    /// Join the `--shard` parts of one batch into the file the whole batch gives.
+    Merge(MergeArgs),
 }
 
 /// Where the scenario comes from and the simulation flags every command shares.
@@ -154,6 +160,64 @@ pub struct BenchArgs {
     pub json: bool,
 }
 
+#[derive(Debug, Args)]
+pub struct MonteCarloArgs {
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    /// Plants to draw (≥ 1); each variant flies every one.
+    #[arg(long, value_name = "N", default_value_t = 100, value_parser = at_least_one)]
+    pub runs: usize,
+    /// Mass, inertias and drag each drawn uniformly within ± PCT % of nominal (0..=90).
+    /// The controller keeps the nominal model.
+    #[arg(long, value_name = "PCT", default_value_t = 10.0, value_parser = spread, allow_negative_numbers = true)]
+    pub spread: f64,
+    /// A preset to fly (repeatable: --preset s33 --preset reference).
+    #[arg(long = "preset", value_name = "NAME", value_parser = preset)]
+    pub presets: Vec<Preset>,
+    /// A controller kind to fly with the scenario's own design (repeatable; after the presets).
+    #[arg(long = "controller", value_name = "KIND", value_parser = controller_kind)]
+    pub controllers: Vec<ControllerKind>,
+    /// Master seed: the same seed draws the same plants.
+    #[arg(long, value_name = "S", default_value_t = 1)]
+    pub seed: u64,
+    /// Add a constant horizontal wind force drawn uniformly over the disc of this radius, N.
+    #[arg(long, value_name = "N", default_value_t = 0.0, value_parser = non_negative, allow_negative_numbers = true)]
+    pub wind: f64,
+    /// Give each plant its own measurement-noise seed (when the scenario has noise on).
+    #[arg(long)]
+    pub vary_noise: bool,
+    #[command(flatten)]
+    pub out: BatchOutArgs,
+}
+
+/// The outputs and slicing every batch command shares.
+#[derive(Debug, Args)]
+pub struct BatchOutArgs {
+    /// Write one row per run (parameters, status, every metric) to this CSV file.
+    #[arg(long, value_name = "PATH")]
+    pub csv: Option<PathBuf>,
+    /// JSON (rows and distributions): alone, on stdout instead of the table; with a PATH, to that file.
+    #[arg(long, value_name = "PATH", num_args = 0..=1)]
+    pub json: Option<Option<PathBuf>>,
+    /// Run only the I-th of N interleaved slices (runs k with k mod N = I-1), for
+    /// several machines; join the parts with `sosmc merge`.
+    #[arg(long, value_name = "I/N", value_parser = shard)]
+    pub shard: Option<Shard>,
+    /// Threads (0: one per core).
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    pub threads: usize,
+}
+
+#[derive(Debug, Args)]
+pub struct MergeArgs {
+    /// The merged file (written whole, or not at all).
+    #[arg(short = 'o', long = "output", value_name = "PATH")]
+    pub output: PathBuf,
+    /// The parts: the CSV (or JSON) files of `--shard 1/N` … `--shard N/N`, in any order.
+    #[arg(value_name = "PART", required = true)]
+    pub parts: Vec<PathBuf>,
+}
+
 /// Three poles as the user wrote them (the text labels `compare`'s columns).
 #[derive(Clone, Debug)]
 pub struct PoleSet {
@@ -189,6 +253,31 @@ fn non_negative(s: &str) -> Result<f64, String> {
     } else {
         Err(format!("must be >= 0, got {v}"))
     }
+}
+
+fn at_least_one(s: &str) -> Result<usize, String> {
+    let n: usize = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{s}` is not a whole number"))?;
+    if n == 0 {
+        return Err("must be at least 1".into());
+    }
+    Ok(n)
+}
+
+fn spread(s: &str) -> Result<f64, String> {
+    let v = number(s)?;
+    let max = sosmc::montecarlo::MAX_SPREAD_PCT;
+    if (0.0..=max).contains(&v) {
+        Ok(v)
+    } else {
+        Err(format!("must be between 0 and {max} %, got {v}"))
+    }
+}
+
+fn shard(s: &str) -> Result<Shard, String> {
+    Shard::parse(s)
 }
 
 fn controller_kind(s: &str) -> Result<ControllerKind, String> {

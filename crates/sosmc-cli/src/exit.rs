@@ -17,6 +17,9 @@ pub enum Status {
     Ok,
     /// At least one run diverged.
     Diverged,
+    /// A batch command's own code: 0, or 130 after Ctrl-C. (A diverged run
+    /// inside a batch is a result, counted in its output, not a failure.)
+    Code(u8),
 }
 
 impl Status {
@@ -24,6 +27,7 @@ impl Status {
         match self {
             Status::Ok => 0,
             Status::Diverged => DIVERGED,
+            Status::Code(c) => c,
         }
     }
 }

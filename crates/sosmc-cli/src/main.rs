@@ -9,11 +9,14 @@ mod bench;
 mod compare;
 mod csv;
 mod exit;
+mod merge;
+mod montecarlo;
 mod overrides;
 mod poles;
 mod presets;
 mod report;
 mod run;
+mod study;
 mod table;
 
 use clap::Parser;
@@ -28,6 +31,8 @@ fn main() -> ExitCode {
         args::Command::Presets(a) => Ok(presets::presets(a)),
         args::Command::Bench(a) => bench::bench(a),
         args::Command::Poles(a) => poles::poles(a),
+        args::Command::Montecarlo(a) => montecarlo::montecarlo(a).map(exit::Status::Code),
+        args::Command::Merge(a) => merge::merge(a).map(exit::Status::Code),
     };
     match result {
         Ok(status) => ExitCode::from(status.code()),

@@ -1,0 +1,84 @@
+//! `sosmc montecarlo`: presets or controllers flown on the same plants drawn
+//! within ± a spread of nominal; per-run rows (CSV/JSON) and each metric's
+//! distribution (a table, or JSON).
+
+use crate::args::MonteCarloArgs;
+use crate::exit::BadInput;
+use crate::overrides;
+use crate::study::{self, Outputs};
+use sosmc::batch::{Spec, Variant};
+use sosmc::montecarlo::MonteCarlo;
+use sosmc::{ControllerKind, Scenario};
+
+/// The variants flown: each `--preset` (the SOSMC with those poles), then each
+/// `--controller` (that law with the scenario's own design); without either,
+/// the scenario as it is.
+pub fn variants(a: &MonteCarloArgs, base: &Scenario) -> Result<Vec<Variant>, BadInput> {
+    let mut v: Vec<Variant> = a
+        .presets
+        .iter()
+        .map(|p| {
+            let mut sc = base.clone().with_preset(*p);
+            sc.controller.kind = ControllerKind::Sosmc;
+            Variant {
+                name: p.name().to_string(),
+                scenario: sc,
+            }
+        })
+        .chain(a.controllers.iter().map(|k| {
+            let mut sc = base.clone();
+            sc.controller.kind = *k;
+            Variant {
+                name: k.name().to_string(),
+                scenario: sc,
+            }
+        }))
+        .collect();
+    if v.is_empty() {
+        v.push(Variant {
+            name: base.name.clone(),
+            scenario: base.clone(),
+        });
+    }
+    for (i, x) in v.iter().enumerate() {
+        if v[..i].iter().any(|y| y.name == x.name) {
+            return Err(BadInput::new(format!("`{}` is given twice", x.name)));
+        }
+    }
+    for x in &mut v {
+        x.scenario = overrides::checked(x.scenario.clone())?;
+    }
+    Ok(v)
+}
+
+pub fn montecarlo(a: &MonteCarloArgs) -> Result<u8, BadInput> {
+    let base = overrides::apply_common(overrides::load(&a.scenario)?, &a.scenario);
+    let mut mc = MonteCarlo::new(a.runs, a.spread, a.seed, variants(a, &base)?);
+    mc.wind = a.wind;
+    mc.vary_noise = a.vary_noise;
+    mc.validate()
+        .map_err(|(flag, msg)| BadInput::new(format!("--{flag}: {msg}")))?;
+    let out = Outputs::from(&a.out);
+    out.check()?;
+    let names: Vec<&str> = mc.variants.iter().map(|v| v.name.as_str()).collect();
+    let title = format!(
+        "Monte Carlo: {} plants within ±{} % (mass, inertias, drag){}{}, seed {}, flown by {}",
+        mc.draws,
+        sosmc::scenario::readable(mc.spread_pct),
+        if mc.wind > 0.0 {
+            format!(", wind up to {} N", sosmc::scenario::readable(mc.wind))
+        } else {
+            String::new()
+        },
+        if mc.vary_noise {
+            ", noise seed per plant"
+        } else {
+            ""
+        },
+        mc.seed,
+        names.join(", ")
+    );
+    let spec = Spec::MonteCarlo(mc);
+    let ran = study::run(&spec, &out);
+    study::finish(&ran, &out, &title)
+}
