@@ -1,0 +1,298 @@
+//! `sosmc montecarlo` and `sosmc merge` through the built binary: shards
+//! merge to the whole byte for byte, thread counts agree, bad input exits 2
+//! with the flag or file named and nothing written, Ctrl-C keeps what finished.
+
+mod common;
+use common::{json, scenario_file, scratch, sosmc};
+
+/// The paper's scenario cut to 6 s, written once per test name.
+fn short(name: &str) -> String {
+    let mut v: serde_json::Value =
+        serde_json::from_str(sosmc::PAPER_SCENARIO_JSON).expect("the shipped file is JSON");
+    v["duration"] = 6.0.into();
+    scenario_file(name, &v.to_string())
+}
+
+fn read(p: &std::path::Path) -> String {
+    std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+}
+
+fn mc(sc: &str, extra: &[&str]) -> common::Out {
+    let mut a = vec![
+        "montecarlo",
+        "--scenario",
+        sc,
+        "--runs",
+        "5",
+        "--spread",
+        "25",
+        "--seed",
+        "9",
+        "--preset",
+        "s33",
+        "--preset",
+        "reference",
+    ];
+    a.extend_from_slice(extra);
+    sosmc(&a)
+}
+
+#[test]
+fn shards_merge_to_the_whole_byte_for_byte() {
+    let sc = short("mc-shards");
+    let whole_csv = scratch("mc-whole.csv");
+    let whole_json = scratch("mc-whole.json");
+    let o = mc(
+        &sc,
+        &[
+            "--csv",
+            &whole_csv.to_string_lossy(),
+            "--json",
+            &whole_json.to_string_lossy(),
+        ],
+    );
+    assert_eq!(o.code, Some(0), "{}", o.all());
+    assert_eq!(read(&whole_csv).lines().count(), 2 + 10);
+    let mut csv_parts = Vec::new();
+    let mut json_parts = Vec::new();
+    for i in 1..=3 {
+        let c = scratch(&format!("mc-part{i}.csv"));
+        let j = scratch(&format!("mc-part{i}.json"));
+        let shard = format!("{i}/3");
+        let o = mc(
+            &sc,
+            &[
+                "--shard",
+                &shard,
+                "--csv",
+                &c.to_string_lossy(),
+                "--json",
+                &j.to_string_lossy(),
+            ],
+        );
+        assert_eq!(o.code, Some(0), "{}", o.all());
+        csv_parts.push(c.to_string_lossy().into_owned());
+        json_parts.push(j.to_string_lossy().into_owned());
+    }
+    for (parts, whole, ext) in [
+        (&csv_parts, &whole_csv, "csv"),
+        (&json_parts, &whole_json, "json"),
+    ] {
+        let out = scratch(&format!("mc-merged.{ext}"));
+        let mut a = vec![
+            "merge".to_string(),
+            "-o".into(),
+            out.to_string_lossy().into_owned(),
+        ];
+        // In any order.
+        a.extend(parts.iter().rev().cloned());
+        let a: Vec<&str> = a.iter().map(String::as_str).collect();
+        let o = sosmc(&a);
+        assert_eq!(o.code, Some(0), "{}", o.all());
+        assert_eq!(read(&out), read(whole), "{ext}");
+    }
+}
+
+#[test]
+fn one_and_two_threads_write_the_same_file() {
+    let sc = short("mc-threads");
+    let one = scratch("mc-t1.csv");
+    let two = scratch("mc-t2.csv");
+    assert_eq!(
+        mc(&sc, &["--threads", "1", "--csv", &one.to_string_lossy()]).code,
+        Some(0)
+    );
+    assert_eq!(
+        mc(&sc, &["--threads", "2", "--csv", &two.to_string_lossy()]).code,
+        Some(0)
+    );
+    assert_eq!(read(&one), read(&two));
+    let other = scratch("mc-seed.csv");
+    let o = sosmc(&[
+        "montecarlo",
+        "--scenario",
+        &sc,
+        "--runs",
+        "5",
+        "--spread",
+        "25",
+        "--seed",
+        "10",
+        "--preset",
+        "s33",
+        "--preset",
+        "reference",
+        "--csv",
+        &other.to_string_lossy(),
+    ]);
+    assert_eq!(o.code, Some(0));
+    assert_ne!(read(&other), read(&one), "another seed draws other plants");
+}
+
+#[test]
+fn json_on_stdout_holds_rows_and_distributions() {
+    let sc = short("mc-json");
+    let o = mc(&sc, &["--json"]);
+    assert_eq!(o.code, Some(0), "{}", o.all());
+    let v = json(&o);
+    assert_eq!(v["batch"]["kind"], "montecarlo");
+    assert_eq!(v["batch"]["runs"], 10);
+    assert_eq!(v["rows"].as_array().map(Vec::len), Some(10));
+    let s = v["summary"].as_array().expect("summary");
+    assert_eq!(s.len(), 2);
+    assert_eq!(s[0]["group"], "s33");
+    assert_eq!(s[1]["group"], "reference");
+    let rmse = s[0]["metrics"]
+        .as_array()
+        .and_then(|m| m.iter().find(|x| x["key"] == "rmse.x"))
+        .expect("rmse.x");
+    assert_eq!(rmse["n"], 5);
+    for k in ["mean", "p5", "p50", "p95", "worst"] {
+        assert!(
+            rmse[k].as_f64().is_some_and(|x| x > 0.0 && x < 1.0),
+            "{k}: {rmse}"
+        );
+    }
+    // Both variants meet the same plants, draw by draw.
+    let rows = v["rows"].as_array().expect("rows");
+    for d in 0..5 {
+        assert_eq!(rows[2 * d]["params"], rows[2 * d + 1]["params"]);
+    }
+}
+
+#[test]
+fn a_diverging_variant_is_counted_not_fatal() {
+    let mut v: serde_json::Value = serde_json::from_str(sosmc::PAPER_SCENARIO_JSON).expect("JSON");
+    v["duration"] = 6.0.into();
+    v["controller"]["placement"] = serde_json::json!({
+        "x_theta": {"real_and_pair": {"real": 3.0, "re": -2.0, "im": 2.0}}
+    });
+    let sc = scenario_file("mc-unstable", &v.to_string());
+    let o = sosmc(&[
+        "montecarlo",
+        "--scenario",
+        &sc,
+        "--runs",
+        "3",
+        "--spread",
+        "5",
+        "--json",
+    ]);
+    assert_eq!(o.code, Some(0), "{}", o.all());
+    let j = json(&o);
+    assert_eq!(j["summary"][0]["diverged"], 3);
+    assert_eq!(j["rows"][0]["status"], "diverged");
+}
+
+#[test]
+fn bad_input_exits_2_naming_the_flag_and_writes_nothing() {
+    let sc = short("mc-bad");
+    let out = scratch("mc-bad-never-written.csv");
+    let _ = std::fs::remove_file(&out);
+    let out_s = out.to_string_lossy().into_owned();
+    for (args, needle) in [
+        (vec!["--runs", "0"], "--runs"),
+        (vec!["--spread", "-1"], "--spread"),
+        (vec!["--spread", "90.5"], "--spread"),
+        (vec!["--shard", "3/2"], "--shard"),
+        (vec!["--shard", "0/2"], "--shard"),
+        (vec!["--preset", "nope"], "--preset"),
+    ] {
+        let mut a = vec!["montecarlo", "--scenario", &sc, "--csv", &out_s];
+        a.extend(args.iter().copied());
+        let o = sosmc(&a);
+        assert_eq!(o.code, Some(2), "{args:?}: {}", o.all());
+        assert!(o.stderr.contains(needle), "{args:?}: {}", o.stderr);
+        assert!(!out.exists(), "{args:?} wrote {}", out.display());
+    }
+    let o = sosmc(&["montecarlo", "--csv", "/no/such/folder/x.csv"]);
+    assert_eq!(o.code, Some(2));
+    assert!(o.stderr.contains("/no/such/folder"), "{}", o.stderr);
+}
+
+#[test]
+fn bad_merges_exit_2_naming_the_file_and_write_nothing() {
+    let sc = short("mc-badmerge");
+    let part = |seed: &str, i: usize| {
+        let p = scratch(&format!("mc-bm-{seed}-{i}.csv"));
+        let shard = format!("{i}/2");
+        let o = sosmc(&[
+            "montecarlo",
+            "--scenario",
+            &sc,
+            "--runs",
+            "3",
+            "--seed",
+            seed,
+            "--shard",
+            &shard,
+            "--csv",
+            &p.to_string_lossy(),
+        ]);
+        assert_eq!(o.code, Some(0), "{}", o.all());
+        p.to_string_lossy().into_owned()
+    };
+    let (a1, a2, b2) = (part("1", 1), part("1", 2), part("2", 2));
+    let out = scratch("mc-bm-out.csv");
+    let out_s = out.to_string_lossy().into_owned();
+    for (parts, needle) in [
+        (vec![a1.clone()], "missing part: shard 2/2".to_string()),
+        (
+            vec![a1.clone(), b2.clone()],
+            format!("{b2}`: is a part of another batch"),
+        ),
+        (vec![a1.clone(), a1.clone()], "given twice".into()),
+        (
+            vec![a1.clone(), "/no/such/part.csv".into()],
+            "/no/such/part.csv".into(),
+        ),
+    ] {
+        let _ = std::fs::remove_file(&out);
+        let mut a = vec!["merge", "-o", &out_s];
+        a.extend(parts.iter().map(String::as_str));
+        let o = sosmc(&a);
+        assert_eq!(o.code, Some(2), "{parts:?}: {}", o.all());
+        assert!(o.stderr.contains(&needle), "{parts:?}: {}", o.stderr);
+        assert!(!out.exists());
+    }
+    let o = sosmc(&["merge", "-o", &out_s, &a2, &a1]);
+    assert_eq!(o.code, Some(0), "{}", o.all());
+}
+
+#[cfg(unix)]
+#[test]
+fn ctrl_c_stops_cleanly_keeping_the_finished_runs() {
+    use std::process::{Command, Stdio};
+    let csv = scratch("mc-interrupted.csv");
+    let _ = std::fs::remove_file(&csv);
+    // The full paper run, many draws: far more than the test waits for.
+    let mut child = Command::new(env!("CARGO_BIN_EXE_sosmc"))
+        .args(["montecarlo", "--runs", "100000", "--threads", "2", "--csv"])
+        .arg(&csv)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("starts");
+    std::thread::sleep(std::time::Duration::from_millis(1500));
+    let kill = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .expect("kill runs");
+    assert!(kill.success());
+    let o = child.wait_with_output().expect("exits");
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(130), "{stderr}");
+    assert!(stderr.contains("interrupted: stopped after"), "{stderr}");
+    let text = read(&csv);
+    let rows = text.lines().count() - 2;
+    assert!(rows > 0 && rows < 100_000, "{rows} rows");
+    // What is kept is in run order (the pool works on slices of the index
+    // range, so a stop can leave gaps between them, never a disorder).
+    let runs: Vec<usize> = text
+        .lines()
+        .skip(2)
+        .map(|l| l.split(',').next().and_then(|f| f.parse().ok()).expect("run index"))
+        .collect();
+    assert!(runs.windows(2).all(|w| w[0] < w[1]), "out of order");
+    assert_eq!(runs[0], 0);
+}
