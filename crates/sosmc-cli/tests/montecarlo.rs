@@ -266,7 +266,7 @@ fn ctrl_c_stops_cleanly_keeping_the_finished_runs() {
     let csv = scratch("mc-interrupted.csv");
     let _ = std::fs::remove_file(&csv);
     // The full paper run, many draws: far more than the test waits for.
-    let mut child = Command::new(env!("CARGO_BIN_EXE_sosmc"))
+    let child = Command::new(env!("CARGO_BIN_EXE_sosmc"))
         .args(["montecarlo", "--runs", "100000", "--threads", "2", "--csv"])
         .arg(&csv)
         .stdout(Stdio::piped())
