@@ -14,6 +14,9 @@
 //! and the bits of the realised closed-loop poles (nalgebra's Schur
 //! decomposition, built with `libm-force`). It travels the same way, as
 //! `SOSMC_EXTRA=` in the native output and `SOSMC_NATIVE_EXTRA` at compile time.
+//! It also folds in the bytes of a small Monte Carlo batch's CSV (drawn plants,
+//! wind, per-plant noise seeds, every metric of every run), so a batch gives
+//! the same file on every target.
 
 use sosmc::{RunOptions, Scenario};
 
@@ -55,7 +58,36 @@ fn extra_checksum() -> u64 {
     for p in &poles.poles {
         h = fnv(fnv(h, p.re.to_bits()), p.im.to_bits());
     }
+    for b in monte_carlo_csv().bytes() {
+        h = fnv(h, u64::from(b));
+    }
     h
+}
+
+/// 2 plants × 2 presets, drawn within ±30 % with wind and noise seeds.
+fn monte_carlo_csv() -> String {
+    use sosmc::batch::{self, Part, Spec, Variant};
+    let mut sc = Scenario::default();
+    sc.duration = 4.0;
+    sc.noise.sigma_angle = 0.001;
+    let variant = |p: sosmc::Preset| Variant {
+        name: p.name().into(),
+        scenario: sc.clone().with_preset(p),
+    };
+    let mut mc = sosmc::MonteCarlo::new(
+        2,
+        30.0,
+        5,
+        vec![variant(sosmc::Preset::S33), variant(sosmc::Preset::Reference)],
+    );
+    mc.wind = 0.2;
+    mc.vary_noise = true;
+    let spec = Spec::MonteCarlo(mc);
+    Part {
+        batch: spec.header(None),
+        rows: batch::run_serial(&spec, 0..spec.len()),
+    }
+    .to_csv()
 }
 
 #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
