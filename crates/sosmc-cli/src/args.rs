@@ -40,6 +40,9 @@ pub enum Command {
     /// Fly presets or controllers on the same plants drawn around nominal: per-run
     /// rows and each metric's distribution, on all cores (shardable).
     Montecarlo(MonteCarloArgs),
+    /// Run a list of scenario files, or one scenario with a list of patches, on
+    /// all cores: one row per run (shardable).
+    Batch(BatchArgs),
     /// Join the `--shard` parts of one batch into the file the whole batch gives.
     Merge(MergeArgs),
 }
@@ -206,6 +209,21 @@ pub struct BatchOutArgs {
     /// Threads (0: one per core).
     #[arg(long, value_name = "N", default_value_t = 0)]
     pub threads: usize,
+}
+
+#[derive(Debug, Args)]
+pub struct BatchArgs {
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    /// A JSON array of merge patches onto the scenario (`--scenario` or the paper's),
+    /// each `{...}` or `{"name": "...", "patch": {...}}`; one run per patch.
+    #[arg(long, value_name = "FILE")]
+    pub patches: Option<PathBuf>,
+    /// Scenario files, one run each (instead of --patches).
+    #[arg(value_name = "SCENARIO")]
+    pub files: Vec<PathBuf>,
+    #[command(flatten)]
+    pub out: BatchOutArgs,
 }
 
 #[derive(Debug, Args)]

@@ -5,6 +5,7 @@
 //! 3 a run diverged.
 
 mod args;
+mod batch;
 mod bench;
 mod compare;
 mod csv;
@@ -32,6 +33,7 @@ fn main() -> ExitCode {
         args::Command::Bench(a) => bench::bench(a),
         args::Command::Poles(a) => poles::poles(a),
         args::Command::Montecarlo(a) => montecarlo::montecarlo(a).map(exit::Status::Code),
+        args::Command::Batch(a) => batch::batch(a).map(exit::Status::Code),
         args::Command::Merge(a) => merge::merge(a).map(exit::Status::Code),
     };
     match result {

@@ -159,8 +159,19 @@ pub fn write_whole(path: &Path, text: &str) -> Result<(), BadInput> {
     })
 }
 
-/// Writes the part files asked for and prints the table (or the JSON).
+/// Writes the part files asked for, prints the distributions (or the JSON)
+/// and the time taken; the exit code (130 when interrupted).
 pub fn finish(ran: &Ran, out: &Outputs, title: &str) -> Result<u8, BadInput> {
+    let code = finish_files(ran, out)?;
+    if !matches!(out.json, Some(None)) {
+        emit(&summary_table(&ran.part, title));
+    }
+    report_rate(ran, out);
+    Ok(code)
+}
+
+/// Writes `--csv`/`--json PATH` (or JSON on stdout); 130 when interrupted, else 0.
+pub fn finish_files(ran: &Ran, out: &Outputs) -> Result<u8, BadInput> {
     if let Some(p) = &out.csv {
         write_whole(p, &ran.part.to_csv())?;
     }
@@ -169,9 +180,11 @@ pub fn finish(ran: &Ran, out: &Outputs, title: &str) -> Result<u8, BadInput> {
         Some(None) => emit(&ran.part.to_json()),
         None => {}
     }
-    if !matches!(out.json, Some(None)) {
-        emit(&summary_table(&ran.part, title));
-    }
+    Ok(if ran.cancelled { INTERRUPTED } else { 0 })
+}
+
+/// The runs' count and rate on stderr, and what an interruption kept.
+pub fn report_rate(ran: &Ran, out: &Outputs) {
     let n = ran.part.rows.len();
     let rate = if ran.seconds > 0.0 {
         n as f64 / ran.seconds
@@ -204,9 +217,7 @@ pub fn finish(ran: &Ran, out: &Outputs, title: &str) -> Result<u8, BadInput> {
                 )
             }
         ));
-        return Ok(INTERRUPTED);
     }
-    Ok(0)
 }
 
 fn cell(c: Cell) -> String {

@@ -291,7 +291,12 @@ fn ctrl_c_stops_cleanly_keeping_the_finished_runs() {
     let runs: Vec<usize> = text
         .lines()
         .skip(2)
-        .map(|l| l.split(',').next().and_then(|f| f.parse().ok()).expect("run index"))
+        .map(|l| {
+            l.split(',')
+                .next()
+                .and_then(|f| f.parse().ok())
+                .expect("run index")
+        })
         .collect();
     assert!(runs.windows(2).all(|w| w[0] < w[1]), "out of order");
     assert_eq!(runs[0], 0);

@@ -78,7 +78,10 @@ fn monte_carlo_csv() -> String {
         2,
         30.0,
         5,
-        vec![variant(sosmc::Preset::S33), variant(sosmc::Preset::Reference)],
+        vec![
+            variant(sosmc::Preset::S33),
+            variant(sosmc::Preset::Reference),
+        ],
     );
     mc.wind = 0.2;
     mc.vary_noise = true;
