@@ -164,9 +164,7 @@ fn json_on_stdout_holds_rows_and_distributions() {
 fn a_diverging_variant_is_counted_not_fatal() {
     let mut v: serde_json::Value = serde_json::from_str(sosmc::PAPER_SCENARIO_JSON).expect("JSON");
     v["duration"] = 6.0.into();
-    v["controller"]["placement"] = serde_json::json!({
-        "x_theta": {"real_and_pair": {"real": 3.0, "re": -2.0, "im": 2.0}}
-    });
+    v["limits"] = serde_json::json!({"max_translation": 0.1});
     let sc = scenario_file("mc-unstable", &v.to_string());
     let o = sosmc(&[
         "montecarlo",

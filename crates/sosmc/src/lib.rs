@@ -19,6 +19,7 @@
 pub mod batch;
 pub mod complex;
 pub mod control;
+pub mod cost;
 pub mod csv;
 pub mod disturbance;
 pub mod eigen;
@@ -36,6 +37,7 @@ pub mod reference;
 pub mod scenario;
 pub mod sim;
 pub mod state;
+pub mod sweep;
 pub mod table;
 
 pub use complex::Complex;

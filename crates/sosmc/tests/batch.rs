@@ -193,13 +193,9 @@ fn bad_merges_are_refused_by_name() {
 
 #[test]
 fn a_diverged_run_is_kept_and_counted() {
-    // Right-half-plane poles: the run diverges; the batch goes on.
+    // A translation limit the first setpoint crosses: the run diverges; the batch goes on.
     let mut bad = short(Preset::S33);
-    bad.controller.placement.x_theta = sosmc::Design::RealAndPair {
-        real: 3.0,
-        re: -2.0,
-        im: 2.0,
-    };
+    bad.limits.max_translation = 0.1;
     let spec = Spec::List(vec![
         Variant {
             name: "bad".into(),
@@ -265,4 +261,32 @@ fn json_parts_read_back_to_the_same_rows() {
     let p = whole(&spec);
     let back = Part::from_json(&p.to_json()).expect("reads");
     assert_eq!(back, p);
+}
+
+#[test]
+fn a_design_that_is_not_hurwitz_is_flown_and_marked_unstable() {
+    let mut bad = short(Preset::S33);
+    bad.controller.placement.x_theta = sosmc::Design::RealAndPair {
+        real: 3.0,
+        re: -2.0,
+        im: 2.0,
+    };
+    let mut pid = bad.clone();
+    pid.controller.kind = sosmc::ControllerKind::Pid;
+    let spec = Spec::List(vec![
+        Variant {
+            name: "rhp".into(),
+            scenario: bad,
+        },
+        Variant {
+            name: "pid".into(),
+            scenario: pid,
+        },
+    ]);
+    let p = whole(&spec);
+    assert_eq!(p.rows[0].status, Status::Unstable);
+    assert!(p.rows[0].reason.contains("tilted"), "{}", p.rows[0].reason);
+    // The PID does not fly the SOSMC's polynomial.
+    assert_eq!(p.rows[1].status, Status::Ok);
+    assert_eq!(p.summary()[0].unstable, 1);
 }

@@ -21,6 +21,7 @@ pub use summary::{GroupSummary, Stat, summarise};
 use crate::montecarlo::MonteCarlo;
 use crate::scenario::{Scenario, ScenarioError};
 use crate::sim::Outcome;
+use crate::sweep::Sweep;
 use crate::table::{Reading, metric_rows};
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
@@ -47,6 +48,8 @@ pub enum Spec {
     },
     /// Plants drawn around nominal, every variant flown on the same draws.
     MonteCarlo(MonteCarlo),
+    /// A grid over two parameters of the x–θ polynomial.
+    Sweep(Box<Sweep>),
 }
 
 /// One run of a batch, ready to simulate.
@@ -65,6 +68,7 @@ impl Spec {
         match self {
             Spec::List(_) | Spec::Patches { .. } => "batch",
             Spec::MonteCarlo(_) => "montecarlo",
+            Spec::Sweep(_) => "sweep",
         }
     }
 
@@ -74,6 +78,7 @@ impl Spec {
             Spec::List(v) => v.len(),
             Spec::Patches { patches, .. } => patches.len(),
             Spec::MonteCarlo(mc) => mc.len(),
+            Spec::Sweep(sw) => sw.len(),
         }
     }
 
@@ -87,6 +92,10 @@ impl Spec {
         match self {
             Spec::List(_) | Spec::Patches { .. } => Vec::new(),
             Spec::MonteCarlo(_) => crate::montecarlo::PARAM_COLUMNS
+                .iter()
+                .map(|s| s.to_string())
+                .collect(),
+            Spec::Sweep(_) => crate::sweep::PARAM_COLUMNS
                 .iter()
                 .map(|s| s.to_string())
                 .collect(),
@@ -113,6 +122,7 @@ impl Spec {
                 scenario: crate::patch::apply(base, &patches[index].1),
             },
             Spec::MonteCarlo(mc) => mc.job(index),
+            Spec::Sweep(sw) => sw.job(index),
         })
     }
 
@@ -157,6 +167,10 @@ pub enum Status {
     Diverged,
     /// The scenario was refused (a patch made it invalid); no metrics.
     Invalid,
+    /// The SOSMC's designed polynomial is not Hurwitz. It is flown anyway (to
+    /// show what that does); its metrics, if it lasted, and its divergence
+    /// reason, if it did not, are kept.
+    Unstable,
 }
 
 impl Status {
@@ -165,6 +179,7 @@ impl Status {
             Status::Ok => "ok",
             Status::Diverged => "diverged",
             Status::Invalid => "invalid",
+            Status::Unstable => "unstable",
         }
     }
 
@@ -173,6 +188,7 @@ impl Status {
             "ok" => Some(Status::Ok),
             "diverged" => Some(Status::Diverged),
             "invalid" => Some(Status::Invalid),
+            "unstable" => Some(Status::Unstable),
             _ => None,
         }
     }
@@ -315,10 +331,13 @@ pub fn run_job(job: Job) -> Row {
         Ok(r) => r,
         Err(e) => return invalid(e.to_string()),
     };
+    let unstable =
+        sc.controller.kind == crate::scenario::ControllerKind::Sosmc && !r.design_stable();
     let (status, stopped_at, reason) = match r.outcome {
         Outcome::Completed => (Status::Ok, None, String::new()),
         Outcome::Diverged { t, reason, .. } => (Status::Diverged, Some(t), reason),
     };
+    let status = if unstable { Status::Unstable } else { status };
     Row {
         run: job.index,
         group: job.group,

@@ -32,6 +32,8 @@ pub struct GroupSummary {
     pub ok: usize,
     pub diverged: usize,
     pub invalid: usize,
+    /// Runs whose designed polynomial is not Hurwitz (flown, not summarised).
+    pub unstable: usize,
     pub metrics: Vec<Stat>,
 }
 
@@ -117,6 +119,7 @@ pub fn summarise(rows: &[Row], keys: &[String]) -> Vec<GroupSummary> {
                 ok: count(Status::Ok),
                 diverged: count(Status::Diverged),
                 invalid: count(Status::Invalid),
+                unstable: count(Status::Unstable),
                 metrics,
             }
         })
