@@ -43,6 +43,9 @@ pub enum Command {
     /// Run a list of scenario files, or one scenario with a list of patches, on
     /// all cores: one row per run (shardable).
     Batch(BatchArgs),
+    /// A grid over two parameters of the x–θ polynomial (real, re, im, zeta, wn),
+    /// one full run per cell (shardable).
+    Sweep(SweepArgs),
     /// Join the `--shard` parts of one batch into the file the whole batch gives.
     Merge(MergeArgs),
 }
@@ -227,6 +230,36 @@ pub struct BatchArgs {
 }
 
 #[derive(Debug, Args)]
+pub struct SweepArgs {
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    /// The x axis: NAME=FROM:TO:COUNT, NAME one of real, re, im, zeta, wn (COUNT 1..=200;
+    /// either direction), e.g. real=0.5:-3:8.
+    #[arg(long, value_name = "NAME=FROM:TO:COUNT", value_parser = axis, allow_hyphen_values = true)]
+    pub x: sosmc::sweep::Axis,
+    /// The y axis, as --x, e.g. re=-2.2:-4.2:5.
+    #[arg(long, value_name = "NAME=FROM:TO:COUNT", value_parser = axis, allow_hyphen_values = true)]
+    pub y: sosmc::sweep::Axis,
+    /// Hold a parameter (repeatable), e.g. im=2.2 or zeta=0.7. What neither the axes nor
+    /// --hold give comes from the base design (--preset, or the scenario's): its im first.
+    #[arg(long, value_name = "NAME=VALUE", value_parser = hold, allow_hyphen_values = true)]
+    pub hold: Vec<(sosmc::sweep::Param, f64)>,
+    /// The base design (what the axes and holds leave open).
+    #[arg(long, value_name = "NAME", value_parser = preset)]
+    pub preset: Option<Preset>,
+    /// The metric the terminal grid shows: a key such as rmse.x, settling_time.x,
+    /// peak_tilt.theta, chattering.u2, effort.u2, steady_state_error.x, or `cost`.
+    #[arg(long, value_name = "M", default_value = "rmse.x")]
+    pub metric: String,
+    /// With --metric cost: a weighted sum of metrics, e.g. "rmse.x + rmse.y + 0.01*chattering.u2"
+    /// (weights ≥ 0; default rmse.x + rmse.y).
+    #[arg(long, value_name = "EXPR", allow_hyphen_values = true)]
+    pub cost: Option<String>,
+    #[command(flatten)]
+    pub out: BatchOutArgs,
+}
+
+#[derive(Debug, Args)]
 pub struct MergeArgs {
     /// The merged file (written whole, or not at all).
     #[arg(short = 'o', long = "output", value_name = "PATH")]
@@ -292,6 +325,17 @@ fn spread(s: &str) -> Result<f64, String> {
     } else {
         Err(format!("must be between 0 and {max} %, got {v}"))
     }
+}
+
+fn axis(s: &str) -> Result<sosmc::sweep::Axis, String> {
+    sosmc::sweep::Axis::parse(s)
+}
+
+fn hold(s: &str) -> Result<(sosmc::sweep::Param, f64), String> {
+    let (name, v) = s
+        .split_once('=')
+        .ok_or_else(|| format!("`{s}` is not NAME=VALUE (e.g. im=2.2)"))?;
+    Ok((sosmc::sweep::Param::from_name(name.trim())?, number(v)?))
 }
 
 fn shard(s: &str) -> Result<Shard, String> {

@@ -18,6 +18,7 @@ mod presets;
 mod report;
 mod run;
 mod study;
+mod sweep;
 mod table;
 
 use clap::Parser;
@@ -34,6 +35,7 @@ fn main() -> ExitCode {
         args::Command::Poles(a) => poles::poles(a),
         args::Command::Montecarlo(a) => montecarlo::montecarlo(a).map(exit::Status::Code),
         args::Command::Batch(a) => batch::batch(a).map(exit::Status::Code),
+        args::Command::Sweep(a) => sweep::sweep(a).map(exit::Status::Code),
         args::Command::Merge(a) => merge::merge(a).map(exit::Status::Code),
     };
     match result {

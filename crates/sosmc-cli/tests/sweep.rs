@@ -1,0 +1,174 @@
+//! `sosmc sweep` through the binary: the example grid, its unstable
+//! column, its shards, and bad axes, metrics and costs refused by name.
+
+mod common;
+use common::{json, scenario_file, scratch, sosmc};
+
+fn short(name: &str) -> String {
+    let mut v: serde_json::Value =
+        serde_json::from_str(sosmc::PAPER_SCENARIO_JSON).expect("the shipped file is JSON");
+    v["duration"] = 6.0.into();
+    scenario_file(name, &v.to_string())
+}
+
+#[test]
+fn the_example_grid_marks_its_non_hurwitz_column() {
+    let sc = short("sweep-example");
+    let o = sosmc(&[
+        "sweep",
+        "--scenario",
+        &sc,
+        "--x",
+        "real=0.5:-3:8",
+        "--y",
+        "re=-2.2:-4.2:5",
+        "--hold",
+        "im=2.2",
+        "--metric",
+        "rmse.x",
+        "--json",
+    ]);
+    assert_eq!(o.code, Some(0), "{}", o.all());
+    let v = json(&o);
+    let rows = v["rows"].as_array().expect("rows");
+    assert_eq!(rows.len(), 40);
+    for r in rows {
+        let real = r["params"][2].as_f64().expect("real");
+        let want = if real >= 0.0 { "unstable" } else { "ok" };
+        assert_eq!(r["status"], want, "{r}");
+    }
+    assert_eq!(v["summary"][0]["unstable"], 10);
+}
+
+#[test]
+fn the_terminal_grid_names_the_best_cell() {
+    let sc = short("sweep-grid");
+    let o = sosmc(&[
+        "sweep",
+        "--scenario",
+        &sc,
+        "--x",
+        "real=-0.5:-2:3",
+        "--y",
+        "zeta=0.5:0.9:2",
+        "--hold",
+        "wn=3",
+        "--metric",
+        "cost",
+        "--cost",
+        "rmse.x + rmse.y + 0.001*chattering.u2",
+    ]);
+    assert_eq!(o.code, Some(0), "{}", o.all());
+    assert!(
+        o.stdout
+            .contains("cost = rmse.x + rmse.y + 0.001*chattering.u2"),
+        "{}",
+        o.stdout
+    );
+    assert!(o.stdout.contains("best: cost"), "{}", o.stdout);
+    assert_eq!(
+        o.stdout.lines().filter(|l| l.starts_with("0.")).count(),
+        2,
+        "{}",
+        o.stdout
+    );
+}
+
+#[test]
+fn sweep_shards_merge_to_the_whole() {
+    let sc = short("sweep-shards");
+    let args = |extra: &[&str]| {
+        let mut a = vec![
+            "sweep",
+            "--scenario",
+            &sc,
+            "--x",
+            "real=0.2:-1:3",
+            "--y",
+            "re=-2:-3:2",
+            "--hold",
+            "zeta=0.7",
+        ];
+        a.extend_from_slice(extra);
+        sosmc(&a)
+    };
+    let whole = scratch("sweep-whole.csv");
+    assert_eq!(args(&["--csv", &whole.to_string_lossy()]).code, Some(0));
+    let p1 = scratch("sweep-p1.csv");
+    let p2 = scratch("sweep-p2.csv");
+    assert_eq!(
+        args(&["--shard", "1/2", "--csv", &p1.to_string_lossy()]).code,
+        Some(0)
+    );
+    assert_eq!(
+        args(&["--shard", "2/2", "--csv", &p2.to_string_lossy()]).code,
+        Some(0)
+    );
+    let m = scratch("sweep-merged.csv");
+    let o = sosmc(&[
+        "merge",
+        "-o",
+        &m.to_string_lossy(),
+        &p2.to_string_lossy(),
+        &p1.to_string_lossy(),
+    ]);
+    assert_eq!(o.code, Some(0), "{}", o.all());
+    assert_eq!(
+        std::fs::read(&m).expect("merged"),
+        std::fs::read(&whole).expect("whole")
+    );
+}
+
+#[test]
+fn bad_sweeps_exit_2_naming_what_is_wrong() {
+    for (args, needle) in [
+        (vec!["--x", "re=-2:-2:5", "--y", "im=1:2:2"], "FROM = TO"),
+        (vec!["--x", "re=-1:-2:0", "--y", "im=1:2:2"], "1..=200"),
+        (vec!["--x", "re=-1:-2:201", "--y", "im=1:2:2"], "1..=200"),
+        (
+            vec!["--x", "foo=1:2:2", "--y", "im=1:2:2"],
+            "unknown axis `foo`",
+        ),
+        (vec!["--x", "re=-1:-2:2", "--y", "re=1:2:2"], "both axes"),
+        (
+            vec!["--x", "re=-1:-2:2", "--y", "im=1:2:2", "--hold", "zeta=0.5"],
+            "--hold",
+        ),
+        (
+            vec!["--x", "re=-1:-2:2", "--y", "im=1:2:2", "--metric", "nope"],
+            "unknown metric `nope`",
+        ),
+        (
+            vec![
+                "--x",
+                "re=-1:-2:2",
+                "--y",
+                "im=1:2:2",
+                "--metric",
+                "cost",
+                "--cost",
+                "-1*rmse.x",
+            ],
+            "≥ 0",
+        ),
+        (
+            vec![
+                "--x",
+                "re=-1:-2:2",
+                "--y",
+                "im=1:2:2",
+                "--metric",
+                "cost",
+                "--cost",
+                "rmse.x+foo",
+            ],
+            "`foo` is not a metric",
+        ),
+    ] {
+        let mut a = vec!["sweep"];
+        a.extend(args.iter().copied());
+        let o = sosmc(&a);
+        assert_eq!(o.code, Some(2), "{args:?}: {}", o.all());
+        assert!(o.stderr.contains(needle), "{args:?}: {}", o.stderr);
+    }
+}
