@@ -46,6 +46,8 @@ pub enum Command {
     /// A grid over two parameters of the x–θ polynomial (real, re, im, zeta, wn),
     /// one full run per cell (shardable).
     Sweep(SweepArgs),
+    /// Search the x–θ poles (y–φ linked) for the lowest weighted cost, from the presets.
+    Optimize(OptimizeArgs),
     /// Join the `--shard` parts of one batch into the file the whole batch gives.
     Merge(MergeArgs),
 }
@@ -260,6 +262,50 @@ pub struct SweepArgs {
 }
 
 #[derive(Debug, Args)]
+pub struct OptimizeArgs {
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    /// The cost: a weighted sum of metrics, e.g. "rmse.x + rmse.y + 0.01*chattering.u2"
+    /// (weights ≥ 0; default rmse.x + rmse.y).
+    #[arg(long, value_name = "EXPR", allow_hyphen_values = true)]
+    pub cost: Option<String>,
+    /// Weights added to the cost: NAME=W,... with NAME a metric key or chattering,
+    /// tilt, effort, settling, steady (e.g. chattering=0.001,tilt=1).
+    #[arg(long, value_name = "NAME=W,...", allow_hyphen_values = true)]
+    pub weights: Option<String>,
+    /// A preset to start from (repeatable; default all five).
+    #[arg(long, value_name = "PRESET", value_parser = preset)]
+    pub start: Vec<Preset>,
+    /// Nelder–Mead runs from the best this many presets.
+    #[arg(long, value_name = "K", default_value_t = 2, value_parser = at_least_one)]
+    pub starts: usize,
+    /// Average the cost over N plants drawn within ±--spread % (seed --seed).
+    #[arg(long, value_name = "N", value_parser = at_least_one)]
+    pub robust: Option<usize>,
+    /// The robust set's spread, % (0..=90).
+    #[arg(long, value_name = "PCT", default_value_t = 10.0, value_parser = spread, allow_negative_numbers = true)]
+    pub spread: f64,
+    /// The robust set's seed.
+    #[arg(long, value_name = "S", default_value_t = 1)]
+    pub seed: u64,
+    /// Evaluations in all, the presets' included.
+    #[arg(long, value_name = "K", default_value_t = 300)]
+    pub max_evals: usize,
+    /// pair (a real pole and a complex pair) or reals (three real poles).
+    #[arg(long, value_name = "FORM", default_value = "pair", value_parser = form)]
+    pub form: sosmc::optimize::Form,
+    /// Bound on the poles: |Re| and |Im| below R rad/s.
+    #[arg(long, value_name = "R", default_value_t = 10.0, value_parser = positive)]
+    pub max_pole: f64,
+    /// Print one JSON object (best design, its metrics, each preset's cost, the path).
+    #[arg(long)]
+    pub json: bool,
+    /// Threads for a robust set (0: one per core).
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    pub threads: usize,
+}
+
+#[derive(Debug, Args)]
 pub struct MergeArgs {
     /// The merged file (written whole, or not at all).
     #[arg(short = 'o', long = "output", value_name = "PATH")]
@@ -336,6 +382,10 @@ fn hold(s: &str) -> Result<(sosmc::sweep::Param, f64), String> {
         .split_once('=')
         .ok_or_else(|| format!("`{s}` is not NAME=VALUE (e.g. im=2.2)"))?;
     Ok((sosmc::sweep::Param::from_name(name.trim())?, number(v)?))
+}
+
+fn form(s: &str) -> Result<sosmc::optimize::Form, String> {
+    sosmc::optimize::Form::from_name(s)
 }
 
 fn shard(s: &str) -> Result<Shard, String> {

@@ -12,6 +12,7 @@ mod csv;
 mod exit;
 mod merge;
 mod montecarlo;
+mod optimize;
 mod overrides;
 mod poles;
 mod presets;
@@ -36,6 +37,7 @@ fn main() -> ExitCode {
         args::Command::Montecarlo(a) => montecarlo::montecarlo(a).map(exit::Status::Code),
         args::Command::Batch(a) => batch::batch(a).map(exit::Status::Code),
         args::Command::Sweep(a) => sweep::sweep(a).map(exit::Status::Code),
+        args::Command::Optimize(a) => optimize::run(a).map(exit::Status::Code),
         args::Command::Merge(a) => merge::merge(a).map(exit::Status::Code),
     };
     match result {

@@ -68,7 +68,7 @@ pub struct Ran {
 /// Ctrl-C sets this (once per process: the handler is global).
 static INTERRUPT: AtomicBool = AtomicBool::new(false);
 
-fn install_ctrl_c() {
+pub fn install_ctrl_c() {
     static ONCE: std::sync::Once = std::sync::Once::new();
     ONCE.call_once(|| {
         let _ = ctrlc::set_handler(|| {
@@ -78,6 +78,11 @@ fn install_ctrl_c() {
             }
         });
     });
+}
+
+/// Whether Ctrl-C was pressed.
+pub fn interrupted() -> bool {
+    INTERRUPT.load(Ordering::SeqCst)
 }
 
 /// Runs the spec's runs (the shard's, with `--shard`) on all cores, with a

@@ -65,6 +65,41 @@ impl Cost {
         Ok(Cost { terms })
     }
 
+    /// Adds weighted terms `NAME=W,NAME=W`: NAME a metric key, or `chattering`
+    /// (u2 and u3), `tilt` (peak φ and θ), `effort` (u2 and u3), `settling`
+    /// (x and y), `steady` (steady-state x and y).
+    pub fn with_weights(mut self, text: &str) -> Result<Cost, String> {
+        for item in text.split(',').map(str::trim).filter(|s| !s.is_empty()) {
+            let (name, w) = item
+                .split_once('=')
+                .ok_or_else(|| format!("`{item}` is not NAME=WEIGHT (e.g. chattering=0.01)"))?;
+            let w: f64 = w
+                .trim()
+                .parse()
+                .map_err(|_| format!("`{item}`: `{w}` is not a number"))?;
+            if !w.is_finite() || w < 0.0 {
+                return Err(format!("`{item}`: the weight must be a finite number ≥ 0"));
+            }
+            let keys: Vec<String> = match name.trim() {
+                "chattering" => vec!["chattering.u2".into(), "chattering.u3".into()],
+                "tilt" => vec!["peak_tilt.phi".into(), "peak_tilt.theta".into()],
+                "effort" => vec!["effort.u2".into(), "effort.u3".into()],
+                "settling" => vec!["settling_time.x".into(), "settling_time.y".into()],
+                "steady" => vec!["steady_state_error.x".into(), "steady_state_error.y".into()],
+                k if metric_keys().iter().any(|m| m == k) => vec![k.to_string()],
+                k => {
+                    return Err(format!(
+                        "`{k}` is neither a metric nor one of chattering, tilt, effort, settling, steady"
+                    ));
+                }
+            };
+            for k in keys {
+                self.terms.push((w, k));
+            }
+        }
+        Ok(self)
+    }
+
     /// The cost of metric cells in the order of [`metric_keys`].
     pub fn of_cells(&self, cells: &[Cell]) -> f64 {
         let keys = metric_keys();

@@ -29,6 +29,7 @@ pub mod metrics;
 pub mod mixer;
 pub mod montecarlo;
 pub mod noise;
+pub mod optimize;
 pub mod params;
 pub mod patch;
 pub mod path;

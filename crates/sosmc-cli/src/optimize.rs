@@ -1,0 +1,191 @@
+//! `sosmc optimize`: the poles of the x–θ channel (y–φ linked) that minimise a
+//! weighted cost, by Nelder–Mead from the presets, optionally over a Monte
+//! Carlo set of plants; the best design with every metric, against each preset.
+
+use crate::args::OptimizeArgs;
+use crate::exit::{BadInput, emit, warn};
+use crate::overrides;
+use crate::table::Table;
+use serde_json::{Map, Value, json};
+use sosmc::batch::{Row, Spec, run_serial};
+use sosmc::cost::Cost;
+use sosmc::optimize::{Problem, Robust, optimize};
+use sosmc::Design;
+use std::time::Instant;
+
+pub fn run(a: &OptimizeArgs) -> Result<u8, BadInput> {
+    let base = overrides::checked(overrides::apply_common(
+        overrides::load(&a.scenario)?,
+        &a.scenario,
+    ))?;
+    let mut cost = Cost::parse(a.cost.as_deref().unwrap_or(sosmc::cost::DEFAULT))
+        .map_err(|e| BadInput::new(format!("--cost: {e}")))?;
+    if let Some(w) = &a.weights {
+        cost = cost
+            .with_weights(w)
+            .map_err(|e| BadInput::new(format!("--weights: {e}")))?;
+    }
+    let mut p = Problem::new(base);
+    p.cost = cost;
+    p.form = a.form;
+    p.max_pole = a.max_pole;
+    p.max_evals = a.max_evals;
+    p.starts = a.starts;
+    if !a.start.is_empty() {
+        p.presets = a.start.clone();
+    }
+    p.robust = a.robust.map(|draws| Robust {
+        draws,
+        spread_pct: a.spread,
+        seed: a.seed,
+    });
+    p.validate()
+        .map_err(|(flag, msg)| BadInput::new(format!("--{flag}: {msg}")))?;
+    crate::study::install_ctrl_c();
+    let threads = a.threads;
+    let runner = |spec: &Spec| -> Vec<Row> {
+        if spec.len() == 1 {
+            run_serial(spec, 0..1)
+        } else {
+            let all: Vec<usize> = (0..spec.len()).collect();
+            sosmc_batch::run(spec, &all, threads, &sosmc_batch::Progress::new()).rows
+        }
+    };
+    let t0 = Instant::now();
+    let verbose = !a.json;
+    let mut best = f64::INFINITY;
+    let mut n = 0usize;
+    let found = optimize(&p, &runner, &mut |e| {
+        n += 1;
+        if e.cost < best {
+            best = e.cost;
+            if verbose {
+                warn(&format!(
+                    "eval {n}: cost {} at {}",
+                    sosmc::table::number(e.cost),
+                    poles_text(&e.design)
+                ));
+            }
+        }
+        !crate::study::interrupted()
+    });
+    let seconds = t0.elapsed().as_secs_f64();
+    let best_sc = p.scenario(found.best.design);
+    let result = sosmc::run(&best_sc).map_err(|e| BadInput::new(e.to_string()))?;
+    let g = best_sc.controller.model.g;
+    let cubic = found.best.design.cubic();
+    let c = sosmc::control::placement::channel_coefficients(&cubic, g, 0.0);
+    if a.json {
+        let mut presets = Map::new();
+        for (pr, cost) in &found.presets {
+            presets.insert(
+                pr.name().into(),
+                json!({"cost": finite(*cost), "design": pr.design()}),
+            );
+        }
+        let v = json!({
+            "best": {
+                "design": found.best.design,
+                "poles": found.best.design.poles().iter().map(|z| json!({"re": z.re, "im": z.im})).collect::<Vec<_>>(),
+                "polynomial": cubic,
+                "coefficients_at_hover": {"c1": c[0], "c2": c[1], "c3": c[2], "c4": c[3]},
+                "cost": finite(found.best.cost),
+                "metrics": result.metrics,
+                "outcome": result.outcome,
+            },
+            "cost": p.cost.to_string(),
+            "robust": p.robust,
+            "max_pole": p.max_pole,
+            "presets": presets,
+            "evals": found.path.len(),
+            "runs": found.runs,
+            "seconds": seconds,
+            "stopped": found.stopped,
+            "path": found.path.iter().map(|e| json!({"design": e.design, "cost": finite(e.cost), "start": e.start})).collect::<Vec<_>>(),
+        });
+        emit(&(serde_json::to_string_pretty(&v).unwrap_or_default() + "\n"));
+    } else {
+        let mut s = format!(
+            "optimum of cost = {}{} over the x–θ poles (y–φ linked), |poles| < {}\n\n",
+            p.cost,
+            match p.robust {
+                Some(r) => format!(
+                    ", averaged over {} plants within ±{} % (seed {})",
+                    r.draws, r.spread_pct, r.seed
+                ),
+                None => String::new(),
+            },
+            p.max_pole
+        );
+        s.push_str(&format!(
+            "best poles   {}\n",
+            poles_text(&found.best.design)
+        ));
+        s.push_str(&format!(
+            "polynomial   λ³ + {:.6} λ² + {:.6} λ + {:.6}\n",
+            cubic.p2, cubic.p1, cubic.p0
+        ));
+        s.push_str(&format!(
+            "surface      c1 = {:.6}, c2 = {:.6}, c3 = {:.6}, c4 = {:.6} (at hover, g = {g})\n",
+            c[0], c[1], c[2], c[3]
+        ));
+        s.push_str(&format!(
+            "cost         {}\n",
+            sosmc::table::number(found.best.cost)
+        ));
+        s.push_str(&format!(
+            "searched     {} evaluations, {} runs, {:.2} s{}\n\n",
+            found.path.len(),
+            found.runs,
+            seconds,
+            if found.stopped { " (interrupted)" } else { "" }
+        ));
+        let mut t = Table::with_header(["start", "poles", "cost", "vs best"]);
+        for (pr, cost) in &found.presets {
+            t.row([
+                pr.name().to_string(),
+                poles_text(&pr.design()),
+                sosmc::table::number(*cost),
+                if cost.is_finite() && found.best.cost > 0.0 {
+                    format!("{:.3}×", cost / found.best.cost)
+                } else {
+                    "-".into()
+                },
+            ]);
+        }
+        s.push_str(&t.render());
+        s.push_str("\nthe best design's run (nominal plant):\n");
+        let mut m = Table::new();
+        for r in sosmc::table::metric_rows(&result.metrics) {
+            m.row([r.label(), r.shown()]);
+        }
+        s.push_str(&m.render());
+        emit(&s);
+    }
+    Ok(if found.stopped {
+        crate::study::INTERRUPTED
+    } else {
+        0
+    })
+}
+
+fn finite(v: f64) -> Value {
+    if v.is_finite() { json!(v) } else { Value::Null }
+}
+
+/// `-0.5, -2.2 ± 2.2j`.
+pub fn poles_text(d: &Design) -> String {
+    let p = d.poles();
+    let mut parts = Vec::new();
+    for z in p.iter() {
+        if z.im < 0.0 {
+            continue;
+        }
+        if z.im > 0.0 {
+            parts.push(format!("{:.4} ± {:.4}j", z.re, z.im));
+        } else {
+            parts.push(format!("{:.4}", z.re));
+        }
+    }
+    parts.join(", ")
+}

@@ -1,0 +1,369 @@
+//! The optimum characteristic equation: minimise a [`Cost`] over the x–θ
+//! channel's poles (y–φ linked), inside the left half-plane.
+//!
+//! The search runs argmin's Nelder–Mead (a derivative-free simplex method:
+//! each evaluation is a whole simulation, noisy in its parameters at the
+//! scale of a step's discretisation, with no gradient to offer; three
+//! parameters suit a simplex well). It searches unconstrained variables
+//! mapped into the allowed region, so every point it tries is a Hurwitz
+//! design within a bound R on the poles' size:
+//!
+//! - `pair` form: real = −R·σ(a), re = −R·σ(b), im = R·σ(c), σ(t) = 1/(1 + e^−t);
+//! - `reals` form: three real poles rᵢ = −R·σ(aᵢ).
+//!
+//! The bound keeps the search honest: with tracking error as the only cost,
+//! faster poles keep helping on paper until the discrete loop, the rotor
+//! limits or the tilt guard break, which is not a design. It starts from the
+//! presets: each is evaluated, then Nelder–Mead runs from the best `starts`
+//! of them, sharing the evaluation budget. The best point ever evaluated is
+//! the result, so it is never worse than the best preset it started from.
+//!
+//! With `robust`, a design's cost is the mean of its cost over a fixed Monte
+//! Carlo set of plants (one seed), so the optimum is robust rather than tuned
+//! to the nominal plant; a design any of whose plants diverges costs +∞.
+
+use crate::batch::{Row, Spec, Variant};
+use crate::control::placement::{Design, Preset};
+use crate::cost::Cost;
+use crate::montecarlo::MonteCarlo;
+use crate::scenario::Scenario;
+use argmin::core::{ArgminError, CostFunction, Error, Executor};
+use argmin::solver::neldermead::NelderMead;
+use serde::{Deserialize, Serialize};
+use std::cell::RefCell;
+
+/// How the poles are parametrised.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Form {
+    /// One real pole and a complex pair.
+    Pair,
+    /// Three real poles.
+    Reals,
+}
+
+impl Form {
+    pub fn from_name(s: &str) -> Result<Form, String> {
+        match s {
+            "pair" => Ok(Form::Pair),
+            "reals" => Ok(Form::Reals),
+            _ => Err(format!("unknown form `{s}` (pair or reals)")),
+        }
+    }
+}
+
+/// A fixed Monte Carlo set of plants to average the cost over.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Robust {
+    pub draws: usize,
+    pub spread_pct: f64,
+    pub seed: u64,
+}
+
+/// What to optimise.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Problem {
+    pub base: Scenario,
+    pub cost: Cost,
+    pub form: Form,
+    /// R: every pole stays within |Re| < R (and |Im| < R).
+    pub max_pole: f64,
+    /// Evaluations in all (presets included).
+    pub max_evals: usize,
+    /// The presets to start from (their costs are reported too).
+    pub presets: Vec<Preset>,
+    /// Nelder–Mead runs from the best this many presets.
+    pub starts: usize,
+    pub robust: Option<Robust>,
+}
+
+impl Problem {
+    pub fn new(base: Scenario) -> Self {
+        Self {
+            base,
+            cost: Cost::default(),
+            form: Form::Pair,
+            max_pole: 10.0,
+            max_evals: 300,
+            presets: Preset::ALL.to_vec(),
+            starts: 2,
+            robust: None,
+        }
+    }
+
+    /// (setting, problem) for a problem that cannot run.
+    pub fn validate(&self) -> Result<(), (&'static str, String)> {
+        if !(self.max_pole.is_finite() && self.max_pole > 0.0) {
+            return Err(("max-pole", "must be a finite number > 0".into()));
+        }
+        if self.presets.is_empty() {
+            return Err(("start", "give at least one preset to start from".into()));
+        }
+        if self.starts == 0 {
+            return Err(("starts", "must be at least 1".into()));
+        }
+        if self.max_evals < self.presets.len() + 4 {
+            return Err((
+                "max-evals",
+                format!(
+                    "must be at least {} (the {} presets and a first simplex)",
+                    self.presets.len() + 4,
+                    self.presets.len()
+                ),
+            ));
+        }
+        if self.cost.terms.is_empty() {
+            return Err(("cost", "has no terms".into()));
+        }
+        if let Some(r) = self.robust {
+            MonteCarlo::new(
+                r.draws,
+                r.spread_pct,
+                r.seed,
+                vec![Variant {
+                    name: "x".into(),
+                    scenario: self.base.clone(),
+                }],
+            )
+            .validate()
+            .map_err(|(k, m)| (if k == "runs" { "robust" } else { k }, m))?;
+        }
+        self.base
+            .validate()
+            .map_err(|e| ("scenario", e.to_string()))?;
+        Ok(())
+    }
+
+    /// The scenario flying `d` (SOSMC, y–φ linked).
+    pub fn scenario(&self, d: Design) -> Scenario {
+        let mut sc = self.base.clone();
+        sc.controller.kind = crate::scenario::ControllerKind::Sosmc;
+        sc.controller.placement.x_theta = d;
+        sc.controller.placement.y_phi = None;
+        sc
+    }
+
+    /// The batch that prices `d`: one run, or the robust set.
+    pub fn spec(&self, d: Design) -> Spec {
+        let v = Variant {
+            name: "design".into(),
+            scenario: self.scenario(d),
+        };
+        match self.robust {
+            None => Spec::List(vec![v]),
+            Some(r) => Spec::MonteCarlo(MonteCarlo::new(r.draws, r.spread_pct, r.seed, vec![v])),
+        }
+    }
+
+    /// The cost of the rows of [`Problem::spec`]: their mean (+∞ if any is).
+    pub fn cost_of(&self, rows: &[Row]) -> f64 {
+        if rows.is_empty() {
+            return f64::INFINITY;
+        }
+        let sum: f64 = rows.iter().map(|r| self.cost.of_row(r)).sum();
+        sum / rows.len() as f64
+    }
+
+    /// The design a search point stands for.
+    pub fn design(&self, x: &[f64]) -> Design {
+        let r = self.max_pole;
+        let s = |t: f64| 1.0 / (1.0 + libm::exp(-t));
+        match self.form {
+            Form::Pair => Design::RealAndPair {
+                real: -r * s(x[0]),
+                re: -r * s(x[1]),
+                im: r * s(x[2]),
+            },
+            Form::Reals => Design::RealPoles([-r * s(x[0]), -r * s(x[1]), -r * s(x[2])]),
+        }
+    }
+
+    /// The search point nearest a design (clamped inside the bound).
+    pub fn point(&self, d: &Design) -> Vec<f64> {
+        let r = self.max_pole;
+        // σ⁻¹(v / R), with v kept within (0.5 %, 99.5 %) of R.
+        let inv = |v: f64| {
+            let u = (v.abs() / r).clamp(0.005, 0.995);
+            libm::log(u / (1.0 - u))
+        };
+        let c = crate::sweep::Coords::of(d);
+        match self.form {
+            Form::Pair => vec![inv(c.real), inv(c.re), inv(c.im)],
+            Form::Reals => {
+                let mut p: Vec<f64> = d.poles().iter().map(|p| p.re).collect();
+                p.sort_by(f64::total_cmp);
+                p.into_iter().map(inv).collect()
+            }
+        }
+    }
+}
+
+/// One evaluated design.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Eval {
+    pub design: Design,
+    pub cost: f64,
+    /// Which start's search tried it (None for the presets themselves).
+    pub start: Option<usize>,
+}
+
+/// What a search found.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Found {
+    pub best: Eval,
+    /// Every evaluation in order: the search path.
+    pub path: Vec<Eval>,
+    /// Each preset's cost.
+    pub presets: Vec<(Preset, f64)>,
+    /// Simulations flown (evaluations × plants).
+    pub runs: usize,
+    /// True when the caller's observer asked to stop.
+    pub stopped: bool,
+}
+
+/// The cost function argmin sees: it prices a point through the caller's
+/// runner and records every evaluation.
+struct Priced<'a, 'o> {
+    problem: &'a Problem,
+    runner: &'a dyn Fn(&Spec) -> Vec<Row>,
+    log: &'a RefCell<Log<'o>>,
+    start: usize,
+    /// The path length at which this start's share is spent.
+    limit: usize,
+}
+
+struct Log<'a> {
+    path: Vec<Eval>,
+    runs: usize,
+    stopped: bool,
+    observe: &'a mut dyn FnMut(&Eval) -> bool,
+}
+
+impl Log<'_> {
+    fn record(&mut self, e: Eval, runs: usize) {
+        self.runs += runs;
+        self.path.push(e);
+        if !(self.observe)(&e) {
+            self.stopped = true;
+        }
+    }
+}
+
+impl CostFunction for Priced<'_, '_> {
+    type Param = Vec<f64>;
+    type Output = f64;
+
+    fn cost(&self, x: &Vec<f64>) -> Result<f64, Error> {
+        let p = self.problem;
+        if self.log.borrow().path.len() >= self.limit || self.log.borrow().stopped {
+            // The budget is spent: end the search (the log keeps the best).
+            return Err(ArgminError::ConditionViolated {
+                text: "evaluation budget spent".into(),
+            }
+            .into());
+        }
+        let d = p.design(x);
+        let spec = p.spec(d);
+        let rows = (self.runner)(&spec);
+        let cost = p.cost_of(&rows);
+        self.log.borrow_mut().record(
+            Eval {
+                design: d,
+                cost,
+                start: Some(self.start),
+            },
+            rows.len(),
+        );
+        // Nelder–Mead orders points by cost: +∞ (a diverged design) sorts last.
+        Ok(cost)
+    }
+}
+
+/// Runs the search. `runner` flies a batch and returns its rows (all cores
+/// natively, one after another on wasm32); `observe` sees every evaluation
+/// as it happens and returns false to stop.
+pub fn optimize(
+    problem: &Problem,
+    runner: &dyn Fn(&Spec) -> Vec<Row>,
+    observe: &mut dyn FnMut(&Eval) -> bool,
+) -> Found {
+    let log = RefCell::new(Log {
+        path: Vec::new(),
+        runs: 0,
+        stopped: false,
+        observe,
+    });
+    let mut presets = Vec::with_capacity(problem.presets.len());
+    for &p in &problem.presets {
+        if log.borrow().stopped {
+            break;
+        }
+        let d = p.design();
+        let rows = runner(&problem.spec(d));
+        let cost = problem.cost_of(&rows);
+        presets.push((p, cost));
+        log.borrow_mut().record(
+            Eval {
+                design: d,
+                cost,
+                start: None,
+            },
+            rows.len(),
+        );
+    }
+    let mut order: Vec<usize> = (0..presets.len()).collect();
+    order.sort_by(|&a, &b| presets[a].1.total_cmp(&presets[b].1));
+    let starts: Vec<usize> = order.into_iter().take(problem.starts).collect();
+    let left = problem.max_evals.saturating_sub(log.borrow().path.len());
+    for (k, &si) in starts.iter().enumerate() {
+        if log.borrow().stopped {
+            break;
+        }
+        // This start's share of what is left.
+        let share = left / starts.len() + usize::from(k < left % starts.len());
+        let limit = log.borrow().path.len() + share;
+        let x0 = problem.point(&presets[si].0.design());
+        // The first simplex: the start and a step of 0.6 (in σ-space) along each axis.
+        let mut simplex = vec![x0.clone()];
+        for i in 0..x0.len() {
+            let mut x = x0.clone();
+            x[i] += 0.6;
+            simplex.push(x);
+        }
+        let priced = Priced {
+            problem,
+            runner,
+            log: &log,
+            start: k,
+            limit,
+        };
+        let solver = NelderMead::new(simplex)
+            .with_sd_tolerance(1e-6)
+            .unwrap_or_else(|_| NelderMead::new(vec![x0.clone()]));
+        // The budget ends a search by an error from the cost function; the
+        // log holds every point, so there is nothing in the result to keep.
+        let _ = Executor::new(priced, solver)
+            .configure(|s| s.max_iters(share as u64))
+            .timer(false)
+            .run()
+            .map(|r| r.state().get_best_cost());
+    }
+    let log = log.into_inner();
+    let best = log
+        .path
+        .iter()
+        .copied()
+        .min_by(|a, b| a.cost.total_cmp(&b.cost))
+        .unwrap_or(Eval {
+            design: problem.base.controller.placement.x_theta,
+            cost: f64::INFINITY,
+            start: None,
+        });
+    Found {
+        best,
+        path: log.path,
+        presets,
+        runs: log.runs,
+        stopped: log.stopped,
+    }
+}
