@@ -7,10 +7,10 @@ use crate::exit::{BadInput, emit, warn};
 use crate::overrides;
 use crate::table::Table;
 use serde_json::{Map, Value, json};
+use sosmc::Design;
 use sosmc::batch::{Row, Spec, run_serial};
 use sosmc::cost::Cost;
 use sosmc::optimize::{Problem, Robust, optimize};
-use sosmc::Design;
 use std::time::Instant;
 
 pub fn run(a: &OptimizeArgs) -> Result<u8, BadInput> {

@@ -27,7 +27,7 @@ use crate::control::placement::{Design, Preset};
 use crate::cost::Cost;
 use crate::montecarlo::MonteCarlo;
 use crate::scenario::Scenario;
-use argmin::core::{ArgminError, CostFunction, Error, Executor};
+use argmin::core::{CostFunction, Error, Executor};
 use argmin::solver::neldermead::NelderMead;
 use serde::{Deserialize, Serialize};
 use std::cell::RefCell;
@@ -165,7 +165,7 @@ impl Problem {
     }
 
     /// The design a search point stands for.
-    pub fn design(&self, x: &[f64]) -> Design {
+    pub fn design(&self, x: &[f64; 3]) -> Design {
         let r = self.max_pole;
         let s = |t: f64| 1.0 / (1.0 + libm::exp(-t));
         match self.form {
@@ -179,7 +179,7 @@ impl Problem {
     }
 
     /// The search point nearest a design (clamped inside the bound).
-    pub fn point(&self, d: &Design) -> Vec<f64> {
+    pub fn point(&self, d: &Design) -> [f64; 3] {
         let r = self.max_pole;
         // σ⁻¹(v / R), with v kept within (0.5 %, 99.5 %) of R.
         let inv = |v: f64| {
@@ -188,11 +188,11 @@ impl Problem {
         };
         let c = crate::sweep::Coords::of(d);
         match self.form {
-            Form::Pair => vec![inv(c.real), inv(c.re), inv(c.im)],
+            Form::Pair => [inv(c.real), inv(c.re), inv(c.im)],
             Form::Reals => {
-                let mut p: Vec<f64> = d.poles().iter().map(|p| p.re).collect();
+                let mut p = d.poles().map(|p| p.re);
                 p.sort_by(f64::total_cmp);
-                p.into_iter().map(inv).collect()
+                p.map(inv)
             }
         }
     }
@@ -221,6 +221,41 @@ pub struct Found {
     pub stopped: bool,
 }
 
+/// A search point: the vector arithmetic Nelder–Mead needs, written here for
+/// three numbers (argmin-math's `Vec` backend would pull in a random-number
+/// crate that does not build for wasm32 without a JavaScript dependency).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Point(pub [f64; 3]);
+
+impl argmin_math::ArgminAdd<Point, Point> for Point {
+    fn add(&self, o: &Point) -> Point {
+        Point(std::array::from_fn(|i| self.0[i] + o.0[i]))
+    }
+}
+
+impl argmin_math::ArgminSub<Point, Point> for Point {
+    fn sub(&self, o: &Point) -> Point {
+        Point(std::array::from_fn(|i| self.0[i] - o.0[i]))
+    }
+}
+
+impl argmin_math::ArgminMul<f64, Point> for Point {
+    fn mul(&self, k: &f64) -> Point {
+        Point(self.0.map(|v| v * k))
+    }
+}
+
+/// The start and a step along each axis (in σ-space).
+fn first_simplex(x0: &[f64; 3], step: f64) -> Vec<Point> {
+    let mut simplex = vec![Point(*x0)];
+    for i in 0..3 {
+        let mut x = *x0;
+        x[i] += step;
+        simplex.push(Point(x));
+    }
+    simplex
+}
+
 /// The cost function argmin sees: it prices a point through the caller's
 /// runner and records every evaluation.
 struct Priced<'a, 'o> {
@@ -234,6 +269,8 @@ struct Priced<'a, 'o> {
 
 struct Log<'a> {
     path: Vec<Eval>,
+    /// The search point of each evaluation (None for the presets).
+    points: Vec<Option<[f64; 3]>>,
     runs: usize,
     stopped: bool,
     observe: &'a mut dyn FnMut(&Eval) -> bool,
@@ -250,22 +287,23 @@ impl Log<'_> {
 }
 
 impl CostFunction for Priced<'_, '_> {
-    type Param = Vec<f64>;
+    type Param = Point;
     type Output = f64;
 
-    fn cost(&self, x: &Vec<f64>) -> Result<f64, Error> {
+    fn cost(&self, x: &Point) -> Result<f64, Error> {
         let p = self.problem;
         if self.log.borrow().path.len() >= self.limit || self.log.borrow().stopped {
-            // The budget is spent: end the search (the log keeps the best).
-            return Err(ArgminError::ConditionViolated {
-                text: "evaluation budget spent".into(),
-            }
-            .into());
+            // The budget is spent (or the caller stopped): price the point as
+            // the worst without flying it, which leaves Nelder–Mead nothing to
+            // gain, and its remaining iterations cost no simulation. (An error
+            // here would reach an `unwrap` in argmin's first simplex.)
+            return Ok(f64::INFINITY);
         }
-        let d = p.design(x);
+        let d = p.design(&x.0);
         let spec = p.spec(d);
         let rows = (self.runner)(&spec);
         let cost = p.cost_of(&rows);
+        self.log.borrow_mut().points.push(Some(x.0));
         self.log.borrow_mut().record(
             Eval {
                 design: d,
@@ -289,6 +327,7 @@ pub fn optimize(
 ) -> Found {
     let log = RefCell::new(Log {
         path: Vec::new(),
+        points: Vec::new(),
         runs: 0,
         stopped: false,
         observe,
@@ -302,6 +341,7 @@ pub fn optimize(
         let rows = runner(&problem.spec(d));
         let cost = problem.cost_of(&rows);
         presets.push((p, cost));
+        log.borrow_mut().points.push(None);
         log.borrow_mut().record(
             Eval {
                 design: d,
@@ -322,31 +362,52 @@ pub fn optimize(
         // This start's share of what is left.
         let share = left / starts.len() + usize::from(k < left % starts.len());
         let limit = log.borrow().path.len() + share;
-        let x0 = problem.point(&presets[si].0.design());
-        // The first simplex: the start and a step of 0.6 (in σ-space) along each axis.
-        let mut simplex = vec![x0.clone()];
-        for i in 0..x0.len() {
-            let mut x = x0.clone();
-            x[i] += 0.6;
-            simplex.push(x);
+        let mut x0 = problem.point(&presets[si].0.design());
+        let mut step = 0.6;
+        let mut best_here = presets[si].1;
+        // Nelder–Mead stops when its simplex collapses, often with budget
+        // left: restart it from the best point so far with half the step,
+        // while that still improves and the share lasts.
+        loop {
+            let simplex = first_simplex(&x0, step);
+            let priced = Priced {
+                problem,
+                runner,
+                log: &log,
+                start: k,
+                limit,
+            };
+            let solver = NelderMead::new(simplex)
+                .with_sd_tolerance(1e-6)
+                .unwrap_or_else(|_| NelderMead::new(vec![Point(x0)]));
+            // The log holds every point and the best of them: the solver's own
+            // result (or an error of its) adds nothing to keep.
+            let _ = Executor::new(priced, solver)
+                .configure(|s| s.max_iters(share as u64))
+                .timer(false)
+                .run()
+                .map(|r| r.state().get_best_cost());
+            let l = log.borrow();
+            if l.stopped || l.path.len() + 4 > limit {
+                break;
+            }
+            let Some((i, e)) = l
+                .path
+                .iter()
+                .enumerate()
+                .filter(|(_, e)| e.start == Some(k))
+                .min_by(|a, b| a.1.cost.total_cmp(&b.1.cost))
+            else {
+                break;
+            };
+            if e.cost.total_cmp(&best_here).is_ge() || step < 0.02 {
+                break;
+            }
+            best_here = e.cost;
+            let Some(x) = l.points[i] else { break };
+            x0 = x;
+            step *= 0.5;
         }
-        let priced = Priced {
-            problem,
-            runner,
-            log: &log,
-            start: k,
-            limit,
-        };
-        let solver = NelderMead::new(simplex)
-            .with_sd_tolerance(1e-6)
-            .unwrap_or_else(|_| NelderMead::new(vec![x0.clone()]));
-        // The budget ends a search by an error from the cost function; the
-        // log holds every point, so there is nothing in the result to keep.
-        let _ = Executor::new(priced, solver)
-            .configure(|s| s.max_iters(share as u64))
-            .timer(false)
-            .run()
-            .map(|r| r.state().get_best_cost());
     }
     let log = log.into_inner();
     let best = log
