@@ -14,6 +14,8 @@ use crate::panels::plots::{PlotTab, plots_ui};
 use crate::panels::{metrics::metrics_ui, splane::splane_ui, timeline::timeline_ui};
 use crate::playback::Playback;
 use crate::scene::SceneCache;
+use crate::study::robustness::{Action, robustness_ui, viewing_banner_ui};
+use crate::study::{CentreTab, Robustness};
 use crate::view3d::View3d;
 use egui::{Align, Layout, RichText, ScrollArea, Ui};
 use serde_json::{Value, json};
@@ -36,6 +38,10 @@ pub struct SosmcApp {
     pub editing: Side,
     pub playback: Playback,
     pub plot_tab: PlotTab,
+    /// What the centre shows: the 3D view and plots, or a study.
+    pub centre_tab: CentreTab,
+    /// The Robustness study (it keeps running whatever tab is shown).
+    pub study: Robustness,
     pub dark: bool,
     /// A message for the user, and whether it reports an error.
     pub notice: Option<(String, bool)>,
@@ -72,6 +78,8 @@ impl SosmcApp {
             editing: Side::B,
             playback: Playback::default(),
             plot_tab: PlotTab::default(),
+            centre_tab: CentreTab::default(),
+            study: Robustness::default(),
             dark,
             notice: None,
             unread_link: None,
@@ -101,6 +109,8 @@ impl SosmcApp {
         }
         match crate::hash::decode(hash) {
             Ok(r) => {
+                // The link's scenarios are the new nominal ones.
+                self.study.viewing = None;
                 let [a, b] = r.scenarios;
                 self.lab = Lab::new(a, b);
                 self.unread_link = (!r.problems.is_empty()).then_some(UnreadLink {
@@ -147,14 +157,88 @@ impl SosmcApp {
     }
 
     /// The browser hook's `set(json)` answer: `{"ok": true, "rerun": ["b"]}`
-    /// or `{"ok": false, "error": "…"}`.
+    /// or `{"ok": false, "error": "…"}`. A `"study"` member beside (or instead
+    /// of) `a`/`b`/`both` is a study command ([`crate::study::hook::Command`]),
+    /// applied after the scenario change; a refused part changes nothing.
     pub fn hook_set(&mut self, change: &str) -> Value {
-        match self.apply_change(change) {
-            Ok(sides) => {
-                let rerun: Vec<&str> = sides.iter().map(|s| s.key()).collect();
-                json!({"ok": true, "rerun": rerun})
-            }
+        match self.hook_change(change) {
+            Ok(v) => v,
             Err(e) => json!({"ok": false, "error": e}),
+        }
+    }
+
+    fn hook_change(&mut self, change: &str) -> Result<Value, String> {
+        let mut parsed: Option<Value> = serde_json::from_str(change).ok();
+        let command = match parsed.as_mut().and_then(Value::as_object_mut) {
+            Some(o) => o.remove("study"),
+            None => None,
+        };
+        let Some(command) = command else {
+            // No study part: the scenario change as it was given (its parse
+            // errors are the patch module's).
+            let sides = self.apply_change(change)?;
+            let rerun: Vec<&str> = sides.iter().map(|s| s.key()).collect();
+            return Ok(json!({"ok": true, "rerun": rerun}));
+        };
+        let cmd = crate::study::hook::parse(&command)?;
+        cmd.check(&self.study)?;
+        let rest = parsed.unwrap_or_default();
+        let sides = if rest.as_object().is_some_and(|o| o.is_empty()) {
+            Vec::new()
+        } else {
+            self.apply_change(&rest.to_string())?
+        };
+        let rerun: Vec<&str> = sides.iter().map(|s| s.key()).collect();
+        let started = self.apply_study_command(&cmd)?;
+        Ok(json!({"ok": true, "rerun": rerun, "study": {"started": started}}))
+    }
+
+    /// Applies a checked study command: settings, cancel, run, back, load,
+    /// then the tab. Returns the number of runs started (None if none).
+    fn apply_study_command(
+        &mut self,
+        cmd: &crate::study::hook::Command,
+    ) -> Result<Option<usize>, String> {
+        self.study.settings = cmd.settings(self.study.settings);
+        if cmd.cancel {
+            self.study.cancel();
+        }
+        let mut started = None;
+        if cmd.run {
+            started = Some(if cmd.frames {
+                self.study.start_frames(&self.lab)?
+            } else {
+                self.study.start(&self.lab)?
+            });
+        }
+        if cmd.back {
+            self.study_action(Action::Back);
+        }
+        if let Some(k) = cmd.load {
+            self.study.load(&mut self.lab, k)?;
+            self.centre_tab = CentreTab::View3d;
+        }
+        if let Some(t) = cmd.tab {
+            self.centre_tab = t;
+        }
+        Ok(started)
+    }
+
+    /// Applies what the Robustness view or its banner asked for.
+    pub fn study_action(&mut self, a: Action) {
+        match a {
+            Action::Run => {
+                if let Err(e) = self.study.start(&self.lab) {
+                    self.notice = Some((format!("The study cannot run: {e}"), true));
+                }
+            }
+            Action::Cancel => self.study.cancel(),
+            Action::Load(k) => match self.study.load(&mut self.lab, k) {
+                Ok(()) => self.centre_tab = CentreTab::View3d,
+                Err(e) => self.notice = Some((format!("Run {k} cannot be shown: {e}"), true)),
+            },
+            Action::Back => self.study.back_to_nominal(&mut self.lab),
+            Action::Tab(t) => self.centre_tab = t,
         }
     }
 
@@ -200,6 +284,7 @@ impl SosmcApp {
             })),
             "hash": crate::hash::encode(lab),
             "version": lab.version,
+            "study": crate::study::hook::state(&self.study, self.centre_tab, lab),
         })
     }
 
@@ -341,6 +426,7 @@ impl SosmcApp {
                 ui.separator();
                 if ui.button("Reset to the paper's comparison").clicked() {
                     self.lab = Lab::default();
+                    self.study.viewing = None;
                     self.playback = Playback::default();
                     self.unread_link = None;
                 }
@@ -400,6 +486,17 @@ impl SosmcApp {
         if self.playback.playing {
             ctx.request_repaint();
         }
+        // The study runs whatever tab is shown: poll it every frame, and ask
+        // for the next frame while it runs (at once on the frame backend,
+        // whose runs happen in frames; a little later for threads or workers,
+        // which only need the progress drawn).
+        if self.study.tick() {
+            if self.study.runner.backend() == crate::study::runner::Backend::Frames {
+                ctx.request_repaint();
+            } else {
+                ctx.request_repaint_after(std::time::Duration::from_millis(50));
+            }
+        }
 
         egui::Panel::top("sosmc_menu").show(ui, |ui| self.menu_ui(ui));
         egui::Panel::bottom("sosmc_timeline").show(ui, |ui| {
@@ -451,9 +548,16 @@ impl SosmcApp {
                 }
             });
 
+        let mut actions = Vec::new();
         egui::CentralPanel::default().show(ui, |ui| {
+            self.tabs_ui(ui);
             banner::unread_link_ui(ui, &mut self.unread_link);
             banner::notice_ui(ui, &mut self.notice);
+            if self.centre_tab == CentreTab::Robustness {
+                actions = robustness_ui(ui, &mut self.study, &self.lab);
+                return;
+            }
+            actions = viewing_banner_ui(ui, &self.study, &self.lab);
             banner::banner_ui(ui, &self.lab);
             let h = (ui.available_height() * 0.45).max(120.0);
             let dark = self.dark;
@@ -473,6 +577,37 @@ impl SosmcApp {
         for e in edits {
             self.apply_edit(e);
         }
+        for a in actions {
+            self.study_action(a);
+        }
+    }
+
+    /// The tab strip at the top of the centre, with a study's progress
+    /// beside its tab while it runs.
+    fn tabs_ui(&mut self, ui: &mut Ui) {
+        ui.horizontal(|ui| {
+            for tab in CentreTab::ALL {
+                let r = ui.selectable_value(
+                    &mut self.centre_tab,
+                    tab,
+                    RichText::new(tab.label()).strong(),
+                );
+                let name = match tab {
+                    CentreTab::View3d => "tab_view3d",
+                    CentreTab::Robustness => "tab_robustness",
+                };
+                crate::widgets::record(ui, name, r.rect);
+            }
+            if self.study.running() {
+                let r = &self.study.runner;
+                ui.label(
+                    RichText::new(format!("study running: {} / {}", r.done(), r.total())).weak(),
+                );
+            } else if self.study.viewing.is_some() && self.centre_tab == CentreTab::Robustness {
+                ui.label(RichText::new("(a study run is loaded in the 3D view)").weak());
+            }
+        });
+        ui.separator();
     }
 }
 

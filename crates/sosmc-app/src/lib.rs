@@ -14,12 +14,16 @@ pub mod panels;
 pub mod patch;
 pub mod playback;
 pub mod scene;
+pub mod study;
 pub mod widgets;
 
 pub mod view3d;
 
 #[cfg(target_arch = "wasm32")]
 pub mod web;
+/// Web workers for the studies (a placeholder until the real backend lands).
+#[cfg(target_arch = "wasm32")]
+pub mod workers;
 
 pub use app::SosmcApp;
 pub use lab::{Lab, Side};
