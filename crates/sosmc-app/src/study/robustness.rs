@@ -99,18 +99,22 @@ fn settings_ui(ui: &mut Ui, s: &mut Settings) {
         .num_columns(4)
         .spacing([10.0, 4.0])
         .show(ui, |ui| {
-            ui.label("spread ± %");
+            let l = ui.label("spread ± %");
             ui.add(egui::DragValue::new(&mut s.spread_pct).range(0.0..=90.0).speed(0.5))
+                .labelled_by(l.id)
                 .on_hover_text("each of m, Jx, Jy, Jz and the six drag coefficients is scaled by a factor drawn uniformly in [1 − s, 1 + s]");
-            ui.label("N draws");
+            let l = ui.label("N draws");
             ui.add(egui::DragValue::new(&mut s.draws).range(1..=MAX_DRAWS).speed(1.0))
+                .labelled_by(l.id)
                 .on_hover_text("plants drawn; A and B each fly every one (2 × N runs)");
             ui.end_row();
-            ui.label("seed");
+            let l = ui.label("seed");
             ui.add(egui::DragValue::new(&mut s.seed).speed(1.0))
+                .labelled_by(l.id)
                 .on_hover_text("master seed: the same seed draws the same plants");
-            ui.label("wind (N)");
+            let l = ui.label("wind (N)");
             ui.add(egui::DragValue::new(&mut s.wind).range(0.0..=MAX_WIND).speed(0.05))
+                .labelled_by(l.id)
                 .on_hover_text("largest constant horizontal wind force drawn (uniform over the disc); 0: none");
             ui.end_row();
         });
@@ -120,7 +124,7 @@ fn progress_ui(ui: &mut Ui, study: &Robustness, lab: &Lab, actions: &mut Vec<Act
     let running = study.running();
     ui.horizontal(|ui| {
         let r = ui
-            .button(RichText::new("▶ Run").strong())
+            .button(RichText::new("Run").strong())
             .on_hover_text("fly A and B on the drawn plants (restarts a study under way)");
         crate::widgets::record(ui, "study_run", r.rect);
         if r.clicked() {
@@ -177,7 +181,7 @@ fn progress_ui(ui: &mut Ui, study: &Robustness, lab: &Lab, actions: &mut Vec<Act
     }
     if study.stale(lab) {
         ui.label(
-            RichText::new("⚠ A or B changed since this study ran: Run again to update it.")
+            RichText::new("A or B changed since this study ran: Run again to update it.")
                 .strong()
                 .color(warn_color(ui)),
         );
@@ -380,22 +384,27 @@ fn per_run_ui(ui: &mut Ui, study: &mut Robustness, lab: &Lab, actions: &mut Vec<
     ui.label(RichText::new("Runs").strong());
     let keys = metric_keys();
     ui.horizontal(|ui| {
-        ui.label("metric");
+        // The visible labels name the pickers (tests and screen readers find them by it).
+        let label = ui.label("metric");
         egui::ComboBox::from_id_salt("study_metric")
             .selected_text(metric_label(&study.metric))
             .show_ui(ui, |ui| {
                 for k in &keys {
                     ui.selectable_value(&mut study.metric, k.clone(), metric_label(k));
                 }
-            });
-        ui.label("against");
+            })
+            .response
+            .labelled_by(label.id);
+        let label = ui.label("against");
         egui::ComboBox::from_id_salt("study_param")
             .selected_text(param_label(study.param))
             .show_ui(ui, |ui| {
                 for (c, l) in PARAM_CHOICES {
                     ui.selectable_value(&mut study.param, c, l);
                 }
-            });
+            })
+            .response
+            .labelled_by(label.id);
     });
     ui.label(
         RichText::new("Click a point or a run's 'view' to load it into the 3D view and plots.")
