@@ -129,6 +129,8 @@ pub struct Robustness {
     /// The per-run view's x axis: a column of `montecarlo::PARAM_COLUMNS`.
     pub param: usize,
     pub viewing: Option<Viewing>,
+    /// The page of the per-run list shown.
+    pub list_page: usize,
     /// Bumped when a study starts (caches of its rows key on it).
     generation: u64,
     /// The per-run list's order: (generation, metric column, rows) it was sorted for.
@@ -149,6 +151,7 @@ impl Default for Robustness {
             // Column 1 of the Monte Carlo parameters: the mass.
             param: 1,
             viewing: None,
+            list_page: 0,
             generation: 0,
             order_cache: None,
         }
@@ -224,6 +227,7 @@ impl Robustness {
         self.summarised_at = None;
         self.generation += 1;
         self.order_cache = None;
+        self.list_page = 0;
     }
 
     /// Indices into the rows, worst run of metric column `col` first (cached

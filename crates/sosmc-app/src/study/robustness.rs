@@ -230,7 +230,7 @@ fn counts_ui(ui: &mut Ui, study: &Robustness, lab: &Lab) {
 fn boxes_ui(ui: &mut Ui, study: &Robustness, lab: &Lab) {
     ui.label(RichText::new("Distributions of the runs that flew the whole duration").strong())
         .on_hover_text("box p25–p75, line p50, whiskers p5 and p95; diverged runs are counted above, not drawn");
-    let cols = ((ui.available_width() / 230.0).floor() as usize).clamp(1, 4);
+    let cols = ((ui.available_width() / 155.0).floor() as usize).clamp(1, 4);
     let w = (ui.available_width() - 8.0 * (cols as f32 - 1.0)) / cols as f32;
     for (chunk_i, chunk) in KEY_METRICS.chunks(cols).enumerate() {
         ui.horizontal(|ui| {
@@ -239,7 +239,12 @@ fn boxes_ui(ui: &mut Ui, study: &Robustness, lab: &Lab) {
                 ui.vertical(|ui| {
                     ui.set_width(w);
                     let boxes = study.boxes.get(i).copied().unwrap_or([None, None]);
-                    let never: usize = boxes.iter().flatten().map(|b| b.never).sum();
+                    // From the summary: a side whose runs all never settled has no box.
+                    let never: usize = Side::BOTH
+                        .iter()
+                        .filter_map(|s| study.group(*s).and_then(|g| g.stat(key)))
+                        .map(|st| st.never)
+                        .sum();
                     let mut title = RichText::new(metric_label(key)).small();
                     if never > 0 {
                         title =
@@ -265,7 +270,7 @@ fn box_plot(
     let names_fmt = names.clone();
     Plot::new(("study_box", key))
         .width(w)
-        .height(140.0)
+        .height(112.0)
         .allow_drag(false)
         .allow_zoom(false)
         .allow_scroll(false)
@@ -314,48 +319,53 @@ fn box_plot(
         });
 }
 
+/// Width of a column of the per-metric table: every metric's grid uses it, so
+/// their columns line up (a number with four significant digits fits).
+const TABLE_COL_W: f32 = 64.0;
+
 fn table_ui(ui: &mut Ui, study: &Robustness, lab: &Lab) {
     ui.label(RichText::new("Per metric (runs that flew the whole duration)").strong())
         .on_hover_text("lower is better everywhere; the lower p50 of A and B is marked; 'never': a step that did not settle counts as worse than any time");
-    egui::Grid::new("study_table")
-        .striped(true)
-        .num_columns(7)
-        .spacing([12.0, 2.0])
-        .show(ui, |ui| {
-            for h in ["metric", "", "mean", "p5", "p50", "p95", "worst"] {
-                ui.label(RichText::new(h).strong());
-            }
-            ui.end_row();
-            for key in KEY_METRICS {
-                let stats = Side::BOTH.map(|s| study.group(s).and_then(|g| g.stat(key)));
-                let p50 = stats.map(|s| s.and_then(|s| s.p50.score()));
-                let marks = sosmc::table::best(&p50);
-                for side in Side::BOTH {
-                    if side == Side::A {
-                        ui.label(metric_label(key));
-                    } else {
-                        ui.label("");
-                    }
-                    ui.label(RichText::new(side_title(lab, side)).color(side_color(side)));
-                    let Some(st) = stats[side.index()] else {
-                        ui.end_row();
-                        continue;
-                    };
-                    for (k, c) in [st.mean, st.p5, st.p50, st.p95, st.worst]
-                        .into_iter()
-                        .enumerate()
-                    {
-                        let t = RichText::new(cell_text(c)).monospace();
-                        ui.label(if k == 2 && marks[side.index()] {
-                            t.color(good_color(ui)).strong()
-                        } else {
-                            t
-                        });
-                    }
+    let grid = |id: (&str, &str)| {
+        egui::Grid::new(id)
+            .striped(true)
+            .num_columns(6)
+            .min_col_width(TABLE_COL_W)
+            .spacing([6.0, 1.0])
+    };
+    grid(("study_table", "head")).show(ui, |ui| {
+        for h in ["", "mean", "p5", "p50", "p95", "worst"] {
+            ui.label(RichText::new(h).strong());
+        }
+        ui.end_row();
+    });
+    for key in KEY_METRICS {
+        ui.label(RichText::new(metric_label(key)).small().strong());
+        let stats = Side::BOTH.map(|s| study.group(s).and_then(|g| g.stat(key)));
+        let p50 = stats.map(|s| s.and_then(|s| s.p50.score()));
+        let marks = sosmc::table::best(&p50);
+        grid(("study_table", key)).show(ui, |ui| {
+            for side in Side::BOTH {
+                ui.label(RichText::new(side_title(lab, side)).color(side_color(side)));
+                let Some(st) = stats[side.index()] else {
                     ui.end_row();
+                    continue;
+                };
+                for (k, c) in [st.mean, st.p5, st.p50, st.p95, st.worst]
+                    .into_iter()
+                    .enumerate()
+                {
+                    let t = RichText::new(cell_text(c)).monospace();
+                    ui.label(if k == 2 && marks[side.index()] {
+                        t.color(good_color(ui)).strong()
+                    } else {
+                        t
+                    });
                 }
+                ui.end_row();
             }
         });
+    }
 }
 
 /// The rows in the per-run list's order: diverged and refused runs first
@@ -484,67 +494,83 @@ fn per_run_ui(ui: &mut Ui, study: &mut Robustness, lab: &Lab, actions: &mut Vec<
     runs_list_ui(ui, study, col, actions);
 }
 
+/// Runs per page of the per-run list.
+pub const LIST_PAGE: usize = 10;
+
 fn runs_list_ui(ui: &mut Ui, study: &mut Robustness, col: usize, actions: &mut Vec<Action>) {
     let order = study.order(col);
-    let rows = study.runner.rows();
-    let viewing = study.viewing.as_ref().map(|v| v.run);
+    let pages = order.len().div_ceil(LIST_PAGE).max(1);
+    study.list_page = study.list_page.min(pages - 1);
+    let page = study.list_page;
     ui.label(format!(
         "{} runs, worst {} first (diverged ones before all)",
-        rows.len(),
+        order.len(),
         metric_label(&study.metric)
     ));
-    let row_h = ui.spacing().interact_size.y;
-    ScrollArea::vertical()
-        .id_salt("study_runs")
-        .max_height(240.0)
-        .auto_shrink([false, true])
-        .show_rows(ui, row_h, order.len(), |ui, range| {
-            egui::Grid::new("study_runs_grid")
-                .num_columns(6)
-                .spacing([12.0, 2.0])
-                .striped(true)
-                .show(ui, |ui| {
-                    for &i in &order[range] {
-                        let Some(r) = rows.get(i) else { continue };
-                        let side = if r.group == GROUPS[0] {
-                            Side::A
-                        } else {
-                            Side::B
-                        };
-                        let b = ui.small_button(if viewing == Some(r.run) {
-                            "shown"
-                        } else {
-                            "view"
-                        });
-                        if b.clicked() {
-                            actions.push(Action::Load(r.run));
-                        }
-                        ui.label(RichText::new(format!("run {}", r.run)).monospace());
-                        ui.label(RichText::new(&r.group).color(side_color(side)));
-                        let m = r
-                            .params
-                            .get(1)
-                            .map_or(String::new(), |m| format!("m {m:.3} kg"));
-                        ui.label(RichText::new(m).monospace());
-                        let v = r.metrics.get(col).copied().unwrap_or(Cell::Absent);
-                        ui.label(RichText::new(cell_text(v)).monospace());
-                        match r.status {
-                            Status::Ok => ui.label(""),
-                            Status::Diverged => ui.label(
-                                RichText::new(format!(
-                                    "diverged at {:.2} s",
-                                    r.stopped_at.unwrap_or(f64::NAN)
-                                ))
-                                .color(warn_color(ui)),
-                            ),
-                            Status::Invalid => {
-                                ui.label(RichText::new("invalid").color(warn_color(ui)))
-                            }
-                        }
-                        .on_hover_text(&r.reason);
-                        ui.end_row();
-                    }
+    ui.horizontal(|ui| {
+        if ui
+            .add_enabled(page > 0, egui::Button::new("previous").small())
+            .clicked()
+        {
+            study.list_page -= 1;
+        }
+        ui.label(format!("page {} of {pages}", page + 1));
+        if ui
+            .add_enabled(page + 1 < pages, egui::Button::new("next").small())
+            .clicked()
+        {
+            study.list_page += 1;
+        }
+    });
+    let rows = study.runner.rows();
+    let viewing = study.viewing.as_ref().map(|v| v.run);
+    let from = page * LIST_PAGE;
+    let shown = order
+        .get(from..(from + LIST_PAGE).min(order.len()))
+        .unwrap_or(&[]);
+    egui::Grid::new("study_runs_grid")
+        .num_columns(6)
+        .spacing([12.0, 2.0])
+        .striped(true)
+        .show(ui, |ui| {
+            for &i in shown {
+                let Some(r) = rows.get(i) else { continue };
+                let side = if r.group == GROUPS[0] {
+                    Side::A
+                } else {
+                    Side::B
+                };
+                let b = ui.small_button(if viewing == Some(r.run) {
+                    "shown"
+                } else {
+                    "view"
                 });
+                if b.clicked() {
+                    actions.push(Action::Load(r.run));
+                }
+                ui.label(RichText::new(format!("run {}", r.run)).monospace());
+                ui.label(RichText::new(&r.group).color(side_color(side)));
+                let m = r
+                    .params
+                    .get(1)
+                    .map_or(String::new(), |m| format!("m {m:.3} kg"));
+                ui.label(RichText::new(m).monospace());
+                let v = r.metrics.get(col).copied().unwrap_or(Cell::Absent);
+                ui.label(RichText::new(cell_text(v)).monospace());
+                match r.status {
+                    Status::Ok => ui.label(""),
+                    Status::Diverged => ui.label(
+                        RichText::new(format!(
+                            "diverged at {:.2} s",
+                            r.stopped_at.unwrap_or(f64::NAN)
+                        ))
+                        .color(warn_color(ui)),
+                    ),
+                    Status::Invalid => ui.label(RichText::new("invalid").color(warn_color(ui))),
+                }
+                .on_hover_text(&r.reason);
+                ui.end_row();
+            }
         });
 }
 
