@@ -12,7 +12,9 @@
 // Each check prints one line; the first failure stops the run (the later checks
 // build on the earlier ones). Closing line: `e2e: N passed, N failed`.
 // Writes target/e2e/lab.png (the page at 1280×800), target/e2e/link.png (a
-// page opened from a partly broken link) and target/e2e/report.json.
+// page opened from a partly broken link), target/e2e/robustness.png (the
+// Robustness tab after a 40-draw study), target/e2e/robustness-run.png (one of
+// its runs loaded into the 3D view) and target/e2e/report.json.
 
 import { spawn } from "node:child_process";
 import { mkdirSync, mkdtempSync, rmSync, writeFileSync, existsSync } from "node:fs";
@@ -33,7 +35,7 @@ const simGoalMs = 10;
 const firstFrameGoalMs = 2000;
 const hookTimeoutMs = Number(process.env.SOSMC_E2E_HOOK_TIMEOUT_MS ?? 20000);
 /** Whole-run guard so a stuck browser can never hang CI. */
-const overallTimeoutMs = Number(process.env.SOSMC_E2E_TIMEOUT_MS ?? 180000);
+const overallTimeoutMs = Number(process.env.SOSMC_E2E_TIMEOUT_MS ?? 300000);
 /** Widget names the hook must publish (issue 3 / the delivery brief). */
 const requiredWidgets = ["phi", "preset_a", "preset_b", "pole_xtheta_1", "play", "timeline",
     "canvas3d", "plots", "metrics"];
@@ -461,6 +463,89 @@ async function main() {
         const file = path.join(outDir, "lab.png");
         await page.screenshot({ path: file });
         return path.relative(root, file);
+    });
+
+    // --- the Robustness tab (a Monte Carlo study of A and B) ---------------------
+
+    let study40 = null;
+    await check("a Robustness study of 40 draws runs to the end through the hook", async () => {
+        const res = await setParams(page, { study: { tab: "robustness", draws: 40, spread_pct: 20, seed: 3, run: true } });
+        if (res.ok !== true) fail(`set() refused the study: ${JSON.stringify(res)}`);
+        if (res.study?.started !== 80) fail(`started ${JSON.stringify(res.study)}, expected 80 runs`);
+        const t0 = performance.now();
+        const s = await waitState(page, "the study to finish", (x) => x.study && !x.study.running, 120000);
+        const wall = (performance.now() - t0) / 1000;
+        const st = s.study;
+        study40 = s;
+        if (st.tab !== "robustness") fail(`tab is ${st.tab}`);
+        if (st.done !== 80 || st.total !== 80 || st.rows !== 80) fail(`done ${st.done} / total ${st.total}, rows ${st.rows}`);
+        if (st.cancelled || st.stale) fail(`cancelled ${st.cancelled}, stale ${st.stale}`);
+        if (!["workers", "frames"].includes(st.backend)) fail(`backend ${st.backend}`);
+        if (JSON.stringify(st.spec) !== JSON.stringify({ draws: 40, spread_pct: 20, seed: 3, wind: 0 })) {
+            fail(`spec ${JSON.stringify(st.spec)}`);
+        }
+        const groups = (st.summary ?? []).map((g) => g.group);
+        if (JSON.stringify(groups) !== JSON.stringify(["A", "B"])) fail(`summary groups ${JSON.stringify(groups)}`);
+        for (const g of st.summary) {
+            if (g.runs !== 40 || g.ok + g.diverged + g.invalid !== 40) fail(`group ${g.group}: ${g.runs} runs, ${g.ok} ok, ${g.diverged} diverged`);
+            const rmse = g.metrics.find((m) => m.key === "rmse.x");
+            if (!rmse || rmse.n !== g.ok || typeof rmse.p50 !== "number") fail(`group ${g.group} rmse.x: ${JSON.stringify(rmse)}`);
+        }
+        const rate = st.done / (st.elapsed_ms / 1000);
+        report.figures.study_backend = st.backend;
+        report.figures.study_runs_per_s = Number(rate.toFixed(1));
+        report.figures.study_80_runs_s = Number(wall.toFixed(2));
+        return `${st.summary.map((g) => `${g.group} ${g.ok} ok / ${g.diverged} diverged`).join(", ")}; ` +
+            `${st.backend}${st.workers ? ` ×${st.workers}` : ""}, ${rate.toFixed(0)} runs/s, ${(st.elapsed_ms / 1000).toFixed(1)} s`;
+    });
+
+    await check("a screenshot of the Robustness tab is written to target/e2e/robustness.png", async () => {
+        await page.mouse.move(viewport.width - 4, viewport.height - 4);
+        await page.waitForTimeout(300);
+        const file = path.join(outDir, "robustness.png");
+        const png = await page.screenshot({ path: file });
+        const sd = await pngStdDev(page, png);
+        if (!(sd > 10)) fail(`the Robustness tab looks blank (luminance std-dev ${sd.toFixed(1)})`);
+        return `${path.relative(root, file)}, luminance std-dev ${sd.toFixed(1)}`;
+    });
+
+    await check("loading run 5 of the study shows it in the 3D view, and back restores nominal", async () => {
+        const before = study40;
+        const res = await setParams(page, { study: { load: 5 } });
+        if (res.ok !== true) fail(`set() refused the load: ${JSON.stringify(res)}`);
+        const s = await waitState(page, "the 3D view to show run 5",
+            (x) => x.study?.viewing?.run === 5 && x.study.tab === "view3d" && x.widgets?.canvas3d);
+        const v = s.study.viewing;
+        if (v.side !== "b" || v.draw !== 2) fail(`viewing ${JSON.stringify(v)}, expected B on draw 2`);
+        const m0 = before.params.b.plant.m;
+        if (s.params.b.plant.m === m0 || s.params.a.plant.m !== s.params.b.plant.m) {
+            fail(`plant masses a ${s.params.a.plant.m}, b ${s.params.b.plant.m}, nominal ${m0}`);
+        }
+        if (s.study.stale) fail("a loaded run made the study stale");
+        await page.mouse.move(viewport.width - 4, viewport.height - 4);
+        await page.waitForTimeout(200);
+        await page.screenshot({ path: path.join(outDir, "robustness-run.png") });
+        const back = await setParams(page, { study: { back: true } });
+        if (back.ok !== true) fail(`set() refused back: ${JSON.stringify(back)}`);
+        const b = await waitState(page, "the nominal scenarios", (x) => x.study?.viewing === null);
+        if (JSON.stringify(b.params) !== JSON.stringify(before.params)) fail("back to nominal did not restore the scenarios");
+        return `m ${m0} → ${s.params.b.plant.m.toFixed(4)} kg on both sides, then back`;
+    });
+
+    await check("cancelling a bigger study midway keeps the rows that finished", async () => {
+        const res = await setParams(page, { study: { tab: "robustness", draws: 2000, run: true } });
+        if (res.ok !== true || res.study?.started !== 4000) fail(`set() did not start 4000 runs: ${JSON.stringify(res)}`);
+        await waitState(page, "10 runs done", (x) => x.study?.done >= 10, 60000);
+        const c = await setParams(page, { study: { cancel: true } });
+        if (c.ok !== true) fail(`set() refused the cancel: ${JSON.stringify(c)}`);
+        const s = await waitState(page, "the study to stop", (x) => x.study && !x.study.running, 30000);
+        const st = s.study;
+        if (!(st.done >= 10 && st.done < st.total)) fail(`done ${st.done} of ${st.total}`);
+        if (st.rows !== st.done || st.cancelled !== true) fail(`rows ${st.rows}, done ${st.done}, cancelled ${st.cancelled}`);
+        const runs = st.summary.reduce((n, g) => n + g.runs, 0);
+        if (runs !== st.done) fail(`the summary counts ${runs} runs, ${st.done} done`);
+        await setParams(page, { study: { tab: "view3d" } });
+        return `stopped at ${st.done} of ${st.total}, every finished row kept`;
     });
 
     await check("a bundle that cannot load shows the page's error message", async () => {

@@ -11,6 +11,24 @@
 //! - `set(json)` applies a `{"a"|"b"|"both": merge patch}` change at once,
 //!   through [`SosmcApp::hook_set`] (the same path as the native tests), and
 //!   asks egui to repaint. It returns `{"ok": true, …}` or `{"ok": false, "error": "…"}`.
+//!
+//! The Robustness tab (a Monte Carlo study of A and B, [`crate::study`]) is in
+//! both: `state()` has `"study": {tab, running, done, total, rows, cancelled,
+//! backend ("threads" | "workers" | "frames"), workers, elapsed_ms, stale,
+//! summary (the core's per-side `GroupSummary` list), spec {draws, spread_pct,
+//! seed, wind} of the study shown (null before one ran), settings (the
+//! controls' values), viewing ({run, side, draw, edited} while a run is loaded,
+//! else null), note}`, and `set()` takes a `"study"` member beside or instead of
+//! `a`/`b`/`both` (applied after them; a refused part changes nothing):
+//!
+//! - `{"study": {"tab": "robustness" | "view3d"}}` picks the centre tab;
+//! - `{"study": {"draws": 50, "spread_pct": 20, "seed": 3, "wind": 0, "run": true}}`
+//!   sets the controls (each optional) and starts a study of A and B
+//!   (`"frames": true` forces the frame backend); the reply has
+//!   `"study": {"started": runs}`; poll `state()` for the progress;
+//! - `{"study": {"cancel": true}}` stops it (the finished rows stay);
+//! - `{"study": {"load": k}}` loads run k into the 3D view and plots (and
+//!   shows that tab); `{"study": {"back": true}}` returns to the nominal scenarios.
 
 use crate::app::SosmcApp;
 use crate::lab::{Lab, Side};
