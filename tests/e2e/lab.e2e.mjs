@@ -481,9 +481,8 @@ async function main() {
         if (st.done !== 80 || st.total !== 80 || st.rows !== 80) fail(`done ${st.done} / total ${st.total}, rows ${st.rows}`);
         if (st.cancelled || st.stale) fail(`cancelled ${st.cancelled}, stale ${st.stale}`);
         if (!["workers", "frames"].includes(st.backend)) fail(`backend ${st.backend}`);
-        if (JSON.stringify(st.spec) !== JSON.stringify({ draws: 40, spread_pct: 20, seed: 3, wind: 0 })) {
-            fail(`spec ${JSON.stringify(st.spec)}`);
-        }
+        const sp = st.spec ?? {};
+        if (sp.draws !== 40 || sp.spread_pct !== 20 || sp.seed !== 3 || sp.wind !== 0) fail(`spec ${JSON.stringify(sp)}`);
         const groups = (st.summary ?? []).map((g) => g.group);
         if (JSON.stringify(groups) !== JSON.stringify(["A", "B"])) fail(`summary groups ${JSON.stringify(groups)}`);
         for (const g of st.summary) {

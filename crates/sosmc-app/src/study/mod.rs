@@ -111,6 +111,11 @@ pub struct Viewing {
     pub nominal: [Scenario; 2],
     /// The scenarios as loaded (an edit since shows as a difference).
     pub loaded: [Scenario; 2],
+    /// The run's parameter values (`montecarlo::PARAM_COLUMNS`), kept for the
+    /// banner: a new study may have started since.
+    pub params: Vec<f64>,
+    /// The study it came from ([`Robustness::viewing_run`] is None once another started).
+    generation: u64,
 }
 
 /// The Robustness view's state.
@@ -318,6 +323,7 @@ impl Robustness {
             "B" => Side::B,
             g => return Err(format!("run {k} flies {g}, which is neither A nor B")),
         };
+        let params = job.params.clone();
         let sc = job.scenario.map_err(|e| e.to_string())?;
         let nominal = self.nominal(lab);
         let pair = lab.propose(side, sc)?;
@@ -328,8 +334,18 @@ impl Robustness {
             draw: k / GROUPS.len(),
             nominal,
             loaded: pair,
+            params,
+            generation: self.generation,
         });
         Ok(())
+    }
+
+    /// The run of the study shown that is loaded in the 3D view, if any.
+    pub fn viewing_run(&self) -> Option<usize> {
+        self.viewing
+            .as_ref()
+            .filter(|v| v.generation == self.generation)
+            .map(|v| v.run)
     }
 
     /// Leaves a loaded run: the lab gets back the scenarios it had before

@@ -279,6 +279,12 @@ fn box_plot(
         .include_x(-0.6)
         .include_x(1.6)
         .y_axis_min_width(36.0)
+        .y_grid_spacer(few_marks)
+        .y_axis_formatter(|m, _| {
+            // As many decimals as the step needs (0.005 → 3; the default rounds it to 2).
+            let d = (-m.step_size.log10()).ceil().max(0.0) as usize;
+            format!("{:.*}", d, m.value)
+        })
         .x_grid_spacer(|_| {
             vec![
                 egui_plot::GridMark {
@@ -291,14 +297,19 @@ fn box_plot(
                 },
             ]
         })
-        .x_axis_formatter(move |m, _| {
-            // The boxes stand at x = 0 (A) and 1 (B); no other mark is labelled.
-            let i = m.value.round();
-            if (m.value - i).abs() > 1e-9 || !(0.0..=1.0).contains(&i) {
-                return String::new();
-            }
-            names_fmt[i as usize].clone()
-        })
+        // The boxes stand at x = 0 (A) and 1 (B); no other mark is labelled.
+        // The default label spacing (60 px) would hide them on a narrow plot.
+        .custom_x_axes(vec![
+            egui_plot::AxisHints::new_x()
+                .label_spacing(16.0..=24.0)
+                .formatter(move |m, _| {
+                    let i = m.value.round();
+                    if (m.value - i).abs() > 1e-9 || !(0.0..=1.0).contains(&i) {
+                        return String::new();
+                    }
+                    names_fmt[i as usize].clone()
+                }),
+        ])
         .show(ui, |pui| {
             for side in Side::BOTH {
                 let Some(b) = boxes[side.index()] else {
@@ -322,6 +333,33 @@ fn box_plot(
 /// Width of a column of the per-metric table: every metric's grid uses it, so
 /// their columns line up (a number with four significant digits fits).
 const TABLE_COL_W: f32 = 64.0;
+
+/// Two to four marks at a 1-2-5 step over the visible range, so that they are
+/// far enough apart (egui_plot labels a y mark only ~20 px from the next) on a
+/// short box plot: the default spacer's powers of ten leave one whose values
+/// span less than a decade (0.12 to 0.17) with no labelled mark at all.
+fn few_marks(input: egui_plot::GridInput) -> Vec<egui_plot::GridMark> {
+    let (lo, hi) = input.bounds;
+    let range = hi - lo;
+    if !(range.is_finite() && range > 0.0) {
+        return Vec::new();
+    }
+    let base = 10f64.powf((range / 4.0).log10().floor());
+    let step = [1.0, 2.0, 5.0, 10.0]
+        .iter()
+        .map(|m| m * base)
+        .find(|st| range / st <= 3.0)
+        .unwrap_or(10.0 * base);
+    let first = (lo / step).ceil() as i64;
+    let last = (hi / step).floor() as i64;
+    (first..=last)
+        .take(12)
+        .map(|i| egui_plot::GridMark {
+            value: i as f64 * step,
+            step_size: step,
+        })
+        .collect()
+}
 
 fn table_ui(ui: &mut Ui, study: &Robustness, lab: &Lab) {
     ui.label(RichText::new("Per metric (runs that flew the whole duration)").strong())
@@ -437,7 +475,7 @@ fn per_run_ui(ui: &mut Ui, study: &mut Robustness, lab: &Lab, actions: &mut Vec<
             })
             .collect()
     });
-    let viewing = study.viewing.as_ref().map(|v| v.run);
+    let viewing = study.viewing_run();
     let names = [side_title(lab, Side::A), side_title(lab, Side::B)];
     let resp = Plot::new("study_scatter")
         .height(220.0)
@@ -523,7 +561,7 @@ fn runs_list_ui(ui: &mut Ui, study: &mut Robustness, col: usize, actions: &mut V
         }
     });
     let rows = study.runner.rows();
-    let viewing = study.viewing.as_ref().map(|v| v.run);
+    let viewing = study.viewing_run();
     let from = page * LIST_PAGE;
     let shown = order
         .get(from..(from + LIST_PAGE).min(order.len()))
@@ -580,12 +618,7 @@ pub fn viewing_banner_ui(ui: &mut Ui, study: &Robustness, lab: &Lab) -> Vec<Acti
     let Some(v) = &study.viewing else {
         return actions;
     };
-    let spec = study.ran.as_ref().map(|r| r.spec.clone());
-    let params = spec
-        .as_ref()
-        .and_then(|s| s.job(v.run))
-        .map(|j| j.params)
-        .unwrap_or_default();
+    let params = &v.params;
     let p = |name: &str| {
         PARAM_COLUMNS
             .iter()
@@ -609,10 +642,12 @@ pub fn viewing_banner_ui(ui: &mut Ui, study: &Robustness, lab: &Lab) -> Vec<Acti
         .show(ui, |ui| {
             ui.set_width(ui.available_width());
             ui.horizontal_wrapped(|ui| {
-                ui.label(
-                    RichText::new(format!("Viewing run {} of the Robustness study", v.run))
-                        .strong(),
-                );
+                let of = if study.viewing_run().is_some() {
+                    "the Robustness study"
+                } else {
+                    "an earlier Robustness study"
+                };
+                ui.label(RichText::new(format!("Viewing run {} of {of}", v.run)).strong());
                 ui.label(format!(
                     "({} on draw {}; both sides fly that draw: {plant})",
                     v.side.name(),
