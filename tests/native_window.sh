@@ -3,7 +3,8 @@
 #
 #   tests/native_window.sh
 #
-# Builds sosmc-app (release), starts it on a virtual 1280×800 screen, takes a
+# Builds sosmc-app (release, or the profile in $SOSMC_NATIVE_PROFILE: scripts/test
+# passes `dev`, whose binary `cargo test --workspace` has just built), starts it on a virtual 1280×800 screen, takes a
 # screenshot of the whole screen every second until the picture is not flat,
 # writes it to target/native/window.png, and stops the app by its own PID.
 # Fails when the app exits early or the screen stays blank for $TIMEOUT seconds.
@@ -58,9 +59,12 @@ for tool in xvfb-run import convert; do
 done
 mkdir -p "$out_dir"
 rm -f "$shot"
-cargo build --release -p sosmc-app --bin sosmc-app
+profile=${SOSMC_NATIVE_PROFILE:-release}
+cargo build --profile "$profile" -p sosmc-app --bin sosmc-app
 target_dir=$(cargo metadata --format-version 1 --no-deps | python3 -c 'import json,sys; print(json.load(sys.stdin)["target_directory"])')
-bin=$target_dir/release/sosmc-app
+# Cargo's output folder for the dev profile is `debug`.
+[[ $profile == dev ]] && out_profile=debug || out_profile=$profile
+bin=$target_dir/$out_profile/sosmc-app
 [[ -x $bin ]] || { echo "native window: no $bin after the build" >&2; exit 1; }
 export SOSMC_NATIVE_TIMEOUT=$timeout_s SOSMC_NATIVE_MIN_SD=$min_sd
 exec xvfb-run -a -s "-screen 0 1280x800x24" "$0" --inside-xvfb "$bin"
