@@ -45,7 +45,12 @@ impl Default for Rk45Tolerances {
 /// the stages' sin/cos come from [`Trig::shifted_by`] (angle addition) instead of
 /// fresh calls, so the result can differ from [`rk4_step_reference`] in the last
 /// bits (on the paper run by at most 5.6e-17; the test allows 1e-15·(1 + |x|)).
-#[inline]
+///
+/// Always inlined into the simulation loop: called out of line, the held u goes
+/// through memory, stored as u1, (u2, u3), u4 and reloaded as (u1, u2), (u3, u4):
+/// a 16-byte load spanning two stores that cannot be forwarded, on the critical
+/// path of every step: inlining made the paper run 8-9 % faster (measured).
+#[inline(always)]
 pub fn rk4_step(d: &Derived, x: &State, trig: &Trig, u: &Inputs, w: &Wrench, h: f64) -> State {
     let ang0 = [x[idx::PHI], x[idx::THETA], x[idx::PSI]];
     let rate0 = [x[idx::DPHI], x[idx::DTHETA], x[idx::DPSI]];
