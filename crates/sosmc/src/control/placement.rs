@@ -252,8 +252,13 @@ pub fn settling_estimate(poles: &[Complex; 3]) -> Option<f64> {
 /// `drag` is the channel's a9 (or a10) when drag-aware placement is on, else 0.
 #[inline]
 pub fn channel_coefficients(p: &Cubic, g: f64, drag: f64) -> [f64; 4] {
+    channel_coefficients_inv(p, 1.0 / g, drag)
+}
+
+/// [`channel_coefficients`] given 1/g instead of g.
+#[inline]
+pub fn channel_coefficients_inv(p: &Cubic, inv_g: f64, drag: f64) -> [f64; 4] {
     let c3 = 1.0;
-    let inv_g = 1.0 / g;
     let c4 = c3 * (p.p2 + drag);
     let c1 = c3 * (p.p1 + drag * p.p2 + drag * drag) * inv_g;
     let c2 = c3 * p.p0 * inv_g;

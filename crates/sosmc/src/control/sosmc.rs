@@ -16,7 +16,7 @@
 //! ```
 //! ẍ, ÿ are the model's eq. 6 at the current state and the unguarded u1.
 
-use super::placement::{Cubic, Design, channel_coefficients};
+use super::placement::{Cubic, Design, channel_coefficients, channel_coefficients_inv};
 use super::{ControlInput, ControlOutput, Controller};
 use crate::params::{Derived, QuadParams};
 use crate::plant::horizontal_accel;
@@ -164,17 +164,63 @@ pub struct Sosmc {
     placement: Placement,
     cubic_x: Cubic,
     cubic_y: Cubic,
+    /// 1/Φ (0 when Φ = 0): sat(s/Φ) is evaluated as clamp(s·(1/Φ)), a
+    /// multiplication instead of a division on each step's critical path.
+    inv_bl: f64,
 }
 
 impl Sosmc {
     pub fn new(model: &QuadParams, gains: Gains, placement: Placement) -> Self {
+        let bl = gains.boundary_layer;
         Self {
             model: model.derived(),
             gains,
             placement,
             cubic_x: placement.x_theta.cubic(),
             cubic_y: placement.y_design().cubic(),
+            inv_bl: if bl > 0.0 { 1.0 / bl } else { 0.0 },
         }
+    }
+
+    /// [`sat`]`(s, Φ)` with the precomputed 1/Φ: s·(1/Φ) is within one rounding
+    /// of s/Φ (relative 2⁻⁵², far below what the law resolves).
+    #[inline(always)]
+    fn sat(&self, s: f64) -> f64 {
+        if self.gains.boundary_layer > 0.0 {
+            (s * self.inv_bl).clamp(-1.0, 1.0)
+        } else {
+            sat(s, 0.0)
+        }
+    }
+
+    /// 1/gx and 1/gy of [`Self::coefficients`] (the surface coefficients
+    /// c1 = k1/gx, c2 = p0/gx and c5, c6 likewise with gy) with u1 = m·N/cc,
+    /// N the bracket of u1's law and cc = max(cφcθ, 0.1), `rcc` = 1/cc.
+    ///
+    /// gx = u1s·fx/m and gy = −u1s·fy/m with fx = g(cφ)·g(cψ), fy = g(cψ) (g the
+    /// cosine guard; fx = g(cφ), fy = 1 in the yaw frame). When the thrust is not
+    /// guarded (u1 ≥ 0.1·m·g under the guarded schedule), u1s/m = N/cc, so
+    /// gx = N·(fx/cc): one division after N instead of the chain N → u1 (÷cc) →
+    /// gx → 1/gx of two serial divisions. The result differs from 1/gx computed
+    /// through u1 by a few roundings (relative ~1e-16).
+    #[inline(always)]
+    fn inv_gains(&self, n: f64, rcc: f64, u1: f64, t: &Trig) -> (f64, f64) {
+        let d = &self.model;
+        let (fx, fy) = if self.placement.yaw_frame {
+            (guard_cos(t.cphi), 1.0)
+        } else {
+            let cpsi = guard_cos(t.cpsi);
+            (guard_cos(t.cphi) * cpsi, cpsi)
+        };
+        let floor = THRUST_GUARD * d.p.m * d.p.g;
+        let u1s = match self.placement.schedule {
+            Schedule::Guarded if u1 >= floor => {
+                return (1.0 / (n * (fx * rcc)), -1.0 / (n * (fy * rcc)));
+            }
+            Schedule::Guarded => floor,
+            Schedule::Hover => d.p.m * d.p.g,
+        };
+        (1.0 / (u1s * fx * d.inv_m), 1.0 / (-u1s * fy * d.inv_m))
     }
 
     /// Surface coefficients c1…c8 for a thrust u1 and the given angles.
@@ -212,19 +258,19 @@ impl Controller for Sosmc {
         let (x, t, r) = (inp.x, inp.trig, inp.r);
         let d = &self.model;
         let g = &self.gains;
-        let phi_bl = g.boundary_layer;
         let (dphi, dtheta, dpsi) = (x[idx::DPHI], x[idx::DTHETA], x[idx::DPSI]);
 
         // z: u1 first, everything else uses it.
         let ez = r.pos[2] - x[idx::Z];
         let dez = r.vel[2] - x[idx::DZ];
         let s1 = g.cz * ez + dez;
-        let cc = (t.cphi * t.ctheta).max(COS_GUARD);
-        let u1 = d.p.m
-            * (d.p.g + r.acc[2] + g.cz * dez - d.a11 * x[idx::DZ]
-                + g.eps[0] * sat(s1, phi_bl)
-                + g.n[0] * s1)
-            / cc;
+        // 1/cc is ready early (from the angles alone), in parallel with the
+        // bracket N, so u1 = (m·N)·(1/cc) waits for one multiplication after N.
+        let rcc = 1.0 / (t.cphi * t.ctheta).max(COS_GUARD);
+        let n1 = d.p.g + r.acc[2] + g.cz * dez - d.a11 * x[idx::DZ]
+            + g.eps[0] * self.sat(s1)
+            + g.n[0] * s1;
+        let u1 = d.p.m * n1 * rcc;
 
         // ψ.
         let epsi = r.pos[3] - x[idx::PSI];
@@ -232,12 +278,21 @@ impl Controller for Sosmc {
         let s2 = g.cpsi * epsi + depsi;
         let u4 = d.p.jz
             * (r.acc[3] + g.cpsi * depsi - d.a7 * dphi * dtheta - d.a8 * dpsi
-                + g.eps[1] * sat(s2, phi_bl)
+                + g.eps[1] * self.sat(s2)
                 + g.n[1] * s2);
 
         // x–θ and y–φ.
-        let c = self.coefficients(u1, t);
-        let [c1, c2, c3, c4, c5, c6, c7, c8] = c;
+        // c1…c8 as [`Self::coefficients`] gives them (c3 = c7 = 1 and c4, c8
+        // fixed by the design), with 1/gx, 1/gy from [`Self::inv_gains`].
+        let (igx, igy) = self.inv_gains(n1, rcc, u1, t);
+        let (ax, ay) = if self.placement.drag_aware {
+            (d.a9, d.a10)
+        } else {
+            (0.0, 0.0)
+        };
+        let [c1, c2, c3, c4] = channel_coefficients_inv(&self.cubic_x, igx, ax);
+        let [c5, c6, c7, c8] = channel_coefficients_inv(&self.cubic_y, igy, ay);
+        let c = [c1, c2, c3, c4, c5, c6, c7, c8];
         let (xdd, ydd) = horizontal_accel(d, x, t, u1);
         let mut ex = r.pos[0] - x[idx::X];
         let mut dex = r.vel[0] - x[idx::DX];
@@ -258,15 +313,14 @@ impl Controller for Sosmc {
         }
         let s3 = c1 * dex + c2 * ex - c3 * dtheta - c4 * x[idx::THETA];
         let u3 = d.jy_l
-            * ((c1 * eax + c2 * dex_rate - c4 * dtheta + g.eps[2] * sat(s3, phi_bl) + g.n[2] * s3)
+            * ((c1 * eax + c2 * dex_rate - c4 * dtheta + g.eps[2] * self.sat(s3) + g.n[2] * s3)
                 / c3
                 - d.a4 * dphi * dpsi
                 - d.a5 * dphi
                 - d.a6 * dtheta);
         let s4 = c5 * dey + c6 * ey - c7 * dphi - c8 * x[idx::PHI];
         let u2 = d.jx_l
-            * ((c5 * eay + c6 * dey_rate - c8 * dphi + g.eps[3] * sat(s4, phi_bl) + g.n[3] * s4)
-                / c7
+            * ((c5 * eay + c6 * dey_rate - c8 * dphi + g.eps[3] * self.sat(s4) + g.n[3] * s4) / c7
                 - d.a1 * dtheta * dpsi
                 - d.a2 * dtheta
                 - d.a3 * dphi);
