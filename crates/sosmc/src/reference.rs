@@ -183,6 +183,13 @@ impl Track {
             .unwrap_or(u64::MAX)
     }
 
+    /// True when [`Self::sample`] gives the same value at every step of segment
+    /// `seg` (before the first waypoint, or a held setpoint without a path):
+    /// the simulation then samples it once per segment.
+    pub fn is_constant_in(&self, seg: Option<usize>) -> bool {
+        self.path.is_none() && (seg.is_none() || self.shape == Shape::Hold)
+    }
+
     /// The waypoint pose that segment `i` moves to.
     pub fn target(&self, seg: Option<usize>) -> [f64; 4] {
         seg.map_or(self.start, |i| self.segs[i].to)

@@ -143,17 +143,23 @@ fn fnv_state(mut h: u64, x: &State) -> u64 {
 
 #[inline]
 fn divergence(x: &State, trig: &Trig, sc: &Scenario) -> Option<String> {
-    // One sum tells whether any state is NaN or infinite (both propagate);
-    // one max per group tells whether a bound is crossed. The slow path below
-    // only runs to name the culprit.
-    let sum: f64 = x.iter().sum();
+    // A filter for the common case, the slow path below decides and names the
+    // culprit. Every comparison is false for NaN, and the bounds are capped at
+    // f64::MAX so that an infinite state fails them even under an infinite
+    // limit: passing them means every state is finite and within its limit,
+    // and cos φ·cos θ (NaN if φ or θ is) is above the guard, so the slow path
+    // would find nothing. No short-circuit: the twelve tests run side by side.
     let lim = &sc.limits;
-    let trans = [idx::X, idx::DX, idx::Y, idx::DY, idx::Z, idx::DZ];
-    let rates = [idx::DPHI, idx::DTHETA, idx::DPSI];
-    let max_t = trans.iter().fold(0.0f64, |m, &i| m.max(x[i].abs()));
-    let max_r = rates.iter().fold(0.0f64, |m, &i| m.max(x[i].abs()));
+    let lt = lim.max_translation.min(f64::MAX);
+    let lr = lim.max_rate.min(f64::MAX);
+    let bound = |i: usize| match i {
+        idx::X | idx::DX | idx::Y | idx::DY | idx::Z | idx::DZ => lt,
+        idx::DPHI | idx::DTHETA | idx::DPSI => lr,
+        _ => f64::MAX,
+    };
+    let within = (0..x.len()).fold(true, |ok, i| ok & (x[i].abs() <= bound(i)));
     let cc = trig.cphi * trig.ctheta;
-    if sum.is_finite() && max_t <= lim.max_translation && max_r <= lim.max_rate && cc >= COS_GUARD {
+    if within & (cc >= COS_GUARD) {
         return None;
     }
     divergence_reason(x, cc, sc)
@@ -251,15 +257,22 @@ fn simulate<C: Controller>(sc: &Scenario, ctl: &mut C, opts: RunOptions) -> SimR
     let mut hint = 0usize;
     let mut seg = None;
     let mut next_switch = 0u64;
+    let mut target = track.target(None);
+    let mut held = None;
     let mut until_record = 0u64;
     let mut outcome = Outcome::Completed;
     let mut k_end = 0;
-    let mut prev: Option<(State, Trig)> = None;
+    let mut prev: Option<([f64; 3], Trig)> = None;
     for k in 0..=n {
         // sin/cos of the step-start angles: fresh every TRIG_REFRESH steps, in
         // between rotated on from the previous step's by the (small) increment.
         let trig = match &prev {
-            Some((xp, tp)) if k % TRIG_REFRESH != 0 => tp.shifted(xp, &x),
+            Some((ap, tp)) if k % TRIG_REFRESH != 0 => tp.shifted_by(
+                x[idx::PHI] - ap[0],
+                x[idx::THETA] - ap[1],
+                x[idx::PSI] - ap[2],
+                &[x[idx::PHI], x[idx::THETA], x[idx::PSI]],
+            ),
             _ => Trig::of(&x),
         };
         if let Some(reason) = divergence(&x, &trig, sc) {
@@ -273,15 +286,22 @@ fn simulate<C: Controller>(sc: &Scenario, ctl: &mut C, opts: RunOptions) -> SimR
         if let Some(h) = checksum.as_mut() {
             *h = fnv_state(*h, &x);
         }
-        // The active segment changes only at switch steps: look it up then.
+        // The active segment changes only at switch steps: look it up then,
+        // with its target pose and, when it is constant over the segment, the
+        // reference sample.
         if k >= next_switch {
             seg = track.segment_at(k, hint);
             if let Some(s) = seg {
                 hint = s;
             }
             next_switch = track.next_switch_after(k);
+            target = track.target(seg);
+            held = track.is_constant_in(seg).then(|| track.sample(k, seg));
         }
-        let r = track.sample(k, seg);
+        let r = match held {
+            Some(r) => r,
+            None => track.sample(k, seg),
+        };
         let t = k as f64 * dt;
         // The noise drawn at the step's start; a per-stage evaluation sees the
         // same measurement error on the stage's state.
@@ -316,7 +336,7 @@ fn simulate<C: Controller>(sc: &Scenario, ctl: &mut C, opts: RunOptions) -> SimR
             &x,
             &r.pos,
             seg,
-            &track.target(seg),
+            &target,
             (!last).then_some((&out.u, &mixed.u, mixed.realisable)),
         );
         k_end = k + 1;
@@ -342,7 +362,8 @@ fn simulate<C: Controller>(sc: &Scenario, ctl: &mut C, opts: RunOptions) -> SimR
         } else {
             Wrench::default()
         };
-        prev = Some((x, trig));
+        // The angles and their sin/cos are all the next step's rotation needs.
+        prev = Some(([x[idx::PHI], x[idx::THETA], x[idx::PSI]], trig));
         x = match sc.integrator {
             Method::Rk4 if stage => {
                 let offset = noise.as_ref().map(|(_, d)| *d);
