@@ -85,6 +85,22 @@ fn sincos_small(d: f64) -> (f64, f64) {
     (s, c)
 }
 
+/// sin δ ≈ δ − δ³/6 and cos δ ≈ 1 − δ²/2, for |δ| ≤ [`TINY_ANGLE`]: the terms
+/// [`sincos_small`] adds, δ⁵/120 ≤ 8.4e-23 (relative to sin δ ≤ 8.4e-19, far
+/// below 2⁻⁵³) and δ⁴/24 ≤ 4.2e-18 (0.04 ulp of cos δ), change the rounded
+/// result at most by one ulp, and rarely. Half the operations: the RK4 stages
+/// and the step starts rotate twelve angles per step, most by less than 1e-4 rad.
+#[inline(always)]
+fn sincos_tiny(d: f64) -> (f64, f64) {
+    const S3: f64 = -1.0 / 6.0;
+    const C2: f64 = -0.5;
+    let d2 = d * d;
+    (d + d * d2 * S3, 1.0 + d2 * C2)
+}
+
+/// Largest angle increment for [`sincos_tiny`] (dt·rate at dt = 1 ms and 0.1 rad/s).
+pub const TINY_ANGLE: f64 = 1e-4;
+
 /// Largest angle increment handled by the angle-addition path of [`Trig::shifted`]
 /// (one RK4 step moves an angle by dt·rate: 1e-3 rad at 1 rad/s and dt = 1 ms).
 pub const SMALL_ANGLE: f64 = 2e-3;
@@ -118,13 +134,21 @@ impl Trig {
         if dp.abs() > SMALL_ANGLE || dt.abs() > SMALL_ANGLE || ds.abs() > SMALL_ANGLE {
             return Self::of_angles_cold(angles);
         }
-        let rot = |s0: f64, c0: f64, d: f64| {
-            let (sd, cd) = sincos_small(d);
-            (s0 * cd + c0 * sd, c0 * cd - s0 * sd)
+        let rot = |s0: f64, c0: f64, (sd, cd): (f64, f64)| (s0 * cd + c0 * sd, c0 * cd - s0 * sd);
+        let tiny = (dp.abs() <= TINY_ANGLE) & (dt.abs() <= TINY_ANGLE) & (ds.abs() <= TINY_ANGLE);
+        let ((sphi, cphi), (stheta, ctheta), (spsi, cpsi)) = if tiny {
+            (
+                rot(self.sphi, self.cphi, sincos_tiny(dp)),
+                rot(self.stheta, self.ctheta, sincos_tiny(dt)),
+                rot(self.spsi, self.cpsi, sincos_tiny(ds)),
+            )
+        } else {
+            (
+                rot(self.sphi, self.cphi, sincos_small(dp)),
+                rot(self.stheta, self.ctheta, sincos_small(dt)),
+                rot(self.spsi, self.cpsi, sincos_small(ds)),
+            )
         };
-        let (sphi, cphi) = rot(self.sphi, self.cphi, dp);
-        let (stheta, ctheta) = rot(self.stheta, self.ctheta, dt);
-        let (spsi, cpsi) = rot(self.spsi, self.cpsi, ds);
         Self {
             sphi,
             cphi,
