@@ -44,7 +44,8 @@ impl Default for Rk45Tolerances {
 /// velocity. The stage sums and the final combination are the textbook form's;
 /// the stages' sin/cos come from [`Trig::shifted_by`] (angle addition) instead of
 /// fresh calls, so the result can differ from [`rk4_step_reference`] in the last
-/// bits (on the paper run by at most 5.6e-17; the test allows 1e-15·(1 + |x|)).
+/// bits (on the paper run by at most 5.6e-17 before increments under 1e-4 rad
+/// took the two-term series; the test allows 1e-15·(1 + |x|)).
 ///
 /// Always inlined into the simulation loop: called out of line, the held u goes
 /// through memory, stored as u1, (u2, u3), u4 and reloaded as (u1, u2), (u3, u4):

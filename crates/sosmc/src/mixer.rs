@@ -74,7 +74,8 @@ pub fn inputs_from_omega_sq(b: f64, k: f64, w: &[f64; 4]) -> Inputs {
 #[inline]
 pub fn mix(cfg: &MixerConfig, b: f64, k: f64, u: &Inputs) -> Mixed {
     let w = omega_sq(b, k, u);
-    let realisable = w.iter().all(|&v| v >= 0.0);
+    // Not short-circuited: four comparisons side by side, no branches.
+    let realisable = w.iter().fold(true, |ok, &v| ok & (v >= 0.0));
     let u_real = if cfg.saturate {
         let c = w.map(|v| v.clamp(0.0, cfg.omega_sq_max));
         inputs_from_omega_sq(b, k, &c)

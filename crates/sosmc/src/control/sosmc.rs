@@ -113,14 +113,13 @@ pub fn sat(s: f64, phi: f64) -> f64 {
     }
 }
 
-/// |c| guarded from below at [`COS_GUARD`], keeping its sign (0 counts as +).
+/// |c| guarded from below at [`COS_GUARD`], keeping its sign (0 counts as +,
+/// NaN as −: −COS_GUARD). Written as max(|c|, guard) with the sign chosen after,
+/// which the compiler turns into a select instead of a branch.
 #[inline]
 fn guard_cos(c: f64) -> f64 {
-    if c >= 0.0 {
-        c.max(COS_GUARD)
-    } else {
-        c.min(-COS_GUARD)
-    }
+    let m = c.abs().max(COS_GUARD);
+    if c >= 0.0 { m } else { -m }
 }
 
 /// The yaw-frame surfaces' error rates, with the ψ̇ terms of the rotation.
