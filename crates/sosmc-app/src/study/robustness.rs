@@ -411,7 +411,7 @@ fn table_ui(ui: &mut Ui, study: &Robustness, lab: &Lab) {
 pub fn worst_first(rows: &[Row], col: usize) -> Vec<usize> {
     let rank = |r: &Row| -> (u8, f64) {
         match r.status {
-            Status::Diverged | Status::Invalid => (0, 0.0),
+            Status::Diverged | Status::Invalid | Status::Unstable => (0, 0.0),
             Status::Ok => match r.metrics.get(col).and_then(|c| c.score()) {
                 Some(v) if !v.is_nan() => (1, -v),
                 _ => (2, 0.0),
@@ -605,6 +605,9 @@ fn runs_list_ui(ui: &mut Ui, study: &mut Robustness, col: usize, actions: &mut V
                         .color(warn_color(ui)),
                     ),
                     Status::Invalid => ui.label(RichText::new("invalid").color(warn_color(ui))),
+                    Status::Unstable => {
+                        ui.label(RichText::new("not Hurwitz").color(warn_color(ui)))
+                    }
                 }
                 .on_hover_text(&r.reason);
                 ui.end_row();

@@ -19,24 +19,8 @@ pub const KEY_METRICS: [&str; 7] = [
     "settling_time.x",
 ];
 
-/// The p-quantile (0 ≤ p ≤ 1) of sorted values, interpolated linearly between
-/// the closest ranks (numpy's default, the core's rule).
-pub fn quantile(sorted: &[f64], p: f64) -> Option<f64> {
-    let n = sorted.len();
-    if n == 0 {
-        return None;
-    }
-    let h = (n - 1) as f64 * p.clamp(0.0, 1.0);
-    let lo = h.floor() as usize;
-    let hi = (lo + 1).min(n - 1);
-    let frac = h - lo as f64;
-    let (a, b) = (sorted[lo], sorted[hi]);
-    Some(if frac == 0.0 || a == b {
-        a
-    } else {
-        a + frac * (b - a)
-    })
-}
+/// The core's quantile rule (numpy's default), so the boxes match the table.
+pub use sosmc::batch::quantile;
 
 /// The finite values of metric column `col` over the runs of `group` that
 /// flew the whole duration, sorted, and how many of them never settled.

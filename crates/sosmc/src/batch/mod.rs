@@ -16,7 +16,7 @@ mod summary;
 
 pub use output::{Format, Header, Part, merge, merge_texts};
 pub use shard::Shard;
-pub use summary::{GroupSummary, Stat, summarise};
+pub use summary::{GroupSummary, Stat, quantile, summarise};
 
 use crate::montecarlo::MonteCarlo;
 use crate::scenario::{Scenario, ScenarioError};
