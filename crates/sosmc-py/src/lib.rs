@@ -1,0 +1,736 @@
+//! `sosmc._sosmc`: the native half of the Python package `sosmc`.
+//!
+//! Thin on purpose: every number comes from the `sosmc` core, every batch runs
+//! on `sosmc-batch`'s pool. Scenarios cross the boundary as JSON text, so they
+//! are read by the core's own parser (`Scenario::from_json`) and a bad one is
+//! refused with the core's message (field, line and column) as a `ValueError`.
+//! The pure-Python half (`python/sosmc/__init__.py`) turns what comes back into
+//! dicts and numpy arrays; the stubs are in `python/sosmc/_sosmc.pyi`.
+//!
+//! Everything that simulates runs with the interpreter detached (the GIL
+//! released), so other Python threads (a Dask worker's, a notebook's) go on.
+
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList, PyTuple};
+use serde_json::Value;
+use sosmc::batch::{Cell, Header, Part, Row, Shard, Spec, Status, Variant};
+use sosmc::montecarlo::MonteCarlo;
+use sosmc::sweep::{Axis, Param, Sweep};
+use sosmc::{ControllerKind, Preset, RunOptions, Scenario, Sample};
+use std::time::Duration;
+
+fn value_error(msg: impl Into<String>) -> PyErr {
+    PyValueError::new_err(msg.into())
+}
+
+/// Reads a scenario with the core's parser; `None` is the paper's (the
+/// built-in default, identical to `assets/scenarios/paper.json`).
+fn scenario_of(text: Option<&str>) -> PyResult<Scenario> {
+    match text {
+        None => Ok(Scenario::default()),
+        Some(t) => Scenario::from_json(t).map_err(|e| value_error(e.to_string())),
+    }
+}
+
+/// `--phi` and `--dt` as the CLI applies them (after the file, so they override it).
+fn apply_common(mut sc: Scenario, phi: Option<f64>, dt: Option<f64>) -> Scenario {
+    if let Some(phi) = phi {
+        sc.controller.gains.boundary_layer = phi;
+    }
+    if let Some(dt) = dt {
+        sc.dt = dt;
+    }
+    sc
+}
+
+/// Re-validates after keyword overrides: a keyword can make a valid scenario
+/// invalid (`dt=1e-9` asks for more steps than the core allows).
+fn checked(sc: Scenario) -> PyResult<Scenario> {
+    sc.validate()
+        .map_err(|e| value_error(format!("scenario after keyword arguments: {e}")))?;
+    Ok(sc)
+}
+
+fn shard_of(shard: Option<(usize, usize)>) -> PyResult<Option<Shard>> {
+    shard
+        .map(|(i, n)| Shard::parse(&format!("{i}/{n}")).map_err(|e| value_error(format!("shard: {e}"))))
+        .transpose()
+}
+
+/// The paper's scenario file as shipped (`assets/scenarios/paper.json`).
+#[pyfunction]
+fn paper_json() -> &'static str {
+    sosmc::PAPER_SCENARIO_JSON
+}
+
+/// Reads scenario JSON text with the core's parser and gives it back whole
+/// (every field, in the file's own form); raises `ValueError` with the field
+/// and line of what is wrong.
+#[pyfunction]
+fn normalise(text: &str) -> PyResult<String> {
+    Ok(scenario_of(Some(text))?.to_json_pretty())
+}
+
+/// The names of the presets, in the core's order.
+#[pyfunction]
+fn preset_names() -> Vec<&'static str> {
+    Preset::ALL.iter().map(|p| p.name()).collect()
+}
+
+/// A preset's design as JSON (`{"coefficients": {...}}`, `{"real_poles": [...]}`, …),
+/// the form of `controller.placement.x_theta`.
+#[pyfunction]
+fn preset_json(name: &str) -> PyResult<String> {
+    let p = Preset::from_name(name.trim()).map_err(value_error)?;
+    serde_json::to_string(&p.design()).map_err(|e| value_error(e.to_string()))
+}
+
+/// The CSV header's column names (`sosmc::csv::columns()`), in order.
+#[pyfunction]
+fn csv_columns() -> Vec<String> {
+    sosmc::csv::columns()
+}
+
+/// The metric keys of a batch row (`sosmc::batch::metric_keys()`), in order.
+#[pyfunction]
+fn metric_keys() -> Vec<String> {
+    sosmc::batch::metric_keys()
+}
+
+/// The trajectory's blocks, with their widths and where each lies in a
+/// [`Sample`]: `t`, the 12 states, u, the sliding variables s, the reference,
+/// rotor ω², surface coefficients c1…c8, applied u (the CSV's order).
+const BLOCKS: [(&str, usize, usize); 8] = [
+    ("t", 1, std::mem::offset_of!(Sample, t)),
+    ("states", 12, std::mem::offset_of!(Sample, x)),
+    ("u", 4, std::mem::offset_of!(Sample, u)),
+    ("surfaces", 4, std::mem::offset_of!(Sample, s)),
+    ("reference", 4, std::mem::offset_of!(Sample, r)),
+    ("omega_sq", 4, std::mem::offset_of!(Sample, omega_sq)),
+    ("coefficients", 8, std::mem::offset_of!(Sample, c)),
+    ("u_applied", 4, std::mem::offset_of!(Sample, u_applied)),
+];
+
+/// A run's samples, kept as the core stored them. numpy reads them in place
+/// through [`Block`]'s `__array_interface__`: no copy at all, and no second
+/// allocation per run (fresh megabytes per run cost page faults, measured at
+/// ~2 ms on the paper run, a third of the simulation).
+#[pyclass(module = "sosmc._sosmc", frozen)]
+struct Trajectory {
+    samples: Box<[Sample]>,
+}
+
+/// One block of a [`Trajectory`] (n × width f64, a row per sample, strided by
+/// the sample's size), for `numpy.asarray`. The array it gives keeps this
+/// object, and so the samples, alive; it is read-only, because the memory is
+/// the core's (`.copy()` gives one to change).
+#[pyclass(module = "sosmc._sosmc", frozen)]
+struct Block {
+    owner: Py<Trajectory>,
+    width: usize,
+    offset: usize,
+}
+
+#[pymethods]
+impl Block {
+    #[getter]
+    fn __array_interface__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let samples = &self.owner.get().samples;
+        let n = samples.len();
+        let stride = std::mem::size_of::<Sample>();
+        // Every field of a Sample is an f64 or an array of them: 8-aligned, no padding inside.
+        let ptr = samples.as_ptr() as usize + self.offset;
+        let d = PyDict::new(py);
+        if self.width == 1 {
+            d.set_item("shape", (n,))?;
+            d.set_item("strides", (stride,))?;
+        } else {
+            d.set_item("shape", (n, self.width))?;
+            d.set_item("strides", (stride, 8))?;
+        }
+        d.set_item("typestr", "<f8")?;
+        d.set_item("data", (ptr, true))?;
+        d.set_item("version", 3)?;
+        Ok(d)
+    }
+}
+
+/// One simulation. Returns a dict: `n` samples; `blocks`, a dict name →
+/// [`Block`] (`t`, `states`, `u`, `surfaces`, `reference`, `omega_sq`,
+/// `coefficients`, `u_applied`) for `numpy.asarray`; `metrics`, `outcome` and `design` as JSON text
+/// (serde of the core's types, as `sosmc run --json`); `steps`; `checksum`
+/// (16 hex digits) when asked for.
+#[pyfunction]
+#[pyo3(signature = (text, checksum = false))]
+fn run<'py>(py: Python<'py>, text: Option<&str>, checksum: bool) -> PyResult<Bound<'py, PyDict>> {
+    let text = text.map(str::to_owned);
+    let r = py.detach(move || {
+        let sc = match text {
+            None => Scenario::default(),
+            Some(t) => Scenario::from_json(&t)?,
+        };
+        sosmc::run_with(&sc, RunOptions { checksum })
+    });
+    let r = r.map_err(|e| value_error(e.to_string()))?;
+    let d = PyDict::new(py);
+    d.set_item("n", r.samples.len())?;
+    let owner = Py::new(
+        py,
+        Trajectory {
+            samples: r.samples.into_boxed_slice(),
+        },
+    )?;
+    let blocks = PyDict::new(py);
+    for (name, width, offset) in BLOCKS {
+        let b = Block {
+            owner: owner.clone_ref(py),
+            width,
+            offset,
+        };
+        blocks.set_item(name, Py::new(py, b)?)?;
+    }
+    d.set_item("blocks", blocks)?;
+    d.set_item("metrics", to_json(&r.metrics))?;
+    d.set_item("outcome", to_json(&r.outcome))?;
+    d.set_item("design", to_json(&r.design))?;
+    d.set_item("steps", r.steps)?;
+    d.set_item("checksum", r.checksum.map(|c| format!("{c:016x}")))?;
+    Ok(d)
+}
+
+/// The core's serde form as JSON text. Plain data: serialising cannot fail
+/// (a non-finite float becomes null, as in `sosmc run --json`).
+fn to_json<T: serde::Serialize + ?Sized>(v: &T) -> String {
+    serde_json::to_string(v).unwrap_or_default()
+}
+
+/// The realised poles of the scenario's closed loop linearised at hover on
+/// `pose` = (x, y, z, ψ) (default: the last waypoint, as `sosmc poles`), as
+/// JSON text: `poles` and `modes` (each pole `{"re", "im"}`), `residual`,
+/// `at_equilibrium`, `switching_included`, `pose`, and the designed poles of
+/// each channel for the SOSMC.
+#[pyfunction]
+#[pyo3(signature = (text, pose = None))]
+fn realised_poles(py: Python<'_>, text: Option<&str>, pose: Option<[f64; 4]>) -> PyResult<String> {
+    let sc = scenario_of(text)?;
+    let pose = match pose {
+        Some(p) => p,
+        None => {
+            let last = sc.reference.waypoints.last().ok_or_else(|| {
+                value_error("reference.waypoints: needs at least one waypoint (or give pose=)")
+            })?;
+            [last.x, last.y, last.z, last.psi]
+        }
+    };
+    if pose.iter().any(|v| !v.is_finite()) {
+        return Err(value_error("pose: must be four finite numbers (x, y, z, psi)"));
+    }
+    let r = py
+        .detach(|| sosmc::realised_poles(&sc, pose))
+        .map_err(|e| value_error(e.to_string()))?;
+    let designed = (sc.controller.kind == ControllerKind::Sosmc).then(|| {
+        serde_json::json!({
+            "x_theta": sosmc::ChannelDesign::of(&sc.controller.placement.x_theta).poles,
+            "y_phi": sosmc::ChannelDesign::of(&sc.controller.placement.y_design()).poles,
+        })
+    });
+    let v = serde_json::json!({
+        "controller": sc.controller.kind.name(),
+        "pose": pose,
+        "poles": r.poles,
+        "modes": r.modes,
+        "residual": r.residual,
+        "at_equilibrium": r.at_equilibrium,
+        "switching_included": r.switching_included,
+        "stable": r.stable(),
+        "designed": designed,
+    });
+    Ok(v.to_string())
+}
+
+/// A batch as the core defines it (`sosmc::batch::Spec`): a list of
+/// scenarios, patches onto a base, a Monte Carlo study or a pole sweep.
+/// Built (and validated) by `montecarlo_spec`, `sweep_spec`, `list_spec` or
+/// `patches_spec`; pickled as its JSON, so it can travel to a Dask worker.
+#[pyclass(module = "sosmc._sosmc", name = "Spec", frozen)]
+struct PySpec {
+    spec: Spec,
+}
+
+/// Runs `indices` of `spec` on the pool with the interpreter detached. The
+/// calling thread wakes when the pool is done, or every 50 ms to let Python
+/// see a Ctrl-C: the pool is then cancelled (runs under way finish) and the
+/// KeyboardInterrupt raised, so a long study can be stopped in a notebook.
+fn run_indices(py: Python<'_>, spec: &Spec, indices: &[usize], threads: usize) -> PyResult<Vec<Row>> {
+    let progress = sosmc_batch::Progress::new();
+    let (done_tx, done_rx) = std::sync::mpsc::channel::<()>();
+    std::thread::scope(|scope| {
+        let progress = &progress;
+        let worker = scope.spawn(move || {
+            let out = sosmc_batch::run(spec, indices, threads, progress);
+            // The receiver only goes away after join: sending cannot fail then.
+            let _ = done_tx.send(());
+            out
+        });
+        let mut interrupt = None;
+        let mut rx = done_rx;
+        loop {
+            // The receiver is Send, not Sync: it goes into the detached closure and back.
+            let (back, woke) = py.detach(move || {
+                let woke = rx.recv_timeout(Duration::from_millis(50));
+                (rx, woke)
+            });
+            rx = back;
+            if !matches!(woke, Err(std::sync::mpsc::RecvTimeoutError::Timeout)) {
+                break;
+            }
+            if interrupt.is_none()
+                && let Err(e) = py.check_signals()
+            {
+                progress.cancel();
+                interrupt = Some(e);
+            }
+        }
+        let outcome = py
+            .detach(|| worker.join())
+            .map_err(|_| PyRuntimeError::new_err("a run panicked (a bug in the simulation)"))?;
+        match interrupt {
+            Some(e) => Err(e),
+            None => Ok(outcome.rows),
+        }
+    })
+}
+
+#[pymethods]
+impl PySpec {
+    /// Runs in the whole batch.
+    fn __len__(&self) -> usize {
+        self.spec.len()
+    }
+
+    /// `batch`, `montecarlo` or `sweep`.
+    #[getter]
+    fn kind(&self) -> &'static str {
+        self.spec.kind()
+    }
+
+    /// The per-run parameter columns (Monte Carlo draws, sweep cells).
+    #[getter]
+    fn param_columns(&self) -> Vec<String> {
+        self.spec.param_columns()
+    }
+
+    /// The batch's fingerprint (spec and crate version).
+    #[getter]
+    fn fingerprint(&self) -> String {
+        self.spec.fingerprint()
+    }
+
+    /// The scenario run `index` flies, as JSON text (to run it with
+    /// `sosmc.run` for its trajectory); `ValueError` for a refused one.
+    fn scenario(&self, index: usize) -> PyResult<String> {
+        let job = self
+            .spec
+            .job(index)
+            .ok_or_else(|| value_error(format!("index {index} is past the batch's {} runs", self.spec.len())))?;
+        job.scenario
+            .map(|s| s.to_json_pretty())
+            .map_err(|e| value_error(e.to_string()))
+    }
+
+    /// Runs the whole batch, or with `shard=(i, n)` the i-th (1-based) of n
+    /// interleaved slices, on `threads` threads (0: one per core).
+    #[pyo3(signature = (shard = None, threads = 0))]
+    fn run(&self, py: Python<'_>, shard: Option<(usize, usize)>, threads: usize) -> PyResult<PyPart> {
+        let shard = shard_of(shard)?;
+        let indices: Vec<usize> = match shard {
+            Some(s) => s.indices(self.spec.len()).collect(),
+            None => (0..self.spec.len()).collect(),
+        };
+        let rows = run_indices(py, &self.spec, &indices, threads)?;
+        Ok(PyPart {
+            part: Part {
+                batch: self.spec.header(shard),
+                rows,
+            },
+        })
+    }
+
+    /// The spec as JSON (what pickling sends).
+    fn to_json(&self) -> String {
+        to_json(&self.spec)
+    }
+
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
+        let f = py.import("sosmc._sosmc")?.getattr("spec_from_json")?;
+        PyTuple::new(py, [f, PyTuple::new(py, [self.to_json()])?.into_any()])
+    }
+
+    fn __repr__(&self) -> String {
+        format!("<sosmc Spec {} of {} runs>", self.spec.kind(), self.spec.len())
+    }
+}
+
+/// Reads a spec back from its JSON (unpickling).
+#[pyfunction]
+fn spec_from_json(text: &str) -> PyResult<PySpec> {
+    let spec: Spec = serde_json::from_str(text).map_err(|e| value_error(format!("spec: {e}")))?;
+    Ok(PySpec { spec })
+}
+
+/// A batch's rows (all, or one shard's) with its header: `sosmc::batch::Part`.
+#[pyclass(module = "sosmc._sosmc", name = "Part", frozen)]
+struct PyPart {
+    part: Part,
+}
+
+fn cell_to_py<'py>(py: Python<'py>, c: Cell) -> PyResult<Bound<'py, PyAny>> {
+    Ok(match c {
+        Cell::Value(v) => v.into_pyobject(py)?.into_any(),
+        Cell::Never => "never".into_pyobject(py)?.into_any(),
+        Cell::Absent => py.None().into_bound(py),
+    })
+}
+
+fn cell_from_py(v: &Bound<'_, PyAny>) -> PyResult<Cell> {
+    if v.is_none() {
+        return Ok(Cell::Absent);
+    }
+    if let Ok(s) = v.extract::<String>() {
+        return Cell::parse(&s).ok_or_else(|| value_error(format!("a metric `{s}` is neither a number nor `never`")));
+    }
+    Ok(Cell::Value(v.extract::<f64>()?))
+}
+
+#[pymethods]
+impl PyPart {
+    fn __len__(&self) -> usize {
+        self.part.rows.len()
+    }
+
+    /// The header (`sosmc::batch::Header`) as JSON text.
+    fn header_json(&self) -> String {
+        to_json(&self.part.batch)
+    }
+
+    /// The distributions per group (`sosmc::batch::summarise`) as JSON text.
+    fn summary_json(&self) -> String {
+        to_json(&self.part.summary())
+    }
+
+    /// One dict per run, keyed by the CSV's columns: `run`, `group`, the
+    /// parameters, `status`, `stopped_at`, every metric (a float, `"never"`
+    /// for a step that never settled, None for nothing to measure), `reason`.
+    fn rows<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
+        let h = &self.part.batch;
+        let list = PyList::empty(py);
+        for r in &self.part.rows {
+            let d = PyDict::new(py);
+            d.set_item("run", r.run)?;
+            d.set_item("group", &r.group)?;
+            for (k, v) in h.params.iter().zip(&r.params) {
+                d.set_item(k, *v)?;
+            }
+            d.set_item("status", r.status.name())?;
+            d.set_item("stopped_at", r.stopped_at)?;
+            for (k, c) in h.metrics.iter().zip(&r.metrics) {
+                d.set_item(k, cell_to_py(py, *c)?)?;
+            }
+            d.set_item("reason", &r.reason)?;
+            list.append(d)?;
+        }
+        Ok(list)
+    }
+
+    /// The CSV text `sosmc montecarlo/sweep/batch --csv` writes, byte for byte.
+    fn to_csv(&self) -> String {
+        self.part.to_csv()
+    }
+
+    /// The JSON text `--json PATH` writes (header, rows, summary).
+    fn to_json(&self) -> String {
+        self.part.to_json()
+    }
+
+    /// Whether the part holds every run its header promises.
+    fn is_complete(&self) -> bool {
+        self.part.is_complete()
+    }
+
+    fn __eq__(&self, other: PyRef<'_, PyPart>) -> bool {
+        self.part == other.part
+    }
+
+    /// Pickled as (header JSON, rows as plain tuples): exact for every f64,
+    /// non-finite ones included (JSON would turn those into null).
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
+        let rows = PyList::empty(py);
+        for r in &self.part.rows {
+            let metrics = PyList::empty(py);
+            for c in &r.metrics {
+                metrics.append(cell_to_py(py, *c)?)?;
+            }
+            let t = (
+                r.run,
+                &r.group,
+                r.params.clone(),
+                r.status.name(),
+                r.stopped_at,
+                &r.reason,
+                metrics,
+            )
+                .into_pyobject(py)?;
+            rows.append(t)?;
+        }
+        let f = py.import("sosmc._sosmc")?.getattr("part_from_state")?;
+        let args = PyTuple::new(py, [self.header_json().into_pyobject(py)?.into_any(), rows.into_any()])?;
+        PyTuple::new(py, [f, args.into_any()])
+    }
+
+    fn __repr__(&self) -> String {
+        let h = &self.part.batch;
+        format!(
+            "<sosmc Part {} of {} rows{}>",
+            h.kind,
+            self.part.rows.len(),
+            h.shard.map(|s| format!(", shard {s}")).unwrap_or_default()
+        )
+    }
+}
+
+/// Rebuilds a part from what `Part.__reduce__` gave (unpickling).
+#[pyfunction]
+fn part_from_state(header: &str, rows: &Bound<'_, PyList>) -> PyResult<PyPart> {
+    let batch: Header = serde_json::from_str(header).map_err(|e| value_error(format!("part header: {e}")))?;
+    let mut out = Vec::with_capacity(rows.len());
+    for item in rows.iter() {
+        let (run, group, params, status, stopped_at, reason, metrics): (
+            usize,
+            String,
+            Vec<f64>,
+            String,
+            Option<f64>,
+            String,
+            Bound<'_, PyList>,
+        ) = item.extract()?;
+        let status = Status::from_name(&status).ok_or_else(|| value_error(format!("unknown status `{status}`")))?;
+        let metrics = metrics.iter().map(|m| cell_from_py(&m)).collect::<PyResult<Vec<_>>>()?;
+        out.push(Row {
+            run,
+            group,
+            params,
+            status,
+            stopped_at,
+            reason,
+            metrics,
+        });
+    }
+    Ok(PyPart {
+        part: Part { batch, rows: out },
+    })
+}
+
+/// Joins the shard parts of one batch into the whole (`sosmc::batch::merge`):
+/// refuses parts of different batches, a shard given twice, one missing or short.
+#[pyfunction]
+fn merge(parts: Vec<PyRef<'_, PyPart>>) -> PyResult<PyPart> {
+    let named = parts
+        .iter()
+        .map(|p| {
+            let name = p.part.batch.shard.map_or_else(|| "whole batch".to_string(), |s| format!("shard {s}"));
+            (name, p.part.clone())
+        })
+        .collect();
+    let part = sosmc::batch::merge(named).map_err(value_error)?;
+    Ok(PyPart { part })
+}
+
+/// A Monte Carlo study built as `sosmc montecarlo` builds it: the base
+/// scenario (the paper's without one) with `phi`/`dt`; the variants are each
+/// preset (the SOSMC with those poles), then each controller kind (with the
+/// scenario's own design), or the scenario as it is.
+#[pyfunction]
+#[pyo3(signature = (scenario, runs, spread, seed, presets, controllers, wind, vary_noise, phi, dt))]
+#[allow(clippy::too_many_arguments)] // the CLI's flags, one keyword each
+fn montecarlo_spec(
+    scenario: Option<&str>,
+    runs: usize,
+    spread: f64,
+    seed: u64,
+    presets: Vec<String>,
+    controllers: Vec<String>,
+    wind: f64,
+    vary_noise: bool,
+    phi: Option<f64>,
+    dt: Option<f64>,
+) -> PyResult<PySpec> {
+    let base = apply_common(scenario_of(scenario)?, phi, dt);
+    let mut variants = Vec::new();
+    for name in &presets {
+        let p = Preset::from_name(name.trim()).map_err(|e| value_error(format!("presets: {e}")))?;
+        let mut sc = base.clone().with_preset(p);
+        sc.controller.kind = ControllerKind::Sosmc;
+        variants.push(Variant {
+            name: p.name().to_string(),
+            scenario: sc,
+        });
+    }
+    for name in &controllers {
+        let k = ControllerKind::from_name(name.trim()).map_err(|e| value_error(format!("controllers: {e}")))?;
+        let mut sc = base.clone();
+        sc.controller.kind = k;
+        variants.push(Variant {
+            name: k.name().to_string(),
+            scenario: sc,
+        });
+    }
+    if variants.is_empty() {
+        variants.push(Variant {
+            name: base.name.clone(),
+            scenario: base,
+        });
+    }
+    for (i, x) in variants.iter().enumerate() {
+        if variants[..i].iter().any(|y| y.name == x.name) {
+            return Err(value_error(format!("`{}` is given twice", x.name)));
+        }
+    }
+    for v in &mut variants {
+        v.scenario = checked(v.scenario.clone())?;
+    }
+    let mut mc = MonteCarlo::new(runs, spread, seed, variants);
+    mc.wind = wind;
+    mc.vary_noise = vary_noise;
+    mc.validate().map_err(|(setting, msg)| value_error(format!("{setting}: {msg}")))?;
+    Ok(PySpec {
+        spec: Spec::MonteCarlo(mc),
+    })
+}
+
+/// A pole-grid sweep built as `sosmc sweep` builds it: axes `x` and `y` as
+/// `NAME=FROM:TO:COUNT`, `hold` as (name, value) pairs, the base design from
+/// `preset` or the scenario; the SOSMC flies every cell.
+#[pyfunction]
+#[pyo3(signature = (scenario, x, y, hold, preset, phi, dt))]
+fn sweep_spec(
+    scenario: Option<&str>,
+    x: &str,
+    y: &str,
+    hold: Vec<(String, f64)>,
+    preset: Option<&str>,
+    phi: Option<f64>,
+    dt: Option<f64>,
+) -> PyResult<PySpec> {
+    let x = Axis::parse(x).map_err(|e| value_error(format!("x: {e}")))?;
+    let y = Axis::parse(y).map_err(|e| value_error(format!("y: {e}")))?;
+    let hold = hold
+        .into_iter()
+        .map(|(name, v)| {
+            let p = Param::from_name(name.trim()).map_err(|e| value_error(format!("hold: {e}")))?;
+            if !v.is_finite() {
+                return Err(value_error(format!("hold: {name} must be a finite number, got {v}")));
+            }
+            Ok((p, v))
+        })
+        .collect::<PyResult<Vec<_>>>()?;
+    let mut base = apply_common(scenario_of(scenario)?, phi, dt);
+    if let Some(name) = preset {
+        let p = Preset::from_name(name.trim()).map_err(|e| value_error(format!("preset: {e}")))?;
+        base = base.with_preset(p);
+    }
+    base.controller.kind = ControllerKind::Sosmc;
+    let sw = Sweep {
+        base: checked(base)?,
+        x,
+        y,
+        hold,
+    };
+    sw.validate().map_err(|(setting, msg)| value_error(format!("{setting}: {msg}")))?;
+    Ok(PySpec {
+        spec: Spec::Sweep(Box::new(sw)),
+    })
+}
+
+/// A list of named scenarios (JSON texts), each run once, as `sosmc batch
+/// FILE...`: one that does not parse refuses the whole batch, naming it.
+#[pyfunction]
+#[pyo3(signature = (items, phi, dt))]
+fn list_spec(py: Python<'_>, items: Vec<(String, String)>, phi: Option<f64>, dt: Option<f64>) -> PyResult<PySpec> {
+    let parsed = py.detach(|| {
+        items
+            .iter()
+            .enumerate()
+            .map(|(i, (name, text))| {
+                Scenario::from_json(text)
+                    .map(|sc| Variant {
+                        name: name.clone(),
+                        scenario: apply_common(sc, phi, dt),
+                    })
+                    .map_err(|e| format!("scenarios[{i}] (`{name}`): {e}"))
+            })
+            .collect::<Result<Vec<_>, String>>()
+    });
+    Ok(PySpec {
+        spec: Spec::List(parsed.map_err(value_error)?),
+    })
+}
+
+/// A base scenario and merge patches (JSON texts), as `sosmc batch --patches`:
+/// a patch the scenario refuses is an `invalid` row, not an error.
+#[pyfunction]
+#[pyo3(signature = (base, patches, phi, dt))]
+fn patches_spec(base: Option<&str>, patches: Vec<(String, String)>, phi: Option<f64>, dt: Option<f64>) -> PyResult<PySpec> {
+    let base = checked(apply_common(scenario_of(base)?, phi, dt))?;
+    let patches = patches
+        .into_iter()
+        .enumerate()
+        .map(|(i, (name, text))| match serde_json::from_str::<Value>(&text) {
+            Ok(v @ Value::Object(_)) => Ok((name, v)),
+            Ok(other) => Err(value_error(format!("patches[{i}]: a patch is a JSON object, not {other}"))),
+            Err(e) => Err(value_error(format!("patches[{i}]: {e}"))),
+        })
+        .collect::<PyResult<Vec<_>>>()?;
+    if patches.is_empty() {
+        return Err(value_error("patches: holds no patches"));
+    }
+    Ok(PySpec {
+        spec: Spec::Patches {
+            base: Box::new(base),
+            patches,
+        },
+    })
+}
+
+/// The threads `threads=0` stands for here (one per core).
+#[pyfunction]
+fn default_threads() -> usize {
+    sosmc_batch::default_threads()
+}
+
+#[pymodule]
+fn _sosmc(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add("STATE_NAMES", sosmc::state::STATE_NAMES.to_vec())?;
+    m.add_class::<PySpec>()?;
+    m.add_class::<PyPart>()?;
+    m.add_class::<Trajectory>()?;
+    m.add_class::<Block>()?;
+    m.add_function(wrap_pyfunction!(paper_json, m)?)?;
+    m.add_function(wrap_pyfunction!(normalise, m)?)?;
+    m.add_function(wrap_pyfunction!(preset_names, m)?)?;
+    m.add_function(wrap_pyfunction!(preset_json, m)?)?;
+    m.add_function(wrap_pyfunction!(csv_columns, m)?)?;
+    m.add_function(wrap_pyfunction!(metric_keys, m)?)?;
+    m.add_function(wrap_pyfunction!(run, m)?)?;
+    m.add_function(wrap_pyfunction!(realised_poles, m)?)?;
+    m.add_function(wrap_pyfunction!(spec_from_json, m)?)?;
+    m.add_function(wrap_pyfunction!(part_from_state, m)?)?;
+    m.add_function(wrap_pyfunction!(merge, m)?)?;
+    m.add_function(wrap_pyfunction!(montecarlo_spec, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep_spec, m)?)?;
+    m.add_function(wrap_pyfunction!(list_spec, m)?)?;
+    m.add_function(wrap_pyfunction!(patches_spec, m)?)?;
+    m.add_function(wrap_pyfunction!(default_threads, m)?)?;
+    Ok(())
+}
