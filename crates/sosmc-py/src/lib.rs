@@ -17,7 +17,7 @@ use serde_json::Value;
 use sosmc::batch::{Cell, Header, Part, Row, Shard, Spec, Status, Variant};
 use sosmc::montecarlo::MonteCarlo;
 use sosmc::sweep::{Axis, Param, Sweep};
-use sosmc::{ControllerKind, Preset, RunOptions, Scenario, Sample};
+use sosmc::{ControllerKind, Preset, RunOptions, Sample, Scenario};
 use std::time::Duration;
 
 fn value_error(msg: impl Into<String>) -> PyErr {
@@ -54,7 +54,9 @@ fn checked(sc: Scenario) -> PyResult<Scenario> {
 
 fn shard_of(shard: Option<(usize, usize)>) -> PyResult<Option<Shard>> {
     shard
-        .map(|(i, n)| Shard::parse(&format!("{i}/{n}")).map_err(|e| value_error(format!("shard: {e}"))))
+        .map(|(i, n)| {
+            Shard::parse(&format!("{i}/{n}")).map_err(|e| value_error(format!("shard: {e}")))
+        })
         .transpose()
 }
 
@@ -224,7 +226,9 @@ fn realised_poles(py: Python<'_>, text: Option<&str>, pose: Option<[f64; 4]>) ->
         }
     };
     if pose.iter().any(|v| !v.is_finite()) {
-        return Err(value_error("pose: must be four finite numbers (x, y, z, psi)"));
+        return Err(value_error(
+            "pose: must be four finite numbers (x, y, z, psi)",
+        ));
     }
     let r = py
         .detach(|| sosmc::realised_poles(&sc, pose))
@@ -262,7 +266,12 @@ struct PySpec {
 /// calling thread wakes when the pool is done, or every 50 ms to let Python
 /// see a Ctrl-C: the pool is then cancelled (runs under way finish) and the
 /// KeyboardInterrupt raised, so a long study can be stopped in a notebook.
-fn run_indices(py: Python<'_>, spec: &Spec, indices: &[usize], threads: usize) -> PyResult<Vec<Row>> {
+fn run_indices(
+    py: Python<'_>,
+    spec: &Spec,
+    indices: &[usize],
+    threads: usize,
+) -> PyResult<Vec<Row>> {
     let progress = sosmc_batch::Progress::new();
     let (done_tx, done_rx) = std::sync::mpsc::channel::<()>();
     std::thread::scope(|scope| {
@@ -330,10 +339,12 @@ impl PySpec {
     /// The scenario run `index` flies, as JSON text (to run it with
     /// `sosmc.run` for its trajectory); `ValueError` for a refused one.
     fn scenario(&self, index: usize) -> PyResult<String> {
-        let job = self
-            .spec
-            .job(index)
-            .ok_or_else(|| value_error(format!("index {index} is past the batch's {} runs", self.spec.len())))?;
+        let job = self.spec.job(index).ok_or_else(|| {
+            value_error(format!(
+                "index {index} is past the batch's {} runs",
+                self.spec.len()
+            ))
+        })?;
         job.scenario
             .map(|s| s.to_json_pretty())
             .map_err(|e| value_error(e.to_string()))
@@ -342,7 +353,12 @@ impl PySpec {
     /// Runs the whole batch, or with `shard=(i, n)` the i-th (1-based) of n
     /// interleaved slices, on `threads` threads (0: one per core).
     #[pyo3(signature = (shard = None, threads = 0))]
-    fn run(&self, py: Python<'_>, shard: Option<(usize, usize)>, threads: usize) -> PyResult<PyPart> {
+    fn run(
+        &self,
+        py: Python<'_>,
+        shard: Option<(usize, usize)>,
+        threads: usize,
+    ) -> PyResult<PyPart> {
         let shard = shard_of(shard)?;
         let indices: Vec<usize> = match shard {
             Some(s) => s.indices(self.spec.len()).collect(),
@@ -368,7 +384,11 @@ impl PySpec {
     }
 
     fn __repr__(&self) -> String {
-        format!("<sosmc Spec {} of {} runs>", self.spec.kind(), self.spec.len())
+        format!(
+            "<sosmc Spec {} of {} runs>",
+            self.spec.kind(),
+            self.spec.len()
+        )
     }
 }
 
@@ -398,7 +418,8 @@ fn cell_from_py(v: &Bound<'_, PyAny>) -> PyResult<Cell> {
         return Ok(Cell::Absent);
     }
     if let Ok(s) = v.extract::<String>() {
-        return Cell::parse(&s).ok_or_else(|| value_error(format!("a metric `{s}` is neither a number nor `never`")));
+        return Cell::parse(&s)
+            .ok_or_else(|| value_error(format!("a metric `{s}` is neither a number nor `never`")));
     }
     Ok(Cell::Value(v.extract::<f64>()?))
 }
@@ -484,7 +505,13 @@ impl PyPart {
             rows.append(t)?;
         }
         let f = py.import("sosmc._sosmc")?.getattr("part_from_state")?;
-        let args = PyTuple::new(py, [self.header_json().into_pyobject(py)?.into_any(), rows.into_any()])?;
+        let args = PyTuple::new(
+            py,
+            [
+                self.header_json().into_pyobject(py)?.into_any(),
+                rows.into_any(),
+            ],
+        )?;
         PyTuple::new(py, [f, args.into_any()])
     }
 
@@ -502,7 +529,8 @@ impl PyPart {
 /// Rebuilds a part from what `Part.__reduce__` gave (unpickling).
 #[pyfunction]
 fn part_from_state(header: &str, rows: &Bound<'_, PyList>) -> PyResult<PyPart> {
-    let batch: Header = serde_json::from_str(header).map_err(|e| value_error(format!("part header: {e}")))?;
+    let batch: Header =
+        serde_json::from_str(header).map_err(|e| value_error(format!("part header: {e}")))?;
     let mut out = Vec::with_capacity(rows.len());
     for item in rows.iter() {
         let (run, group, params, status, stopped_at, reason, metrics): (
@@ -514,8 +542,12 @@ fn part_from_state(header: &str, rows: &Bound<'_, PyList>) -> PyResult<PyPart> {
             String,
             Bound<'_, PyList>,
         ) = item.extract()?;
-        let status = Status::from_name(&status).ok_or_else(|| value_error(format!("unknown status `{status}`")))?;
-        let metrics = metrics.iter().map(|m| cell_from_py(&m)).collect::<PyResult<Vec<_>>>()?;
+        let status = Status::from_name(&status)
+            .ok_or_else(|| value_error(format!("unknown status `{status}`")))?;
+        let metrics = metrics
+            .iter()
+            .map(|m| cell_from_py(&m))
+            .collect::<PyResult<Vec<_>>>()?;
         out.push(Row {
             run,
             group,
@@ -538,7 +570,11 @@ fn merge(parts: Vec<PyRef<'_, PyPart>>) -> PyResult<PyPart> {
     let named = parts
         .iter()
         .map(|p| {
-            let name = p.part.batch.shard.map_or_else(|| "whole batch".to_string(), |s| format!("shard {s}"));
+            let name = p
+                .part
+                .batch
+                .shard
+                .map_or_else(|| "whole batch".to_string(), |s| format!("shard {s}"));
             (name, p.part.clone())
         })
         .collect();
@@ -577,7 +613,8 @@ fn montecarlo_spec(
         });
     }
     for name in &controllers {
-        let k = ControllerKind::from_name(name.trim()).map_err(|e| value_error(format!("controllers: {e}")))?;
+        let k = ControllerKind::from_name(name.trim())
+            .map_err(|e| value_error(format!("controllers: {e}")))?;
         let mut sc = base.clone();
         sc.controller.kind = k;
         variants.push(Variant {
@@ -602,7 +639,8 @@ fn montecarlo_spec(
     let mut mc = MonteCarlo::new(runs, spread, seed, variants);
     mc.wind = wind;
     mc.vary_noise = vary_noise;
-    mc.validate().map_err(|(setting, msg)| value_error(format!("{setting}: {msg}")))?;
+    mc.validate()
+        .map_err(|(setting, msg)| value_error(format!("{setting}: {msg}")))?;
     Ok(PySpec {
         spec: Spec::MonteCarlo(mc),
     })
@@ -629,7 +667,9 @@ fn sweep_spec(
         .map(|(name, v)| {
             let p = Param::from_name(name.trim()).map_err(|e| value_error(format!("hold: {e}")))?;
             if !v.is_finite() {
-                return Err(value_error(format!("hold: {name} must be a finite number, got {v}")));
+                return Err(value_error(format!(
+                    "hold: {name} must be a finite number, got {v}"
+                )));
             }
             Ok((p, v))
         })
@@ -646,7 +686,8 @@ fn sweep_spec(
         y,
         hold,
     };
-    sw.validate().map_err(|(setting, msg)| value_error(format!("{setting}: {msg}")))?;
+    sw.validate()
+        .map_err(|(setting, msg)| value_error(format!("{setting}: {msg}")))?;
     Ok(PySpec {
         spec: Spec::Sweep(Box::new(sw)),
     })
@@ -656,7 +697,12 @@ fn sweep_spec(
 /// FILE...`: one that does not parse refuses the whole batch, naming it.
 #[pyfunction]
 #[pyo3(signature = (items, phi, dt))]
-fn list_spec(py: Python<'_>, items: Vec<(String, String)>, phi: Option<f64>, dt: Option<f64>) -> PyResult<PySpec> {
+fn list_spec(
+    py: Python<'_>,
+    items: Vec<(String, String)>,
+    phi: Option<f64>,
+    dt: Option<f64>,
+) -> PyResult<PySpec> {
     let parsed = py.detach(|| {
         items
             .iter()
@@ -680,16 +726,25 @@ fn list_spec(py: Python<'_>, items: Vec<(String, String)>, phi: Option<f64>, dt:
 /// a patch the scenario refuses is an `invalid` row, not an error.
 #[pyfunction]
 #[pyo3(signature = (base, patches, phi, dt))]
-fn patches_spec(base: Option<&str>, patches: Vec<(String, String)>, phi: Option<f64>, dt: Option<f64>) -> PyResult<PySpec> {
+fn patches_spec(
+    base: Option<&str>,
+    patches: Vec<(String, String)>,
+    phi: Option<f64>,
+    dt: Option<f64>,
+) -> PyResult<PySpec> {
     let base = checked(apply_common(scenario_of(base)?, phi, dt))?;
     let patches = patches
         .into_iter()
         .enumerate()
-        .map(|(i, (name, text))| match serde_json::from_str::<Value>(&text) {
-            Ok(v @ Value::Object(_)) => Ok((name, v)),
-            Ok(other) => Err(value_error(format!("patches[{i}]: a patch is a JSON object, not {other}"))),
-            Err(e) => Err(value_error(format!("patches[{i}]: {e}"))),
-        })
+        .map(
+            |(i, (name, text))| match serde_json::from_str::<Value>(&text) {
+                Ok(v @ Value::Object(_)) => Ok((name, v)),
+                Ok(other) => Err(value_error(format!(
+                    "patches[{i}]: a patch is a JSON object, not {other}"
+                ))),
+                Err(e) => Err(value_error(format!("patches[{i}]: {e}"))),
+            },
+        )
         .collect::<PyResult<Vec<_>>>()?;
     if patches.is_empty() {
         return Err(value_error("patches: holds no patches"));

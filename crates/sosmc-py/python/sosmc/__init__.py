@@ -98,8 +98,9 @@ def _text(scenario: ScenarioLike, what: str = "scenario") -> Optional[str]:
 
 
 def paper() -> Dict[str, Any]:
-    """The paper's scenario (``assets/scenarios/paper.json``, the built-in default) as a dict."""
-    return json.loads(_sosmc.paper_json())
+    """The paper's scenario (``assets/scenarios/paper.json``, the built-in default) as a
+    dict with every field, as ``load()`` gives it, ready to change any of them."""
+    return json.loads(_sosmc.normalise(_sosmc.paper_json()))
 
 
 def load(path_or_text: Union[str, "os.PathLike[str]"]) -> Dict[str, Any]:

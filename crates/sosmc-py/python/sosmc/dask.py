@@ -53,8 +53,9 @@ def run_spec(client: Any, spec: Spec, shards: Optional[int] = None, threads: int
         raise ValueError("shards: must be at least 1")
     n = max(1, min(n, len(spec)))
     # Sent once to every worker, not once per task (a sweep's or batch's scenarios are
-    # not small); broadcast, or the scheduler would run every task where the one copy is.
-    [remote] = client.scatter([spec], broadcast=True)
+    # not small); broadcast, or the scheduler would run every task where the one copy is;
+    # unhashed, so that a second call does not meet the first's copy as it is released.
+    [remote] = client.scatter([spec], broadcast=True, hash=False)
     futures = client.map(
         _run_shard,
         [remote] * n,

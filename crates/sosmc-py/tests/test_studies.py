@@ -1,0 +1,145 @@
+"""Batches, Monte Carlo studies and sweeps: the CLI's rows, shards that add up."""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+import pickle
+
+import numpy as np
+import pytest
+
+import sosmc
+from conftest import run_cli
+
+MC = dict(runs=3, spread=20, seed=7, presets=["reference", "s33"], wind=0.5)
+MC_FLAGS = ["--runs", "3", "--spread", "20", "--seed", "7", "--preset", "reference", "--preset", "s33", "--wind", "0.5"]
+SWEEP = dict(x="real=-0.5:-2:3", y="re=-2.2:-3:2", hold={"im": 2.2})
+SWEEP_FLAGS = ["--x", "real=-0.5:-2:3", "--y", "re=-2.2:-3:2", "--hold", "im=2.2"]
+
+
+def cli_csv(cli, tmp_path, *args):
+    p = tmp_path / "out.csv"
+    run_cli(cli, *args, "--csv", str(p))
+    return p.read_text()
+
+
+def rows_of_csv(text):
+    lines = text.splitlines()
+    return list(csv.DictReader(io.StringIO("\n".join(lines[1:]))))
+
+
+def same_rows(study, text):
+    """The study's row dicts are the CSV's rows, column for column."""
+    want = rows_of_csv(text)
+    assert len(want) == len(study.rows)
+    for r, w in zip(study.rows, want):
+        assert list(r) == list(w)
+        for k, v in r.items():
+            if v is None:
+                assert w[k] == "", k
+            elif isinstance(v, float):
+                assert float(w[k]) == v or (math.isnan(v) and w[k].lower() == "nan"), k
+            else:
+                assert str(v) == w[k], k
+
+
+def test_montecarlo_rows_equal_the_clis_csv(cli, tmp_path):
+    st = sosmc.montecarlo(**MC)
+    text = cli_csv(cli, tmp_path, "montecarlo", *MC_FLAGS)
+    assert st.to_csv() == text
+    same_rows(st, text)
+    assert st.kind == "montecarlo" and len(st) == 6
+    assert [g["group"] for g in st.summary] == ["reference", "s33"]
+    g = st.group("s33")
+    assert g["runs"] == 3 and g["metrics"]["rmse.x"]["n"] + g["diverged"] <= 3
+    cols = st.columns()
+    assert cols["run"].tolist() == list(range(6))
+    assert cols["rmse.x"].dtype == float and cols["m"].shape == (6,)
+
+
+def test_montecarlo_json_equals_the_clis(cli, tmp_path):
+    p = tmp_path / "out.json"
+    run_cli(cli, "montecarlo", *MC_FLAGS, "--json", str(p))
+    st = sosmc.montecarlo(**MC)
+    assert st.to_json() == p.read_text()
+    assert st.summary == json.loads(p.read_text())["summary"]
+
+
+def test_sweep_rows_equal_the_clis_csv(cli, tmp_path):
+    st = sosmc.sweep(**SWEEP)
+    text = cli_csv(cli, tmp_path, "sweep", *SWEEP_FLAGS)
+    assert st.to_csv() == text
+    same_rows(st, text)
+    g = st.grid("rmse.x")
+    assert g.shape == (2, 3)
+    assert sosmc.sweep(x=("real", -0.5, -2, 3), y=["re=-2.2:-3:2"][0], hold=["im=2.2"]) == st
+
+
+def test_shards_add_up_to_the_whole(cli, tmp_path):
+    whole = sosmc.montecarlo(**MC)
+    parts = [sosmc.montecarlo(**MC, shard=(i, 4)).part for i in (3, 1, 4, 2)]
+    assert sosmc._sosmc.merge(parts) == whole.part
+    text = cli_csv(cli, tmp_path, "montecarlo", *MC_FLAGS, "--shard", "2/4")
+    assert sosmc.montecarlo(**MC, shard=(2, 4)).to_csv() == text
+    with pytest.raises(ValueError, match="missing part: shard 2/4"):
+        sosmc._sosmc.merge(parts[:3])
+
+
+def test_parts_and_specs_pickle_exactly():
+    spec = sosmc.montecarlo_spec(**MC)
+    spec2 = pickle.loads(pickle.dumps(spec))
+    assert len(spec2) == len(spec) and spec2.fingerprint == spec.fingerprint
+    part = spec.run()
+    assert pickle.loads(pickle.dumps(part)) == part
+    assert spec2.run() == part
+    one = sosmc.run(spec.scenario(1))
+    assert one.metrics["rmse"]["x"] == part.rows()[1]["rmse.x"]
+
+
+def test_batch_of_scenarios_and_of_patches(cli, tmp_path):
+    a, b = sosmc.paper(), sosmc.paper()
+    b["controller"]["placement"]["x_theta"] = sosmc.preset("s33")
+    st = sosmc.batch({"a": a, "b": b})
+    assert [r["group"] for r in st.rows] == ["a", "b"]
+    assert st.rows[1]["rmse.x"] == sosmc.run(b).metrics["rmse"]["x"]
+    assert [r["group"] for r in sosmc.batch([a, b]).rows] == ["scenario 1", "scenario 2"]
+    patches = [{"preset": "s33"}, {"name": "heavy", "patch": {"plant": {"m": -1}}}]
+    p = tmp_path / "patches.json"
+    p.write_text(json.dumps(patches))
+    st = sosmc.batch(patches=patches)
+    assert st.to_csv() == cli_csv(cli, tmp_path, "batch", "--patches", str(p))
+    assert [r["status"] for r in st.rows] == ["ok", "invalid"]
+    assert st.rows[1]["reason"].startswith("plant.m")
+
+
+def test_bad_study_arguments_raise_value_error_naming_them():
+    bad = [
+        (lambda: sosmc.montecarlo(runs=0), "runs"),
+        (lambda: sosmc.montecarlo(spread=95), "spread"),
+        (lambda: sosmc.montecarlo(wind=-1), "wind"),
+        (lambda: sosmc.montecarlo(presets=["nope"]), "presets: unknown preset `nope`"),
+        (lambda: sosmc.montecarlo(controllers=["lqr"]), "controllers: unknown controller kind `lqr`"),
+        (lambda: sosmc.montecarlo(presets=["s33", "s33"]), "`s33` is given twice"),
+        (lambda: sosmc.montecarlo(dt=1e-9), "scenario after keyword arguments: "),
+        (lambda: sosmc.montecarlo(shard=(3, 2)), "shard: "),
+        (lambda: sosmc.sweep(x="real=1:2", y="re=-2:-3:2"), "x: "),
+        (lambda: sosmc.sweep(x="real=-1:-2:2", y="real=-2:-3:2"), "y: `real` is on both axes"),
+        (lambda: sosmc.sweep(x="real=-1:-2:2", y="re=-2:-3:2", hold={"re": 1}), "hold: "),
+        (lambda: sosmc.sweep(x="real=-1:-2:2", y="re=-2:-3:2", hold={"q": 1}), "hold: unknown axis `q`"),
+        (lambda: sosmc.batch([{"plant": {"m": 0}}]), "scenarios[0] (`scenario 1`): plant.m"),
+        (lambda: sosmc.batch(patches=[[1]]), "patches[0]"),
+    ]
+    for f, needle in bad:
+        with pytest.raises(ValueError) as e:
+            f()
+        assert needle in str(e.value), (needle, str(e.value))
+
+
+def test_numpy_columns_mark_never_and_absent():
+    st = sosmc.batch(patches=[{}, {"plant": {"m": -1}}])
+    c = st.columns()
+    assert c["status"].tolist() == ["ok", "invalid"]
+    assert np.isnan(c["rmse.x"][1]) and np.isfinite(c["rmse.x"][0])
