@@ -21,7 +21,7 @@ from __future__ import annotations
 import json
 import math
 import os
-from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple, Union
+from typing import Any, Callable, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple, TypeVar, Union
 
 import numpy as np
 
@@ -77,17 +77,18 @@ def _looks_like_json(text: str) -> bool:
     return text.lstrip().startswith(("{", "["))
 
 
-def _text(scenario: ScenarioLike, what: str = "scenario") -> Optional[str]:
+def _text(scenario: ScenarioLike, what: str = "scenario", pretty: bool = False) -> Optional[str]:
     """The scenario as JSON text for the core (None: the paper's).
 
-    A dict is written with ``json.dumps(indent=2)``, so a ValueError's line and
-    column point into that text; its field path is the dict's own.
+    A dict is written compact (``json.dumps`` with an indent takes Python's slow
+    encoder: 0.23 ms against 0.06 ms for the paper's scenario, 3 % of a run);
+    ``pretty`` writes it with ``indent=2``, for an error's line and column.
     """
     if scenario is None:
         return None
     if isinstance(scenario, Mapping):
         try:
-            return json.dumps(scenario, indent=2)
+            return json.dumps(scenario, indent=2 if pretty else None)
         except (TypeError, ValueError) as e:
             raise ValueError(f"{what}: cannot be written as JSON: {e}") from None
     if isinstance(scenario, os.PathLike):
@@ -95,6 +96,21 @@ def _text(scenario: ScenarioLike, what: str = "scenario") -> Optional[str]:
     if isinstance(scenario, str):
         return scenario if _looks_like_json(scenario) else _read_path(scenario)
     raise TypeError(f"{what}: expected a dict, JSON text, a path or None, not {type(scenario).__name__}")
+
+
+T = TypeVar("T")
+
+
+def _pretty_on_error(call: Callable[[bool], T]) -> T:
+    """``call(False)``; if the core refuses, ``call(True)`` (dicts written with
+    ``indent=2``), so that the ValueError's line and column point into that
+    text rather than into one long line. The field path is the dict's own
+    either way; the second call only happens on the way to an error."""
+    try:
+        return call(False)
+    except ValueError:
+        pass
+    return call(True)
 
 
 def paper() -> Dict[str, Any]:
@@ -246,7 +262,7 @@ def run(scenario: ScenarioLike = None, *, checksum: bool = False) -> Result:
     it simulates. Raises ValueError (the core's message, naming the field) for
     a scenario the core refuses; a diverged run is returned, not raised.
     """
-    return Result(_sosmc.run(_text(scenario), checksum))
+    return Result(_pretty_on_error(lambda pretty: _sosmc.run(_text(scenario, pretty=pretty), checksum)))
 
 
 def realised_poles(scenario: ScenarioLike = None, pose: Optional[Sequence[float]] = None) -> Dict[str, Any]:
@@ -262,7 +278,7 @@ def realised_poles(scenario: ScenarioLike = None, pose: Optional[Sequence[float]
     p = None if pose is None else [float(v) for v in pose]
     if p is not None and len(p) != 4:
         raise ValueError(f"pose: expected four numbers (x, y, z, psi), got {len(p)}")
-    d = json.loads(_sosmc.realised_poles(_text(scenario), p))
+    d = json.loads(_pretty_on_error(lambda pretty: _sosmc.realised_poles(_text(scenario, pretty=pretty), p)))
 
     def cx(ps: List[Dict[str, float]]) -> np.ndarray:
         return np.array([complex(q["re"], q["im"]) for q in ps], dtype=complex)
@@ -425,8 +441,8 @@ def montecarlo_spec(
         raise ValueError("runs: must be at least 1")
     if int(seed) < 0:
         raise ValueError("seed: must be 0 or more")
-    return _sosmc.montecarlo_spec(
-        _text(scenario),
+    return _pretty_on_error(lambda pretty: _sosmc.montecarlo_spec(
+        _text(scenario, pretty=pretty),
         int(runs),
         float(spread),
         int(seed),
@@ -436,7 +452,7 @@ def montecarlo_spec(
         bool(vary_noise),
         _opt_float(phi, "phi"),
         _opt_float(dt, "dt"),
-    )
+    ))
 
 
 def montecarlo(
@@ -508,15 +524,15 @@ def sweep_spec(
     dt: Optional[float] = None,
 ) -> Spec:
     """The sweep ``sweep()`` runs, built and validated but not run."""
-    return _sosmc.sweep_spec(
-        _text(scenario),
+    return _pretty_on_error(lambda pretty: _sosmc.sweep_spec(
+        _text(scenario, pretty=pretty),
         _axis(x, "x"),
         _axis(y, "y"),
         _holds(hold),
         preset,
         _opt_float(phi, "phi"),
         _opt_float(dt, "dt"),
-    )
+    ))
 
 
 def sweep(
@@ -555,9 +571,9 @@ def batch_spec(
     """The batch ``batch()`` runs, built and validated but not run."""
     if (scenarios is None) == (patches is None):
         raise ValueError("give scenarios, or patches (onto base, or the paper's), not both or neither")
+    if base is not None and patches is None:
+        raise ValueError("base goes with patches (a list of scenarios has no base)")
     if patches is not None:
-        if base is not None and scenarios is not None:
-            raise ValueError("base goes with patches")
         items = []
         for i, p in enumerate(patches):
             if isinstance(p, Mapping) and "patch" in p:
@@ -572,7 +588,11 @@ def batch_spec(
                 items.append((f"patch {i + 1}", json.dumps(p)))
             else:
                 raise ValueError(f"patches[{i}]: a patch is a dict, not {type(p).__name__}")
-        return _sosmc.patches_spec(_text(base, "base"), items, _opt_float(phi, "phi"), _opt_float(dt, "dt"))
+        return _pretty_on_error(
+            lambda pretty: _sosmc.patches_spec(
+                _text(base, "base", pretty=pretty), items, _opt_float(phi, "phi"), _opt_float(dt, "dt")
+            )
+        )
     assert scenarios is not None
     if isinstance(scenarios, Mapping):
         pairs = [(str(k), v) for k, v in scenarios.items()]
@@ -587,11 +607,16 @@ def batch_spec(
         pairs = list(zip(names, seq))
     if not pairs:
         raise ValueError("scenarios: nothing to run")
-    items = []
-    for i, (name, sc) in enumerate(pairs):
-        text = _text(sc, f"scenarios[{i}]")
-        items.append((name, text if text is not None else _sosmc.paper_json()))
-    return _sosmc.list_spec(items, _opt_float(phi, "phi"), _opt_float(dt, "dt"))
+    phi_, dt_ = _opt_float(phi, "phi"), _opt_float(dt, "dt")
+
+    def build(pretty: bool) -> Spec:
+        items = []
+        for i, (name, sc) in enumerate(pairs):
+            text = _text(sc, f"scenarios[{i}]", pretty=pretty)
+            items.append((name, text if text is not None else _sosmc.paper_json()))
+        return _sosmc.list_spec(items, phi_, dt_)
+
+    return _pretty_on_error(build)
 
 
 def batch(
