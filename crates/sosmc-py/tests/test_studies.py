@@ -143,3 +143,19 @@ def test_numpy_columns_mark_never_and_absent():
     c = st.columns()
     assert c["status"].tolist() == ["ok", "invalid"]
     assert np.isnan(c["rmse.x"][1]) and np.isfinite(c["rmse.x"][0])
+
+
+def test_ctrl_c_stops_a_study_with_keyboard_interrupt():
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    code = "import sosmc\ntry:\n    sosmc.montecarlo(runs=100000)\nexcept KeyboardInterrupt:\n    print('interrupted')\n"
+    p = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, text=True)
+    time.sleep(2.0)
+    t0 = time.monotonic()
+    p.send_signal(signal.SIGINT)
+    out, _ = p.communicate(timeout=60)
+    assert out.strip() == "interrupted"
+    assert time.monotonic() - t0 < 30
