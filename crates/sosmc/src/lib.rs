@@ -30,6 +30,7 @@ pub mod mixer;
 pub mod montecarlo;
 pub mod noise;
 pub mod optimize;
+pub mod oscillation;
 pub mod params;
 pub mod patch;
 pub mod path;

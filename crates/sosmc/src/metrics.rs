@@ -10,6 +10,9 @@
 //! - peak |φ|, |θ|; effort ∫u²dt per input; chattering as the total variation
 //!   Σ|u_k − u_{k−1}| of u2 and u3; count of steps whose rotor command needs ω² < 0.
 //!
+//! - oscillation: the off-axis excursion, zero crossings of the error and the
+//!   decay ratio of its successive peaks ([`crate::oscillation`]).
+//!
 //! Effort and chattering are measured twice: on the **commanded** u (what the
 //! controller asks for; the paper's figures show it) and on the **applied** u
 //! (what the plant receives). The two differ only when `mixer.saturate` clamps
@@ -119,6 +122,9 @@ pub struct Metrics {
     pub unrealisable_steps: u64,
     /// States the metrics were computed over.
     pub samples: u64,
+    /// Off-axis excursion, zero crossings, decay ratio ([`crate::oscillation`]).
+    #[serde(default)]
+    pub oscillation: crate::oscillation::Oscillation,
 }
 
 #[derive(Clone, Debug)]
@@ -168,6 +174,7 @@ pub struct Accumulator {
     /// sums are then the commanded ones, and the hot loop skips them.
     clamps: bool,
     unrealisable: u64,
+    osc: crate::oscillation::Tracker,
 }
 
 impl Accumulator {
@@ -208,6 +215,7 @@ impl Accumulator {
             tv_applied: [0.0; 2],
             clamps,
             unrealisable: 0,
+            osc: crate::oscillation::Tracker::new(),
         }
     }
 
@@ -244,6 +252,7 @@ impl Accumulator {
         if self.seg != Some(seg) {
             self.close_active(k);
             if self.seg.is_some() || seg.is_some() {
+                self.osc.switch(k, self.dt, &self.prev_target, target);
                 for a in 0..4 {
                     let size = target[a] - self.prev_target[a];
                     if size.abs() > 1e-9 {
@@ -269,6 +278,7 @@ impl Accumulator {
             self.sq[a] += e[a] * e[a];
         }
         self.n += 1;
+        self.osc.sample(&e);
         for s in &mut self.active {
             let y = x[AXIS_STATE[s.axis]];
             let dev = y - s.target;
@@ -384,6 +394,7 @@ impl Accumulator {
             },
             unrealisable_steps: self.unrealisable,
             samples: self.n,
+            oscillation: self.osc.finish(self.dt),
         }
     }
 }

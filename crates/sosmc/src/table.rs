@@ -3,7 +3,8 @@
 //! The CLI's `run`/`compare` tables, their JSON `best` keys and the lab's
 //! A-against-B table all read these rows, so a metric has one name, one unit
 //! and one rule for "better" everywhere. Every row is a score where lower is
-//! better (errors, overshoot, settling, tilt, effort, chattering, ω² < 0 steps).
+//! better (errors, overshoot, settling, oscillation, tilt, effort, chattering,
+//! ω² < 0 steps).
 
 use crate::metrics::{AXES, Metrics};
 
@@ -16,7 +17,7 @@ pub enum Reading {
     Value(f64),
     /// A setpoint step that did not settle before the next one: worse than any value.
     Never,
-    /// Nothing to measure (no setpoint step on this axis).
+    /// Nothing to measure (no setpoint step on this axis, no off-axis segment).
     Absent,
 }
 
@@ -62,12 +63,17 @@ impl MetricRow {
     /// The value as shown: four significant digits, or `not settled` / `no step`.
     pub fn shown(&self) -> String {
         match self.reading {
-            Reading::Value(v) if self.key == "unrealisable_steps" => format!("{v}"),
+            Reading::Value(v) if is_count(&self.key) => format!("{v}"),
             Reading::Value(v) => number(v),
             Reading::Never => "not settled".into(),
             Reading::Absent => "no step".into(),
         }
     }
+}
+
+/// Rows that count (steps, crossings): shown as integers.
+fn is_count(key: &str) -> bool {
+    key == "unrealisable_steps" || key.starts_with("crossings.")
 }
 
 /// A value with 4 significant digits, in exponent form when very small or large.
@@ -153,6 +159,7 @@ pub fn metric_rows(m: &Metrics) -> Vec<MetricRow> {
             },
         });
     }
+    crate::oscillation::rows(&m.oscillation, &mut v);
     let mut other = |key: &str, group: &'static str, name: String, unit: &'static str, x: f64| {
         v.push(MetricRow {
             key: key.into(),
@@ -250,6 +257,17 @@ mod tests {
         assert_eq!(find("peak_tilt.theta").label(), "peak |theta| (rad)");
         assert_eq!(find("effort.u2").label(), "effort ∫u2² dt");
         assert_eq!(find("unrealisable_steps").label(), "steps needing ω² < 0");
+        assert_eq!(
+            find("off_axis_excursion.y").label(),
+            "off-axis excursion y (m)"
+        );
+        assert_eq!(find("crossings.x").label(), "zero crossings x");
+        assert_eq!(
+            find("crossings.x").shown(),
+            "0",
+            "a count reads as an integer"
+        );
+        assert_eq!(find("decay_ratio.psi").label(), "decay ratio psi");
         assert_eq!(
             find("rmse.x").score(),
             Some(r.metrics.rmse.x),
