@@ -50,6 +50,9 @@ pub enum Command {
     Optimize(OptimizeArgs),
     /// Join the `--shard` parts of one batch into the file the whole batch gives.
     Merge(MergeArgs),
+    /// Redo the paper's study and write a report (HTML and Markdown with SVG
+    /// figures) with a verdict on each of its claims.
+    Reproduce(ReproduceArgs),
 }
 
 /// Where the scenario comes from and the simulation flags every command shares.
@@ -303,6 +306,26 @@ pub struct OptimizeArgs {
     /// Threads for a robust set (0: one per core).
     #[arg(long, value_name = "N", default_value_t = 0)]
     pub threads: usize,
+}
+
+#[derive(Debug, Args)]
+pub struct ReproduceArgs {
+    /// The folder to write report.html, report.md and the figures into
+    /// (refused if it exists and is not empty, unless --force).
+    #[arg(long, value_name = "DIR", required_unless_present = "readme_table")]
+    pub out: Option<PathBuf>,
+    /// Replace the contents of an existing, non-empty --out folder.
+    #[arg(long)]
+    pub force: bool,
+    /// Plants in the Monte Carlo robustness set (each flown by every variant).
+    #[arg(long, value_name = "N", default_value_t = sosmc_report::Options::default().draws)]
+    pub runs: usize,
+    /// Threads (0: one per core).
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    pub threads: usize,
+    /// Print only the README's table (the presets on the paper's scenario) and exit.
+    #[arg(long, conflicts_with_all = ["out", "force"])]
+    pub readme_table: bool,
 }
 
 #[derive(Debug, Args)]

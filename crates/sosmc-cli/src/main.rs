@@ -17,6 +17,7 @@ mod overrides;
 mod poles;
 mod presets;
 mod report;
+mod reproduce;
 mod run;
 mod study;
 mod sweep;
@@ -39,6 +40,7 @@ fn main() -> ExitCode {
         args::Command::Sweep(a) => sweep::sweep(a).map(exit::Status::Code),
         args::Command::Optimize(a) => optimize::run(a).map(exit::Status::Code),
         args::Command::Merge(a) => merge::merge(a).map(exit::Status::Code),
+        args::Command::Reproduce(a) => reproduce::reproduce(a),
     };
     match result {
         Ok(status) => ExitCode::from(status.code()),

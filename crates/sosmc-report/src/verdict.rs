@@ -1,0 +1,473 @@
+//! A verdict on each of the paper's claims, computed from the numbers the
+//! report prints, so the verdict and the tables cannot disagree (and a test
+//! can change a number and see the verdict move).
+//!
+//! Every claim is "the paper's design beats the reference study's". The
+//! paper has four readings of its design (Table 1's coefficients, §3.3's,
+//! eq. 19 as printed and eq. 19 with a complex pair); each is compared with
+//! `reference` ((λ + 2)³, the lab's reading of the reference study) on the
+//! claim's metrics, all lower-is-better. On one metric a design is *better*
+//! or *worse* when the two scores differ by more than the tables' tie
+//! ([`sosmc::table::TIE`], values that read the same at 4 digits), *level*
+//! otherwise; a design *beats* the reference when it is better on every
+//! metric of the claim, *loses* when worse on every one, *mixed* otherwise
+//! (ties aside). The claim **holds** when every reading beats the
+//! reference, holds **for some readings** when some do, does **not hold**
+//! when none does, and is **undecided** when every metric is level.
+
+use std::collections::BTreeMap;
+
+/// The paper's readings of its own design, by preset name.
+pub const PAPER: [&str; 4] = ["table1", "s33", "eq19", "eq19-complex"];
+/// The reference study's design.
+pub const REFERENCE: &str = "reference";
+
+/// One design's scores, key → value (lower is better; +∞ for a step that
+/// never settled; a missing key is not measured).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Scores {
+    pub name: String,
+    pub values: BTreeMap<String, f64>,
+}
+
+/// The numbers the verdicts read.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Findings {
+    /// The paper's scenario, each preset (the metrics table).
+    pub nominal: Vec<Scores>,
+    /// The same under each option (name, scores per preset).
+    pub options: Vec<(String, Vec<Scores>)>,
+    /// The robustness set: `p95.<key>`, `mean.<key>` and `diverged` (the
+    /// fraction of runs that did not fly the whole duration) per variant.
+    pub robust: Vec<Scores>,
+    /// The robustness set in words (plants, wind, noise).
+    pub robust_set: String,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Claim {
+    SteadyState,
+    Oscillation,
+    Tracking,
+    Robustness,
+}
+
+impl Claim {
+    pub const ALL: [Claim; 4] = [
+        Claim::SteadyState,
+        Claim::Oscillation,
+        Claim::Tracking,
+        Claim::Robustness,
+    ];
+
+    pub fn title(self) -> &'static str {
+        match self {
+            Claim::SteadyState => "smaller steady-state error",
+            Claim::Oscillation => "less oscillation",
+            Claim::Tracking => "more precise tracking",
+            Claim::Robustness => "robustness",
+        }
+    }
+
+    /// Where the paper says it.
+    pub fn quote(self) -> &'static str {
+        match self {
+            Claim::SteadyState => {
+                "\"Proposed optimum characteristic equation has small steady state errors when compared to the reference characteristic equation result\" (§4)"
+            }
+            Claim::Oscillation => {
+                "\"When time is 10s. on the y axis there is small oscillations which caused by turning point on the axis x … proposed characteristic equation results have less steady state error and less oscillation\" (§4)"
+            }
+            Claim::Tracking => {
+                "\"smaller steady state error, smaller oscillation and more precise flight tracking performance with respect to the reference study\" (§5)"
+            }
+            Claim::Robustness => {
+                "\"proposed characteristic equation for SOSMC proved its robustness against disturbance rejection and yaw angle deflection\" (§5)"
+            }
+        }
+    }
+
+    /// The metrics the claim is judged on, and what they measure.
+    pub fn keys(self) -> &'static [&'static str] {
+        match self {
+            Claim::SteadyState => &["steady_state_error.x", "steady_state_error.y"],
+            Claim::Oscillation => &[
+                "off_axis_excursion.x",
+                "off_axis_excursion.y",
+                "crossings.x",
+                "crossings.y",
+                "decay_ratio.x",
+                "decay_ratio.y",
+            ],
+            Claim::Tracking => &["rmse.x", "rmse.y"],
+            Claim::Robustness => &[
+                "diverged",
+                "p95.rmse.x",
+                "p95.rmse.y",
+                "p95.steady_state_error.x",
+                "p95.steady_state_error.y",
+                "p95.off_axis_excursion.y",
+            ],
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Side {
+    Better,
+    Worse,
+    Level,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Outcome {
+    Beats,
+    Loses,
+    Mixed,
+    Level,
+}
+
+impl Outcome {
+    pub fn text(self) -> &'static str {
+        match self {
+            Outcome::Beats => "beats the reference",
+            Outcome::Loses => "loses to the reference",
+            Outcome::Mixed => "mixed",
+            Outcome::Level => "level with the reference",
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Holds {
+    Yes,
+    Some,
+    No,
+    Undecided,
+}
+
+impl Holds {
+    pub fn text(self) -> &'static str {
+        match self {
+            Holds::Yes => "holds",
+            Holds::Some => "holds for some readings of the paper's design",
+            Holds::No => "does not hold",
+            Holds::Undecided => "undecided (the metrics cannot tell the designs apart)",
+        }
+    }
+}
+
+/// One metric of one design against the reference.
+#[derive(Clone, Debug, PartialEq)]
+pub struct KeyResult {
+    pub key: String,
+    pub design: Option<f64>,
+    pub reference: Option<f64>,
+    pub side: Side,
+}
+
+/// One design against the reference on one claim.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DesignResult {
+    pub name: String,
+    pub outcome: Outcome,
+    pub keys: Vec<KeyResult>,
+}
+
+/// The verdict on one claim.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Verdict {
+    pub claim: Claim,
+    pub holds: Holds,
+    pub designs: Vec<DesignResult>,
+    /// The same rule under each option of the lab (for the nominal claims).
+    pub under_options: Vec<(String, Holds)>,
+    /// What the verdict rests on, in words, with the numbers.
+    pub notes: Vec<String>,
+}
+
+/// Lower-is-better comparison with the tables' tie.
+pub fn side(design: Option<f64>, reference: Option<f64>) -> Side {
+    match (design, reference) {
+        (Some(d), Some(r)) => {
+            if d == r
+                || (d.is_finite()
+                    && r.is_finite()
+                    && (d - r).abs() <= sosmc::table::TIE * d.abs().max(r.abs()))
+            {
+                Side::Level
+            } else if d < r {
+                Side::Better
+            } else {
+                Side::Worse
+            }
+        }
+        _ => Side::Level,
+    }
+}
+
+fn find<'a>(set: &'a [Scores], name: &str) -> Option<&'a Scores> {
+    set.iter().find(|s| s.name == name)
+}
+
+/// Each paper reading against the reference on `keys`.
+pub fn compare(set: &[Scores], keys: &[&str]) -> Vec<DesignResult> {
+    let Some(r) = find(set, REFERENCE) else {
+        return Vec::new();
+    };
+    PAPER
+        .iter()
+        .filter_map(|name| find(set, name))
+        .map(|d| {
+            let keys: Vec<KeyResult> = keys
+                .iter()
+                .map(|k| {
+                    let (dv, rv) = (d.values.get(*k).copied(), r.values.get(*k).copied());
+                    KeyResult {
+                        key: k.to_string(),
+                        design: dv,
+                        reference: rv,
+                        side: side(dv, rv),
+                    }
+                })
+                .collect();
+            let better = keys.iter().any(|k| k.side == Side::Better);
+            let worse = keys.iter().any(|k| k.side == Side::Worse);
+            let outcome = match (better, worse) {
+                (true, false) => Outcome::Beats,
+                (false, true) => Outcome::Loses,
+                (true, true) => Outcome::Mixed,
+                (false, false) => Outcome::Level,
+            };
+            DesignResult {
+                name: d.name.clone(),
+                outcome,
+                keys,
+            }
+        })
+        .collect()
+}
+
+/// The rule from the designs' outcomes.
+pub fn holds(designs: &[DesignResult]) -> Holds {
+    if designs.is_empty() || designs.iter().all(|d| d.outcome == Outcome::Level) {
+        Holds::Undecided
+    } else if designs.iter().all(|d| d.outcome == Outcome::Beats) {
+        Holds::Yes
+    } else if designs.iter().any(|d| d.outcome == Outcome::Beats) {
+        Holds::Some
+    } else {
+        Holds::No
+    }
+}
+
+fn shown(key: &str, v: Option<f64>) -> String {
+    match v {
+        None => "—".into(),
+        Some(x) if x == f64::INFINITY => "never".into(),
+        Some(x) if key == "diverged" => format!("{} %", crate::fmt::num(100.0 * x)),
+        Some(x) => crate::fmt::num(x),
+    }
+}
+
+/// `s33: steady_state_error.x 0.01202 against 0.001465 (worse), …`.
+pub fn design_line(d: &DesignResult) -> String {
+    let parts: Vec<String> = d
+        .keys
+        .iter()
+        .map(|k| {
+            format!(
+                "{} {} against {} ({})",
+                k.key,
+                shown(&k.key, k.design),
+                shown(&k.key, k.reference),
+                match k.side {
+                    Side::Better => "better",
+                    Side::Worse => "worse",
+                    Side::Level => "level",
+                }
+            )
+        })
+        .collect();
+    format!("`{}` {}: {}", d.name, d.outcome.text(), parts.join("; "))
+}
+
+fn outcome_of<'a>(designs: &'a [DesignResult], name: &str) -> Option<&'a DesignResult> {
+    designs.iter().find(|d| d.name == name)
+}
+
+/// The verdict on `claim` from `f`.
+pub fn verdict(f: &Findings, claim: Claim) -> Verdict {
+    let set = if claim == Claim::Robustness {
+        &f.robust
+    } else {
+        &f.nominal
+    };
+    let mut keys: Vec<&str> = claim.keys().to_vec();
+    let mut notes = Vec::new();
+    if claim == Claim::Oscillation {
+        // Crossings and decay count only where some design's differ: a level
+        // 0 everywhere says no design oscillates, not that one oscillates less.
+        let swings = &keys[2..];
+        let level = compare(set, swings)
+            .iter()
+            .all(|d| d.outcome == Outcome::Level);
+        if level {
+            let sample = find(set, REFERENCE)
+                .and_then(|r| r.values.get("crossings.x"))
+                .copied();
+            notes.push(format!(
+                "Zero crossings and decay ratio are level for every design (the reference's x crossings: {}): \
+                 no design's x or y error changes sign beyond the 2 % band after a step, so they do not \
+                 oscillate in that sense and the claim is judged on the off-axis excursion alone.",
+                shown("crossings.x", sample)
+            ));
+            keys.truncate(2);
+        }
+    }
+    let designs = compare(set, &keys);
+    let h = holds(&designs);
+    let under_options = if claim == Claim::Robustness {
+        Vec::new()
+    } else {
+        f.options
+            .iter()
+            .map(|(name, s)| (name.clone(), holds(&compare(s, &keys))))
+            .collect()
+    };
+    if let (Some(a), Some(b)) = (
+        outcome_of(&designs, "eq19"),
+        outcome_of(&designs, "eq19-complex"),
+    ) && a.outcome != b.outcome
+    {
+        notes.push(format!(
+            "It depends on the reading of eq. 19: as printed, (λ + 2.2)²(λ + 0.5), the design {}; \
+             read with a complex pair, −2.2 ± 2.2j and −0.5 (whose coefficients round to §3.3's 5, 12, 5), it {}.",
+            a.outcome.text(),
+            b.outcome.text()
+        ));
+    }
+    notes.push(
+        "The reference is (λ + 2)³, the lab's reading of the reference study [20]: the paper does not \
+         print that study's polynomial (docs/model.md, \"What the paper does not state\")."
+            .into(),
+    );
+    if claim == Claim::Robustness {
+        notes.push(format!(
+            "The set is the lab's, not the paper's (the paper gives no magnitudes for its noise and \
+             disturbance): {}. Judged on the share of runs that diverged and the 95th percentile of each \
+             metric over the runs that flew the whole duration.",
+            f.robust_set
+        ));
+    } else {
+        notes.push(
+            "On the paper's scenario as the lab reads it: setpoints held over the 10 s before each T, RK4 at \
+             dt = 1 ms with the control held over a step, boundary layer Φ = 0.05, no noise."
+                .into(),
+        );
+    }
+    Verdict {
+        claim,
+        holds: h,
+        designs,
+        under_options,
+        notes,
+    }
+}
+
+/// All four verdicts.
+pub fn verdicts(f: &Findings) -> Vec<Verdict> {
+    Claim::ALL.iter().map(|c| verdict(f, *c)).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn scores(name: &str, kv: &[(&str, f64)]) -> Scores {
+        Scores {
+            name: name.into(),
+            values: kv.iter().map(|(k, v)| (k.to_string(), *v)).collect(),
+        }
+    }
+
+    fn nominal(ref_sse: f64) -> Findings {
+        let mut f = Findings::default();
+        f.nominal.push(scores(
+            REFERENCE,
+            &[
+                ("steady_state_error.x", ref_sse),
+                ("steady_state_error.y", ref_sse),
+            ],
+        ));
+        for (i, n) in PAPER.iter().enumerate() {
+            let v = 0.01 + 0.001 * i as f64;
+            f.nominal.push(scores(
+                n,
+                &[("steady_state_error.x", v), ("steady_state_error.y", v)],
+            ));
+        }
+        f
+    }
+
+    #[test]
+    fn the_verdict_follows_the_numbers() {
+        // The reference's error is smaller than every paper reading's: no.
+        assert_eq!(
+            verdict(&nominal(0.001), Claim::SteadyState).holds,
+            Holds::No
+        );
+        // Larger than all: holds.
+        assert_eq!(verdict(&nominal(0.1), Claim::SteadyState).holds, Holds::Yes);
+        // Between them: holds for some (the two lowest readings).
+        let v = verdict(&nominal(0.0115), Claim::SteadyState);
+        assert_eq!(v.holds, Holds::Some);
+        assert_eq!(v.designs[0].outcome, Outcome::Beats);
+        assert_eq!(v.designs[3].outcome, Outcome::Loses);
+        // eq19 (index 2, 0.012) loses and eq19-complex (0.013) loses: no note on eq. 19.
+        assert!(!v.notes.iter().any(|n| n.contains("reading of eq. 19")));
+    }
+
+    #[test]
+    fn values_that_read_the_same_are_level() {
+        let mut f = nominal(0.01);
+        for s in &mut f.nominal {
+            for v in s.values.values_mut() {
+                *v = 0.01 * (1.0 + 1e-5);
+            }
+        }
+        assert_eq!(verdict(&f, Claim::SteadyState).holds, Holds::Undecided);
+        assert_eq!(side(Some(f64::INFINITY), Some(7.5)), Side::Worse);
+    }
+
+    #[test]
+    fn level_crossings_leave_the_excursion_to_decide() {
+        let mut f = Findings::default();
+        let row = |name: &str, ex: f64, cross: f64| {
+            scores(
+                name,
+                &[
+                    ("off_axis_excursion.x", ex),
+                    ("off_axis_excursion.y", ex),
+                    ("crossings.x", cross),
+                    ("crossings.y", 0.0),
+                    ("decay_ratio.x", 0.0),
+                    ("decay_ratio.y", 0.0),
+                ],
+            )
+        };
+        f.nominal.push(row(REFERENCE, 0.03, 0.0));
+        for n in PAPER {
+            f.nominal.push(row(n, 0.02, 0.0));
+        }
+        let v = verdict(&f, Claim::Oscillation);
+        assert_eq!(v.holds, Holds::Yes);
+        assert!(v.notes[0].contains("level for every design"));
+        // One reading crossing zero twice now counts against it: mixed.
+        f.nominal[3] = row("eq19", 0.02, 2.0);
+        let v = verdict(&f, Claim::Oscillation);
+        assert_eq!(v.holds, Holds::Some);
+        assert_eq!(v.designs[2].outcome, Outcome::Mixed);
+        assert!(v.notes.iter().any(|n| n.contains("reading of eq. 19")));
+    }
+}
