@@ -77,7 +77,14 @@ pub fn findings(s: &Study) -> Findings {
     let nominal = s
         .presets
         .iter()
-        .map(|f| scores_of(&f.name, &f.rows(), f.completed()))
+        .map(|f| {
+            let mut sc = scores_of(&f.name, &f.rows(), f.completed());
+            if let Some((carried, rise)) = rise_at_10(f) {
+                sc.values.insert("carried.y@10".into(), carried);
+                sc.values.insert("rise.y@10".into(), rise);
+            }
+            sc
+        })
         .collect();
     let options = s
         .option_sets
@@ -120,6 +127,26 @@ pub fn findings(s: &Study) -> Findings {
         robust,
         robust_set: robust_set_text(s),
     }
+}
+
+/// y's error carried into the t = 10 s switch (where x steps), and how far
+/// the peak of that segment rises above it: the off-axis excursion without
+/// the steady-state error the design brought along.
+fn rise_at_10(f: &Flown) -> Option<(f64, f64)> {
+    let seg = f
+        .result
+        .metrics
+        .oscillation
+        .segments
+        .iter()
+        .find(|s| s.axis == "y" && !s.stepped && (s.t - 10.0).abs() < 1e-9)?;
+    let at = f
+        .result
+        .samples
+        .iter()
+        .find(|p| (p.t - 10.0).abs() < 1e-9)?;
+    let carried = (at.r[1] - at.x[idx::Y]).abs();
+    Some((carried, seg.peak - carried))
 }
 
 fn robust_set_text(s: &Study) -> String {
@@ -649,13 +676,13 @@ fn setup_md(s: &Study) -> String {
     );
     let _ = writeln!(
         out,
-        "Simulation: {} s, dt = {} s ({} steps), integrator {:?}, control {:?} over each step, \
+        "Simulation: {} s, dt = {} s ({} steps), integrator {}, control {} over each step, \
          y–φ poles linked to x–θ's.\n",
         short(sc.duration),
         short(sc.dt),
         sc.steps(),
-        sc.integrator,
-        sc.control_update
+        format!("{:?}", sc.integrator).to_lowercase(),
+        format!("{:?}", sc.control_update).to_lowercase()
     );
     out.push_str(
         "| setpoint from t (s) | x (m) | y (m) | z (m) | ψ (rad) |\n|---:|---:|---:|---:|---:|\n",
@@ -718,7 +745,7 @@ fn designs_md(s: &Study) -> String {
             out,
             "| {} | {} | {} | {} | {} | {} | {} | {} | {} |",
             f.name,
-            src,
+            cell(&src),
             polynomial(&d.cubic),
             d.poles.map(pole).join(", "),
             d.zeta.map_or("-".into(), num),

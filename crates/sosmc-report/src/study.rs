@@ -37,7 +37,7 @@ impl Default for Options {
         Self {
             draws: 64,
             spread_pct: 20.0,
-            wind: 0.3,
+            wind: 0.1,
             noise: true,
             seed: 1,
             optimize_evals: 60,

@@ -327,6 +327,28 @@ pub fn verdict(f: &Findings, claim: Claim) -> Verdict {
     }
     let designs = compare(set, &keys);
     let h = holds(&designs);
+    if claim == Claim::Oscillation {
+        let rise = compare(set, &["rise.y@10"]);
+        if !rise.is_empty() {
+            let at =
+                |n: &str, k: &str| shown(k, find(set, n).and_then(|s| s.values.get(k)).copied());
+            let parts: Vec<String> = std::iter::once(REFERENCE)
+                .chain(PAPER)
+                .map(|n| {
+                    format!(
+                        "`{n}` {} m carried, {} m added",
+                        at(n, "carried.y@10"),
+                        at(n, "rise.y@10")
+                    )
+                })
+                .collect();
+            notes.push(format!(
+                "The excursion includes the error an axis carries into the segment. At t = 10 s (x steps, y is not commanded): {}. Judged on the part the step adds alone, the same rule says the claim {}.",
+                parts.join("; "),
+                holds(&rise).text()
+            ));
+        }
+    }
     let under_options = if claim == Claim::Robustness {
         Vec::new()
     } else {
