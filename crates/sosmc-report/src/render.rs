@@ -475,7 +475,7 @@ fn decimated(samples: &[Sample], f: impl Fn(&Sample) -> (f64, f64)) -> Vec<(f64,
     let every = samples.len().div_ceil(MAX_POINTS).max(1);
     let mut v: Vec<(f64, f64)> = samples.iter().step_by(every).map(&f).collect();
     if let Some(last) = samples.last()
-        && (samples.len() - 1) % every != 0
+        && !(samples.len() - 1).is_multiple_of(every)
     {
         v.push(f(last));
     }
@@ -493,7 +493,7 @@ fn preset_series(f: &Flown, get: impl Fn(&Sample) -> (f64, f64)) -> Series {
 }
 
 /// Every figure: (file name, SVG, caption).
-pub fn figures(s: &Study) -> Vec<(String, String, String)> {
+pub fn figures(s: &Study) -> Vec<Figure> {
     let mut out = Vec::new();
     let longest = s.presets.iter().max_by_key(|f| f.result.samples.len());
     // The path seen from above (the paper's 3D figure projected on x–y).
@@ -906,8 +906,11 @@ fn robustness_md(s: &Study) -> String {
     out
 }
 
+/// A figure: (file name, SVG, caption).
+pub type Figure = (String, String, String);
+
 /// The whole report as blocks, with its figures and verdicts.
-pub fn blocks(s: &Study) -> (Vec<Block>, Vec<(String, String, String)>, Vec<Verdict>) {
+pub fn blocks(s: &Study) -> (Vec<Block>, Vec<Figure>, Vec<Verdict>) {
     let figs = figures(s);
     let f = findings(s);
     let vs = verdicts(&f);
@@ -958,7 +961,7 @@ pub fn blocks(s: &Study) -> (Vec<Block>, Vec<(String, String, String)>, Vec<Verd
 }
 
 /// The blocks as one Markdown file, figures as images beside it.
-pub fn markdown(blocks: &[Block], figs: &[(String, String, String)]) -> String {
+pub fn markdown(blocks: &[Block], figs: &[Figure]) -> String {
     let mut out = String::new();
     for b in blocks {
         match b {
@@ -976,7 +979,7 @@ pub fn markdown(blocks: &[Block], figs: &[(String, String, String)]) -> String {
 }
 
 /// The blocks as one self-contained HTML page, figures inline.
-pub fn html(blocks: &[Block], figs: &[(String, String, String)]) -> String {
+pub fn html(blocks: &[Block], figs: &[Figure]) -> String {
     use pulldown_cmark::{Options, Parser, html::push_html};
     let mut out = String::from(
         "<!doctype html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\
@@ -991,9 +994,9 @@ pub fn html(blocks: &[Block], figs: &[(String, String, String)]) -> String {
             Block::Md(t) => push_html(&mut out, Parser::new_ext(t, Options::ENABLE_TABLES)),
             Block::Figure(i, cap) => {
                 if let Some((_, svg, _)) = figs.get(*i) {
-                    let _ = write!(
+                    let _ = writeln!(
                         out,
-                        "<figure>{svg}<figcaption>{}</figcaption></figure>\n",
+                        "<figure>{svg}<figcaption>{}</figcaption></figure>",
                         svg::escape(cap)
                     );
                 }
