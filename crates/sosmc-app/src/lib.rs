@@ -19,7 +19,11 @@ pub mod widgets;
 pub mod view3d;
 
 #[cfg(target_arch = "wasm32")]
+pub mod warmup;
+#[cfg(target_arch = "wasm32")]
 pub mod web;
+#[cfg(target_arch = "wasm32")]
+pub mod workers;
 
 pub use app::SosmcApp;
 pub use lab::{Lab, Side};

@@ -151,6 +151,7 @@ pub fn start() {
             Err(e) => show_message(&format!("The lab could not start: {e:?}")),
         }
     });
+    crate::warmup::start();
 }
 
 /// The canvas's top-left corner in the page, CSS px (widget rectangles are

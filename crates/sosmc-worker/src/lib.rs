@@ -1,0 +1,200 @@
+//! The core's batch runs, for a web worker.
+//!
+//! The lab's web workers (`web/batch-worker.js`) each load this small wasm
+//! (the core and serde_json, no UI), parse a batch [`Spec`] once and run rows
+//! by index with [`sosmc::batch::run_one`], one at a time, so a worker can
+//! report every run and stop between two runs. The rows are exactly the
+//! native ones: the core computes the same bits on wasm32, and the row text
+//! ([`encode_row`]) keeps every `f64` as it is, including the non-finite
+//! metrics that a row's own JSON writes as `null`.
+//!
+//! Natively this is a plain library (the example `native_rows` prints the
+//! native rows of a spec in the same text, which the browser test compares).
+
+use serde_json::{Value, json};
+use sosmc::batch::{self, Cell, Row, Spec};
+use wasm_bindgen::prelude::*;
+
+/// Parses a batch spec (the serde JSON of [`Spec`]) and checks that it can run.
+pub fn parse_spec(spec_json: &str) -> Result<Spec, String> {
+    let spec: Spec = serde_json::from_str(spec_json)
+        .map_err(|e| format!("the batch spec does not parse: {e}"))?;
+    if let Spec::MonteCarlo(mc) = &spec {
+        mc.validate()
+            .map_err(|(setting, problem)| format!("Monte Carlo {setting}: {problem}"))?;
+    }
+    Ok(spec)
+}
+
+/// The text of one row: `{"row": <the row's JSON>}`, with
+/// `"nonfinite": [[i, "inf" | "-inf" | "nan"], …]` for the metrics `i` that
+/// the row's JSON can only write as `null` (JSON has no ∞ or NaN).
+pub fn encode_row(row: &Row) -> String {
+    let nonfinite: Vec<Value> = row
+        .metrics
+        .iter()
+        .enumerate()
+        .filter_map(|(i, c)| match c {
+            Cell::Value(v) if !v.is_finite() => Some(json!([i, nonfinite_name(*v)])),
+            _ => None,
+        })
+        .collect();
+    let mut v = json!({ "row": row });
+    if !nonfinite.is_empty() {
+        v["nonfinite"] = Value::Array(nonfinite);
+    }
+    v.to_string()
+}
+
+fn nonfinite_name(v: f64) -> &'static str {
+    if v.is_nan() {
+        "nan"
+    } else if v > 0.0 {
+        "inf"
+    } else {
+        "-inf"
+    }
+}
+
+/// Reads [`encode_row`]'s text back into the row it was made from.
+pub fn decode_row(text: &str) -> Result<Row, String> {
+    let mut v: Value = serde_json::from_str(text).map_err(|e| format!("row text: {e}"))?;
+    let mut row: Row = serde_json::from_value(v["row"].take()).map_err(|e| format!("row: {e}"))?;
+    if let Some(list) = v["nonfinite"].as_array() {
+        for item in list {
+            let i = item[0].as_u64().and_then(|i| usize::try_from(i).ok());
+            let value = match item[1].as_str() {
+                Some("inf") => f64::INFINITY,
+                Some("-inf") => f64::NEG_INFINITY,
+                Some("nan") => f64::NAN,
+                _ => return Err(format!("row: bad non-finite entry {item}")),
+            };
+            match i.and_then(|i| row.metrics.get_mut(i)) {
+                Some(c) => *c = Cell::Value(value),
+                None => return Err(format!("row: non-finite entry {item} out of range")),
+            }
+        }
+    }
+    Ok(row)
+}
+
+/// Runs `indices` of `spec` in the order given: the JSON array of their
+/// [`encode_row`] objects. An index past the end is an error.
+pub fn rows_text(spec: &Spec, indices: impl IntoIterator<Item = usize>) -> Result<String, String> {
+    let mut out = String::from("[");
+    for (n, k) in indices.into_iter().enumerate() {
+        let row = batch::run_one(spec, k)
+            .ok_or_else(|| format!("run {k} is past the end of the batch ({} runs)", spec.len()))?;
+        if n > 0 {
+            out.push(',');
+        }
+        out.push_str(&encode_row(&row));
+    }
+    out.push(']');
+    Ok(out)
+}
+
+/// A parsed batch in a worker: `new BatchRunner(specJson)` once, then
+/// `run(k)` per run.
+#[wasm_bindgen]
+pub struct BatchRunner {
+    spec: Spec,
+}
+
+#[wasm_bindgen]
+impl BatchRunner {
+    /// Parses the spec (the serde JSON of `sosmc::batch::Spec`); throws when
+    /// it does not parse or cannot run.
+    #[wasm_bindgen(constructor)]
+    pub fn new(spec_json: &str) -> Result<BatchRunner, JsError> {
+        parse_spec(spec_json)
+            .map(|spec| BatchRunner { spec })
+            .map_err(|e| JsError::new(&e))
+    }
+
+    /// Runs in the whole batch.
+    pub fn len(&self) -> usize {
+        self.spec.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.spec.is_empty()
+    }
+
+    /// Simulates run `index`: its row's text ([`encode_row`]).
+    pub fn run(&self, index: u32) -> Result<String, JsError> {
+        rows_text_one(&self.spec, index as usize).map_err(|e| JsError::new(&e))
+    }
+}
+
+fn rows_text_one(spec: &Spec, k: usize) -> Result<String, String> {
+    batch::run_one(spec, k)
+        .map(|row| encode_row(&row))
+        .ok_or_else(|| format!("run {k} is past the end of the batch ({} runs)", spec.len()))
+}
+
+/// Runs `indices` of the batch `spec_json` one after another: a JSON array of
+/// the rows' texts (the reference the browser test compares the workers with).
+#[wasm_bindgen]
+pub fn run_rows(spec_json: &str, indices: &[u32]) -> Result<String, JsError> {
+    parse_spec(spec_json)
+        .and_then(|spec| rows_text(&spec, indices.iter().map(|&k| k as usize)))
+        .map_err(|e| JsError::new(&e))
+}
+
+/// The core's version, which the worker reports when it starts.
+#[wasm_bindgen]
+pub fn version() -> String {
+    env!("CARGO_PKG_VERSION").to_string()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use sosmc::batch::Status;
+
+    fn spec_json(draws: usize) -> String {
+        let sc = sosmc::Scenario::default();
+        json!({"monte_carlo": {
+            "draws": draws, "spread_pct": 20.0, "seed": 7, "wind": 0.5, "vary_noise": false,
+            "variants": [{"name": "paper", "scenario": sc}],
+        }})
+        .to_string()
+    }
+
+    #[test]
+    fn rows_round_trip_through_their_text() {
+        let spec = parse_spec(&spec_json(2)).unwrap();
+        let text = rows_text(&spec, [1, 0]).unwrap();
+        let items: Vec<Value> = serde_json::from_str(&text).unwrap();
+        assert_eq!(items.len(), 2);
+        for (item, k) in items.iter().zip([1, 0]) {
+            let row = decode_row(&item.to_string()).unwrap();
+            assert_eq!(row, batch::run_one(&spec, k).unwrap());
+        }
+    }
+
+    #[test]
+    fn non_finite_metrics_survive() {
+        let spec = parse_spec(&spec_json(1)).unwrap();
+        let mut row = batch::run_one(&spec, 0).unwrap();
+        row.metrics[0] = Cell::Value(f64::INFINITY);
+        row.metrics[1] = Cell::Value(f64::NEG_INFINITY);
+        row.metrics[2] = Cell::Value(f64::NAN);
+        let back = decode_row(&encode_row(&row)).unwrap();
+        assert_eq!(back.metrics[0], Cell::Value(f64::INFINITY));
+        assert_eq!(back.metrics[1], Cell::Value(f64::NEG_INFINITY));
+        assert!(matches!(back.metrics[2], Cell::Value(v) if v.is_nan()));
+        assert_eq!(back.metrics[3..], row.metrics[3..]);
+        assert_eq!(back.status, Status::Ok);
+    }
+
+    #[test]
+    fn refusals_name_the_problem() {
+        assert!(parse_spec("{").unwrap_err().contains("does not parse"));
+        let e = parse_spec(&spec_json(0)).unwrap_err();
+        assert!(e.contains("runs"), "{e}");
+        let spec = parse_spec(&spec_json(1)).unwrap();
+        assert!(rows_text(&spec, [5]).unwrap_err().contains("past the end"));
+    }
+}
