@@ -4,13 +4,15 @@
 //! A browser's engine first compiles wasm with a quick baseline compiler and
 //! recompiles a function with its optimising compiler only once that function
 //! has run for a while; a function already running keeps its baseline code
-//! until its next call. So the lab's first runs (the two at start-up, and the
-//! first re-run or two after that) are 3–4× slower than the steady ones. The
-//! tiers are per module instance, so the warm-up must run in the page's own
+//! until its next call. So the lab's two runs at start-up are several times
+//! slower than the steady ones, and the first re-run after them is still
+//! slower (measured in headless Chromium: ~1.4× the steady time). The tiers
+//! are per module instance, so the warm-up must run in the page's own
 //! instance: this module runs short simulations of the paper's scenario (the
 //! same code as a full run: one step is the same whatever the duration) and
 //! the realised-pole analysis, in slices of a few milliseconds after the first
-//! frames are on screen, until their time per simulated second stops falling.
+//! frames are on screen, until their time per simulated second stops falling,
+//! then one whole run (the memory of a whole trajectory, as a re-run needs).
 //!
 //! Progress is published as `window.sosmcWarmup` (`{state, runs, sim_s,
 //! slices, cpu_ms, first_ms_per_s, last_ms_per_s, started_ms, finished_ms}`,
@@ -27,14 +29,14 @@ use web_time::Instant;
 const RUN_S: f64 = 1.0;
 /// Stop a slice once it has taken this long, ms.
 const SLICE_MS: f64 = 6.0;
-/// Simulated seconds before the warm-up may stop (three paper runs).
-const MIN_SIM_S: f64 = 150.0;
+/// Simulated seconds before the warm-up may stop (four paper runs).
+const MIN_SIM_S: f64 = 200.0;
 /// It stops at the latest after this many simulated seconds.
 const MAX_SIM_S: f64 = 600.0;
-/// Steady: the last runs are within this factor of the fastest.
-const STEADY: f64 = 1.15;
-/// Runs that must be steady in a row.
-const STEADY_RUNS: usize = 20;
+/// Steady: the last slices' rates are within this factor of the fastest.
+const STEADY: f64 = 1.2;
+/// Slices that must be steady in a row.
+const STEADY_SLICES: usize = 4;
 /// Animation frames to wait for the app to show before the first slice at the latest.
 const MAX_WAIT_FRAMES: u32 = 1800;
 /// Frames after the app has started (its first frame painted) before the first slice.
@@ -47,7 +49,8 @@ struct Warmup {
     sim_s: f64,
     slices: usize,
     cpu_ms: f64,
-    /// ms per simulated second of each SOSMC run so far.
+    /// ms per simulated second of the SOSMC runs of each slice so far (a
+    /// slice's worth of runs: the page's clock may be as coarse as 0.1 ms).
     rates: Vec<f64>,
     frames_waited: u32,
     frames_since_start: u32,
@@ -68,9 +71,10 @@ pub fn start() {
         publish("skipped", None);
         return;
     }
+    // The lab's own sampling (`record_every`), so that recording the
+    // trajectory warms up too.
     let short = |mut sc: Scenario| {
         sc.duration = RUN_S;
-        sc.record_every = u32::MAX;
         sc
     };
     let sosmc = short(Scenario::default());
@@ -133,6 +137,7 @@ fn slice() {
     let t0 = Instant::now();
     let finished = with_state(|w| {
         w.slices += 1;
+        let (mut sosmc_ms, mut sosmc_s) = (0.0, 0.0);
         while t0.elapsed().as_secs_f64() * 1e3 < SLICE_MS {
             let r0 = Instant::now();
             // The paper's SOSMC run is what the lab flies by default; the PID
@@ -151,14 +156,18 @@ fn slice() {
                 return true;
             }
             if !pid {
-                w.rates.push(ms / sc.duration);
+                sosmc_ms += ms;
+                sosmc_s += sc.duration;
             }
+        }
+        if sosmc_s > 0.0 {
+            w.rates.push(sosmc_ms / sosmc_s);
         }
         w.cpu_ms += t0.elapsed().as_secs_f64() * 1e3;
         w.sim_s >= MAX_SIM_S || (w.sim_s >= MIN_SIM_S && steady(&w.rates))
     });
     match finished {
-        Some(true) => publish("done", Some(now_ms())),
+        Some(true) => after_timeout(last_slice),
         Some(false) => {
             publish("running", None);
             after_timeout(slice);
@@ -167,11 +176,30 @@ fn slice() {
     }
 }
 
-/// The last [`STEADY_RUNS`] rates are all within [`STEADY`] of the best.
+/// One whole paper run, as the lab's re-run does it: the same work, and the
+/// same memory (the trajectory of a whole run), so that the first re-run
+/// neither grows the wasm memory nor touches fresh pages.
+fn last_slice() {
+    let t0 = Instant::now();
+    let done = with_state(|w| {
+        let mut sc = w.sosmc.clone();
+        sc.duration = Scenario::default().duration;
+        let _ = std::hint::black_box(sosmc::run(std::hint::black_box(&sc)));
+        w.runs += 1;
+        w.sim_s += sc.duration;
+        w.slices += 1;
+        w.cpu_ms += t0.elapsed().as_secs_f64() * 1e3;
+    });
+    if done.is_some() {
+        publish("done", Some(now_ms()));
+    }
+}
+
+/// The last [`STEADY_SLICES`] rates are all within [`STEADY`] of the best.
 fn steady(rates: &[f64]) -> bool {
     let best = rates.iter().copied().fold(f64::INFINITY, f64::min);
-    rates.len() >= STEADY_RUNS
-        && rates[rates.len() - STEADY_RUNS..]
+    rates.len() >= STEADY_SLICES
+        && rates[rates.len() - STEADY_SLICES..]
             .iter()
             .all(|&r| r <= best * STEADY)
 }

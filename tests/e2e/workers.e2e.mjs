@@ -1,0 +1,520 @@
+// Browser test of the batch web workers and of the warm-up of the live re-run.
+//
+//   node tests/e2e/workers.e2e.mjs        (after `scripts/web --build-only`)
+//
+// Serves dist/ on a free 127.0.0.1 port (web/serve.py, stopped by its own PID) and
+// drives Debian's Chromium headless through playwright-core. The pool under test
+// is the app's own `Workers` (crates/sosmc-app/src/workers.rs), reached from the
+// page through its script handle `SosmcWorkers` (exported by the app's module,
+// which the page has already loaded); the workers are dist/batch-worker.js, each
+// with its own instance of the core's small wasm (dist/worker/).
+//
+// Checks, each one line; the first failure stops the run:
+//  1. the worker's files are served with JavaScript / wasm types;
+//  2. rows from the workers equal the rows of the same wasm run on the page's
+//     main thread (run_rows) and, unless SOSMC_E2E_NATIVE_ROWS=0, the native rows
+//     (`cargo run -p sosmc-worker --example native_rows`), for a small Monte Carlo
+//     study and a patch list with a refused patch;
+//  3. the speed goal: 200 draws × 2 variants (A = reference, B = s33, the paper's
+//     comparison: 400 runs) with 2 workers in ≤ SOSMC_E2E_WORKERS_GOAL_S (6) s,
+//     and the same with 1 worker (reported); the page's animation-frame
+//     intervals while they run stay under SOSMC_E2E_FRAME_LIMIT_MS (50) ms (the
+//     page polls the pool once per frame, as the lab does); both runs give the
+//     same rows;
+//     With SOSMC_E2E_PLAYBACK=1 also (reported only): the frame intervals while the
+//     lab plays back, without workers and with 2 (headless Chromium draws with
+//     swiftshader on the CPU, so this measures the 2 cores shared three ways);
+//  4. cancel stops the workers; a spec the workers refuse is reported as error();
+//  5. warm-up: the first re-run of A a script triggers after load, with the
+//     warm-up (it waits until `window.sosmcWarmup` says done) and without it
+//     (`?nowarmup`), and the steady re-run after it, beside the native median of
+//     the paper run (`target/{fast,release,debug}/sosmc bench`, the first there is,
+//     or SOSMC_NATIVE_MS). Asserted:
+//     the first re-run after warm-up ≤ 1.5 × native (SOSMC_E2E_WARM_RATIO),
+//     unless SOSMC_E2E_WARM_ASSERT=0; skipped (printed) when no native figure.
+// Writes target/e2e/workers-report.json. Closing line: `workers-e2e: N passed, N failed`.
+
+import { spawn, spawnSync } from "node:child_process";
+import { mkdirSync, mkdtempSync, rmSync, writeFileSync, existsSync } from "node:fs";
+import { tmpdir } from "node:os";
+import path from "node:path";
+import { fileURLToPath } from "node:url";
+import { chromium } from "playwright-core";
+
+const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), "../..");
+const dist = path.resolve(process.env.SOSMC_E2E_DIST ?? path.join(root, "dist"));
+const outDir = path.join(root, "target", "e2e");
+const chromiumPath = process.env.CHROMIUM ?? "/usr/bin/chromium";
+const viewport = { width: 1280, height: 800 };
+const goalS = Number(process.env.SOSMC_E2E_WORKERS_GOAL_S ?? 6);
+const frameLimitMs = Number(process.env.SOSMC_E2E_FRAME_LIMIT_MS ?? 50);
+const warmRatio = Number(process.env.SOSMC_E2E_WARM_RATIO ?? 1.5);
+const warmAssert = process.env.SOSMC_E2E_WARM_ASSERT !== "0";
+const nativeRows = process.env.SOSMC_E2E_NATIVE_ROWS !== "0";
+const playback = process.env.SOSMC_E2E_PLAYBACK === "1";
+const draws = Number(process.env.SOSMC_E2E_DRAWS ?? 200);
+const steadyRuns = 10;
+/** Fresh page loads per mode (with and without the warm-up); the medians are reported. */
+const warmLoads = Number(process.env.SOSMC_E2E_WARM_LOADS ?? 3);
+const hookTimeoutMs = 30000;
+const overallTimeoutMs = Number(process.env.SOSMC_E2E_TIMEOUT_MS ?? 300000);
+
+const launchArgs = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+    "--disable-background-networking", "--disable-component-update", "--disable-sync",
+    "--use-angle=swiftshader", "--enable-unsafe-swiftshader"];
+
+const report = { checks: [], figures: {} };
+let passed = 0;
+let failed = 0;
+let server = null;
+let browser = null;
+const tempDirs = [];
+
+class CheckFailed extends Error {}
+
+function fail(msg) {
+    throw new CheckFailed(msg);
+}
+
+async function check(name, fn) {
+    const t0 = performance.now();
+    try {
+        const note = await fn();
+        passed += 1;
+        console.log(`ok   ${name}${note ? `: ${note}` : ""} (${Math.round(performance.now() - t0)} ms)`);
+        report.checks.push({ name, ok: true, note: note ?? null });
+    } catch (err) {
+        failed += 1;
+        const msg = err instanceof CheckFailed ? err.message : (err?.stack ?? String(err));
+        console.log(`FAIL ${name}: ${msg}`);
+        report.checks.push({ name, ok: false, error: msg });
+        throw err;
+    }
+}
+
+function startServer() {
+    return new Promise((resolve, reject) => {
+        const proc = spawn("python3", [path.join(root, "web/serve.py"), "--port", "0",
+            "--dir", dist, "--quiet"], { stdio: ["ignore", "pipe", "pipe"] });
+        let out = "";
+        let errText = "";
+        const timer = setTimeout(() => reject(new Error(`server printed no URL in 10 s: ${errText}`)), 10000);
+        proc.stdout.on("data", (d) => {
+            out += d;
+            const m = out.match(/serving (http:\/\/127\.0\.0\.1:\d+\/)/);
+            if (m) {
+                clearTimeout(timer);
+                resolve({ proc, url: m[1] });
+            }
+        });
+        proc.stderr.on("data", (d) => { errText += d; });
+        proc.on("exit", (code) => {
+            clearTimeout(timer);
+            reject(new Error(`server exited (${code}) before serving: ${errText}`));
+        });
+    });
+}
+
+async function cleanup() {
+    if (browser) {
+        await browser.close().catch(() => {});
+        browser = null;
+    }
+    if (server) {
+        try { process.kill(server.proc.pid, "SIGTERM"); } catch { /* already gone */ }
+        server = null;
+    }
+    for (const d of tempDirs.splice(0)) rmSync(d, { recursive: true, force: true });
+}
+
+const median = (xs) => {
+    const s = [...xs].sort((a, b) => a - b);
+    const n = s.length;
+    return n === 0 ? NaN : n % 2 ? s[(n - 1) / 2] : (s[n / 2 - 1] + s[n / 2]) / 2;
+};
+const pct = (xs, p) => {
+    const s = [...xs].sort((a, b) => a - b);
+    return s.length ? s[Math.min(s.length - 1, Math.floor((p / 100) * s.length))] : NaN;
+};
+const f1 = (v) => (typeof v === "number" ? v.toFixed(1) : String(v));
+
+/** A fresh page (its own context: its own caches and compiled code) on the lab at `url`. */
+async function openLab(url) {
+    const context = await browser.newContext({ viewport, deviceScaleFactor: 1 });
+    const page = await context.newPage();
+    const errors = [];
+    page.on("console", (msg) => { if (msg.type() === "error") errors.push(msg.text()); });
+    page.on("pageerror", (err) => errors.push(`uncaught: ${err.message}`));
+    page.on("response", (res) => { if (res.status() >= 400) errors.push(`HTTP ${res.status()} for ${res.url()}`); });
+    await page.goto(url, { waitUntil: "load" });
+    await page.waitForFunction(() => {
+        const panic = document.getElementById("panic_message")?.textContent.trim();
+        if (panic) return true;
+        try { return JSON.parse(window.sosmcLab.state()).frames > 0; } catch { return false; }
+    }, null, { timeout: hookTimeoutMs });
+    const panic = await page.evaluate(() => document.getElementById("panic_message")?.textContent.trim());
+    if (panic) fail(`the page shows an error: ${panic}`);
+    return { context, page, errors };
+}
+
+async function labState(page) {
+    return JSON.parse(await page.evaluate(() => window.sosmcLab.state()));
+}
+
+/** Installs the page-side helpers: the app's module and the worker's module, and a pool runner. */
+async function installHelpers(page) {
+    await page.evaluate(async () => {
+        const app = await import("./pkg/sosmc_app.js");
+        const core = await import("./worker/sosmc_worker.js");
+        await core.default();
+        window.__t = {
+            app,
+            core,
+            /** Runs `indices` on `count` workers, polling once per animation frame. */
+            runPool(spec, indices, count, { cancelAfter = null } = {}) {
+                return new Promise((resolve) => {
+                    const intervals = [];
+                    let last = performance.now();
+                    const t0 = last;
+                    let pool;
+                    try {
+                        pool = app.SosmcWorkers.start(spec, Uint32Array.from(indices), count);
+                    } catch (err) {
+                        resolve({ startError: String(err?.message ?? err) });
+                        return;
+                    }
+                    let status = null;
+                    let cancelledAt = null;
+                    const frame = (now) => {
+                        intervals.push(now - last);
+                        last = now;
+                        status = JSON.parse(pool.poll());
+                        if (cancelAfter !== null && cancelledAt === null && status.done >= cancelAfter) {
+                            pool.cancel();
+                            cancelledAt = status.done;
+                        }
+                        if (status.finished) {
+                            const ms = performance.now() - t0;
+                            const finish = () => {
+                                const after = JSON.parse(pool.poll());
+                                const rows = pool.rows();
+                                pool.free();
+                                resolve({ ms, status, after, rows, intervals, cancelledAt });
+                            };
+                            // After a cancel: wait a little to see that nothing more arrives.
+                            if (cancelledAt !== null) setTimeout(finish, 300);
+                            else finish();
+                            return;
+                        }
+                        requestAnimationFrame(frame);
+                    };
+                    requestAnimationFrame(frame);
+                });
+            },
+        };
+    });
+}
+
+function sameRows(label, got, want) {
+    const a = JSON.parse(got);
+    const b = JSON.parse(want);
+    if (a.length !== b.length) fail(`${label}: ${a.length} rows, expected ${b.length}`);
+    for (let i = 0; i < a.length; i++) {
+        const x = JSON.stringify(a[i]);
+        const y = JSON.stringify(b[i]);
+        if (x !== y) fail(`${label}: row ${i} differs:\n  got  ${x.slice(0, 400)}\n  want ${y.slice(0, 400)}`);
+    }
+    return a.length;
+}
+
+/** The native median of the paper run, from the fastest CLI build there is (or SOSMC_NATIVE_MS). */
+function nativeMs() {
+    if (process.env.SOSMC_NATIVE_MS) return { ms: Number(process.env.SOSMC_NATIVE_MS), from: "SOSMC_NATIVE_MS" };
+    // fast: fat LTO (what the README quotes); release: thin LTO; debug: the core at
+    // opt-level 3 (profile.dev.package.sosmc) but no LTO, a little slower.
+    for (const profile of ["fast", "release", "debug"]) {
+        const bin = path.join(root, "target", profile, "sosmc");
+        if (!existsSync(bin)) continue;
+        const r = spawnSync(bin, ["bench", "--runs", "30", "--json"], { encoding: "utf8", timeout: 120000 });
+        if (r.status !== 0) continue;
+        try {
+            const j = JSON.parse(r.stdout);
+            return { ms: j.median_ms, min: j.min_ms, from: `target/${profile}/sosmc bench --runs 30` };
+        } catch {
+            continue;
+        }
+    }
+    return null;
+}
+
+/** The first re-run of A after load, then `steadyRuns` more: sim_ms_a and set()'s wall time. */
+async function rerunTimes(page, startPhi) {
+    const out = [];
+    for (let i = 0; i <= steadyRuns; i++) {
+        const phi = Number((startPhi + 1e-4 * (i + 1)).toFixed(6));
+        const r = await page.evaluate((p) => {
+            const before = JSON.parse(window.sosmcLab.state()).version;
+            const t0 = performance.now();
+            const res = JSON.parse(window.sosmcLab.set(p));
+            const wall = performance.now() - t0;
+            const s = JSON.parse(window.sosmcLab.state());
+            return { res, wall, sim: s.sim_ms_a, rerun: s.version !== before };
+        }, JSON.stringify({ a: { controller: { gains: { boundary_layer: phi } } } }));
+        if (r.res.ok !== true) fail(`set() refused Φ = ${phi}: ${JSON.stringify(r.res)}`);
+        if (!r.rerun) fail(`set(Φ = ${phi}) did not re-run A`);
+        out.push(r);
+        await page.waitForTimeout(30);
+    }
+    return { first: out[0], steady: out.slice(1) };
+}
+
+async function main() {
+    const guard = setTimeout(async () => {
+        console.log(`FAIL the whole run took longer than ${overallTimeoutMs} ms`);
+        await cleanup();
+        process.exit(1);
+    }, overallTimeoutMs);
+    guard.unref();
+
+    for (const f of ["index.html", "batch-worker.js", "worker/sosmc_worker.js", "worker/sosmc_worker_bg.wasm"]) {
+        if (!existsSync(path.join(dist, f))) {
+            console.log(`FAIL no ${f} in ${dist}: run scripts/web --build-only first`);
+            failed += 1;
+            return;
+        }
+    }
+    server = await startServer();
+    browser = await chromium.launch({ executablePath: chromiumPath, headless: true, args: launchArgs });
+    console.log(`serving ${dist} at ${server.url}; Chromium ${browser.version()}`);
+
+    await check("the worker's files are served with their types", async () => {
+        const want = {
+            "batch-worker.js": /^(text|application)\/javascript/,
+            "worker/sosmc_worker.js": /^(text|application)\/javascript/,
+            "worker/sosmc_worker_bg.wasm": /^application\/wasm/,
+        };
+        const seen = [];
+        for (const [file, type] of Object.entries(want)) {
+            for (const enc of ["br, gzip", "identity"]) {
+                const res = await fetch(server.url + file, { headers: { "Accept-Encoding": enc } });
+                const ct = res.headers.get("content-type") ?? "";
+                if (res.status !== 200) fail(`${file} (${enc}): HTTP ${res.status}`);
+                if (!type.test(ct)) fail(`${file} (${enc}): Content-Type ${ct}`);
+                await res.arrayBuffer();
+                if (enc === "identity") seen.push(`${file}: ${ct}`);
+            }
+        }
+        const raw = await (await fetch(server.url + "worker/sosmc_worker_bg.wasm", { headers: { "Accept-Encoding": "identity" } })).arrayBuffer();
+        const br = await fetch(server.url + "worker/sosmc_worker_bg.wasm", { headers: { "Accept-Encoding": "br" } });
+        // fetch() decodes the body: the size on the wire is the header's.
+        const brBytes = Number(br.headers.get("content-length"));
+        await br.arrayBuffer();
+        report.figures.worker_wasm_bytes = { raw: raw.byteLength, br_over_the_wire: brBytes, encoding: br.headers.get("content-encoding") };
+        return `${seen.join("; ")}; worker wasm ${raw.byteLength} bytes raw (${br.headers.get("content-encoding")} ${brBytes})`;
+    });
+
+    const lab = await openLab(server.url);
+    const page = lab.page;
+    await installHelpers(page);
+    const s0 = await labState(page);
+    if (s0.presets?.a !== "reference" || s0.presets?.b !== "s33") {
+        fail(`the lab's default presets are ${JSON.stringify(s0.presets)}, expected reference and s33`);
+    }
+    const variants = [{ name: "reference", scenario: s0.params.a }, { name: "s33", scenario: s0.params.b }];
+    const mcSpec = (n, spread, wind) => JSON.stringify({
+        monte_carlo: { draws: n, spread_pct: spread, seed: 2025, wind, vary_noise: false, variants },
+    });
+    const smallSpecs = {
+        montecarlo: mcSpec(6, 25, 0.8),
+        patches: JSON.stringify({
+            patches: {
+                base: s0.params.a,
+                patches: [
+                    ["phi 0.02", { controller: { gains: { boundary_layer: 0.02 } } }],
+                    ["bad dt", { dt: -1 }],
+                    ["short", { duration: 5 }],
+                ],
+            },
+        }),
+    };
+
+    await check("rows from the workers equal the main thread's and the native ones", async () => {
+        const notes = [];
+        for (const [name, spec] of Object.entries(smallSpecs)) {
+            const n = JSON.parse(spec).monte_carlo ? 12 : 3;
+            const indices = [...Array(n).keys()];
+            const res = await page.evaluate(async ({ spec, indices }) => {
+                const main = window.__t.core.run_rows(spec, Uint32Array.from(indices));
+                const pool = await window.__t.runPool(spec, indices, 2);
+                return { main, pool };
+            }, { spec, indices });
+            if (res.pool.startError) fail(`${name}: the workers did not start: ${res.pool.startError}`);
+            if (res.pool.status.error) fail(`${name}: worker error: ${res.pool.status.error}`);
+            sameRows(`${name}: workers vs main thread`, res.pool.rows, res.main);
+            let native = "native not compared (SOSMC_E2E_NATIVE_ROWS=0)";
+            if (nativeRows) {
+                const dir = mkdtempSync(path.join(tmpdir(), "sosmc-workers-"));
+                tempDirs.push(dir);
+                const file = path.join(dir, `${name}.json`);
+                writeFileSync(file, spec);
+                const r = spawnSync("cargo", ["run", "-q", "-p", "sosmc-worker", "--example", "native_rows", "--", file],
+                    { cwd: root, encoding: "utf8", timeout: 600000, maxBuffer: 64 << 20 });
+                if (r.status !== 0) fail(`${name}: native_rows failed (${r.status}): ${r.stderr.slice(-800)}`);
+                sameRows(`${name}: workers vs native`, res.pool.rows, r.stdout);
+                native = "= native";
+            }
+            const statuses = JSON.parse(res.pool.rows).map((x) => x.row.status);
+            notes.push(`${name} ${n} rows (${[...new Set(statuses)].join("/")}) ${native}, per worker ${JSON.stringify(res.pool.status.per_worker)}`);
+        }
+        return notes.join("; ");
+    });
+
+    const bigSpec = mcSpec(draws, 10, 0);
+    const bigIdx = [...Array(draws * 2).keys()];
+    let rows2 = null;
+    for (const count of [2, 1]) {
+        await check(`${draws} draws × 2 variants (${bigIdx.length} runs) on ${count} worker${count > 1 ? "s" : ""}`, async () => {
+            const r = await page.evaluate(({ spec, indices, count }) => window.__t.runPool(spec, indices, count),
+                { spec: bigSpec, indices: bigIdx, count });
+            if (r.startError) fail(`the workers did not start: ${r.startError}`);
+            if (r.status.error) fail(`worker error: ${r.status.error}`);
+            if (r.status.done !== bigIdx.length) fail(`${r.status.done} of ${bigIdx.length} rows`);
+            const iv = r.intervals.slice(1);
+            const fig = {
+                s: Number((r.ms / 1000).toFixed(2)),
+                ms_per_run_per_worker: Number(((r.ms * count) / bigIdx.length).toFixed(2)),
+                per_worker: r.status.per_worker,
+                frames: iv.length,
+                frame_interval_ms: { median: Number(median(iv).toFixed(1)), p95: Number(pct(iv, 95).toFixed(1)), max: Number(Math.max(...iv).toFixed(1)) },
+            };
+            report.figures[`workers_${count}`] = fig;
+            if (count === 2) rows2 = r.rows;
+            else sameRows("1 worker vs 2 workers", r.rows, rows2);
+            const maxIv = Math.max(...iv);
+            if (maxIv >= frameLimitMs) fail(`a frame interval of ${f1(maxIv)} ms (limit ${frameLimitMs} ms); ${JSON.stringify(fig)}`);
+            const note = `${fig.s} s (${fig.ms_per_run_per_worker} ms per run per worker, per worker ${JSON.stringify(fig.per_worker)}), ` +
+                `frame intervals median ${fig.frame_interval_ms.median} / p95 ${fig.frame_interval_ms.p95} / max ${fig.frame_interval_ms.max} ms over ${iv.length} frames`;
+            if (count === 2 && fig.s > goalS) fail(`${note}: over the ${goalS} s goal`);
+            return count === 2 ? `${note} (goal ≤ ${goalS} s)` : `${note}${count === 1 ? "; same rows as with 2" : ""}`;
+        });
+    }
+
+    if (playback) await check("frame intervals while the lab plays back, without and with 2 workers (reported)", async () => {
+        const s = await labState(page);
+        const r = s.widgets?.play;
+        if (!r) fail("no rectangle for the play button");
+        await page.mouse.click(r.x + r.w / 2, r.y + r.h / 2);
+        await page.waitForFunction(() => JSON.parse(window.sosmcLab.state()).playback.playing, null, { timeout: 10000 });
+        const idle = await page.evaluate(() => new Promise((resolve) => {
+            const iv = [];
+            let last = performance.now();
+            const t0 = last;
+            const frame = (now) => {
+                iv.push(now - last);
+                last = now;
+                if (now - t0 < 2000) requestAnimationFrame(frame);
+                else resolve(iv);
+            };
+            requestAnimationFrame(frame);
+        }));
+        const busy = await page.evaluate(({ spec, indices }) => window.__t.runPool(spec, indices, 2),
+            { spec: bigSpec, indices: bigIdx });
+        await page.mouse.click(r.x + r.w / 2, r.y + r.h / 2);
+        if (busy.status.error) fail(`worker error: ${busy.status.error}`);
+        sameRows("2 workers during playback vs before", busy.rows, rows2);
+        const st = (iv) => ({ median: Number(median(iv).toFixed(1)), p95: Number(pct(iv, 95).toFixed(1)), max: Number(Math.max(...iv).toFixed(1)), frames: iv.length });
+        const fig = { without_workers: st(idle.slice(1)), with_2_workers: st(busy.intervals.slice(1)), s: Number((busy.ms / 1000).toFixed(2)) };
+        report.figures.playback_frames = fig;
+        return `playing, no workers: median ${fig.without_workers.median} / p95 ${fig.without_workers.p95} / max ${fig.without_workers.max} ms; ` +
+            `playing, 400 runs on 2 workers (${fig.s} s): median ${fig.with_2_workers.median} / p95 ${fig.with_2_workers.p95} / max ${fig.with_2_workers.max} ms ` +
+            "(swiftshader draws on the same 2 CPU cores as the workers)";
+    });
+
+    await check("cancel stops the workers; a refused spec is an error()", async () => {
+        const r = await page.evaluate(({ spec, indices }) => window.__t.runPool(spec, indices, 2, { cancelAfter: 10 }),
+            { spec: bigSpec, indices: bigIdx });
+        if (r.status.error) fail(`error after cancel: ${r.status.error}`);
+        if (!(r.status.done < bigIdx.length)) fail("cancel came after every run was done");
+        if (r.after.done !== r.status.done) fail(`rows kept coming after cancel: ${r.status.done} → ${r.after.done}`);
+        const bad = await page.evaluate((spec) => window.__t.runPool(spec, [0, 1], 2),
+            JSON.stringify({ monte_carlo: { draws: 1, spread_pct: 500, seed: 1, wind: 0, vary_noise: false, variants } }));
+        if (!bad.status.error) fail(`a spread of 500 % gave no error: ${JSON.stringify(bad.status)}`);
+        return `cancelled at ${r.cancelledAt} rows, ${r.after.done} done after 300 ms; refused: "${bad.status.error.slice(0, 120)}"`;
+    });
+    if (lab.errors.length) fail(`console errors on the page: ${lab.errors.join(" | ")}`);
+    await lab.context.close();
+
+    await check(`first re-run after load, with and without the warm-up (${warmLoads} loads each), beside native`, async () => {
+        const native = nativeMs();
+        const out = {};
+        for (const mode of ["nowarmup", "warmup"]) {
+            const loads = [];
+            for (let i = 0; i < warmLoads; i++) {
+                const l = await openLab(server.url + (mode === "nowarmup" ? "?nowarmup" : ""));
+                const p = l.page;
+                const start = await labState(p);
+                let warm = null;
+                if (mode === "warmup") {
+                    await p.waitForFunction(() => window.sosmcWarmup?.state === "done", null, { timeout: 30000 });
+                    warm = await p.evaluate(() => window.sosmcWarmup);
+                } else {
+                    // A person takes a moment before the first touch: so does the test.
+                    await p.waitForTimeout(1000);
+                }
+                const t = await rerunTimes(p, 0.05);
+                if (l.errors.length) fail(`console errors (${mode}): ${l.errors.join(" | ")}`);
+                await l.context.close();
+                loads.push({ start, warm, t });
+            }
+            const med = (f) => Number(median(loads.map(f)).toFixed(1));
+            out[mode] = {
+                at_start_ms: med((x) => (x.start.sim_ms_a + x.start.sim_ms_b) / 2),
+                first_ms: med((x) => x.t.first.sim),
+                first_ms_each: loads.map((x) => Number(x.t.first.sim.toFixed(1))),
+                first_set_wall_ms: med((x) => x.t.first.wall),
+                second_ms: med((x) => x.t.steady[0].sim),
+                steady_median_ms: Number(median(loads.flatMap((x) => x.t.steady.map((y) => y.sim))).toFixed(1)),
+                warmup: mode === "warmup" ? {
+                    cpu_ms: med((x) => x.warm.cpu_ms),
+                    wall_ms: med((x) => x.warm.finished_ms - x.warm.started_ms),
+                    runs: med((x) => x.warm.runs),
+                    slices: med((x) => x.warm.slices),
+                    first_ms_per_s: Number(median(loads.map((x) => x.warm.first_ms_per_s)).toFixed(3)),
+                    last_ms_per_s: Number(median(loads.map((x) => x.warm.last_ms_per_s)).toFixed(3)),
+                } : null,
+            };
+        }
+        out.native = native;
+        report.figures.rerun = out;
+        const w = out.warmup;
+        const n = out.nowarmup;
+        let note = `medians: without warm-up first ${n.first_ms} ms ${JSON.stringify(n.first_ms_each)}, second ${n.second_ms}, steady ${n.steady_median_ms}; ` +
+            `with warm-up (${w.warmup.cpu_ms} ms CPU over ${w.warmup.wall_ms} ms, ${w.warmup.runs} short runs) first ${w.first_ms} ms ` +
+            `${JSON.stringify(w.first_ms_each)}, second ${w.second_ms}, steady ${w.steady_median_ms}; runs at start ${n.at_start_ms} / ${w.at_start_ms} ms`;
+        if (!native) return `${note}; no native figure (no target/*/sosmc, no SOSMC_NATIVE_MS): ratio not checked`;
+        const ratio = w.first_ms / native.ms;
+        note += `; native median ${f1(native.ms)} ms (${native.from}): first re-run after warm-up = ${ratio.toFixed(2)} × native ` +
+            `(without: ${(n.first_ms / native.ms).toFixed(2)} ×)`;
+        if (warmAssert && ratio > warmRatio) fail(`${note}: over ${warmRatio} ×`);
+        return `${note} (${warmAssert ? "asserted" : "not asserted"} ≤ ${warmRatio} ×)`;
+    });
+}
+
+try {
+    await main();
+} catch (err) {
+    if (!(err instanceof CheckFailed) && !report.checks.some((c) => !c.ok)) {
+        failed += 1;
+        console.log(`FAIL harness: ${err?.stack ?? err}`);
+    } else if (err instanceof CheckFailed && !report.checks.some((c) => !c.ok)) {
+        failed += 1;
+        console.log(`FAIL ${err.message}`);
+    }
+} finally {
+    await cleanup();
+    mkdirSync(outDir, { recursive: true });
+    writeFileSync(path.join(outDir, "workers-report.json"), JSON.stringify({ passed, failed, ...report }, null, 2));
+    console.log(`figures: ${JSON.stringify(report.figures)}`);
+    console.log(`workers-e2e: ${passed} passed, ${failed} failed`);
+    process.exitCode = failed > 0 ? 1 : 0;
+}
