@@ -29,7 +29,7 @@ pub const WORKER_SCRIPT: &str = "./batch-worker.js";
 const MAX_CHUNK: usize = 8;
 
 type MessageHandler = Closure<dyn FnMut(web_sys::MessageEvent)>;
-type ErrorHandler = Closure<dyn FnMut(web_sys::ErrorEvent)>;
+type ErrorHandler = Closure<dyn FnMut(web_sys::Event)>;
 
 /// What the workers' handlers and the owner share.
 struct Shared {
@@ -48,7 +48,8 @@ struct Shared {
 impl Shared {
     /// The next chunk for one worker (empty when the queue is).
     fn next_chunk(&mut self) -> Vec<usize> {
-        let n = self.workers.len().max(1);
+        // The workers asked for (all of them, even while they are being started).
+        let n = self.per_worker.len().max(1);
         let size = self.queue.len().div_ceil(4 * n).clamp(1, MAX_CHUNK);
         let size = size.min(self.queue.len());
         self.queue.drain(..size).collect()
@@ -130,11 +131,12 @@ impl Workers {
             };
             let on_error = {
                 let shared = shared.clone();
-                Closure::<dyn FnMut(_)>::new(move |ev: web_sys::ErrorEvent| {
-                    // The event of a script that failed to load has no message.
-                    let what = match ev.message() {
-                        m if m.is_empty() => format!("{WORKER_SCRIPT} failed to load or threw"),
-                        m => m,
+                Closure::<dyn FnMut(_)>::new(move |ev: web_sys::Event| {
+                    // An uncaught exception in the worker is an ErrorEvent with
+                    // its message; a script that failed to load is a plain Event.
+                    let what = match ev.dyn_ref::<web_sys::ErrorEvent>().map(|e| e.message()) {
+                        Some(m) if !m.is_empty() => m,
+                        _ => format!("{WORKER_SCRIPT} failed to load (or threw)"),
                     };
                     ev.prevent_default();
                     shared.borrow_mut().fail(format!("web worker {i}: {what}"));
