@@ -14,6 +14,7 @@ pub mod panels;
 pub mod patch;
 pub mod playback;
 pub mod scene;
+pub mod study;
 pub mod widgets;
 
 pub mod view3d;
@@ -22,6 +23,7 @@ pub mod view3d;
 pub mod warmup;
 #[cfg(target_arch = "wasm32")]
 pub mod web;
+/// Web workers for the studies' batches.
 #[cfg(target_arch = "wasm32")]
 pub mod workers;
 

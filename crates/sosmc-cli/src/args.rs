@@ -9,6 +9,7 @@
 //! with exit code 2 and a message naming the flag before anything runs.
 
 use clap::{Args, Parser, Subcommand};
+use sosmc::batch::Shard;
 use sosmc::{ControllerKind, Design, Preset};
 use std::path::PathBuf;
 
@@ -36,6 +37,19 @@ pub enum Command {
     Bench(BenchArgs),
     /// Designed poles and the realised poles of the linearised closed loop, per mode.
     Poles(PolesArgs),
+    /// Fly presets or controllers on the same plants drawn around nominal: per-run
+    /// rows and each metric's distribution, on all cores (shardable).
+    Montecarlo(MonteCarloArgs),
+    /// Run a list of scenario files, or one scenario with a list of patches, on
+    /// all cores: one row per run (shardable).
+    Batch(BatchArgs),
+    /// A grid over two parameters of the x–θ polynomial (real, re, im, zeta, wn),
+    /// one full run per cell (shardable).
+    Sweep(SweepArgs),
+    /// Search the x–θ poles (y–φ linked) for the lowest weighted cost, from the presets.
+    Optimize(OptimizeArgs),
+    /// Join the `--shard` parts of one batch into the file the whole batch gives.
+    Merge(MergeArgs),
 }
 
 /// Where the scenario comes from and the simulation flags every command shares.
@@ -154,6 +168,153 @@ pub struct BenchArgs {
     pub json: bool,
 }
 
+#[derive(Debug, Args)]
+pub struct MonteCarloArgs {
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    /// Plants to draw (≥ 1); each variant flies every one.
+    #[arg(long, value_name = "N", default_value_t = 100, value_parser = at_least_one)]
+    pub runs: usize,
+    /// Mass, inertias and drag each drawn uniformly within ± PCT % of nominal (0..=90).
+    /// The controller keeps the nominal model.
+    #[arg(long, value_name = "PCT", default_value_t = 10.0, value_parser = spread, allow_negative_numbers = true)]
+    pub spread: f64,
+    /// A preset to fly (repeatable: --preset s33 --preset reference).
+    #[arg(long = "preset", value_name = "NAME", value_parser = preset)]
+    pub presets: Vec<Preset>,
+    /// A controller kind to fly with the scenario's own design (repeatable; after the presets).
+    #[arg(long = "controller", value_name = "KIND", value_parser = controller_kind)]
+    pub controllers: Vec<ControllerKind>,
+    /// Master seed: the same seed draws the same plants.
+    #[arg(long, value_name = "S", default_value_t = 1)]
+    pub seed: u64,
+    /// Add a constant horizontal wind force drawn uniformly over the disc of this radius, N.
+    #[arg(long, value_name = "N", default_value_t = 0.0, value_parser = non_negative, allow_negative_numbers = true)]
+    pub wind: f64,
+    /// Give each plant its own measurement-noise seed (when the scenario has noise on).
+    #[arg(long)]
+    pub vary_noise: bool,
+    #[command(flatten)]
+    pub out: BatchOutArgs,
+}
+
+/// The outputs and slicing every batch command shares.
+#[derive(Debug, Args)]
+pub struct BatchOutArgs {
+    /// Write one row per run (parameters, status, every metric) to this CSV file.
+    #[arg(long, value_name = "PATH")]
+    pub csv: Option<PathBuf>,
+    /// JSON (rows and distributions): alone, on stdout instead of the table; with a PATH, to that file.
+    #[arg(long, value_name = "PATH", num_args = 0..=1)]
+    pub json: Option<Option<PathBuf>>,
+    /// Run only the I-th of N interleaved slices (runs k with k mod N = I-1), for
+    /// several machines; join the parts with `sosmc merge`.
+    #[arg(long, value_name = "I/N", value_parser = shard)]
+    pub shard: Option<Shard>,
+    /// Threads (0: one per core).
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    pub threads: usize,
+}
+
+#[derive(Debug, Args)]
+pub struct BatchArgs {
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    /// A JSON array of merge patches onto the scenario (`--scenario` or the paper's),
+    /// each `{...}` or `{"name": "...", "patch": {...}}`; one run per patch.
+    #[arg(long, value_name = "FILE")]
+    pub patches: Option<PathBuf>,
+    /// Scenario files, one run each (instead of --patches).
+    #[arg(value_name = "SCENARIO")]
+    pub files: Vec<PathBuf>,
+    #[command(flatten)]
+    pub out: BatchOutArgs,
+}
+
+#[derive(Debug, Args)]
+pub struct SweepArgs {
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    /// The x axis: NAME=FROM:TO:COUNT, NAME one of real, re, im, zeta, wn (COUNT 1..=200;
+    /// either direction), e.g. real=0.5:-3:8.
+    #[arg(long, value_name = "NAME=FROM:TO:COUNT", value_parser = axis, allow_hyphen_values = true)]
+    pub x: sosmc::sweep::Axis,
+    /// The y axis, as --x, e.g. re=-2.2:-4.2:5.
+    #[arg(long, value_name = "NAME=FROM:TO:COUNT", value_parser = axis, allow_hyphen_values = true)]
+    pub y: sosmc::sweep::Axis,
+    /// Hold a parameter (repeatable), e.g. im=2.2 or zeta=0.7. What neither the axes nor
+    /// --hold give comes from the base design (--preset, or the scenario's): its im first.
+    #[arg(long, value_name = "NAME=VALUE", value_parser = hold, allow_hyphen_values = true)]
+    pub hold: Vec<(sosmc::sweep::Param, f64)>,
+    /// The base design (what the axes and holds leave open).
+    #[arg(long, value_name = "NAME", value_parser = preset)]
+    pub preset: Option<Preset>,
+    /// The metric the terminal grid shows: a key such as rmse.x, settling_time.x,
+    /// peak_tilt.theta, chattering.u2, effort.u2, steady_state_error.x, or `cost`.
+    #[arg(long, value_name = "M", default_value = "rmse.x")]
+    pub metric: String,
+    /// With --metric cost: a weighted sum of metrics, e.g. "rmse.x + rmse.y + 0.01*chattering.u2"
+    /// (weights ≥ 0; default rmse.x + rmse.y).
+    #[arg(long, value_name = "EXPR", allow_hyphen_values = true)]
+    pub cost: Option<String>,
+    #[command(flatten)]
+    pub out: BatchOutArgs,
+}
+
+#[derive(Debug, Args)]
+pub struct OptimizeArgs {
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    /// The cost: a weighted sum of metrics, e.g. "rmse.x + rmse.y + 0.01*chattering.u2"
+    /// (weights ≥ 0; default rmse.x + rmse.y).
+    #[arg(long, value_name = "EXPR", allow_hyphen_values = true)]
+    pub cost: Option<String>,
+    /// Weights added to the cost: NAME=W,... with NAME a metric key or chattering,
+    /// tilt, effort, settling, steady (e.g. chattering=0.001,tilt=1).
+    #[arg(long, value_name = "NAME=W,...", allow_hyphen_values = true)]
+    pub weights: Option<String>,
+    /// A preset to start from (repeatable; default all five).
+    #[arg(long, value_name = "PRESET", value_parser = preset)]
+    pub start: Vec<Preset>,
+    /// Nelder–Mead runs from the best this many presets.
+    #[arg(long, value_name = "K", default_value_t = 2, value_parser = at_least_one)]
+    pub starts: usize,
+    /// Average the cost over N plants drawn within ±--spread % (seed --seed).
+    #[arg(long, value_name = "N", value_parser = at_least_one)]
+    pub robust: Option<usize>,
+    /// The robust set's spread, % (0..=90).
+    #[arg(long, value_name = "PCT", default_value_t = 10.0, value_parser = spread, allow_negative_numbers = true)]
+    pub spread: f64,
+    /// The robust set's seed.
+    #[arg(long, value_name = "S", default_value_t = 1)]
+    pub seed: u64,
+    /// Evaluations in all, the presets' included.
+    #[arg(long, value_name = "K", default_value_t = 300)]
+    pub max_evals: usize,
+    /// pair (a real pole and a complex pair) or reals (three real poles).
+    #[arg(long, value_name = "FORM", default_value = "pair", value_parser = form)]
+    pub form: sosmc::optimize::Form,
+    /// Bound on the poles: |Re| and |Im| below R rad/s.
+    #[arg(long, value_name = "R", default_value_t = 10.0, value_parser = positive)]
+    pub max_pole: f64,
+    /// Print one JSON object (best design, its metrics, each preset's cost, the path).
+    #[arg(long)]
+    pub json: bool,
+    /// Threads for a robust set (0: one per core).
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    pub threads: usize,
+}
+
+#[derive(Debug, Args)]
+pub struct MergeArgs {
+    /// The merged file (written whole, or not at all).
+    #[arg(short = 'o', long = "output", value_name = "PATH")]
+    pub output: PathBuf,
+    /// The parts: the CSV (or JSON) files of `--shard 1/N` … `--shard N/N`, in any order.
+    #[arg(value_name = "PART", required = true)]
+    pub parts: Vec<PathBuf>,
+}
+
 /// Three poles as the user wrote them (the text labels `compare`'s columns).
 #[derive(Clone, Debug)]
 pub struct PoleSet {
@@ -189,6 +350,46 @@ fn non_negative(s: &str) -> Result<f64, String> {
     } else {
         Err(format!("must be >= 0, got {v}"))
     }
+}
+
+fn at_least_one(s: &str) -> Result<usize, String> {
+    let n: usize = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{s}` is not a whole number"))?;
+    if n == 0 {
+        return Err("must be at least 1".into());
+    }
+    Ok(n)
+}
+
+fn spread(s: &str) -> Result<f64, String> {
+    let v = number(s)?;
+    let max = sosmc::montecarlo::MAX_SPREAD_PCT;
+    if (0.0..=max).contains(&v) {
+        Ok(v)
+    } else {
+        Err(format!("must be between 0 and {max} %, got {v}"))
+    }
+}
+
+fn axis(s: &str) -> Result<sosmc::sweep::Axis, String> {
+    sosmc::sweep::Axis::parse(s)
+}
+
+fn hold(s: &str) -> Result<(sosmc::sweep::Param, f64), String> {
+    let (name, v) = s
+        .split_once('=')
+        .ok_or_else(|| format!("`{s}` is not NAME=VALUE (e.g. im=2.2)"))?;
+    Ok((sosmc::sweep::Param::from_name(name.trim())?, number(v)?))
+}
+
+fn form(s: &str) -> Result<sosmc::optimize::Form, String> {
+    sosmc::optimize::Form::from_name(s)
+}
+
+fn shard(s: &str) -> Result<Shard, String> {
+    Shard::parse(s)
 }
 
 fn controller_kind(s: &str) -> Result<ControllerKind, String> {

@@ -5,15 +5,21 @@
 //! 3 a run diverged.
 
 mod args;
+mod batch;
 mod bench;
 mod compare;
 mod csv;
 mod exit;
+mod merge;
+mod montecarlo;
+mod optimize;
 mod overrides;
 mod poles;
 mod presets;
 mod report;
 mod run;
+mod study;
+mod sweep;
 mod table;
 
 use clap::Parser;
@@ -28,6 +34,11 @@ fn main() -> ExitCode {
         args::Command::Presets(a) => Ok(presets::presets(a)),
         args::Command::Bench(a) => bench::bench(a),
         args::Command::Poles(a) => poles::poles(a),
+        args::Command::Montecarlo(a) => montecarlo::montecarlo(a).map(exit::Status::Code),
+        args::Command::Batch(a) => batch::batch(a).map(exit::Status::Code),
+        args::Command::Sweep(a) => sweep::sweep(a).map(exit::Status::Code),
+        args::Command::Optimize(a) => optimize::run(a).map(exit::Status::Code),
+        args::Command::Merge(a) => merge::merge(a).map(exit::Status::Code),
     };
     match result {
         Ok(status) => ExitCode::from(status.code()),

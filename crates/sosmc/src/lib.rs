@@ -19,6 +19,7 @@
 pub mod batch;
 pub mod complex;
 pub mod control;
+pub mod cost;
 pub mod csv;
 pub mod disturbance;
 pub mod eigen;
@@ -28,6 +29,7 @@ pub mod metrics;
 pub mod mixer;
 pub mod montecarlo;
 pub mod noise;
+pub mod optimize;
 pub mod params;
 pub mod patch;
 pub mod path;
@@ -36,6 +38,7 @@ pub mod reference;
 pub mod scenario;
 pub mod sim;
 pub mod state;
+pub mod sweep;
 pub mod table;
 
 pub use complex::Complex;
