@@ -6,7 +6,9 @@
 //! has run for a while; a function already running keeps its baseline code
 //! until its next call. So the lab's two runs at start-up are several times
 //! slower than the steady ones, and the first re-run after them is still
-//! slower (measured in headless Chromium: ~1.4× the steady time). The tiers
+//! often slower (headless Chromium 156 on a shared 2-core machine, 41 page
+//! loads: median 12.1 ms, a fifth over 15 ms, against ~9 ms steady; with this
+//! warm-up, 27 loads: median 10.0 ms, 7 % over 15 ms). The tiers
 //! are per module instance, so the warm-up must run in the page's own
 //! instance: this module runs short simulations of the paper's scenario (the
 //! same code as a full run: one step is the same whatever the duration) and
