@@ -60,7 +60,14 @@ done
 mkdir -p "$out_dir"
 rm -f "$shot"
 profile=${SOSMC_NATIVE_PROFILE:-release}
-cargo build --profile "$profile" -p sosmc-app --bin sosmc-app
+if [[ $profile == dev ]]; then
+    # The binary `cargo test` builds for the app's integration tests: the same
+    # place, but with the test build's unified features (egui_kittest's), so a
+    # plain `cargo build` would recompile eframe and the app (~3 min on 2 cores).
+    cargo test --no-run -p sosmc-app
+else
+    cargo build --profile "$profile" -p sosmc-app --bin sosmc-app
+fi
 target_dir=$(cargo metadata --format-version 1 --no-deps | python3 -c 'import json,sys; print(json.load(sys.stdin)["target_directory"])')
 # Cargo's output folder for the dev profile is `debug`.
 [[ $profile == dev ]] && out_profile=debug || out_profile=$profile
