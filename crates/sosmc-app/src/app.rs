@@ -14,7 +14,10 @@ use crate::panels::plots::{PlotTab, plots_ui};
 use crate::panels::{metrics::metrics_ui, splane::splane_ui, timeline::timeline_ui};
 use crate::playback::Playback;
 use crate::scene::SceneCache;
+use crate::study::optimise::Optimiser;
 use crate::study::robustness::{Action, robustness_ui, viewing_banner_ui};
+use crate::study::sweep::SweepStudy;
+use crate::study::sweep_ui::{SweepAction, sweep_ui};
 use crate::study::{CentreTab, Robustness};
 use crate::view3d::View3d;
 use egui::{Align, Layout, RichText, ScrollArea, Ui};
@@ -42,6 +45,10 @@ pub struct SosmcApp {
     pub centre_tab: CentreTab,
     /// The Robustness study (it keeps running whatever tab is shown).
     pub study: Robustness,
+    /// The Sweep tab's pole grid (it keeps running whatever tab is shown).
+    pub sweep: SweepStudy,
+    /// The optimiser of B's poles (its path shows on the s-plane).
+    pub optimiser: Optimiser,
     pub dark: bool,
     /// A message for the user, and whether it reports an error.
     pub notice: Option<(String, bool)>,
@@ -80,6 +87,8 @@ impl SosmcApp {
             plot_tab: PlotTab::default(),
             centre_tab: CentreTab::default(),
             study: Robustness::default(),
+            sweep: SweepStudy::default(),
+            optimiser: Optimiser::default(),
             dark,
             notice: None,
             unread_link: None,
@@ -182,6 +191,14 @@ impl SosmcApp {
         };
         let cmd = crate::study::hook::parse(&command)?;
         cmd.check(&self.study)?;
+        crate::study::sweep_hook::check(
+            cmd.sweep.as_ref(),
+            cmd.sweep_pick,
+            cmd.optimise.as_ref(),
+            &self.sweep,
+            &self.optimiser,
+            &self.lab,
+        )?;
         let rest = parsed.unwrap_or_default();
         let sides = if rest.as_object().is_some_and(|o| o.is_empty()) {
             Vec::new()
@@ -190,7 +207,64 @@ impl SosmcApp {
         };
         let rerun: Vec<&str> = sides.iter().map(|s| s.key()).collect();
         let started = self.apply_study_command(&cmd)?;
-        Ok(json!({"ok": true, "rerun": rerun, "study": {"started": started}}))
+        let cells = self.apply_sweep_command(&cmd)?;
+        Ok(json!({"ok": true, "rerun": rerun, "study": {"started": started, "cells": cells}}))
+    }
+
+    /// Applies the checked sweep and optimiser parts of a study command: the
+    /// sweep's settings, cancel, run; a pick; the optimiser's settings, stop,
+    /// run, apply. Returns the number of cells started (None if none).
+    fn apply_sweep_command(
+        &mut self,
+        cmd: &crate::study::hook::Command,
+    ) -> Result<Option<usize>, String> {
+        let mut cells = None;
+        if let Some(c) = &cmd.sweep {
+            self.sweep.settings = c.settings(&self.sweep.settings);
+            if c.cancel {
+                self.sweep.cancel();
+            }
+            if c.run {
+                cells = Some(self.sweep.start_on(&self.lab, c.frames)?);
+            }
+        }
+        if let Some(k) = cmd.sweep_pick {
+            self.sweep.pick(&mut self.lab, k)?;
+        }
+        if let Some(c) = &cmd.optimise {
+            self.optimiser.settings = c.settings(self.optimiser.settings);
+            if c.stop {
+                self.optimiser.stop();
+            }
+            if c.run {
+                self.optimiser.start(&self.lab, c.frames)?;
+            }
+            if c.apply {
+                self.optimiser.apply(&mut self.lab)?;
+            }
+        }
+        Ok(cells)
+    }
+
+    /// Applies what the Sweep tab asked for.
+    pub fn sweep_action(&mut self, a: SweepAction) {
+        let r = match a {
+            SweepAction::Run => self.sweep.start(&self.lab).map(|_| ()),
+            SweepAction::Cancel => {
+                self.sweep.cancel();
+                Ok(())
+            }
+            SweepAction::Pick(k) => self.sweep.pick(&mut self.lab, k),
+            SweepAction::Optimise => self.optimiser.start(&self.lab, false),
+            SweepAction::Stop => {
+                self.optimiser.stop();
+                Ok(())
+            }
+            SweepAction::Apply => self.optimiser.apply(&mut self.lab),
+        };
+        if let Err(e) = r {
+            self.notice = Some((format!("Refused: {e}"), true));
+        }
     }
 
     /// Applies a checked study command: settings, cancel, run, back, load,
@@ -284,7 +358,7 @@ impl SosmcApp {
             })),
             "hash": crate::hash::encode(lab),
             "version": lab.version,
-            "study": crate::study::hook::state(&self.study, self.centre_tab, lab),
+            "study": crate::study::hook::state(&self.study, &self.sweep, &self.optimiser, self.centre_tab, lab),
         })
     }
 
@@ -497,6 +571,20 @@ impl SosmcApp {
                 ctx.request_repaint_after(std::time::Duration::from_millis(50));
             }
         }
+        if self.sweep.tick() {
+            if self.sweep.runner.backend() == crate::study::runner::Backend::Frames {
+                ctx.request_repaint();
+            } else {
+                ctx.request_repaint_after(std::time::Duration::from_millis(50));
+            }
+        }
+        if self.optimiser.tick() {
+            if self.optimiser.backend() == crate::study::optimise::OptBackend::Frames {
+                ctx.request_repaint();
+            } else {
+                ctx.request_repaint_after(std::time::Duration::from_millis(30));
+            }
+        }
 
         egui::Panel::top("sosmc_menu").show(ui, |ui| self.menu_ui(ui));
         egui::Panel::bottom("sosmc_timeline").show(ui, |ui| {
@@ -541,7 +629,8 @@ impl SosmcApp {
                 };
                 ui.label(RichText::new(title).strong());
                 let mut pl = self.lab.scenario(side).controller.placement;
-                if splane_ui(ui, &self.lab, side, &mut pl, splane_h) {
+                let search = (!self.optimiser.path.is_empty()).then_some(&self.optimiser.path[..]);
+                if splane_ui(ui, &self.lab, side, &mut pl, splane_h, search) {
                     let mut sc = self.lab.scenario(side).clone();
                     sc.controller.placement = pl;
                     edits.push(Edit::Set(side, Box::new(sc)));
@@ -549,12 +638,17 @@ impl SosmcApp {
             });
 
         let mut actions = Vec::new();
+        let mut sweep_actions = Vec::new();
         egui::CentralPanel::default().show(ui, |ui| {
             self.tabs_ui(ui);
             banner::unread_link_ui(ui, &mut self.unread_link);
             banner::notice_ui(ui, &mut self.notice);
             if self.centre_tab == CentreTab::Robustness {
                 actions = robustness_ui(ui, &mut self.study, &self.lab);
+                return;
+            }
+            if self.centre_tab == CentreTab::Sweep {
+                sweep_actions = sweep_ui(ui, &mut self.sweep, &mut self.optimiser, &self.lab);
                 return;
             }
             actions = viewing_banner_ui(ui, &self.study, &self.lab);
@@ -580,6 +674,9 @@ impl SosmcApp {
         for a in actions {
             self.study_action(a);
         }
+        for a in sweep_actions {
+            self.sweep_action(a);
+        }
     }
 
     /// The tab strip at the top of the centre, with a study's progress
@@ -595,6 +692,7 @@ impl SosmcApp {
                 let name = match tab {
                     CentreTab::View3d => "tab_view3d",
                     CentreTab::Robustness => "tab_robustness",
+                    CentreTab::Sweep => "tab_sweep",
                 };
                 crate::widgets::record(ui, name, r.rect);
             }
@@ -602,6 +700,16 @@ impl SosmcApp {
                 let r = &self.study.runner;
                 ui.label(
                     RichText::new(format!("study running: {} / {}", r.done(), r.total())).weak(),
+                );
+            } else if self.sweep.running() {
+                let r = &self.sweep.runner;
+                ui.label(
+                    RichText::new(format!("sweep running: {} / {}", r.done(), r.total())).weak(),
+                );
+            } else if self.optimiser.running() {
+                ui.label(
+                    RichText::new(format!("optimising: {} evaluations", self.optimiser.path.len()))
+                        .weak(),
                 );
             } else if self.study.viewing.is_some() && self.centre_tab == CentreTab::Robustness {
                 ui.label(RichText::new("(a study run is loaded in the 3D view)").weak());

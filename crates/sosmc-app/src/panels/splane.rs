@@ -3,6 +3,10 @@
 //! the edited controller's designed poles can be dragged (a pair moves as a
 //! conjugate pair).
 //!
+//! While (and after) the optimiser searches, the poles of every design it
+//! evaluated are drawn faded and the best so far's poles highlighted, so
+//! the search can be watched where the poles live.
+//!
 //! A PID side has no designed polynomial: only its realised poles are shown,
 //! labelled as the PID's. Realised poles are eigenvalues of the loop
 //! linearised at an operating point, which describe the loop only if that
@@ -35,14 +39,49 @@ fn channels(pl: &Placement) -> Vec<(Channel, Design)> {
 /// what they need first, but never all of it.
 const MIN_PLOT_H: f32 = 100.0;
 
+/// Colour of the optimiser's path and of its best design.
+const SEARCH_COLOR: egui::Color32 = egui::Color32::from_rgb(150, 90, 200);
+const SEARCH_BEST: egui::Color32 = egui::Color32::from_rgb(230, 40, 60);
+
+/// The optimiser's evaluated designs' poles (faded) and the best one's.
+fn search_ui(pui: &mut egui_plot::PlotUi<'_>, path: &[sosmc::optimize::Eval]) {
+    let pts: Vec<[f64; 2]> = path
+        .iter()
+        .flat_map(|e| e.design.poles())
+        .map(|p| [p.re, p.im])
+        .collect();
+    pui.points(
+        Points::new("optimiser path", pts)
+            .shape(MarkerShape::Circle)
+            .radius(1.5)
+            .color(SEARCH_COLOR.gamma_multiply(0.6)),
+    );
+    let best = path
+        .iter()
+        .filter(|e| e.cost.is_finite())
+        .min_by(|a, b| a.cost.total_cmp(&b.cost));
+    if let Some(b) = best {
+        let pts: Vec<[f64; 2]> = b.design.poles().iter().map(|p| [p.re, p.im]).collect();
+        pui.points(
+            Points::new("optimiser best", pts)
+                .shape(MarkerShape::Diamond)
+                .radius(6.0)
+                .filled(true)
+                .color(SEARCH_BEST),
+        );
+    }
+}
+
 /// Shows the s-plane and the realised-pole lines under it in `height` points;
-/// a dragged pole is written into `draft`. Returns true when it moved.
+/// a dragged pole is written into `draft`. `search`: the optimiser's path to
+/// draw, if any. Returns true when a pole moved.
 pub fn splane_ui(
     ui: &mut Ui,
     lab: &Lab,
     editing: Side,
     draft: &mut Placement,
     height: f32,
+    search: Option<&[sosmc::optimize::Eval]>,
 ) -> bool {
     let grab_id = Id::unique("sosmc_splane_grab");
     let grabbed: Option<(Channel, usize)> = ui.data(|d| d.get_temp(grab_id)).flatten();
@@ -75,6 +114,9 @@ pub fn splane_ui(
                     .color(egui::Color32::GRAY)
                     .width(0.5),
             );
+            if let Some(path) = search {
+                search_ui(pui, path);
+            }
             for side in Side::BOTH {
                 if lab.kind(side) != ControllerKind::Sosmc {
                     continue;

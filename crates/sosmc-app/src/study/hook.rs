@@ -26,9 +26,16 @@ pub struct Command {
     pub load: Option<usize>,
     /// Leave a loaded run for the nominal scenarios.
     pub back: bool,
+    /// The Sweep tab's grid: settings, run, cancel.
+    pub sweep: Option<super::sweep_hook::SweepCommand>,
+    /// Give B the design of cell k of the sweep shown.
+    pub sweep_pick: Option<usize>,
+    /// The optimiser: settings, run, stop, apply to B.
+    pub optimise: Option<super::sweep_hook::OptCommand>,
 }
 
-const FIELDS: &str = "tab, draws, spread_pct, seed, wind, run, frames, cancel, load, back";
+const FIELDS: &str =
+    "tab, draws, spread_pct, seed, wind, run, frames, cancel, load, back, sweep, sweep_pick, optimise";
 
 fn flag(o: &Map<String, Value>, k: &str) -> Result<bool, String> {
     match o.get(k) {
@@ -78,7 +85,7 @@ pub fn parse(v: &Value) -> Result<Command, String> {
         let name = t.as_str().unwrap_or_default();
         c.tab =
             Some(CentreTab::from_key(name).ok_or_else(|| {
-                format!("study.tab: expected \"view3d\" or \"robustness\", not {t}")
+                format!("study.tab: expected \"view3d\", \"robustness\" or \"sweep\", not {t}")
             })?);
     }
     if let Some(x) = o.get("draws") {
@@ -100,6 +107,15 @@ pub fn parse(v: &Value) -> Result<Command, String> {
     }
     if let Some(x) = o.get("load") {
         c.load = Some(count(x, "load", 0, u64::MAX)? as usize);
+    }
+    if let Some(x) = o.get("sweep") {
+        c.sweep = Some(super::sweep_hook::parse_sweep(x)?);
+    }
+    if let Some(x) = o.get("sweep_pick") {
+        c.sweep_pick = Some(count(x, "sweep_pick", 0, u64::MAX)? as usize);
+    }
+    if let Some(x) = o.get("optimise") {
+        c.optimise = Some(super::sweep_hook::parse_optimise(x)?);
     }
     Ok(c)
 }
@@ -139,8 +155,15 @@ impl Command {
     }
 }
 
-/// `state()`'s `"study"` object.
-pub fn state(study: &Robustness, tab: CentreTab, lab: &Lab) -> Value {
+/// `state()`'s `"study"` object: the Robustness study's fields, and the
+/// Sweep tab's under `sweep` and `optimise`.
+pub fn state(
+    study: &Robustness,
+    sweep: &super::sweep::SweepStudy,
+    opt: &super::optimise::Optimiser,
+    tab: CentreTab,
+    lab: &Lab,
+) -> Value {
     let r = &study.runner;
     let settings = |s: &Settings| json!({"draws": s.draws, "spread_pct": s.spread_pct, "seed": s.seed, "wind": s.wind});
     json!({
@@ -164,5 +187,7 @@ pub fn state(study: &Robustness, tab: CentreTab, lab: &Lab) -> Value {
             "draw": v.draw,
             "edited": study.edited_since_load(lab),
         })),
+        "sweep": super::sweep_hook::sweep_state(sweep, lab),
+        "optimise": super::sweep_hook::optimise_state(opt, lab),
     })
 }

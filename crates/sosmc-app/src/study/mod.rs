@@ -1,17 +1,24 @@
 //! Studies: many runs of A and B at once, beside the single run of the 3D view.
 //!
 //! The centre of the lab has tabs ([`CentreTab`]): the 3D view with its plots,
-//! and the Robustness view, a Monte Carlo study of A and B flown on the same
-//! plants drawn around nominal ([`Robustness`]). The study's runs are computed
+//! the Robustness view, a Monte Carlo study of A and B flown on the same
+//! plants drawn around nominal ([`Robustness`]), and the Sweep view, a
+//! pole-grid sweep of B's design with the optimiser ([`sweep::SweepStudy`],
+//! [`optimise::Optimiser`]). The study's runs are computed
 //! off the frame by a [`runner::Runner`]; any run can be loaded back into the
 //! 3D view and plots (as a temporary "viewing run k" state that the user leaves
 //! with "back to nominal"), because a run is a function of the study's spec and
 //! its index alone.
 
 pub mod hook;
+pub mod optimise;
+pub mod optimise_ui;
 pub mod robustness;
 pub mod runner;
 pub mod stats;
+pub mod sweep;
+pub mod sweep_hook;
+pub mod sweep_ui;
 
 use crate::lab::{Lab, Side};
 use runner::Runner;
@@ -29,16 +36,19 @@ pub enum CentreTab {
     View3d,
     /// The Monte Carlo study of A and B.
     Robustness,
+    /// The pole-grid sweep of B's design and the optimiser.
+    Sweep,
 }
 
 impl CentreTab {
-    pub const ALL: [CentreTab; 2] = [CentreTab::View3d, CentreTab::Robustness];
+    pub const ALL: [CentreTab; 3] = [CentreTab::View3d, CentreTab::Robustness, CentreTab::Sweep];
 
     /// The tab's title.
     pub fn label(self) -> &'static str {
         match self {
             CentreTab::View3d => "3D view",
             CentreTab::Robustness => "Robustness",
+            CentreTab::Sweep => "Sweep & optimise",
         }
     }
 
@@ -47,6 +57,7 @@ impl CentreTab {
         match self {
             CentreTab::View3d => "view3d",
             CentreTab::Robustness => "robustness",
+            CentreTab::Sweep => "sweep",
         }
     }
 

@@ -1,0 +1,464 @@
+//! The optimiser in the lab: the core's [`optimize`] (Nelder–Mead from the
+//! presets over B's x–θ poles, y–φ linked) run off the frame, every
+//! evaluation reaching the view as it happens, so the search path can be
+//! drawn live on the s-plane and the heatmap.
+//!
+//! Where it runs:
+//!
+//! - native: a background thread; each [`Eval`] comes through a channel, and
+//!   Stop makes the core's `observe` return false (the search ends after the
+//!   evaluation under way);
+//! - in frames (what wasm32 uses; natively on request, for the tests): argmin's
+//!   executor cannot pause, so each frame *replays* the search from the start
+//!   with every design priced so far remembered, and flies at most a frame's
+//!   budget of new runs before it stops the replay. A run is a function of its
+//!   scenario alone and Nelder–Mead is deterministic, so a replay takes the
+//!   same path as one uninterrupted search: the frames give the thread's
+//!   result, one new evaluation (or part of a robust set) per frame, and the
+//!   page never freezes for longer than one run.
+
+use super::runner::FRAME_BUDGET_MS;
+use super::sweep::{Weights, b_design};
+use crate::lab::{Lab, Side};
+use sosmc::batch::{Row, Spec, run_one};
+use sosmc::optimize::{Eval, Found, Problem, Robust, optimize};
+use sosmc::{ControllerKind, Design, Preset};
+use std::cell::{Cell, RefCell};
+use std::collections::HashMap;
+use web_time::Instant;
+
+/// Largest evaluation budget offered (the CLI's default is 300).
+pub const MAX_EVALS: usize = 2000;
+
+/// Largest robust set offered (plants per evaluation).
+pub const MAX_ROBUST: usize = 200;
+
+/// The optimiser's controls.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct OptSettings {
+    pub weights: Weights,
+    /// Evaluations in all, the presets' included.
+    pub max_evals: usize,
+    /// Plants per evaluation for a robust cost (0: the nominal plant only).
+    pub robust: usize,
+    /// ± % of nominal the robust plants are drawn within.
+    pub spread_pct: f64,
+    pub seed: u64,
+}
+
+impl Default for OptSettings {
+    fn default() -> Self {
+        Self {
+            weights: Weights::default(),
+            max_evals: 60,
+            robust: 0,
+            spread_pct: 20.0,
+            seed: 1,
+        }
+    }
+}
+
+impl OptSettings {
+    /// The core's problem of these settings over B's scenario, or the core's
+    /// refusal.
+    pub fn problem(&self, lab: &Lab) -> Result<Problem, String> {
+        let mut p = Problem::new(lab.scenario(Side::B).clone());
+        p.cost = self.weights.cost().map_err(|e| format!("cost: {e}"))?;
+        if self.max_evals > MAX_EVALS {
+            return Err(format!(
+                "max-evals: {} is more than {MAX_EVALS}",
+                self.max_evals
+            ));
+        }
+        p.max_evals = self.max_evals;
+        if self.robust > MAX_ROBUST {
+            return Err(format!(
+                "robust: {} plants is more than {MAX_ROBUST}",
+                self.robust
+            ));
+        }
+        p.robust = (self.robust > 0).then_some(Robust {
+            draws: self.robust,
+            spread_pct: self.spread_pct,
+            seed: self.seed,
+        });
+        p.validate().map_err(|(what, why)| format!("{what}: {why}"))?;
+        Ok(p)
+    }
+}
+
+/// Where the search runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum OptBackend {
+    Thread,
+    Frames,
+}
+
+impl OptBackend {
+    pub fn key(self) -> &'static str {
+        match self {
+            OptBackend::Thread => "thread",
+            OptBackend::Frames => "frames",
+        }
+    }
+}
+
+#[cfg(not(target_arch = "wasm32"))]
+enum Msg {
+    Eval(Eval),
+    Done(Box<Found>),
+}
+
+enum Job {
+    Idle,
+    #[cfg(not(target_arch = "wasm32"))]
+    Thread {
+        rx: std::sync::mpsc::Receiver<Msg>,
+        stop: std::sync::Arc<std::sync::atomic::AtomicBool>,
+    },
+    Frames(Box<Replay>),
+}
+
+/// The optimiser's state.
+pub struct Optimiser {
+    pub settings: OptSettings,
+    /// Every evaluation so far, in order (the search path).
+    pub path: Vec<Eval>,
+    /// The search's result once it ended (ran out, or was stopped).
+    pub found: Option<Found>,
+    /// The problem of the search shown.
+    pub problem: Option<Problem>,
+    /// Whether the result was applied to B since it ended.
+    pub applied: bool,
+    /// Stop was asked for.
+    pub stop_asked: bool,
+    job: Job,
+    backend: OptBackend,
+    started: Option<Instant>,
+    elapsed: f64,
+    pub note: Option<String>,
+}
+
+impl Default for Optimiser {
+    fn default() -> Self {
+        Self {
+            settings: OptSettings::default(),
+            path: Vec::new(),
+            found: None,
+            problem: None,
+            applied: false,
+            stop_asked: false,
+            job: Job::Idle,
+            backend: OptBackend::Thread,
+            started: None,
+            elapsed: 0.0,
+            note: None,
+        }
+    }
+}
+
+impl Optimiser {
+    /// Starts a search of the settings over B (on a thread natively, in
+    /// frames on wasm32 or when `frames`); the core's refusal otherwise, and
+    /// then nothing changes.
+    pub fn start(&mut self, lab: &Lab, frames: bool) -> Result<(), String> {
+        let problem = self.settings.problem(lab)?;
+        self.stop();
+        self.path.clear();
+        self.found = None;
+        self.applied = false;
+        self.stop_asked = false;
+        self.note = None;
+        self.started = Some(Instant::now());
+        self.elapsed = 0.0;
+        self.problem = Some(problem.clone());
+        #[cfg(not(target_arch = "wasm32"))]
+        if !frames {
+            match start_thread(problem.clone()) {
+                Ok(job) => {
+                    self.job = job;
+                    self.backend = OptBackend::Thread;
+                    return Ok(());
+                }
+                Err(e) => self.note = Some(format!("no thread could start ({e}): in frames")),
+            }
+        }
+        let _ = frames;
+        self.job = Job::Frames(Box::new(Replay::new(problem)));
+        self.backend = OptBackend::Frames;
+        Ok(())
+    }
+
+    /// Asks the search to stop: it ends after the evaluation under way (the
+    /// best so far is kept and can be applied).
+    pub fn stop(&mut self) {
+        match &mut self.job {
+            Job::Idle => {}
+            #[cfg(not(target_arch = "wasm32"))]
+            Job::Thread { stop, .. } => {
+                stop.store(true, std::sync::atomic::Ordering::Relaxed);
+                self.stop_asked = true;
+            }
+            Job::Frames(r) => {
+                self.stop_asked = true;
+                let found = r.finish();
+                self.path = found.path.clone();
+                self.found = Some(found);
+                self.job = Job::Idle;
+            }
+        }
+    }
+
+    pub fn running(&self) -> bool {
+        !matches!(self.job, Job::Idle)
+    }
+
+    pub fn backend(&self) -> OptBackend {
+        self.backend
+    }
+
+    /// Wall time of the search, s (frozen once it ended).
+    pub fn elapsed(&self) -> f64 {
+        self.elapsed
+    }
+
+    /// Takes what the search did since the last frame. Returns whether it
+    /// still runs.
+    pub fn tick(&mut self) -> bool {
+        match &mut self.job {
+            Job::Idle => return false,
+            #[cfg(not(target_arch = "wasm32"))]
+            Job::Thread { rx, .. } => loop {
+                match rx.try_recv() {
+                    Ok(Msg::Eval(e)) => self.path.push(e),
+                    Ok(Msg::Done(f)) => {
+                        self.path = f.path.clone();
+                        self.found = Some(*f);
+                        self.job = Job::Idle;
+                        break;
+                    }
+                    Err(std::sync::mpsc::TryRecvError::Empty) => break,
+                    Err(std::sync::mpsc::TryRecvError::Disconnected) => {
+                        self.note = Some("the optimiser's thread stopped with an error".into());
+                        self.job = Job::Idle;
+                        break;
+                    }
+                }
+            },
+            Job::Frames(r) => match r.step(FRAME_BUDGET_MS) {
+                Some(found) => {
+                    self.path = found.path.clone();
+                    self.found = Some(found);
+                    self.job = Job::Idle;
+                }
+                None => self.path = r.path.clone(),
+            },
+        }
+        if let Some(t0) = self.started {
+            self.elapsed = t0.elapsed().as_secs_f64();
+        }
+        self.running()
+    }
+
+    /// The best evaluation so far.
+    pub fn best(&self) -> Option<&Eval> {
+        self.path
+            .iter()
+            .filter(|e| e.cost.is_finite())
+            .min_by(|a, b| a.cost.total_cmp(&b.cost))
+    }
+
+    /// The presets' costs so far (the search prices them first, in order).
+    pub fn preset_costs(&self) -> Vec<(Preset, f64)> {
+        if let Some(f) = &self.found {
+            return f.presets.clone();
+        }
+        let presets = self
+            .problem
+            .as_ref()
+            .map_or_else(Vec::new, |p| p.presets.clone());
+        presets
+            .into_iter()
+            .zip(self.path.iter().filter(|e| e.start.is_none()))
+            .map(|(p, e)| (p, e.cost))
+            .collect()
+    }
+
+    /// Refuses "apply to B" while the search runs or before it found a design.
+    pub fn check_apply(&self) -> Result<Design, String> {
+        if self.running() {
+            return Err("the optimiser is still running: stop it or let it finish".into());
+        }
+        match &self.found {
+            Some(f) if f.best.cost.is_finite() => Ok(f.best.design),
+            Some(_) => Err("the search found no design that flew".into()),
+            None => Err("no optimisation has run yet".into()),
+        }
+    }
+
+    /// Sets B's x–θ poles to the best design (y–φ linked), which re-runs B.
+    pub fn apply(&mut self, lab: &mut Lab) -> Result<(), String> {
+        let d = self.check_apply()?;
+        let mut sc = lab.scenario(Side::B).clone();
+        sc.controller.kind = ControllerKind::Sosmc;
+        sc.controller.placement.x_theta = d;
+        sc.controller.placement.y_phi = None;
+        lab.set(Side::B, sc)?;
+        self.applied = true;
+        Ok(())
+    }
+
+    /// Whether B flies the best design now.
+    pub fn is_applied(&self, lab: &Lab) -> bool {
+        self.found
+            .as_ref()
+            .is_some_and(|f| b_design(lab) == f.best.design)
+    }
+}
+
+#[cfg(not(target_arch = "wasm32"))]
+fn start_thread(problem: Problem) -> std::io::Result<Job> {
+    use std::sync::atomic::{AtomicBool, Ordering};
+    let stop = std::sync::Arc::new(AtomicBool::new(false));
+    let (tx, rx) = std::sync::mpsc::channel();
+    let s = stop.clone();
+    std::thread::Builder::new()
+        .name("sosmc-optimise".into())
+        .spawn(move || {
+            let threads = sosmc_batch::default_threads();
+            // One run: serially (no pool start-up); a robust set: every core.
+            let runner = |spec: &Spec| -> Vec<Row> {
+                if spec.len() == 1 {
+                    sosmc::batch::run_serial(spec, 0..1)
+                } else {
+                    let all: Vec<usize> = (0..spec.len()).collect();
+                    sosmc_batch::run(spec, &all, threads, &sosmc_batch::Progress::new()).rows
+                }
+            };
+            let found = optimize(&problem, &runner, &mut |e| {
+                // The view may be gone: then nobody wants the rest.
+                tx.send(Msg::Eval(*e)).is_ok() && !s.load(Ordering::Relaxed)
+            });
+            let _ = tx.send(Msg::Done(Box::new(found)));
+        })?;
+    Ok(Job::Thread { rx, stop })
+}
+
+/// A search run in frames by replaying it with its priced designs remembered.
+pub struct Replay {
+    problem: Problem,
+    /// The rows of every design priced so far, by the design's exact numbers.
+    memo: RefCell<HashMap<String, Vec<Row>>>,
+    /// A robust set's rows so far for the design being priced across frames.
+    partial: RefCell<Option<(String, Vec<Row>)>>,
+    /// The path of the last replay.
+    pub path: Vec<Eval>,
+}
+
+/// The key of the design a spec prices (its x–θ design's exact numbers).
+fn key_of(spec: &Spec) -> String {
+    let sc = match spec {
+        Spec::List(v) => v.first().map(|v| &v.scenario),
+        Spec::MonteCarlo(mc) => mc.variants.first().map(|v| &v.scenario),
+        _ => None,
+    };
+    match sc {
+        Some(sc) => format!("{:?}", sc.controller.placement.x_theta),
+        None => serde_json::to_string(spec).unwrap_or_default(),
+    }
+}
+
+impl Replay {
+    pub fn new(problem: Problem) -> Self {
+        Self {
+            problem,
+            memo: RefCell::new(HashMap::new()),
+            partial: RefCell::new(None),
+            path: Vec::new(),
+        }
+    }
+
+    /// Replays the search, flying new runs for up to `budget_ms` (at least
+    /// one). Some(result) when the search ran to its end.
+    pub fn step(&mut self, budget_ms: f64) -> Option<Found> {
+        let t0 = Instant::now();
+        let over = || t0.elapsed().as_secs_f64() * 1e3 >= budget_ms;
+        let flown = Cell::new(0usize);
+        let cut = Cell::new(false);
+        let runner = |spec: &Spec| -> Vec<Row> {
+            if cut.get() {
+                return Vec::new();
+            }
+            let key = key_of(spec);
+            if let Some(rows) = self.memo.borrow().get(&key) {
+                return rows.clone();
+            }
+            let mut rows = match self.partial.borrow_mut().take() {
+                Some((k, rows)) if k == key => rows,
+                _ => Vec::new(),
+            };
+            while rows.len() < spec.len() {
+                if flown.get() > 0 && over() {
+                    *self.partial.borrow_mut() = Some((key, rows));
+                    cut.set(true);
+                    return Vec::new();
+                }
+                rows.extend(run_one(spec, rows.len()));
+                flown.set(flown.get() + 1);
+            }
+            self.memo.borrow_mut().insert(key, rows.clone());
+            rows
+        };
+        let mut path = Vec::new();
+        let found = optimize(&self.problem, &runner, &mut |e| {
+            if cut.get() {
+                // Priced from no rows: not a real evaluation.
+                return false;
+            }
+            path.push(*e);
+            if flown.get() > 0 && over() {
+                cut.set(true);
+                return false;
+            }
+            true
+        });
+        self.path = path;
+        (!cut.get()).then_some(found)
+    }
+
+    /// The search as far as it got: a last replay that flies nothing new.
+    pub fn finish(&mut self) -> Found {
+        let cut = Cell::new(false);
+        let runner = |spec: &Spec| -> Vec<Row> {
+            match self.memo.borrow().get(&key_of(spec)) {
+                Some(rows) if !cut.get() => rows.clone(),
+                _ => {
+                    cut.set(true);
+                    Vec::new()
+                }
+            }
+        };
+        let mut found = optimize(&self.problem, &runner, &mut |_| !cut.get());
+        if cut.get() {
+            // The last evaluation was not flown.
+            found.path.pop();
+            found.stopped = true;
+            if let Some(b) = found
+                .path
+                .iter()
+                .copied()
+                .min_by(|a, b| a.cost.total_cmp(&b.cost))
+            {
+                found.best = b;
+            }
+            found.presets.retain(|(p, _)| {
+                found
+                    .path
+                    .iter()
+                    .any(|e| e.start.is_none() && e.design == p.design())
+            });
+        }
+        self.path = found.path.clone();
+        found
+    }
+}

@@ -1,0 +1,193 @@
+//! The Sweep tab's Optimise section: the cost's weights, the budget and an
+//! optional robust set, Optimise / Stop / Apply to B, the best-so-far cost
+//! per evaluation, and each preset against the best. The search path itself
+//! is drawn on the s-plane (right panel) and on the heatmap.
+
+use super::optimise::{MAX_EVALS, MAX_ROBUST, Optimiser};
+use super::sweep_ui::{SweepAction, weights_ui};
+use crate::lab::Lab;
+use crate::panels::{fmt_num, good_color, warn_color};
+use egui::{RichText, Ui};
+use egui_plot::{Line, Plot, Points};
+use sosmc::Design;
+
+/// `-0.5, -2.2 ± 2.2j`.
+pub fn poles_text(d: &Design) -> String {
+    d.poles()
+        .iter()
+        .filter(|z| z.im >= 0.0)
+        .map(|z| {
+            if z.im > 0.0 {
+                format!("{} ± {}j", fmt_num(z.re, 4), fmt_num(z.im, 4))
+            } else {
+                fmt_num(z.re, 4)
+            }
+        })
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+pub fn optimise_ui(ui: &mut Ui, opt: &mut Optimiser, lab: &Lab, actions: &mut Vec<SweepAction>) {
+    ui.label(RichText::new("Optimise B's poles").strong());
+    ui.label(
+        RichText::new(
+            "Nelder–Mead (argmin) from the five presets over a real pole and a pair \
+             (|poles| < 10, left half-plane only), minimising the weighted cost below; \
+             with robust plants, the cost is the mean over that Monte Carlo set.",
+        )
+        .weak(),
+    );
+    let s = &mut opt.settings;
+    weights_ui(ui, &mut s.weights, "opt_weights");
+    egui::Grid::new("opt_settings")
+        .num_columns(8)
+        .spacing([6.0, 4.0])
+        .show(ui, |ui| {
+            ui.label("max evaluations");
+            ui.add(
+                egui::DragValue::new(&mut s.max_evals)
+                    .range(1..=MAX_EVALS)
+                    .speed(1.0),
+            );
+            ui.label("robust plants");
+            ui.add(
+                egui::DragValue::new(&mut s.robust)
+                    .range(0..=MAX_ROBUST)
+                    .speed(0.2),
+            )
+            .on_hover_text("0: the nominal plant only; N: the mean cost over N drawn plants");
+            ui.label("spread ± %");
+            ui.add_enabled(
+                s.robust > 0,
+                egui::DragValue::new(&mut s.spread_pct)
+                    .range(0.0..=90.0)
+                    .speed(0.5),
+            );
+            ui.label("seed");
+            ui.add_enabled(s.robust > 0, egui::DragValue::new(&mut s.seed).speed(1.0));
+            ui.end_row();
+        });
+    let refusal = opt.settings.problem(lab).err();
+    let running = opt.running();
+    ui.horizontal(|ui| {
+        let r = ui.add_enabled(
+            refusal.is_none(),
+            egui::Button::new(RichText::new("Optimise").strong()),
+        );
+        crate::widgets::record(ui, "opt_run", r.rect);
+        if r.clicked() {
+            actions.push(SweepAction::Optimise);
+        }
+        let r = ui.add_enabled(running, egui::Button::new("Stop"));
+        crate::widgets::record(ui, "opt_stop", r.rect);
+        if r.clicked() {
+            actions.push(SweepAction::Stop);
+        }
+        let r = ui
+            .add_enabled(opt.check_apply().is_ok(), egui::Button::new("Apply to B"))
+            .on_hover_text("give B the best design found (y–φ linked) and re-run it");
+        crate::widgets::record(ui, "opt_apply", r.rect);
+        if r.clicked() {
+            actions.push(SweepAction::Apply);
+        }
+        let max = opt.problem.as_ref().map_or(opt.settings.max_evals, |p| p.max_evals);
+        let n = opt.path.len();
+        let frac = if max > 0 { n as f32 / max as f32 } else { 0.0 };
+        let text = if opt.problem.is_none() {
+            "not run yet".to_string()
+        } else {
+            format!(
+                "{n} / {max} evaluations · {:.2} s · {}",
+                opt.elapsed(),
+                opt.backend().key()
+            )
+        };
+        ui.add(
+            egui::ProgressBar::new(frac.min(1.0))
+                .text(text)
+                .desired_width(ui.available_width().max(120.0)),
+        );
+    });
+    if let Some(why) = &refusal {
+        ui.label(
+            RichText::new(format!("Refused: {why}"))
+                .strong()
+                .color(warn_color(ui)),
+        );
+    }
+    if let Some(note) = &opt.note {
+        ui.label(RichText::new(note).weak());
+    }
+    if let Some(best) = opt.best().copied() {
+        let done = opt.found.is_some();
+        ui.label(
+            RichText::new(format!(
+                "{} cost {} at {}",
+                if done { "best:" } else { "best so far:" },
+                sosmc::table::number(best.cost),
+                poles_text(&best.design)
+            ))
+            .strong(),
+        );
+        if let Some(f) = &opt.found {
+            let how = if f.stopped { "stopped" } else { "finished" };
+            let state = if opt.is_applied(lab) {
+                RichText::new(format!("{how}: B flies this design")).color(good_color(ui))
+            } else {
+                RichText::new(format!("{how}: Apply to B to fly it")).weak()
+            };
+            ui.label(state);
+        }
+        cost_plot(ui, opt);
+        presets_ui(ui, opt, best.cost);
+    }
+}
+
+/// Each evaluation's cost and the best so far, against the evaluation number.
+fn cost_plot(ui: &mut Ui, opt: &Optimiser) {
+    let mut best = f64::INFINITY;
+    let mut run = Vec::new();
+    let mut each = Vec::new();
+    for (i, e) in opt.path.iter().enumerate() {
+        if e.cost.is_finite() {
+            each.push([i as f64 + 1.0, e.cost]);
+            best = best.min(e.cost);
+        }
+        if best.is_finite() {
+            run.push([i as f64 + 1.0, best]);
+        }
+    }
+    Plot::new("opt_costs")
+        .height(120.0)
+        .allow_drag(false)
+        .allow_zoom(false)
+        .allow_scroll(false)
+        .x_axis_label("evaluation")
+        .y_axis_label("cost")
+        .show(ui, |pui| {
+            pui.points(Points::new("each evaluation", each).radius(2.0));
+            pui.line(Line::new("best so far", run).width(2.0));
+        });
+}
+
+fn presets_ui(ui: &mut Ui, opt: &Optimiser, best: f64) {
+    egui::Grid::new("opt_presets")
+        .num_columns(3)
+        .striped(true)
+        .show(ui, |ui| {
+            ui.label(RichText::new("start").strong());
+            ui.label(RichText::new("cost").strong());
+            ui.label(RichText::new("÷ best").strong());
+            ui.end_row();
+            for (p, c) in opt.preset_costs() {
+                ui.label(p.name());
+                ui.label(sosmc::table::number(c));
+                ui.label(if c.is_finite() && best > 0.0 {
+                    format!("{:.3}×", c / best)
+                } else {
+                    "–".into()
+                });
+                ui.end_row();
+            }
+        });
+}

@@ -1,0 +1,455 @@
+//! The Sweep tab's state: a pole-grid sweep of controller B's x–θ polynomial
+//! (y–φ linked), one full run per cell, coloured by one metric or a weighted
+//! cost.
+//!
+//! The grid itself is the core's [`Sweep`] (its axes, holds and the cells'
+//! designs), flown as a `Spec::Sweep` by the same [`Runner`] as the
+//! Robustness study, so its rows are the CLI's `sosmc sweep` rows. What is
+//! held defaults to B's current design ([`Coords::of`]), so the grid passes
+//! through B's own poles. Everything the user sets is checked by the core
+//! ([`Sweep::validate`], [`Cost::with_weights`]) before a run starts: a
+//! refusal shows the core's message and runs nothing.
+
+use super::runner::Runner;
+use crate::lab::{Lab, Side};
+use sosmc::batch::{Cell, Row, Spec, Status, metric_keys};
+use sosmc::cost::Cost;
+use sosmc::sweep::{Axis, Coords, Param, Sweep};
+use sosmc::{ControllerKind, Scenario};
+use std::sync::Arc;
+
+/// The metrics the tab's picker offers (any metric key works through the hook).
+pub const METRICS: [&str; 10] = [
+    "rmse.x",
+    "rmse.y",
+    "steady_state_error.x",
+    "steady_state_error.y",
+    "settling_time.x",
+    "settling_time.y",
+    "peak_tilt.theta",
+    "peak_tilt.phi",
+    "chattering.u2",
+    "effort.u2",
+];
+
+/// What colours the grid.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Measure {
+    /// One metric, by its key in `metric_keys`.
+    Metric(String),
+    /// The weighted cost of [`Weights`].
+    Cost,
+}
+
+impl Measure {
+    /// `rmse.x`, or `cost` for the weighted cost.
+    pub fn key(&self) -> &str {
+        match self {
+            Measure::Metric(k) => k,
+            Measure::Cost => "cost",
+        }
+    }
+
+    /// Reads a metric key or `cost`; an unknown name is refused with the list.
+    pub fn parse(s: &str) -> Result<Measure, String> {
+        if s == "cost" {
+            return Ok(Measure::Cost);
+        }
+        let keys = metric_keys();
+        if keys.iter().any(|k| k == s) {
+            Ok(Measure::Metric(s.to_string()))
+        } else {
+            Err(format!(
+                "unknown metric `{s}` (cost, or one of: {})",
+                keys.join(", ")
+            ))
+        }
+    }
+}
+
+/// Weights of the cost's terms, in the core's `--weights` names (a group such
+/// as `chattering` is u2 and u3 together).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Weights {
+    pub rmse_x: f64,
+    pub rmse_y: f64,
+    pub chattering: f64,
+    pub tilt: f64,
+    pub effort: f64,
+    pub settling: f64,
+    pub steady: f64,
+}
+
+impl Default for Weights {
+    /// The core's default cost, RMSE x + y; chattering, tilt and the rest
+    /// count only once the user weights them.
+    fn default() -> Self {
+        Self {
+            rmse_x: 1.0,
+            rmse_y: 1.0,
+            chattering: 0.0,
+            tilt: 0.0,
+            effort: 0.0,
+            settling: 0.0,
+            steady: 0.0,
+        }
+    }
+}
+
+impl Weights {
+    /// (name as the core reads it, label).
+    pub const NAMES: [(&'static str, &'static str); 7] = [
+        ("rmse.x", "RMSE x"),
+        ("rmse.y", "RMSE y"),
+        ("chattering", "chattering (u2, u3)"),
+        ("tilt", "peak tilt (φ, θ)"),
+        ("effort", "effort (u2, u3)"),
+        ("settling", "settling (x, y)"),
+        ("steady", "steady-state (x, y)"),
+    ];
+
+    pub fn get_mut(&mut self, name: &str) -> Option<&mut f64> {
+        Some(match name {
+            "rmse.x" => &mut self.rmse_x,
+            "rmse.y" => &mut self.rmse_y,
+            "chattering" => &mut self.chattering,
+            "tilt" => &mut self.tilt,
+            "effort" => &mut self.effort,
+            "settling" => &mut self.settling,
+            "steady" => &mut self.steady,
+            _ => return None,
+        })
+    }
+
+    pub fn get(&self, name: &str) -> f64 {
+        let mut w = *self;
+        w.get_mut(name).map_or(0.0, |v| *v)
+    }
+
+    /// The `NAME=W,…` text of the core's `--weights`.
+    pub fn text(&self) -> String {
+        Self::NAMES
+            .iter()
+            .map(|(n, _)| format!("{n}={}", self.get(n)))
+            .collect::<Vec<_>>()
+            .join(",")
+    }
+
+    /// The core's cost of these weights: its message for a negative or
+    /// non-finite weight; refused when every weight is 0 (a cost of 0
+    /// everywhere ranks nothing).
+    pub fn cost(&self) -> Result<Cost, String> {
+        let c = Cost { terms: Vec::new() }.with_weights(&self.text())?;
+        if c.terms.iter().all(|(w, _)| *w == 0.0) {
+            return Err("every weight is 0: give at least one a weight > 0".into());
+        }
+        Ok(Cost {
+            terms: c.terms.into_iter().filter(|(w, _)| *w > 0.0).collect(),
+        })
+    }
+}
+
+/// The sweep's controls, as the user set them.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SweepSettings {
+    pub x: Axis,
+    pub y: Axis,
+    /// What is held beyond the axes: a parameter and its value (None: B's
+    /// current value, [`Coords::of`] of B's x–θ design). No hold: the core
+    /// takes what is left from the base design.
+    pub hold: Option<(Param, Option<f64>)>,
+    pub measure: Measure,
+    pub weights: Weights,
+}
+
+impl Default for SweepSettings {
+    /// The slow real pole against the pair's real part, the pair's imaginary
+    /// part held at B's: the paper's design question.
+    fn default() -> Self {
+        Self {
+            x: Axis {
+                param: Param::Real,
+                from: -0.3,
+                to: -3.0,
+                count: 12,
+            },
+            y: Axis {
+                param: Param::Re,
+                from: -1.0,
+                to: -4.0,
+                count: 12,
+            },
+            hold: Some((Param::Im, None)),
+            measure: Measure::Metric("rmse.x".into()),
+            weights: Weights::default(),
+        }
+    }
+}
+
+impl SweepSettings {
+    /// The hold's value now (B's own when the user set none).
+    pub fn hold_value(&self, lab: &Lab) -> Option<(Param, f64)> {
+        self.hold.map(|(p, v)| {
+            (
+                p,
+                v.unwrap_or_else(|| Coords::of(&b_design(lab)).get(p)),
+            )
+        })
+    }
+
+    /// The core's sweep of these settings over B's scenario, or the core's
+    /// refusal (and the cost's, for the weighted cost).
+    pub fn build(&self, lab: &Lab) -> Result<(Sweep, Option<Cost>), String> {
+        let mut base: Scenario = lab.scenario(Side::B).clone();
+        // The cells are SOSMC designs whatever B flies now (as `sosmc sweep`).
+        base.controller.kind = ControllerKind::Sosmc;
+        let sweep = Sweep {
+            base,
+            x: self.x,
+            y: self.y,
+            hold: self.hold_value(lab).into_iter().collect(),
+        };
+        sweep
+            .validate()
+            .map_err(|(what, why)| format!("{what}: {why}"))?;
+        let cost = match self.measure {
+            Measure::Cost => Some(self.weights.cost().map_err(|e| format!("cost: {e}"))?),
+            Measure::Metric(_) => None,
+        };
+        Ok((sweep, cost))
+    }
+}
+
+/// B's x–θ design.
+pub fn b_design(lab: &Lab) -> sosmc::Design {
+    lab.scenario(Side::B).controller.placement.x_theta
+}
+
+/// What a cell of the grid shows.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum CellState {
+    /// Not run yet.
+    Pending,
+    /// Flew the whole duration: the measure's value.
+    Value(f64),
+    /// Flew, but the measure has no finite value (a step that never settled).
+    Never,
+    /// Flew, but the measure has nothing to measure there.
+    Absent,
+    /// The cell's polynomial is not Hurwitz (not flown).
+    Unstable,
+    /// The run diverged (stopped early).
+    Diverged,
+    /// Its numbers name no pole pair (e.g. ζ ≥ 1 with im given).
+    NoPair,
+}
+
+impl CellState {
+    pub fn of(row: &Row, measure: &Measure, cost: Option<&Cost>, col: Option<usize>) -> Self {
+        match row.status {
+            Status::Ok => {}
+            Status::Unstable => return CellState::Unstable,
+            Status::Diverged => return CellState::Diverged,
+            Status::Invalid => return CellState::NoPair,
+        }
+        let cell = match (measure, cost) {
+            (Measure::Cost, Some(c)) => Cell::Value(c.of_row(row)),
+            (Measure::Metric(_), _) => col
+                .and_then(|c| row.metrics.get(c).copied())
+                .unwrap_or(Cell::Absent),
+            (Measure::Cost, None) => Cell::Absent,
+        };
+        match cell {
+            Cell::Value(v) if v.is_finite() => CellState::Value(v),
+            Cell::Value(_) | Cell::Never => CellState::Never,
+            Cell::Absent => CellState::Absent,
+        }
+    }
+
+    /// The hook's name of the state.
+    pub fn key(self) -> &'static str {
+        match self {
+            CellState::Pending => "pending",
+            CellState::Value(_) => "ok",
+            CellState::Never => "never",
+            CellState::Absent => "absent",
+            CellState::Unstable => "unstable",
+            CellState::Diverged => "diverged",
+            CellState::NoPair => "no_pair",
+        }
+    }
+}
+
+/// The sweep that ran (or runs).
+#[derive(Clone, Debug)]
+pub struct SweepRan {
+    pub sweep: Sweep,
+    pub measure: Measure,
+    pub cost: Option<Cost>,
+    pub spec: Arc<Spec>,
+}
+
+/// Counts of the grid's cells by state, and the best cell.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct GridSummary {
+    /// Flew the whole duration (whatever the measure shows there).
+    pub ok: usize,
+    pub unstable: usize,
+    pub diverged: usize,
+    pub no_pair: usize,
+    pub pending: usize,
+    /// (cell index, value) of the lowest finite value.
+    pub best: Option<(usize, f64)>,
+    /// The finite values' range (for the colour bar).
+    pub range: Option<(f64, f64)>,
+}
+
+/// The Sweep tab's state.
+#[derive(Default)]
+pub struct SweepStudy {
+    pub settings: SweepSettings,
+    pub runner: Runner,
+    pub ran: Option<SweepRan>,
+    /// Each cell's state, in run order (x fastest).
+    pub cells: Vec<CellState>,
+    pub summary: GridSummary,
+    /// Rows the cells were last computed from.
+    cells_from: usize,
+    /// The cell last clicked (its design is B's since).
+    pub picked: Option<usize>,
+}
+
+impl SweepStudy {
+    /// Starts the sweep of the current settings; the core's refusal otherwise
+    /// (then nothing changes). Returns the number of cells.
+    pub fn start(&mut self, lab: &Lab) -> Result<usize, String> {
+        self.start_on(lab, false)
+    }
+
+    /// As [`SweepStudy::start`], on the runner's frame backend when `frames`.
+    pub fn start_on(&mut self, lab: &Lab, frames: bool) -> Result<usize, String> {
+        let (sweep, cost) = self.settings.build(lab)?;
+        let spec = Arc::new(Spec::Sweep(Box::new(sweep.clone())));
+        let n = spec.len();
+        if frames {
+            self.runner.start_frames(spec.clone(), (0..n).collect());
+        } else {
+            self.runner.start(spec.clone(), (0..n).collect());
+        }
+        self.ran = Some(SweepRan {
+            sweep,
+            measure: self.settings.measure.clone(),
+            cost,
+            spec,
+        });
+        self.cells = vec![CellState::Pending; n];
+        self.summary = GridSummary {
+            pending: n,
+            ..GridSummary::default()
+        };
+        self.cells_from = 0;
+        self.picked = None;
+        Ok(n)
+    }
+
+    pub fn cancel(&mut self) {
+        self.runner.cancel();
+    }
+
+    pub fn running(&self) -> bool {
+        !self.runner.finished()
+    }
+
+    /// Called once per frame whatever tab is shown: takes new rows and
+    /// recolours the grid. Returns whether the sweep still runs.
+    pub fn tick(&mut self) -> bool {
+        self.runner.poll();
+        if self.runner.rows().len() != self.cells_from {
+            self.recompute();
+        }
+        self.running()
+    }
+
+    /// Recolours the grid from the rows (also after the measure changed).
+    pub fn recompute(&mut self) {
+        let Some(ran) = &self.ran else {
+            return;
+        };
+        let col = match &ran.measure {
+            Measure::Metric(k) => metric_keys().iter().position(|x| x == k),
+            Measure::Cost => None,
+        };
+        let mut cells = vec![CellState::Pending; ran.spec.len()];
+        for r in self.runner.rows() {
+            if let Some(c) = cells.get_mut(r.run) {
+                *c = CellState::of(r, &ran.measure, ran.cost.as_ref(), col);
+            }
+        }
+        self.summary = summarise(&cells);
+        self.cells = cells;
+        self.cells_from = self.runner.rows().len();
+    }
+
+    /// The row of cell k, if it ran.
+    pub fn row(&self, k: usize) -> Option<&Row> {
+        let rows = self.runner.rows();
+        rows.binary_search_by_key(&k, |r| r.run)
+            .ok()
+            .and_then(|i| rows.get(i))
+    }
+
+    /// Refuses a pick of a cell that is not in the sweep shown or names no pair.
+    pub fn check_pick(&self, k: usize) -> Result<sosmc::Design, String> {
+        let ran = self.ran.as_ref().ok_or("no sweep has run yet")?;
+        if k >= ran.sweep.len() {
+            return Err(format!(
+                "cell {k} is not in the sweep (it has cells 0…{})",
+                ran.sweep.len().saturating_sub(1)
+            ));
+        }
+        let cell = ran.sweep.cell(k);
+        cell.design.ok_or_else(|| {
+            format!(
+                "cell {k} ({}, {}) names no pole pair",
+                cell.ix, cell.iy
+            )
+        })
+    }
+
+    /// Sets B's x–θ poles to cell k's design (y–φ linked), which re-runs B.
+    pub fn pick(&mut self, lab: &mut Lab, k: usize) -> Result<(), String> {
+        let d = self.check_pick(k)?;
+        let mut sc = lab.scenario(Side::B).clone();
+        sc.controller.kind = ControllerKind::Sosmc;
+        sc.controller.placement.x_theta = d;
+        sc.controller.placement.y_phi = None;
+        lab.set(Side::B, sc)?;
+        self.picked = Some(k);
+        Ok(())
+    }
+}
+
+/// Counts and the best finite value of a grid's cells.
+pub fn summarise(cells: &[CellState]) -> GridSummary {
+    let mut s = GridSummary::default();
+    for (k, c) in cells.iter().enumerate() {
+        match *c {
+            CellState::Pending => s.pending += 1,
+            CellState::Unstable => s.unstable += 1,
+            CellState::Diverged => s.diverged += 1,
+            CellState::NoPair => s.no_pair += 1,
+            CellState::Never | CellState::Absent => s.ok += 1,
+            CellState::Value(v) => {
+                s.ok += 1;
+                if s.best.is_none_or(|(_, b)| v < b) {
+                    s.best = Some((k, v));
+                }
+                s.range = Some(match s.range {
+                    None => (v, v),
+                    Some((lo, hi)) => (lo.min(v), hi.max(v)),
+                });
+            }
+        }
+    }
+    s
+}
