@@ -708,8 +708,11 @@ impl SosmcApp {
                 );
             } else if self.optimiser.running() {
                 ui.label(
-                    RichText::new(format!("optimising: {} evaluations", self.optimiser.path.len()))
-                        .weak(),
+                    RichText::new(format!(
+                        "optimising: {} evaluations",
+                        self.optimiser.path.len()
+                    ))
+                    .weak(),
                 );
             } else if self.study.viewing.is_some() && self.centre_tab == CentreTab::Robustness {
                 ui.label(RichText::new("(a study run is loaded in the 3D view)").weak());

@@ -34,8 +34,7 @@ pub struct Command {
     pub optimise: Option<super::sweep_hook::OptCommand>,
 }
 
-const FIELDS: &str =
-    "tab, draws, spread_pct, seed, wind, run, frames, cancel, load, back, sweep, sweep_pick, optimise";
+const FIELDS: &str = "tab, draws, spread_pct, seed, wind, run, frames, cancel, load, back, sweep, sweep_pick, optimise";
 
 fn flag(o: &Map<String, Value>, k: &str) -> Result<bool, String> {
     match o.get(k) {
@@ -83,10 +82,9 @@ pub fn parse(v: &Value) -> Result<Command, String> {
     };
     if let Some(t) = o.get("tab") {
         let name = t.as_str().unwrap_or_default();
-        c.tab =
-            Some(CentreTab::from_key(name).ok_or_else(|| {
-                format!("study.tab: expected \"view3d\", \"robustness\" or \"sweep\", not {t}")
-            })?);
+        c.tab = Some(CentreTab::from_key(name).ok_or_else(|| {
+            format!("study.tab: expected \"view3d\", \"robustness\" or \"sweep\", not {t}")
+        })?);
     }
     if let Some(x) = o.get("draws") {
         c.draws = Some(count(x, "draws", 1, MAX_DRAWS as u64)? as usize);

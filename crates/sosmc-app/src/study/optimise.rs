@@ -82,7 +82,8 @@ impl OptSettings {
             spread_pct: self.spread_pct,
             seed: self.seed,
         });
-        p.validate().map_err(|(what, why)| format!("{what}: {why}"))?;
+        p.validate()
+            .map_err(|(what, why)| format!("{what}: {why}"))?;
         Ok(p)
     }
 }

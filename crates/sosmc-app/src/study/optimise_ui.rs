@@ -43,28 +43,32 @@ pub fn optimise_ui(ui: &mut Ui, opt: &mut Optimiser, lab: &Lab, actions: &mut Ve
         .num_columns(8)
         .spacing([6.0, 4.0])
         .show(ui, |ui| {
-            ui.label("max evaluations");
+            let l = ui.label("max evaluations");
             ui.add(
                 egui::DragValue::new(&mut s.max_evals)
                     .range(1..=MAX_EVALS)
                     .speed(1.0),
-            );
-            ui.label("robust plants");
+            )
+            .labelled_by(l.id);
+            let l = ui.label("robust plants");
             ui.add(
                 egui::DragValue::new(&mut s.robust)
                     .range(0..=MAX_ROBUST)
                     .speed(0.2),
             )
+            .labelled_by(l.id)
             .on_hover_text("0: the nominal plant only; N: the mean cost over N drawn plants");
-            ui.label("spread ± %");
+            let l = ui.label("spread ± %");
             ui.add_enabled(
                 s.robust > 0,
                 egui::DragValue::new(&mut s.spread_pct)
                     .range(0.0..=90.0)
                     .speed(0.5),
-            );
-            ui.label("seed");
-            ui.add_enabled(s.robust > 0, egui::DragValue::new(&mut s.seed).speed(1.0));
+            )
+            .labelled_by(l.id);
+            let l = ui.label("seed");
+            ui.add_enabled(s.robust > 0, egui::DragValue::new(&mut s.seed).speed(1.0))
+                .labelled_by(l.id);
             ui.end_row();
         });
     let refusal = opt.settings.problem(lab).err();
@@ -90,7 +94,10 @@ pub fn optimise_ui(ui: &mut Ui, opt: &mut Optimiser, lab: &Lab, actions: &mut Ve
         if r.clicked() {
             actions.push(SweepAction::Apply);
         }
-        let max = opt.problem.as_ref().map_or(opt.settings.max_evals, |p| p.max_evals);
+        let max = opt
+            .problem
+            .as_ref()
+            .map_or(opt.settings.max_evals, |p| p.max_evals);
         let n = opt.path.len();
         let frac = if max > 0 { n as f32 / max as f32 } else { 0.0 };
         let text = if opt.problem.is_none() {

@@ -189,12 +189,8 @@ impl Default for SweepSettings {
 impl SweepSettings {
     /// The hold's value now (B's own when the user set none).
     pub fn hold_value(&self, lab: &Lab) -> Option<(Param, f64)> {
-        self.hold.map(|(p, v)| {
-            (
-                p,
-                v.unwrap_or_else(|| Coords::of(&b_design(lab)).get(p)),
-            )
-        })
+        self.hold
+            .map(|(p, v)| (p, v.unwrap_or_else(|| Coords::of(&b_design(lab)).get(p))))
     }
 
     /// The core's sweep of these settings over B's scenario, or the core's
@@ -408,12 +404,8 @@ impl SweepStudy {
             ));
         }
         let cell = ran.sweep.cell(k);
-        cell.design.ok_or_else(|| {
-            format!(
-                "cell {k} ({}, {}) names no pole pair",
-                cell.ix, cell.iy
-            )
-        })
+        cell.design
+            .ok_or_else(|| format!("cell {k} ({}, {}) names no pole pair", cell.ix, cell.iy))
     }
 
     /// Sets B's x–θ poles to cell k's design (y–φ linked), which re-runs B.

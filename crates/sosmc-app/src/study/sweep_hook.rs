@@ -48,7 +48,10 @@ fn object<'a>(v: &'a Value, what: &str, fields: &str) -> Result<&'a Map<String, 
     let o = v
         .as_object()
         .ok_or_else(|| format!("study.{what}: expected an object of {{{fields}}}, not {v}"))?;
-    if let Some(k) = o.keys().find(|k| !fields.split(", ").any(|f| f == k.as_str())) {
+    if let Some(k) = o
+        .keys()
+        .find(|k| !fields.split(", ").any(|f| f == k.as_str()))
+    {
         return Err(format!("study.{what}.{k}: unknown field (known: {fields})"));
     }
     Ok(o)
@@ -103,7 +106,11 @@ fn hold(v: &Value) -> Result<Option<(Param, Option<f64>)>, String> {
     let s = match v {
         Value::Null => return Ok(None),
         Value::String(s) => s.trim(),
-        _ => return Err(format!("study.sweep.hold: expected \"NAME\", \"NAME=VALUE\" or null, not {v}")),
+        _ => {
+            return Err(format!(
+                "study.sweep.hold: expected \"NAME\", \"NAME=VALUE\" or null, not {v}"
+            ));
+        }
     };
     let (name, value) = match s.split_once('=') {
         Some((n, x)) => (n.trim(), Some(x.trim())),

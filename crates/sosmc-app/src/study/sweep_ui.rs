@@ -172,48 +172,63 @@ pub fn sweep_ui(
     lab: &Lab,
 ) -> Vec<SweepAction> {
     let mut actions = Vec::new();
-    ScrollArea::vertical().id_salt("sweep_scroll").show(ui, |ui| {
-        ui.label(
-            RichText::new(
-                "B's x–θ polynomial (r)(λ² + 2ζωn λ + ωn²) over a grid of two of its \
+    ScrollArea::vertical()
+        .id_salt("sweep_scroll")
+        .show(ui, |ui| {
+            ui.label(
+                RichText::new(
+                    "B's x–θ polynomial (r)(λ² + 2ζωn λ + ωn²) over a grid of two of its \
                  parameters (y–φ linked), one full run of B's scenario per cell. \
                  Click a cell to give B its poles.",
-            )
-            .weak(),
-        );
-        settings_ui(ui, study, lab);
-        let refusal = study.settings.build(lab).err();
-        progress_ui(ui, study, refusal.as_deref(), &mut actions);
-        if study.ran.is_some() {
-            counts_ui(ui, study);
-            heatmap_ui(ui, study, opt, lab, &mut actions);
-        } else {
-            ui.add_space(8.0);
-            ui.label("Press Run to fly the grid.");
-        }
-        ui.separator();
-        super::optimise_ui::optimise_ui(ui, opt, lab, &mut actions);
-    });
+                )
+                .weak(),
+            );
+            settings_ui(ui, study, lab);
+            let refusal = study.settings.build(lab).err();
+            progress_ui(ui, study, refusal.as_deref(), &mut actions);
+            if study.ran.is_some() {
+                counts_ui(ui, study);
+                heatmap_ui(ui, study, opt, lab, &mut actions);
+            } else {
+                ui.add_space(8.0);
+                ui.label("Press Run to fly the grid.");
+            }
+            ui.separator();
+            super::optimise_ui::optimise_ui(ui, opt, lab, &mut actions);
+        });
     actions
 }
 
 fn axis_row(ui: &mut Ui, name: &str, a: &mut Axis, id: &str) {
-    ui.label(name);
+    let l = ui.label(name);
     egui::ComboBox::from_id_salt(id)
         .selected_text(param_label(a.param))
         .show_ui(ui, |ui| {
             for p in Param::ALL {
                 ui.selectable_value(&mut a.param, p, param_label(p));
             }
-        });
-    ui.label("from");
-    ui.add(egui::DragValue::new(&mut a.from).speed(0.05).max_decimals(4));
-    ui.label("to");
-    ui.add(egui::DragValue::new(&mut a.to).speed(0.05).max_decimals(4));
-    ui.label("cells");
+        })
+        .response
+        .labelled_by(l.id);
+    let l = ui.label("from");
+    ui.add(
+        egui::DragValue::new(&mut a.from)
+            .speed(0.05)
+            .max_decimals(4),
+    )
+    .labelled_by(l.id);
+    let l = ui.label("to");
+    ui.add(egui::DragValue::new(&mut a.to).speed(0.05).max_decimals(4))
+        .labelled_by(l.id);
+    let l = ui.label("cells");
     // The range is wider than the core's so a count out of range shows its refusal.
-    ui.add(egui::DragValue::new(&mut a.count).range(0..=1000).speed(0.2))
-        .on_hover_text(format!("1…{MAX_COUNT} cells along this axis"));
+    ui.add(
+        egui::DragValue::new(&mut a.count)
+            .range(0..=1000)
+            .speed(0.2),
+    )
+    .labelled_by(l.id)
+    .on_hover_text(format!("1…{MAX_COUNT} cells along this axis"));
     ui.end_row();
 }
 
@@ -225,7 +240,7 @@ fn settings_ui(ui: &mut Ui, study: &mut SweepStudy, lab: &Lab) {
         .show(ui, |ui| {
             axis_row(ui, "x axis", &mut s.x, "sweep_x_param");
             axis_row(ui, "y axis", &mut s.y, "sweep_y_param");
-            ui.label("held");
+            let held_label = ui.label("held");
             let held = s.hold.map(|(p, _)| p);
             let mut pick = held;
             egui::ComboBox::from_id_salt("sweep_hold")
@@ -237,6 +252,7 @@ fn settings_ui(ui: &mut Ui, study: &mut SweepStudy, lab: &Lab) {
                     }
                 })
                 .response
+                .labelled_by(held_label.id)
                 .on_hover_text(
                     "a third parameter held at a value; what the axes and the hold leave \
                      open comes from B's design (its Im first)",
@@ -247,9 +263,10 @@ fn settings_ui(ui: &mut Ui, study: &mut SweepStudy, lab: &Lab) {
             if let Some((p, v)) = &mut s.hold {
                 let b = Coords::of(&b_design(lab)).get(*p);
                 let mut value = v.unwrap_or(b);
-                ui.label("at");
+                let l = ui.label("at");
                 if ui
                     .add(egui::DragValue::new(&mut value).speed(0.02).max_decimals(4))
+                    .labelled_by(l.id)
                     .changed()
                 {
                     *v = Some(value);
@@ -266,7 +283,7 @@ fn settings_ui(ui: &mut Ui, study: &mut SweepStudy, lab: &Lab) {
                 }
             }
             ui.end_row();
-            ui.label("colour by");
+            let l = ui.label("colour by");
             egui::ComboBox::from_id_salt("sweep_metric")
                 .selected_text(measure_label(&s.measure))
                 .show_ui(ui, |ui| {
@@ -278,7 +295,9 @@ fn settings_ui(ui: &mut Ui, study: &mut SweepStudy, lab: &Lab) {
                         );
                     }
                     ui.selectable_value(&mut s.measure, Measure::Cost, "weighted cost");
-                });
+                })
+                .response
+                .labelled_by(l.id);
             ui.end_row();
         });
     if s.measure == Measure::Cost {
@@ -306,9 +325,10 @@ pub fn weights_ui(ui: &mut Ui, w: &mut Weights, id: &str) {
         .spacing([6.0, 4.0])
         .show(ui, |ui| {
             for (i, (name, label)) in Weights::NAMES.iter().enumerate() {
-                ui.label(*label);
+                let l = ui.label(*label);
                 if let Some(v) = w.get_mut(name) {
-                    ui.add(egui::DragValue::new(v).speed(0.01).max_decimals(4));
+                    ui.add(egui::DragValue::new(v).speed(0.01).max_decimals(4))
+                        .labelled_by(l.id);
                 }
                 if i % 4 == 3 {
                     ui.end_row();
@@ -327,7 +347,10 @@ fn progress_ui(
     let running = study.running();
     ui.horizontal(|ui| {
         let r = ui
-            .add_enabled(refusal.is_none(), egui::Button::new(RichText::new("Run").strong()))
+            .add_enabled(
+                refusal.is_none(),
+                egui::Button::new(RichText::new("Run").strong()),
+            )
             .on_hover_text("fly every cell (restarts a sweep under way)");
         crate::widgets::record(ui, "sweep_run", r.rect);
         if r.clicked() {
@@ -519,7 +542,11 @@ fn heatmap_ui(
                     .filter(|e| e.start.is_some())
                     .map(|e| at(&Coords::of(&e.design)))
                     .collect();
-                pui.line(Line::new("optimiser path", pts).color(text_color).width(1.0));
+                pui.line(
+                    Line::new("optimiser path", pts)
+                        .color(text_color)
+                        .width(1.0),
+                );
                 if let Some(best) = opt.best() {
                     pui.points(
                         Points::new("optimiser best", vec![at(&Coords::of(&best.design))])
@@ -550,13 +577,7 @@ fn heatmap_ui(
 
 /// Diagonal hatching over the cells that were not flown because they are
 /// not Hurwitz (or name no pair), so they read apart from any colour.
-fn hatch(
-    ui: &Ui,
-    study: &SweepStudy,
-    sw: &Sweep,
-    t: &egui_plot::PlotTransform,
-    clip: egui::Rect,
-) {
+fn hatch(ui: &Ui, study: &SweepStudy, sw: &Sweep, t: &egui_plot::PlotTransform, clip: egui::Rect) {
     let stroke = Stroke::new(1.0, Color32::from_gray(30));
     for (k, c) in study.cells.iter().enumerate() {
         if !matches!(c, CellState::Unstable | CellState::NoPair) {
@@ -618,7 +639,10 @@ fn colour_bar_ui(ui: &mut Ui, scale: &Scale, measure: &Measure, any: bool) {
                 let t0 = i as f32 / n as f32;
                 let seg = egui::Rect::from_min_max(
                     egui::pos2(r.left() + r.width() * t0, r.top()),
-                    egui::pos2(r.left() + r.width() * (t0 + 1.0 / n as f32) + 0.5, r.bottom()),
+                    egui::pos2(
+                        r.left() + r.width() * (t0 + 1.0 / n as f32) + 0.5,
+                        r.bottom(),
+                    ),
                 );
                 ui.painter().rect_filled(seg, 0.0, palette(f64::from(t0)));
             }
@@ -642,7 +666,12 @@ fn colour_bar_ui(ui: &mut Ui, scale: &Scale, measure: &Measure, any: bool) {
         swatch(ui, NEVER, false, "never settled");
         swatch(ui, NO_PAIR, true, "no pair");
         swatch(ui, PENDING, false, "to run");
-        ui.label(RichText::new("◆ presets  ○ B  ✳ best  ■ optimiser's best").small());
+        ui.label(
+            RichText::new(
+                "diamonds: presets · ring: B · star: best cell · square: optimiser's best",
+            )
+            .small(),
+        );
     });
 }
 
@@ -652,9 +681,7 @@ fn cell_tooltip(ui: &mut Ui, study: &SweepStudy, k: usize) {
     };
     let cell = ran.sweep.cell(k);
     let c = cell.coords;
-    ui.label(
-        RichText::new(format!("cell {k} ({}, {})", cell.ix, cell.iy)).strong(),
-    );
+    ui.label(RichText::new(format!("cell {k} ({}, {})", cell.ix, cell.iy)).strong());
     ui.label(format!(
         "r = {}, pair {} ± {}j, ζ = {}, ωn = {}",
         fmt_num(c.real, 4),
