@@ -20,8 +20,10 @@ pub mod widgets;
 pub mod view3d;
 
 #[cfg(target_arch = "wasm32")]
+pub mod warmup;
+#[cfg(target_arch = "wasm32")]
 pub mod web;
-/// Web workers for the studies (a placeholder until the real backend lands).
+/// Web workers for the studies' batches.
 #[cfg(target_arch = "wasm32")]
 pub mod workers;
 
