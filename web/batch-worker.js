@@ -10,6 +10,9 @@
 //   { type: "spec", spec: "<serde JSON of sosmc::batch::Spec>" }
 //   { type: "runs", indices: [k, ...] }     more runs for its queue ([] = no more)
 //   { type: "cancel" }                      drop the queue; nothing more is posted but "cancelled"
+//   { type: "optimise", problem: "<serde JSON of sosmc::optimize::Problem>" }
+//                                           run the optimiser (blocking this worker until it
+//                                           ends; the page terminates the worker to stop it)
 // Messages out:
 //   { type: "ready", runs, version }        the wasm is loaded and the spec parsed
 //   { type: "row", index, row, ms }         run `index` done: `row` is its text
@@ -17,8 +20,10 @@
 //   { type: "need", queued }                its queue is running low: send more runs
 //   { type: "error", message, index? }      the wasm or the spec failed, or a run threw
 //   { type: "cancelled" }
+//   { type: "eval", eval }                  one optimiser evaluation (sosmc_worker::encode_eval)
+//   { type: "optimised", done }             the search ended: `{"runs", "stopped"}`
 
-import init, { BatchRunner, version } from "./worker/sosmc_worker.js";
+import init, { BatchRunner, optimise, version } from "./worker/sosmc_worker.js";
 
 let runner = null;
 let failed = false;
@@ -97,6 +102,14 @@ onmessage = async (ev) => {
             for (const k of msg.indices) queue.push(k);
             askIfLow();
             pump();
+            break;
+        case "optimise":
+            try {
+                const done = optimise(msg.problem, (text) => postMessage({ type: "eval", eval: text }));
+                postMessage({ type: "optimised", done });
+            } catch (err) {
+                postMessage({ type: "error", message: `the optimiser failed: ${err?.message ?? err}` });
+            }
             break;
         case "cancel":
             queue.length = 0;

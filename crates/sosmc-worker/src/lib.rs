@@ -8,6 +8,11 @@
 //! ([`encode_row`]) keeps every `f64` as it is, including the non-finite
 //! metrics that a row's own JSON writes as `null`.
 //!
+//! It also runs the lab's optimiser ([`optimise`]): argmin's executor blocks
+//! until the search ends, which a worker may do without freezing the page;
+//! each evaluation is handed to the worker script as it happens
+//! ([`encode_eval`]), and the page stops the search by terminating the worker.
+//!
 //! Natively this is a plain library (the example `native_rows` prints the
 //! native rows of a spec in the same text, which the browser test compares).
 
@@ -140,6 +145,39 @@ pub fn run_rows(spec_json: &str, indices: &[u32]) -> Result<String, JsError> {
     parse_spec(spec_json)
         .and_then(|spec| rows_text(&spec, indices.iter().map(|&k| k as usize)))
         .map_err(|e| JsError::new(&e))
+}
+
+/// The text of one optimiser evaluation: `{"design", "cost", "start"}`, a
+/// cost of `null` standing for +∞ (a design that did not fly; costs are
+/// never NaN or negative).
+pub fn encode_eval(e: &sosmc::optimize::Eval) -> String {
+    let cost = if e.cost.is_finite() {
+        json!(e.cost)
+    } else {
+        Value::Null
+    };
+    json!({"design": e.design, "cost": cost, "start": e.start}).to_string()
+}
+
+/// Runs the optimiser on the problem `problem_json` (the serde JSON of
+/// `sosmc::optimize::Problem`), one run after another, calling `on_eval`
+/// with each evaluation's [`encode_eval`] text as it happens. Returns
+/// `{"runs": N, "stopped": false}` when the search ends; throws when the
+/// problem does not parse or cannot run.
+#[wasm_bindgen]
+pub fn optimise(problem_json: &str, on_eval: &js_sys::Function) -> Result<String, JsError> {
+    let problem: sosmc::optimize::Problem = serde_json::from_str(problem_json)
+        .map_err(|e| JsError::new(&format!("the problem does not parse: {e}")))?;
+    problem
+        .validate()
+        .map_err(|(what, why)| JsError::new(&format!("{what}: {why}")))?;
+    let runner = |spec: &Spec| batch::run_serial(spec, 0..spec.len());
+    let found = sosmc::optimize::optimize(&problem, &runner, &mut |e| {
+        // A callback that throws stops nothing: the page terminates the worker to stop.
+        let _ = on_eval.call1(&JsValue::NULL, &JsValue::from_str(&encode_eval(e)));
+        true
+    });
+    Ok(json!({"runs": found.runs, "stopped": found.stopped}).to_string())
 }
 
 /// The core's version, which the worker reports when it starts.

@@ -13,6 +13,8 @@
 pub mod hook;
 pub mod optimise;
 pub mod optimise_ui;
+#[cfg(target_arch = "wasm32")]
+pub mod optimise_worker;
 pub mod robustness;
 pub mod runner;
 pub mod stats;

@@ -8,7 +8,9 @@
 //! - native: a background thread; each [`Eval`] comes through a channel, and
 //!   Stop makes the core's `observe` return false (the search ends after the
 //!   evaluation under way);
-//! - in frames (what wasm32 uses; natively on request, for the tests): argmin's
+//! - wasm32: a web worker ([`super::optimise_worker::OptimiseWorker`]) runs the
+//!   whole search and posts each evaluation; Stop terminates it;
+//! - in frames (wasm32 without workers; natively on request, for the tests): argmin's
 //!   executor cannot pause, so each frame *replays* the search from the start
 //!   with every design priced so far remembered, and flies at most a frame's
 //!   budget of new runs before it stops the replay. A run is a function of its
@@ -92,6 +94,7 @@ impl OptSettings {
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum OptBackend {
     Thread,
+    Worker,
     Frames,
 }
 
@@ -99,6 +102,7 @@ impl OptBackend {
     pub fn key(self) -> &'static str {
         match self {
             OptBackend::Thread => "thread",
+            OptBackend::Worker => "worker",
             OptBackend::Frames => "frames",
         }
     }
@@ -117,7 +121,37 @@ enum Job {
         rx: std::sync::mpsc::Receiver<Msg>,
         stop: std::sync::Arc<std::sync::atomic::AtomicBool>,
     },
+    #[cfg(target_arch = "wasm32")]
+    Worker(super::optimise_worker::OptimiseWorker),
     Frames(Box<Replay>),
+}
+
+/// The result of a search from its path (what a worker reports is the path).
+#[cfg(target_arch = "wasm32")]
+fn found_of(problem: &Problem, path: Vec<Eval>, runs: usize, stopped: bool) -> Found {
+    let best = path
+        .iter()
+        .copied()
+        .min_by(|a, b| a.cost.total_cmp(&b.cost))
+        .unwrap_or(Eval {
+            design: problem.base.controller.placement.x_theta,
+            cost: f64::INFINITY,
+            start: None,
+        });
+    let presets = problem
+        .presets
+        .iter()
+        .copied()
+        .zip(path.iter().filter(|e| e.start.is_none()))
+        .map(|(p, e)| (p, e.cost))
+        .collect();
+    Found {
+        best,
+        path,
+        presets,
+        runs,
+        stopped,
+    }
 }
 
 /// The optimiser's state.
@@ -184,6 +218,20 @@ impl Optimiser {
                 Err(e) => self.note = Some(format!("no thread could start ({e}): in frames")),
             }
         }
+        #[cfg(target_arch = "wasm32")]
+        if !frames {
+            let started = serde_json::to_string(&problem)
+                .map_err(|e| e.to_string())
+                .and_then(|t| super::optimise_worker::OptimiseWorker::start(&t));
+            match started {
+                Ok(w) => {
+                    self.job = Job::Worker(w);
+                    self.backend = OptBackend::Worker;
+                    return Ok(());
+                }
+                Err(e) => self.note = Some(format!("{e}: searching in frames")),
+            }
+        }
         let _ = frames;
         self.job = Job::Frames(Box::new(Replay::new(problem)));
         self.backend = OptBackend::Frames;
@@ -199,6 +247,17 @@ impl Optimiser {
             Job::Thread { stop, .. } => {
                 stop.store(true, std::sync::atomic::Ordering::Relaxed);
                 self.stop_asked = true;
+            }
+            #[cfg(target_arch = "wasm32")]
+            Job::Worker(w) => {
+                self.stop_asked = true;
+                w.stop();
+                self.path.extend(w.take_evals());
+                if let Some(p) = &self.problem {
+                    let runs = self.path.len() * p.robust.map_or(1, |r| r.draws);
+                    self.found = Some(found_of(p, self.path.clone(), runs, true));
+                }
+                self.job = Job::Idle;
             }
             Job::Frames(r) => {
                 self.stop_asked = true;
@@ -246,6 +305,27 @@ impl Optimiser {
                     }
                 }
             },
+            #[cfg(target_arch = "wasm32")]
+            Job::Worker(w) => {
+                self.path.extend(w.take_evals());
+                if let Some(e) = w.error() {
+                    // Search again in frames (the replay starts from the beginning).
+                    self.note = Some(format!(
+                        "the optimiser's worker failed ({e}): searching in frames"
+                    ));
+                    self.path.clear();
+                    self.job = match &self.problem {
+                        Some(p) => Job::Frames(Box::new(Replay::new(p.clone()))),
+                        None => Job::Idle,
+                    };
+                    self.backend = OptBackend::Frames;
+                } else if let Some(runs) = w.done()
+                    && let Some(p) = &self.problem
+                {
+                    self.found = Some(found_of(p, self.path.clone(), runs, false));
+                    self.job = Job::Idle;
+                }
+            }
             Job::Frames(r) => match r.step(FRAME_BUDGET_MS) {
                 Some(found) => {
                     self.path = found.path.clone();
