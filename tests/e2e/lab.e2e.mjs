@@ -14,7 +14,9 @@
 // Writes target/e2e/lab.png (the page at 1280×800), target/e2e/link.png (a
 // page opened from a partly broken link), target/e2e/robustness.png (the
 // Robustness tab after a 40-draw study), target/e2e/robustness-run.png (one of
-// its runs loaded into the 3D view) and target/e2e/report.json.
+// its runs loaded into the 3D view), target/e2e/sweep.png (the Sweep tab after a
+// 30×30 grid), target/e2e/sweep-optimised.png (after a short optimisation) and
+// target/e2e/report.json.
 
 import { spawn } from "node:child_process";
 import { mkdirSync, mkdtempSync, rmSync, writeFileSync, existsSync } from "node:fs";
@@ -545,6 +547,98 @@ async function main() {
         if (runs !== st.done) fail(`the summary counts ${runs} runs, ${st.done} done`);
         await setParams(page, { study: { tab: "view3d" } });
         return `stopped at ${st.done} of ${st.total}, every finished row kept`;
+    });
+
+    // --- the Sweep tab (a pole grid of B's design) and the optimiser -------------
+
+    await check("a 30×30 sweep of B's poles runs to the end through the hook", async () => {
+        const res = await setParams(page, { study: { tab: "sweep", sweep: {
+            x: "real=-0.3:-3:30", y: "re=-1:-4:30", hold: "im=2", metric: "rmse.x", run: true } } });
+        if (res.ok !== true || res.study?.cells !== 900) fail(`set() did not start 900 cells: ${JSON.stringify(res)}`);
+        const t0 = performance.now();
+        const s = await waitState(page, "the sweep to finish", (x) => x.study?.sweep && !x.study.sweep.running, 240000);
+        const wall = (performance.now() - t0) / 1000;
+        const sw = s.study.sweep;
+        const c = sw.counts;
+        if (sw.done !== 900 || c.pending !== 0) fail(`done ${sw.done}, counts ${JSON.stringify(c)}`);
+        if (c.ok + c.unstable + c.diverged + c.no_pair !== 900) fail(`counts ${JSON.stringify(c)}`);
+        if (c.unstable !== 0 || c.ok === 0) fail(`counts ${JSON.stringify(c)} (every cell of this grid is Hurwitz)`);
+        if (!sw.best || typeof sw.best.value !== "number") fail(`no best cell: ${JSON.stringify(sw.best)}`);
+        report.figures.sweep_900_backend = `${sw.backend}${sw.workers ? ` ×${sw.workers}` : ""}`;
+        report.figures.sweep_900_ms = Math.round(sw.elapsed_ms);
+        report.figures.sweep_900_wall_s = Number(wall.toFixed(2));
+        return `${c.ok} ok, ${c.diverged} diverged; best rmse.x ${sw.best.value.toFixed(4)} at cell ${sw.best.cell}; ` +
+            `${report.figures.sweep_900_backend}, ${(sw.elapsed_ms / 1000).toFixed(2)} s`;
+    });
+
+    await check("a screenshot of the Sweep tab is written to target/e2e/sweep.png", async () => {
+        await page.mouse.move(viewport.width - 4, viewport.height - 4);
+        await page.waitForTimeout(300);
+        const file = path.join(outDir, "sweep.png");
+        const png = await page.screenshot({ path: file });
+        const sd = await pngStdDev(page, png);
+        if (!(sd > 10)) fail(`the Sweep tab looks blank (luminance std-dev ${sd.toFixed(1)})`);
+        return `${path.relative(root, file)}, luminance std-dev ${sd.toFixed(1)}`;
+    });
+
+    await check("a grid with a non-Hurwitz column marks it, and a pick gives B a cell's poles", async () => {
+        const bad = await setParams(page, { study: { sweep: { x: "real=-1:-1:3", run: true } } });
+        if (bad.ok !== false || !String(bad.error).includes("FROM = TO")) fail(`FROM = TO was not refused: ${JSON.stringify(bad)}`);
+        const res = await setParams(page, { study: { sweep: {
+            x: "real=0.5:-1.5:3", y: "re=-2:-3:2", hold: "im=2", metric: "rmse.x", run: true } } });
+        if (res.ok !== true || res.study?.cells !== 6) fail(`set() did not start 6 cells: ${JSON.stringify(res)}`);
+        const s = await waitState(page, "the small sweep to finish", (x) => x.study?.sweep && !x.study.sweep.running, 60000);
+        const sw = s.study.sweep;
+        if (JSON.stringify(sw.cells) !== JSON.stringify(["unstable", "ok", "ok", "unstable", "ok", "ok"])) fail(`cells ${JSON.stringify(sw.cells)}`);
+        const pick = await setParams(page, { study: { sweep_pick: 4 } });
+        if (pick.ok !== true) fail(`set() refused the pick: ${JSON.stringify(pick)}`);
+        const after = await state(page);
+        const d = after.params.b.controller.placement.x_theta;
+        const want = { real_and_pair: { real: -0.5, re: -3, im: 2 } };
+        if (JSON.stringify(d) !== JSON.stringify(want)) fail(`B's design ${JSON.stringify(d)}, expected ${JSON.stringify(want)}`);
+        if (after.study.sweep.picked !== 4) fail(`picked ${after.study.sweep.picked}`);
+        return `cells ${sw.cells.join(" ")}; B flies ${JSON.stringify(d)}`;
+    });
+
+    await check("a short optimisation runs to the end, beats every preset and applies to B", async () => {
+        const res = await setParams(page, { study: { optimise: { max_evals: 12, weights: { chattering: 0.01 }, run: true } } });
+        if (res.ok !== true) fail(`set() refused the optimisation: ${JSON.stringify(res)}`);
+        const mid = await state(page);
+        const s = await waitState(page, "the optimiser to finish", (x) => x.study?.optimise && !x.study.optimise.running, 120000);
+        const o = s.study.optimise;
+        if (o.done !== true || o.stopped !== false || o.evals !== 12) fail(`optimise ${JSON.stringify(o)}`);
+        if (typeof o.best_cost !== "number") fail(`best cost ${o.best_cost}`);
+        for (const [name, p] of Object.entries(o.presets)) {
+            if (typeof p.cost === "number" && o.best_cost > p.cost) fail(`best ${o.best_cost} > ${name}'s ${p.cost}`);
+        }
+        const applied = await setParams(page, { study: { optimise: { apply: true } } });
+        if (applied.ok !== true) fail(`set() refused apply: ${JSON.stringify(applied)}`);
+        const after = await state(page);
+        if (JSON.stringify(after.params.b.controller.placement.x_theta) !== JSON.stringify(o.best_design)) {
+            fail(`B's design ${JSON.stringify(after.params.b.controller.placement.x_theta)}, best ${JSON.stringify(o.best_design)}`);
+        }
+        if (after.study.optimise.applied !== true) fail("applied is not true");
+        report.figures.optimise_12_backend = o.backend;
+        report.figures.optimise_12_ms = Math.round(o.elapsed_ms);
+        await page.mouse.move(viewport.width - 4, viewport.height - 4);
+        await page.waitForTimeout(300);
+        await page.screenshot({ path: path.join(outDir, "sweep-optimised.png") });
+        return `${o.backend} (started as ${mid.study.optimise.backend}); best ${o.best_cost.toFixed(4)} vs presets ` +
+            `${Object.entries(o.presets).map(([n, p]) => `${n} ${p.cost === null ? "∞" : p.cost.toFixed(4)}`).join(", ")}; ` +
+            `${(o.elapsed_ms / 1000).toFixed(2)} s; applied to B`;
+    });
+
+    await check("stopping a long optimisation keeps its best so far", async () => {
+        const res = await setParams(page, { study: { optimise: { max_evals: 400, run: true } } });
+        if (res.ok !== true) fail(`set() refused the optimisation: ${JSON.stringify(res)}`);
+        await waitState(page, "7 evaluations", (x) => x.study?.optimise?.evals >= 7, 60000);
+        const stop = await setParams(page, { study: { optimise: { stop: true } } });
+        if (stop.ok !== true) fail(`set() refused stop: ${JSON.stringify(stop)}`);
+        const s = await waitState(page, "the optimiser to stop", (x) => x.study?.optimise && !x.study.optimise.running, 30000);
+        const o = s.study.optimise;
+        if (o.stopped !== true || !(o.evals >= 7 && o.evals < 400) || typeof o.best_cost !== "number") fail(`optimise ${JSON.stringify(o)}`);
+        await setParams(page, { study: { tab: "view3d" } });
+        return `stopped at ${o.evals} evaluations, best ${o.best_cost.toFixed(4)}`;
     });
 
     await check("a bundle that cannot load shows the page's error message", async () => {

@@ -29,6 +29,25 @@
 //! - `{"study": {"cancel": true}}` stops it (the finished rows stay);
 //! - `{"study": {"load": k}}` loads run k into the 3D view and plots (and
 //!   shows that tab); `{"study": {"back": true}}` returns to the nominal scenarios.
+//!
+//! The Sweep tab ([`crate::study::sweep`], [`crate::study::optimise`]) is in
+//! both too: `state().study.sweep` is `{running, done, total, rows, cancelled,
+//! backend, workers, elapsed_ms, note, settings {x, y, hold, metric, weights},
+//! refused, spec, counts {ok, unstable, diverged, no_pair, pending}, best {cell,
+//! ix, iy, value, coords, design}, picked, cells, values}` and
+//! `state().study.optimise` is `{running, backend ("thread" | "worker" |
+//! "frames"), evals, max_evals, cost, robust, best_cost, best_design, presets,
+//! done, stopped, runs, applied, elapsed_ms, note, refused}`:
+//!
+//! - `{"study": {"sweep": {"x": "real=-0.3:-3:30", "y": "re=-1:-4:30", "hold":
+//!   "im=2", "metric": "rmse.x", "weights": {…}, "run": true}}}` sets the grid
+//!   (each optional; `hold` null holds nothing more, `"im"` holds B's value)
+//!   and starts it (reply `"study": {"cells": n}`); `"cancel": true` stops it;
+//! - `{"study": {"sweep_pick": k}}` gives B cell k's poles (y–φ linked) and re-runs it;
+//! - `{"study": {"optimise": {"max_evals": 60, "weights": {"chattering": 0.01},
+//!   "robust": 0, "spread_pct": 20, "seed": 1, "run": true}}}` starts the
+//!   optimiser (on a web worker; in frames without one), `{"optimise": {"stop":
+//!   true}}` stops it and `{"optimise": {"apply": true}}` gives B its best design.
 
 use crate::app::SosmcApp;
 use crate::lab::{Lab, Side};
