@@ -594,8 +594,10 @@ async function main() {
         if (pick.ok !== true) fail(`set() refused the pick: ${JSON.stringify(pick)}`);
         const after = await state(page);
         const d = after.params.b.controller.placement.x_theta;
-        const want = { real_and_pair: { real: -0.5, re: -3, im: 2 } };
-        if (JSON.stringify(d) !== JSON.stringify(want)) fail(`B's design ${JSON.stringify(d)}, expected ${JSON.stringify(want)}`);
+        const p = d?.real_and_pair ?? {};
+        if (p.real !== -0.5 || p.re !== -3 || p.im !== 2 || after.params.b.controller.placement.y_phi != null) {
+            fail(`B's design ${JSON.stringify(after.params.b.controller.placement)}, expected real -0.5, pair -3 ± 2j, y–φ linked`);
+        }
         if (after.study.sweep.picked !== 4) fail(`picked ${after.study.sweep.picked}`);
         return `cells ${sw.cells.join(" ")}; B flies ${JSON.stringify(d)}`;
     });

@@ -40,7 +40,7 @@ pub fn optimise_ui(ui: &mut Ui, opt: &mut Optimiser, lab: &Lab, actions: &mut Ve
     let s = &mut opt.settings;
     weights_ui(ui, &mut s.weights, "opt_weights");
     egui::Grid::new("opt_settings")
-        .num_columns(8)
+        .num_columns(4)
         .spacing([6.0, 4.0])
         .show(ui, |ui| {
             let l = ui.label("max evaluations");
@@ -58,6 +58,7 @@ pub fn optimise_ui(ui: &mut Ui, opt: &mut Optimiser, lab: &Lab, actions: &mut Ve
             )
             .labelled_by(l.id)
             .on_hover_text("0: the nominal plant only; N: the mean cost over N drawn plants");
+            ui.end_row();
             let l = ui.label("spread ± %");
             ui.add_enabled(
                 s.robust > 0,

@@ -97,15 +97,17 @@ impl Default for Weights {
 }
 
 impl Weights {
-    /// (name as the core reads it, label).
+    /// (name as the core reads it, label). The groups are the core's:
+    /// chattering and effort of u2 and u3, peak tilt of φ and θ, settling and
+    /// steady-state error of x and y.
     pub const NAMES: [(&'static str, &'static str); 7] = [
         ("rmse.x", "RMSE x"),
         ("rmse.y", "RMSE y"),
-        ("chattering", "chattering (u2, u3)"),
-        ("tilt", "peak tilt (φ, θ)"),
-        ("effort", "effort (u2, u3)"),
-        ("settling", "settling (x, y)"),
-        ("steady", "steady-state (x, y)"),
+        ("chattering", "chattering"),
+        ("tilt", "peak tilt"),
+        ("effort", "effort"),
+        ("settling", "settling"),
+        ("steady", "steady-state"),
     ];
 
     pub fn get_mut(&mut self, name: &str) -> Option<&mut f64> {

@@ -200,117 +200,114 @@ pub fn sweep_ui(
 }
 
 fn axis_row(ui: &mut Ui, name: &str, a: &mut Axis, id: &str) {
-    let l = ui.label(name);
-    egui::ComboBox::from_id_salt(id)
-        .selected_text(param_label(a.param))
-        .show_ui(ui, |ui| {
-            for p in Param::ALL {
-                ui.selectable_value(&mut a.param, p, param_label(p));
-            }
-        })
-        .response
+    ui.horizontal(|ui| {
+        let l = ui.label(name);
+        egui::ComboBox::from_id_salt(id)
+            .width(64.0)
+            .selected_text(a.param.name())
+            .show_ui(ui, |ui| {
+                for p in Param::ALL {
+                    ui.selectable_value(&mut a.param, p, param_label(p));
+                }
+            })
+            .response
+            .labelled_by(l.id)
+            .on_hover_text(param_label(a.param));
+        let l = ui.label("from");
+        ui.add(
+            egui::DragValue::new(&mut a.from)
+                .speed(0.05)
+                .max_decimals(4),
+        )
         .labelled_by(l.id);
-    let l = ui.label("from");
-    ui.add(
-        egui::DragValue::new(&mut a.from)
-            .speed(0.05)
-            .max_decimals(4),
-    )
-    .labelled_by(l.id);
-    let l = ui.label("to");
-    ui.add(egui::DragValue::new(&mut a.to).speed(0.05).max_decimals(4))
-        .labelled_by(l.id);
-    let l = ui.label("cells");
-    // The range is wider than the core's so a count out of range shows its refusal.
-    ui.add(
-        egui::DragValue::new(&mut a.count)
-            .range(0..=1000)
-            .speed(0.2),
-    )
-    .labelled_by(l.id)
-    .on_hover_text(format!("1…{MAX_COUNT} cells along this axis"));
-    ui.end_row();
+        let l = ui.label("to");
+        ui.add(egui::DragValue::new(&mut a.to).speed(0.05).max_decimals(4))
+            .labelled_by(l.id);
+        let l = ui.label("cells");
+        // The range is wider than the core's so a count out of range shows its refusal.
+        ui.add(
+            egui::DragValue::new(&mut a.count)
+                .range(0..=1000)
+                .speed(0.2),
+        )
+        .labelled_by(l.id)
+        .on_hover_text(format!("1…{MAX_COUNT} cells along this axis"));
+    });
 }
 
 fn settings_ui(ui: &mut Ui, study: &mut SweepStudy, lab: &Lab) {
     let s = &mut study.settings;
-    egui::Grid::new("sweep_settings")
-        .num_columns(8)
-        .spacing([6.0, 4.0])
-        .show(ui, |ui| {
-            axis_row(ui, "x axis", &mut s.x, "sweep_x_param");
-            axis_row(ui, "y axis", &mut s.y, "sweep_y_param");
-            let held_label = ui.label("held");
-            let held = s.hold.map(|(p, _)| p);
-            let mut pick = held;
-            egui::ComboBox::from_id_salt("sweep_hold")
-                .selected_text(pick.map_or("nothing more", param_label))
-                .show_ui(ui, |ui| {
-                    ui.selectable_value(&mut pick, None, "nothing more");
-                    for p in Param::ALL {
-                        ui.selectable_value(&mut pick, Some(p), param_label(p));
-                    }
-                })
-                .response
-                .labelled_by(held_label.id)
-                .on_hover_text(
-                    "a third parameter held at a value; what the axes and the hold leave \
-                     open comes from B's design (its Im first)",
-                );
-            if pick != held {
-                s.hold = pick.map(|p| (p, None));
+    axis_row(ui, "x axis", &mut s.x, "sweep_x_param");
+    axis_row(ui, "y axis", &mut s.y, "sweep_y_param");
+    ui.horizontal(|ui| {
+        let held_label = ui.label("held");
+        let held = s.hold.map(|(p, _)| p);
+        let mut pick = held;
+        egui::ComboBox::from_id_salt("sweep_hold")
+            .width(64.0)
+            .selected_text(pick.map_or("nothing", Param::name))
+            .show_ui(ui, |ui| {
+                ui.selectable_value(&mut pick, None, "nothing more");
+                for p in Param::ALL {
+                    ui.selectable_value(&mut pick, Some(p), param_label(p));
+                }
+            })
+            .response
+            .labelled_by(held_label.id)
+            .on_hover_text(
+                "a third parameter held at a value; what the axes and the hold leave \
+                 open comes from B's design (its Im first)",
+            );
+        if pick != held {
+            s.hold = pick.map(|p| (p, None));
+        }
+        if let Some((p, v)) = &mut s.hold {
+            let b = Coords::of(&b_design(lab)).get(*p);
+            let mut value = v.unwrap_or(b);
+            let l = ui.label("at");
+            if ui
+                .add(egui::DragValue::new(&mut value).speed(0.02).max_decimals(4))
+                .labelled_by(l.id)
+                .changed()
+            {
+                *v = Some(value);
             }
-            if let Some((p, v)) = &mut s.hold {
-                let b = Coords::of(&b_design(lab)).get(*p);
-                let mut value = v.unwrap_or(b);
-                let l = ui.label("at");
-                if ui
-                    .add(egui::DragValue::new(&mut value).speed(0.02).max_decimals(4))
-                    .labelled_by(l.id)
-                    .changed()
-                {
-                    *v = Some(value);
-                }
-                if ui
-                    .add_enabled(v.is_some(), egui::Button::new("B's"))
-                    .on_hover_text(format!("follow B's design: {}", fmt_num(b, 4)))
-                    .clicked()
-                {
-                    *v = None;
-                }
-                if v.is_none() {
-                    ui.label(RichText::new("(B's)").weak());
-                }
+            if ui
+                .add_enabled(v.is_some(), egui::Button::new("B's"))
+                .on_hover_text(format!("follow B's design: {}", fmt_num(b, 4)))
+                .clicked()
+            {
+                *v = None;
             }
-            ui.end_row();
-            let l = ui.label("colour by");
-            egui::ComboBox::from_id_salt("sweep_metric")
-                .selected_text(measure_label(&s.measure))
-                .show_ui(ui, |ui| {
-                    for k in METRICS {
-                        ui.selectable_value(
-                            &mut s.measure,
-                            Measure::Metric(k.into()),
-                            metric_label(k),
-                        );
-                    }
-                    ui.selectable_value(&mut s.measure, Measure::Cost, "weighted cost");
-                })
-                .response
-                .labelled_by(l.id);
-            ui.end_row();
-        });
+            if v.is_none() {
+                ui.label(RichText::new("(B's)").weak());
+            }
+        }
+    });
+    ui.horizontal(|ui| {
+        let l = ui.label("colour by");
+        egui::ComboBox::from_id_salt("sweep_metric")
+            .selected_text(measure_label(&s.measure))
+            .show_ui(ui, |ui| {
+                for k in METRICS {
+                    ui.selectable_value(&mut s.measure, Measure::Metric(k.into()), metric_label(k));
+                }
+                ui.selectable_value(&mut s.measure, Measure::Cost, "weighted cost");
+            })
+            .response
+            .labelled_by(l.id);
+    });
     if s.measure == Measure::Cost {
         weights_ui(ui, &mut s.weights, "sweep_weights");
     }
-    // A new measure recolours the grid shown (the rows hold every metric).
-    if let Some(ran) = &mut study.ran
-        && ran.measure != study.settings.measure
-        && !study.runner.rows().is_empty()
-        && let Ok(cost) = match study.settings.measure {
-            Measure::Cost => study.settings.weights.cost().map(Some),
-            Measure::Metric(_) => Ok(None),
-        }
+    // A new measure (or new weights) recolours the grid shown: the rows hold
+    // every metric, so nothing is flown again.
+    let wanted = match study.settings.measure {
+        Measure::Cost => study.settings.weights.cost().ok().map(Some),
+        Measure::Metric(_) => Some(None),
+    };
+    if let (Some(ran), Some(cost)) = (&mut study.ran, wanted)
+        && (ran.measure != study.settings.measure || ran.cost != cost)
     {
         ran.measure = study.settings.measure.clone();
         ran.cost = cost;
@@ -321,16 +318,17 @@ fn settings_ui(ui: &mut Ui, study: &mut SweepStudy, lab: &Lab) {
 /// The cost's weights (any number: the core refuses a negative one).
 pub fn weights_ui(ui: &mut Ui, w: &mut Weights, id: &str) {
     egui::Grid::new(id)
-        .num_columns(8)
+        .num_columns(6)
         .spacing([6.0, 4.0])
         .show(ui, |ui| {
             for (i, (name, label)) in Weights::NAMES.iter().enumerate() {
                 let l = ui.label(*label);
                 if let Some(v) = w.get_mut(name) {
                     ui.add(egui::DragValue::new(v).speed(0.01).max_decimals(4))
-                        .labelled_by(l.id);
+                        .labelled_by(l.id)
+                        .on_hover_text(format!("weight of {name} in the cost (≥ 0)"));
                 }
-                if i % 4 == 3 {
+                if i % 3 == 2 {
                     ui.end_row();
                 }
             }
@@ -506,15 +504,20 @@ fn heatmap_ui(
                         .filled(true)
                         .color(Color32::WHITE),
                 );
+                // Names near the right edge go left of their mark, so they stay in the plot.
+                let right = pt[0] > x0 + 0.7 * (x1 - x0);
+                let (name, anchor) = if right {
+                    (format!("{}  ", p.name()), egui::Align2::RIGHT_CENTER)
+                } else {
+                    (format!("  {}", p.name()), egui::Align2::LEFT_CENTER)
+                };
                 pui.text(
                     Text::new(
                         p.name(),
                         PlotPoint::new(pt[0], pt[1]),
-                        RichText::new(format!("  {}", p.name()))
-                            .small()
-                            .color(Color32::WHITE),
+                        RichText::new(name).small().color(Color32::WHITE),
                     )
-                    .anchor(egui::Align2::LEFT_CENTER),
+                    .anchor(anchor),
                 );
             }
             let b = at(&Coords::of(&b_design(lab)));
