@@ -12,7 +12,7 @@ use super::sweep::{CellState, METRICS, Measure, SweepStudy, Weights, b_design};
 use crate::lab::Lab;
 use crate::panels::{COLOR_B, fmt_num, warn_color};
 use egui::{Color32, RichText, ScrollArea, Stroke, Ui};
-use egui_plot::{Heatmap, Line, MarkerShape, Plot, PlotBounds, PlotPoint, Points, Text};
+use egui_plot::{Heatmap, MarkerShape, Plot, PlotBounds, PlotPoint, Points, Text};
 use sosmc::Preset;
 use sosmc::batch::{Status, metric_keys};
 use sosmc::sweep::{Axis, Coords, MAX_COUNT, Param, Sweep};
@@ -539,16 +539,19 @@ fn heatmap_ui(
                 );
             }
             if !opt.path.is_empty() {
+                // Points, not a line: the search jumps in and out of the grid,
+                // and a line's long clipped segments read as shapes.
                 let pts: Vec<[f64; 2]> = opt
                     .path
                     .iter()
                     .filter(|e| e.start.is_some())
                     .map(|e| at(&Coords::of(&e.design)))
+                    .filter(|p| inside(p))
                     .collect();
-                pui.line(
-                    Line::new("optimiser path", pts)
-                        .color(text_color)
-                        .width(1.0),
+                pui.points(
+                    Points::new("optimiser path", pts)
+                        .radius(2.0)
+                        .color(text_color),
                 );
                 if let Some(best) = opt.best() {
                     pui.points(
@@ -671,7 +674,7 @@ fn colour_bar_ui(ui: &mut Ui, scale: &Scale, measure: &Measure, any: bool) {
         swatch(ui, PENDING, false, "to run");
         ui.label(
             RichText::new(
-                "diamonds: presets · ring: B · star: best cell · square: optimiser's best",
+                "diamonds: presets · ring: B · star: best cell · dots: optimiser's path, square: its best",
             )
             .small(),
         );
