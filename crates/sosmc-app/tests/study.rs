@@ -299,7 +299,7 @@ fn bad_study_commands_are_refused_and_change_nothing() {
         (json!({"study": {"spread_pct": "lots"}}), "study.spread_pct"),
         (json!({"study": {"seed": -1}}), "study.seed"),
         (json!({"study": {"wind": -0.1}}), "study.wind"),
-        (json!({"study": {"tab": "sweep"}}), "study.tab"),
+        (json!({"study": {"tab": "heatmap"}}), "study.tab"),
         (json!({"study": {"bogus": 1}}), "study.bogus"),
         (json!({"study": {"run": "yes"}}), "study.run"),
         (json!({"study": {"load": 0}}), "no study has run"),
