@@ -575,10 +575,10 @@ impl SosmcApp {
             if self.sweep.runner.backend() == crate::study::runner::Backend::Frames {
                 ctx.request_repaint();
             } else {
-                // Only the progress and the filling grid to draw: a few frames a
+                // Only the progress and the filling grid to draw: two frames a
                 // second leave the cores to the runs (a software renderer in the
                 // browser takes a core of its own for every frame).
-                ctx.request_repaint_after(std::time::Duration::from_millis(200));
+                ctx.request_repaint_after(std::time::Duration::from_millis(500));
             }
         }
         if self.optimiser.tick() {
