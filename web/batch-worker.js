@@ -30,6 +30,7 @@ let failed = false;
 const queue = [];
 let asked = false;     // a "need" is outstanding
 let noMore = false;    // the page said there is no more work
+let lastChunk = 1;     // the size of the last chunk the page sent
 let pumping = false;
 
 // The handler is in place before the wasm loads (a message that arrives during
@@ -45,8 +46,11 @@ const tick = new MessageChannel();
 tick.port1.onmessage = () => step();
 const yieldThenStep = () => tick.port2.postMessage(0);
 
+// Ask for more while half of the last chunk is still queued: the page answers
+// between its frames, which in a slow browser are 100-300 ms apart, so asking
+// only at the last run left the worker idle for most of a frame per chunk.
 function askIfLow() {
-    if (!asked && !noMore && queue.length <= 1) {
+    if (!asked && !noMore && queue.length <= Math.max(1, lastChunk >> 1)) {
         asked = true;
         postMessage({ type: "need", queued: queue.length });
     }
@@ -99,6 +103,7 @@ onmessage = async (ev) => {
         case "runs":
             asked = false;
             if (msg.indices.length === 0) noMore = true;
+            else lastChunk = msg.indices.length;
             for (const k of msg.indices) queue.push(k);
             askIfLow();
             pump();

@@ -8,10 +8,11 @@
 //! stable Rust and a page without cross-origin isolation do.
 //!
 //! Work queue: every worker starts with one chunk of indices and asks for the
-//! next one when it begins the last run it holds, so a worker never waits for
-//! the page between chunks and a slow worker holds at most one small chunk at
+//! next one while half of its last chunk is still queued, so a worker does not
+//! wait for the page (which answers between frames, 100–300 ms apart in a slow
+//! browser) between chunks, and a slow worker holds at most one small chunk at
 //! the end. Chunks shrink as the queue empties (a quarter of a fair share,
-//! 1…8 runs).
+//! 1…32 runs).
 //!
 //! [`SosmcWorkers`] is the same pool for page scripts (the browser test).
 
@@ -26,7 +27,7 @@ use wasm_bindgen::prelude::*;
 /// The worker script, relative to the page.
 pub const WORKER_SCRIPT: &str = "./batch-worker.js";
 /// Largest chunk handed to one worker at a time.
-const MAX_CHUNK: usize = 8;
+const MAX_CHUNK: usize = 32;
 
 type MessageHandler = Closure<dyn FnMut(web_sys::MessageEvent)>;
 type ErrorHandler = Closure<dyn FnMut(web_sys::Event)>;
