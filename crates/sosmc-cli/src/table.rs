@@ -1,5 +1,6 @@
 //! Plain-text tables and number formatting for the terminal.
 
+#[cfg(test)]
 use sosmc::{Complex, Cubic};
 
 /// Rows of cells; the first column is left-aligned (names), the rest right-aligned (values).
@@ -69,48 +70,9 @@ pub fn num(v: f64) -> String {
     sosmc::table::number(v)
 }
 
-/// A coefficient or pole part: up to 6 significant digits, trailing zeros dropped.
-pub fn short(v: f64) -> String {
-    if !v.is_finite() {
-        return format!("{v}");
-    }
-    let a = v.abs();
-    if a != 0.0 && !(1e-4..1e7).contains(&a) {
-        return format!("{v:e}");
-    }
-    let digits = if a == 0.0 {
-        0
-    } else {
-        (5 - a.log10().floor() as i32).max(0) as usize
-    };
-    let s = format!("{v:.digits$}");
-    let s = if s.contains('.') {
-        s.trim_end_matches('0').trim_end_matches('.').to_string()
-    } else {
-        s
-    };
-    if s == "-0" { "0".into() } else { s }
-}
-
-/// A pole as the CLI reads them: `-2`, `-2.2+2.2j`.
-pub fn pole(c: Complex) -> String {
-    if c.im == 0.0 {
-        short(c.re)
-    } else {
-        let sign = if c.im < 0.0 { '-' } else { '+' };
-        format!("{}{sign}{}j", short(c.re), short(c.im.abs()))
-    }
-}
-
-/// `λ³ + p2 λ² + p1 λ + p0` with the signs folded in.
-pub fn polynomial(c: &Cubic) -> String {
-    let mut s = String::from("λ³");
-    for (v, pow) in [(c.p2, "λ²"), (c.p1, "λ"), (c.p0, "")] {
-        let sign = if v < 0.0 { '-' } else { '+' };
-        s.push_str(&format!(" {sign} {}{pow}", short(v.abs())));
-    }
-    s
-}
+#[cfg(test)]
+use sosmc::table::short;
+pub use sosmc::table::{pole, polynomial};
 
 /// An optional number, with the text to show when there is none.
 pub fn opt(v: Option<f64>, none: &str) -> String {

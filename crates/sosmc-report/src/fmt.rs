@@ -3,35 +3,14 @@
 //! coefficients as `sosmc presets` shows them (up to 6 significant digits,
 //! trailing zeros dropped), so a reader can check one against the other.
 
-use sosmc::{Complex, Cubic};
+use sosmc::Complex;
 
 /// A metric value, 4 significant digits (the CLI's and the lab's tables).
 pub fn num(v: f64) -> String {
     sosmc::table::number(v)
 }
 
-/// A coefficient or pole part: up to 6 significant digits, trailing zeros dropped.
-pub fn short(v: f64) -> String {
-    if !v.is_finite() {
-        return format!("{v}");
-    }
-    let a = v.abs();
-    if a != 0.0 && !(1e-4..1e7).contains(&a) {
-        return format!("{v:e}");
-    }
-    let digits = if a == 0.0 {
-        0
-    } else {
-        (5 - libm::floor(libm::log10(a)) as i32).max(0) as usize
-    };
-    let s = format!("{v:.digits$}");
-    let s = if s.contains('.') {
-        s.trim_end_matches('0').trim_end_matches('.').to_string()
-    } else {
-        s
-    };
-    if s == "-0" { "0".into() } else { s }
-}
+pub use sosmc::table::{polynomial, short};
 
 /// A pole as `--poles` reads it: `-2`, `-2.2+2.2j`; finite-difference
 /// imaginary parts of ~1e-13 on a real pole are shown as real.
@@ -39,19 +18,8 @@ pub fn pole(c: Complex) -> String {
     if c.im.abs() <= 1e-9 * c.re.abs().max(1.0) {
         short(c.re)
     } else {
-        let sign = if c.im < 0.0 { '-' } else { '+' };
-        format!("{}{sign}{}j", short(c.re), short(c.im.abs()))
+        sosmc::table::pole(c)
     }
-}
-
-/// `λ³ + p2λ² + p1λ + p0` with the signs folded in.
-pub fn polynomial(c: &Cubic) -> String {
-    let mut s = String::from("λ³");
-    for (v, pow) in [(c.p2, "λ²"), (c.p1, "λ"), (c.p0, "")] {
-        let sign = if v < 0.0 { '-' } else { '+' };
-        s.push_str(&format!(" {sign} {}{pow}", short(v.abs())));
-    }
-    s
 }
 
 /// Markdown table cell text: `|` would end the cell.

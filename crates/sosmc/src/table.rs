@@ -92,6 +92,50 @@ pub fn number(v: f64) -> String {
     format!("{v:.digits$}")
 }
 
+/// A coefficient or pole part as `sosmc presets` and the report print it: up to
+/// 6 significant digits, trailing zeros dropped (`4.84`, `-2`, `11.88`).
+pub fn short(v: f64) -> String {
+    if !v.is_finite() {
+        return format!("{v}");
+    }
+    let a = v.abs();
+    if a != 0.0 && !(1e-4..1e7).contains(&a) {
+        return format!("{v:e}");
+    }
+    let digits = if a == 0.0 {
+        0
+    } else {
+        (5 - libm::floor(libm::log10(a)) as i32).max(0) as usize
+    };
+    let s = format!("{v:.digits$}");
+    let s = if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    };
+    if s == "-0" { "0".into() } else { s }
+}
+
+/// A pole as `--poles` reads it back: `-2`, `-2.2+2.2j`.
+pub fn pole(c: crate::Complex) -> String {
+    if c.im == 0.0 {
+        short(c.re)
+    } else {
+        let sign = if c.im < 0.0 { '-' } else { '+' };
+        format!("{}{sign}{}j", short(c.re), short(c.im.abs()))
+    }
+}
+
+/// `λ³ + p2λ² + p1λ + p0` with the signs folded in.
+pub fn polynomial(c: &crate::Cubic) -> String {
+    let mut s = String::from("λ³");
+    for (v, pow) in [(c.p2, "λ²"), (c.p1, "λ"), (c.p0, "")] {
+        let sign = if v < 0.0 { '-' } else { '+' };
+        s.push_str(&format!(" {sign} {}{pow}", short(v.abs())));
+    }
+    s
+}
+
 /// Relative difference under which two scores count as a tie: the tables show
 /// four significant digits, so values that read the same are not ranked.
 pub const TIE: f64 = 5e-4;
