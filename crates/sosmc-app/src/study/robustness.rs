@@ -137,31 +137,18 @@ fn progress_ui(ui: &mut Ui, study: &Robustness, lab: &Lab, actions: &mut Vec<Act
         }
         let (done, total) = (study.runner.done(), study.runner.total());
         let elapsed = study.runner.elapsed();
-        let frac = if total > 0 {
-            done as f32 / total as f32
-        } else {
-            0.0
-        };
         let rate = if elapsed > 0.0 {
             done as f64 / elapsed
         } else {
             0.0
         };
-        let backend = match study.runner.worker_count() {
-            0 => study.runner.backend().key().to_string(),
-            n => format!("{} ×{n}", study.runner.backend().key()),
-        };
+        let backend = super::runner::backend_label(&study.runner);
         let text = if study.ran.is_none() {
             "not run yet".to_string()
         } else {
             format!("{done} / {total} runs · {rate:.0} runs/s · {elapsed:.1} s · {backend}")
         };
-        let r = ui.add(
-            egui::ProgressBar::new(frac)
-                .text(text)
-                .desired_width(ui.available_width().max(120.0)),
-        );
-        crate::widgets::record(ui, "study_progress", r.rect);
+        super::runner::progress_bar(ui, &study.runner, text, "study_progress");
     });
     if let Some(note) = study.runner.note() {
         ui.label(RichText::new(note).weak());

@@ -378,3 +378,28 @@ impl Drop for Runner {
         self.cancel();
     }
 }
+
+/// The study's backend as the progress bars name it: `threads ×2`, `frames`.
+pub fn backend_label(runner: &Runner) -> String {
+    match runner.worker_count() {
+        0 => runner.backend().key().to_string(),
+        n => format!("{} ×{n}", runner.backend().key()),
+    }
+}
+
+/// A progress bar of the runner's done/total with `text` on it, recorded as
+/// widget `id` for the browser tests.
+pub fn progress_bar(ui: &mut egui::Ui, runner: &Runner, text: String, id: &'static str) {
+    let (done, total) = (runner.done(), runner.total());
+    let frac = if total > 0 {
+        done as f32 / total as f32
+    } else {
+        0.0
+    };
+    let r = ui.add(
+        egui::ProgressBar::new(frac)
+            .text(text)
+            .desired_width(ui.available_width().max(120.0)),
+    );
+    crate::widgets::record(ui, id, r.rect);
+}

@@ -361,26 +361,13 @@ fn progress_ui(
         }
         let (done, total) = (study.runner.done(), study.runner.total());
         let elapsed = study.runner.elapsed();
-        let frac = if total > 0 {
-            done as f32 / total as f32
-        } else {
-            0.0
-        };
-        let backend = match study.runner.worker_count() {
-            0 => study.runner.backend().key().to_string(),
-            n => format!("{} ×{n}", study.runner.backend().key()),
-        };
+        let backend = super::runner::backend_label(&study.runner);
         let text = if study.ran.is_none() {
             "not run yet".to_string()
         } else {
             format!("{done} / {total} cells · {elapsed:.2} s · {backend}")
         };
-        let r = ui.add(
-            egui::ProgressBar::new(frac)
-                .text(text)
-                .desired_width(ui.available_width().max(120.0)),
-        );
-        crate::widgets::record(ui, "sweep_progress", r.rect);
+        super::runner::progress_bar(ui, &study.runner, text, "sweep_progress");
     });
     if let Some(why) = refusal {
         ui.label(
