@@ -13,6 +13,10 @@ step() {
     printf '\n%s==> %s%s\n' "$_bold" "$*" "$_plain"
 }
 
+warn() {
+    printf '%swarning:%s %s\n' "$_red" "$_plain" "$*" >&2
+}
+
 die() {
     printf '%serror:%s %s\n' "$_red" "$_plain" "$*" >&2
     exit 1
