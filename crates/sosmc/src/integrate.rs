@@ -4,7 +4,7 @@
 //! (zero-order hold), so a step of the simulation is `x(t+dt) = Φ(x(t), u)`.
 
 use crate::params::Derived;
-use crate::plant::{Drive, Wrench, accelerations, derivative};
+use crate::plant::{Drive, Wrench, accelerations, accelerations_staged, derivative};
 use crate::state::{Inputs, N_STATES, State, Trig, idx};
 use serde::{Deserialize, Serialize};
 
@@ -59,32 +59,39 @@ pub fn rk4_step(d: &Derived, x: &State, trig: &Trig, u: &Inputs, w: &Wrench, h: 
     let vel0 = [x[idx::DX], x[idx::DY], x[idx::DZ]];
     let add =
         |a: &[f64; 3], s: f64, k: &[f64; 3]| [a[0] + s * k[0], a[1] + s * k[1], a[2] + s * k[2]];
-    let trig_at =
-        |ang: &[f64; 3]| trig.shifted_by(ang[0] - ang0[0], ang[1] - ang0[1], ang[2] - ang0[2], ang);
+    // A stage's angles are ang0 + s·rate: the rotation takes the increment
+    // s·rate itself (one operation sooner than ang − ang0, and exact).
+    let ang_at = |s: f64, rate: &[f64; 3]| {
+        let inc = [s * rate[0], s * rate[1], s * rate[2]];
+        let ang = [ang0[0] + inc[0], ang0[1] + inc[1], ang0[2] + inc[2]];
+        (ang, trig.shifted_by(inc[0], inc[1], inc[2], &ang))
+    };
 
     let dr = Drive::new(d, u, w);
     // k1
     let (aa1, la1) = accelerations(d, &dr, &rate0, &vel0, trig);
     // k2 at x + h/2·k1
     let hh = 0.5 * h;
-    let ang2 = add(&ang0, hh, &rate0);
+    let (_, trig2) = ang_at(hh, &rate0);
     let rate2 = add(&rate0, hh, &aa1);
     let vel2 = add(&vel0, hh, &la1);
-    let (aa2, la2) = accelerations(d, &dr, &rate2, &vel2, &trig_at(&ang2));
+    let (aa2, la2) = accelerations_staged(d, &dr, &rate2, &vel2, &trig2);
     // k3 at x + h/2·k2
-    let ang3 = add(&ang0, hh, &rate2);
+    let (_, trig3) = ang_at(hh, &rate2);
     let rate3 = add(&rate0, hh, &aa2);
     let vel3 = add(&vel0, hh, &la2);
-    let (aa3, la3) = accelerations(d, &dr, &rate3, &vel3, &trig_at(&ang3));
+    let (aa3, la3) = accelerations_staged(d, &dr, &rate3, &vel3, &trig3);
     // k4 at x + h·k3
-    let ang4 = add(&ang0, h, &rate3);
+    let (_, trig4) = ang_at(h, &rate3);
     let rate4 = add(&rate0, h, &aa3);
     let vel4 = add(&vel0, h, &la3);
-    let (aa4, la4) = accelerations(d, &dr, &rate4, &vel4, &trig_at(&ang4));
+    let (aa4, la4) = accelerations_staged(d, &dr, &rate4, &vel4, &trig4);
 
     let h6 = h / 6.0;
+    // y + h/6·(k1 + 2k2 + 2k3) + h/6·k4: the last stage's slope, the last to
+    // arrive, is two operations from the result instead of three.
     let comb =
-        |y: f64, k1: f64, k2: f64, k3: f64, k4: f64| y + h6 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+        |y: f64, k1: f64, k2: f64, k3: f64, k4: f64| y + h6 * (k1 + 2.0 * k2 + 2.0 * k3) + h6 * k4;
     let mut y = [0.0; N_STATES];
     for i in 0..3 {
         y[2 * i] = comb(ang0[i], rate0[i], rate2[i], rate3[i], rate4[i]);

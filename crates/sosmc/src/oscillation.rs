@@ -75,33 +75,49 @@ pub struct Oscillation {
     pub segments: Vec<SegmentOscillation>,
 }
 
+/// The per-axis state that [`Tracker::sample`] touches at every step, one
+/// array per quantity (x, y, z, ψ) so that the four axes update side by side
+/// without a branch; the rest of an axis's state is in [`AxisTrack`].
+#[derive(Clone, Copy, Debug)]
+struct Hot {
+    /// max |e| over the open segment.
+    peak: [f64; 4],
+    /// Sign of the current lobe: 0 before the first (and on a closed axis).
+    sign: [f64; 4],
+    /// max |e| over the current lobe.
+    lobe_peak: [f64; 4],
+    /// The hysteresis band; +∞ on an axis with no open segment, so that it
+    /// never starts a lobe and its lobe never grows.
+    band: [f64; 4],
+}
+
+impl Default for Hot {
+    fn default() -> Self {
+        Self {
+            peak: [0.0; 4],
+            sign: [0.0; 4],
+            lobe_peak: [0.0; 4],
+            band: [f64::INFINITY; 4],
+        }
+    }
+}
+
+/// The rest of one axis's state: changed only when a lobe or a segment starts.
 #[derive(Clone, Copy, Debug, Default)]
 struct AxisTrack {
     /// A segment is open on this axis.
     open: bool,
     stepped: bool,
-    band: f64,
     k_start: u64,
-    peak: f64,
-    /// Sign of the current lobe: 0 before the first.
-    sign: f64,
-    lobe_peak: f64,
     prev_lobe_peak: f64,
     crossings: u64,
     ratio: f64,
 }
 
-impl AxisTrack {
-    fn close_lobe(&mut self) {
-        if self.sign != 0.0 && self.prev_lobe_peak > 0.0 {
-            self.ratio = self.ratio.max(self.lobe_peak / self.prev_lobe_peak);
-        }
-    }
-}
-
 /// Online state of [`Oscillation`].
 #[derive(Clone, Debug, Default)]
 pub struct Tracker {
+    hot: Hot,
     axes: [AxisTrack; 4],
     done: Vec<SegmentOscillation>,
 }
@@ -116,23 +132,33 @@ impl Tracker {
         Self::default()
     }
 
+    /// The lobe of axis `a` ends: its peak over the previous lobe's is a decay ratio.
+    fn close_lobe(&mut self, a: usize) {
+        let s = &mut self.axes[a];
+        if self.hot.sign[a] != 0.0 && s.prev_lobe_peak > 0.0 {
+            s.ratio = s.ratio.max(self.hot.lobe_peak[a] / s.prev_lobe_peak);
+        }
+    }
+
     fn close(&mut self, dt: f64) {
-        for (a, s) in self.axes.iter_mut().enumerate() {
-            if !s.open {
+        for a in 0..4 {
+            if !self.axes[a].open {
                 continue;
             }
-            s.close_lobe();
+            self.close_lobe(a);
+            let s = &mut self.axes[a];
             self.done.push(SegmentOscillation {
                 axis: crate::metrics::AXES[a].to_string(),
                 t: s.k_start as f64 * dt,
                 stepped: s.stepped,
-                peak: s.peak,
+                peak: self.hot.peak[a],
                 crossings: s.crossings,
                 decay_ratio: s.ratio,
-                band: s.band,
+                band: self.hot.band[a],
             });
             s.open = false;
         }
+        self.hot = Hot::default();
     }
 
     /// A setpoint switch at step `k` from the targets `from` to `to`. A
@@ -164,34 +190,58 @@ impl Tracker {
             self.axes[a] = AxisTrack {
                 open: true,
                 stepped,
-                band: BAND * exciting,
                 k_start: k,
                 ..AxisTrack::default()
             };
+            self.hot.band[a] = BAND * exciting;
         }
     }
 
     /// The errors e = reference − state at one step.
+    ///
+    /// Every step: the segment's and the current lobe's peaks, with no branch
+    /// (a comparison and a select per axis; a NaN error changes neither, as
+    /// `f64::max` would not). Only when some axis leaves its band with a new
+    /// sign, a rare event, does [`Tracker::new_lobes`] run. Measured on the
+    /// paper run: the per-axis branchy form cost 8 % of the whole simulation.
     #[inline(always)]
     pub fn sample(&mut self, e: &[f64; 4]) {
-        for (s, &v) in self.axes.iter_mut().zip(e) {
-            if !s.open {
+        let h = &mut self.hot;
+        let mut fresh = false;
+        for a in 0..4 {
+            let v = e[a];
+            let m = v.abs();
+            let p = h.peak[a];
+            h.peak[a] = if m > p { m } else { p };
+            let vs = v * h.sign[a];
+            let l = h.lobe_peak[a];
+            h.lobe_peak[a] = if vs > 0.0 && m > l { m } else { l };
+            fresh |= (m > h.band[a]) & (vs <= 0.0);
+        }
+        if fresh {
+            self.new_lobes(e);
+        }
+    }
+
+    /// Out of the band with a sign other than the lobe's: a new lobe on that
+    /// axis, and a crossing unless it is the segment's first.
+    #[cold]
+    #[inline(never)]
+    fn new_lobes(&mut self, e: &[f64; 4]) {
+        for a in 0..4 {
+            let v = e[a];
+            let m = v.abs();
+            if !(m > self.hot.band[a] && v * self.hot.sign[a] <= 0.0) {
                 continue;
             }
-            let m = v.abs();
-            s.peak = s.peak.max(m);
-            if m > s.band && v * s.sign <= 0.0 {
-                // Out of the band with a new sign: a new lobe.
-                if s.sign != 0.0 {
-                    s.close_lobe();
-                    s.crossings += 1;
-                    s.prev_lobe_peak = s.lobe_peak;
-                }
-                s.sign = if v > 0.0 { 1.0 } else { -1.0 };
-                s.lobe_peak = m;
-            } else if v * s.sign > 0.0 {
-                s.lobe_peak = s.lobe_peak.max(m);
+            if self.hot.sign[a] != 0.0 {
+                self.close_lobe(a);
+                let s = &mut self.axes[a];
+                s.crossings += 1;
+                s.prev_lobe_peak = self.hot.lobe_peak[a];
             }
+            self.hot.sign[a] = if v > 0.0 { 1.0 } else { -1.0 };
+            self.hot.lobe_peak[a] = m;
         }
     }
 

@@ -25,6 +25,12 @@ pub struct Wrench {
 /// Positions never enter, which lets RK4 skip them in its stages; the terms
 /// that depend only on the held u and disturbance come precomputed in `drive`.
 /// `rate` = (φ̇, θ̇, ψ̇), `vel` = (ẋ, ẏ, ż); `t` holds sin/cos of the angles.
+///
+/// The sums are grouped for the RK4 step's critical path, where the held
+/// input (`drive`, from the controller) is the last operand to arrive at the
+/// first stage: it is added last, and the thrust term u1/m·(…) after the drag
+/// and force terms. [`accelerations_staged`] is the grouping for the later
+/// stages, where the rates arrive last.
 #[inline(always)]
 pub fn accelerations(
     d: &Derived,
@@ -40,14 +46,40 @@ pub fn accelerations(
         d.a4 * dphi * dpsi + d.a5 * dphi + d.a6 * dtheta + b[1],
         d.a7 * dphi * dtheta + d.a8 * dpsi + b[2],
     ];
+    (ang, linear(d, drive, vel, t))
+}
+
+/// [`accelerations`] with the rates' terms grouped so that the rates, the
+/// last operands to arrive at the RK4 stages 2–4, are two operations deep
+/// (a product and a sum) instead of four: a1·θ̇ψ̇ + ((a2·θ̇ + a3·φ̇) + b).
+#[inline(always)]
+pub fn accelerations_staged(
+    d: &Derived,
+    drive: &Drive,
+    rate: &[f64; 3],
+    vel: &[f64; 3],
+    t: &Trig,
+) -> ([f64; 3], [f64; 3]) {
+    let [dphi, dtheta, dpsi] = *rate;
+    let b = &drive.ang;
+    let ang = [
+        d.a1 * dtheta * dpsi + (d.a2 * dtheta + d.a3 * dphi + b[0]),
+        d.a4 * dphi * dpsi + (d.a5 * dphi + d.a6 * dtheta + b[1]),
+        d.a7 * dphi * dtheta + (d.a8 * dpsi + b[2]),
+    ];
+    (ang, linear(d, drive, vel, t))
+}
+
+/// (ẍ, ÿ, z̈) of eq. 6, the thrust term (waiting for u1 or the angles) added last.
+#[inline(always)]
+fn linear(d: &Derived, drive: &Drive, vel: &[f64; 3], t: &Trig) -> [f64; 3] {
     let u1m = drive.u1m;
     let f = &drive.lin;
-    let lin = [
-        d.a9 * vel[0] + u1m * (t.cphi * t.stheta * t.cpsi + t.sphi * t.spsi) + f[0],
-        d.a10 * vel[1] + u1m * (t.cphi * t.stheta * t.spsi - t.sphi * t.cpsi) + f[1],
-        d.a11 * vel[2] + u1m * t.cphi * t.ctheta + f[2],
-    ];
-    (ang, lin)
+    [
+        d.a9 * vel[0] + f[0] + u1m * (t.cphi * t.stheta * t.cpsi + t.sphi * t.spsi),
+        d.a10 * vel[1] + f[1] + u1m * (t.cphi * t.stheta * t.spsi - t.sphi * t.cpsi),
+        d.a11 * vel[2] + f[2] + u1m * t.cphi * t.ctheta,
+    ]
 }
 
 /// The parts of eq. 6 fixed by the held inputs over one step:
