@@ -61,10 +61,11 @@ mkdir -p "$out_dir"
 rm -f "$shot"
 profile=${SOSMC_NATIVE_PROFILE:-release}
 if [[ $profile == dev ]]; then
-    # The binary `cargo test` builds for the app's integration tests: the same
-    # place, but with the test build's unified features (egui_kittest's), so a
-    # plain `cargo build` would recompile eframe and the app (~3 min on 2 cores).
-    cargo test --no-run -p sosmc-app
+    # The binary `cargo test --workspace` builds for the app's integration
+    # tests, with the whole workspace's unified features: a plain `cargo build`,
+    # or `cargo test -p sosmc-app` alone (its own feature set), would recompile
+    # eframe and the app (~2-3 min on 2 cores) for the same screenshot.
+    cargo test --no-run --workspace
 else
     cargo build --profile "$profile" -p sosmc-app --bin sosmc-app
 fi
