@@ -56,7 +56,7 @@ pub fn compare(a: &CompareArgs) -> Result<Status, BadInput> {
     for (label, sc) in designs {
         let sc = overrides::checked(sc)?;
         let result = sosmc::run_with(&sc, opts).map_err(|e| BadInput::new(e.to_string()))?;
-        for w in report::stability_warnings(&result) {
+        for w in report::stability_warnings(&result, sc.controller.kind) {
             warn(&format!("{label}: {w}"));
         }
         entries.push(Entry {
@@ -65,7 +65,10 @@ pub fn compare(a: &CompareArgs) -> Result<Status, BadInput> {
             result,
         });
     }
-    let rows: Vec<Vec<Row>> = entries.iter().map(|e| report::rows(&e.result)).collect();
+    let rows: Vec<Vec<Row>> = entries
+        .iter()
+        .map(|e| report::rows(&e.result, e.scenario.controller.kind))
+        .collect();
     let completed: Vec<bool> = entries
         .iter()
         .map(|e| !e.result.outcome.is_diverged())

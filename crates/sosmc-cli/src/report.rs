@@ -6,7 +6,7 @@
 use crate::table::{pole, polynomial};
 use serde_json::{Value, json};
 use sosmc::table::metric_rows;
-use sosmc::{ChannelDesign, Outcome, Scenario, SimResult};
+use sosmc::{ChannelDesign, ControllerKind, Outcome, Scenario, SimResult};
 
 /// Channel names, in the order of `SimResult::design`.
 pub const CHANNELS: [&str; 2] = ["x–θ", "y–φ"];
@@ -58,20 +58,35 @@ pub fn poles_text(d: &ChannelDesign) -> String {
     d.poles.map(pole).join(", ")
 }
 
-/// The metric rows of a run, in display order.
-pub fn rows(r: &SimResult) -> Vec<Row> {
+/// What a SOSMC-only row reads under another controller.
+const NOT_FLOWN: &str = "— (PID)";
+
+/// The metric rows of a run flown by the controller `kind`, in display order.
+/// The sliding surfaces' polynomial rows belong to the SOSMC: under the PID
+/// baseline they read "— (PID)", so that a comparison's rows still line up.
+pub fn rows(r: &SimResult, kind: ControllerKind) -> Vec<Row> {
     let m = &r.metrics;
     let mut v = vec![text("outcome", "outcome", outcome_short(&r.outcome))];
+    let sosmc = kind == ControllerKind::Sosmc;
     for (i, d) in r.design.iter().enumerate() {
         v.push(text(
             &format!("design.{}", CHANNEL_KEYS[i]),
             &format!("{} polynomial", CHANNELS[i]),
-            polynomial(&d.cubic),
+            if sosmc {
+                polynomial(&d.cubic)
+            } else {
+                NOT_FLOWN.into()
+            },
         ));
         v.push(text(
             &format!("hurwitz.{}", CHANNEL_KEYS[i]),
             &format!("{} Hurwitz", CHANNELS[i]),
-            if d.hurwitz { "yes" } else { "NO (unstable)" }.into(),
+            match (sosmc, d.hurwitz) {
+                (false, _) => NOT_FLOWN,
+                (true, true) => "yes",
+                (true, false) => "NO (unstable)",
+            }
+            .into(),
         ));
     }
     v.extend(metric_rows(m).into_iter().map(|row| Row {
@@ -136,8 +151,12 @@ pub fn json(sc: &Scenario, r: &SimResult, label: Option<&str>) -> Value {
     o
 }
 
-/// Warning lines for designs that are not Hurwitz (allowed, but unstable).
-pub fn stability_warnings(r: &SimResult) -> Vec<String> {
+/// Warning lines for SOSMC designs that are not Hurwitz (allowed, but unstable).
+pub fn stability_warnings(r: &SimResult, kind: ControllerKind) -> Vec<String> {
+    if kind != ControllerKind::Sosmc {
+        // The PID baseline has no sliding surface: the design does not fly.
+        return Vec::new();
+    }
     r.design
         .iter()
         .enumerate()

@@ -6,7 +6,7 @@ use crate::report::{self, outcome_text};
 use crate::table::{Table, num};
 use crate::{csv, overrides};
 use sosmc::metrics::AXES;
-use sosmc::{RunOptions, Scenario, SimResult};
+use sosmc::{ControllerKind, RunOptions, Scenario, SimResult};
 
 pub fn run(a: &RunArgs) -> Result<Status, BadInput> {
     let sc = overrides::scenario(&a.scenario, &a.design, a.every)?;
@@ -17,7 +17,7 @@ pub fn run(a: &RunArgs) -> Result<Status, BadInput> {
         },
     )
     .map_err(|e| BadInput::new(e.to_string()))?;
-    for w in report::stability_warnings(&r) {
+    for w in report::stability_warnings(&r, sc.controller.kind) {
         warn(&w);
     }
     if let Some(path) = &a.csv {
@@ -56,7 +56,7 @@ pub fn finish(r: &SimResult) -> Status {
 /// One line naming what was run.
 pub fn scenario_line(sc: &Scenario) -> String {
     format!(
-        "scenario `{}`: {} s, dt {} s ({} steps), {}, boundary layer Φ = {}\n",
+        "scenario `{}`: {} s, dt {} s ({} steps), {}, {}\n",
         sc.name,
         sc.duration,
         sc.dt,
@@ -65,7 +65,13 @@ pub fn scenario_line(sc: &Scenario) -> String {
             sosmc::integrate::Method::Rk4 => "RK4",
             sosmc::integrate::Method::Rk45 => "RK45",
         },
-        sc.controller.gains.boundary_layer
+        match sc.controller.kind {
+            ControllerKind::Sosmc => format!(
+                "SOSMC, boundary layer Φ = {}",
+                sc.controller.gains.boundary_layer
+            ),
+            ControllerKind::Pid => "cascaded PID baseline".to_string(),
+        }
     )
 }
 
@@ -74,7 +80,7 @@ fn summary(sc: &Scenario, r: &SimResult) -> String {
     let mut out = scenario_line(sc);
     out.push_str(&format!("outcome: {}\n\n", outcome_text(&r.outcome)));
     let mut t = Table::with_header(["metric", "value"]);
-    for row in report::rows(r)
+    for row in report::rows(r, sc.controller.kind)
         .into_iter()
         .filter(|row| row.key != "outcome")
     {

@@ -114,3 +114,36 @@ fn compare_a_pid_baseline_with_the_sosmc() {
         bad.all()
     );
 }
+
+/// The PID baseline has no sliding surface: its column reads "— (PID)" where
+/// the SOSMC's shows its polynomial, and `run` names the controller it flew
+/// (not a boundary layer it does not use) and warns about no design.
+#[test]
+fn the_pid_column_has_no_surface_polynomial() {
+    let out = sosmc(&["compare", "--controller", "sosmc", "--controller", "pid"]);
+    assert_eq!(out.code, Some(0), "{}", out.all());
+    let row = out
+        .stdout
+        .lines()
+        .find(|l| l.starts_with("x–θ polynomial"))
+        .expect("a polynomial row");
+    assert!(row.contains("λ³ + 6λ² + 12λ + 8"), "{row}");
+    assert!(row.trim_end().ends_with("— (PID)"), "{row}");
+
+    let run = sosmc(&["run", "--controller", "pid", "--poles", "1,-2,-3"]);
+    assert_eq!(run.code, Some(0), "{}", run.all());
+    assert!(
+        run.stdout.contains("cascaded PID baseline"),
+        "{}",
+        run.stdout
+    );
+    assert!(!run.stdout.contains("boundary layer"), "{}", run.stdout);
+    assert!(!run.stdout.contains('λ'), "{}", run.stdout);
+    assert!(!run.stderr.contains("not Hurwitz"), "{}", run.stderr);
+    let sosmc_run = sosmc(&["run", "--poles", "1,-2,-3"]);
+    assert!(
+        sosmc_run.stderr.contains("not Hurwitz"),
+        "{}",
+        sosmc_run.all()
+    );
+}
