@@ -10,8 +10,11 @@
 //!
 //! Pure Rust with no files, threads or clock, so the lab can build the same
 //! report in the browser: batches go through the caller's `runner` (all
-//! cores natively with `sosmc-batch`, `sosmc::batch::run_serial` or web
-//! workers on wasm32), and the caller writes the files.
+//! cores natively with [`threads::runner`], `sosmc::batch::run_serial` in a
+//! web worker on wasm32), and the caller writes the files (natively with
+//! [`write::write_dir`], whole or not at all; the browser offers the HTML as
+//! a download). The two native-only modules are what `sosmc reproduce` and
+//! the lab's "Reproduce the paper" button share.
 //!
 //! ```no_run
 //! let runner = |spec: &sosmc::batch::Spec| {
@@ -27,10 +30,16 @@ pub mod fmt;
 pub mod render;
 pub mod study;
 pub mod svg;
+#[cfg(not(target_arch = "wasm32"))]
+pub mod threads;
 pub mod verdict;
+#[cfg(not(target_arch = "wasm32"))]
+pub mod write;
 
 pub use study::{Options, Study};
 pub use verdict::{Claim, Findings, Holds, Verdict};
+#[cfg(not(target_arch = "wasm32"))]
+pub use write::{WriteError, write_dir};
 
 use sosmc::batch::{Row, Spec};
 
@@ -47,6 +56,21 @@ pub struct Report {
     pub verdicts: Vec<Verdict>,
     /// The README's table (`sosmc reproduce --readme-table`).
     pub readme_table: String,
+}
+
+impl Report {
+    /// The verdicts in one line, `claim: holds · claim: …` (what the lab shows
+    /// when the report is done).
+    pub fn verdict_line(&self) -> String {
+        if self.verdicts.is_empty() {
+            return "no verdicts (the report could not be built)".into();
+        }
+        self.verdicts
+            .iter()
+            .map(Verdict::line)
+            .collect::<Vec<_>>()
+            .join(" · ")
+    }
 }
 
 /// Builds the report with the default [`Options`].

@@ -186,6 +186,13 @@ pub struct Verdict {
     pub notes: Vec<String>,
 }
 
+impl Verdict {
+    /// `claim: holds` (the CLI's line per verdict, and the lab's summary).
+    pub fn line(&self) -> String {
+        format!("{}: {}", self.claim.title(), self.holds.text())
+    }
+}
+
 /// Lower-is-better comparison with the tables' tie.
 pub fn side(design: Option<f64>, reference: Option<f64>) -> Side {
     match (design, reference) {
