@@ -212,6 +212,63 @@ pub fn gather(
     runner: &dyn Fn(&Spec) -> Vec<Row>,
     progress: &mut dyn FnMut(f64, &str),
 ) -> Result<Study, String> {
+    let pending = gather_until_robustness(opts, runner, progress)?;
+    progress(ROBUSTNESS_FROM, ROBUSTNESS_STAGE);
+    let rows = runner(&pending.spec());
+    let study = pending.finish(&rows);
+    progress(0.95, "writing the report");
+    Ok(study)
+}
+
+/// Where the robustness set's batch starts in [`gather`]'s progress (it ends at 0.95).
+pub const ROBUSTNESS_FROM: f64 = 0.35;
+/// [`gather`]'s words for the robustness set's batch.
+pub const ROBUSTNESS_STAGE: &str = "the Monte Carlo robustness set";
+
+/// Everything of the study but the robustness set's runs, and that set: the
+/// longest batch by far, which the browser runs on its pool of web workers
+/// (every core) rather than in the worker that builds the rest.
+#[derive(Clone, Debug)]
+pub struct Pending {
+    options: Options,
+    base: Scenario,
+    presets: Vec<Flown>,
+    option_sets: Vec<OptionSet>,
+    pid: Summary,
+    optimised: Optimised,
+    study: MonteCarlo,
+}
+
+impl Pending {
+    /// The robustness set's batch.
+    pub fn spec(&self) -> Spec {
+        Spec::MonteCarlo(self.study.clone())
+    }
+
+    /// The study, with the batch's rows (in index order).
+    pub fn finish(self, rows: &[Row]) -> Study {
+        let summaries = summarise(rows, &metric_keys());
+        Study {
+            options: self.options,
+            base: self.base,
+            presets: self.presets,
+            option_sets: self.option_sets,
+            pid: self.pid,
+            optimised: self.optimised,
+            robustness: Robustness {
+                study: self.study,
+                summaries,
+            },
+        }
+    }
+}
+
+/// [`gather`] up to the robustness set's batch (progress to 0.35).
+pub fn gather_until_robustness(
+    opts: &Options,
+    runner: &dyn Fn(&Spec) -> Vec<Row>,
+    progress: &mut dyn FnMut(f64, &str),
+) -> Result<Pending, String> {
     opts.validate().map_err(|(k, m)| format!("--{k}: {m}"))?;
     let base = Scenario::default();
     progress(0.0, "the presets on the paper's scenario");
@@ -311,7 +368,6 @@ pub fn gather(
         flown: opt_flown,
     };
 
-    progress(0.35, "the Monte Carlo robustness set");
     let mut mc_base = base.clone();
     if opts.noise {
         mc_base.noise = Options::noise_config();
@@ -337,18 +393,14 @@ pub fn gather(
     study
         .validate()
         .map_err(|(k, m)| format!("robustness set: --{k}: {m}"))?;
-    let spec = Spec::MonteCarlo(study.clone());
-    let rows = runner(&spec);
-    let summaries = summarise(&rows, &metric_keys());
-    progress(0.95, "writing the report");
-    Ok(Study {
+    Ok(Pending {
         options: opts.clone(),
         base,
         presets,
         option_sets,
         pid: pid_summary,
         optimised,
-        robustness: Robustness { study, summaries },
+        study,
     })
 }
 
@@ -368,5 +420,36 @@ pub fn outcome_text(o: &Outcome) -> String {
     match o {
         Outcome::Completed => "completed".into(),
         Outcome::Diverged { t, reason, .. } => format!("DIVERGED at {t:.3} s: {reason}"),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// What the browser does (the robustness set's batch run elsewhere, its
+    /// rows handed back) writes the report [`gather`] writes.
+    #[test]
+    fn the_study_in_two_steps_is_the_study_in_one() {
+        let opts = Options {
+            draws: 2,
+            optimize_evals: 9,
+            ..Options::default()
+        };
+        let runner = |spec: &Spec| sosmc::batch::run_serial(spec, 0..spec.len());
+        let whole = gather(&opts, &runner, &mut |_, _| {}).expect("gathered");
+        let pending = gather_until_robustness(&opts, &runner, &mut |_, _| {}).expect("pending");
+        let spec = pending.spec();
+        assert_eq!(
+            spec.len(),
+            2 * 7,
+            "two plants, five presets, the PID and the optimised"
+        );
+        let rows = sosmc::batch::run_serial(&spec, 0..spec.len());
+        let parts = pending.finish(&rows);
+        assert_eq!(
+            crate::from_study(&whole).html,
+            crate::from_study(&parts).html
+        );
     }
 }
