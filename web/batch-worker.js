@@ -13,6 +13,12 @@
 //   { type: "optimise", problem: "<serde JSON of sosmc::optimize::Problem>" }
 //                                           run the optimiser (blocking this worker until it
 //                                           ends; the page terminates the worker to stop it)
+//   { type: "report" }                      start the paper's report (sosmc_worker::ReportBuild:
+//                                           everything but its robustness set, blocking this
+//                                           worker; the page terminates the worker to cancel it)
+//   { type: "report-rows", rows: "<JSON array of encode_row objects>" }
+//                                           the robustness set's rows (run by the page's pool):
+//                                           write the report
 // Messages out:
 //   { type: "ready", runs, version }        the wasm is loaded and the spec parsed
 //   { type: "row", index, row, ms }         run `index` done: `row` is its text
@@ -22,8 +28,11 @@
 //   { type: "cancelled" }
 //   { type: "eval", eval }                  one optimiser evaluation (sosmc_worker::encode_eval)
 //   { type: "optimised", done }             the search ended: `{"runs", "stopped"}`
+//   { type: "progress", fraction, what, runs } the report's stage (and runs flown so far)
+//   { type: "report-spec", spec }           the robustness set's batch for the page's pool
+//   { type: "report", report }              the report is built: sosmc_worker::report_text's JSON
 
-import init, { BatchRunner, optimise, version } from "./worker/sosmc_worker.js";
+import init, { BatchRunner, ReportBuild, optimise, version } from "./worker/sosmc_worker.js";
 
 let runner = null;
 let failed = false;
@@ -32,6 +41,7 @@ let asked = false;     // a "need" is outstanding
 let noMore = false;    // the page said there is no more work
 let lastChunk = 1;     // the size of the last chunk the page sent
 let pumping = false;
+let report = null;     // the report being built (a ReportBuild), between "report" and "report-rows"
 
 // The handler is in place before the wasm loads (a message that arrives during
 // `init()` waits on `loaded`, it is not lost).
@@ -114,6 +124,27 @@ onmessage = async (ev) => {
                 postMessage({ type: "optimised", done });
             } catch (err) {
                 postMessage({ type: "error", message: `the optimiser failed: ${err?.message ?? err}` });
+            }
+            break;
+        case "report":
+            try {
+                report?.free();
+                report = new ReportBuild((fraction, what, runs) =>
+                    postMessage({ type: "progress", fraction, what, runs }));
+                postMessage({ type: "report-spec", spec: report.spec() });
+            } catch (err) {
+                postMessage({ type: "error", message: `the report failed: ${err?.message ?? err}` });
+            }
+            break;
+        case "report-rows":
+            try {
+                if (report === null) throw new Error("no report is being built");
+                const text = report.finish(msg.rows);
+                report.free();
+                report = null;
+                postMessage({ type: "report", report: text });
+            } catch (err) {
+                postMessage({ type: "error", message: `the report failed: ${err?.message ?? err}` });
             }
             break;
         case "cancel":

@@ -13,6 +13,12 @@
 //! each evaluation is handed to the worker script as it happens
 //! ([`encode_eval`]), and the page stops the search by terminating the worker.
 //!
+//! And it builds the paper's report for the lab's "Reproduce the paper"
+//! ([`ReportBuild`]: everything but the robustness set here, that batch on
+//! the page's pool of workers, then the report here; [`build_report`] is the
+//! same in one blocking call), telling the page each stage and every few
+//! runs as it goes.
+//!
 //! Natively this is a plain library (the example `native_rows` prints the
 //! native rows of a spec in the same text, which the browser test compares).
 
@@ -180,6 +186,174 @@ pub fn optimise(problem_json: &str, on_eval: &js_sys::Function) -> Result<String
     Ok(json!({"runs": found.runs, "stopped": found.stopped}).to_string())
 }
 
+/// How often [`build_report`] tells the page the runs flown so far.
+const REPORT_PROGRESS_EVERY: usize = 16;
+
+/// A runner of one run after another that counts the runs into `runs` and,
+/// every [`REPORT_PROGRESS_EVERY`] runs of a batch, calls `tell(runs_in_batch, batch_len)`.
+fn counting_runner<'a>(
+    runs: &'a std::cell::Cell<usize>,
+    tell: &'a dyn Fn(usize, usize),
+) -> impl Fn(&Spec) -> Vec<Row> + 'a {
+    move |spec: &Spec| {
+        let n = spec.len();
+        let mut rows = Vec::with_capacity(n);
+        for k in 0..n {
+            rows.extend(batch::run_one(spec, k));
+            runs.set(runs.get() + 1);
+            if n > 1 && (k + 1) % REPORT_PROGRESS_EVERY == 0 {
+                tell(k + 1, n);
+            }
+        }
+        rows
+    }
+}
+
+/// Calls the page's `on_progress(fraction, what, runs)`.
+fn tell_page(on_progress: &js_sys::Function, fraction: f64, what: &str, runs: usize) {
+    // A callback that throws stops nothing: the page terminates the worker to stop.
+    let _ = on_progress.call3(
+        &JsValue::NULL,
+        &JsValue::from_f64(fraction),
+        &JsValue::from_str(what),
+        &JsValue::from_f64(runs as f64),
+    );
+}
+
+/// Builds the paper's report (`sosmc_report::build`, default options) here,
+/// one run after another, calling `on_progress(fraction, what, runs)` as each
+/// stage starts and every [`REPORT_PROGRESS_EVERY`] runs of a batch (`runs`:
+/// simulations flown so far). Returns [`report_text`]. The lab builds it in
+/// two steps instead ([`ReportBuild`]), so that its longest batch runs on
+/// every core; this one-call form is the reference the browser test compares.
+#[wasm_bindgen]
+pub fn build_report(on_progress: &js_sys::Function) -> String {
+    let runs = std::cell::Cell::new(0usize);
+    let stage = std::cell::RefCell::new((0.0f64, String::new()));
+    let tell = |k: usize, n: usize| {
+        let (f, what) = &*stage.borrow();
+        tell_page(
+            on_progress,
+            *f,
+            &format!("{what} ({k} of {n} runs)"),
+            runs.get(),
+        );
+    };
+    let runner = counting_runner(&runs, &tell);
+    let report = sosmc_report::build(&runner, &mut |f, what| {
+        *stage.borrow_mut() = (f, what.to_string());
+        tell_page(on_progress, f, what, runs.get());
+    });
+    report_text(&report, runs.get())
+}
+
+/// The report in two steps, for the lab's "Reproduce the paper": `new
+/// ReportBuild(onProgress)` flies everything but the robustness set (the
+/// presets, the options, the PID baseline, the optimiser) here; the page runs
+/// [`ReportBuild::spec`]'s batch on its pool of web workers, every core; then
+/// [`ReportBuild::finish`] takes its rows and writes the report. The result
+/// is [`build_report`]'s: every row depends only on the batch and its index.
+#[wasm_bindgen]
+pub struct ReportBuild {
+    pending: Option<sosmc_report::study::Pending>,
+    runs: usize,
+}
+
+#[wasm_bindgen]
+impl ReportBuild {
+    /// Runs the study up to the robustness set, calling `on_progress(fraction,
+    /// what, runs)` as [`build_report`] does; throws when it cannot run.
+    #[wasm_bindgen(constructor)]
+    pub fn new(on_progress: &js_sys::Function) -> Result<ReportBuild, JsError> {
+        let runs = std::cell::Cell::new(0usize);
+        let stage = std::cell::RefCell::new((0.0f64, String::new()));
+        let tell = |k: usize, n: usize| {
+            let (f, what) = &*stage.borrow();
+            tell_page(
+                on_progress,
+                *f,
+                &format!("{what} ({k} of {n} runs)"),
+                runs.get(),
+            );
+        };
+        let runner = counting_runner(&runs, &tell);
+        let pending = sosmc_report::study::gather_until_robustness(
+            &sosmc_report::Options::default(),
+            &runner,
+            &mut |f, what| {
+                *stage.borrow_mut() = (f, what.to_string());
+                tell_page(on_progress, f, what, runs.get());
+            },
+        )
+        .map_err(|e| JsError::new(&e))?;
+        Ok(ReportBuild {
+            pending: Some(pending),
+            runs: runs.get(),
+        })
+    }
+
+    /// The robustness set's batch: the serde JSON of `sosmc::batch::Spec`.
+    pub fn spec(&self) -> Result<String, JsError> {
+        let p = self
+            .pending
+            .as_ref()
+            .ok_or_else(|| JsError::new("the report was finished already"))?;
+        serde_json::to_string(&p.spec()).map_err(|e| JsError::new(&e.to_string()))
+    }
+
+    /// Simulations flown here so far.
+    pub fn runs(&self) -> usize {
+        self.runs
+    }
+
+    /// Takes the batch's rows (a JSON array of [`encode_row`] objects, any
+    /// order) and writes the report: [`report_text`]. Throws on rows that do
+    /// not parse, or that are not exactly the batch's.
+    pub fn finish(&mut self, rows_json: &str) -> Result<String, JsError> {
+        let pending = self
+            .pending
+            .take()
+            .ok_or_else(|| JsError::new("the report was finished already"))?;
+        let rows = rows_of(rows_json, pending.spec().len()).map_err(|e| JsError::new(&e))?;
+        let runs = self.runs + rows.len();
+        let study = pending.finish(&rows);
+        Ok(report_text(&sosmc_report::from_study(&study), runs))
+    }
+}
+
+/// The rows of a JSON array of [`encode_row`] objects, in index order;
+/// refuses a set that is not runs `0..len` once each.
+pub fn rows_of(rows_json: &str, len: usize) -> Result<Vec<Row>, String> {
+    let items: Vec<Value> =
+        serde_json::from_str(rows_json).map_err(|e| format!("the rows do not parse: {e}"))?;
+    let mut rows = items
+        .iter()
+        .map(|v| decode_row(&v.to_string()))
+        .collect::<Result<Vec<Row>, String>>()?;
+    rows.sort_by_key(|r| r.run);
+    let complete = rows.len() == len && rows.iter().enumerate().all(|(i, r)| r.run == i);
+    if !complete {
+        return Err(format!(
+            "{} rows for a batch of {len} runs (each run once is needed)",
+            rows.len()
+        ));
+    }
+    Ok(rows)
+}
+
+/// [`build_report`]'s answer for a built report.
+pub fn report_text(r: &sosmc_report::Report, runs: usize) -> String {
+    let claims: Vec<String> = r.verdicts.iter().map(sosmc_report::Verdict::line).collect();
+    json!({
+        "html": r.html,
+        "verdicts": r.verdict_line(),
+        "claims": claims,
+        "figures": r.figures.len(),
+        "runs": runs,
+    })
+    .to_string()
+}
+
 /// The core's version, which the worker reports when it starts.
 #[wasm_bindgen]
 pub fn version() -> String {
@@ -225,6 +399,19 @@ mod tests {
         assert!(matches!(back.metrics[2], Cell::Value(v) if v.is_nan()));
         assert_eq!(back.metrics[3..], row.metrics[3..]);
         assert_eq!(back.status, Status::Ok);
+    }
+
+    #[test]
+    fn a_report_batch_s_rows_come_back_whole_in_index_order() {
+        let spec = parse_spec(&spec_json(2)).unwrap();
+        let text = rows_text(&spec, [1, 0]).unwrap();
+        let rows = rows_of(&text, 2).unwrap();
+        assert_eq!(rows, batch::run_serial(&spec, 0..2));
+        let e = rows_of(&rows_text(&spec, [1]).unwrap(), 2).unwrap_err();
+        assert!(e.contains("1 rows for a batch of 2"), "{e}");
+        let e = rows_of(&rows_text(&spec, [1, 1]).unwrap(), 2).unwrap_err();
+        assert!(e.contains("each run once"), "{e}");
+        assert!(rows_of("{", 2).unwrap_err().contains("do not parse"));
     }
 
     #[test]
