@@ -15,6 +15,8 @@ use crate::panels::{metrics::metrics_ui, splane::splane_ui, timeline::timeline_u
 use crate::playback::Playback;
 use crate::scene::SceneCache;
 use crate::study::optimise::Optimiser;
+use crate::study::reproduce::Reproduce;
+use crate::study::reproduce_ui::{self, Action as ReproAction};
 use crate::study::robustness::{Action, robustness_ui, viewing_banner_ui};
 use crate::study::sweep::SweepStudy;
 use crate::study::sweep_ui::{SweepAction, sweep_ui};
@@ -49,6 +51,8 @@ pub struct SosmcApp {
     pub sweep: SweepStudy,
     /// The optimiser of B's poles (its path shows on the s-plane).
     pub optimiser: Optimiser,
+    /// "Reproduce the paper" (the menu bar's button and its window).
+    pub reproduce: Reproduce,
     pub dark: bool,
     /// A message for the user, and whether it reports an error.
     pub notice: Option<(String, bool)>,
@@ -73,6 +77,8 @@ pub struct SosmcApp {
     pub frames: u64,
     /// Where the named widgets were drawn in the last frame (the browser hook publishes these).
     pub widgets: crate::widgets::WidgetRects,
+    /// What the report's button and window asked for this frame (applied after it).
+    repro_actions: Vec<ReproAction>,
 }
 
 impl SosmcApp {
@@ -89,6 +95,7 @@ impl SosmcApp {
             study: Robustness::default(),
             sweep: SweepStudy::default(),
             optimiser: Optimiser::default(),
+            reproduce: Reproduce::default(),
             dark,
             notice: None,
             unread_link: None,
@@ -103,6 +110,7 @@ impl SosmcApp {
             playing_last_frame: false,
             frames: 0,
             widgets: Default::default(),
+            repro_actions: Vec::new(),
         };
         #[cfg(target_arch = "wasm32")]
         app.restore_from_hash(&crate::web::location_hash());
@@ -208,6 +216,9 @@ impl SosmcApp {
         let rerun: Vec<&str> = sides.iter().map(|s| s.key()).collect();
         let started = self.apply_study_command(&cmd)?;
         let cells = self.apply_sweep_command(&cmd)?;
+        if let Some(c) = &cmd.reproduce {
+            c.apply(&mut self.reproduce)?;
+        }
         Ok(json!({"ok": true, "rerun": rerun, "study": {"started": started, "cells": cells}}))
     }
 
@@ -298,6 +309,34 @@ impl SosmcApp {
         Ok(started)
     }
 
+    /// Applies what the report's button or window asked for.
+    pub fn reproduce_action(&mut self, a: ReproAction) {
+        match a {
+            ReproAction::Start => {
+                #[cfg(not(target_arch = "wasm32"))]
+                self.reproduce.choose_and_start();
+                #[cfg(target_arch = "wasm32")]
+                if let Err(e) = self.reproduce.start_web(false) {
+                    self.notice = Some((format!("The report cannot start: {e}"), true));
+                }
+            }
+            #[cfg(not(target_arch = "wasm32"))]
+            ReproAction::StartIn(dir, force) => self.reproduce.start_or_report(&dir, force),
+            // The browser has no folders: its window never asks for one.
+            #[cfg(target_arch = "wasm32")]
+            ReproAction::StartIn(..) => {}
+            ReproAction::Cancel => self.reproduce.cancel(),
+            ReproAction::Show => self.reproduce.open = true,
+            ReproAction::DownloadAgain =>
+            {
+                #[cfg(target_arch = "wasm32")]
+                if let Err(e) = self.reproduce.download_again() {
+                    self.notice = Some((format!("Download failed: {e}"), true));
+                }
+            }
+        }
+    }
+
     /// Applies what the Robustness view or its banner asked for.
     pub fn study_action(&mut self, a: Action) {
         match a {
@@ -358,7 +397,7 @@ impl SosmcApp {
             })),
             "hash": crate::hash::encode(lab),
             "version": lab.version,
-            "study": crate::study::hook::state(&self.study, &self.sweep, &self.optimiser, self.centre_tab, lab),
+            "study": crate::study::hook::state(&self.study, &self.sweep, &self.optimiser, &self.reproduce, self.centre_tab, lab),
         })
     }
 
@@ -516,6 +555,9 @@ impl SosmcApp {
             if ui.button("reset 3D view").clicked() {
                 self.view3d.reset_view();
             }
+            if let Some(a) = reproduce_ui::button(ui, &self.reproduce) {
+                self.repro_actions.push(a);
+            }
             ui.label(RichText::new("SOSMC lab: A vs B on the same quadrotor").weak());
             ui.with_layout(Layout::right_to_left(Align::Center), |ui| {
                 let ms = |s: Side| self.lab.run(s).map_or(f64::NAN, |r| r.sim_ms);
@@ -586,6 +628,14 @@ impl SosmcApp {
                 ctx.request_repaint();
             } else {
                 ctx.request_repaint_after(std::time::Duration::from_millis(30));
+            }
+        }
+
+        // The report builds whatever is shown; its window and the button's label show its stage.
+        if self.reproduce.tick() {
+            match self.reproduce.repaint_after() {
+                Some(d) => ctx.request_repaint_after(d),
+                None => ctx.request_repaint(),
             }
         }
 
@@ -671,6 +721,11 @@ impl SosmcApp {
         });
 
         self.prompt_ui(&ctx);
+        let mut repro = std::mem::take(&mut self.repro_actions);
+        repro.extend(reproduce_ui::window(&ctx, &mut self.reproduce));
+        for a in repro {
+            self.reproduce_action(a);
+        }
         for e in edits {
             self.apply_edit(e);
         }
@@ -699,7 +754,15 @@ impl SosmcApp {
                 };
                 crate::widgets::record(ui, name, r.rect);
             }
-            if self.study.running() {
+            if self.reproduce.running() {
+                ui.label(
+                    RichText::new(format!(
+                        "building the report: {:.0} %",
+                        100.0 * self.reproduce.fraction
+                    ))
+                    .weak(),
+                );
+            } else if self.study.running() {
                 let r = &self.study.runner;
                 ui.label(
                     RichText::new(format!("study running: {} / {}", r.done(), r.total())).weak(),

@@ -288,8 +288,9 @@ fn decode_row(text: &str) -> Result<Row, String> {
     Ok(row)
 }
 
-/// The inverse of [`decode_row`] (for [`SosmcWorkers::rows`]).
-fn encode_row(row: &Row) -> Value {
+/// The inverse of [`decode_row`] (for [`SosmcWorkers::rows`], and the
+/// report's rows handed back to its worker).
+pub(crate) fn encode_row(row: &Row) -> Value {
     let nonfinite: Vec<Value> = row
         .metrics
         .iter()

@@ -32,9 +32,11 @@ pub struct Command {
     pub sweep_pick: Option<usize>,
     /// The optimiser: settings, run, stop, apply to B.
     pub optimise: Option<super::sweep_hook::OptCommand>,
+    /// "Reproduce the paper": start (natively into a named folder), cancel.
+    pub reproduce: Option<super::reproduce::Command>,
 }
 
-const FIELDS: &str = "tab, draws, spread_pct, seed, wind, run, frames, cancel, load, back, sweep, sweep_pick, optimise";
+const FIELDS: &str = "tab, draws, spread_pct, seed, wind, run, frames, cancel, load, back, sweep, sweep_pick, optimise, reproduce";
 
 fn flag(o: &Map<String, Value>, k: &str) -> Result<bool, String> {
     match o.get(k) {
@@ -115,6 +117,9 @@ pub fn parse(v: &Value) -> Result<Command, String> {
     if let Some(x) = o.get("optimise") {
         c.optimise = Some(super::sweep_hook::parse_optimise(x)?);
     }
+    if let Some(x) = o.get("reproduce") {
+        c.reproduce = Some(super::reproduce::parse(x)?);
+    }
     Ok(c)
 }
 
@@ -153,12 +158,13 @@ impl Command {
     }
 }
 
-/// `state()`'s `"study"` object: the Robustness study's fields, and the
-/// Sweep tab's under `sweep` and `optimise`.
+/// `state()`'s `"study"` object: the Robustness study's fields, the
+/// Sweep tab's under `sweep` and `optimise`, and the report's under `reproduce`.
 pub fn state(
     study: &Robustness,
     sweep: &super::sweep::SweepStudy,
     opt: &super::optimise::Optimiser,
+    repro: &super::reproduce::Reproduce,
     tab: CentreTab,
     lab: &Lab,
 ) -> Value {
@@ -187,5 +193,6 @@ pub fn state(
         })),
         "sweep": super::sweep_hook::sweep_state(sweep, lab),
         "optimise": super::sweep_hook::optimise_state(opt, lab),
+        "reproduce": repro.state(),
     })
 }

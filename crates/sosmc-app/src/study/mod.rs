@@ -9,12 +9,19 @@
 //! 3D view and plots (as a temporary "viewing run k" state that the user leaves
 //! with "back to nominal"), because a run is a function of the study's spec and
 //! its index alone.
+//!
+//! Beside the tabs, the menu bar's "Reproduce the paper" builds the whole
+//! report of `sosmc reproduce` ([`reproduce::Reproduce`]).
 
 pub mod hook;
 pub mod optimise;
 pub mod optimise_ui;
 #[cfg(target_arch = "wasm32")]
 pub mod optimise_worker;
+pub mod reproduce;
+pub mod reproduce_ui;
+#[cfg(target_arch = "wasm32")]
+pub mod reproduce_worker;
 pub mod robustness;
 pub mod runner;
 pub mod stats;

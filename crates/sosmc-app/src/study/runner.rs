@@ -396,8 +396,14 @@ pub fn progress_bar(ui: &mut egui::Ui, runner: &Runner, text: String, id: &'stat
     } else {
         0.0
     };
+    fraction_bar(ui, frac, text, id);
+}
+
+/// The studies' progress bar at `fraction` (0…1) with `text` on it, recorded
+/// as widget `id` (the report's button shows its stages on the same bar).
+pub fn fraction_bar(ui: &mut egui::Ui, fraction: f32, text: String, id: &'static str) {
     let r = ui.add(
-        egui::ProgressBar::new(frac)
+        egui::ProgressBar::new(fraction)
             .text(text)
             .desired_width(ui.available_width().max(120.0)),
     );

@@ -7,6 +7,7 @@ mod mutation;
 mod num_row;
 mod pid;
 mod reference_editor;
+mod reproduce;
 mod study;
 mod sweep;
 mod ui;

@@ -1,0 +1,727 @@
+//! The lab's "Reproduce the paper": the report `sosmc reproduce` writes
+//! (`sosmc_report::build`, default options), built off the frame with its
+//! stages on a progress bar.
+//!
+//! - Natively: a folder is chosen (rfd, or typed when no dialog opens), checked
+//!   and staged by `sosmc_report::write` before anything runs (a folder with
+//!   something in it is only replaced once the user says so), the report is
+//!   built on a background thread with every core (`sosmc_report::threads`,
+//!   the CLI's runner), then written whole or not at all. Cancel stops the
+//!   batches; nothing is written.
+//! - In the browser: one web worker builds it (`{type: "report"}` to
+//!   `batch-worker.js`, [`super::reproduce_worker`]) but for its robustness
+//!   set, the longest batch by far, which runs on the studies' pool of web
+//!   workers ([`super::runner::Runner`], every core: measured in one worker the
+//!   whole report took 34 s in headless Chromium on this project's shared
+//!   2-core machine, over the issue's 30 s); the rows go back to the report's
+//!   worker, which writes the report, and the page offers `report.html`
+//!   (self-contained, figures inline) as a download. Cancel terminates the
+//!   workers. Where no worker starts, the report is built on the page's own
+//!   thread instead, once a few frames have shown that the page is about to
+//!   freeze until it is done: slow to look at, but the button still works.
+//!
+//! The browser hook (`{"study": {"reproduce": {...}}}`, [`parse`]) drives the
+//! same path, natively naming the folder instead of the dialog.
+
+use serde_json::{Map, Value, json};
+use web_time::Instant;
+
+/// The name the browser offers the report under.
+pub const DOWNLOAD_NAME: &str = "sosmc-report.html";
+
+/// Frames the "the page freezes" notice is drawn before a main-thread build.
+#[cfg(target_arch = "wasm32")]
+const NOTICE_FRAMES: u8 = 3;
+
+/// Where the report is built.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Backend {
+    /// A native thread, batches on every core.
+    Threads,
+    /// A browser web worker.
+    Worker,
+    /// The page's own thread (no worker could start): the page freezes.
+    MainThread,
+}
+
+impl Backend {
+    pub fn key(self) -> &'static str {
+        match self {
+            Backend::Threads => "threads",
+            Backend::Worker => "worker",
+            Backend::MainThread => "main_thread",
+        }
+    }
+
+    /// Its words in the window.
+    pub fn label(self) -> &'static str {
+        match self {
+            Backend::Threads => "every core",
+            Backend::Worker => "web workers",
+            Backend::MainThread => "the page's own thread",
+        }
+    }
+}
+
+/// A report that was built and handed over.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Built {
+    /// Natively the folder written; in the browser the file name offered.
+    pub place: String,
+    /// The verdicts in one line (`sosmc_report::Report::verdict_line`).
+    pub verdicts: String,
+    /// One `claim: holds` per claim.
+    pub claims: Vec<String>,
+    pub figures: usize,
+    /// Size of report.html, bytes.
+    pub html_bytes: usize,
+    /// Wall time of the build (and write), s.
+    pub seconds: f64,
+}
+
+/// How the last build ended.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Outcome {
+    Built(Built),
+    Failed(String),
+    Cancelled,
+}
+
+#[cfg(not(target_arch = "wasm32"))]
+enum Msg {
+    Stage(f64, String),
+    Done(Result<Built, String>),
+    Cancelled,
+}
+
+enum Job {
+    Idle,
+    #[cfg(not(target_arch = "wasm32"))]
+    Thread {
+        rx: std::sync::mpsc::Receiver<Msg>,
+        progress: std::sync::Arc<sosmc_batch::Progress>,
+    },
+    #[cfg(target_arch = "wasm32")]
+    Worker {
+        report: super::reproduce_worker::ReportWorker,
+        /// The robustness set's batch on the pool, once the report's worker sent it.
+        batch: Option<super::runner::Runner>,
+        /// Runs the report's worker flew before the batch.
+        before: usize,
+    },
+    /// No worker: built on the page's thread after this many more frames.
+    #[cfg(target_arch = "wasm32")]
+    MainThread(u8),
+}
+
+/// The button's state: the build under way, and how the last one ended.
+pub struct Reproduce {
+    /// The report's window is shown.
+    pub open: bool,
+    /// The stage's fraction of the whole (0…1) and its words.
+    pub fraction: f64,
+    pub stage: String,
+    /// Simulations flown so far (batches; natively the single runs of the
+    /// optimiser are not counted).
+    pub runs: usize,
+    pub outcome: Option<Outcome>,
+    /// A folder with something in it was chosen: replace its contents?
+    pub confirm: Option<std::path::PathBuf>,
+    /// No folder dialog opened (or it was cancelled): the folder typed instead.
+    pub typed: Option<String>,
+    /// Said beside the progress (the main-thread fallback).
+    pub note: Option<String>,
+    job: Job,
+    backend: Backend,
+    started: Option<Instant>,
+    elapsed: f64,
+    /// The last report's page, for "download again" (browser only).
+    html: Option<String>,
+}
+
+impl Default for Reproduce {
+    fn default() -> Self {
+        Self {
+            open: false,
+            fraction: 0.0,
+            stage: String::new(),
+            runs: 0,
+            outcome: None,
+            confirm: None,
+            typed: None,
+            note: None,
+            job: Job::Idle,
+            backend: if cfg!(target_arch = "wasm32") {
+                Backend::Worker
+            } else {
+                Backend::Threads
+            },
+            started: None,
+            elapsed: 0.0,
+            html: None,
+        }
+    }
+}
+
+impl Reproduce {
+    pub fn running(&self) -> bool {
+        !matches!(self.job, Job::Idle)
+    }
+
+    pub fn backend(&self) -> Backend {
+        self.backend
+    }
+
+    /// Whether the build needs every frame (its runs happen in frames: the
+    /// browser's main-thread fallback, or the pool's fallback to frames).
+    pub fn needs_frames(&self) -> bool {
+        match &self.job {
+            #[cfg(target_arch = "wasm32")]
+            Job::MainThread(_) => true,
+            #[cfg(target_arch = "wasm32")]
+            Job::Worker { batch: Some(b), .. } => b.backend() == super::runner::Backend::Frames,
+            _ => false,
+        }
+    }
+
+    /// How soon the next frame is needed while it builds: every frame when
+    /// its runs happen in frames; natively 0.1 s (a frame is cheap); in the
+    /// browser 0.25 s near a hand-off between the workers (the frame passes
+    /// the batch on), else 1 s: a software renderer's frame of the whole lab
+    /// costs a core for a few hundred ms, which the two workers need.
+    pub fn repaint_after(&self) -> Option<std::time::Duration> {
+        let ms = |n| Some(std::time::Duration::from_millis(n));
+        match &self.job {
+            _ if self.needs_frames() => None,
+            #[cfg(target_arch = "wasm32")]
+            Job::Worker { batch: Some(b), .. } if b.done() * 10 < b.total() * 9 => ms(1000),
+            #[cfg(target_arch = "wasm32")]
+            Job::Worker { .. } => ms(250),
+            _ => ms(100),
+        }
+    }
+
+    /// Wall time of the build under way or of the last one, s.
+    pub fn elapsed(&self) -> f64 {
+        self.elapsed
+    }
+
+    /// Whether the last report's page is kept for "download again".
+    pub fn has_html(&self) -> bool {
+        self.html.is_some()
+    }
+
+    fn begin(&mut self, backend: Backend) {
+        self.open = true;
+        self.fraction = 0.0;
+        self.stage = "starting".into();
+        self.runs = 0;
+        self.outcome = None;
+        self.confirm = None;
+        self.typed = None;
+        self.note = None;
+        self.backend = backend;
+        self.started = Some(Instant::now());
+        self.elapsed = 0.0;
+    }
+
+    fn finish(&mut self, outcome: Outcome) {
+        self.job = Job::Idle;
+        if let Outcome::Built(b) = &outcome {
+            self.elapsed = b.seconds;
+            self.fraction = 1.0;
+        }
+        self.outcome = Some(outcome);
+    }
+
+    /// Stops the build: nothing is written (natively the batches stop after
+    /// the runs under way; in the browser the worker is terminated).
+    pub fn cancel(&mut self) {
+        match &mut self.job {
+            Job::Idle => {}
+            #[cfg(not(target_arch = "wasm32"))]
+            Job::Thread { progress, .. } => {
+                // The thread answers Cancelled within a run or two.
+                progress.cancel();
+                self.stage = "cancelling".into();
+            }
+            #[cfg(target_arch = "wasm32")]
+            Job::Worker { .. } | Job::MainThread(_) => self.finish(Outcome::Cancelled),
+        }
+    }
+
+    /// Takes what the build did since the last frame. Returns whether it
+    /// still runs.
+    pub fn tick(&mut self) -> bool {
+        if let Some(t0) = self.started
+            && self.running()
+        {
+            self.elapsed = t0.elapsed().as_secs_f64();
+        }
+        match &mut self.job {
+            Job::Idle => return false,
+            #[cfg(not(target_arch = "wasm32"))]
+            Job::Thread { rx, progress } => {
+                self.runs = progress.done();
+                loop {
+                    match rx.try_recv() {
+                        Ok(Msg::Stage(f, what)) => {
+                            self.fraction = f;
+                            self.stage = what;
+                        }
+                        Ok(Msg::Done(r)) => {
+                            self.finish(match r {
+                                Ok(b) => Outcome::Built(b),
+                                Err(e) => Outcome::Failed(e),
+                            });
+                            break;
+                        }
+                        Ok(Msg::Cancelled) => {
+                            self.finish(Outcome::Cancelled);
+                            break;
+                        }
+                        Err(std::sync::mpsc::TryRecvError::Empty) => break,
+                        Err(std::sync::mpsc::TryRecvError::Disconnected) => {
+                            self.finish(Outcome::Failed(
+                                "the report's thread stopped with an error (nothing written)"
+                                    .into(),
+                            ));
+                            break;
+                        }
+                    }
+                }
+            }
+            #[cfg(target_arch = "wasm32")]
+            Job::Worker { .. } => self.tick_worker(),
+            #[cfg(target_arch = "wasm32")]
+            Job::MainThread(n) => {
+                if *n > 0 {
+                    *n -= 1;
+                } else {
+                    self.build_here();
+                }
+            }
+        }
+        self.running()
+    }
+
+    /// State for the browser hook's `state().study.reproduce`.
+    pub fn state(&self) -> Value {
+        let outcome = self.outcome.as_ref().map(|o| match o {
+            Outcome::Built(b) => json!({
+                "kind": "built",
+                "place": b.place,
+                "verdicts": b.verdicts,
+                "claims": b.claims,
+                "figures": b.figures,
+                "html_bytes": b.html_bytes,
+                "seconds": b.seconds,
+            }),
+            Outcome::Failed(e) => json!({"kind": "failed", "message": e}),
+            Outcome::Cancelled => json!({"kind": "cancelled"}),
+        });
+        json!({
+            "open": self.open,
+            "running": self.running(),
+            "fraction": self.fraction,
+            "stage": self.stage,
+            "runs": self.runs,
+            "backend": self.backend.key(),
+            "elapsed_ms": self.elapsed * 1e3,
+            "note": self.note,
+            "confirm": self.confirm.as_ref().map(|p| p.display().to_string()),
+            "outcome": outcome,
+        })
+    }
+}
+
+#[cfg(not(target_arch = "wasm32"))]
+impl Reproduce {
+    /// The folder dialog, then [`Reproduce::start_in`]; when no dialog opens
+    /// (or it is cancelled) the window asks for a typed folder.
+    pub fn choose_and_start(&mut self) {
+        self.open = true;
+        if self.running() {
+            return;
+        }
+        let picked = rfd::FileDialog::new()
+            .set_title("Reproduce the paper: the folder for report.html, report.md and the figures")
+            .pick_folder();
+        match picked {
+            Some(dir) => self.start_or_report(&dir, false),
+            None => {
+                self.typed = Some(
+                    std::env::current_dir()
+                        .map(|d| d.join("sosmc-report").display().to_string())
+                        .unwrap_or_else(|_| "sosmc-report".into()),
+                )
+            }
+        }
+    }
+
+    /// [`Reproduce::start_in`], its refusal shown in the window.
+    pub fn start_or_report(&mut self, dir: &std::path::Path, force: bool) {
+        if let Err(e) = self.start_in(dir, force)
+            && self.confirm.is_none()
+        {
+            self.outcome = Some(Outcome::Failed(e));
+        }
+    }
+
+    /// Checks and stages `dir` (a folder with something in it is refused
+    /// unless `force`, and then [`Reproduce::confirm`] asks), then builds the
+    /// report on a background thread and writes it there.
+    pub fn start_in(&mut self, dir: &std::path::Path, force: bool) -> Result<(), String> {
+        self.open = true;
+        if self.running() {
+            return Err("a report is being built already".into());
+        }
+        self.typed = None;
+        let staged = match sosmc_report::write::stage(dir, force) {
+            Ok(s) => s,
+            Err(e @ sosmc_report::WriteError::NotEmpty(_)) => {
+                self.outcome = None;
+                self.confirm = Some(dir.to_path_buf());
+                return Err(format!("{e}: replace its contents?"));
+            }
+            Err(e) => return Err(format!("{e} (nothing written)")),
+        };
+        let progress = std::sync::Arc::new(sosmc_batch::Progress::new());
+        let (tx, rx) = std::sync::mpsc::channel();
+        let p = progress.clone();
+        let spawned = std::thread::Builder::new()
+            .name("sosmc-report".into())
+            .spawn(move || build_and_write(staged, &p, &tx));
+        match spawned {
+            Ok(_) => {
+                self.begin(Backend::Threads);
+                self.job = Job::Thread { rx, progress };
+                Ok(())
+            }
+            Err(e) => Err(format!("no thread could start: {e} (nothing written)")),
+        }
+    }
+}
+
+/// The background thread's work: build, then write (unless cancelled).
+#[cfg(not(target_arch = "wasm32"))]
+fn build_and_write(
+    staged: sosmc_report::write::Staged,
+    progress: &sosmc_batch::Progress,
+    tx: &std::sync::mpsc::Sender<Msg>,
+) {
+    let t0 = Instant::now();
+    let runner = sosmc_report::threads::runner(0, progress);
+    let built =
+        sosmc_report::build_with(&sosmc_report::Options::default(), &runner, &mut |f, w| {
+            // The window is gone (the app closed): the build just finishes.
+            let _ = tx.send(Msg::Stage(f, w.to_string()));
+        });
+    if progress.is_cancelled() {
+        // `staged` is dropped: its folder goes, the target is untouched.
+        let _ = tx.send(Msg::Cancelled);
+        return;
+    }
+    let place = staged.target().display().to_string();
+    let done = built.and_then(|report| {
+        let html_bytes = report.html.len();
+        staged
+            .write(&report)
+            .map_err(|e| e.to_string())
+            .map(|()| Built {
+                place,
+                verdicts: report.verdict_line(),
+                claims: report
+                    .verdicts
+                    .iter()
+                    .map(sosmc_report::Verdict::line)
+                    .collect(),
+                figures: report.figures.len(),
+                html_bytes,
+                seconds: t0.elapsed().as_secs_f64(),
+            })
+    });
+    let _ = tx.send(Msg::Done(done));
+}
+
+#[cfg(target_arch = "wasm32")]
+impl Reproduce {
+    /// Builds the report in a web worker (or, with `main_thread` or when no
+    /// worker starts, on the page's own thread) and offers it as a download.
+    pub fn start_web(&mut self, main_thread: bool) -> Result<(), String> {
+        self.open = true;
+        if self.running() {
+            return Err("a report is being built already".into());
+        }
+        let worker = if main_thread {
+            Err("asked to build on the page's own thread".to_string())
+        } else {
+            super::reproduce_worker::ReportWorker::start()
+        };
+        match worker {
+            Ok(w) => {
+                self.begin(Backend::Worker);
+                self.job = Job::Worker {
+                    report: w,
+                    batch: None,
+                    before: 0,
+                };
+            }
+            Err(e) => {
+                self.begin(Backend::MainThread);
+                self.note = Some(format!(
+                    "No web worker ({e}): the report is built on this page's own thread, \
+                     which freezes the page until it is done (about half a minute)."
+                ));
+                self.job = Job::MainThread(NOTICE_FRAMES);
+            }
+        }
+        Ok(())
+    }
+
+    /// One frame of the worker's build: its progress, the robustness set's
+    /// batch started on the pool when it arrives and handed back when done,
+    /// then the report.
+    fn tick_worker(&mut self) {
+        let Job::Worker {
+            report,
+            batch,
+            before,
+        } = &mut self.job
+        else {
+            return;
+        };
+        if let Some((f, what, runs)) = report.take_progress() {
+            self.fraction = f;
+            self.stage = what;
+            self.runs = runs;
+            *before = runs;
+        }
+        let mut failed = report
+            .error()
+            .map(|e| format!("the report's web worker: {e}"));
+        if let Some(text) = report.take_spec() {
+            match serde_json::from_str::<sosmc::batch::Spec>(&text) {
+                Ok(spec) => {
+                    let n = spec.len();
+                    let mut r = super::runner::Runner::default();
+                    r.start(std::sync::Arc::new(spec), (0..n).collect());
+                    *batch = Some(r);
+                }
+                Err(e) => failed = Some(format!("the robustness set's batch: {e}")),
+            }
+        }
+        if let Some(b) = batch {
+            b.poll();
+            let (done, total) = (b.done(), b.total().max(1));
+            let span = 0.95 - sosmc_report::study::ROBUSTNESS_FROM;
+            self.fraction =
+                sosmc_report::study::ROBUSTNESS_FROM + span * done as f64 / total as f64;
+            self.stage = format!(
+                "{} ({done} of {total} runs, {})",
+                sosmc_report::study::ROBUSTNESS_STAGE,
+                super::runner::backend_label(b)
+            );
+            self.runs = *before + done;
+            if let Some(n) = b.note() {
+                self.note = Some(n.to_string());
+            }
+            if b.finished() {
+                let rows: Vec<Value> = b.rows().iter().map(crate::workers::encode_row).collect();
+                match report.send_rows(&Value::Array(rows).to_string()) {
+                    Ok(()) => {
+                        self.fraction = 0.95;
+                        self.stage = "writing the report".into();
+                    }
+                    Err(e) => failed = Some(e),
+                }
+                *batch = None;
+            }
+        }
+        let built = report.take_report();
+        if let Some(e) = failed {
+            self.finish(Outcome::Failed(e));
+        } else if let Some(text) = built {
+            let seconds = self.elapsed;
+            self.deliver(&text, seconds);
+        }
+    }
+
+    /// The main-thread fallback: blocks this frame until the report is built.
+    fn build_here(&mut self) {
+        let t0 = Instant::now();
+        let runner = |spec: &sosmc::batch::Spec| sosmc::batch::run_serial(spec, 0..spec.len());
+        let report = sosmc_report::build(&runner, &mut |_, _| {});
+        let claims: Vec<String> = report
+            .verdicts
+            .iter()
+            .map(sosmc_report::Verdict::line)
+            .collect();
+        let text = json!({
+            "html": report.html,
+            "verdicts": report.verdict_line(),
+            "claims": claims,
+            "figures": report.figures.len(),
+        })
+        .to_string();
+        self.deliver(&text, t0.elapsed().as_secs_f64());
+    }
+
+    /// Reads the worker's answer (`sosmc_worker::build_report`'s JSON) and
+    /// offers its page as a download.
+    fn deliver(&mut self, text: &str, seconds: f64) {
+        let v: Value = match serde_json::from_str(text) {
+            Ok(v) => v,
+            Err(e) => {
+                self.finish(Outcome::Failed(format!("the report's text: {e}")));
+                return;
+            }
+        };
+        let Some(html) = v["html"].as_str().map(str::to_string) else {
+            self.finish(Outcome::Failed("the report has no page".into()));
+            return;
+        };
+        let built = Built {
+            place: DOWNLOAD_NAME.into(),
+            verdicts: v["verdicts"].as_str().unwrap_or_default().to_string(),
+            claims: v["claims"]
+                .as_array()
+                .into_iter()
+                .flatten()
+                .filter_map(|c| c.as_str().map(str::to_string))
+                .collect(),
+            figures: v["figures"].as_u64().unwrap_or(0) as usize,
+            html_bytes: html.len(),
+            seconds,
+        };
+        let offered = crate::web::download(DOWNLOAD_NAME, "text/html", &html);
+        self.html = Some(html);
+        self.finish(match offered {
+            Ok(()) => Outcome::Built(built),
+            Err(e) => Outcome::Failed(format!("the download could not be offered: {e}")),
+        });
+    }
+
+    /// Offers the last report's page again.
+    pub fn download_again(&self) -> Result<(), String> {
+        match &self.html {
+            Some(h) => crate::web::download(DOWNLOAD_NAME, "text/html", h),
+            None => Err("no report has been built yet".into()),
+        }
+    }
+}
+
+/// What a `{"study": {"reproduce": {...}}}` command asks for.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Command {
+    /// Natively: the folder to write into (instead of the dialog).
+    pub dir: Option<String>,
+    /// Replace a folder's contents.
+    pub force: bool,
+    /// In the browser: start (natively `dir` starts).
+    pub run: bool,
+    /// In the browser: build on the page's own thread (the no-worker fallback).
+    pub main_thread: bool,
+    pub cancel: bool,
+}
+
+const FIELDS: &str = "dir, force, run, main_thread, cancel";
+
+/// Reads a command; an unknown field, a wrong type or a folder in the
+/// browser is refused.
+pub fn parse(v: &Value) -> Result<Command, String> {
+    let o: &Map<String, Value> = v
+        .as_object()
+        .ok_or_else(|| format!("study.reproduce: expected an object of {{{FIELDS}}}, not {v}"))?;
+    if let Some(k) = o
+        .keys()
+        .find(|k| !FIELDS.split(", ").any(|f| f == k.as_str()))
+    {
+        return Err(format!(
+            "study.reproduce.{k}: unknown field (known: {FIELDS})"
+        ));
+    }
+    let flag = |k: &str| match o.get(k) {
+        None => Ok(false),
+        Some(Value::Bool(b)) => Ok(*b),
+        Some(v) => Err(format!(
+            "study.reproduce.{k}: expected true or false, not {v}"
+        )),
+    };
+    let dir = match o.get("dir") {
+        None => None,
+        Some(Value::String(s)) if !s.trim().is_empty() => Some(s.trim().to_string()),
+        Some(v) => {
+            return Err(format!(
+                "study.reproduce.dir: expected a folder's path, not {v}"
+            ));
+        }
+    };
+    if cfg!(target_arch = "wasm32") && dir.is_some() {
+        return Err("study.reproduce.dir: the browser offers the report as a download".into());
+    }
+    Ok(Command {
+        dir,
+        force: flag("force")?,
+        run: flag("run")?,
+        main_thread: flag("main_thread")?,
+        cancel: flag("cancel")?,
+    })
+}
+
+impl Command {
+    /// Applies the command: cancel, then start. Err is the refusal to start.
+    pub fn apply(&self, r: &mut Reproduce) -> Result<(), String> {
+        if self.cancel {
+            r.cancel();
+        }
+        #[cfg(not(target_arch = "wasm32"))]
+        if let Some(dir) = &self.dir {
+            r.start_in(std::path::Path::new(dir), self.force)?;
+        } else if self.run {
+            return Err("study.reproduce.run: natively the hook names the folder (\"dir\")".into());
+        }
+        #[cfg(target_arch = "wasm32")]
+        if self.run {
+            r.start_web(self.main_thread)?;
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn commands_are_read_whole_and_refusals_name_the_field() {
+        let c = parse(&json!({"dir": " /tmp/x ", "force": true})).expect("parses");
+        assert_eq!(c.dir.as_deref(), Some("/tmp/x"));
+        assert!(c.force && !c.run);
+        let e = parse(&json!({"folder": "x"})).expect_err("unknown");
+        assert!(e.contains("reproduce.folder"), "{e}");
+        let e = parse(&json!({"force": 1})).expect_err("not a flag");
+        assert!(e.contains("reproduce.force"), "{e}");
+        let e = parse(&json!({"dir": ""})).expect_err("empty");
+        assert!(e.contains("reproduce.dir"), "{e}");
+        assert!(parse(&json!(3)).is_err());
+    }
+
+    #[cfg(not(target_arch = "wasm32"))]
+    #[test]
+    fn a_busy_folder_asks_before_anything_runs() {
+        let d = std::env::temp_dir().join(format!("sosmc-app-repro-busy-{}", std::process::id()));
+        std::fs::create_dir_all(&d).expect("dir");
+        std::fs::write(d.join("keep.txt"), "mine").expect("file");
+        let mut r = Reproduce::default();
+        let e = r.start_in(&d, false).expect_err("asks");
+        assert!(e.contains("not empty"), "{e}");
+        assert_eq!(r.confirm.as_deref(), Some(d.as_path()));
+        assert!(!r.running());
+        assert_eq!(
+            std::fs::read_to_string(d.join("keep.txt")).ok().as_deref(),
+            Some("mine")
+        );
+        let _ = std::fs::remove_dir_all(&d);
+    }
+}
