@@ -15,11 +15,13 @@
 // page opened from a partly broken link), target/e2e/robustness.png (the
 // Robustness tab after a 40-draw study), target/e2e/robustness-run.png (one of
 // its runs loaded into the 3D view), target/e2e/sweep.png (the Sweep tab after a
-// 30×30 grid), target/e2e/sweep-optimised.png (after a short optimisation) and
+// 30×30 grid), target/e2e/sweep-optimised.png (after a short optimisation),
+// target/e2e/reproduce.png (the "Reproduce the paper" window while its report is
+// built), target/e2e/paper-report.html (the report the page downloaded) and
 // target/e2e/report.json.
 
 import { spawn } from "node:child_process";
-import { mkdirSync, mkdtempSync, rmSync, writeFileSync, existsSync } from "node:fs";
+import { mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync, existsSync } from "node:fs";
 import { tmpdir } from "node:os";
 import path from "node:path";
 import { fileURLToPath } from "node:url";
@@ -37,7 +39,11 @@ const simGoalMs = 10;
 const firstFrameGoalMs = 2000;
 const hookTimeoutMs = Number(process.env.SOSMC_E2E_HOOK_TIMEOUT_MS ?? 20000);
 /** Whole-run guard so a stuck browser can never hang CI. */
-const overallTimeoutMs = Number(process.env.SOSMC_E2E_TIMEOUT_MS ?? 300000);
+const overallTimeoutMs = Number(process.env.SOSMC_E2E_TIMEOUT_MS ?? 420000);
+/** The issue's limit on the whole report in the browser ("Reproduce the paper"). */
+const reportBudgetMs = Number(process.env.SOSMC_E2E_REPORT_BUDGET_MS ?? 30000);
+/** Every preset, as `sosmc presets` lists them: the report must name each. */
+const presetNames = ["reference", "table1", "s33", "eq19", "eq19-complex"];
 /** Widget names the hook must publish (issue 3 / the delivery brief). */
 const requiredWidgets = ["phi", "preset_a", "preset_b", "pole_xtheta_1", "play", "timeline",
     "canvas3d", "plots", "metrics"];
@@ -151,6 +157,18 @@ async function waitState(page, what, pred, timeoutMs = 10000) {
     fail(`timed out after ${timeoutMs} ms waiting for ${what}; last state: ${JSON.stringify(brief(last))}`);
 }
 
+/** As waitState, but without the mouse nudges: for a page that asks for its own frames. */
+async function waitQuiet(page, what, pred, timeoutMs) {
+    const t0 = Date.now();
+    let last = null;
+    while (Date.now() - t0 < timeoutMs) {
+        last = await state(page);
+        if (pred(last)) return last;
+        await page.waitForTimeout(200);
+    }
+    fail(`timed out after ${timeoutMs} ms waiting for ${what}; last state: ${JSON.stringify(brief(last))}`);
+}
+
 function brief(s) {
     if (!s) return s;
     const { params, widgets, ...rest } = s;
@@ -254,6 +272,8 @@ async function main() {
         args: launchArgs,
         viewport,
         deviceScaleFactor: 1,
+        // "Reproduce the paper" offers its report as a download.
+        acceptDownloads: true,
     });
     const page = context.pages()[0] ?? await context.newPage();
     const consoleErrors = [];
@@ -641,6 +661,60 @@ async function main() {
         if (o.stopped !== true || !(o.evals >= 7 && o.evals < 400) || typeof o.best_cost !== "number") fail(`optimise ${JSON.stringify(o)}`);
         await setParams(page, { study: { tab: "view3d" } });
         return `stopped at ${o.evals} evaluations, best ${o.best_cost.toFixed(4)}`;
+    });
+
+    await check("Reproduce the paper builds the report in a web worker within the budget and downloads it", async () => {
+        const s0 = await state(page);
+        const b = s0.widgets?.reproduce_button;
+        if (!inViewport(b)) fail(`the menu bar's button is not on the page: ${JSON.stringify(b)}`);
+        const download = page.waitForEvent("download", { timeout: reportBudgetMs + 30000 });
+        const t0 = performance.now();
+        await page.mouse.click(b.x + b.w / 2, b.y + b.h / 2);
+        await waitState(page, "the report to start", (x) => x.study?.reproduce?.running === true, 5000);
+        // Into the Monte Carlo stage (the longest), then the window with its bar is photographed.
+        const mid = await waitQuiet(page, "the report's Monte Carlo stage",
+            (x) => x.study.reproduce.fraction >= 0.35 || !x.study.reproduce.running, reportBudgetMs + 30000);
+        let shot = "finished before the screenshot";
+        if (mid.study.reproduce.running) {
+            const bar = mid.widgets?.reproduce_progress;
+            if (!inViewport(bar)) fail(`no progress bar while it runs: ${JSON.stringify(bar)}`);
+            const file = path.join(outDir, "reproduce.png");
+            await page.screenshot({ path: file });
+            shot = `${path.relative(root, file)} at ${(100 * mid.study.reproduce.fraction).toFixed(0)} % ` +
+                `("${mid.study.reproduce.stage}")`;
+        }
+        // Polled without nudging the page: every input event is a frame, and a software
+        // renderer's frame of the whole lab takes a core the two workers need (the app
+        // asks for its own frames while it builds).
+        const s = await waitQuiet(page, "the report to be built",
+            (x) => x.study?.reproduce && !x.study.reproduce.running, reportBudgetMs + 30000);
+        const wall = (performance.now() - t0) / 1000;
+        const r = s.study.reproduce;
+        if (r.outcome?.kind !== "built") fail(`the report was not built: ${JSON.stringify(r)}`);
+        if (r.backend !== "worker") fail(`built on ${r.backend}, not in a web worker: ${r.note}`);
+        report.figures.reproduce_ms = Math.round(r.elapsed_ms);
+        report.figures.reproduce_wall_s = Number(wall.toFixed(2));
+        if (r.elapsed_ms > reportBudgetMs) fail(`the report took ${(r.elapsed_ms / 1000).toFixed(1)} s, over ${reportBudgetMs / 1000} s`);
+        const dl = await download;
+        if (dl.suggestedFilename() !== "sosmc-report.html") fail(`downloaded as ${dl.suggestedFilename()}`);
+        const bytes = readFileSync(await dl.path());
+        writeFileSync(path.join(outDir, "paper-report.html"), bytes);
+        if (bytes.length !== r.outcome.html_bytes) fail(`downloaded ${bytes.length} bytes, built ${r.outcome.html_bytes}`);
+        const html = bytes.toString("utf8");
+        if (!html.startsWith("<!doctype html>")) fail(`the download is not the report page: ${html.slice(0, 80)}`);
+        for (const p of presetNames) {
+            if (!html.includes(`>${p}<`)) fail(`the report does not name the preset ${p}`);
+        }
+        if (r.outcome.claims.length !== 4) fail(`claims ${JSON.stringify(r.outcome.claims)}`);
+        for (const c of r.outcome.claims) {
+            const [title, holds] = c.split(": ");
+            const stated = `${title[0].toUpperCase()}${title.slice(1)}: <strong>${holds}</strong>`;
+            if (!html.includes(stated)) fail(`the report does not state "${stated}"`);
+        }
+        const svgs = html.split("<svg ").length - 1;
+        if (svgs !== r.outcome.figures || svgs < 21) fail(`${svgs} figures inline, ${r.outcome.figures} built`);
+        return `${(r.elapsed_ms / 1000).toFixed(1)} s in a web worker (≤ ${reportBudgetMs / 1000} s), ` +
+            `${(bytes.length / 1e6).toFixed(2)} MB with ${svgs} figures; ${r.outcome.verdicts}; ${shot}`;
     });
 
     await check("a bundle that cannot load shows the page's error message", async () => {
