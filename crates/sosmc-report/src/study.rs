@@ -76,6 +76,12 @@ impl Options {
         }
     }
 
+    /// Runs in the robustness set: every plant flown by the five presets, the
+    /// PID and the optimised design (a progress bar's total for that stage).
+    pub fn robustness_runs(&self) -> usize {
+        self.draws * (Preset::ALL.len() + 2)
+    }
+
     fn robust_set(&self, variants: Vec<Variant>, _base: &Scenario) -> MonteCarlo {
         let mut mc = MonteCarlo::new(self.draws, self.spread_pct, self.seed, variants);
         mc.wind = self.wind;
@@ -445,6 +451,7 @@ mod tests {
             2 * 7,
             "two plants, five presets, the PID and the optimised"
         );
+        assert_eq!(spec.len(), opts.robustness_runs());
         let rows = sosmc::batch::run_serial(&spec, 0..spec.len());
         let parts = pending.finish(&rows);
         assert_eq!(

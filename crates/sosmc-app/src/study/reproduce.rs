@@ -79,6 +79,13 @@ pub struct Built {
     pub seconds: f64,
 }
 
+/// The whole build's fraction when `done` of the robustness set's `total`
+/// runs are: that batch spans 0.35…0.95 of the report's stages.
+fn batch_fraction(done: usize, total: usize) -> f64 {
+    let from = sosmc_report::study::ROBUSTNESS_FROM;
+    from + (0.95 - from) * done as f64 / total.max(1) as f64
+}
+
 /// How the last build ended.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Outcome {
@@ -100,6 +107,8 @@ enum Job {
     Thread {
         rx: std::sync::mpsc::Receiver<Msg>,
         progress: std::sync::Arc<sosmc_batch::Progress>,
+        /// Runs done when the robustness set's batch started, once it has.
+        batch_from: Option<usize>,
     },
     #[cfg(target_arch = "wasm32")]
     Worker {
@@ -185,10 +194,11 @@ impl Reproduce {
     }
 
     /// How soon the next frame is needed while it builds: every frame when
-    /// its runs happen in frames; natively 0.1 s (a frame is cheap); in the
-    /// browser 0.25 s near a hand-off between the workers (the frame passes
-    /// the batch on), else 1 s: a software renderer's frame of the whole lab
-    /// costs a core for a few hundred ms, which the two workers need.
+    /// its runs happen in frames; natively 0.25 s (under Xvfb's software
+    /// Vulkan ten frames a second made the report 8.7 s against the CLI's
+    /// 4.6 s); in the browser 0.25 s near a hand-off between the workers (the
+    /// frame passes the batch on), else 1 s: a software renderer's frame of
+    /// the whole lab costs a core for a few hundred ms, which the two workers need.
     pub fn repaint_after(&self) -> Option<std::time::Duration> {
         let ms = |n| Some(std::time::Duration::from_millis(n));
         match &self.job {
@@ -197,7 +207,7 @@ impl Reproduce {
             Job::Worker { batch: Some(b), .. } if b.done() * 10 < b.total() * 9 => ms(1000),
             #[cfg(target_arch = "wasm32")]
             Job::Worker { .. } => ms(250),
-            _ => ms(100),
+            _ => ms(250),
         }
     }
 
@@ -261,13 +271,19 @@ impl Reproduce {
         match &mut self.job {
             Job::Idle => return false,
             #[cfg(not(target_arch = "wasm32"))]
-            Job::Thread { rx, progress } => {
+            Job::Thread {
+                rx,
+                progress,
+                batch_from,
+            } => {
                 self.runs = progress.done();
                 loop {
                     match rx.try_recv() {
                         Ok(Msg::Stage(f, what)) => {
                             self.fraction = f;
                             self.stage = what;
+                            *batch_from = (self.stage == sosmc_report::study::ROBUSTNESS_STAGE)
+                                .then_some(self.runs);
                         }
                         Ok(Msg::Done(r)) => {
                             self.finish(match r {
@@ -280,7 +296,19 @@ impl Reproduce {
                             self.finish(Outcome::Cancelled);
                             break;
                         }
-                        Err(std::sync::mpsc::TryRecvError::Empty) => break,
+                        Err(std::sync::mpsc::TryRecvError::Empty) => {
+                            // The robustness set's runs move the bar through its stage.
+                            if let Some(from) = *batch_from {
+                                let total = sosmc_report::Options::default().robustness_runs();
+                                let done = self.runs.saturating_sub(from).min(total);
+                                self.fraction = batch_fraction(done, total);
+                                self.stage = format!(
+                                    "{} ({done} of {total} runs)",
+                                    sosmc_report::study::ROBUSTNESS_STAGE
+                                );
+                            }
+                            break;
+                        }
                         Err(std::sync::mpsc::TryRecvError::Disconnected) => {
                             self.finish(Outcome::Failed(
                                 "the report's thread stopped with an error (nothing written)"
@@ -395,7 +423,11 @@ impl Reproduce {
         match spawned {
             Ok(_) => {
                 self.begin(Backend::Threads);
-                self.job = Job::Thread { rx, progress };
+                self.job = Job::Thread {
+                    rx,
+                    progress,
+                    batch_from: None,
+                };
                 Ok(())
             }
             Err(e) => Err(format!("no thread could start: {e} (nothing written)")),
@@ -514,9 +546,7 @@ impl Reproduce {
         if let Some(b) = batch {
             b.poll();
             let (done, total) = (b.done(), b.total().max(1));
-            let span = 0.95 - sosmc_report::study::ROBUSTNESS_FROM;
-            self.fraction =
-                sosmc_report::study::ROBUSTNESS_FROM + span * done as f64 / total as f64;
+            self.fraction = batch_fraction(done, total);
             self.stage = format!(
                 "{} ({done} of {total} runs, {})",
                 sosmc_report::study::ROBUSTNESS_STAGE,

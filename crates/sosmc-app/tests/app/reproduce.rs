@@ -97,15 +97,19 @@ fn the_report_is_written_to_the_named_folder_with_every_preset_and_the_verdicts(
     assert_eq!(repro(&h)["backend"], json!("threads"));
     let (end, top, stages, bar) = run_to_end(&mut h);
     let secs = t0.elapsed().as_secs_f64();
-    eprintln!("native report (debug test build): {secs:.1} s; stages {stages:?}");
+    let mut heads: Vec<&str> = stages
+        .iter()
+        .map(|s| s.split(" (").next().unwrap_or(s))
+        .collect();
+    heads.dedup();
+    eprintln!("native report (debug test build): {secs:.1} s; stages {heads:?}");
     let out = &end["outcome"];
     assert_eq!(out["kind"], json!("built"), "{end}");
     assert_eq!(out["place"], json!(dir.display().to_string()));
     assert!(bar, "the progress bar was drawn while it ran");
-    assert!(
-        top > 0.0 && stages.len() >= 3,
-        "progress moved: {top}, {stages:?}"
-    );
+    // The bar moves through the stages, and through the robustness set run by run.
+    assert!(heads.len() >= 5, "stages {heads:?}");
+    assert!(top > 0.5, "the bar reached {top}");
     let html = std::fs::read_to_string(dir.join("report.html")).expect("report.html");
     let md = std::fs::read_to_string(dir.join("report.md")).expect("report.md");
     assert!(html.starts_with("<!doctype html>"));
