@@ -11,9 +11,10 @@
 //! - In the browser: one web worker builds it (`{type: "report"}` to
 //!   `batch-worker.js`, [`super::reproduce_worker`]) but for its robustness
 //!   set, the longest batch by far, which runs on the studies' pool of web
-//!   workers ([`super::runner::Runner`], every core: measured in one worker the
-//!   whole report took 34 s in headless Chromium on this project's shared
-//!   2-core machine, over the issue's 30 s); the rows go back to the report's
+//!   workers ([`super::runner::Runner`], every core: in one worker the whole
+//!   report took 34 s in headless Chromium on this project's 2-core machine
+//!   while it was busy, over the issue's 30 s; on the pool 17.6 s busy,
+//!   12.5–12.9 s quiet, against 16 s on one thread); the rows go back to the report's
 //!   worker, which writes the report, and the page offers `report.html`
 //!   (self-contained, figures inline) as a download. Cancel terminates the
 //!   workers. Where no worker starts, the report is built on the page's own
@@ -195,8 +196,8 @@ impl Reproduce {
 
     /// How soon the next frame is needed while it builds: every frame when
     /// its runs happen in frames; natively 0.25 s (under Xvfb's software
-    /// Vulkan ten frames a second made the report 8.7 s against the CLI's
-    /// 4.6 s); in the browser 0.25 s near a hand-off between the workers (the
+    /// Vulkan the release build took 8.7 s at ten frames a second, 5.9–6.2 s
+    /// at four, against the CLI's 4.6 s); in the browser 0.25 s near a hand-off between the workers (the
     /// frame passes the batch on), else 1 s: a software renderer's frame of
     /// the whole lab costs a core for a few hundred ms, which the two workers need.
     pub fn repaint_after(&self) -> Option<std::time::Duration> {
@@ -503,7 +504,7 @@ impl Reproduce {
                 self.begin(Backend::MainThread);
                 self.note = Some(format!(
                     "No web worker ({e}): the report is built on this page's own thread, \
-                     which freezes the page until it is done (about half a minute)."
+                     which freezes the page until it is done (16 s on a quiet 2-core machine)."
                 ));
                 self.job = Job::MainThread(NOTICE_FRAMES);
             }

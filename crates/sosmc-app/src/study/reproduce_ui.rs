@@ -67,8 +67,8 @@ pub fn window(ctx: &egui::Context, r: &mut Reproduce) -> Vec<Action> {
 fn body(ui: &mut Ui, r: &mut Reproduce, actions: &mut Vec<Action>) {
     ui.set_max_width(460.0);
     let what = if cfg!(target_arch = "wasm32") {
-        "The report `sosmc reproduce` writes, built here in web workers and offered as a download \
-         (one HTML page with its figures inline)."
+        "The report `sosmc reproduce` writes, built here in the browser (in web workers) and \
+         offered as a download (one HTML page with its figures inline)."
     } else {
         "The report `sosmc reproduce` writes, built on every core into a folder you choose \
          (report.html with its figures inline, report.md and the SVG figures)."
