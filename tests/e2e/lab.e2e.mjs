@@ -663,7 +663,7 @@ async function main() {
         return `stopped at ${o.evals} evaluations, best ${o.best_cost.toFixed(4)}`;
     });
 
-    await check("Reproduce the paper builds the report in a web worker within the budget and downloads it", async () => {
+    await check("Reproduce the paper builds the report in web workers within the budget and downloads it", async () => {
         const s0 = await state(page);
         const b = s0.widgets?.reproduce_button;
         if (!inViewport(b)) fail(`the menu bar's button is not on the page: ${JSON.stringify(b)}`);
@@ -671,9 +671,9 @@ async function main() {
         const t0 = performance.now();
         await page.mouse.click(b.x + b.w / 2, b.y + b.h / 2);
         await waitState(page, "the report to start", (x) => x.study?.reproduce?.running === true, 5000);
-        // Into the Monte Carlo stage (the longest), then the window with its bar is photographed.
+        // Half-way through the Monte Carlo stage (the longest), the window with its bar is photographed.
         const mid = await waitQuiet(page, "the report's Monte Carlo stage",
-            (x) => x.study.reproduce.fraction >= 0.35 || !x.study.reproduce.running, reportBudgetMs + 30000);
+            (x) => x.study.reproduce.fraction >= 0.5 || !x.study.reproduce.running, reportBudgetMs + 30000);
         let shot = "finished before the screenshot";
         if (mid.study.reproduce.running) {
             const bar = mid.widgets?.reproduce_progress;
@@ -713,8 +713,48 @@ async function main() {
         }
         const svgs = html.split("<svg ").length - 1;
         if (svgs !== r.outcome.figures || svgs < 21) fail(`${svgs} figures inline, ${r.outcome.figures} built`);
-        return `${(r.elapsed_ms / 1000).toFixed(1)} s in a web worker (≤ ${reportBudgetMs / 1000} s), ` +
+        return `${(r.elapsed_ms / 1000).toFixed(1)} s in web workers (≤ ${reportBudgetMs / 1000} s), ` +
             `${(bytes.length / 1e6).toFixed(2)} MB with ${svgs} figures; ${r.outcome.verdicts}; ${shot}`;
+    });
+
+    await check("the browser's report is the native one, byte for byte", async () => {
+        // `sosmc reproduce` from a built CLI (scripts/test builds target/debug/sosmc first).
+        const bin = ["release", "debug"].map((p) => path.join(root, "target", p, "sosmc")).find((b) => existsSync(b));
+        if (!bin) return "skipped: no target/{release,debug}/sosmc built";
+        const out = mkdtempSync(path.join(tmpdir(), "sosmc-e2e-native-report-"));
+        try {
+            const dir = path.join(out, "report");
+            const code = await new Promise((resolve) => {
+                const p = spawn(bin, ["reproduce", "--out", dir], { stdio: "ignore" });
+                p.on("exit", resolve);
+                p.on("error", () => resolve(-1));
+            });
+            if (code !== 0) fail(`${bin} reproduce exited with ${code}`);
+            const native = readFileSync(path.join(dir, "report.html"));
+            const web = readFileSync(path.join(outDir, "paper-report.html"));
+            if (!native.equals(web)) fail(`target/e2e/paper-report.html (${web.length} bytes) differs from ${path.relative(root, bin)}'s (${native.length} bytes)`);
+            return `${native.length} bytes equal (${path.relative(root, bin)})`;
+        } finally {
+            rmSync(out, { recursive: true, force: true });
+        }
+    });
+
+    await check("without a worker the page's own thread builds the same report, saying so first", async () => {
+        const download = page.waitForEvent("download", { timeout: 120000 });
+        const res = await setParams(page, { study: { reproduce: { run: true, main_thread: true } } });
+        if (res.ok !== true) fail(`set() refused the main-thread report: ${JSON.stringify(res)}`);
+        // The notice is up before the frames that build (the page freezes then).
+        const first = (await state(page)).study.reproduce;
+        if (first.backend !== "main_thread" || !String(first.note).includes("freezes the page")) {
+            fail(`no freeze notice first: ${JSON.stringify(first)}`);
+        }
+        const s = await waitQuiet(page, "the main-thread report", (x) => !x.study.reproduce.running, 120000);
+        const r = s.study.reproduce;
+        if (r.outcome?.kind !== "built") fail(`not built: ${JSON.stringify(r)}`);
+        const bytes = readFileSync(await (await download).path());
+        if (!bytes.equals(readFileSync(path.join(outDir, "paper-report.html")))) fail("its report differs from the workers' one");
+        report.figures.reproduce_main_thread_ms = Math.round(r.elapsed_ms);
+        return `${(r.elapsed_ms / 1000).toFixed(1)} s on the page's thread, the same ${bytes.length} bytes`;
     });
 
     await check("a bundle that cannot load shows the page's error message", async () => {
