@@ -48,6 +48,21 @@
 //!   "robust": 0, "spread_pct": 20, "seed": 1, "run": true}}}` starts the
 //!   optimiser (on a web worker; in frames without one), `{"optimise": {"stop":
 //!   true}}` stops it and `{"optimise": {"apply": true}}` gives B its best design.
+//!
+//! The menu bar's "Reproduce the paper" ([`crate::study::reproduce`]) is in both
+//! too: `state().study.reproduce` is `{open, running, fraction, stage, runs,
+//! backend ("threads" | "worker" | "main_thread"), elapsed_ms, note, confirm,
+//! outcome}`, `outcome` null or `{kind: "built", place, verdicts, claims,
+//! figures, html_bytes, seconds}`, `{kind: "failed", message}` or `{kind:
+//! "cancelled"}`:
+//!
+//! - `{"study": {"reproduce": {"run": true}}}` builds the report in web workers
+//!   and offers it as a download (`"main_thread": true`: on the page's own
+//!   thread, the fallback where no worker starts); `{"reproduce": {"cancel":
+//!   true}}` stops it;
+//! - natively `{"study": {"reproduce": {"dir": "PATH", "force": false}}}` builds
+//!   it into a folder instead of asking with the dialog (a folder with
+//!   something in it is refused, and asked about in the window, unless `force`).
 
 use crate::app::SosmcApp;
 use crate::lab::{Lab, Side};

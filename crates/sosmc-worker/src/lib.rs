@@ -190,7 +190,7 @@ pub fn optimise(problem_json: &str, on_eval: &js_sys::Function) -> Result<String
 const REPORT_PROGRESS_EVERY: usize = 16;
 
 /// A runner of one run after another that counts the runs into `runs` and,
-/// every [`REPORT_PROGRESS_EVERY`] runs of a batch, calls `tell(runs_in_batch, batch_len)`.
+/// every `REPORT_PROGRESS_EVERY` runs of a batch, calls `tell(runs_in_batch, batch_len)`.
 fn counting_runner<'a>(
     runs: &'a std::cell::Cell<usize>,
     tell: &'a dyn Fn(usize, usize),
@@ -222,7 +222,7 @@ fn tell_page(on_progress: &js_sys::Function, fraction: f64, what: &str, runs: us
 
 /// Builds the paper's report (`sosmc_report::build`, default options) here,
 /// one run after another, calling `on_progress(fraction, what, runs)` as each
-/// stage starts and every [`REPORT_PROGRESS_EVERY`] runs of a batch (`runs`:
+/// stage starts and every `REPORT_PROGRESS_EVERY` (16) runs of a batch (`runs`:
 /// simulations flown so far). Returns [`report_text`]. The lab builds it in
 /// two steps instead ([`ReportBuild`]), so that its longest batch runs on
 /// every core; this one-call form is the reference the browser test compares.

@@ -9,7 +9,7 @@
 //!   the CLI's runner), then written whole or not at all. Cancel stops the
 //!   batches; nothing is written.
 //! - In the browser: one web worker builds it (`{type: "report"}` to
-//!   `batch-worker.js`, [`super::reproduce_worker`]) but for its robustness
+//!   `batch-worker.js`, `study::reproduce_worker`) but for its robustness
 //!   set, the longest batch by far, which runs on the studies' pool of web
 //!   workers ([`super::runner::Runner`], every core: in one worker the whole
 //!   report took 34 s in headless Chromium on this project's 2-core machine
