@@ -15,9 +15,8 @@
 //!
 //! And it builds the paper's report for the lab's "Reproduce the paper"
 //! ([`ReportBuild`]: everything but the robustness set here, that batch on
-//! the page's pool of workers, then the report here; [`build_report`] is the
-//! same in one blocking call), telling the page each stage and every few
-//! runs as it goes.
+//! the page's pool of workers, then the report here), telling the page each
+//! stage and every few runs as it goes.
 //!
 //! Natively this is a plain library (the example `native_rows` prints the
 //! native rows of a spec in the same text, which the browser test compares).
@@ -186,7 +185,7 @@ pub fn optimise(problem_json: &str, on_eval: &js_sys::Function) -> Result<String
     Ok(json!({"runs": found.runs, "stopped": found.stopped}).to_string())
 }
 
-/// How often [`build_report`] tells the page the runs flown so far.
+/// How often [`ReportBuild::new`] tells the page the runs flown so far.
 const REPORT_PROGRESS_EVERY: usize = 16;
 
 /// A runner of one run after another that counts the runs into `runs` and,
@@ -220,39 +219,14 @@ fn tell_page(on_progress: &js_sys::Function, fraction: f64, what: &str, runs: us
     );
 }
 
-/// Builds the paper's report (`sosmc_report::build`, default options) here,
-/// one run after another, calling `on_progress(fraction, what, runs)` as each
-/// stage starts and every `REPORT_PROGRESS_EVERY` (16) runs of a batch (`runs`:
-/// simulations flown so far). Returns [`report_text`]. The lab builds it in
-/// two steps instead ([`ReportBuild`]), so that its longest batch runs on
-/// every core; this one-call form is the reference the browser test compares.
-#[wasm_bindgen]
-pub fn build_report(on_progress: &js_sys::Function) -> String {
-    let runs = std::cell::Cell::new(0usize);
-    let stage = std::cell::RefCell::new((0.0f64, String::new()));
-    let tell = |k: usize, n: usize| {
-        let (f, what) = &*stage.borrow();
-        tell_page(
-            on_progress,
-            *f,
-            &format!("{what} ({k} of {n} runs)"),
-            runs.get(),
-        );
-    };
-    let runner = counting_runner(&runs, &tell);
-    let report = sosmc_report::build(&runner, &mut |f, what| {
-        *stage.borrow_mut() = (f, what.to_string());
-        tell_page(on_progress, f, what, runs.get());
-    });
-    report_text(&report, runs.get())
-}
-
 /// The report in two steps, for the lab's "Reproduce the paper": `new
 /// ReportBuild(onProgress)` flies everything but the robustness set (the
 /// presets, the options, the PID baseline, the optimiser) here; the page runs
 /// [`ReportBuild::spec`]'s batch on its pool of web workers, every core; then
 /// [`ReportBuild::finish`] takes its rows and writes the report. The result
-/// is [`build_report`]'s: every row depends only on the batch and its index.
+/// is `sosmc_report::build`'s: every row depends only on the batch and its
+/// index (`sosmc-report` tests the two steps against the one; the browser
+/// test compares the page's download with `sosmc reproduce`, byte for byte).
 #[wasm_bindgen]
 pub struct ReportBuild {
     pending: Option<sosmc_report::study::Pending>,
@@ -262,7 +236,9 @@ pub struct ReportBuild {
 #[wasm_bindgen]
 impl ReportBuild {
     /// Runs the study up to the robustness set, calling `on_progress(fraction,
-    /// what, runs)` as [`build_report`] does; throws when it cannot run.
+    /// what, runs)` as each stage starts and every `REPORT_PROGRESS_EVERY`
+    /// (16) runs of a batch (`runs`: simulations flown so far); throws when
+    /// it cannot run.
     #[wasm_bindgen(constructor)]
     pub fn new(on_progress: &js_sys::Function) -> Result<ReportBuild, JsError> {
         let runs = std::cell::Cell::new(0usize);
@@ -341,7 +317,9 @@ pub fn rows_of(rows_json: &str, len: usize) -> Result<Vec<Row>, String> {
     Ok(rows)
 }
 
-/// [`build_report`]'s answer for a built report.
+/// The answer for a built report: `{"html", "verdicts": "<one line>",
+/// "claims": ["claim: holds", …], "figures": N, "runs": N}`; `html` is the
+/// self-contained page (figures inline).
 pub fn report_text(r: &sosmc_report::Report, runs: usize) -> String {
     let claims: Vec<String> = r.verdicts.iter().map(sosmc_report::Verdict::line).collect();
     json!({

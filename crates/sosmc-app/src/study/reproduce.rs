@@ -598,7 +598,7 @@ impl Reproduce {
         self.deliver(&text, t0.elapsed().as_secs_f64());
     }
 
-    /// Reads the worker's answer (`sosmc_worker::build_report`'s JSON) and
+    /// Reads the worker's answer (`sosmc_worker::report_text`'s JSON) and
     /// offers its page as a download.
     fn deliver(&mut self, text: &str, seconds: f64) {
         let v: Value = match serde_json::from_str(text) {
