@@ -718,22 +718,25 @@ async function main() {
     });
 
     await check("the browser's report is the native one, byte for byte", async () => {
-        // `sosmc reproduce` from a built CLI (scripts/test builds target/debug/sosmc first).
-        const bin = ["release", "debug"].map((p) => path.join(root, "target", p, "sosmc")).find((b) => existsSync(b));
-        if (!bin) return "skipped: no target/{release,debug}/sosmc built";
+        // `sosmc reproduce` of this checkout's CLI, through cargo so that a stale
+        // binary left in target/ is never the one compared (scripts/test's
+        // checksum step has built it already: nothing to compile here).
+        const bin = "cargo run -q -p sosmc-cli --bin sosmc --";
         const out = mkdtempSync(path.join(tmpdir(), "sosmc-e2e-native-report-"));
         try {
             const dir = path.join(out, "report");
             const code = await new Promise((resolve) => {
-                const p = spawn(bin, ["reproduce", "--out", dir], { stdio: "ignore" });
+                const p = spawn("cargo", ["run", "-q", "-p", "sosmc-cli", "--bin", "sosmc", "--", "reproduce", "--out", dir],
+                    { cwd: root, stdio: "ignore" });
                 p.on("exit", resolve);
                 p.on("error", () => resolve(-1));
             });
+            if (code === -1) return "skipped: cargo could not be started";
             if (code !== 0) fail(`${bin} reproduce exited with ${code}`);
             const native = readFileSync(path.join(dir, "report.html"));
             const web = readFileSync(path.join(outDir, "paper-report.html"));
-            if (!native.equals(web)) fail(`target/e2e/paper-report.html (${web.length} bytes) differs from ${path.relative(root, bin)}'s (${native.length} bytes)`);
-            return `${native.length} bytes equal (${path.relative(root, bin)})`;
+            if (!native.equals(web)) fail(`target/e2e/paper-report.html (${web.length} bytes) differs from the CLI's (${native.length} bytes)`);
+            return `${native.length} bytes equal (${bin} reproduce)`;
         } finally {
             rmSync(out, { recursive: true, force: true });
         }
