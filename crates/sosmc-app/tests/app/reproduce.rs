@@ -107,8 +107,18 @@ fn the_report_is_written_to_the_named_folder_with_every_preset_and_the_verdicts(
     assert_eq!(out["kind"], json!("built"), "{end}");
     assert_eq!(out["place"], json!(dir.display().to_string()));
     assert!(bar, "the progress bar was drawn while it ran");
-    // The bar moves through the stages, and through the robustness set run by run.
-    assert!(heads.len() >= 5, "stages {heads:?}");
+    // The bar moves through the stages, and through the robustness set run by
+    // run. The test samples the stage between frames: on a quiet machine the
+    // short stages (the presets, the options) can pass between two samples, so
+    // only the long robustness stage, seen at several run counts, is required.
+    const ROBUST: &str = "the Monte Carlo robustness set";
+    assert!(heads.len() >= 3, "stages {heads:?}");
+    assert!(heads.contains(&ROBUST), "stages {heads:?}");
+    let counts = stages.iter().filter(|s| s.starts_with(ROBUST)).count();
+    assert!(
+        counts >= 2,
+        "the robustness stage at {counts} run counts: {stages:?}"
+    );
     assert!(top > 0.5, "the bar reached {top}");
     let html = std::fs::read_to_string(dir.join("report.html")).expect("report.html");
     let md = std::fs::read_to_string(dir.join("report.md")).expect("report.md");
