@@ -115,12 +115,9 @@ impl Workers {
         if indices.is_empty() {
             return Ok(pool);
         }
-        let opts = web_sys::WorkerOptions::new();
-        opts.set_type(web_sys::WorkerType::Module);
         for i in 0..count {
-            opts.set_name(&format!("sosmc batch {i}"));
-            let worker = web_sys::Worker::new_with_options(WORKER_SCRIPT, &opts)
-                .map_err(|e| format!("could not start web worker {i}: {}", js_text(&e)))?;
+            let worker = spawn(&format!("sosmc batch {i}"))
+                .map_err(|e| format!("could not start web worker {i}: {e}"))?;
             // Terminated with the others (on drop) if a later one fails to start.
             shared.borrow_mut().workers.push(worker.clone());
             let on_message = {
@@ -133,13 +130,7 @@ impl Workers {
             let on_error = {
                 let shared = shared.clone();
                 Closure::<dyn FnMut(_)>::new(move |ev: web_sys::Event| {
-                    // An uncaught exception in the worker is an ErrorEvent with
-                    // its message; a script that failed to load is a plain Event.
-                    let what = match ev.dyn_ref::<web_sys::ErrorEvent>().map(|e| e.message()) {
-                        Some(m) if !m.is_empty() => m,
-                        _ => format!("{WORKER_SCRIPT} failed to load (or threw)"),
-                    };
-                    ev.prevent_default();
+                    let what = error_text(&ev);
                     shared.borrow_mut().fail(format!("web worker {i}: {what}"));
                 })
             };
@@ -260,7 +251,33 @@ fn post_runs(worker: &web_sys::Worker, indices: &[usize]) -> Result<(), String> 
     worker.post_message(&obj).map_err(|e| js_text(&e))
 }
 
-fn js_text(v: &JsValue) -> String {
+/// A module web worker running [`WORKER_SCRIPT`], named `name` (what the
+/// browser's tools show); Err when the page has no workers or one cannot start.
+/// The batch pool, the optimiser and the report each start theirs with it.
+pub(crate) fn spawn(name: &str) -> Result<web_sys::Worker, String> {
+    let window = web_sys::window().ok_or("no window: web workers need a page")?;
+    if !js_sys::Reflect::has(&window, &"Worker".into()).unwrap_or(false) {
+        return Err("this browser has no web workers".into());
+    }
+    let opts = web_sys::WorkerOptions::new();
+    opts.set_type(web_sys::WorkerType::Module);
+    opts.set_name(name);
+    web_sys::Worker::new_with_options(WORKER_SCRIPT, &opts).map_err(|e| js_text(&e))
+}
+
+/// What a worker's `error` event says, marked handled (the page's console
+/// does not log it again). An uncaught exception in the worker is an
+/// ErrorEvent with its message; a script that failed to load is a plain Event.
+pub(crate) fn error_text(ev: &web_sys::Event) -> String {
+    ev.prevent_default();
+    match ev.dyn_ref::<web_sys::ErrorEvent>().map(|e| e.message()) {
+        Some(m) if !m.is_empty() => m,
+        _ => format!("{WORKER_SCRIPT} failed to load (or threw)"),
+    }
+}
+
+/// A JS exception or value as text.
+pub(crate) fn js_text(v: &JsValue) -> String {
     v.dyn_ref::<js_sys::Error>()
         .map(|e| String::from(e.message()))
         .or_else(|| v.as_string())

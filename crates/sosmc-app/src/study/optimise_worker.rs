@@ -42,29 +42,13 @@ fn decode_eval(text: &str) -> Result<Eval, String> {
     })
 }
 
-fn js_text(v: &JsValue) -> String {
-    v.as_string().unwrap_or_else(|| format!("{v:?}"))
-}
-
 impl OptimiseWorker {
     /// Starts the search of `problem_json` (serde JSON of
     /// `sosmc::optimize::Problem`); Err when no worker can start (the caller
     /// then searches in frames).
     pub fn start(problem_json: &str) -> Result<OptimiseWorker, String> {
-        let window = web_sys::window().ok_or("no window: web workers need a page")?;
-        if !js_sys::Reflect::has(&window, &"Worker".into()).unwrap_or(false) {
-            return Err("this browser has no web workers".into());
-        }
-        let opts = web_sys::WorkerOptions::new();
-        opts.set_type(web_sys::WorkerType::Module);
-        opts.set_name("sosmc optimiser");
-        let worker = web_sys::Worker::new_with_options(crate::workers::WORKER_SCRIPT, &opts)
-            .map_err(|e| {
-                format!(
-                    "could not start the optimiser's web worker: {}",
-                    js_text(&e)
-                )
-            })?;
+        let worker = crate::workers::spawn("sosmc optimiser")
+            .map_err(|e| format!("could not start the optimiser's web worker: {e}"))?;
         let shared = Rc::new(RefCell::new(Shared::default()));
         let on_message = {
             let shared = shared.clone();
@@ -97,12 +81,7 @@ impl OptimiseWorker {
         let on_error = {
             let shared = shared.clone();
             Closure::<dyn FnMut(_)>::new(move |ev: web_sys::Event| {
-                let what = match ev.dyn_ref::<web_sys::ErrorEvent>().map(|e| e.message()) {
-                    Some(m) if !m.is_empty() => m,
-                    _ => "the worker script failed to load (or threw)".to_string(),
-                };
-                ev.prevent_default();
-                shared.borrow_mut().error = Some(what);
+                shared.borrow_mut().error = Some(crate::workers::error_text(&ev));
             })
         };
         worker.set_onmessage(Some(on_message.as_ref().unchecked_ref()));
@@ -116,7 +95,7 @@ impl OptimiseWorker {
                 worker.terminate();
                 format!(
                     "could not reach the optimiser's web worker: {}",
-                    js_text(&e)
+                    crate::workers::js_text(&e)
                 )
             })?;
         Ok(OptimiseWorker {

@@ -38,23 +38,12 @@ pub struct ReportWorker {
     _handlers: (MessageHandler, ErrorHandler),
 }
 
-fn js_text(v: &JsValue) -> String {
-    v.as_string().unwrap_or_else(|| format!("{v:?}"))
-}
-
 impl ReportWorker {
     /// Starts the build; Err when no worker can start (the caller then
     /// builds on the page's own thread).
     pub fn start() -> Result<ReportWorker, String> {
-        let window = web_sys::window().ok_or("no window: web workers need a page")?;
-        if !js_sys::Reflect::has(&window, &"Worker".into()).unwrap_or(false) {
-            return Err("this browser has no web workers".into());
-        }
-        let opts = web_sys::WorkerOptions::new();
-        opts.set_type(web_sys::WorkerType::Module);
-        opts.set_name("sosmc report");
-        let worker = web_sys::Worker::new_with_options(crate::workers::WORKER_SCRIPT, &opts)
-            .map_err(|e| format!("could not start the report's web worker: {}", js_text(&e)))?;
+        let worker = crate::workers::spawn("sosmc report")
+            .map_err(|e| format!("could not start the report's web worker: {e}"))?;
         let shared = Rc::new(RefCell::new(Shared::default()));
         let on_message = {
             let shared = shared.clone();
@@ -88,12 +77,7 @@ impl ReportWorker {
         let on_error = {
             let shared = shared.clone();
             Closure::<dyn FnMut(_)>::new(move |ev: web_sys::Event| {
-                let what = match ev.dyn_ref::<web_sys::ErrorEvent>().map(|e| e.message()) {
-                    Some(m) if !m.is_empty() => m,
-                    _ => "the worker script failed to load (or threw)".to_string(),
-                };
-                ev.prevent_default();
-                shared.borrow_mut().error = Some(what);
+                shared.borrow_mut().error = Some(crate::workers::error_text(&ev));
             })
         };
         worker.set_onmessage(Some(on_message.as_ref().unchecked_ref()));
@@ -103,7 +87,10 @@ impl ReportWorker {
             .and_then(|_| worker.post_message(&msg))
             .map_err(|e| {
                 worker.terminate();
-                format!("could not reach the report's web worker: {}", js_text(&e))
+                format!(
+                    "could not reach the report's web worker: {}",
+                    crate::workers::js_text(&e)
+                )
             })?;
         Ok(ReportWorker {
             shared,
@@ -130,7 +117,12 @@ impl ReportWorker {
         set("type", &"report-rows".into())
             .and_then(|()| set("rows", &rows_json.into()))
             .and_then(|()| self.worker.post_message(&msg))
-            .map_err(|e| format!("could not reach the report's web worker: {}", js_text(&e)))
+            .map_err(|e| {
+                format!(
+                    "could not reach the report's web worker: {}",
+                    crate::workers::js_text(&e)
+                )
+            })
     }
 
     /// The report's JSON text (`sosmc_worker::report_text`), once built.
