@@ -257,7 +257,8 @@ pub struct SweepArgs {
     #[arg(long, value_name = "M", default_value = "rmse.x")]
     pub metric: String,
     /// With --metric cost: a weighted sum of metrics, e.g. "rmse.x + rmse.y + 0.01*chattering.u2"
-    /// (weights ≥ 0; default rmse.x + rmse.y).
+    /// (weights ≥ 0; default rmse.x + rmse.y + 0.001*chattering.u2 + 0.001*chattering.u3
+    /// + peak_tilt.phi + peak_tilt.theta).
     #[arg(long, value_name = "EXPR", allow_hyphen_values = true)]
     pub cost: Option<String>,
     #[command(flatten)]
@@ -269,11 +270,13 @@ pub struct OptimizeArgs {
     #[command(flatten)]
     pub scenario: ScenarioArgs,
     /// The cost: a weighted sum of metrics, e.g. "rmse.x + rmse.y + 0.01*chattering.u2"
-    /// (weights ≥ 0; default rmse.x + rmse.y).
+    /// (weights ≥ 0; default rmse.x + rmse.y + 0.001*chattering.u2 + 0.001*chattering.u3
+    /// + peak_tilt.phi + peak_tilt.theta).
     #[arg(long, value_name = "EXPR", allow_hyphen_values = true)]
     pub cost: Option<String>,
-    /// Weights added to the cost: NAME=W,... with NAME a metric key or chattering,
-    /// tilt, effort, settling, steady (e.g. chattering=0.001,tilt=1).
+    /// Weights set on the cost's terms: NAME=W,... with NAME a metric key or chattering,
+    /// tilt, effort, settling, steady (e.g. chattering=0.01,tilt=0 ; 0 drops a term, a
+    /// new NAME adds one).
     #[arg(long, value_name = "NAME=W,...", allow_hyphen_values = true)]
     pub weights: Option<String>,
     /// A preset to start from (repeatable; default all five).
@@ -297,9 +300,16 @@ pub struct OptimizeArgs {
     /// pair (a real pole and a complex pair) or reals (three real poles).
     #[arg(long, value_name = "FORM", default_value = "pair", value_parser = form)]
     pub form: sosmc::optimize::Form,
-    /// Bound on the poles: |Re| and |Im| below R rad/s.
+    /// Bound on the poles' size: |p| ≤ R rad/s.
     #[arg(long, value_name = "R", default_value_t = 10.0, value_parser = positive)]
     pub max_pole: f64,
+    /// Least damping of the pair: ζ ≥ Z (0 < Z < 1; 0.7 lets the pair overshoot 4.6 %).
+    #[arg(long, value_name = "Z", default_value_t = sosmc::optimize::DEFAULT_MIN_ZETA, allow_negative_numbers = true)]
+    pub min_zeta: f64,
+    /// Least decay rate of every pole: Re p ≤ −A rad/s (A ≥ 0; 0.4 settles the slowest
+    /// mode to 2 % in ln 50/0.4 = 9.8 s).
+    #[arg(long, value_name = "A", default_value_t = sosmc::optimize::DEFAULT_MIN_DECAY, allow_negative_numbers = true)]
+    pub min_decay: f64,
     /// Print one JSON object (best design, its metrics, each preset's cost, the path).
     #[arg(long)]
     pub json: bool,

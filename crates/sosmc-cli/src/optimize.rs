@@ -29,6 +29,8 @@ pub fn run(a: &OptimizeArgs) -> Result<u8, BadInput> {
     p.cost = cost;
     p.form = a.form;
     p.max_pole = a.max_pole;
+    p.min_zeta = a.min_zeta;
+    p.min_decay = a.min_decay;
     p.max_evals = a.max_evals;
     p.starts = a.starts;
     if !a.start.is_empty() {
@@ -75,12 +77,17 @@ pub fn run(a: &OptimizeArgs) -> Result<u8, BadInput> {
     let g = best_sc.controller.model.g;
     let cubic = found.best.design.cubic();
     let c = sosmc::control::placement::channel_coefficients(&cubic, g, 0.0);
+    let limits = p.limits_at(&found.best.design);
     if a.json {
         let mut presets = Map::new();
         for (pr, cost) in &found.presets {
             presets.insert(
                 pr.name().into(),
-                json!({"cost": finite(*cost), "design": pr.design()}),
+                json!({
+                    "cost": finite(*cost),
+                    "design": pr.design(),
+                    "inside_region": p.admits(&pr.design()),
+                }),
             );
         }
         let v = json!({
@@ -92,7 +99,9 @@ pub fn run(a: &OptimizeArgs) -> Result<u8, BadInput> {
                 "cost": finite(found.best.cost),
                 "metrics": result.metrics,
                 "outcome": result.outcome,
+                "limits": limits.iter().map(|l| l.key()).collect::<Vec<_>>(),
             },
+            "region": {"max_pole": p.max_pole, "min_zeta": p.min_zeta, "min_decay": p.min_decay},
             "cost": p.cost.to_string(),
             "robust": p.robust,
             "max_pole": p.max_pole,
@@ -106,7 +115,8 @@ pub fn run(a: &OptimizeArgs) -> Result<u8, BadInput> {
         emit(&(serde_json::to_string_pretty(&v).unwrap_or_default() + "\n"));
     } else {
         let mut s = format!(
-            "optimum of cost = {}{} over the x–θ poles (y–φ linked), |poles| < {}\n\n",
+            "optimum of cost = {}{} over the x–θ poles (y–φ linked), \
+             in the region |p| ≤ {}, Re p ≤ −{}, ζ ≥ {}\n\n",
             p.cost,
             match p.robust {
                 Some(r) => format!(
@@ -115,7 +125,9 @@ pub fn run(a: &OptimizeArgs) -> Result<u8, BadInput> {
                 ),
                 None => String::new(),
             },
-            p.max_pole
+            p.max_pole,
+            p.min_decay,
+            p.min_zeta
         );
         s.push_str(&format!(
             "best poles   {}\n",
@@ -133,6 +145,12 @@ pub fn run(a: &OptimizeArgs) -> Result<u8, BadInput> {
             "cost         {}\n",
             sosmc::table::number(found.best.cost)
         ));
+        for l in &limits {
+            s.push_str(&format!(
+                "on a limit   {}: the region, not the cost alone, sets this optimum\n",
+                l.text()
+            ));
+        }
         s.push_str(&format!(
             "searched     {} evaluations, {} runs, {:.2} s{}\n\n",
             found.path.len(),
@@ -142,8 +160,13 @@ pub fn run(a: &OptimizeArgs) -> Result<u8, BadInput> {
         ));
         let mut t = Table::with_header(["start", "poles", "cost", "vs best"]);
         for (pr, cost) in &found.presets {
+            let outside = if p.admits(&pr.design()) {
+                ""
+            } else {
+                " (outside the region)"
+            };
             t.row([
-                pr.name().to_string(),
+                format!("{}{outside}", pr.name()),
                 poles_text(&pr.design()),
                 sosmc::table::number(*cost),
                 if cost.is_finite() && found.best.cost > 0.0 {

@@ -52,10 +52,27 @@ fn json_holds_the_best_design_its_metrics_and_each_preset() {
         v["evals"]
     );
     assert!(v["seconds"].as_f64().is_some());
+    // --weights sets the default cost's chattering weight; its tilt stays.
     assert_eq!(
         v["cost"],
-        "rmse.x + rmse.y + 0.002*chattering.u2 + 0.002*chattering.u3"
+        "rmse.x + rmse.y + 0.002*chattering.u2 + 0.002*chattering.u3 \
+         + peak_tilt.phi + peak_tilt.theta"
     );
+    // The region, and the best design inside it.
+    let region = &v["region"];
+    let (zmin, amin) = (
+        region["min_zeta"].as_f64().expect("min_zeta"),
+        region["min_decay"].as_f64().expect("min_decay"),
+    );
+    assert_eq!((zmin, amin), (0.7, 0.4));
+    let (real, re, im) = (
+        d["real"].as_f64().unwrap_or(0.0),
+        d["re"].as_f64().unwrap_or(0.0),
+        d["im"].as_f64().unwrap_or(0.0),
+    );
+    assert!(real <= -amin && re <= -amin, "{d}");
+    assert!(-re / re.hypot(im) >= zmin - 1e-12, "{d}");
+    assert!(best["limits"].is_array(), "{best}");
     // The same inputs, the same optimum.
     let again = json(&sosmc(&args));
     assert_eq!(again["best"]["design"], v["best"]["design"]);
@@ -73,6 +90,9 @@ fn bad_optimisations_exit_2_naming_the_flag() {
         (vec!["--spread", "95", "--robust", "3"], "--spread"),
         (vec!["--form", "triangle"], "--form"),
         (vec!["--start", "nope"], "--start"),
+        (vec!["--min-zeta", "1"], "--min-zeta"),
+        (vec!["--min-zeta", "-0.2"], "--min-zeta"),
+        (vec!["--min-decay", "8"], "leaves no poles"),
     ] {
         let mut a = vec!["optimize"];
         a.extend(args.iter().copied());

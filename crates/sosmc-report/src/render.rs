@@ -728,9 +728,9 @@ fn designs_md(s: &Study) -> String {
     all.push((
         &s.optimised.flown,
         format!(
-            "the lab's optimiser (cost {}, poles within |p| < {})",
+            "the lab's optimiser (cost {}, {})",
             s.optimised.cost,
-            short(s.optimised.max_pole)
+            region_text(&s.optimised)
         ),
     ));
     for (f, src) in all {
@@ -836,22 +836,40 @@ fn options_md(s: &Study) -> String {
     out
 }
 
+/// `|p| ≤ 10, Re p ≤ −0.4, ζ ≥ 0.7`.
+fn region_text(o: &crate::study::Optimised) -> String {
+    format!(
+        "poles in |p| ≤ {}, Re p ≤ −{}, ζ ≥ {}",
+        short(o.max_pole),
+        short(o.min_decay),
+        short(o.min_zeta)
+    )
+}
+
 fn optimiser_md(s: &Study) -> String {
     let o = &s.optimised;
     let d = designed(&o.flown);
     let mut out = format!(
         "## The optimiser\n\n`sosmc::optimize` (Nelder–Mead from the presets, {} evaluations, {} simulations) \
-         minimising `{}` over the x–θ poles (a real pole and a complex pair, |p| < {}), y–φ linked, on the \
+         minimising `{}` over the x–θ poles (a real pole and a complex pair, {}), y–φ linked, on the \
          nominal plant. A modest budget: this is the lab's optimum in that sense, not the paper's.\n\n\
-         Best: {} (poles {}), cost {}.\n\n| design | cost |\n|---|---:|\n",
+         Best: {} (poles {}), cost {}.\n\n",
         o.found.path.len(),
         o.found.runs,
         o.cost,
-        short(o.max_pole),
+        region_text(o),
         polynomial(&d.cubic),
         d.poles.map(pole).join(", "),
         num(o.found.best.cost)
     );
+    for l in &o.limits {
+        let _ = writeln!(
+            out,
+            "It sits on a limit of the region: {}. The region, not the cost alone, sets this design.\n",
+            l.text()
+        );
+    }
+    out.push_str("| design | cost |\n|---|---:|\n");
     for (p, c) in &o.found.presets {
         let _ = writeln!(out, "| {} | {} |", p.name(), num(*c));
     }

@@ -162,6 +162,10 @@ pub struct Optimised {
     pub found: Found,
     pub cost: String,
     pub max_pole: f64,
+    pub min_zeta: f64,
+    pub min_decay: f64,
+    /// The region's limits the optimum sits on.
+    pub limits: Vec<sosmc::optimize::Limit>,
     pub flown: Flown,
 }
 
@@ -370,6 +374,9 @@ pub fn gather_until_robustness(
     let optimised = Optimised {
         cost: sosmc::cost::DEFAULT.to_string(),
         max_pole: problem.max_pole,
+        min_zeta: problem.min_zeta,
+        min_decay: problem.min_decay,
+        limits: problem.limits_at(&found.best.design),
         found,
         flown: opt_flown,
     };

@@ -10,8 +10,21 @@ use crate::batch::{Cell, Row, Status, metric_keys};
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
-/// The default cost: tracking in the plane.
-pub const DEFAULT: &str = "rmse.x + rmse.y";
+/// The default cost: tracking in the plane, plus what it costs in the
+/// attitude loop, chattering (Σ|Δu| of the torques u2 and u3) and peak tilt
+/// (|φ| and |θ|), each at a weight the user can change.
+///
+/// Why these weights: tracking alone is no design criterion (faster poles
+/// keep lowering RMSE until the size bound stops them, at 40,000 steps of
+/// 50,000 needing ω² < 0 on the paper's run), so the attitude terms must
+/// count. At 0.001 m per N·m of chattering and 1 m per rad of peak tilt,
+/// each attitude term of the reference study's (λ+2)³ weighs 0.10–0.17
+/// against its 0.25 m of RMSE x + y: the same order, neither dominant.
+pub const DEFAULT: &str = "rmse.x + rmse.y + 0.001*chattering.u2 + 0.001*chattering.u3 \
+                           + peak_tilt.phi + peak_tilt.theta";
+
+/// Only tracking in the plane (the default before the attitude terms).
+pub const TRACKING: &str = "rmse.x + rmse.y";
 
 /// `Σ weight·metric` over named metrics.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -65,9 +78,10 @@ impl Cost {
         Ok(Cost { terms })
     }
 
-    /// Adds weighted terms `NAME=W,NAME=W`: NAME a metric key, or `chattering`
+    /// Sets weights `NAME=W,NAME=W`: NAME a metric key, or `chattering`
     /// (u2 and u3), `tilt` (peak φ and θ), `effort` (u2 and u3), `settling`
-    /// (x and y), `steady` (steady-state x and y).
+    /// (x and y), `steady` (steady-state x and y). A key the cost has gets
+    /// the new weight (0 drops it); a key it lacks is added.
     pub fn with_weights(mut self, text: &str) -> Result<Cost, String> {
         for item in text.split(',').map(str::trim).filter(|s| !s.is_empty()) {
             let (name, w) = item
@@ -94,8 +108,12 @@ impl Cost {
                 }
             };
             for k in keys {
-                self.terms.push((w, k));
+                match self.terms.iter_mut().find(|(_, key)| *key == k) {
+                    Some(t) => t.0 = w,
+                    None => self.terms.push((w, k)),
+                }
             }
+            self.terms.retain(|(w, _)| *w > 0.0);
         }
         Ok(self)
     }

@@ -1,22 +1,37 @@
 //! The optimum characteristic equation: minimise a [`Cost`] over the x–θ
-//! channel's poles (y–φ linked), inside the left half-plane.
+//! channel's poles (y–φ linked), inside a region of the left half-plane.
 //!
 //! The search runs argmin's Nelder–Mead (a derivative-free simplex method:
 //! each evaluation is a whole simulation, noisy in its parameters at the
 //! scale of a step's discretisation, with no gradient to offer; three
 //! parameters suit a simplex well). It searches unconstrained variables
-//! mapped into the allowed region, so every point it tries is a Hurwitz
-//! design within a bound R on the poles' size:
+//! mapped into the allowed region, so every point it tries satisfies the
+//! constraints by construction and no point is wasted on a refusal.
 //!
-//! - `pair` form: real = −R·σ(a), re = −R·σ(b), im = R·σ(c), σ(t) = 1/(1 + e^−t);
-//! - `reals` form: three real poles rᵢ = −R·σ(aᵢ).
+//! The region is the usual one of pole placement: every pole decays at least
+//! at a rate α (Re p ≤ −α, so the slowest mode's 2 % settling is at most
+//! ln 50/α), the pair is damped at least ζmin (ζ ≥ ζmin, within the sector
+//! |arg(−p)| ≤ arccos ζmin), and no pole is faster than R (|p| ≤ R). With
+//! σ(t) = 1/(1 + e^−t):
 //!
-//! The bound keeps the search honest: with tracking error as the only cost,
-//! faster poles keep helping on paper until the discrete loop, the rotor
-//! limits or the tilt guard break, which is not a design. It starts from the
-//! presets: each is evaluated, then Nelder–Mead runs from the best `starts`
-//! of them, sharing the evaluation budget. The best point ever evaluated is
-//! the result, so it is never worse than the best preset it started from.
+//! - `pair` form: real = −(α + (R − α)·σ(a)); ζ = ζmin + (1 − ζmin)·σ(b);
+//!   ωn = α/ζ + (R − α/ζ)·σ(c); the pair is −ζωn ± jωn√(1 − ζ²);
+//! - `reals` form: three real poles rᵢ = −(α + (R − α)·σ(aᵢ)).
+//!
+//! Why each limit: with tracking error as the only cost, faster poles keep
+//! helping on paper until the discrete loop, the rotor limits or the tilt
+//! guard break, which is not a design, so R caps them. With chattering and
+//! tilt weighted, the cost instead rewards the gentlest loop, and without α
+//! and ζmin the search drifts to a pair on the imaginary axis (seen: ζ = 0.000
+//! at ωn = 0.93 rad/s under a robust cost), a loop that never settles. The
+//! optimum the search reports is the optimum *inside* this region, and
+//! [`Problem::limits_at`] names the limits it sits on.
+//!
+//! It starts from the presets: each is evaluated (as it is, even where it
+//! lies outside the region), then Nelder–Mead runs from the best `starts` of
+//! them, each start clamped into the region, sharing the evaluation budget.
+//! The best point ever evaluated is the result, so it is never worse than
+//! the best preset it started from.
 //!
 //! With `robust`, a design's cost is the mean of its cost over a fixed Monte
 //! Carlo set of plants (one seed), so the optimum is robust rather than tuned
@@ -52,6 +67,58 @@ impl Form {
     }
 }
 
+/// The default ζmin, near 1/√2: the pair alone overshoots by at most
+/// e^(−πζ/√(1−ζ²)) = 4.6 %. Every preset's pair lies inside it (the paper's
+/// −2.2 ± 2.2j has ζ = 0.707, s33's 0.72, table1's 0.91). Under the default
+/// cost the optimum sits on this limit (the cost keeps preferring a less
+/// damped, gentler loop: at ζmin = 0.5 it sits at 0.5), so the limit is a
+/// design choice the user is shown and can change.
+pub const DEFAULT_MIN_ZETA: f64 = 0.7;
+
+/// The default α (rad/s): the slowest mode's 2 % settling estimate
+/// ln 50/α = 9.8 s is inside the paper's 10 s between waypoints. Every
+/// preset's slowest pole (−0.5 at the slowest) lies inside it.
+pub const DEFAULT_MIN_DECAY: f64 = 0.4;
+
+fn default_min_zeta() -> f64 {
+    DEFAULT_MIN_ZETA
+}
+
+fn default_min_decay() -> f64 {
+    DEFAULT_MIN_DECAY
+}
+
+/// A limit of the search region that a design sits on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Limit {
+    /// A pole decays at the slowest rate allowed (Re p = −α).
+    MinDecay,
+    /// The pair is damped at the least allowed (ζ = ζmin).
+    MinZeta,
+    /// A pole is as fast as allowed (|p| = R).
+    MaxPole,
+}
+
+impl Limit {
+    pub fn key(self) -> &'static str {
+        match self {
+            Limit::MinDecay => "min_decay",
+            Limit::MinZeta => "min_zeta",
+            Limit::MaxPole => "max_pole",
+        }
+    }
+
+    /// What it means, for a reader: "Re p = −α (min-decay)".
+    pub fn text(self) -> &'static str {
+        match self {
+            Limit::MinDecay => "a pole at the slowest decay allowed, Re p = −α (--min-decay)",
+            Limit::MinZeta => "the pair at the least damping allowed, ζ = ζmin (--min-zeta)",
+            Limit::MaxPole => "a pole at the size bound, |p| = R (--max-pole)",
+        }
+    }
+}
+
 /// A fixed Monte Carlo set of plants to average the cost over.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Robust {
@@ -66,8 +133,14 @@ pub struct Problem {
     pub base: Scenario,
     pub cost: Cost,
     pub form: Form,
-    /// R: every pole stays within |Re| < R (and |Im| < R).
+    /// R: every pole stays within |p| ≤ R (rad/s).
     pub max_pole: f64,
+    /// ζmin: the pair's damping ratio is at least this (0 < ζmin < 1).
+    #[serde(default = "default_min_zeta")]
+    pub min_zeta: f64,
+    /// α: every pole has Re p ≤ −α (rad/s, 0 ≤ α).
+    #[serde(default = "default_min_decay")]
+    pub min_decay: f64,
     /// Evaluations in all (presets included).
     pub max_evals: usize,
     /// The presets to start from (their costs are reported too).
@@ -84,6 +157,8 @@ impl Problem {
             cost: Cost::default(),
             form: Form::Pair,
             max_pole: 10.0,
+            min_zeta: DEFAULT_MIN_ZETA,
+            min_decay: DEFAULT_MIN_DECAY,
             max_evals: 300,
             presets: Preset::ALL.to_vec(),
             starts: 2,
@@ -95,6 +170,38 @@ impl Problem {
     pub fn validate(&self) -> Result<(), (&'static str, String)> {
         if !(self.max_pole.is_finite() && self.max_pole > 0.0) {
             return Err(("max-pole", "must be a finite number > 0".into()));
+        }
+        if !(self.min_zeta > 0.0 && self.min_zeta < 1.0) {
+            return Err((
+                "min-zeta",
+                format!("must be above 0 and below 1, got {}", self.min_zeta),
+            ));
+        }
+        if !(self.min_decay.is_finite() && self.min_decay >= 0.0) {
+            return Err((
+                "min-decay",
+                format!("must be a finite number ≥ 0, got {}", self.min_decay),
+            ));
+        }
+        // The pair's fastest allowed decay is ζ·R < R: the region is empty
+        // unless α lies below it (for the reals, below R).
+        let room = match self.form {
+            Form::Pair => self.max_pole * self.min_zeta,
+            Form::Reals => self.max_pole,
+        };
+        if self.min_decay >= room {
+            return Err((
+                "min-decay",
+                format!(
+                    "{} leaves no poles: it must be below {} ({})",
+                    self.min_decay,
+                    room,
+                    match self.form {
+                        Form::Pair => "max-pole × min-zeta",
+                        Form::Reals => "max-pole",
+                    }
+                ),
+            ));
         }
         if self.presets.is_empty() {
             return Err(("start", "give at least one preset to start from".into()));
@@ -164,37 +271,106 @@ impl Problem {
         sum / rows.len() as f64
     }
 
-    /// The design a search point stands for.
+    /// The design a search point stands for (inside the region, by the maps
+    /// of the module's doc).
     pub fn design(&self, x: &[f64; 3]) -> Design {
-        let r = self.max_pole;
+        let (r, a) = (self.max_pole, self.min_decay);
         let s = |t: f64| 1.0 / (1.0 + libm::exp(-t));
+        let real = |t: f64| -(a + (r - a) * s(t));
         match self.form {
-            Form::Pair => Design::RealAndPair {
-                real: -r * s(x[0]),
-                re: -r * s(x[1]),
-                im: r * s(x[2]),
-            },
-            Form::Reals => Design::RealPoles([-r * s(x[0]), -r * s(x[1]), -r * s(x[2])]),
+            Form::Pair => {
+                let z = self.min_zeta + (1.0 - self.min_zeta) * s(x[1]);
+                // ζ < 1 in floating point too: σ(b) < 1 for finite b, but
+                // 1 − ζ can round to 0; keep the pair a pair.
+                let z = z.min(1.0 - 1e-12);
+                let w_lo = a / z;
+                let wn = w_lo + (r - w_lo) * s(x[2]);
+                Design::RealAndPair {
+                    real: real(x[0]),
+                    re: -z * wn,
+                    im: wn * libm::sqrt(1.0 - z * z),
+                }
+            }
+            Form::Reals => Design::RealPoles([real(x[0]), real(x[1]), real(x[2])]),
         }
     }
 
-    /// The search point nearest a design (clamped inside the bound).
+    /// The search point nearest a design: each coordinate clamped into the
+    /// region (within 0.5 %–99.5 % of its range), so a preset outside it
+    /// starts from the region's nearest edge.
     pub fn point(&self, d: &Design) -> [f64; 3] {
-        let r = self.max_pole;
-        // σ⁻¹(v / R), with v kept within (0.5 %, 99.5 %) of R.
-        let inv = |v: f64| {
-            let u = (v.abs() / r).clamp(0.005, 0.995);
+        let (r, a) = (self.max_pole, self.min_decay);
+        // σ⁻¹ of v's place in [lo, hi].
+        let inv = |v: f64, lo: f64, hi: f64| {
+            let u = ((v - lo) / (hi - lo)).clamp(0.005, 0.995);
+            let u = if u.is_nan() { 0.5 } else { u };
             libm::log(u / (1.0 - u))
         };
         let c = crate::sweep::Coords::of(d);
         match self.form {
-            Form::Pair => [inv(c.real), inv(c.re), inv(c.im)],
+            Form::Pair => {
+                let z = c.zeta.clamp(self.min_zeta, 1.0);
+                let b = inv(z, self.min_zeta, 1.0);
+                let z = self.min_zeta + (1.0 - self.min_zeta) * (1.0 / (1.0 + libm::exp(-b)));
+                let w_lo = a / z;
+                [inv(-c.real, a, r), b, inv(c.wn, w_lo, r)]
+            }
             Form::Reals => {
                 let mut p = d.poles().map(|p| p.re);
                 p.sort_by(f64::total_cmp);
-                p.map(inv)
+                p.map(|v| inv(-v, a, r))
             }
         }
+    }
+
+    /// The region's limits that `d` lies on, within 1 % of each one's range
+    /// (the size bound and the decay rate) or of ζ's: where the optimum sits
+    /// on one, the limit, not the cost alone, has set it.
+    pub fn limits_at(&self, d: &Design) -> Vec<Limit> {
+        let (r, a) = (self.max_pole, self.min_decay);
+        let tol = 0.01 * (r - a);
+        let poles = d.poles();
+        let mut out = Vec::new();
+        if poles.iter().any(|p| -p.re < a + tol) {
+            out.push(Limit::MinDecay);
+        }
+        if self.form == Form::Pair {
+            let c = crate::sweep::Coords::of(d);
+            if c.im > 0.0 && c.zeta < self.min_zeta + 0.01 * (1.0 - self.min_zeta) {
+                out.push(Limit::MinZeta);
+            }
+        }
+        if poles.iter().any(|p| p.abs() > r - tol) {
+            out.push(Limit::MaxPole);
+        }
+        out
+    }
+
+    /// The optimum of a search path: its cheapest evaluation inside the
+    /// region. A preset flown as it is may lie outside (under a user's
+    /// tighter α or ζmin); it is reported but cannot be the optimum. With
+    /// none inside, the base design at +∞.
+    pub fn best_of(&self, path: &[Eval]) -> Eval {
+        path.iter()
+            .copied()
+            .filter(|e| self.admits(&e.design))
+            .min_by(|a, b| a.cost.total_cmp(&b.cost))
+            .unwrap_or(Eval {
+                design: self.base.controller.placement.x_theta,
+                cost: f64::INFINITY,
+                start: None,
+            })
+    }
+
+    /// True when `d` lies inside the region (with a rounding allowance).
+    pub fn admits(&self, d: &Design) -> bool {
+        let eps = 1e-9 * self.max_pole;
+        let poles = d.poles();
+        let c = crate::sweep::Coords::of(d);
+        poles
+            .iter()
+            .all(|p| p.re <= -self.min_decay + eps && p.abs() <= self.max_pole + eps)
+            && (c.im == 0.0 || c.zeta >= self.min_zeta - 1e-9)
     }
 }
 
@@ -410,16 +586,7 @@ pub fn optimize(
         }
     }
     let log = log.into_inner();
-    let best = log
-        .path
-        .iter()
-        .copied()
-        .min_by(|a, b| a.cost.total_cmp(&b.cost))
-        .unwrap_or(Eval {
-            design: problem.base.controller.placement.x_theta,
-            cost: f64::INFINITY,
-            start: None,
-        });
+    let best = problem.best_of(&log.path);
     Found {
         best,
         path: log.path,

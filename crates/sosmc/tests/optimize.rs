@@ -1,11 +1,11 @@
-//! The optimiser: never worse than its best start, always inside the left
-//! half-plane and the bound, the same answer for the same inputs, a robust
-//! cost that really averages over plants, and a stop that is honoured.
+//! The optimiser: never worse than its best start, always inside the region
+//! (Re p ≤ −α, ζ ≥ ζmin, |p| ≤ R), the same answer for the same inputs, a
+//! robust cost that really averages over plants, and a stop that is honoured.
 
 use sosmc::batch::{Row, Spec, run_serial};
 use sosmc::cost::Cost;
-use sosmc::optimize::{Form, Problem, Robust, optimize};
-use sosmc::{Preset, Scenario};
+use sosmc::optimize::{Form, Limit, Problem, Robust, optimize};
+use sosmc::{Design, Preset, Scenario};
 
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
@@ -17,6 +17,19 @@ fn problem() -> Problem {
     p.max_evals = 30;
     p.cost = Cost::parse("rmse.x + rmse.y + 0.002*chattering.u2").expect("valid");
     p
+}
+
+/// Re p ≤ −α and |p| ≤ R for every pole, ζ ≥ ζmin for a complex pair.
+fn in_region(p: &Problem, d: &Design) {
+    assert!(d.cubic().is_hurwitz(), "{d:?}");
+    for z in d.poles() {
+        assert!(z.re <= -p.min_decay + 1e-12, "{z:?} decays slower than α");
+        assert!(z.abs() <= p.max_pole + 1e-12, "{z:?} beyond R");
+        if z.im != 0.0 {
+            let zeta = -z.re / z.abs();
+            assert!(zeta >= p.min_zeta - 1e-12, "{z:?}: ζ = {zeta}");
+        }
+    }
 }
 
 fn serial(spec: &Spec) -> Vec<Row> {
@@ -35,15 +48,12 @@ fn the_result_is_no_worse_than_the_best_start_and_is_hurwitz() {
     assert!(f.best.cost <= best_start, "{} > {best_start}", f.best.cost);
     assert!(f.path.len() <= p.max_evals, "{} evaluations", f.path.len());
     assert_eq!(f.runs, f.path.len());
-    for e in &f.path {
-        assert!(e.design.cubic().is_hurwitz(), "{:?}", e.design);
-        for z in e.design.poles() {
-            assert!(
-                z.re < 0.0 && z.re > -p.max_pole && z.im.abs() < p.max_pole,
-                "{z:?}"
-            );
-        }
+    // Every point the search itself tried lies in the region, checked here
+    // from the poles, not through the region's own test.
+    for e in f.path.iter().filter(|e| e.start.is_some()) {
+        in_region(&p, &e.design);
     }
+    in_region(&p, &f.best.design);
     // The preset evaluations are the presets' own costs.
     let s33 = f
         .presets
@@ -124,10 +134,101 @@ fn bad_problems_name_the_setting() {
     p.max_pole = 0.0;
     assert_eq!(p.validate().unwrap_err().0, "max-pole");
     let mut p = problem();
+    p.min_zeta = 1.0;
+    assert_eq!(p.validate().unwrap_err().0, "min-zeta");
+    let mut p = problem();
+    p.min_decay = -0.1;
+    assert_eq!(p.validate().unwrap_err().0, "min-decay");
+    let mut p = problem();
+    p.min_decay = p.max_pole * p.min_zeta;
+    let e = p.validate().unwrap_err();
+    assert_eq!(e.0, "min-decay");
+    assert!(e.1.contains("leaves no poles"), "{}", e.1);
+    let mut p = problem();
     p.robust = Some(Robust {
         draws: 0,
         spread_pct: 10.0,
         seed: 1,
     });
     assert_eq!(p.validate().unwrap_err().0, "robust");
+}
+
+#[test]
+fn a_tighter_region_moves_the_optimum_inside_it() {
+    // eq19 and eq19-complex have a pole at −0.5: with α = 0.8 both lie
+    // outside. They are still priced, but the optimum is inside.
+    let mut p = problem();
+    p.min_decay = 0.8;
+    p.min_zeta = 0.8;
+    assert!(!p.admits(&Preset::Eq19.design()));
+    assert!(!p.admits(&Preset::Eq19Complex.design()));
+    assert!(p.admits(&Preset::Reference.design()));
+    let f = optimize(&p, &serial, &mut |_| true);
+    assert_eq!(f.presets.len(), Preset::ALL.len());
+    in_region(&p, &f.best.design);
+    for e in f.path.iter().filter(|e| e.start.is_some()) {
+        in_region(&p, &e.design);
+    }
+    // Never worse than the best start inside the region.
+    let inside = f
+        .presets
+        .iter()
+        .filter(|(q, _)| p.admits(&q.design()))
+        .map(|(_, c)| *c)
+        .fold(f64::INFINITY, f64::min);
+    assert!(f.best.cost <= inside);
+}
+
+#[test]
+fn search_points_and_designs_map_both_ways() {
+    for form in [Form::Pair, Form::Reals] {
+        let mut p = problem();
+        p.form = form;
+        for x in [[0.3, -1.2, 2.0], [-3.0, 0.0, 1.0], [4.0, 4.0, -4.0]] {
+            let d = p.design(&x);
+            in_region(&p, &d);
+            let back = p.point(&d);
+            let again = p.design(&back);
+            let sorted = |d: &Design| {
+                let mut v = d.poles();
+                v.sort_by(|a, b| a.re.total_cmp(&b.re).then(a.im.total_cmp(&b.im)));
+                v
+            };
+            for (a, b) in sorted(&d).iter().zip(sorted(&again)) {
+                assert!((a.re - b.re).abs() < 1e-9 && (a.im - b.im).abs() < 1e-9);
+            }
+        }
+    }
+}
+
+#[test]
+fn the_limits_a_design_sits_on_are_named() {
+    let p = problem();
+    let on_zeta = Design::RealAndPair {
+        real: -2.0,
+        re: -p.min_zeta * 2.0,
+        im: 2.0 * (1.0 - p.min_zeta * p.min_zeta).sqrt(),
+    };
+    assert_eq!(p.limits_at(&on_zeta), vec![Limit::MinZeta]);
+    let slow_and_fast = Design::RealAndPair {
+        real: -p.min_decay,
+        re: -0.95 * p.max_pole,
+        im: 0.3 * p.max_pole,
+    };
+    assert_eq!(
+        p.limits_at(&slow_and_fast),
+        vec![Limit::MinDecay, Limit::MaxPole]
+    );
+    assert!(p.limits_at(&Preset::S33.design()).is_empty());
+}
+
+#[test]
+fn weights_set_the_terms_they_name() {
+    let c = Cost::default()
+        .with_weights("chattering=0.01,tilt=0,effort=2")
+        .expect("valid");
+    assert_eq!(
+        c.to_string(),
+        "rmse.x + rmse.y + 0.01*chattering.u2 + 0.01*chattering.u3 + 2*effort.u2 + 2*effort.u3"
+    );
 }

@@ -46,6 +46,10 @@ pub struct OptSettings {
     /// ± % of nominal the robust plants are drawn within.
     pub spread_pct: f64,
     pub seed: u64,
+    /// ζmin of the search region (the core's `Problem::min_zeta`).
+    pub min_zeta: f64,
+    /// α of the search region: every pole has Re p ≤ −α.
+    pub min_decay: f64,
 }
 
 impl Default for OptSettings {
@@ -56,6 +60,8 @@ impl Default for OptSettings {
             robust: 0,
             spread_pct: 20.0,
             seed: 1,
+            min_zeta: sosmc::optimize::DEFAULT_MIN_ZETA,
+            min_decay: sosmc::optimize::DEFAULT_MIN_DECAY,
         }
     }
 }
@@ -73,6 +79,8 @@ impl OptSettings {
             ));
         }
         p.max_evals = self.max_evals;
+        p.min_zeta = self.min_zeta;
+        p.min_decay = self.min_decay;
         if self.robust > MAX_ROBUST {
             return Err(format!(
                 "robust: {} plants is more than {MAX_ROBUST}",
@@ -129,15 +137,7 @@ enum Job {
 /// The result of a search from its path (what a worker reports is the path).
 #[cfg(target_arch = "wasm32")]
 fn found_of(problem: &Problem, path: Vec<Eval>, runs: usize, stopped: bool) -> Found {
-    let best = path
-        .iter()
-        .copied()
-        .min_by(|a, b| a.cost.total_cmp(&b.cost))
-        .unwrap_or(Eval {
-            design: problem.base.controller.placement.x_theta,
-            cost: f64::INFINITY,
-            start: None,
-        });
+    let best = problem.best_of(&path);
     let presets = problem
         .presets
         .iter()
@@ -341,11 +341,13 @@ impl Optimiser {
         self.running()
     }
 
-    /// The best evaluation so far.
+    /// The best evaluation so far inside the problem's region (the core's
+    /// [`Problem::best_of`] rule).
     pub fn best(&self) -> Option<&Eval> {
+        let p = self.problem.as_ref()?;
         self.path
             .iter()
-            .filter(|e| e.cost.is_finite())
+            .filter(|e| e.cost.is_finite() && p.admits(&e.design))
             .min_by(|a, b| a.cost.total_cmp(&b.cost))
     }
 
@@ -524,13 +526,8 @@ impl Replay {
             // The last evaluation was not flown.
             found.path.pop();
             found.stopped = true;
-            if let Some(b) = found
-                .path
-                .iter()
-                .copied()
-                .min_by(|a, b| a.cost.total_cmp(&b.cost))
-            {
-                found.best = b;
+            if !found.path.is_empty() {
+                found.best = self.problem.best_of(&found.path);
             }
             found.presets.retain(|(p, _)| {
                 found

@@ -31,9 +31,10 @@ pub fn optimise_ui(ui: &mut Ui, opt: &mut Optimiser, lab: &Lab, actions: &mut Ve
     ui.label(RichText::new("Optimise B's poles").strong());
     ui.label(
         RichText::new(
-            "Nelder–Mead (argmin) from the five presets over a real pole and a pair \
-             (|poles| < 10, left half-plane only), minimising the weighted cost below; \
-             with robust plants, the cost is the mean over that Monte Carlo set.",
+            "Nelder–Mead (argmin) from the five presets over a real pole and a pair, \
+             inside the region below (|p| ≤ 10, every Re p ≤ −α, the pair's ζ ≥ ζmin), \
+             minimising the weighted cost; with robust plants, the cost is the mean \
+             over that Monte Carlo set.",
         )
         .weak(),
     );
@@ -70,6 +71,25 @@ pub fn optimise_ui(ui: &mut Ui, opt: &mut Optimiser, lab: &Lab, actions: &mut Ve
             let l = ui.label("seed");
             ui.add_enabled(s.robust > 0, egui::DragValue::new(&mut s.seed).speed(1.0))
                 .labelled_by(l.id);
+            ui.end_row();
+            let l = ui.label("min ζ");
+            ui.add(
+                egui::DragValue::new(&mut s.min_zeta)
+                    .speed(0.01)
+                    .max_decimals(3),
+            )
+            .labelled_by(l.id)
+            .on_hover_text("the pair's least damping ratio (0 < ζmin < 1)");
+            let l = ui.label("min decay α");
+            ui.add(
+                egui::DragValue::new(&mut s.min_decay)
+                    .speed(0.01)
+                    .max_decimals(3),
+            )
+            .labelled_by(l.id)
+            .on_hover_text(
+                "every pole has Re p ≤ −α (rad/s): the slowest mode settles to 2 % within ln 50/α",
+            );
             ui.end_row();
         });
     let refusal = opt.settings.problem(lab).err();
@@ -137,6 +157,17 @@ pub fn optimise_ui(ui: &mut Ui, opt: &mut Optimiser, lab: &Lab, actions: &mut Ve
             ))
             .strong(),
         );
+        if let Some(p) = &opt.problem {
+            for l in p.limits_at(&best.design) {
+                ui.label(
+                    RichText::new(format!(
+                        "on a limit: {}; the region, not the cost alone, sets this design",
+                        limit_text(l, p)
+                    ))
+                    .color(warn_color(ui)),
+                );
+            }
+        }
         if let Some(f) = &opt.found {
             let how = if f.stopped { "stopped" } else { "finished" };
             let state = if opt.is_applied(lab) {
@@ -148,6 +179,16 @@ pub fn optimise_ui(ui: &mut Ui, opt: &mut Optimiser, lab: &Lab, actions: &mut Ve
         }
         cost_plot(ui, opt);
         presets_ui(ui, opt, best.cost);
+    }
+}
+
+/// A region limit in the lab's words, with its value.
+fn limit_text(l: sosmc::optimize::Limit, p: &sosmc::optimize::Problem) -> String {
+    use sosmc::optimize::Limit;
+    match l {
+        Limit::MinDecay => format!("a pole at Re p = −α = −{}", fmt_num(p.min_decay, 3)),
+        Limit::MinZeta => format!("the pair at ζ = ζmin = {}", fmt_num(p.min_zeta, 3)),
+        Limit::MaxPole => format!("a pole at |p| = R = {}", fmt_num(p.max_pole, 3)),
     }
 }
 

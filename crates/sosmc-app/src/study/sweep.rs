@@ -81,14 +81,15 @@ pub struct Weights {
 }
 
 impl Default for Weights {
-    /// The core's default cost, RMSE x + y; chattering, tilt and the rest
-    /// count only once the user weights them.
+    /// The core's default cost ([`sosmc::cost::DEFAULT`]): RMSE x + y,
+    /// 0.001 per N·m of chattering and 1 per rad of peak tilt; effort,
+    /// settling and steady-state error count only once the user weights them.
     fn default() -> Self {
         Self {
             rmse_x: 1.0,
             rmse_y: 1.0,
-            chattering: 0.0,
-            tilt: 0.0,
+            chattering: 0.001,
+            tilt: 1.0,
             effort: 0.0,
             settling: 0.0,
             steady: 0.0,

@@ -35,6 +35,8 @@ pub struct OptCommand {
     pub robust: Option<usize>,
     pub spread_pct: Option<f64>,
     pub seed: Option<u64>,
+    pub min_zeta: Option<f64>,
+    pub min_decay: Option<f64>,
     pub run: bool,
     pub frames: bool,
     pub stop: bool,
@@ -42,7 +44,8 @@ pub struct OptCommand {
 }
 
 const SWEEP_FIELDS: &str = "x, y, hold, metric, weights, run, frames, cancel";
-const OPT_FIELDS: &str = "weights, max_evals, robust, spread_pct, seed, run, frames, stop, apply";
+const OPT_FIELDS: &str =
+    "weights, max_evals, robust, spread_pct, seed, min_zeta, min_decay, run, frames, stop, apply";
 
 fn object<'a>(v: &'a Value, what: &str, fields: &str) -> Result<&'a Map<String, Value>, String> {
     let o = v
@@ -162,19 +165,24 @@ pub fn parse_sweep(v: &Value) -> Result<SweepCommand, String> {
 
 pub fn parse_optimise(v: &Value) -> Result<OptCommand, String> {
     let o = object(v, "optimise", OPT_FIELDS)?;
-    let spread_pct = match o.get("spread_pct") {
-        None => None,
-        Some(x) => Some(
-            x.as_f64()
-                .ok_or_else(|| format!("study.optimise.spread_pct: expected a number, not {x}"))?,
-        ),
+    let number = |k: &str| -> Result<Option<f64>, String> {
+        match o.get(k) {
+            None => Ok(None),
+            Some(x) => x
+                .as_f64()
+                .map(Some)
+                .ok_or_else(|| format!("study.optimise.{k}: expected a number, not {x}")),
+        }
     };
+    let spread_pct = number("spread_pct")?;
     Ok(OptCommand {
         weights: weights(o, "optimise")?,
         max_evals: whole(o, "optimise", "max_evals")?.map(|n| n as usize),
         robust: whole(o, "optimise", "robust")?.map(|n| n as usize),
         spread_pct,
         seed: whole(o, "optimise", "seed")?,
+        min_zeta: number("min_zeta")?,
+        min_decay: number("min_decay")?,
         run: flag(o, "optimise", "run")?,
         frames: flag(o, "optimise", "frames")?,
         stop: flag(o, "optimise", "stop")?,
@@ -219,6 +227,8 @@ impl OptCommand {
             || self.robust.is_some()
             || self.spread_pct.is_some()
             || self.seed.is_some()
+            || self.min_zeta.is_some()
+            || self.min_decay.is_some()
     }
 
     pub fn settings(&self, now: OptSettings) -> OptSettings {
@@ -228,6 +238,8 @@ impl OptCommand {
             robust: self.robust.unwrap_or(now.robust),
             spread_pct: self.spread_pct.unwrap_or(now.spread_pct),
             seed: self.seed.unwrap_or(now.seed),
+            min_zeta: self.min_zeta.unwrap_or(now.min_zeta),
+            min_decay: self.min_decay.unwrap_or(now.min_decay),
         }
     }
 }
@@ -342,6 +354,12 @@ pub fn optimise_state(o: &Optimiser, lab: &Lab) -> Value {
         .map(|(p, c)| (p.name().to_string(), json!({"cost": finite(*c)})))
         .collect();
     let best = o.best();
+    let limits = o.problem.as_ref().zip(best).map(|(p, b)| {
+        p.limits_at(&b.design)
+            .iter()
+            .map(|l| l.key())
+            .collect::<Vec<_>>()
+    });
     json!({
         "running": o.running(),
         "backend": o.backend().key(),
@@ -351,6 +369,8 @@ pub fn optimise_state(o: &Optimiser, lab: &Lab) -> Value {
         "robust": o.problem.as_ref().and_then(|p| p.robust),
         "best_cost": best.map(|b| finite(b.cost)),
         "best_design": best.map(|b| json!(b.design)),
+        "best_limits": limits,
+        "region": o.problem.as_ref().map(|p| json!({"max_pole": p.max_pole, "min_zeta": p.min_zeta, "min_decay": p.min_decay})),
         "presets": presets,
         "done": o.found.is_some(),
         "stopped": o.found.as_ref().map(|f| f.stopped),

@@ -261,15 +261,28 @@ fn a_short_optimisation_beats_every_preset_and_applies_to_b() {
     }
     // The core's search of the same problem finds the same design.
     let mut problem = Problem::new(b.clone());
-    problem.cost =
-        sosmc::cost::Cost::parse("rmse.x + rmse.y + 0.01*chattering.u2 + 0.01*chattering.u3")
-            .expect("cost");
+    // The hook set chattering's weight; the lab's default tilt weight stays.
+    problem.cost = sosmc::cost::Cost::parse(
+        "rmse.x + rmse.y + 0.01*chattering.u2 + 0.01*chattering.u3 \
+         + peak_tilt.phi + peak_tilt.theta",
+    )
+    .expect("cost");
     problem.max_evals = 12;
     let found = optimize(&problem, &serial, &mut |_| true);
     assert_eq!(o["best_design"], json!(found.best.design));
     assert_eq!(best, found.best.cost);
-    // Within the bound of the left half-plane.
-    assert!(found.best.design.poles().iter().all(|p| p.re < 0.0));
+    // Inside the region: every Re p ≤ −α, the pair's ζ ≥ ζmin.
+    assert!(problem.admits(&found.best.design));
+    assert!(
+        found
+            .best
+            .design
+            .poles()
+            .iter()
+            .all(|p| p.re <= -problem.min_decay)
+    );
+    assert_eq!(o["region"]["min_zeta"], json!(problem.min_zeta));
+    assert!(o["best_limits"].is_array());
     // The search path is drawn on the s-plane: the app hands it over.
     assert_eq!(h.state().optimiser.path.len(), 12);
     // Apply to B.
@@ -355,4 +368,40 @@ fn the_sweep_tab_by_hand() {
     assert_eq!(s["counts"]["ok"], json!(12), "{s}");
     assert!(h.query_by_label_contains("12 flew").is_some());
     assert!(h.query_by_label_contains("best RMSE x").is_some());
+}
+
+#[test]
+fn the_labs_default_weights_are_the_cores_default_cost() {
+    use sosmc_app::study::sweep::Weights;
+    assert_eq!(
+        Weights::default().cost().expect("valid"),
+        sosmc::cost::Cost::default()
+    );
+}
+
+#[test]
+fn the_optimisers_region_is_set_and_refused_through_the_hook() {
+    let mut h = harness();
+    short(&mut h);
+    let err = refused(&mut h, json!({"study": {"optimise": {"min_zeta": 1.2}}}));
+    assert!(err.contains("min-zeta"), "{err}");
+    let err = refused(
+        &mut h,
+        json!({"study": {"optimise": {"min_decay": "fast"}}}),
+    );
+    assert!(err.contains("study.optimise.min_decay"), "{err}");
+    set(
+        &mut h,
+        json!({"study": {"optimise": {"min_zeta": 0.8, "min_decay": 0.6, "max_evals": 10, "run": true}}}),
+    );
+    let o = run_to_end(&mut h, "optimise");
+    assert_eq!(o["region"]["min_zeta"], json!(0.8));
+    assert_eq!(o["region"]["min_decay"], json!(0.6));
+    let d: Design = serde_json::from_value(o["best_design"].clone()).expect("design");
+    for p in d.poles() {
+        assert!(p.re <= -0.6, "{p:?}");
+        if p.im != 0.0 {
+            assert!(-p.re / p.abs() >= 0.8 - 1e-12, "{p:?}");
+        }
+    }
 }
