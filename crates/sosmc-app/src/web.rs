@@ -36,8 +36,9 @@
 //! refused, spec, counts {ok, unstable, diverged, no_pair, pending}, best {cell,
 //! ix, iy, value, coords, design}, picked, cells, values}` and
 //! `state().study.optimise` is `{running, backend ("thread" | "worker" |
-//! "frames"), evals, max_evals, cost, robust, best_cost, best_design, presets,
-//! done, stopped, runs, applied, elapsed_ms, note, refused}`:
+//! "frames"), evals, max_evals, cost, robust, best_cost, best_design,
+//! best_limits, region {max_pole, min_zeta, min_decay}, presets, done, stopped,
+//! runs, applied, elapsed_ms, note, refused}`:
 //!
 //! - `{"study": {"sweep": {"x": "real=-0.3:-3:30", "y": "re=-1:-4:30", "hold":
 //!   "im=2", "metric": "rmse.x", "weights": {…}, "run": true}}}` sets the grid
@@ -45,7 +46,8 @@
 //!   and starts it (reply `"study": {"cells": n}`); `"cancel": true` stops it;
 //! - `{"study": {"sweep_pick": k}}` gives B cell k's poles (y–φ linked) and re-runs it;
 //! - `{"study": {"optimise": {"max_evals": 60, "weights": {"chattering": 0.01},
-//!   "robust": 0, "spread_pct": 20, "seed": 1, "run": true}}}` starts the
+//!   "robust": 0, "spread_pct": 20, "seed": 1, "min_zeta": 0.7, "min_decay": 0.4,
+//!   "run": true}}}` starts the
 //!   optimiser (on a web worker; in frames without one), `{"optimise": {"stop":
 //!   true}}` stops it and `{"optimise": {"apply": true}}` gives B its best design.
 //!
