@@ -392,6 +392,13 @@ impl Optimiser {
     }
 
     /// Whether B flies the best design now.
+    /// B's scenario changed (other than its x–θ design) since this search ran.
+    pub fn stale(&self, lab: &Lab) -> bool {
+        self.problem.as_ref().is_some_and(|p| {
+            super::sweep::context_of(&p.base) != super::sweep::context_of(lab.scenario(Side::B))
+        })
+    }
+
     pub fn is_applied(&self, lab: &Lab) -> bool {
         self.found
             .as_ref()

@@ -143,6 +143,14 @@ pub fn optimise_ui(ui: &mut Ui, opt: &mut Optimiser, lab: &Lab, actions: &mut Ve
                 .color(warn_color(ui)),
         );
     }
+    if opt.stale(lab) {
+        ui.label(
+            RichText::new(
+                "B's scenario changed since this search ran: Optimise again to update it.",
+            )
+            .color(warn_color(ui)),
+        );
+    }
     if let Some(note) = &opt.note {
         ui.label(RichText::new(note).weak());
     }

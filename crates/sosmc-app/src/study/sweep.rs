@@ -219,6 +219,19 @@ impl SweepSettings {
     }
 }
 
+/// What a grid or a search of B's x–θ design depends on besides that
+/// design: B's scenario with the design (and y–φ, linked in every cell) and
+/// the controller kind (SOSMC in every cell) set aside. Picking a cell or
+/// applying an optimum changes only what is set aside, so it does not make
+/// the grid shown stale; a new gain, Φ, reference or plant does.
+pub fn context_of(sc: &Scenario) -> Scenario {
+    let mut s = sc.clone();
+    s.controller.kind = ControllerKind::Sosmc;
+    s.controller.placement.x_theta = sosmc::Preset::Reference.design();
+    s.controller.placement.y_phi = None;
+    s
+}
+
 /// B's x–θ design.
 pub fn b_design(lab: &Lab) -> sosmc::Design {
     lab.scenario(Side::B).controller.placement.x_theta
@@ -398,6 +411,13 @@ impl SweepStudy {
     }
 
     /// Refuses a pick of a cell that is not in the sweep shown or names no pair.
+    /// B's scenario changed (other than its x–θ design) since the grid shown ran.
+    pub fn stale(&self, lab: &Lab) -> bool {
+        self.ran
+            .as_ref()
+            .is_some_and(|r| context_of(&r.sweep.base) != context_of(lab.scenario(Side::B)))
+    }
+
     pub fn check_pick(&self, k: usize) -> Result<sosmc::Design, String> {
         let ran = self.ran.as_ref().ok_or("no sweep has run yet")?;
         if k >= ran.sweep.len() {

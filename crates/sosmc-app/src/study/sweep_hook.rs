@@ -311,6 +311,7 @@ pub fn sweep_state(s: &SweepStudy, lab: &Lab) -> Value {
     let listed = s.cells.len() <= CELLS_LISTED;
     json!({
         "running": s.running(),
+        "stale": s.stale(lab),
         "done": r.done(),
         "total": r.total(),
         "rows": r.rows().len(),
@@ -362,6 +363,7 @@ pub fn optimise_state(o: &Optimiser, lab: &Lab) -> Value {
     });
     json!({
         "running": o.running(),
+        "stale": o.stale(lab),
         "backend": o.backend().key(),
         "evals": o.path.len(),
         "max_evals": o.problem.as_ref().map(|p| p.max_evals),

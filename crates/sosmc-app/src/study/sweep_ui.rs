@@ -186,6 +186,14 @@ pub fn sweep_ui(
             settings_ui(ui, study, lab);
             let refusal = study.settings.build(lab).err();
             progress_ui(ui, study, refusal.as_deref(), &mut actions);
+            if study.stale(lab) {
+                ui.label(
+                    RichText::new(
+                        "B's scenario changed since this grid ran: Run again to update it.",
+                    )
+                    .color(warn_color(ui)),
+                );
+            }
             if study.ran.is_some() {
                 counts_ui(ui, study);
                 heatmap_ui(ui, study, opt, lab, &mut actions);

@@ -405,3 +405,26 @@ fn the_optimisers_region_is_set_and_refused_through_the_hook() {
         }
     }
 }
+
+#[test]
+fn a_grid_is_stale_once_bs_scenario_changes_but_not_when_a_cell_is_picked() {
+    let mut h = harness();
+    short(&mut h);
+    let s = start_small(&mut h, false);
+    assert_eq!(s["stale"], json!(false));
+    // Picking a cell changes only B's x–θ design: the grid still stands.
+    set(&mut h, json!({"study": {"sweep_pick": 4}}));
+    assert_eq!(study(&h)["sweep"]["stale"], json!(false));
+    // A new boundary layer on B makes it a grid of another scenario.
+    set(
+        &mut h,
+        json!({"b": {"controller": {"gains": {"boundary_layer": 0.2}}}}),
+    );
+    assert_eq!(study(&h)["sweep"]["stale"], json!(true));
+    set(&mut h, json!({"study": {"tab": "sweep"}}));
+    h.run();
+    assert!(
+        h.query_by_label_contains("B's scenario changed since this grid ran")
+            .is_some()
+    );
+}
