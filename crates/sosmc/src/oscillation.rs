@@ -202,7 +202,7 @@ impl Tracker {
     /// Every step: the segment's and the current lobe's peaks, with no branch
     /// (a comparison and a select per axis; a NaN error changes neither, as
     /// `f64::max` would not). Only when some axis leaves its band with a new
-    /// sign, a rare event, does [`Tracker::new_lobes`] run. Measured on the
+    /// sign, a rare event, does `Tracker::new_lobes` run. Measured on the
     /// paper run: the per-axis branchy form cost 8 % of the whole simulation.
     #[inline(always)]
     pub fn sample(&mut self, e: &[f64; 4]) {

@@ -59,7 +59,7 @@ pub struct ReferenceConfig {
 }
 
 impl Default for ReferenceConfig {
-    /// The paper's Table 2, read as setpoints held over [0,10), [10,20), … [40,50].
+    /// The paper's Table 2, read as setpoints held over \[0,10), \[10,20), … \[40,50\].
     fn default() -> Self {
         let wp = |t, x, y| Waypoint {
             t,

@@ -98,7 +98,7 @@ fn sincos_tiny(d: f64) -> (f64, f64) {
     (d + d * d2 * S3, 1.0 + d2 * C2)
 }
 
-/// Largest angle increment for [`sincos_tiny`] (dt·rate at dt = 1 ms and 0.1 rad/s).
+/// Largest angle increment for `sincos_tiny` (dt·rate at dt = 1 ms and 0.1 rad/s).
 pub const TINY_ANGLE: f64 = 1e-4;
 
 /// Largest angle increment handled by the angle-addition path of [`Trig::shifted`]

@@ -8,7 +8,7 @@
 //! - native: a background thread; each [`Eval`] comes through a channel, and
 //!   Stop makes the core's `observe` return false (the search ends after the
 //!   evaluation under way);
-//! - wasm32: a web worker ([`super::optimise_worker::OptimiseWorker`]) runs the
+//! - wasm32: a web worker (`super::optimise_worker::OptimiseWorker`, built for wasm32 only) runs the
 //!   whole search and posts each evaluation; Stop terminates it;
 //! - in frames (wasm32 without workers; natively on request, for the tests): argmin's
 //!   executor cannot pause, so each frame *replays* the search from the start

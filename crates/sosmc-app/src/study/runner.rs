@@ -7,7 +7,7 @@
 //! - native: a background `std::thread` calling [`sosmc_batch::run`] on every
 //!   core, one chunk of indices at a time, so rows stream in while it runs and
 //!   a cancel keeps every run that finished;
-//! - wasm32: web workers ([`crate::workers::Workers`]) when they start, and
+//! - wasm32: web workers (`crate::workers::Workers`, built for wasm32 only) when they start, and
 //!   otherwise (or for the runs left when a worker fails) a few runs of
 //!   [`sosmc::batch::run_one`] inside each frame, ~[`FRAME_BUDGET_MS`] of them,
 //!   so the page never freezes.

@@ -4,7 +4,7 @@
 //!
 //! World frame: the paper's inertial frame, x and y on the ground, z up, metres.
 //!
-//! How it is drawn (see [`gpu`] for why): the scene is rendered into the view's own MSAA
+//! How it is drawn (see the private `gpu` module for why): the scene is rendered into the view's own MSAA
 //! colour + depth textures during the callback's `prepare`, and the resolved texture is shown
 //! as an egui image. Static geometry is uploaded only when [`Scene::version`] (or the theme)
 //! changes; per frame the view writes one uniform block and the two quadrotor meshes.
