@@ -575,9 +575,44 @@ async function main() {
         const res = await setParams(page, { study: { tab: "sweep", sweep: {
             x: "real=-0.3:-3:30", y: "re=-1:-4:30", hold: "im=2", metric: "rmse.x", run: true } } });
         if (res.ok !== true || res.study?.cells !== 900) fail(`set() did not start 900 cells: ${JSON.stringify(res)}`);
+        // The page must never freeze while the grid runs: every animation
+        // frame's interval is recorded in the page itself.
+        await page.evaluate(() => {
+            window.__sweepGaps = [];
+            window.__sweepGapsStop = false;
+            let last = performance.now();
+            const frame = (now) => {
+                window.__sweepGaps.push(now - last);
+                last = now;
+                if (!window.__sweepGapsStop) requestAnimationFrame(frame);
+            };
+            requestAnimationFrame(frame);
+        });
         const t0 = performance.now();
-        const s = await waitState(page, "the sweep to finish", (x) => x.study?.sweep && !x.study.sweep.running, 240000);
+        // The app's own work per frame (its update, sampled at every poll).
+        let frameMsMax = 0;
+        // No mouse nudges: the Sweep tab asks for its own frames while it runs
+        // (a nudge repaints, and in software WebGL each repaint takes a core
+        // from the workers).
+        const s = await waitQuiet(page, "the sweep to finish", (x) => {
+            if (typeof x.frame_ms === "number") frameMsMax = Math.max(frameMsMax, x.frame_ms);
+            return x.study?.sweep && !x.study.sweep.running;
+        }, 240000);
         const wall = (performance.now() - t0) / 1000;
+        const gaps = await page.evaluate(() => { window.__sweepGapsStop = true; return window.__sweepGaps.slice(1); });
+        const sorted = [...gaps].sort((a, b) => a - b);
+        const q = (f) => sorted.length ? sorted[Math.min(sorted.length - 1, Math.floor(f * sorted.length))] : NaN;
+        const gapFig = { frames: gaps.length, median: Number(q(0.5).toFixed(1)), p95: Number(q(0.95).toFixed(1)), max: Number((sorted[sorted.length - 1] ?? NaN).toFixed(1)) };
+        report.figures.sweep_900_frame_interval_ms = gapFig;
+        report.figures.sweep_900_app_frame_ms_max = Number(frameMsMax.toFixed(1));
+        // What the page's code does per frame must stay short: the rows are
+        // computed in the workers. (The browser's own frame intervals are
+        // reported, with a loose bound only: headless Chromium draws WebGL in
+        // software, and with both cores busy in the two workers its frames
+        // stretch to a few hundred ms; with a GPU they do not.)
+        if (!(frameMsMax < 50)) fail(`the app's frame took ${frameMsMax.toFixed(1)} ms during the sweep`);
+        if (!(gaps.length > 5)) fail(`only ${gaps.length} animation frames while the sweep ran`);
+        if (!(gapFig.max < 2000)) fail(`the page froze for ${gapFig.max} ms during the sweep (${JSON.stringify(gapFig)})`);
         const sw = s.study.sweep;
         const c = sw.counts;
         if (sw.done !== 900 || c.pending !== 0) fail(`done ${sw.done}, counts ${JSON.stringify(c)}`);
@@ -588,7 +623,9 @@ async function main() {
         report.figures.sweep_900_ms = Math.round(sw.elapsed_ms);
         report.figures.sweep_900_wall_s = Number(wall.toFixed(2));
         return `${c.ok} ok, ${c.diverged} diverged; best rmse.x ${sw.best.value.toFixed(4)} at cell ${sw.best.cell}; ` +
-            `${report.figures.sweep_900_backend}, ${(sw.elapsed_ms / 1000).toFixed(2)} s`;
+            `${report.figures.sweep_900_backend}, ${(sw.elapsed_ms / 1000).toFixed(2)} s; frame interval median ` +
+            `${gapFig.median} / p95 ${gapFig.p95} / max ${gapFig.max} ms over ${gapFig.frames} frames; the app's frame ≤ ` +
+            `${frameMsMax.toFixed(1)} ms`;
     });
 
     await check("a screenshot of the Sweep tab is written to target/e2e/sweep.png", async () => {
@@ -633,6 +670,12 @@ async function main() {
         for (const [name, p] of Object.entries(o.presets)) {
             if (typeof p.cost === "number" && o.best_cost > p.cost) fail(`best ${o.best_cost} > ${name}'s ${p.cost}`);
         }
+        // The worker's search stays inside the region the page asked for.
+        const rp = o.best_design?.real_and_pair;
+        const reg = o.region ?? {};
+        if (!rp || !(rp.real <= -reg.min_decay && rp.re <= -reg.min_decay && -rp.re / Math.hypot(rp.re, rp.im) >= reg.min_zeta - 1e-12)) {
+            fail(`best ${JSON.stringify(o.best_design)} outside the region ${JSON.stringify(reg)}`);
+        }
         const applied = await setParams(page, { study: { optimise: { apply: true } } });
         if (applied.ok !== true) fail(`set() refused apply: ${JSON.stringify(applied)}`);
         const after = await state(page);
@@ -640,6 +683,7 @@ async function main() {
             fail(`B's design ${JSON.stringify(after.params.b.controller.placement.x_theta)}, best ${JSON.stringify(o.best_design)}`);
         }
         if (after.study.optimise.applied !== true) fail("applied is not true");
+        if (after.study.optimise.stale !== false) fail("applying the optimum made the search stale");
         report.figures.optimise_12_backend = o.backend;
         report.figures.optimise_12_ms = Math.round(o.elapsed_ms);
         await page.mouse.move(viewport.width - 4, viewport.height - 4);
