@@ -789,6 +789,13 @@ impl SosmcApp {
 }
 
 impl eframe::App for SosmcApp {
+    /// Closing the window mid-report cancels the build and removes its
+    /// staging folder (the process does not wait for the build's thread).
+    fn on_exit(&mut self) {
+        #[cfg(not(target_arch = "wasm32"))]
+        self.reproduce.abandon();
+    }
+
     fn ui(&mut self, ui: &mut Ui, _frame: &mut eframe::Frame) {
         let t0 = Instant::now();
         if let Some(prev) = self.last_frame {

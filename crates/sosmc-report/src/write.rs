@@ -136,6 +136,14 @@ impl Staged {
         &self.out
     }
 
+    /// The staging folder beside the target (gone once the report is placed,
+    /// or when this is dropped unwritten). Whoever cannot wait for that drop,
+    /// such as an app closing while a build runs on another thread, removes
+    /// it by this path.
+    pub fn staging(&self) -> &Path {
+        &self.tmp
+    }
+
     /// Writes the report's files and puts the folder in the target's place.
     pub fn write(mut self, report: &Report) -> Result<(), WriteError> {
         // The target may have been filled while the report was built.

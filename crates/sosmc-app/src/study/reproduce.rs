@@ -110,6 +110,8 @@ enum Job {
         progress: std::sync::Arc<sosmc_batch::Progress>,
         /// Runs done when the robustness set's batch started, once it has.
         batch_from: Option<usize>,
+        /// The staging folder the thread writes into at the end.
+        staging: std::path::PathBuf,
     },
     #[cfg(target_arch = "wasm32")]
     Worker {
@@ -276,6 +278,7 @@ impl Reproduce {
                 rx,
                 progress,
                 batch_from,
+                ..
             } => {
                 self.runs = progress.done();
                 loop {
@@ -397,6 +400,20 @@ impl Reproduce {
         }
     }
 
+    /// The app is closing: a build under way is cancelled and its staging
+    /// folder removed now, since the process will not wait for the build's
+    /// thread to drop it (that left a `.NAME.reproduce-PID` folder beside
+    /// the target). The target itself was never touched.
+    pub fn abandon(&mut self) {
+        if let Job::Thread {
+            progress, staging, ..
+        } = &self.job
+        {
+            progress.cancel();
+            let _ = std::fs::remove_dir_all(staging);
+        }
+    }
+
     /// Checks and stages `dir` (a folder with something in it is refused
     /// unless `force`, and then [`Reproduce::confirm`] asks), then builds the
     /// report on a background thread and writes it there.
@@ -418,6 +435,7 @@ impl Reproduce {
         let progress = std::sync::Arc::new(sosmc_batch::Progress::new());
         let (tx, rx) = std::sync::mpsc::channel();
         let p = progress.clone();
+        let staging = staged.staging().to_path_buf();
         let spawned = std::thread::Builder::new()
             .name("sosmc-report".into())
             .spawn(move || build_and_write(staged, &p, &tx));
@@ -428,6 +446,7 @@ impl Reproduce {
                     rx,
                     progress,
                     batch_from: None,
+                    staging,
                 };
                 Ok(())
             }

@@ -215,3 +215,24 @@ fn a_busy_folder_is_asked_about_and_a_cancel_leaves_it_as_it_was() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn closing_the_app_mid_build_leaves_no_staging_folder() {
+    let dir = scratch("closed");
+    let mut h = harness();
+    let reply = h
+        .state_mut()
+        .hook_set(&json!({"study": {"reproduce": {"dir": dir}}}).to_string());
+    assert_eq!(reply["ok"], json!(true), "{reply}");
+    h.step();
+    assert_eq!(repro(&h)["running"], json!(true), "{}", repro(&h));
+    // The staging folder exists while the build runs.
+    assert_eq!(leftovers(&dir).len(), 1, "{:?}", leftovers(&dir));
+    eframe::App::on_exit(h.state_mut());
+    assert!(leftovers(&dir).is_empty(), "{:?}", leftovers(&dir));
+    assert!(!dir.exists(), "the target was created");
+    // The build's thread ends on its own and writes nothing.
+    let (end, ..) = run_to_end(&mut h);
+    assert_eq!(end["outcome"]["kind"], json!("cancelled"), "{end}");
+    assert!(leftovers(&dir).is_empty() && !dir.exists());
+}
