@@ -24,14 +24,9 @@ import { spawn } from "node:child_process";
 import { mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync, existsSync } from "node:fs";
 import { tmpdir } from "node:os";
 import path from "node:path";
-import { fileURLToPath } from "node:url";
 import { chromium } from "playwright-core";
+import { root, dist, outDir, chromiumPath, viewport, launchArgs, fail, CheckFailed, checker, stopServer, startServer } from "./harness.mjs";
 
-const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), "../..");
-const dist = path.resolve(process.env.SOSMC_E2E_DIST ?? path.join(root, "dist"));
-const outDir = path.join(root, "target", "e2e");
-const chromiumPath = process.env.CHROMIUM ?? "/usr/bin/chromium";
-const viewport = { width: 1280, height: 800 };
 /** Hard limit on a re-simulation inside the browser: one 60 Hz frame. */
 const simBudgetMs = Number(process.env.SOSMC_E2E_SIM_BUDGET_MS ?? 16.7);
 /** The goal the front end aims for (reported, not enforced). */
@@ -48,64 +43,13 @@ const presetNames = ["reference", "table1", "s33", "eq19", "eq19-complex"];
 const requiredWidgets = ["phi", "preset_a", "preset_b", "pole_xtheta_1", "play", "timeline",
     "canvas3d", "plots", "metrics"];
 
-const launchArgs = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-    "--disable-background-networking", "--disable-component-update", "--disable-sync",
-    "--use-angle=swiftshader", "--enable-unsafe-swiftshader"];
-
 const report = { checks: [], figures: {} };
-let passed = 0;
-let failed = 0;
+const { tally, check } = checker(report);
 let server = null;
 let context = null;
 let profileDir = null;
 
-class CheckFailed extends Error {}
-
-function fail(msg) {
-    throw new CheckFailed(msg);
-}
-
-async function check(name, fn) {
-    const t0 = performance.now();
-    try {
-        const note = await fn();
-        passed += 1;
-        const ms = Math.round(performance.now() - t0);
-        console.log(`ok   ${name}${note ? `: ${note}` : ""} (${ms} ms)`);
-        report.checks.push({ name, ok: true, note: note ?? null });
-    } catch (err) {
-        failed += 1;
-        const msg = err instanceof CheckFailed ? err.message : (err?.stack ?? String(err));
-        console.log(`FAIL ${name}: ${msg}`);
-        report.checks.push({ name, ok: false, error: msg });
-        throw err;
-    }
-}
-
 // --- the static server ------------------------------------------------------
-
-function startServer() {
-    return new Promise((resolve, reject) => {
-        const proc = spawn("python3", [path.join(root, "web/serve.py"), "--port", "0",
-            "--dir", dist, "--quiet"], { stdio: ["ignore", "pipe", "pipe"] });
-        let out = "";
-        let errText = "";
-        const timer = setTimeout(() => reject(new Error(`server printed no URL in 10 s: ${errText}`)), 10000);
-        proc.stdout.on("data", (d) => {
-            out += d;
-            const m = out.match(/serving (http:\/\/127\.0\.0\.1:\d+\/)/);
-            if (m) {
-                clearTimeout(timer);
-                resolve({ proc, url: m[1] });
-            }
-        });
-        proc.stderr.on("data", (d) => { errText += d; });
-        proc.on("exit", (code) => {
-            clearTimeout(timer);
-            reject(new Error(`server exited (${code}) before serving: ${errText}`));
-        });
-    });
-}
 
 async function cleanup() {
     if (context) {
@@ -113,8 +57,7 @@ async function cleanup() {
         context = null;
     }
     if (server) {
-        // Only the server this test started, by its own PID.
-        try { process.kill(server.proc.pid, "SIGTERM"); } catch { /* already gone */ }
+        stopServer(server);
         server = null;
     }
     if (profileDir) {
@@ -255,12 +198,12 @@ async function main() {
     mkdirSync(outDir, { recursive: true });
     if (!existsSync(path.join(dist, "index.html")) || !existsSync(path.join(dist, "pkg", "sosmc_app_bg.wasm"))) {
         console.log(`FAIL no built site in ${dist}: run scripts/web --build-only first`);
-        failed += 1;
+        tally.failed += 1;
         return;
     }
     if (!existsSync(chromiumPath)) {
         console.log(`FAIL no Chromium at ${chromiumPath}: run scripts/install-deps`);
-        failed += 1;
+        tally.failed += 1;
         return;
     }
 
@@ -830,14 +773,14 @@ try {
     await main();
 } catch (err) {
     if (!(err instanceof CheckFailed) && !report.checks.some((c) => !c.ok)) {
-        failed += 1;
+        tally.failed += 1;
         console.log(`FAIL harness: ${err?.stack ?? err}`);
     }
 } finally {
     await cleanup();
     mkdirSync(outDir, { recursive: true });
-    writeFileSync(path.join(outDir, "report.json"), JSON.stringify({ passed, failed, ...report }, null, 2));
+    writeFileSync(path.join(outDir, "report.json"), JSON.stringify({ ...tally, ...report }, null, 2));
     if (Object.keys(report.figures).length) console.log(`figures: ${JSON.stringify(report.figures)}`);
-    console.log(`e2e: ${passed} passed, ${failed} failed`);
-    process.exitCode = failed > 0 ? 1 : 0;
+    console.log(`e2e: ${tally.passed} passed, ${tally.failed} failed`);
+    process.exitCode = tally.failed > 0 ? 1 : 0;
 }

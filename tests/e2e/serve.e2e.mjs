@@ -25,19 +25,13 @@
 // Each check prints one line; the first failure stops the run. Closing line:
 // `serve-e2e: N passed, N failed`. Writes target/e2e/serve-report.json.
 
-import { spawn } from "node:child_process";
 import { existsSync, mkdirSync, readdirSync, readFileSync, statSync, writeFileSync } from "node:fs";
 import http from "node:http";
 import path from "node:path";
-import { fileURLToPath } from "node:url";
 import zlib from "node:zlib";
 import { chromium } from "playwright-core";
+import { dist, outDir, chromiumPath, viewport, launchArgs, fail, CheckFailed, checker, stopServer, startServer as startLocalServer } from "./harness.mjs";
 
-const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), "../..");
-const dist = path.resolve(process.env.SOSMC_E2E_DIST ?? path.join(root, "dist"));
-const outDir = path.join(root, "target", "e2e");
-const chromiumPath = process.env.CHROMIUM ?? "/usr/bin/chromium";
-const viewport = { width: 1280, height: 800 };
 const loads = Number(process.env.SOSMC_E2E_LOADS ?? 3);
 const simChanges = Number(process.env.SOSMC_E2E_SIM_CHANGES ?? 12);
 const firstFrameGoalMs = 1500;
@@ -51,37 +45,10 @@ const contentTypes = externalUrl
     ? { ".html": /^text\/html(;|$)/, ".js": /^(text|application)\/javascript(;|$)/, ".wasm": /^application\/wasm$/ }
     : { ".html": /^text\/html; charset=utf-8$/, ".js": /^text\/javascript$/, ".wasm": /^application\/wasm$/ };
 
-const launchArgs = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-    "--disable-background-networking", "--disable-component-update", "--disable-sync",
-    "--use-angle=swiftshader", "--enable-unsafe-swiftshader"];
-
 const report = { checks: [], figures: {}, loads: [] };
-let passed = 0;
-let failed = 0;
+const { tally, check } = checker(report);
 let server = null;
 let browser = null;
-
-class CheckFailed extends Error {}
-
-function fail(msg) {
-    throw new CheckFailed(msg);
-}
-
-async function check(name, fn) {
-    const t0 = performance.now();
-    try {
-        const note = await fn();
-        passed += 1;
-        console.log(`ok   ${name}${note ? `: ${note}` : ""} (${Math.round(performance.now() - t0)} ms)`);
-        report.checks.push({ name, ok: true, note: note ?? null });
-    } catch (err) {
-        failed += 1;
-        const msg = err instanceof CheckFailed ? err.message : (err?.stack ?? String(err));
-        console.log(`FAIL ${name}: ${msg}`);
-        report.checks.push({ name, ok: false, error: msg });
-        throw err;
-    }
-}
 
 // --- the server under test ------------------------------------------------------
 
@@ -90,26 +57,7 @@ function startServer() {
         const u = new URL(externalUrl);
         return Promise.resolve({ proc: null, url: u.href, host: u.hostname, port: Number(u.port || 80) });
     }
-    return new Promise((resolve, reject) => {
-        const proc = spawn("python3", [path.join(root, "web/serve.py"), "--port", "0",
-            "--dir", dist, "--quiet"], { stdio: ["ignore", "pipe", "pipe"] });
-        let out = "";
-        let errText = "";
-        const timer = setTimeout(() => reject(new Error(`server printed no URL in 10 s: ${errText}`)), 10000);
-        proc.stdout.on("data", (d) => {
-            out += d;
-            const m = out.match(/serving (http:\/\/127\.0\.0\.1:(\d+)\/)/);
-            if (m) {
-                clearTimeout(timer);
-                resolve({ proc, url: m[1], host: "127.0.0.1", port: Number(m[2]) });
-            }
-        });
-        proc.stderr.on("data", (d) => { errText += d; });
-        proc.on("exit", (code) => {
-            clearTimeout(timer);
-            reject(new Error(`server exited (${code}) before serving: ${errText}`));
-        });
-    });
+    return startLocalServer();
 }
 
 async function cleanup() {
@@ -117,9 +65,8 @@ async function cleanup() {
         await browser.close().catch(() => {});
         browser = null;
     }
-    if (server?.proc) {
-        // Only the server this test started, by its own PID.
-        try { process.kill(server.proc.pid, "SIGTERM"); } catch { /* already gone */ }
+    if (server) {
+        stopServer(server);
         server = null;
     }
 }
@@ -298,7 +245,7 @@ async function main() {
     mkdirSync(outDir, { recursive: true });
     if (!existsSync(path.join(dist, "index.html")) || !existsSync(path.join(dist, "pkg", "sosmc_app_bg.wasm"))) {
         console.log(`FAIL no built site in ${dist}: run scripts/web --build-only first`);
-        failed += 1;
+        tally.failed += 1;
         return;
     }
     server = await startServer();
@@ -385,7 +332,7 @@ async function main() {
 
     if (!existsSync(chromiumPath)) {
         console.log(`FAIL no Chromium at ${chromiumPath}: run scripts/install-deps`);
-        failed += 1;
+        tally.failed += 1;
         return;
     }
     browser = await chromium.launch({ executablePath: chromiumPath, headless: true, args: launchArgs });
@@ -466,14 +413,14 @@ try {
     await main();
 } catch (err) {
     if (!(err instanceof CheckFailed) && !report.checks.some((c) => !c.ok)) {
-        failed += 1;
+        tally.failed += 1;
         console.log(`FAIL harness: ${err?.stack ?? err}`);
     }
 } finally {
     await cleanup();
     mkdirSync(outDir, { recursive: true });
-    writeFileSync(path.join(outDir, "serve-report.json"), JSON.stringify({ passed, failed, ...report }, null, 2));
+    writeFileSync(path.join(outDir, "serve-report.json"), JSON.stringify({ ...tally, ...report }, null, 2));
     if (Object.keys(report.figures).length) console.log(`figures: ${JSON.stringify(report.figures)}`);
-    console.log(`serve-e2e: ${passed} passed, ${failed} failed`);
-    process.exitCode = failed > 0 ? 1 : 0;
+    console.log(`serve-e2e: ${tally.passed} passed, ${tally.failed} failed`);
+    process.exitCode = tally.failed > 0 ? 1 : 0;
 }

@@ -35,18 +35,13 @@
 //     (printed otherwise: too noisy on a shared 2-core machine).
 // Writes target/e2e/workers-report.json. Closing line: `workers-e2e: N passed, N failed`.
 
-import { spawn, spawnSync } from "node:child_process";
+import { spawnSync } from "node:child_process";
 import { mkdirSync, mkdtempSync, rmSync, writeFileSync, existsSync } from "node:fs";
 import { tmpdir } from "node:os";
 import path from "node:path";
-import { fileURLToPath } from "node:url";
 import { chromium } from "playwright-core";
+import { root, dist, outDir, chromiumPath, viewport, launchArgs, fail, CheckFailed, checker, stopServer, startServer } from "./harness.mjs";
 
-const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), "../..");
-const dist = path.resolve(process.env.SOSMC_E2E_DIST ?? path.join(root, "dist"));
-const outDir = path.join(root, "target", "e2e");
-const chromiumPath = process.env.CHROMIUM ?? "/usr/bin/chromium";
-const viewport = { width: 1280, height: 800 };
 const goalS = Number(process.env.SOSMC_E2E_WORKERS_GOAL_S ?? 6);
 const frameLimitMs = Number(process.env.SOSMC_E2E_FRAME_LIMIT_MS ?? 50);
 const warmRatio = Number(process.env.SOSMC_E2E_WARM_RATIO ?? 1.5);
@@ -64,61 +59,11 @@ const warmLoads = Number(process.env.SOSMC_E2E_WARM_LOADS ?? 5);
 const hookTimeoutMs = 30000;
 const overallTimeoutMs = Number(process.env.SOSMC_E2E_TIMEOUT_MS ?? 300000);
 
-const launchArgs = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-    "--disable-background-networking", "--disable-component-update", "--disable-sync",
-    "--use-angle=swiftshader", "--enable-unsafe-swiftshader"];
-
 const report = { checks: [], figures: {} };
-let passed = 0;
-let failed = 0;
+const { tally, check } = checker(report);
 let server = null;
 let browser = null;
 const tempDirs = [];
-
-class CheckFailed extends Error {}
-
-function fail(msg) {
-    throw new CheckFailed(msg);
-}
-
-async function check(name, fn) {
-    const t0 = performance.now();
-    try {
-        const note = await fn();
-        passed += 1;
-        console.log(`ok   ${name}${note ? `: ${note}` : ""} (${Math.round(performance.now() - t0)} ms)`);
-        report.checks.push({ name, ok: true, note: note ?? null });
-    } catch (err) {
-        failed += 1;
-        const msg = err instanceof CheckFailed ? err.message : (err?.stack ?? String(err));
-        console.log(`FAIL ${name}: ${msg}`);
-        report.checks.push({ name, ok: false, error: msg });
-        throw err;
-    }
-}
-
-function startServer() {
-    return new Promise((resolve, reject) => {
-        const proc = spawn("python3", [path.join(root, "web/serve.py"), "--port", "0",
-            "--dir", dist, "--quiet"], { stdio: ["ignore", "pipe", "pipe"] });
-        let out = "";
-        let errText = "";
-        const timer = setTimeout(() => reject(new Error(`server printed no URL in 10 s: ${errText}`)), 10000);
-        proc.stdout.on("data", (d) => {
-            out += d;
-            const m = out.match(/serving (http:\/\/127\.0\.0\.1:\d+\/)/);
-            if (m) {
-                clearTimeout(timer);
-                resolve({ proc, url: m[1] });
-            }
-        });
-        proc.stderr.on("data", (d) => { errText += d; });
-        proc.on("exit", (code) => {
-            clearTimeout(timer);
-            reject(new Error(`server exited (${code}) before serving: ${errText}`));
-        });
-    });
-}
 
 async function cleanup() {
     if (browser) {
@@ -126,7 +71,7 @@ async function cleanup() {
         browser = null;
     }
     if (server) {
-        try { process.kill(server.proc.pid, "SIGTERM"); } catch { /* already gone */ }
+        stopServer(server);
         server = null;
     }
     for (const d of tempDirs.splice(0)) rmSync(d, { recursive: true, force: true });
@@ -284,7 +229,7 @@ async function main() {
     for (const f of ["index.html", "batch-worker.js", "worker/sosmc_worker.js", "worker/sosmc_worker_bg.wasm"]) {
         if (!existsSync(path.join(dist, f))) {
             console.log(`FAIL no ${f} in ${dist}: run scripts/web --build-only first`);
-            failed += 1;
+            tally.failed += 1;
             return;
         }
     }
@@ -542,17 +487,17 @@ try {
     await main();
 } catch (err) {
     if (!(err instanceof CheckFailed) && !report.checks.some((c) => !c.ok)) {
-        failed += 1;
+        tally.failed += 1;
         console.log(`FAIL harness: ${err?.stack ?? err}`);
     } else if (err instanceof CheckFailed && !report.checks.some((c) => !c.ok)) {
-        failed += 1;
+        tally.failed += 1;
         console.log(`FAIL ${err.message}`);
     }
 } finally {
     await cleanup();
     mkdirSync(outDir, { recursive: true });
-    writeFileSync(path.join(outDir, "workers-report.json"), JSON.stringify({ passed, failed, ...report }, null, 2));
+    writeFileSync(path.join(outDir, "workers-report.json"), JSON.stringify({ ...tally, ...report }, null, 2));
     console.log(`figures: ${JSON.stringify(report.figures)}`);
-    console.log(`workers-e2e: ${passed} passed, ${failed} failed`);
-    process.exitCode = failed > 0 ? 1 : 0;
+    console.log(`workers-e2e: ${tally.passed} passed, ${tally.failed} failed`);
+    process.exitCode = tally.failed > 0 ? 1 : 0;
 }
