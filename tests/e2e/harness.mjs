@@ -3,6 +3,7 @@
 // project's static server (web/serve.py) on a free port.
 
 import { spawn } from "node:child_process";
+import { existsSync } from "node:fs";
 import path from "node:path";
 import { fileURLToPath } from "node:url";
 
@@ -78,4 +79,21 @@ export function stopServer(server) {
     if (server?.proc) {
         try { process.kill(server.proc.pid, "SIGTERM"); } catch { /* already gone */ }
     }
+}
+
+/** Ends the whole run (after `cleanup`) once it has taken `ms`, so a stuck browser
+ * can never hang CI. */
+export function overallGuard(ms, cleanup) {
+    const guard = setTimeout(async () => {
+        console.log(`FAIL the whole run took longer than ${ms} ms`);
+        await cleanup();
+        process.exit(1);
+    }, ms);
+    guard.unref();
+    return guard;
+}
+
+/** The first of `files` (paths inside dist/) that is missing, or null. */
+export function missingFromDist(files) {
+    return files.find((f) => !existsSync(path.join(dist, f))) ?? null;
 }

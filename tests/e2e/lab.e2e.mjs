@@ -25,7 +25,7 @@ import { mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync, existsSync
 import { tmpdir } from "node:os";
 import path from "node:path";
 import { chromium } from "playwright-core";
-import { root, dist, outDir, chromiumPath, viewport, launchArgs, fail, CheckFailed, checker, stopServer, startServer } from "./harness.mjs";
+import { root, dist, outDir, chromiumPath, viewport, launchArgs, fail, CheckFailed, checker, overallGuard, missingFromDist, stopServer, startServer } from "./harness.mjs";
 
 /** Hard limit on a re-simulation inside the browser: one 60 Hz frame. */
 const simBudgetMs = Number(process.env.SOSMC_E2E_SIM_BUDGET_MS ?? 16.7);
@@ -188,16 +188,12 @@ function inViewport(r) {
 // --- the test -------------------------------------------------------------------
 
 async function main() {
-    const guard = setTimeout(async () => {
-        console.log(`FAIL the whole run took longer than ${overallTimeoutMs} ms`);
-        await cleanup();
-        process.exit(1);
-    }, overallTimeoutMs);
-    guard.unref();
+    overallGuard(overallTimeoutMs, cleanup);
 
     mkdirSync(outDir, { recursive: true });
-    if (!existsSync(path.join(dist, "index.html")) || !existsSync(path.join(dist, "pkg", "sosmc_app_bg.wasm"))) {
-        console.log(`FAIL no built site in ${dist}: run scripts/web --build-only first`);
+    const missing = missingFromDist(["index.html", "pkg/sosmc_app_bg.wasm"]);
+    if (missing) {
+        console.log(`FAIL no ${missing} in ${dist}: run scripts/web --build-only first`);
         tally.failed += 1;
         return;
     }
@@ -299,16 +295,32 @@ async function main() {
         const phiAfter = after.params.b?.controller?.gains?.boundary_layer;
         if (phiBefore === phiAfter) fail(`B's boundary layer did not change (${phiBefore})`);
         const rerunMs = Math.round(performance.now() - tUp);
-        const sim = after.sim_ms_b ?? after.sim_ms;
+        let sim = after.sim_ms_b ?? after.sim_ms;
+        let retried = "";
+        if (typeof sim === "number" && sim > simBudgetMs) {
+            // One re-run is one sample on a shared 2-core machine: over the
+            // budget, the median of three more decides (each a new Φ on B).
+            const more = [];
+            for (const phi of [0.3, 0.35, 0.4]) {
+                const prev = await state(page);
+                await setParams(page, { b: { controller: { gains: { boundary_layer: phi } } } });
+                const s2 = await waitState(page, `B's re-run at Φ ${phi}`,
+                    (x) => metricsKey(x.metrics.b) !== metricsKey(prev.metrics.b));
+                more.push(s2.sim_ms_b ?? s2.sim_ms);
+            }
+            more.sort((a, b) => a - b);
+            retried = ` (first re-run ${ms1(sim)} ms; three more ${more.map(ms1).join(", ")} ms, median taken)`;
+            sim = more[1];
+        }
         report.figures.sim_ms_after_drag = sim;
         report.figures.ms_from_release_to_new_metrics = rerunMs;
         report.figures.frame_ms_after_drag = after.frame_ms;
         if (!(typeof sim === "number" && sim > 0)) fail(`sim_ms is not a positive number: ${sim}`);
-        if (sim > simBudgetMs) fail(`the re-run took ${sim} ms, over the ${simBudgetMs} ms frame budget`);
+        if (sim > simBudgetMs) fail(`the re-run took ${sim} ms, over the ${simBudgetMs} ms frame budget${retried}`);
         const goal = sim <= simGoalMs ? "within" : "over";
         return `Φ ${phiBefore} → ${phiAfter}; rmse x b ${before.metrics.b.rmse.x.toFixed(4)} → ` +
             `${after.metrics.b.rmse.x.toFixed(4)}; sim ${ms1(sim)} ms (${goal} the ${simGoalMs} ms goal), frame ${ms1(after.frame_ms)} ms, ` +
-            `new metrics ${rerunMs} ms after release`;
+            `new metrics ${rerunMs} ms after release${retried}`;
     });
 
     await check("set() of a preset re-runs B", async () => {

@@ -30,7 +30,7 @@ import http from "node:http";
 import path from "node:path";
 import zlib from "node:zlib";
 import { chromium } from "playwright-core";
-import { dist, outDir, chromiumPath, viewport, launchArgs, fail, CheckFailed, checker, stopServer, startServer as startLocalServer } from "./harness.mjs";
+import { dist, outDir, chromiumPath, viewport, launchArgs, fail, CheckFailed, checker, overallGuard, missingFromDist, stopServer, startServer as startLocalServer } from "./harness.mjs";
 
 const loads = Number(process.env.SOSMC_E2E_LOADS ?? 3);
 const simChanges = Number(process.env.SOSMC_E2E_SIM_CHANGES ?? 12);
@@ -235,16 +235,12 @@ function breakdown(l) {
 // --- the test -------------------------------------------------------------------------
 
 async function main() {
-    const guard = setTimeout(async () => {
-        console.log(`FAIL the whole run took longer than ${overallTimeoutMs} ms`);
-        await cleanup();
-        process.exit(1);
-    }, overallTimeoutMs);
-    guard.unref();
+    overallGuard(overallTimeoutMs, cleanup);
 
     mkdirSync(outDir, { recursive: true });
-    if (!existsSync(path.join(dist, "index.html")) || !existsSync(path.join(dist, "pkg", "sosmc_app_bg.wasm"))) {
-        console.log(`FAIL no built site in ${dist}: run scripts/web --build-only first`);
+    const missing = missingFromDist(["index.html", "pkg/sosmc_app_bg.wasm"]);
+    if (missing) {
+        console.log(`FAIL no ${missing} in ${dist}: run scripts/web --build-only first`);
         tally.failed += 1;
         return;
     }

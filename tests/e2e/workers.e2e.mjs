@@ -40,7 +40,7 @@ import { mkdirSync, mkdtempSync, rmSync, writeFileSync, existsSync } from "node:
 import { tmpdir } from "node:os";
 import path from "node:path";
 import { chromium } from "playwright-core";
-import { root, dist, outDir, chromiumPath, viewport, launchArgs, fail, CheckFailed, checker, stopServer, startServer } from "./harness.mjs";
+import { root, dist, outDir, chromiumPath, viewport, launchArgs, fail, CheckFailed, checker, overallGuard, missingFromDist, stopServer, startServer } from "./harness.mjs";
 
 const goalS = Number(process.env.SOSMC_E2E_WORKERS_GOAL_S ?? 6);
 const frameLimitMs = Number(process.env.SOSMC_E2E_FRAME_LIMIT_MS ?? 50);
@@ -219,19 +219,13 @@ async function rerunTimes(page, startPhi) {
 }
 
 async function main() {
-    const guard = setTimeout(async () => {
-        console.log(`FAIL the whole run took longer than ${overallTimeoutMs} ms`);
-        await cleanup();
-        process.exit(1);
-    }, overallTimeoutMs);
-    guard.unref();
+    overallGuard(overallTimeoutMs, cleanup);
 
-    for (const f of ["index.html", "batch-worker.js", "worker/sosmc_worker.js", "worker/sosmc_worker_bg.wasm"]) {
-        if (!existsSync(path.join(dist, f))) {
-            console.log(`FAIL no ${f} in ${dist}: run scripts/web --build-only first`);
-            tally.failed += 1;
-            return;
-        }
+    const missing = missingFromDist(["index.html", "batch-worker.js", "worker/sosmc_worker.js", "worker/sosmc_worker_bg.wasm"]);
+    if (missing) {
+        console.log(`FAIL no ${missing} in ${dist}: run scripts/web --build-only first`);
+        tally.failed += 1;
+        return;
     }
     server = await startServer();
     browser = await chromium.launch({ executablePath: chromiumPath, headless: true, args: launchArgs });
