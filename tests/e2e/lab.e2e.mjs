@@ -301,9 +301,11 @@ async function main() {
             // One re-run is one sample on a shared 2-core machine: over the
             // budget, the median of three more decides (each a new Φ on B).
             const more = [];
-            for (const phi of [0.3, 0.35, 0.4]) {
+            // Each a Φ B does not have now (so each is a re-run), ending on the dragged one.
+            for (const phi of [phiAfter + 0.01, phiAfter + 0.02, phiAfter]) {
                 const prev = await state(page);
-                await setParams(page, { b: { controller: { gains: { boundary_layer: phi } } } });
+                const r2 = await setParams(page, { b: { controller: { gains: { boundary_layer: phi } } } });
+                if (r2.ok !== true) fail(`set() refused Φ ${phi}: ${JSON.stringify(r2)}`);
                 const s2 = await waitState(page, `B's re-run at Φ ${phi}`,
                     (x) => metricsKey(x.metrics.b) !== metricsKey(prev.metrics.b));
                 more.push(s2.sim_ms_b ?? s2.sim_ms);
@@ -622,8 +624,9 @@ async function main() {
         const o = s.study.optimise;
         if (o.done !== true || o.stopped !== false || o.evals !== 12) fail(`optimise ${JSON.stringify(o)}`);
         if (typeof o.best_cost !== "number") fail(`best cost ${o.best_cost}`);
+        // Never worse than a preset inside the region (one outside is priced, not a candidate).
         for (const [name, p] of Object.entries(o.presets)) {
-            if (typeof p.cost === "number" && o.best_cost > p.cost) fail(`best ${o.best_cost} > ${name}'s ${p.cost}`);
+            if (p.inside_region !== false && typeof p.cost === "number" && o.best_cost > p.cost) fail(`best ${o.best_cost} > ${name}'s ${p.cost}`);
         }
         // The worker's search stays inside the region the page asked for.
         const rp = o.best_design?.real_and_pair;

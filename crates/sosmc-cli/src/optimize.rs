@@ -24,6 +24,11 @@ pub fn run(a: &OptimizeArgs) -> Result<u8, BadInput> {
         cost = cost
             .with_weights(w)
             .map_err(|e| BadInput::new(format!("--weights: {e}")))?;
+        if cost.terms.is_empty() {
+            return Err(BadInput::new(
+                "--weights: every term's weight is 0: nothing is left to minimise",
+            ));
+        }
     }
     let mut p = Problem::new(base);
     p.cost = cost;
@@ -59,7 +64,8 @@ pub fn run(a: &OptimizeArgs) -> Result<u8, BadInput> {
     let mut n = 0usize;
     let found = optimize(&p, &runner, &mut |e| {
         n += 1;
-        if e.cost < best {
+        // The best so far as the result counts it: inside the region.
+        if e.cost < best && p.admits(&e.design) {
             best = e.cost;
             if verbose {
                 warn(&format!(

@@ -92,7 +92,11 @@ fn bad_optimisations_exit_2_naming_the_flag() {
         (vec!["--start", "nope"], "--start"),
         (vec!["--min-zeta", "1"], "--min-zeta"),
         (vec!["--min-zeta", "-0.2"], "--min-zeta"),
-        (vec!["--min-decay", "8"], "leaves no poles"),
+        (vec!["--min-decay", "10"], "leaves no poles"),
+        (
+            vec!["--weights", "rmse.x=0,rmse.y=0,chattering=0,tilt=0"],
+            "every term's weight is 0",
+        ),
     ] {
         let mut a = vec!["optimize"];
         a.extend(args.iter().copied());

@@ -14,7 +14,8 @@
 //! |arg(−p)| ≤ arccos ζmin), and no pole is faster than R (|p| ≤ R). With
 //! σ(t) = 1/(1 + e^−t):
 //!
-//! - `pair` form: real = −(α + (R − α)·σ(a)); ζ = ζmin + (1 − ζmin)·σ(b);
+//! - `pair` form: real = −(α + (R − α)·σ(a)); ζ = ζ₀ + (1 − ζ₀)·σ(b) with
+//!   ζ₀ = max(ζmin, α/R) (below α/R no pair has both Re p ≤ −α and |p| ≤ R);
 //!   ωn = α/ζ + (R − α/ζ)·σ(c); the pair is −ζωn ± jωn√(1 − ζ²);
 //! - `reals` form: three real poles rᵢ = −(α + (R − α)·σ(aᵢ)).
 //!
@@ -30,8 +31,9 @@
 //! It starts from the presets: each is evaluated (as it is, even where it
 //! lies outside the region), then Nelder–Mead runs from the best `starts` of
 //! them, each start clamped into the region, sharing the evaluation budget.
-//! The best point ever evaluated is the result, so it is never worse than
-//! the best preset it started from.
+//! The best point evaluated inside the region is the result
+//! ([`Problem::best_of`]), so it is never worse than the best preset inside
+//! it.
 //!
 //! With `robust`, a design's cost is the mean of its cost over a fixed Monte
 //! Carlo set of plants (one seed), so the optimum is robust rather than tuned
@@ -183,23 +185,14 @@ impl Problem {
                 format!("must be a finite number ≥ 0, got {}", self.min_decay),
             ));
         }
-        // The pair's fastest allowed decay is ζ·R < R: the region is empty
-        // unless α lies below it (for the reals, below R).
-        let room = match self.form {
-            Form::Pair => self.max_pole * self.min_zeta,
-            Form::Reals => self.max_pole,
-        };
-        if self.min_decay >= room {
+        // Every pole decays at most as fast as |p| ≤ R allows: the region is
+        // empty unless α < R (a pair then needs ζ ≥ α/R, which the map keeps).
+        if self.min_decay >= self.max_pole {
             return Err((
                 "min-decay",
                 format!(
-                    "{} leaves no poles: it must be below {} ({})",
-                    self.min_decay,
-                    room,
-                    match self.form {
-                        Form::Pair => "max-pole × min-zeta",
-                        Form::Reals => "max-pole",
-                    }
+                    "{} leaves no poles: it must be below max-pole ({})",
+                    self.min_decay, self.max_pole
                 ),
             ));
         }
@@ -279,7 +272,8 @@ impl Problem {
         let real = |t: f64| -(a + (r - a) * s(t));
         match self.form {
             Form::Pair => {
-                let z = self.min_zeta + (1.0 - self.min_zeta) * s(x[1]);
+                let z_lo = self.zeta_lo();
+                let z = z_lo + (1.0 - z_lo) * s(x[1]);
                 // ζ < 1 in floating point too: σ(b) < 1 for finite b, but
                 // 1 − ζ can round to 0; keep the pair a pair.
                 let z = z.min(1.0 - 1e-12);
@@ -287,7 +281,8 @@ impl Problem {
                 let wn = w_lo + (r - w_lo) * s(x[2]);
                 Design::RealAndPair {
                     real: real(x[0]),
-                    re: -z * wn,
+                    // z·(α/z) can round an ulp above α: Re p ≤ −α exactly.
+                    re: -(z * wn).max(a),
                     im: wn * libm::sqrt(1.0 - z * z),
                 }
             }
@@ -309,9 +304,10 @@ impl Problem {
         let c = crate::sweep::Coords::of(d);
         match self.form {
             Form::Pair => {
-                let z = c.zeta.clamp(self.min_zeta, 1.0);
-                let b = inv(z, self.min_zeta, 1.0);
-                let z = self.min_zeta + (1.0 - self.min_zeta) * (1.0 / (1.0 + libm::exp(-b)));
+                let z_lo = self.zeta_lo();
+                let z = c.zeta.clamp(z_lo, 1.0);
+                let b = inv(z, z_lo, 1.0);
+                let z = z_lo + (1.0 - z_lo) * (1.0 / (1.0 + libm::exp(-b)));
                 let w_lo = a / z;
                 [inv(-c.real, a, r), b, inv(c.wn, w_lo, r)]
             }
@@ -321,6 +317,12 @@ impl Problem {
                 p.map(|v| inv(-v, a, r))
             }
         }
+    }
+
+    /// The least ζ the pair's map uses: ζmin, or α/R when that is larger
+    /// (a pair with Re p ≤ −α and |p| ≤ R has ζ ≥ α/R).
+    pub fn zeta_lo(&self) -> f64 {
+        self.min_zeta.max(self.min_decay / self.max_pole)
     }
 
     /// The region's limits that `d` lies on, within 1 % of each one's range
@@ -367,9 +369,12 @@ impl Problem {
         let eps = 1e-9 * self.max_pole;
         let poles = d.poles();
         let c = crate::sweep::Coords::of(d);
-        poles
-            .iter()
-            .all(|p| p.re <= -self.min_decay + eps && p.abs() <= self.max_pole + eps)
+        // A `reals` search is over three real poles: its optimum is one too.
+        let form_ok = self.form == Form::Pair || poles.iter().all(|p| p.im == 0.0);
+        form_ok
+            && poles
+                .iter()
+                .all(|p| p.re <= -self.min_decay + eps && p.abs() <= self.max_pole + eps)
             && (c.im == 0.0 || c.zeta >= self.min_zeta - 1e-9)
     }
 }
@@ -540,7 +545,13 @@ pub fn optimize(
         let limit = log.borrow().path.len() + share;
         let mut x0 = problem.point(&presets[si].0.design());
         let mut step = 0.6;
-        let mut best_here = presets[si].1;
+        // What a restart must beat: the start's own cost, if it is inside
+        // the region (a clamped start may not reach an outside preset's).
+        let mut best_here = if problem.admits(&presets[si].0.design()) {
+            presets[si].1
+        } else {
+            f64::INFINITY
+        };
         // Nelder–Mead stops when its simplex collapses, often with budget
         // left: restart it from the best point so far with half the step,
         // while that still improves and the share lasts.

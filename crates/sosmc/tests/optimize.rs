@@ -140,7 +140,7 @@ fn bad_problems_name_the_setting() {
     p.min_decay = -0.1;
     assert_eq!(p.validate().unwrap_err().0, "min-decay");
     let mut p = problem();
-    p.min_decay = p.max_pole * p.min_zeta;
+    p.min_decay = p.max_pole;
     let e = p.validate().unwrap_err();
     assert_eq!(e.0, "min-decay");
     assert!(e.1.contains("leaves no poles"), "{}", e.1);
@@ -231,4 +231,36 @@ fn weights_set_the_terms_they_name() {
         c.to_string(),
         "rmse.x + rmse.y + 0.01*chattering.u2 + 0.01*chattering.u3 + 2*effort.u2 + 2*effort.u3"
     );
+}
+
+#[test]
+fn a_decay_rate_above_zeta_min_times_r_still_maps_inside() {
+    // α = 8 > ζmin·R = 7: a pair needs ζ ≥ α/R = 0.8, which the map keeps.
+    let mut p = problem();
+    p.min_decay = 8.0;
+    p.validate().expect("the region is not empty");
+    for x in [
+        [0.0, 0.0, 0.0],
+        [-40.0, -40.0, -40.0],
+        [40.0, 40.0, 40.0],
+        [3.0, -2.0, 1.0],
+    ] {
+        in_region(&p, &p.design(&x));
+    }
+}
+
+#[test]
+fn a_reals_search_ends_on_three_real_poles() {
+    let mut p = problem();
+    p.form = Form::Reals;
+    // table1's pair is inside the damping and decay limits, but not three reals.
+    assert!(!p.admits(&Preset::Table1.design()));
+    assert!(p.admits(&Preset::Eq19.design()));
+    let f = optimize(&p, &serial, &mut |_| true);
+    assert!(
+        f.best.design.poles().iter().all(|z| z.im == 0.0),
+        "{:?}",
+        f.best.design
+    );
+    in_region(&p, &f.best.design);
 }

@@ -391,7 +391,6 @@ impl Optimiser {
         Ok(())
     }
 
-    /// Whether B flies the best design now.
     /// B's scenario changed (other than its x–θ design) since this search ran.
     pub fn stale(&self, lab: &Lab) -> bool {
         self.problem.as_ref().is_some_and(|p| {
@@ -399,6 +398,7 @@ impl Optimiser {
         })
     }
 
+    /// Whether B flies the best design now.
     pub fn is_applied(&self, lab: &Lab) -> bool {
         self.found
             .as_ref()

@@ -208,7 +208,10 @@ fn cost_plot(ui: &mut Ui, opt: &Optimiser) {
     for (i, e) in opt.path.iter().enumerate() {
         if e.cost.is_finite() {
             each.push([i as f64 + 1.0, e.cost]);
-            best = best.min(e.cost);
+            // The best so far as the result counts it: inside the region.
+            if opt.problem.as_ref().is_none_or(|p| p.admits(&e.design)) {
+                best = best.min(e.cost);
+            }
         }
         if best.is_finite() {
             run.push([i as f64 + 1.0, best]);

@@ -112,6 +112,9 @@ enum Job {
         batch_from: Option<usize>,
         /// The staging folder the thread writes into at the end.
         staging: std::path::PathBuf,
+        /// Held by the thread while it writes; [`Reproduce::abandon`] takes it
+        /// so that it never deletes the folder under a write under way.
+        write_lock: std::sync::Arc<std::sync::Mutex<()>>,
     },
     #[cfg(target_arch = "wasm32")]
     Worker {
@@ -406,10 +409,18 @@ impl Reproduce {
     /// the target). The target itself was never touched.
     pub fn abandon(&mut self) {
         if let Job::Thread {
-            progress, staging, ..
+            progress,
+            staging,
+            write_lock,
+            ..
         } = &self.job
         {
             progress.cancel();
+            // A write under way finishes first (milliseconds): the report is
+            // then in place, or its folder gone, and this removes nothing.
+            let _writing = write_lock
+                .lock()
+                .unwrap_or_else(std::sync::PoisonError::into_inner);
             let _ = std::fs::remove_dir_all(staging);
         }
     }
@@ -436,9 +447,11 @@ impl Reproduce {
         let (tx, rx) = std::sync::mpsc::channel();
         let p = progress.clone();
         let staging = staged.staging().to_path_buf();
+        let write_lock = std::sync::Arc::new(std::sync::Mutex::new(()));
+        let lock = write_lock.clone();
         let spawned = std::thread::Builder::new()
             .name("sosmc-report".into())
-            .spawn(move || build_and_write(staged, &p, &tx));
+            .spawn(move || build_and_write(staged, &p, &tx, &lock));
         match spawned {
             Ok(_) => {
                 self.begin(Backend::Threads);
@@ -447,6 +460,7 @@ impl Reproduce {
                     progress,
                     batch_from: None,
                     staging,
+                    write_lock,
                 };
                 Ok(())
             }
@@ -461,6 +475,7 @@ fn build_and_write(
     staged: sosmc_report::write::Staged,
     progress: &sosmc_batch::Progress,
     tx: &std::sync::mpsc::Sender<Msg>,
+    write_lock: &std::sync::Mutex<()>,
 ) {
     let t0 = Instant::now();
     let runner = sosmc_report::threads::runner(0, progress);
@@ -469,6 +484,11 @@ fn build_and_write(
             // The window is gone (the app closed): the build just finishes.
             let _ = tx.send(Msg::Stage(f, w.to_string()));
         });
+    // Cancelled (or the app closing) is decided under the lock: once this
+    // holds it, `abandon` waits for the write to end.
+    let _writing = write_lock
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
     if progress.is_cancelled() {
         // `staged` is dropped: its folder goes, the target is untouched.
         let _ = tx.send(Msg::Cancelled);

@@ -227,6 +227,10 @@ impl SweepSettings {
 pub fn context_of(sc: &Scenario) -> Scenario {
     let mut s = sc.clone();
     s.controller.kind = ControllerKind::Sosmc;
+    // Unused by an SOSMC cell, and the trajectory's decimation changes no
+    // metric: neither makes a grid stale.
+    s.controller.pid = Default::default();
+    s.record_every = 1;
     s.controller.placement.x_theta = sosmc::Preset::Reference.design();
     s.controller.placement.y_phi = None;
     s
@@ -410,14 +414,33 @@ impl SweepStudy {
             .and_then(|i| rows.get(i))
     }
 
-    /// Refuses a pick of a cell that is not in the sweep shown or names no pair.
-    /// B's scenario changed (other than its x–θ design) since the grid shown ran.
+    /// Run would now fly another grid than the one shown, because of B: its
+    /// scenario changed (other than its x–θ design), or B's design changed a
+    /// number the grid took from it (a parameter neither on an axis nor held,
+    /// or a hold at B's own value).
     pub fn stale(&self, lab: &Lab) -> bool {
-        self.ran
-            .as_ref()
-            .is_some_and(|r| context_of(&r.sweep.base) != context_of(lab.scenario(Side::B)))
+        let Some(r) = &self.ran else {
+            return false;
+        };
+        let b = lab.scenario(Side::B);
+        if context_of(&r.sweep.base) != context_of(b) {
+            return true;
+        }
+        let mut now = r.sweep.clone();
+        now.base = b.clone();
+        if now.from_base() != r.sweep.from_base() {
+            return true;
+        }
+        // A hold at B's value (the settings' `None`) follows B's design.
+        match (self.settings.hold, r.sweep.hold.first()) {
+            (Some((p, None)), Some(&(q, v))) if p == q => {
+                Coords::of(&b.controller.placement.x_theta).get(p) != v
+            }
+            _ => false,
+        }
     }
 
+    /// Refuses a pick of a cell that is not in the sweep shown or names no pair.
     pub fn check_pick(&self, k: usize) -> Result<sosmc::Design, String> {
         let ran = self.ran.as_ref().ok_or("no sweep has run yet")?;
         if k >= ran.sweep.len() {

@@ -352,7 +352,13 @@ pub fn optimise_state(o: &Optimiser, lab: &Lab) -> Value {
     let presets: Map<String, Value> = o
         .preset_costs()
         .iter()
-        .map(|(p, c)| (p.name().to_string(), json!({"cost": finite(*c)})))
+        .map(|(p, c)| {
+            let inside = o.problem.as_ref().map(|pr| pr.admits(&p.design()));
+            (
+                p.name().to_string(),
+                json!({"cost": finite(*c), "inside_region": inside}),
+            )
+        })
         .collect();
     let best = o.best();
     let limits = o.problem.as_ref().zip(best).map(|(p, b)| {

@@ -428,3 +428,30 @@ fn a_grid_is_stale_once_bs_scenario_changes_but_not_when_a_cell_is_picked() {
             .is_some()
     );
 }
+
+#[test]
+fn a_grid_holding_bs_own_value_is_stale_once_bs_design_moves() {
+    let mut h = harness();
+    short(&mut h);
+    // Held at im = 2 given: B's design feeds nothing, a new preset leaves it.
+    start_small(&mut h, false);
+    set(&mut h, json!({"b": {"preset": "table1"}}));
+    assert_eq!(study(&h)["sweep"]["stale"], json!(false));
+    // Held at B's own im: a preset with another im makes Run fly another grid.
+    set(
+        &mut h,
+        json!({"study": {"sweep": {"hold": "im", "run": true}}}),
+    );
+    let s = run_to_end(&mut h, "sweep");
+    assert_eq!(s["stale"], json!(false), "{s}");
+    set(&mut h, json!({"b": {"preset": "s33"}}));
+    assert_eq!(study(&h)["sweep"]["stale"], json!(true));
+    // PID gains are no part of an SOSMC grid.
+    set(&mut h, json!({"study": {"sweep": {"run": true}}}));
+    run_to_end(&mut h, "sweep");
+    set(
+        &mut h,
+        json!({"b": {"controller": {"pid": {"kp_xy": 1.5}}}}),
+    );
+    assert_eq!(study(&h)["sweep"]["stale"], json!(false));
+}
