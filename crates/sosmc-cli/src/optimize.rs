@@ -6,7 +6,6 @@ use crate::args::OptimizeArgs;
 use crate::exit::{BadInput, emit, warn};
 use crate::overrides;
 use crate::table::Table;
-use serde_json::{Map, Value, json};
 use sosmc::Design;
 use sosmc::batch::{Row, Spec, run_serial};
 use sosmc::cost::Cost;
@@ -85,39 +84,7 @@ pub fn run(a: &OptimizeArgs) -> Result<u8, BadInput> {
     let c = sosmc::control::placement::channel_coefficients(&cubic, g, 0.0);
     let limits = p.limits_at(&found.best.design);
     if a.json {
-        let mut presets = Map::new();
-        for (pr, cost) in &found.presets {
-            presets.insert(
-                pr.name().into(),
-                json!({
-                    "cost": finite(*cost),
-                    "design": pr.design(),
-                    "inside_region": p.admits(&pr.design()),
-                }),
-            );
-        }
-        let v = json!({
-            "best": {
-                "design": found.best.design,
-                "poles": found.best.design.poles().iter().map(|z| json!({"re": z.re, "im": z.im})).collect::<Vec<_>>(),
-                "polynomial": cubic,
-                "coefficients_at_hover": {"c1": c[0], "c2": c[1], "c3": c[2], "c4": c[3]},
-                "cost": finite(found.best.cost),
-                "metrics": result.metrics,
-                "outcome": result.outcome,
-                "limits": limits.iter().map(|l| l.key()).collect::<Vec<_>>(),
-            },
-            "region": {"max_pole": p.max_pole, "min_zeta": p.min_zeta, "min_decay": p.min_decay},
-            "cost": p.cost.to_string(),
-            "robust": p.robust,
-            "max_pole": p.max_pole,
-            "presets": presets,
-            "evals": found.path.len(),
-            "runs": found.runs,
-            "seconds": seconds,
-            "stopped": found.stopped,
-            "path": found.path.iter().map(|e| json!({"design": e.design, "cost": finite(e.cost), "start": e.start})).collect::<Vec<_>>(),
-        });
+        let v = sosmc::optimize::summary_json(&p, &found, &result, seconds);
         emit(&(serde_json::to_string_pretty(&v).unwrap_or_default() + "\n"));
     } else {
         let mut s = format!(
@@ -196,10 +163,6 @@ pub fn run(a: &OptimizeArgs) -> Result<u8, BadInput> {
     } else {
         0
     })
-}
-
-fn finite(v: f64) -> Value {
-    if v.is_finite() { json!(v) } else { Value::Null }
 }
 
 /// `-0.5, -2.2 ± 2.2j`.

@@ -606,3 +606,57 @@ pub fn optimize(
         stopped: log.stopped,
     }
 }
+
+/// A search's result as one JSON object, the form `sosmc optimize --json`
+/// prints and the Python `sosmc.optimize` returns: `best` (design, poles,
+/// polynomial, surface coefficients at hover, cost, every metric and the
+/// outcome of the nominal run `flown`, the region's limits it sits on),
+/// `cost`, `robust`, `max_pole`, `region`, `presets` (each one's cost,
+/// design and whether it lies inside the region), `evals`, `runs`,
+/// `seconds` (the caller's clock: the core has none), `stopped` and `path`.
+/// A non-finite cost is null.
+pub fn summary_json(
+    problem: &Problem,
+    found: &Found,
+    flown: &crate::sim::SimResult,
+    seconds: f64,
+) -> serde_json::Value {
+    use serde_json::{Map, Value, json};
+    let finite = |v: f64| if v.is_finite() { json!(v) } else { Value::Null };
+    let g = problem.scenario(found.best.design).controller.model.g;
+    let cubic = found.best.design.cubic();
+    let c = crate::control::placement::channel_coefficients(&cubic, g, 0.0);
+    let mut presets = Map::new();
+    for (pr, cost) in &found.presets {
+        presets.insert(
+            pr.name().into(),
+            json!({
+                "cost": finite(*cost),
+                "design": pr.design(),
+                "inside_region": problem.admits(&pr.design()),
+            }),
+        );
+    }
+    json!({
+        "best": {
+            "design": found.best.design,
+            "poles": found.best.design.poles().iter().map(|z| json!({"re": z.re, "im": z.im})).collect::<Vec<_>>(),
+            "polynomial": cubic,
+            "coefficients_at_hover": {"c1": c[0], "c2": c[1], "c3": c[2], "c4": c[3]},
+            "cost": finite(found.best.cost),
+            "metrics": flown.metrics,
+            "outcome": flown.outcome,
+            "limits": problem.limits_at(&found.best.design).iter().map(|l| l.key()).collect::<Vec<_>>(),
+        },
+        "region": {"max_pole": problem.max_pole, "min_zeta": problem.min_zeta, "min_decay": problem.min_decay},
+        "cost": problem.cost.to_string(),
+        "robust": problem.robust,
+        "max_pole": problem.max_pole,
+        "presets": presets,
+        "evals": found.path.len(),
+        "runs": found.runs,
+        "seconds": seconds,
+        "stopped": found.stopped,
+        "path": found.path.iter().map(|e| json!({"design": e.design, "cost": finite(e.cost), "start": e.start})).collect::<Vec<_>>(),
+    })
+}
