@@ -758,6 +758,124 @@ fn patches_spec(
 }
 
 /// The threads `threads=0` stands for here (one per core).
+/// `sosmc optimize` from Python: Nelder–Mead over the x–θ poles (y–φ
+/// linked) from the presets, inside the region Re p ≤ −min_decay,
+/// ζ ≥ min_zeta, |p| ≤ max_pole, minimising `cost` (the core's default when
+/// None) with `weights` set on it (`NAME=W,...`), optionally the mean over a
+/// Monte Carlo set of `robust` plants. Returns the JSON text of
+/// `optimize --json` (the core's `optimize::summary_json`). The search runs
+/// with the interpreter detached; Ctrl-C stops it after the evaluation
+/// under way and raises KeyboardInterrupt.
+#[pyfunction]
+#[pyo3(signature = (scenario, cost, weights, start, starts, robust, spread, seed, max_evals, form, max_pole, min_zeta, min_decay, phi, dt, threads))]
+#[allow(clippy::too_many_arguments)] // the CLI's flags, one keyword each
+fn optimize_json(
+    py: Python<'_>,
+    scenario: Option<&str>,
+    cost: Option<&str>,
+    weights: Option<&str>,
+    start: Vec<String>,
+    starts: usize,
+    robust: Option<usize>,
+    spread: f64,
+    seed: u64,
+    max_evals: usize,
+    form: &str,
+    max_pole: f64,
+    min_zeta: f64,
+    min_decay: f64,
+    phi: Option<f64>,
+    dt: Option<f64>,
+    threads: usize,
+) -> PyResult<String> {
+    use sosmc::cost::Cost;
+    use sosmc::optimize::{Form, Problem, Robust, optimize, summary_json};
+    use std::sync::atomic::{AtomicBool, Ordering};
+    let base = checked(apply_common(scenario_of(scenario)?, phi, dt))?;
+    let mut c = Cost::parse(cost.unwrap_or(sosmc::cost::DEFAULT))
+        .map_err(|e| value_error(format!("cost: {e}")))?;
+    if let Some(w) = weights {
+        c = c
+            .with_weights(w)
+            .map_err(|e| value_error(format!("weights: {e}")))?;
+        if c.terms.is_empty() {
+            return Err(value_error(
+                "weights: every term's weight is 0: nothing is left to minimise",
+            ));
+        }
+    }
+    let mut p = Problem::new(base);
+    p.cost = c;
+    p.form = Form::from_name(form).map_err(|e| value_error(format!("form: {e}")))?;
+    p.max_pole = max_pole;
+    p.min_zeta = min_zeta;
+    p.min_decay = min_decay;
+    p.max_evals = max_evals;
+    p.starts = starts;
+    if !start.is_empty() {
+        p.presets = start
+            .iter()
+            .map(|n| Preset::from_name(n.trim()).map_err(|e| value_error(format!("start: {e}"))))
+            .collect::<PyResult<_>>()?;
+    }
+    p.robust = robust.map(|draws| Robust {
+        draws,
+        spread_pct: spread,
+        seed,
+    });
+    p.validate()
+        .map_err(|(what, why)| value_error(format!("{}: {why}", what.replace('-', "_"))))?;
+    let stop = AtomicBool::new(false);
+    let progress = sosmc_batch::Progress::new();
+    let (done_tx, done_rx) = std::sync::mpsc::channel::<()>();
+    let (p, stop, progress) = (&p, &stop, &progress);
+    std::thread::scope(|scope| {
+        let worker = scope.spawn(move || {
+            let runner = |spec: &Spec| -> Vec<Row> {
+                if spec.len() == 1 {
+                    sosmc::batch::run_serial(spec, 0..1)
+                } else {
+                    let all: Vec<usize> = (0..spec.len()).collect();
+                    sosmc_batch::run(spec, &all, threads, progress).rows
+                }
+            };
+            let t0 = std::time::Instant::now();
+            let found = optimize(p, &runner, &mut |_| !stop.load(Ordering::Relaxed));
+            let seconds = t0.elapsed().as_secs_f64();
+            let out = sosmc::run(&p.scenario(found.best.design))
+                .map(|flown| summary_json(p, &found, &flown, seconds).to_string());
+            let _ = done_tx.send(());
+            out
+        });
+        let mut interrupt = None;
+        let mut rx = done_rx;
+        loop {
+            let (back, woke) = py.detach(move || {
+                let woke = rx.recv_timeout(Duration::from_millis(50));
+                (rx, woke)
+            });
+            rx = back;
+            if !matches!(woke, Err(std::sync::mpsc::RecvTimeoutError::Timeout)) {
+                break;
+            }
+            if interrupt.is_none()
+                && let Err(e) = py.check_signals()
+            {
+                stop.store(true, Ordering::Relaxed);
+                progress.cancel();
+                interrupt = Some(e);
+            }
+        }
+        let out = py.detach(|| worker.join()).map_err(|_| {
+            PyRuntimeError::new_err("the search panicked (a bug in the simulation)")
+        })?;
+        match interrupt {
+            Some(e) => Err(e),
+            None => out.map_err(|e| value_error(e.to_string())),
+        }
+    })
+}
+
 #[pyfunction]
 fn default_threads() -> usize {
     sosmc_batch::default_threads()
@@ -786,6 +904,7 @@ fn _sosmc(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sweep_spec, m)?)?;
     m.add_function(wrap_pyfunction!(list_spec, m)?)?;
     m.add_function(wrap_pyfunction!(patches_spec, m)?)?;
+    m.add_function(wrap_pyfunction!(optimize_json, m)?)?;
     m.add_function(wrap_pyfunction!(default_threads, m)?)?;
     Ok(())
 }

@@ -159,3 +159,43 @@ def test_ctrl_c_stops_a_study_with_keyboard_interrupt():
     out, _ = p.communicate(timeout=60)
     assert out.strip() == "interrupted"
     assert time.monotonic() - t0 < 30
+
+
+def short_paper(duration=8.0):
+    sc = sosmc.paper()
+    sc["duration"] = duration
+    return sc
+
+
+def test_optimize_equals_the_clis_json_and_stays_inside_its_region(cli, tmp_path):
+    sc = short_paper()
+    path = tmp_path / "short.json"
+    path.write_text(json.dumps(sc))
+    got = sosmc.optimize(sc, max_evals=25, weights={"chattering": 0.002})
+    want = json.loads(run_cli(cli, "optimize", "--scenario", str(path), "--max-evals", "25",
+                              "--weights", "chattering=0.002", "--json"))
+    for k in ("best", "presets", "evals", "runs", "cost", "region", "path"):
+        assert got[k] == want[k], k
+    assert got["cost"].endswith("+ peak_tilt.phi + peak_tilt.theta")
+    reg = got["region"]
+    for p in got["best"]["poles"]:
+        assert p["re"] <= -reg["min_decay"]
+        if p["im"] != 0:
+            assert -p["re"] / math.hypot(p["re"], p["im"]) >= reg["min_zeta"] - 1e-12
+    best = got["best"]["cost"]
+    assert all(best <= v["cost"] for v in got["presets"].values() if v["inside_region"])
+
+
+def test_optimize_refuses_bad_arguments_by_name():
+    for kwargs, needle in [
+        (dict(min_zeta=1.0), "min_zeta"),
+        (dict(min_decay=10.0), "min_decay"),
+        (dict(weights={"chattering": -1}), "weights"),
+        (dict(weights={"rmse.x": 0, "rmse.y": 0, "chattering": 0, "tilt": 0}), "every term"),
+        (dict(form="triangle"), "form"),
+        (dict(start=["nope"]), "start"),
+        (dict(cost="rmse.q"), "rmse.q"),
+        (dict(max_evals=3), "max_evals"),
+    ]:
+        with pytest.raises(ValueError, match=needle):
+            sosmc.optimize(short_paper(2.0), **kwargs)

@@ -55,6 +55,7 @@ __all__ = [
     "load",
     "montecarlo",
     "montecarlo_spec",
+    "optimize",
     "paper",
     "preset",
     "presets",
@@ -640,3 +641,70 @@ def batch(
     """
     spec = batch_spec(scenarios, names=names, patches=patches, base=base, phi=phi, dt=dt)
     return Study(spec.run(_shard(shard), int(threads)))
+
+
+def optimize(
+    scenario: ScenarioLike = None,
+    *,
+    cost: Optional[str] = None,
+    weights: Optional[Mapping[str, float]] = None,
+    start: Optional[Sequence[str]] = None,
+    starts: int = 2,
+    robust: Optional[int] = None,
+    spread: float = 10.0,
+    seed: int = 1,
+    max_evals: int = 300,
+    form: str = "pair",
+    max_pole: float = 10.0,
+    min_zeta: float = 0.7,
+    min_decay: float = 0.4,
+    phi: Optional[float] = None,
+    dt: Optional[float] = None,
+    threads: int = 0,
+) -> Dict[str, Any]:
+    """``sosmc optimize`` from Python: the x–θ poles (y–φ linked) that minimise a cost.
+
+    Nelder–Mead from the presets (``start``: their names; default all five),
+    inside the region every Re p ≤ −``min_decay``, the pair's ζ ≥ ``min_zeta``
+    and |p| ≤ ``max_pole``. ``cost`` is a weighted sum of metric keys (default:
+    RMSE x + y, 0.001·chattering of u2 and u3, and the peak tilts), and
+    ``weights`` sets terms on it by name (``{"chattering": 0.01, "tilt": 0}``;
+    0 drops a term). With ``robust=N`` a design's cost is the mean over N
+    plants within ±``spread`` % (``seed``), flown on every core.
+
+    Returns the dict of ``sosmc optimize --json``: ``best`` (``design`` in the
+    scenario's form, ``poles``, ``polynomial``, ``cost``, ``metrics``,
+    ``limits``: the region's limits it sits on), ``region``, ``presets``
+    (each one's ``cost`` and ``inside_region``), ``evals``, ``runs``,
+    ``seconds`` and the search ``path``. A bad argument raises ValueError
+    naming it; Ctrl-C stops the search (KeyboardInterrupt).
+    """
+    w = None
+    if weights is not None:
+        if not isinstance(weights, Mapping):
+            raise ValueError(f"weights: a dict name → weight, not {type(weights).__name__}")
+        w = ",".join(f"{k}={_opt_float(v, f'weights[{k!r}]')}" for k, v in weights.items())
+    names = [start] if isinstance(start, str) else list(start or [])
+    text = json.loads(
+        _pretty_on_error(
+            lambda pretty: _sosmc.optimize_json(
+                _text(scenario, pretty=pretty),
+                cost,
+                w,
+                names,
+                int(starts),
+                None if robust is None else int(robust),
+                float(spread),
+                int(seed),
+                int(max_evals),
+                str(form),
+                float(max_pole),
+                float(min_zeta),
+                float(min_decay),
+                _opt_float(phi, "phi"),
+                _opt_float(dt, "dt"),
+                int(threads),
+            )
+        )
+    )
+    return text

@@ -82,4 +82,22 @@ def list_spec(items: List[Tuple[str, str]], phi: Optional[float], dt: Optional[f
 def patches_spec(
     base: Optional[str], patches: List[Tuple[str, str]], phi: Optional[float], dt: Optional[float]
 ) -> Spec: ...
+def optimize_json(
+    scenario: Optional[str],
+    cost: Optional[str],
+    weights: Optional[str],
+    start: List[str],
+    starts: int,
+    robust: Optional[int],
+    spread: float,
+    seed: int,
+    max_evals: int,
+    form: str,
+    max_pole: float,
+    min_zeta: float,
+    min_decay: float,
+    phi: Optional[float],
+    dt: Optional[float],
+    threads: int,
+) -> str: ...
 def default_threads() -> int: ...
