@@ -262,6 +262,36 @@ struct PySpec {
     spec: Spec,
 }
 
+/// Waits, with the interpreter detached, until `done` hears from the work's
+/// thread (or it is gone), waking every 50 ms to let Python see a Ctrl-C:
+/// then `interrupt` asks the work to stop (once) and the KeyboardInterrupt
+/// is returned, to raise once the work has ended.
+fn wait_detached(
+    py: Python<'_>,
+    done: std::sync::mpsc::Receiver<()>,
+    interrupt: &dyn Fn(),
+) -> Option<PyErr> {
+    let mut seen = None;
+    let mut rx = done;
+    loop {
+        // The receiver is Send, not Sync: it goes into the detached closure and back.
+        let (back, woke) = py.detach(move || {
+            let woke = rx.recv_timeout(Duration::from_millis(50));
+            (rx, woke)
+        });
+        rx = back;
+        if !matches!(woke, Err(std::sync::mpsc::RecvTimeoutError::Timeout)) {
+            return seen;
+        }
+        if seen.is_none()
+            && let Err(e) = py.check_signals()
+        {
+            interrupt();
+            seen = Some(e);
+        }
+    }
+}
+
 /// Runs `indices` of `spec` on the pool with the interpreter detached. The
 /// calling thread wakes when the pool is done, or every 50 ms to let Python
 /// see a Ctrl-C: the pool is then cancelled (runs under way finish) and the
@@ -282,25 +312,7 @@ fn run_indices(
             let _ = done_tx.send(());
             out
         });
-        let mut interrupt = None;
-        let mut rx = done_rx;
-        loop {
-            // The receiver is Send, not Sync: it goes into the detached closure and back.
-            let (back, woke) = py.detach(move || {
-                let woke = rx.recv_timeout(Duration::from_millis(50));
-                (rx, woke)
-            });
-            rx = back;
-            if !matches!(woke, Err(std::sync::mpsc::RecvTimeoutError::Timeout)) {
-                break;
-            }
-            if interrupt.is_none()
-                && let Err(e) = py.check_signals()
-            {
-                progress.cancel();
-                interrupt = Some(e);
-            }
-        }
+        let interrupt = wait_detached(py, done_rx, &|| progress.cancel());
         let outcome = py
             .detach(|| worker.join())
             .map_err(|_| PyRuntimeError::new_err("a run panicked (a bug in the simulation)"))?;
@@ -847,25 +859,10 @@ fn optimize_json(
             let _ = done_tx.send(());
             out
         });
-        let mut interrupt = None;
-        let mut rx = done_rx;
-        loop {
-            let (back, woke) = py.detach(move || {
-                let woke = rx.recv_timeout(Duration::from_millis(50));
-                (rx, woke)
-            });
-            rx = back;
-            if !matches!(woke, Err(std::sync::mpsc::RecvTimeoutError::Timeout)) {
-                break;
-            }
-            if interrupt.is_none()
-                && let Err(e) = py.check_signals()
-            {
-                stop.store(true, Ordering::Relaxed);
-                progress.cancel();
-                interrupt = Some(e);
-            }
-        }
+        let interrupt = wait_detached(py, done_rx, &|| {
+            stop.store(true, Ordering::Relaxed);
+            progress.cancel();
+        });
         let out = py.detach(|| worker.join()).map_err(|_| {
             PyRuntimeError::new_err("the search panicked (a bug in the simulation)")
         })?;
