@@ -393,9 +393,9 @@ impl Optimiser {
 
     /// B's scenario changed (other than its x–θ design) since this search ran.
     pub fn stale(&self, lab: &Lab) -> bool {
-        self.problem.as_ref().is_some_and(|p| {
-            super::sweep::context_of(&p.base) != super::sweep::context_of(lab.scenario(Side::B))
-        })
+        self.problem
+            .as_ref()
+            .is_some_and(|p| !super::sweep::same_context(&p.base, lab.scenario(Side::B)))
     }
 
     /// Whether B flies the best design now.

@@ -219,21 +219,66 @@ impl SweepSettings {
     }
 }
 
-/// What a grid or a search of B's x–θ design depends on besides that
-/// design: B's scenario with the design (and y–φ, linked in every cell) and
-/// the controller kind (SOSMC in every cell) set aside. Picking a cell or
-/// applying an optimum changes only what is set aside, so it does not make
-/// the grid shown stale; a new gain, Φ, reference or plant does.
-pub fn context_of(sc: &Scenario) -> Scenario {
-    let mut s = sc.clone();
-    s.controller.kind = ControllerKind::Sosmc;
-    // Unused by an SOSMC cell, and the trajectory's decimation changes no
-    // metric: neither makes a grid stale.
-    s.controller.pid = Default::default();
-    s.record_every = 1;
-    s.controller.placement.x_theta = sosmc::Preset::Reference.design();
-    s.controller.placement.y_phi = None;
-    s
+/// Whether a grid or a search of B's x–θ design over `a` and one over `b`
+/// fly the same context: the scenarios equal but for what every cell sets
+/// itself (the x–θ design, y–φ linked, the SOSMC as controller), what an
+/// SOSMC cell does not use (the PID's gains) and the trajectory's decimation
+/// (no metric reads it). Picking a cell or applying an optimum changes only
+/// those, so it does not make the grid shown stale; a new gain, Φ,
+/// reference or plant does. It compares in place (it runs every frame, and
+/// a CSV reference can hold many samples): the destructuring names every
+/// field, so a field added to the scenario must be placed here.
+pub fn same_context(a: &Scenario, b: &Scenario) -> bool {
+    let Scenario {
+        name,
+        duration,
+        dt,
+        integrator,
+        control_update,
+        rk45,
+        record_every: _,
+        initial,
+        plant,
+        controller,
+        reference,
+        disturbance,
+        noise,
+        mixer,
+        limits,
+    } = a;
+    let sosmc::scenario::ControllerConfig {
+        kind: _,
+        pid: _,
+        model,
+        gains,
+        placement,
+    } = controller;
+    let sosmc::Placement {
+        x_theta: _,
+        y_phi: _,
+        drag_aware,
+        yaw_frame,
+        schedule,
+    } = placement;
+    let (bc, bp) = (&b.controller, &b.controller.placement);
+    *name == b.name
+        && *duration == b.duration
+        && *dt == b.dt
+        && *integrator == b.integrator
+        && *control_update == b.control_update
+        && *rk45 == b.rk45
+        && *initial == b.initial
+        && *plant == b.plant
+        && *model == bc.model
+        && *gains == bc.gains
+        && *drag_aware == bp.drag_aware
+        && *yaw_frame == bp.yaw_frame
+        && *schedule == bp.schedule
+        && *reference == b.reference
+        && *disturbance == b.disturbance
+        && *noise == b.noise
+        && *mixer == b.mixer
+        && *limits == b.limits
 }
 
 /// B's x–θ design.
@@ -423,7 +468,7 @@ impl SweepStudy {
             return false;
         };
         let b = lab.scenario(Side::B);
-        if context_of(&r.sweep.base) != context_of(b) {
+        if !same_context(&r.sweep.base, b) {
             return true;
         }
         let mut now = r.sweep.clone();
