@@ -1,0 +1,10 @@
+//! # sosmc-export
+//!
+//! The bridge from the lab to a flight controller: a scenario's controller as
+//! the `sosmc-fw` configuration ([`fw_config`]). Its tests hold the firmware law
+//! to the core's (`tests/core_equivalence.rs`).
+
+pub mod config;
+pub mod tolerance;
+
+pub use config::fw_config;
