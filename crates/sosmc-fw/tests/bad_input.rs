@@ -83,10 +83,13 @@ fn extreme_but_finite_states_give_finite_clamped_rotors() {
     }
 }
 
+/// One change to a configuration.
+type Edit = fn(&mut Config<f32>);
+
 #[test]
 fn unusable_configurations_are_refused_by_name() {
     let base = Config::<f32>::paper();
-    let cases: [(&str, fn(&mut Config<f32>)); 6] = [
+    let cases: [(&str, Edit); 6] = [
         ("model.m", |c| c.model.m = 0.0),
         ("model.jz", |c| c.model.jz = f32::NAN),
         ("sosmc.eps", |c| c.sosmc.gains.eps[2] = f32::INFINITY),
