@@ -9,6 +9,8 @@
 //! held output is all zeros (motors off). Rotor commands are always clamped to
 //! [0, ω²max], whatever the law asks.
 
+use core::ffi::CStr;
+
 use crate::mixer::{Limits, inputs_from_omega_sq, omega_sq};
 use crate::model::{Derived, Model, Trig};
 use crate::pid::{self, PidGains};
@@ -74,8 +76,9 @@ impl<F: Real> Config<F> {
 /// A refused configuration: which field, and what it must be.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct ConfigError {
-    /// The field, as the C header and the export name it (`model.m`).
-    pub field: &'static str,
+    /// The field, as the C header and the export name it (`model.m`); a C
+    /// string, so the C ABI hands it out as it is.
+    pub field: &'static CStr,
     pub problem: &'static str,
     /// A number for the C ABI (its position in [`Config::validate`]'s checks, from 1).
     pub code: u32,
@@ -88,7 +91,7 @@ impl<F: Real> Config<F> {
     /// refused here (`sosmc export` refuses them unless forced).
     pub fn validate(&self) -> Result<(), ConfigError> {
         let mut code = 0u32;
-        let mut check = |ok: bool, field: &'static str, problem: &'static str| {
+        let mut check = |ok: bool, field: &'static CStr, problem: &'static str| {
             code += 1;
             if ok {
                 Ok(())
@@ -107,42 +110,42 @@ impl<F: Real> Config<F> {
         const FIN: &str = "must be finite";
         const NONNEG: &str = "must be finite and >= 0";
         let m = &self.model;
-        check(pos(m.m), "model.m", POS)?;
-        check(pos(m.l), "model.l", POS)?;
-        check(pos(m.jx), "model.jx", POS)?;
-        check(pos(m.jy), "model.jy", POS)?;
-        check(pos(m.jz), "model.jz", POS)?;
-        check(m.drag.iter().all(|v| fin(*v)), "model.drag", FIN)?;
-        check(pos(m.g), "model.g", POS)?;
-        check(pos(m.b), "model.b", POS)?;
-        check(pos(m.k), "model.k", POS)?;
-        check(fin(m.omega_r_jr), "model.omega_r_jr", FIN)?;
+        check(pos(m.m), c"model.m", POS)?;
+        check(pos(m.l), c"model.l", POS)?;
+        check(pos(m.jx), c"model.jx", POS)?;
+        check(pos(m.jy), c"model.jy", POS)?;
+        check(pos(m.jz), c"model.jz", POS)?;
+        check(m.drag.iter().all(|v| fin(*v)), c"model.drag", FIN)?;
+        check(pos(m.g), c"model.g", POS)?;
+        check(pos(m.b), c"model.b", POS)?;
+        check(pos(m.k), c"model.k", POS)?;
+        check(fin(m.omega_r_jr), c"model.omega_r_jr", FIN)?;
         let g = &self.sosmc.gains;
-        check(fin(g.cz), "sosmc.cz", FIN)?;
-        check(fin(g.cpsi), "sosmc.cpsi", FIN)?;
-        check(g.eps.iter().all(|v| fin(*v)), "sosmc.eps", FIN)?;
-        check(g.n.iter().all(|v| fin(*v)), "sosmc.n", FIN)?;
-        check(nonneg(g.boundary_layer), "sosmc.boundary_layer", NONNEG)?;
+        check(fin(g.cz), c"sosmc.cz", FIN)?;
+        check(fin(g.cpsi), c"sosmc.cpsi", FIN)?;
+        check(g.eps.iter().all(|v| fin(*v)), c"sosmc.eps", FIN)?;
+        check(g.n.iter().all(|v| fin(*v)), c"sosmc.n", FIN)?;
+        check(nonneg(g.boundary_layer), c"sosmc.boundary_layer", NONNEG)?;
         let cubic = |c: &Cubic<F>| fin(c.p2) && fin(c.p1) && fin(c.p0);
-        check(cubic(&self.sosmc.x_theta), "sosmc.x_theta", FIN)?;
-        check(cubic(&self.sosmc.y_phi), "sosmc.y_phi", FIN)?;
+        check(cubic(&self.sosmc.x_theta), c"sosmc.x_theta", FIN)?;
+        check(cubic(&self.sosmc.y_phi), c"sosmc.y_phi", FIN)?;
         let p = &self.pid;
         let all = [
             p.kp_xy, p.ki_xy, p.kd_xy, p.kp_z, p.ki_z, p.kd_z, p.kp_att, p.kd_att, p.kp_yaw,
             p.kd_yaw, p.i_limit, p.i_band,
         ];
-        check(all.iter().all(|v| nonneg(*v)), "pid", NONNEG)?;
+        check(all.iter().all(|v| nonneg(*v)), c"pid", NONNEG)?;
         check(
             p.max_tilt > F::ZERO && p.max_tilt < F::of(1.4),
-            "pid.max_tilt",
+            c"pid.max_tilt",
             "must be in (0, 1.4) rad",
         )?;
         check(
             self.limits.omega_sq_max > F::ZERO,
-            "limits.omega_sq_max",
+            c"limits.omega_sq_max",
             "must be > 0",
         )?;
-        check(pos(self.dt), "dt", POS)?;
+        check(pos(self.dt), c"dt", POS)?;
         Ok(())
     }
 }

@@ -103,7 +103,7 @@ fn unusable_configurations_are_refused_by_name() {
         let mut cfg = base;
         edit(&mut cfg);
         let e = Controller::new(cfg).expect_err(field);
-        assert_eq!(e.field, field);
+        assert_eq!(e.field.to_str(), Ok(field));
         assert!(e.code > 0);
     }
     assert!(Controller::new(base).is_ok());
