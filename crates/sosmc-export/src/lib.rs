@@ -5,6 +5,9 @@
 //! to the core's (`tests/core_equivalence.rs`).
 
 pub mod config;
+pub mod export;
 pub mod tolerance;
+pub mod vectors;
 
 pub use config::fw_config;
+pub use export::{Export, Format, c_config, config_from_json, convert, export};

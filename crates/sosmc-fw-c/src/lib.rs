@@ -170,7 +170,9 @@ pub struct SosmcFwController {
     pub opaque: [u64; 96],
 }
 
-/// What the storage holds once initialised.
+/// What the storage holds once initialised (`repr(C)`: the magic word first,
+/// where `slot` looks for it).
+#[repr(C)]
 struct Slot {
     magic: u32,
     error: &'static CStr,
@@ -183,8 +185,8 @@ const _: () = assert!(core::mem::align_of::<Slot>() <= core::mem::align_of::<Sos
 
 impl SosmcFwConfig {
     /// The firmware's configuration (flags: nonzero is true; an unknown law or
-    /// schedule number is refused by [`to_config`]'s caller).
-    fn to_config(&self) -> Option<Config<f32>> {
+    /// schedule number is refused by [`SosmcFwConfig::config`]'s caller).
+    fn config(&self) -> Option<Config<f32>> {
         let m = &self.model;
         let s = &self.sosmc;
         let p = &self.pid;
@@ -274,9 +276,13 @@ pub unsafe extern "C" fn sosmc_fw_init(
     }
     // SAFETY: the caller passes a valid pointer or null (checked above).
     let cfg = unsafe { cfg.as_ref() };
-    let (ctl_value, error, code) = match cfg.map(|c| c.to_config()) {
+    let (ctl_value, error, code) = match cfg.map(|c| c.config()) {
         None => (None, c"cfg (null pointer)", SOSMC_FW_ERR_NULL),
-        Some(None) => (None, c"law or sosmc.schedule (unknown number)", SOSMC_FW_ERR_ENUM),
+        Some(None) => (
+            None,
+            c"law or sosmc.schedule (unknown number)",
+            SOSMC_FW_ERR_ENUM,
+        ),
         Some(Some(c)) => match Controller::new(c) {
             Ok(c) => (Some(c), c"", 0),
             Err(e) => (None, e.field, e.code),

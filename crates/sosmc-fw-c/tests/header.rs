@@ -7,7 +7,8 @@ use std::path::Path;
 #[test]
 fn header_is_current() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let config = cbindgen::Config::from_file(dir.join("cbindgen.toml")).expect("cbindgen.toml reads");
+    let config =
+        cbindgen::Config::from_file(dir.join("cbindgen.toml")).expect("cbindgen.toml reads");
     let mut generated = Vec::new();
     cbindgen::Builder::new()
         .with_crate(dir)
