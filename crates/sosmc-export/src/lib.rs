@@ -6,6 +6,7 @@
 
 pub mod config;
 pub mod export;
+pub mod sil;
 pub mod tolerance;
 pub mod vectors;
 

@@ -1,0 +1,131 @@
+//! Software in the loop: the lab's plant flown by the firmware law in f32,
+//! called through its C ABI (`sosmc_fw_init` / `sosmc_fw_step`, the functions a
+//! C flight stack links), once per control period at the scenario's `dt`.
+//!
+//! The plant, mixer, noise, disturbances, integrator, divergence checks and
+//! metrics are the lab's (`sosmc::run_with_controller`); only the law is the firmware's.
+
+use sosmc::table::{Reading, metric_rows};
+use sosmc::{
+    ControlInput, ControlOutput, ControlUpdate, Controller, RunOptions, Scenario, SimResult,
+};
+use sosmc_fw_c::{SosmcFwController, SosmcFwInput, SosmcFwOutput};
+
+use crate::{c_config, fw_config};
+
+/// The firmware law as a lab [`Controller`].
+pub struct FirmwareController {
+    ctl: Box<SosmcFwController>,
+    /// Status bits of every step, or-ed together (what the run met).
+    pub status_seen: u32,
+}
+
+impl FirmwareController {
+    /// The firmware configured with `sc`'s controller (in f32). Refused with the
+    /// field when the firmware refuses the configuration.
+    pub fn new(sc: &Scenario) -> Result<Self, String> {
+        let cfg = c_config(&fw_config::<f32>(sc));
+        let mut ctl = Box::new(SosmcFwController { opaque: [0; 96] });
+        // SAFETY: both pointers are valid for the call.
+        let code = unsafe { sosmc_fw_c::sosmc_fw_init(&mut *ctl, &cfg) };
+        if code != 0 {
+            // SAFETY: `ctl` was just initialised.
+            let field =
+                unsafe { core::ffi::CStr::from_ptr(sosmc_fw_c::sosmc_fw_error_field(&*ctl)) };
+            return Err(format!(
+                "the firmware refuses the configuration: {} (code {code})",
+                field.to_string_lossy()
+            ));
+        }
+        Ok(Self {
+            ctl,
+            status_seen: 0,
+        })
+    }
+}
+
+impl Controller for FirmwareController {
+    fn compute(&mut self, inp: &ControlInput) -> ControlOutput {
+        let f = |v: &[f64; 4]| v.map(|x| x as f32);
+        let i = SosmcFwInput {
+            state: inp.x.map(|x| x as f32),
+            pos: f(&inp.r.pos),
+            vel: f(&inp.r.vel),
+            acc: f(&inp.r.acc),
+        };
+        let mut o = SosmcFwOutput::default();
+        // SAFETY: valid pointers to live values; `ctl` was initialised in `new`.
+        let st = unsafe { sosmc_fw_c::sosmc_fw_step(&mut *self.ctl, &i, &mut o) };
+        self.status_seen |= st;
+        ControlOutput {
+            u: o.u.map(f64::from),
+            s: o.s.map(f64::from),
+            c: [0.0; 8],
+        }
+    }
+
+    fn reset(&mut self) {
+        // SAFETY: `ctl` was initialised in `new`.
+        unsafe { sosmc_fw_c::sosmc_fw_reset(&mut *self.ctl) };
+        self.status_seen = 0;
+    }
+}
+
+/// Runs `sc` with the firmware law. Per-stage control is refused: a firmware
+/// computes once per period (and its PID integrals would advance at each stage).
+pub fn run_firmware(sc: &Scenario, opts: RunOptions) -> Result<(SimResult, u32), String> {
+    if sc.control_update == ControlUpdate::Stage {
+        return Err("control_update: the firmware computes once per control period; \"stage\" is for the lab's laws".into());
+    }
+    let mut fw = FirmwareController::new(sc)?;
+    let r = sosmc::run_with_controller(sc, &mut fw, opts).map_err(|e| e.to_string())?;
+    Ok((r, fw.status_seen))
+}
+
+/// One metric of the f32 firmware run against the f64 core's.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Difference {
+    pub key: String,
+    pub label: String,
+    pub core: Option<f64>,
+    pub firmware: Option<f64>,
+}
+
+impl Difference {
+    /// |firmware − core| (0 when both are absent or both never settle).
+    pub fn abs(&self) -> f64 {
+        match (self.core, self.firmware) {
+            (Some(a), Some(b)) if a.is_finite() && b.is_finite() => (a - b).abs(),
+            (a, b) if a == b => 0.0,
+            _ => f64::INFINITY,
+        }
+    }
+    /// |Δ| relative to |core| (|Δ| itself when the core's value is below 1e-9).
+    pub fn rel(&self) -> f64 {
+        let a = self.abs();
+        match self.core {
+            Some(c) if c.abs() > 1e-9 && a.is_finite() => a / c.abs(),
+            _ => a,
+        }
+    }
+}
+
+/// Every metric of two runs, side by side.
+pub fn differences(core: &SimResult, fw: &SimResult) -> Vec<Difference> {
+    let val = |r: &sosmc::table::MetricRow| match r.reading {
+        Reading::Value(v) => Some(v),
+        Reading::Never => Some(f64::INFINITY),
+        Reading::Absent => None,
+    };
+    let a = metric_rows(&core.metrics);
+    let b = metric_rows(&fw.metrics);
+    a.iter()
+        .zip(&b)
+        .map(|(x, y)| Difference {
+            key: x.key.clone(),
+            label: x.label(),
+            core: val(x),
+            firmware: val(y),
+        })
+        .collect()
+}

@@ -1,0 +1,62 @@
+//! The paper's scenario flown by the f32 firmware through its C ABI against the
+//! f64 core: every metric within its tolerance (the table is printed with
+//! `--nocapture`, and is the note's).
+
+use sosmc::{ControllerKind, RunOptions, Scenario};
+use sosmc_export::sil::{differences, run_firmware};
+
+/// Relative tolerance on every metric except the ones below.
+const REL: f64 = 1e-3;
+
+fn compare(sc: &Scenario) {
+    let core = sosmc::run(sc).expect("valid");
+    let (fw, status) = run_firmware(sc, RunOptions::default()).expect("valid");
+    assert!(!core.outcome.is_diverged() && !fw.outcome.is_diverged());
+    assert_eq!(
+        status & sosmc_fw::status::HELD,
+        0,
+        "the firmware held an output"
+    );
+    let rows = differences(&core, &fw);
+    assert!(rows.len() > 30);
+    eprintln!("| metric | f64 core | f32 firmware | abs diff | rel diff |\n|---|---|---|---|---|");
+    let mut bad = Vec::new();
+    for d in &rows {
+        let shown = |v: Option<f64>| v.map(|x| format!("{x:.6e}")).unwrap_or("-".into());
+        eprintln!(
+            "| {} | {} | {} | {:.2e} | {:.2e} |",
+            d.label,
+            shown(d.core),
+            shown(d.firmware),
+            d.abs(),
+            d.rel()
+        );
+        // Chattering sums |Δu| over 50,000 steps: f32's rounding noise in u2, u3
+        // (~1e-6 per step) adds to it, so it is held to 5 %; the other metrics
+        // are integrals or extremes of the trajectory, to 0.1 % (or 1e-6 absolute).
+        let tol = if d.key.starts_with("chattering") {
+            0.05
+        } else {
+            REL
+        };
+        if !(d.rel() <= tol || d.abs() <= 1e-6) {
+            bad.push(format!(
+                "{}: core {:?} firmware {:?}",
+                d.key, d.core, d.firmware
+            ));
+        }
+    }
+    assert!(bad.is_empty(), "{bad:#?}");
+}
+
+#[test]
+fn the_paper_run_in_f32_matches_the_f64_core() {
+    compare(&Scenario::default());
+}
+
+#[test]
+fn the_pid_baseline_in_f32_matches_too() {
+    let mut sc = Scenario::default();
+    sc.controller.kind = ControllerKind::Pid;
+    compare(&sc);
+}
