@@ -50,6 +50,8 @@ pub enum Command {
     Optimize(OptimizeArgs),
     /// Join the `--shard` parts of one batch into the file the whole batch gives.
     Merge(MergeArgs),
+    /// The gains and parameters a firmware needs (C, Rust or JSON), and its test vectors.
+    Export(crate::export::ExportArgs),
     /// Redo the paper's study and write a report (HTML and Markdown with SVG
     /// figures) with a verdict on each of its claims.
     Reproduce(ReproduceArgs),
@@ -77,9 +79,10 @@ pub struct ScenarioArgs {
 #[derive(Debug, Args)]
 pub struct DesignArgs {
     /// The feedback law: sosmc (the paper's) or pid (the cascaded PID baseline).
-    /// Sets controller.kind.
-    #[arg(long, value_name = "KIND", value_parser = controller_kind)]
-    pub controller: Option<ControllerKind>,
+    /// Sets controller.kind. `firmware` (`run` only): the scenario's law as the
+    /// firmware runs it (sosmc-fw in f32, through its C ABI).
+    #[arg(long, value_name = "KIND", value_parser = crate::firmware::ControllerChoice::parse)]
+    pub controller: Option<crate::firmware::ControllerChoice>,
     /// Pole preset for both channels: reference, table1, s33, eq19, eq19-complex.
     /// Sets controller.placement (y–φ linked to x–θ).
     #[arg(long, value_name = "NAME", value_parser = preset, conflicts_with = "poles")]

@@ -10,6 +10,8 @@ mod bench;
 mod compare;
 mod csv;
 mod exit;
+mod export;
+mod firmware;
 mod merge;
 mod montecarlo;
 mod optimize;
@@ -30,10 +32,13 @@ fn main() -> ExitCode {
     // clap prints its own message and exits: 0 for --help/--version, 2 for a bad command line.
     let cli = args::Cli::parse();
     let result = match &cli.command {
+        args::Command::Run(a) if firmware::chosen(&a.design) => firmware::run(a),
         args::Command::Run(a) => run::run(a),
         args::Command::Compare(a) => compare::compare(a),
         args::Command::Presets(a) => Ok(presets::presets(a)),
+        args::Command::Bench(a) if firmware::chosen(&a.design) => Err(firmware::refuse("bench")),
         args::Command::Bench(a) => bench::bench(a),
+        args::Command::Poles(a) if firmware::chosen(&a.design) => Err(firmware::refuse("poles")),
         args::Command::Poles(a) => poles::poles(a),
         args::Command::Montecarlo(a) => montecarlo::montecarlo(a).map(exit::Status::Code),
         args::Command::Batch(a) => batch::batch(a).map(exit::Status::Code),
@@ -41,6 +46,7 @@ fn main() -> ExitCode {
         args::Command::Optimize(a) => optimize::run(a).map(exit::Status::Code),
         args::Command::Merge(a) => merge::merge(a).map(exit::Status::Code),
         args::Command::Reproduce(a) => reproduce::reproduce(a),
+        args::Command::Export(a) => export::export(a),
     };
     match result {
         Ok(status) => ExitCode::from(status.code()),

@@ -70,7 +70,8 @@ pub fn with_design(mut sc: Scenario, d: Design) -> Scenario {
 
 /// Applies `--controller`, `--preset`, then `--poles`, then `--poles-y`.
 pub fn apply_design(mut sc: Scenario, args: &DesignArgs) -> Scenario {
-    if let Some(k) = args.controller {
+    // `firmware` keeps the scenario's law (the firmware runs it).
+    if let Some(crate::firmware::ControllerChoice::Lab(k)) = args.controller {
         sc.controller.kind = k;
     }
     if let Some(p) = args.preset {

@@ -76,7 +76,7 @@ pub fn scenario_line(sc: &Scenario) -> String {
 }
 
 /// The table of one run: every metric row, then the steady-state error per switch.
-fn summary(sc: &Scenario, r: &SimResult) -> String {
+pub fn summary(sc: &Scenario, r: &SimResult) -> String {
     let mut out = scenario_line(sc);
     out.push_str(&format!("outcome: {}\n\n", outcome_text(&r.outcome)));
     let mut t = Table::with_header(["metric", "value"]);

@@ -96,6 +96,30 @@ pub fn export(sc: &Scenario, source: &str, force: bool) -> Result<Export, String
     })
 }
 
+/// Indents C or Rust text by its brace depth, four spaces a level (the
+/// templates below are written flat).
+fn indent(text: &str) -> String {
+    let mut depth = 0usize;
+    let mut out = String::with_capacity(text.len() + 256);
+    for line in text.lines() {
+        let l = line.trim();
+        let opens = l.matches('{').count();
+        let closes = l.matches('}').count();
+        let lead = if l.starts_with('}') {
+            depth.saturating_sub(1)
+        } else {
+            depth
+        };
+        if !l.is_empty() && !l.starts_with("//") && !l.starts_with("/*") && !l.starts_with('*') {
+            out.push_str(&"    ".repeat(lead));
+        }
+        out.push_str(if l.starts_with('*') { line } else { l });
+        out.push('\n');
+        depth = (depth + opens).saturating_sub(closes);
+    }
+    out
+}
+
 /// An f32 literal in C or Rust: the shortest text that gives the f32 back.
 fn lit(v: f64) -> String {
     format!("{:?}", v as f32)
@@ -109,8 +133,8 @@ impl Export {
     pub fn render(&self, f: Format) -> String {
         match f {
             Format::Json => serde_json::to_string_pretty(&self.json()).unwrap_or_default() + "\n",
-            Format::C => self.c(),
-            Format::Rust => self.rust(),
+            Format::C => indent(&self.c()),
+            Format::Rust => indent(&self.rust()),
         }
     }
 

@@ -12,3 +12,6 @@ pub mod vectors;
 
 pub use config::fw_config;
 pub use export::{Export, Format, c_config, config_from_json, convert, export};
+/// The firmware crates, for callers that only depend on this one.
+pub use sosmc_fw;
+pub use sosmc_fw_c;
