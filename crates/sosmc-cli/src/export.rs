@@ -57,6 +57,12 @@ fn source(a: &ExportArgs) -> String {
     if parts.is_empty() {
         parts.push("the paper's scenario (the default)".into());
     }
+    if let Some(dt) = a.scenario.dt {
+        parts.push(format!("dt {dt} s"));
+    }
+    if let Some(phi) = a.scenario.phi {
+        parts.push(format!("boundary layer {phi}"));
+    }
     parts.join(", ")
 }
 
