@@ -117,14 +117,14 @@ impl Real for f64 {
 /// Beyond |x| = 4096 (and for NaN or ±∞) it defers to `libm::sincosf`. Checked
 /// against f64 sin/cos in the test `sincos_f32_is_within_two_ulp`.
 pub fn sincos_f32(x: f32) -> (f32, f32) {
-    // Not `<=`-negated: a NaN fails this and goes to libm, which returns NaN.
-    if !(x.abs() <= 4096.0) {
+    // NaN and ±∞ go to libm too (which returns NaN).
+    if x.is_nan() || x.abs() > 4096.0 {
         return libm::sincosf(x);
     }
     const FRAC_2_PI: f32 = core::f32::consts::FRAC_2_PI;
     const P1: f32 = 1.5703125;
-    const P2: f32 = 4.837512969970703e-4;
-    const P3: f32 = 7.549790126404332e-8;
+    const P2: f32 = 4.837513e-4;
+    const P3: f32 = 7.54979e-8;
     let half = if x >= 0.0 { 0.5 } else { -0.5 };
     // Truncation of x·2/π ± 1/2: round half away from zero; |k| ≤ 2608 fits i32.
     let k = (x * FRAC_2_PI + half) as i32;
