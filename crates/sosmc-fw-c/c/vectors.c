@@ -48,6 +48,21 @@ static void known_loop(unsigned n)
     __asm__ volatile("1: subs %0, %0, #1\n bne 1b\n" : "+r"(n) : : "cc");
 }
 
+/* The stack one step uses: the 8 KB below the caller's stack pointer painted,
+ * a step, then the deepest byte overwritten. */
+__attribute__((noinline)) static unsigned stack_used(SosmcFwController *ctl, const SosmcFwInput *in)
+{
+    unsigned char *sp;
+    __asm__ volatile("mov %0, sp" : "=r"(sp));
+    volatile unsigned char *lo = sp - 8192, *p;
+    for (p = lo; p < sp - 8; p++) *p = 0xA5;
+    SosmcFwOutput out;
+    sosmc_fw_step(ctl, in, &out);
+    for (p = lo; p < sp - 8 && *p == 0xA5; p++) {
+    }
+    return (unsigned)(sp - (unsigned char *)p);
+}
+
 static void count_insns(SosmcFwController *ctl)
 {
     TIMER0_RELOAD = 0xffffffffu;
@@ -82,6 +97,7 @@ static void count_insns(SosmcFwController *ctl)
            calib_ticks, 2u * calib_iters, insn_per_tick);
     printf("instructions per control step: %.0f (mean of %d steps over %d vectors)\n", per_step,
            steps, n_kept);
+    printf("stack of one step: at most %u bytes below the caller's frame\n", stack_used(ctl, &kept[1]));
     printf("share of a 168 MHz core at one instruction a cycle: 500 Hz %.3f %%, 1 kHz %.3f %%\n",
            per_step * 500.0 / 168e6 * 100.0, per_step * 1000.0 / 168e6 * 100.0);
 }

@@ -10,6 +10,8 @@
 //! Everything that simulates runs with the interpreter detached (the GIL
 //! released), so other Python threads (a Dask worker's, a notebook's) go on.
 
+mod export;
+
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyTuple};
@@ -903,5 +905,6 @@ fn _sosmc(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(patches_spec, m)?)?;
     m.add_function(wrap_pyfunction!(optimize_json, m)?)?;
     m.add_function(wrap_pyfunction!(default_threads, m)?)?;
+    m.add_function(wrap_pyfunction!(export::export_design, m)?)?;
     Ok(())
 }

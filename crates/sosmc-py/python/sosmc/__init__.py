@@ -55,6 +55,7 @@ __all__ = [
     "load",
     "montecarlo",
     "montecarlo_spec",
+    "export",
     "optimize",
     "paper",
     "preset",
@@ -264,6 +265,22 @@ def run(scenario: ScenarioLike = None, *, checksum: bool = False) -> Result:
     a scenario the core refuses; a diverged run is returned, not raised.
     """
     return Result(_pretty_on_error(lambda pretty: _sosmc.run(_text(scenario, pretty=pretty), checksum)))
+
+
+def export(
+    scenario: ScenarioLike = None, *, format: str = "json", force: bool = False, source: Optional[str] = None
+) -> Union[str, Dict[str, Any]]:
+    """``sosmc export`` from Python: the gains and parameters a firmware needs.
+
+    ``format`` is ``"json"`` (returned as a dict), ``"c"`` (a ``SosmcFwConfig``
+    initialiser for ``sosmc_fw.h``) or ``"rust"`` (a ``sosmc_fw::Config<f32>``),
+    both returned as text. The file names the scenario and ``source`` (default:
+    "Python"). An unstable design, or one whose run diverges in the lab, raises
+    ValueError unless ``force=True``, which flags the export.
+    """
+    src = "Python" if source is None else str(source)
+    text = _pretty_on_error(lambda pretty: _sosmc.export_design(_text(scenario, pretty=pretty), format, src, force))
+    return json.loads(text) if format == "json" else text
 
 
 def realised_poles(scenario: ScenarioLike = None, pose: Optional[Sequence[float]] = None) -> Dict[str, Any]:
