@@ -271,7 +271,7 @@ static const SosmcFwConfig SOSMC_DESIGN = {{\n\
             )
         };
         format!(
-            "//! sosmc export: {prov}.\n//! The design of a sosmc-fw controller, in f32.\n\n\
+            "// sosmc export: {prov}.\n// The design of a sosmc-fw controller, in f32.\n\n\
 use sosmc_fw::{{Config, Cubic, Design, Gains, Law, Limits, Model, PidGains, Schedule}};\n\n\
 /// The scenario the design came from.\npub const SCENARIO: &str = {scen:?};\n\
 /// Exported although the lab refused it.\npub const FORCED: bool = {forced};\n\n\
