@@ -60,3 +60,11 @@ fn the_pid_baseline_in_f32_matches_too() {
     sc.controller.kind = ControllerKind::Pid;
     compare(&sc);
 }
+
+/// At a 500 Hz control rate (the example controller's), plant and law both at dt = 2 ms.
+#[test]
+fn at_500_hz_too() {
+    let mut sc = Scenario::default();
+    sc.dt = 0.002;
+    compare(&sc);
+}
