@@ -194,3 +194,17 @@ proptest! {
         }
     }
 }
+
+/// The firmware's built-in paper design is the lab's default scenario's, in
+/// both precisions (so `Config::paper()` cannot drift from `Scenario::default()`).
+#[test]
+fn the_firmware_paper_config_is_the_labs_default() {
+    assert_eq!(
+        sosmc_fw::Config::<f64>::paper(),
+        fw_config::<f64>(&Scenario::default())
+    );
+    assert_eq!(
+        sosmc_fw::Config::<f32>::paper(),
+        fw_config::<f32>(&Scenario::default())
+    );
+}
