@@ -108,6 +108,11 @@ fn the_firmware_is_for_run_only() {
         assert_eq!(o.code, Some(2), "{cmd}: {}", o.all());
         assert!(o.stderr.contains("only `sosmc run`"), "{}", o.stderr);
     }
+    // Per-stage control is the lab's: a firmware computes once per period.
+    let stage = common::scenario_file("fw-stage", r#"{"control_update": "stage"}"#);
+    let o = sosmc(&["run", "--controller", "firmware", "--scenario", &stage]);
+    assert_eq!(o.code, Some(2), "{}", o.all());
+    assert!(o.stderr.contains("control_update"), "{}", o.stderr);
     let bad = sosmc(&["run", "--controller", "fpga"]);
     assert_eq!(bad.code, Some(2));
     assert!(
