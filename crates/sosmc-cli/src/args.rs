@@ -115,6 +115,8 @@ pub struct RunArgs {
     /// Hash every state of every step and print the hash (output only).
     #[arg(long)]
     pub checksum: bool,
+    #[command(flatten)]
+    pub firmware: crate::firmware::FirmwareArgs,
 }
 
 #[derive(Debug, Args)]

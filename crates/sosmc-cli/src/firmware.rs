@@ -5,6 +5,7 @@
 use crate::args::{DesignArgs, RunArgs};
 use crate::exit::{BadInput, Status, emit, warn};
 use crate::{csv, overrides, report, run};
+use clap::Args;
 use sosmc::{ControllerKind, RunOptions};
 
 /// What `--controller` names: one of the lab's laws, or the firmware's build of
@@ -26,9 +27,23 @@ impl ControllerChoice {
     }
 }
 
+/// `run`'s firmware flags.
+#[derive(Debug, Args)]
+pub struct FirmwareArgs {
+    /// With --controller firmware: the law's rate in Hz (1/dt divided by a whole
+    /// number), its output held between steps; default every step (1/dt).
+    #[arg(long, value_name = "HZ", value_parser = clap::value_parser!(f64))]
+    pub fw_rate: Option<f64>,
+}
+
 /// True when the command asks for the firmware law.
 pub fn chosen(d: &DesignArgs) -> bool {
     d.controller == Some(ControllerChoice::Firmware)
+}
+
+/// `--fw-rate` without the firmware law.
+pub fn rate_without_firmware() -> BadInput {
+    BadInput::new("--fw-rate: only with --controller firmware")
 }
 
 /// `--controller firmware` is `run`'s alone.
@@ -40,12 +55,14 @@ pub fn refuse(command: &str) -> BadInput {
 
 pub fn run(a: &RunArgs) -> Result<Status, BadInput> {
     let sc = overrides::scenario(&a.scenario, &a.design, a.every)?;
-    let (r, status) = sosmc_export::sil::run_firmware(
-        &sc,
-        RunOptions {
-            checksum: a.checksum,
-        },
-    )
+    let opts = RunOptions {
+        checksum: a.checksum,
+    };
+    let hz = a.firmware.fw_rate.unwrap_or(1.0 / sc.dt);
+    let (r, status) = match a.firmware.fw_rate {
+        Some(hz) => sosmc_export::sil::run_firmware_at(&sc, hz, opts),
+        None => sosmc_export::sil::run_firmware(&sc, opts),
+    }
     .map_err(BadInput::new)?;
     for w in report::stability_warnings(&r, sc.controller.kind) {
         warn(&w);
@@ -62,11 +79,11 @@ pub fn run(a: &RunArgs) -> Result<Status, BadInput> {
     }
     if a.json {
         let mut v = report::json(&sc, &r, None);
-        v["firmware"] = serde_json::json!({"precision": "f32", "abi": "C", "status_seen": status});
+        v["firmware"] = serde_json::json!({"precision": "f32", "abi": "C", "rate_hz": hz, "status_seen": status});
         emit(&(serde_json::to_string_pretty(&v).unwrap_or_default() + "\n"));
     } else {
         let mut text = format!(
-            "firmware law (sosmc-fw, f32, through its C ABI) at {} Hz\n",
+            "firmware law (sosmc-fw, f32, through its C ABI) at {hz} Hz, the plant at {} Hz\n",
             1.0 / sc.dt
         );
         text.push_str(&run::summary(&sc, &r));

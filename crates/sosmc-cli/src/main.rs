@@ -33,6 +33,9 @@ fn main() -> ExitCode {
     let cli = args::Cli::parse();
     let result = match &cli.command {
         args::Command::Run(a) if firmware::chosen(&a.design) => firmware::run(a),
+        args::Command::Run(a) if a.firmware.fw_rate.is_some() => {
+            Err(firmware::rate_without_firmware())
+        }
         args::Command::Run(a) => run::run(a),
         args::Command::Compare(a) => compare::compare(a),
         args::Command::Presets(a) => Ok(presets::presets(a)),

@@ -98,6 +98,33 @@ fn the_firmware_run_matches_the_core_run() {
 }
 
 #[test]
+fn the_firmware_at_its_own_rate() {
+    let o = sosmc(&[
+        "run",
+        "--json",
+        "--controller",
+        "firmware",
+        "--fw-rate",
+        "500",
+    ]);
+    assert_eq!(o.code, Some(0), "{}", o.all());
+    let v: serde_json::Value = serde_json::from_str(&o.stdout).expect("JSON");
+    assert_eq!(v["firmware"]["rate_hz"], 500.0);
+    for bad in [["--fw-rate", "300"], ["--fw-rate", "0"]] {
+        let o = sosmc(&["run", "--controller", "firmware", bad[0], bad[1]]);
+        assert_eq!(o.code, Some(2), "{}", o.all());
+        assert!(o.stderr.contains("--fw-rate"), "{}", o.stderr);
+    }
+    let o = sosmc(&["run", "--fw-rate", "500"]);
+    assert_eq!(o.code, Some(2));
+    assert!(
+        o.stderr.contains("only with --controller firmware"),
+        "{}",
+        o.stderr
+    );
+}
+
+#[test]
 fn the_firmware_is_for_run_only() {
     for cmd in ["poles", "bench", "export"] {
         let mut args = vec![cmd, "--controller", "firmware"];

@@ -71,6 +71,80 @@ impl Controller for FirmwareController {
     }
 }
 
+/// A law run every `every` plant steps, its output held in between (zero-order
+/// hold): a flight controller's control rate below the simulation's.
+pub struct Held<C> {
+    pub inner: C,
+    every: u64,
+    calls: u64,
+    last: ControlOutput,
+}
+
+impl<C: Controller> Held<C> {
+    pub fn new(inner: C, every: u64) -> Self {
+        Self {
+            inner,
+            every: every.max(1),
+            calls: 0,
+            last: ControlOutput::default(),
+        }
+    }
+}
+
+impl<C: Controller> Controller for Held<C> {
+    fn compute(&mut self, inp: &ControlInput) -> ControlOutput {
+        if self.calls % self.every == 0 {
+            // The law's own period is `every` plant steps (the PID's integrals advance by it).
+            let at_rate = ControlInput {
+                dt: inp.dt * self.every as f64,
+                ..*inp
+            };
+            self.last = self.inner.compute(&at_rate);
+        }
+        self.calls += 1;
+        self.last
+    }
+
+    fn reset(&mut self) {
+        self.inner.reset();
+        self.calls = 0;
+        self.last = ControlOutput::default();
+    }
+}
+
+/// Plant steps per control period for a control rate of `hz` at the scenario's dt:
+/// refused unless 1/dt is a whole multiple of it.
+pub fn steps_per_period(sc: &Scenario, hz: f64) -> Result<u64, String> {
+    let ratio = 1.0 / (sc.dt * hz);
+    let n = ratio.round();
+    if !(hz.is_finite() && hz > 0.0) || n < 1.0 || (ratio - n).abs() > 1e-9 * ratio.max(1.0) {
+        return Err(format!(
+            "--fw-rate: {hz} Hz is not the simulation's rate {} Hz divided by a whole number",
+            1.0 / sc.dt
+        ));
+    }
+    Ok(n as u64)
+}
+
+/// The firmware law at `hz` (its configuration's dt the period), held between
+/// its steps, on the lab's plant at the scenario's dt.
+pub fn run_firmware_at(
+    sc: &Scenario,
+    hz: f64,
+    opts: RunOptions,
+) -> Result<(SimResult, u32), String> {
+    let every = steps_per_period(sc, hz)?;
+    let mut at_rate = sc.clone();
+    at_rate.dt = sc.dt * every as f64;
+    let fw = FirmwareController::new(&at_rate)?;
+    let mut held = Held::new(fw, every);
+    if sc.control_update == ControlUpdate::Stage {
+        return Err("control_update: the firmware computes once per control period; \"stage\" is for the lab's laws".into());
+    }
+    let r = sosmc::run_with_controller(sc, &mut held, opts).map_err(|e| e.to_string())?;
+    Ok((r, held.inner.status_seen))
+}
+
 /// Runs `sc` with the firmware law. Per-stage control is refused: a firmware
 /// computes once per period (and its PID integrals would advance at each stage).
 pub fn run_firmware(sc: &Scenario, opts: RunOptions) -> Result<(SimResult, u32), String> {

@@ -68,3 +68,36 @@ fn at_500_hz_too() {
     sc.dt = 0.002;
     compare(&sc);
 }
+
+/// The law at 500 Hz on a plant simulated at 1 kHz (held between steps): the f32
+/// firmware against the f64 core's law held the same way.
+#[test]
+fn a_500_hz_law_on_a_1_khz_plant() {
+    use sosmc_export::sil::{Held, run_firmware_at};
+    let sc = Scenario::default();
+    let c = &sc.controller;
+    let mut core_law = Held::new(sosmc::Sosmc::new(&c.model, c.gains, c.placement), 2);
+    let core =
+        sosmc::run_with_controller(&sc, &mut core_law, RunOptions::default()).expect("valid");
+    let (fw, status) = run_firmware_at(&sc, 500.0, RunOptions::default()).expect("valid");
+    assert_eq!(status & sosmc_fw::status::HELD, 0);
+    // Held at 500 Hz it flies differently from the 1 kHz law...
+    let full = sosmc::run(&sc).expect("valid");
+    assert!((full.metrics.rmse.x - core.metrics.rmse.x).abs() > 1e-7);
+    // ... and the f32 firmware matches the f64 law at the same rate.
+    for d in differences(&core, &fw) {
+        let tol = if d.key.starts_with("chattering") || d.key.contains("chattering") {
+            0.05
+        } else {
+            REL
+        };
+        assert!(
+            d.rel() <= tol || d.abs() <= 1e-6,
+            "{}: {:?} vs {:?}",
+            d.key,
+            d.core,
+            d.firmware
+        );
+    }
+    assert!(sosmc_export::sil::steps_per_period(&sc, 300.0).is_err());
+}
