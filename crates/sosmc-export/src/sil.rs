@@ -93,7 +93,7 @@ impl<C: Controller> Held<C> {
 
 impl<C: Controller> Controller for Held<C> {
     fn compute(&mut self, inp: &ControlInput) -> ControlOutput {
-        if self.calls % self.every == 0 {
+        if self.calls.is_multiple_of(self.every) {
             // The law's own period is `every` plant steps (the PID's integrals advance by it).
             let at_rate = ControlInput {
                 dt: inp.dt * self.every as f64,
