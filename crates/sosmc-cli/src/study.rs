@@ -37,9 +37,27 @@ impl From<&crate::args::BatchOutArgs> for Outputs {
     }
 }
 
+/// Where a CSV's sidecar goes: `PATH.json` beside `PATH`
+/// ([`sosmc::batch::sidecar_name`]).
+pub fn sidecar_path(csv: &Path) -> PathBuf {
+    let mut s = csv.as_os_str().to_owned();
+    s.push(".json");
+    PathBuf::from(s)
+}
+
 impl Outputs {
-    /// Refuses, before anything runs, an output file whose folder does not exist.
+    /// Refuses, before anything runs, an output file whose folder does not
+    /// exist, and a `--json PATH` that is the `--csv` file's sidecar.
     pub fn check(&self) -> Result<(), BadInput> {
+        if let (Some(csv), Some(Some(json))) = (&self.csv, &self.json)
+            && sidecar_path(csv) == *json
+        {
+            return Err(BadInput::new(format!(
+                "--json `{}` is where `--csv {}` writes its sidecar (the batch's header); give --json another name",
+                json.display(),
+                csv.display()
+            )));
+        }
         let files = self.csv.iter().chain(self.json.iter().flatten());
         for p in files {
             let dir = match p.parent() {
@@ -148,20 +166,40 @@ pub fn run(spec: &Spec, out: &Outputs) -> Ran {
 /// Writes `text` to `path` whole or not at all: to a temporary file beside
 /// it, then renamed over it.
 pub fn write_whole(path: &Path, text: &str) -> Result<(), BadInput> {
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "out".into());
-    let tmp = path.with_file_name(format!(".{name}.{}.partial", std::process::id()));
-    let fail = |e: std::io::Error| BadInput::new(format!("cannot write `{}`: {e}", path.display()));
-    std::fs::write(&tmp, text).map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        fail(e)
-    })?;
-    std::fs::rename(&tmp, path).map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        fail(e)
-    })
+    write_all_whole(&[(path, text)])
+}
+
+/// Writes each `(path, text)` whole or not at all: every file to a temporary
+/// beside it first, renamed into place only once all are written (a CSV and
+/// its sidecar are written together or neither is).
+pub fn write_all_whole(files: &[(&Path, &str)]) -> Result<(), BadInput> {
+    let fail =
+        |p: &Path, e: std::io::Error| BadInput::new(format!("cannot write `{}`: {e}", p.display()));
+    let mut staged: Vec<PathBuf> = Vec::with_capacity(files.len());
+    let clean = |staged: &[PathBuf]| {
+        for t in staged {
+            let _ = std::fs::remove_file(t);
+        }
+    };
+    for (path, text) in files {
+        let name = path
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "out".into());
+        let tmp = path.with_file_name(format!(".{name}.{}.partial", std::process::id()));
+        staged.push(tmp.clone());
+        if let Err(e) = std::fs::write(&tmp, text) {
+            clean(&staged);
+            return Err(fail(path, e));
+        }
+    }
+    for (k, ((path, _), tmp)) in files.iter().zip(&staged).enumerate() {
+        if let Err(e) = std::fs::rename(tmp, path) {
+            clean(&staged[k..]);
+            return Err(fail(path, e));
+        }
+    }
+    Ok(())
 }
 
 /// Writes the part files asked for, prints the distributions (or the JSON)
@@ -178,7 +216,11 @@ pub fn finish(ran: &Ran, out: &Outputs, title: &str) -> Result<u8, BadInput> {
 /// Writes `--csv`/`--json PATH` (or JSON on stdout); 130 when interrupted, else 0.
 pub fn finish_files(ran: &Ran, out: &Outputs) -> Result<u8, BadInput> {
     if let Some(p) = &out.csv {
-        write_whole(p, &ran.part.to_csv())?;
+        let side = sidecar_path(p);
+        write_all_whole(&[
+            (p.as_path(), &ran.part.to_csv()),
+            (side.as_path(), &ran.part.csv_sidecar()),
+        ])?;
     }
     match &out.json {
         Some(Some(p)) => write_whole(p, &ran.part.to_json())?,

@@ -79,7 +79,7 @@ fn a_list_of_files_runs_each_and_its_shards_merge() {
     assert_eq!(o.code, Some(0), "{}", o.all());
     let read = |p: &std::path::Path| std::fs::read_to_string(p).expect("written");
     assert_eq!(read(&merged), read(&whole));
-    assert_eq!(read(&whole).lines().count(), 2 + 3);
+    assert_eq!(read(&whole).lines().count(), 1 + 3);
 }
 
 #[test]

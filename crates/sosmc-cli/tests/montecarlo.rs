@@ -52,7 +52,7 @@ fn shards_merge_to_the_whole_byte_for_byte() {
         ],
     );
     assert_eq!(o.code, Some(0), "{}", o.all());
-    assert_eq!(read(&whole_csv).lines().count(), 2 + 10);
+    assert_eq!(read(&whole_csv).lines().count(), 1 + 10);
     let mut csv_parts = Vec::new();
     let mut json_parts = Vec::new();
     for i in 1..=3 {
@@ -90,6 +90,11 @@ fn shards_merge_to_the_whole_byte_for_byte() {
         let o = sosmc(&a);
         assert_eq!(o.code, Some(0), "{}", o.all());
         assert_eq!(read(&out), read(whole), "{ext}");
+        if ext == "csv" {
+            // The merged table's sidecar is the whole batch's.
+            let side = |p: &std::path::Path| read(&p.with_extension("csv.json"));
+            assert_eq!(side(&out), side(whole));
+        }
     }
 }
 
@@ -253,8 +258,41 @@ fn bad_merges_exit_2_naming_the_file_and_write_nothing() {
         assert!(o.stderr.contains(&needle), "{parts:?}: {}", o.stderr);
         assert!(!out.exists());
     }
+    // A CSV part whose sidecar is missing is refused, naming the sidecar.
+    let bare = scratch("mc-bm-bare.csv");
+    std::fs::copy(&a2, &bare).expect("copies");
+    let _ = std::fs::remove_file(bare.with_extension("csv.json"));
+    let _ = std::fs::remove_file(&out);
+    let o = sosmc(&["merge", "-o", &out_s, &a1, &bare.to_string_lossy()]);
+    assert_eq!(o.code, Some(2), "{}", o.all());
+    assert!(o.stderr.contains("mc-bm-bare.csv.json"), "{}", o.stderr);
+    assert!(!out.exists());
     let o = sosmc(&["merge", "-o", &out_s, &a2, &a1]);
     assert_eq!(o.code, Some(0), "{}", o.all());
+}
+
+#[test]
+fn a_csv_is_a_plain_table_with_its_header_in_a_sidecar() {
+    let sc = short("mc-sidecar");
+    let csv = scratch("mc-sidecar.csv");
+    let o = mc(&sc, &["--csv", &csv.to_string_lossy()]);
+    assert_eq!(o.code, Some(0), "{}", o.all());
+    let text = read(&csv);
+    assert!(text.starts_with("run,group,draw,m,"), "{text}");
+    let side: serde_json::Value =
+        serde_json::from_str(&read(&csv.with_extension("csv.json"))).expect("JSON");
+    assert_eq!(side["batch"]["kind"], "montecarlo");
+    assert_eq!(side["batch"]["runs"], 10);
+    assert!(
+        side["batch"]["fingerprint"]
+            .as_str()
+            .is_some_and(|f| f.len() == 16)
+    );
+    // --json PATH cannot be the sidecar's own path.
+    let clash = format!("{}.json", csv.to_string_lossy());
+    let o = mc(&sc, &["--csv", &csv.to_string_lossy(), "--json", &clash]);
+    assert_eq!(o.code, Some(2), "{}", o.all());
+    assert!(o.stderr.contains("sidecar"), "{}", o.stderr);
 }
 
 #[cfg(unix)]
@@ -282,13 +320,13 @@ fn ctrl_c_stops_cleanly_keeping_the_finished_runs() {
     assert_eq!(o.status.code(), Some(130), "{stderr}");
     assert!(stderr.contains("interrupted: stopped after"), "{stderr}");
     let text = read(&csv);
-    let rows = text.lines().count() - 2;
+    let rows = text.lines().count() - 1;
     assert!(rows > 0 && rows < 100_000, "{rows} rows");
     // What is kept is in run order (the pool works on slices of the index
     // range, so a stop can leave gaps between them, never a disorder).
     let runs: Vec<usize> = text
         .lines()
-        .skip(2)
+        .skip(1)
         .map(|l| {
             l.split(',')
                 .next()

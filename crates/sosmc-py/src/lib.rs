@@ -476,9 +476,16 @@ impl PyPart {
         Ok(list)
     }
 
-    /// The CSV text `sosmc montecarlo/sweep/batch --csv` writes, byte for byte.
+    /// The CSV text `sosmc montecarlo/sweep/batch --csv PATH` writes, byte
+    /// for byte: a plain table (pandas reads it as it is).
     fn to_csv(&self) -> String {
         self.part.to_csv()
+    }
+
+    /// The text of the CSV's sidecar `PATH.json` (`{"batch": header}`), which
+    /// `sosmc merge` reads beside each CSV part.
+    fn csv_sidecar(&self) -> String {
+        self.part.csv_sidecar()
     }
 
     /// The JSON text `--json PATH` writes (header, rows, summary).

@@ -27,8 +27,7 @@ def cli_csv(cli, tmp_path, *args):
 
 
 def rows_of_csv(text):
-    lines = text.splitlines()
-    return list(csv.DictReader(io.StringIO("\n".join(lines[1:]))))
+    return list(csv.DictReader(io.StringIO(text)))
 
 
 def same_rows(study, text):

@@ -1,7 +1,7 @@
 //! The batch engine's promises: a run depends only on the batch and its index,
 //! shards put back together are the whole, and bad parts are refused by name.
 
-use sosmc::batch::{self, Cell, Part, Shard, Spec, Status, Variant};
+use sosmc::batch::{self, Cell, Part, PartFile, Shard, Spec, Status, Variant};
 use sosmc::montecarlo::MonteCarlo;
 use sosmc::{Preset, Scenario};
 
@@ -32,6 +32,20 @@ fn study(draws: usize, spread: f64, seed: u64) -> Spec {
             },
         ],
     ))
+}
+
+/// A CSV part file as `sosmc --csv` writes it: the table and its sidecar.
+fn csv_file(name: String, p: &Part) -> PartFile {
+    PartFile {
+        name,
+        text: p.to_csv(),
+        sidecar: Some(p.csv_sidecar()),
+    }
+}
+
+/// The merged text (the form of the parts).
+fn merge_texts(parts: &[PartFile]) -> Result<String, String> {
+    batch::merge_files(parts).map(|m| m.text)
 }
 
 fn whole(spec: &Spec) -> Part {
@@ -107,31 +121,33 @@ fn shards_merged_are_the_whole_byte_for_byte() {
             })
             .collect();
         // Given in any order.
-        let csv: Vec<(String, String)> = parts
+        let csv: Vec<PartFile> = parts
             .iter()
             .rev()
             .enumerate()
-            .map(|(i, p)| (format!("part{i}.csv"), p.to_csv()))
+            .map(|(i, p)| csv_file(format!("part{i}.csv"), p))
             .collect();
-        assert_eq!(
-            batch::merge_texts(&csv).expect("merges"),
-            all.to_csv(),
-            "{count} shards"
-        );
-        let json: Vec<(String, String)> = parts
+        let merged = batch::merge_files(&csv).expect("merges");
+        assert_eq!(merged.text, all.to_csv(), "{count} shards");
+        assert_eq!(merged.sidecar, Some(all.csv_sidecar()), "{count} shards");
+        let json: Vec<PartFile> = parts
             .iter()
             .enumerate()
-            .map(|(i, p)| (format!("part{i}.json"), p.to_json()))
+            .map(|(i, p)| PartFile {
+                name: format!("part{i}.json"),
+                text: p.to_json(),
+                sidecar: None,
+            })
             .collect();
         assert_eq!(
-            batch::merge_texts(&json).expect("merges"),
+            merge_texts(&json).expect("merges"),
             all.to_json(),
             "{count} shards"
         );
     }
 }
 
-fn parts_of(spec: &Spec, count: usize) -> Vec<(String, String)> {
+fn parts_of(spec: &Spec, count: usize) -> Vec<PartFile> {
     (1..=count)
         .map(|index| {
             let s = Shard { index, count };
@@ -139,7 +155,7 @@ fn parts_of(spec: &Spec, count: usize) -> Vec<(String, String)> {
                 batch: spec.header(Some(s)),
                 rows: batch::run_serial(spec, s.indices(spec.len())),
             };
-            (format!("part{index}.csv"), p.to_csv())
+            csv_file(format!("part{index}.csv"), &p)
         })
         .collect()
 }
@@ -150,41 +166,86 @@ fn bad_merges_are_refused_by_name() {
     let parts = parts_of(&spec, 2);
     let other = parts_of(&study(2, 10.0, 6), 2);
 
-    let e = batch::merge_texts(&parts[..1]).unwrap_err();
+    let e = merge_texts(&parts[..1]).unwrap_err();
     assert!(e.contains("missing part: shard 2/2"), "{e}");
 
-    let e = batch::merge_texts(&[parts[0].clone(), other[1].clone()]).unwrap_err();
+    let e = merge_texts(&[parts[0].clone(), other[1].clone()]).unwrap_err();
     assert!(
         e.contains("part2.csv") && e.contains("another batch"),
         "{e}"
     );
 
-    let e = batch::merge_texts(&[parts[0].clone(), parts[0].clone()]).unwrap_err();
+    let e = merge_texts(&[parts[0].clone(), parts[0].clone()]).unwrap_err();
     assert!(e.contains("given twice"), "{e}");
 
     // A part cut short (a shard stopped early).
     let mut cut = parts[1].clone();
-    let keep: Vec<&str> = cut.1.lines().take(3).collect();
-    cut.1 = keep.join("\n") + "\n";
-    let e = batch::merge_texts(&[parts[0].clone(), cut]).unwrap_err();
+    let keep: Vec<&str> = cut.text.lines().take(2).collect();
+    cut.text = keep.join("\n") + "\n";
+    let e = merge_texts(&[parts[0].clone(), cut]).unwrap_err();
     assert!(
         e.contains("part2.csv") && e.contains("holds 1 of shard 2/2's 2 runs"),
         "{e}"
     );
 
-    let e = batch::merge_texts(&[("x.txt".into(), "hello".into())]).unwrap_err();
+    let e = merge_texts(&[PartFile {
+        name: "x.txt".into(),
+        text: "hello".into(),
+        sidecar: None,
+    }])
+    .unwrap_err();
     assert!(e.contains("x.txt"), "{e}");
 
-    let whole_text = whole(&spec).to_csv();
-    let e = batch::merge_texts(&[("whole.csv".into(), whole_text)]).unwrap_err();
+    let e = merge_texts(&[csv_file("whole.csv".into(), &whole(&spec))]).unwrap_err();
     assert!(e.contains("whole batch"), "{e}");
+
+    // A CSV without the sidecar that names its batch, or beside another's.
+    let mut bare = parts[1].clone();
+    bare.sidecar = None;
+    let e = merge_texts(&[parts[0].clone(), bare]).unwrap_err();
+    assert!(e.contains("part2.csv") && e.contains("no sidecar"), "{e}");
+    let mut swapped = parts[1].clone();
+    swapped.sidecar = other[1].sidecar.clone();
+    let e = merge_texts(&[parts[0].clone(), swapped]).unwrap_err();
+    assert!(
+        e.contains("part2.csv") && e.contains("another batch"),
+        "{e}"
+    );
+    let sweep = Spec::Sweep(Box::new(sosmc::sweep::Sweep {
+        base: short(Preset::S33),
+        x: sosmc::sweep::Axis::parse("real=-1:-2:2").expect("an axis"),
+        y: sosmc::sweep::Axis::parse("re=-2:-3:1").expect("an axis"),
+        hold: vec![],
+    }));
+    let mut foreign = parts[1].clone();
+    foreign.sidecar = Some(
+        Part {
+            batch: sweep.header(Some(Shard { index: 2, count: 2 })),
+            rows: vec![],
+        }
+        .csv_sidecar(),
+    );
+    let e = merge_texts(&[parts[0].clone(), foreign]).unwrap_err();
+    assert!(e.contains("part2.csv") && e.contains("column line"), "{e}");
+    let mut old = parts[1].clone();
+    old.text = format!("# sosmc montecarlo version 0.1.0\n{}", old.text);
+    let e = merge_texts(&[parts[0].clone(), old]).unwrap_err();
+    assert!(e.contains("part2.csv") && e.contains("# sosmc"), "{e}");
 
     let json = Part {
         batch: spec.header(Some(Shard { index: 1, count: 2 })),
         rows: vec![],
     }
     .to_json();
-    let e = batch::merge_texts(&[parts[0].clone(), ("p.json".into(), json)]).unwrap_err();
+    let e = merge_texts(&[
+        parts[0].clone(),
+        PartFile {
+            name: "p.json".into(),
+            text: json,
+            sidecar: None,
+        },
+    ])
+    .unwrap_err();
     assert!(
         e.contains("p.json") && e.contains("all CSV or all JSON"),
         "{e}"
@@ -218,7 +279,7 @@ fn a_diverged_run_is_kept_and_counted() {
     assert!(
         p.to_csv()
             .lines()
-            .nth(2)
+            .nth(1)
             .is_some_and(|l| l.contains(",diverged,"))
     );
 }

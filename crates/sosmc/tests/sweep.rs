@@ -149,16 +149,23 @@ fn sweep_shards_merge_to_the_whole() {
         batch: spec.header(None),
         rows: batch::run_serial(&spec, 0..spec.len()),
     };
-    let parts: Vec<(String, String)> = (1..=2)
+    let parts: Vec<batch::PartFile> = (1..=2)
         .map(|index| {
             let s = Shard { index, count: 2 };
             let p = Part {
                 batch: spec.header(Some(s)),
                 rows: batch::run_serial(&spec, s.indices(spec.len())),
             };
-            (format!("p{index}.csv"), p.to_csv())
+            batch::PartFile {
+                name: format!("p{index}.csv"),
+                text: p.to_csv(),
+                sidecar: Some(p.csv_sidecar()),
+            }
         })
         .collect();
-    assert_eq!(batch::merge_texts(&parts).expect("merges"), whole.to_csv());
-    assert!(whole.to_csv().starts_with("# sosmc sweep "));
+    let merged = batch::merge_files(&parts).expect("merges");
+    assert_eq!(merged.text, whole.to_csv());
+    assert_eq!(merged.sidecar, Some(whole.csv_sidecar()));
+    assert!(whole.to_csv().starts_with("run,group,ix,iy,"));
+    assert!(whole.csv_sidecar().contains("\"kind\": \"sweep\""));
 }

@@ -311,7 +311,10 @@ class Study:
     ``summary`` is one dict per group (its counts, and each metric's n, never,
     mean, p5, p50, p95, worst over the runs that flew), as ``--json``'s
     "summary". ``to_csv()`` and ``to_json()`` are the bytes ``--csv`` and
-    ``--json PATH`` write.
+    ``--json PATH`` write: the CSV a plain table (``pandas.read_csv`` reads it
+    as it is), its header (kind, version, fingerprint, runs, shard) in the
+    sidecar ``PATH.json`` beside it (``csv_sidecar()``; ``write_csv(path)``
+    writes both), which ``sosmc merge`` reads.
     """
 
     def __init__(self, part: Part) -> None:
@@ -385,6 +388,30 @@ class Study:
 
     def to_csv(self) -> str:
         return self.part.to_csv()
+
+    def csv_sidecar(self) -> str:
+        """The text of the CSV's sidecar ``PATH.json``: ``{"batch": header}``."""
+        return self.part.csv_sidecar()
+
+    def write_csv(self, path: Union[str, "os.PathLike[str]"]) -> None:
+        """Writes ``to_csv()`` to ``path`` and ``csv_sidecar()`` to ``path + ".json"``,
+        as ``--csv PATH`` does (so ``sosmc merge`` takes the part). Each file goes to
+        a temporary beside it first and is renamed into place once both are written."""
+        p = os.fspath(path)
+        files = [(p, self.to_csv()), (p + ".json", self.csv_sidecar())]
+        staged = []
+        try:
+            for dest, text in files:
+                tmp = os.path.join(os.path.dirname(dest) or ".", f".{os.path.basename(dest)}.{os.getpid()}.partial")
+                staged.append(tmp)
+                with open(tmp, "w", encoding="utf-8", newline="") as f:
+                    f.write(text)
+            for (dest, _), tmp in zip(files, staged):
+                os.replace(tmp, dest)
+        finally:
+            for tmp in staged:
+                if os.path.exists(tmp):
+                    os.remove(tmp)
 
     def to_json(self) -> str:
         return self.part.to_json()

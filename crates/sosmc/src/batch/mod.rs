@@ -14,7 +14,7 @@ mod output;
 mod shard;
 mod summary;
 
-pub use output::{Format, Header, Part, merge, merge_texts};
+pub use output::{Format, Header, Merged, Part, PartFile, merge, merge_files, sidecar_name};
 pub use shard::Shard;
 pub use summary::{GroupSummary, Stat, quantile, summarise};
 
@@ -63,7 +63,7 @@ pub struct Job {
 }
 
 impl Spec {
-    /// Which study this is: the first word of a part file's comment line.
+    /// Which study this is: the `kind` of a part's header.
     pub fn kind(&self) -> &'static str {
         match self {
             Spec::List(_) | Spec::Patches { .. } => "batch",

@@ -1,8 +1,15 @@
 //! A batch's results as files, and the merge of shard parts into the whole.
 //!
 //! Two forms, the same information:
-//! - CSV: a comment line naming the batch, a header, one line per run in index
-//!   order. Numbers are in Rust's shortest round-trip form.
+//! - CSV: a plain table that pandas, R and spreadsheets read as it is: the
+//!   column line, then one line per run in index order. Numbers are in Rust's
+//!   shortest round-trip form. What names the batch (its [`Header`]: kind,
+//!   version, fingerprint, runs, shard) is not in the file but in a sidecar,
+//!   `PATH.json` beside `PATH` ([`Part::csv_sidecar`], `{"batch": header}`,
+//!   the JSON form's own `batch` object). Why a sidecar rather than a column:
+//!   a column would repeat five constants on every row, and a reader types a
+//!   column by its content (a fingerprint of hex digits that happen to be all
+//!   decimal would come back as a number in one file and as text in another).
 //! - JSON: `{"batch": header, "rows": [...], "summary": [...]}`, the summary
 //!   computed from the rows alone.
 //!
@@ -34,38 +41,9 @@ pub struct Header {
 }
 
 impl Header {
-    /// The CSV comment line (no newline).
-    fn comment(&self) -> String {
-        let mut s = format!(
-            "# sosmc {} version {} fingerprint {} runs {}",
-            self.kind, self.version, self.fingerprint, self.runs
-        );
-        if let Some(sh) = self.shard {
-            let _ = write!(s, " shard {sh}");
-        }
-        s
-    }
-
-    /// Reads a comment line back into (kind, version, fingerprint, runs, shard).
-    fn parse_comment(line: &str) -> Option<(String, String, String, usize, Option<Shard>)> {
-        let w: Vec<&str> = line.strip_prefix("# sosmc ")?.split(' ').collect();
-        let field = |name: &str| {
-            w.iter()
-                .position(|x| *x == name)
-                .and_then(|i| w.get(i + 1))
-                .map(|s| s.to_string())
-        };
-        let kind = w.first()?.to_string();
-        let runs = field("runs")?.parse().ok()?;
-        let shard = match field("shard") {
-            Some(s) => Some(Shard::parse(&s).ok()?),
-            None => None,
-        };
-        Some((kind, field("version")?, field("fingerprint")?, runs, shard))
-    }
-
-    /// The CSV column header (no newline).
-    fn columns(&self) -> String {
+    /// The CSV column line (no newline): run, group, the parameters, status,
+    /// stopped_at, the metrics, reason.
+    pub fn columns(&self) -> String {
         let mut c = vec!["run".to_string(), "group".to_string()];
         c.extend(self.params.iter().cloned());
         c.extend(["status".to_string(), "stopped_at".to_string()]);
@@ -106,6 +84,25 @@ struct PartIn {
     rows: Vec<Row>,
 }
 
+/// A CSV's sidecar: the JSON form without its rows.
+#[derive(Serialize, Deserialize)]
+struct Sidecar {
+    batch: Header,
+}
+
+fn sidecar_text(h: &Header) -> String {
+    let mut s = serde_json::to_string_pretty(&Sidecar { batch: h.clone() }).unwrap_or_default();
+    s.push('\n');
+    s
+}
+
+/// What a CSV's sidecar is named: `PATH.json` beside `PATH` (`mc.csv` →
+/// `mc.csv.json`), so that `part*.csv` picks the tables and each one's
+/// header is found from its own name.
+pub fn sidecar_name(csv: &str) -> String {
+    format!("{csv}.json")
+}
+
 /// A CSV field, quoted when it holds a comma, quote or line break (RFC 4180);
 /// line breaks become spaces so that every run stays one line.
 fn csv_field(s: &str) -> String {
@@ -131,10 +128,9 @@ impl Part {
         self.rows.len() == want
     }
 
+    /// The CSV table (its header is [`Part::csv_sidecar`], written beside it).
     pub fn to_csv(&self) -> String {
         let mut out = String::with_capacity(256 + self.rows.len() * 600);
-        out.push_str(&self.batch.comment());
-        out.push('\n');
         out.push_str(&self.batch.columns());
         out.push('\n');
         for r in &self.rows {
@@ -150,6 +146,11 @@ impl Part {
             let _ = writeln!(out, ",{}", csv_field(&r.reason));
         }
         out
+    }
+
+    /// The text of the CSV's sidecar `PATH.json`: `{"batch": header}`.
+    pub fn csv_sidecar(&self) -> String {
+        sidecar_text(&self.batch)
     }
 
     pub fn to_json(&self) -> String {
@@ -172,7 +173,8 @@ impl Part {
     }
 }
 
-/// The form of a part file, told by its first character.
+/// The form of a part file, told by how it starts: `{` for JSON, the column
+/// line's `run,` for CSV.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Format {
     Csv,
@@ -181,12 +183,32 @@ pub enum Format {
 
 impl Format {
     pub fn of(text: &str) -> Option<Format> {
-        match text.trim_start().chars().next() {
-            Some('#') => Some(Format::Csv),
-            Some('{') => Some(Format::Json),
-            _ => None,
+        let t = text.trim_start();
+        if t.starts_with('{') {
+            Some(Format::Json)
+        } else if t.starts_with("run,") {
+            Some(Format::Csv)
+        } else {
+            None
         }
     }
+}
+
+/// A part file as read: its name (for messages), its text and, for a CSV,
+/// the text of its sidecar (None when there was none beside it).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct PartFile {
+    pub name: String,
+    pub text: String,
+    pub sidecar: Option<String>,
+}
+
+/// The whole batch joined from its parts: the file's text and, for CSV, its
+/// sidecar's.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Merged {
+    pub text: String,
+    pub sidecar: Option<String>,
 }
 
 /// Checks that `headers` (named) are the shards 1..N of one batch, each once.
@@ -274,23 +296,23 @@ pub fn merge(parts: Vec<(String, Part)>) -> Result<Part, String> {
     })
 }
 
-/// Joins part files (name, text) into the text of the whole batch, in the
-/// parts' form: the bytes `sosmc` writes for the whole batch.
-pub fn merge_texts(parts: &[(String, String)]) -> Result<String, String> {
-    let Some((first_name, first_text)) = parts.first() else {
+/// Joins part files into the text of the whole batch, in the parts' form:
+/// the bytes `sosmc` writes for the whole batch (and, for CSV, its sidecar's).
+pub fn merge_files(parts: &[PartFile]) -> Result<Merged, String> {
+    let Some(first) = parts.first() else {
         return Err("no parts to merge".into());
     };
-    let format = Format::of(first_text).ok_or_else(|| {
-        format!("{first_name}: is neither a batch CSV (starting `# sosmc`) nor a batch JSON")
-    })?;
-    for (name, text) in parts {
-        if Format::of(text) != Some(format) {
+    let format = format_of(first)?;
+    for p in parts {
+        if format_of(p)? != format {
             return Err(format!(
-                "{name}: is not {} like {first_name}: parts must be all CSV or all JSON",
+                "{}: is not {} like {}: parts must be all CSV or all JSON",
+                p.name,
                 match format {
                     Format::Csv => "CSV",
                     Format::Json => "JSON",
-                }
+                },
+                first.name
             ));
         }
     }
@@ -298,33 +320,58 @@ pub fn merge_texts(parts: &[(String, String)]) -> Result<String, String> {
         Format::Json => {
             let parsed = parts
                 .iter()
-                .map(|(n, t)| {
-                    Part::from_json(t)
-                        .map(|p| (n.clone(), p))
-                        .map_err(|e| format!("{n}: {e}"))
+                .map(|p| {
+                    Part::from_json(&p.text)
+                        .map(|part| (p.name.clone(), part))
+                        .map_err(|e| format!("{}: {e}", p.name))
                 })
                 .collect::<Result<Vec<_>, _>>()?;
-            Ok(merge(parsed)?.to_json())
+            Ok(Merged {
+                text: merge(parsed)?.to_json(),
+                sidecar: None,
+            })
         }
         Format::Csv => merge_csv(parts),
     }
 }
 
-/// A parsed CSV part: its header, its column line and its run lines by index.
+fn format_of(p: &PartFile) -> Result<Format, String> {
+    if p.text.trim_start().starts_with("# sosmc") {
+        return Err(format!(
+            "{}: starts with a `# sosmc` line, a part written before the batch's header moved into its sidecar `….json`: run that shard again",
+            p.name
+        ));
+    }
+    Format::of(&p.text).ok_or_else(|| {
+        format!(
+            "{}: is neither a batch CSV (starting with its `run,…` column line) nor a batch JSON",
+            p.name
+        )
+    })
+}
+
+/// A parsed CSV part: its header (from its sidecar), its column line and its
+/// run lines by index.
 struct CsvPart<'a> {
     header: Header,
-    columns: &'a str,
     lines: Vec<(usize, &'a str)>,
 }
 
-fn parse_csv_part<'a>(name: &str, text: &'a str) -> Result<CsvPart<'a>, String> {
-    let mut lines = text.lines();
-    let comment = lines.next().unwrap_or_default();
-    let (kind, version, fingerprint, runs, shard) = Header::parse_comment(comment)
-        .ok_or_else(|| format!("{name}: line 1 is not a `# sosmc … runs N shard I/N` line"))?;
-    let columns = lines
-        .next()
-        .ok_or_else(|| format!("{name}: has no column header (line 2)"))?;
+fn parse_csv_part(p: &PartFile) -> Result<CsvPart<'_>, String> {
+    let name = &p.name;
+    let side = p.sidecar.as_deref().ok_or_else(|| {
+        format!("{name}: has no sidecar beside it (the `….json` that names its batch)")
+    })?;
+    let header = serde_json::from_str::<Sidecar>(side)
+        .map_err(|e| format!("{name}: its sidecar is not a batch header: {e}"))?
+        .batch;
+    let mut lines = p.text.lines();
+    let columns = lines.next().unwrap_or_default();
+    if columns != header.columns() {
+        return Err(format!(
+            "{name}: its column line (line 1) differs from its sidecar's columns"
+        ));
+    }
     let mut rows = Vec::new();
     for (k, line) in lines.enumerate() {
         if line.is_empty() {
@@ -334,44 +381,31 @@ fn parse_csv_part<'a>(name: &str, text: &'a str) -> Result<CsvPart<'a>, String> 
             .split(',')
             .next()
             .and_then(|f| f.parse::<usize>().ok())
-            .ok_or_else(|| format!("{name}: line {}: does not start with a run index", k + 3))?;
+            .ok_or_else(|| format!("{name}: line {}: does not start with a run index", k + 2))?;
         rows.push((run, line));
     }
     Ok(CsvPart {
-        header: Header {
-            kind,
-            version,
-            fingerprint,
-            runs,
-            shard,
-            // The column line stands for both lists (compared whole below).
-            params: Vec::new(),
-            metrics: Vec::new(),
-        },
-        columns,
+        header,
         lines: rows,
     })
 }
 
-fn merge_csv(parts: &[(String, String)]) -> Result<String, String> {
+fn merge_csv(parts: &[PartFile]) -> Result<Merged, String> {
     let parsed = parts
         .iter()
-        .map(|(n, t)| parse_csv_part(n, t))
+        .map(parse_csv_part)
         .collect::<Result<Vec<_>, _>>()?;
     let headers: Vec<(&str, &Header)> = parts
         .iter()
         .zip(&parsed)
-        .map(|((n, _), p)| (n.as_str(), &p.header))
+        .map(|(f, p)| (f.name.as_str(), &p.header))
         .collect();
     check_shards(&headers)?;
     let first = &parsed[0];
-    for ((name, _), p) in parts.iter().zip(&parsed) {
-        if p.columns != first.columns {
-            return Err(format!("{name}: its columns differ from {}'s", parts[0].0));
-        }
+    for (f, p) in parts.iter().zip(&parsed) {
         let runs: Vec<usize> = p.lines.iter().map(|(r, _)| *r).collect();
         if let Some(s) = p.header.shard {
-            check_runs(name, s, first.header.runs, &runs)?;
+            check_runs(&f.name, s, first.header.runs, &runs)?;
         }
     }
     let mut lines: Vec<(usize, &str)> = parsed
@@ -381,14 +415,15 @@ fn merge_csv(parts: &[(String, String)]) -> Result<String, String> {
     lines.sort_by_key(|(r, _)| *r);
     let mut whole = first.header.clone();
     whole.shard = None;
-    let mut out = String::with_capacity(parts.iter().map(|(_, t)| t.len()).sum());
-    out.push_str(&whole.comment());
-    out.push('\n');
-    out.push_str(first.columns);
+    let mut out = String::with_capacity(parts.iter().map(|p| p.text.len()).sum());
+    out.push_str(&whole.columns());
     out.push('\n');
     for (_, l) in lines {
         out.push_str(l);
         out.push('\n');
     }
-    Ok(out)
+    Ok(Merged {
+        text: out,
+        sidecar: Some(sidecar_text(&whole)),
+    })
 }
