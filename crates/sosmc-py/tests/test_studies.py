@@ -39,6 +39,8 @@ def same_rows(study, text):
         for k, v in r.items():
             if v is None:
                 assert w[k] == "", k
+            elif v == "never":
+                assert w[k] == "inf", k
             elif isinstance(v, float):
                 assert float(w[k]) == v or (math.isnan(v) and w[k].lower() == "nan"), k
             else:
@@ -85,6 +87,68 @@ def test_shards_add_up_to_the_whole(cli, tmp_path):
     assert sosmc.montecarlo(**MC, shard=(2, 4)).to_csv() == text
     with pytest.raises(ValueError, match="missing part: shard 2/4"):
         sosmc._sosmc.merge(parts[:3])
+
+
+TEXT_COLUMNS = ("group", "status", "reason")
+
+
+def assert_pandas_reads_it_typed(path, st):
+    """``pandas.read_csv(path)`` as a new user calls it: the study's columns, in
+    order, one row per run, every number column numeric with the values of
+    ``st.columns()`` (inf for a step that never settled, NaN for nothing), the
+    text columns as text."""
+    pd = pytest.importorskip("pandas")
+    df = pd.read_csv(path)
+    want = st.columns()
+    assert list(df.columns) == list(want)
+    assert len(df) == len(st)
+    for k, w in want.items():
+        got = df[k]
+        if k in TEXT_COLUMNS:
+            # An all-empty text column (no run gave a reason) is pandas' empty column: all NaN.
+            text = ["" if pd.isna(x) else str(x) for x in got]
+            assert text == [str(x) for x in w], k
+            if any(text):
+                assert pd.api.types.is_string_dtype(got.dtype), (k, got.dtype)
+        else:
+            assert pd.api.types.is_numeric_dtype(got.dtype), (k, got.dtype)
+            np.testing.assert_array_equal(got.to_numpy(dtype=float), w.astype(float), err_msg=k)
+
+
+def test_study_csvs_load_with_pandas_as_they_are(cli, tmp_path):
+    # Monte Carlo (its settling times hold steps that never settled), sweep, a shard part.
+    for name, study, flags in [
+        ("mc", sosmc.montecarlo(**MC), ["montecarlo", *MC_FLAGS]),
+        ("sweep", sosmc.sweep(**SWEEP), ["sweep", *SWEEP_FLAGS]),
+        ("shard", sosmc.montecarlo(**MC, shard=(2, 3)), ["montecarlo", *MC_FLAGS, "--shard", "2/3"]),
+    ]:
+        p = tmp_path / f"{name}.csv"
+        run_cli(cli, *flags, "--csv", str(p))
+        assert_pandas_reads_it_typed(p, study)
+        side = json.loads((tmp_path / f"{name}.csv.json").read_text())
+        assert side["batch"] == study.header
+    assert "inf" in (tmp_path / "mc.csv").read_text()
+    # A batch with a refused patch (its reason is text), written from Python.
+    st = sosmc.batch(patches=[{"preset": "s33"}, {"plant": {"m": -1}}])
+    p = tmp_path / "batch.csv"
+    st.write_csv(p)
+    assert p.read_text() == st.to_csv()
+    assert (tmp_path / "batch.csv.json").read_text() == st.csv_sidecar()
+    assert_pandas_reads_it_typed(p, st)
+
+
+def test_python_parts_merge_with_the_cli(cli, tmp_path):
+    whole = tmp_path / "whole.csv"
+    run_cli(cli, "montecarlo", *MC_FLAGS, "--csv", str(whole))
+    parts = []
+    for i in (1, 2):
+        p = tmp_path / f"part{i}.csv"
+        sosmc.montecarlo(**MC, shard=(i, 2)).write_csv(p)
+        parts.append(str(p))
+    merged = tmp_path / "merged.csv"
+    run_cli(cli, "merge", "-o", str(merged), *parts)
+    assert merged.read_text() == whole.read_text()
+    assert (tmp_path / "merged.csv.json").read_text() == (tmp_path / "whole.csv.json").read_text()
 
 
 def test_parts_and_specs_pickle_exactly():

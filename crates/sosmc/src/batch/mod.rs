@@ -213,11 +213,15 @@ impl Cell {
         }
     }
 
-    /// CSV text: the shortest round-trip number, `never`, or empty.
+    /// CSV text: the shortest round-trip number, `inf` for a step that never
+    /// settled, or empty. `inf` rather than a word: it is how the step ranks
+    /// ([`Cell::score`]: +∞, a settling time that never ends), and pandas and
+    /// numpy read it as a number, so the column stays numeric (with a word it
+    /// would come back as text); the JSON form keeps `"never"`, JSON having no ∞.
     pub fn text(self) -> String {
         match self {
             Cell::Value(v) => v.to_string(),
-            Cell::Never => "never".into(),
+            Cell::Never => "inf".into(),
             Cell::Absent => String::new(),
         }
     }
