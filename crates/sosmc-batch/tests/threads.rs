@@ -64,9 +64,14 @@ fn rows_follow_the_order_of_the_indices_given() {
     );
 }
 
+/// The cancel comes from a thread that spins until 4 runs are done. With 80
+/// runs (~0.15 s of work on two threads) a busy machine that kept that thread
+/// off a core for as long would let the batch finish first; 100,000 runs (a
+/// few minutes) are far longer than any such stall, so the batch is always
+/// cancelled part-way, and only the runs under way then are flown after it.
 #[test]
 fn a_cancelled_batch_keeps_what_it_finished() {
-    let s = spec(40);
+    let s = spec(50_000);
     let all: Vec<usize> = (0..s.len()).collect();
     let p = Progress::new();
     std::thread::scope(|scope| {
@@ -78,7 +83,7 @@ fn a_cancelled_batch_keeps_what_it_finished() {
         let out = h.join().expect("no panic");
         assert!(out.cancelled);
         assert!(
-            out.rows.len() >= 4 && out.rows.len() < 80,
+            out.rows.len() >= 4 && out.rows.len() < s.len(),
             "{}",
             out.rows.len()
         );

@@ -295,29 +295,104 @@ fn a_csv_is_a_plain_table_with_its_header_in_a_sidecar() {
     assert!(o.stderr.contains("sidecar"), "{}", o.stderr);
 }
 
+/// A child process that is killed when the test ends, however it ends (a
+/// failed assertion unwinds through the drop): a test ends what it starts.
+#[cfg(unix)]
+struct Reaped(std::process::Child);
+
+#[cfg(unix)]
+impl Drop for Reaped {
+    fn drop(&mut self) {
+        if let Ok(None) = self.0.try_wait() {
+            let _ = self.0.kill();
+        }
+        let _ = self.0.wait();
+    }
+}
+
+/// CPU seconds (user + system, all threads) process `pid` has used, from
+/// /proc; None where there is none.
+#[cfg(unix)]
+fn cpu_seconds(pid: u32) -> Option<f64> {
+    let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).ok()?;
+    // utime and stime are fields 14 and 15 of proc(5): the 12th and 13th after the ")".
+    let f: Vec<&str> = stat.rsplit_once(')')?.1.split_whitespace().collect();
+    let ticks: f64 = f.get(11)?.parse::<f64>().ok()? + f.get(12)?.parse::<f64>().ok()?;
+    // SAFETY: sysconf only reads a configuration value.
+    let hz = unsafe { libc::sysconf(libc::_SC_CLK_TCK) };
+    (hz > 0).then(|| ticks / hz as f64)
+}
+
+/// CPU seconds of the children this process has waited for.
+#[cfg(unix)]
+fn children_cpu_seconds() -> f64 {
+    // SAFETY: getrusage writes one plain struct we own.
+    let mut u: libc::rusage = unsafe { std::mem::zeroed() };
+    unsafe { libc::getrusage(libc::RUSAGE_CHILDREN, &mut u) };
+    let s = |t: libc::timeval| t.tv_sec as f64 + t.tv_usec as f64 * 1e-6;
+    s(u.ru_utime) + s(u.ru_stime)
+}
+
+/// Ctrl-C in the middle of a long study exits 130 with the finished runs in
+/// the file, in run order. The signal goes once the study has done work, told
+/// by the CPU time it has used (which grows only while it runs, however busy
+/// the machine), not after a fixed sleep; the wait for its exit is only a
+/// guard against a hang; the child is killed whatever happens.
 #[cfg(unix)]
 #[test]
 fn ctrl_c_stops_cleanly_keeping_the_finished_runs() {
     use std::process::{Command, Stdio};
+    use std::time::{Duration, Instant};
     let csv = scratch("mc-interrupted.csv");
     let _ = std::fs::remove_file(&csv);
-    // The full paper run, many draws: far more than the test waits for.
-    let child = Command::new(env!("CARGO_BIN_EXE_sosmc"))
-        .args(["montecarlo", "--runs", "100000", "--threads", "2", "--csv"])
-        .arg(&csv)
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("starts");
-    std::thread::sleep(std::time::Duration::from_millis(1500));
-    let kill = Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
+    // What one run (the paper's, as each of the study's) costs here, CPU seconds.
+    let before = children_cpu_seconds();
+    let one = Command::new(env!("CARGO_BIN_EXE_sosmc"))
+        .arg("run")
+        .stdout(Stdio::null())
         .status()
-        .expect("kill runs");
-    assert!(kill.success());
-    let o = child.wait_with_output().expect("exits");
-    let stderr = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(o.status.code(), Some(130), "{stderr}");
+        .expect("runs");
+    assert!(one.success());
+    let per_run = children_cpu_seconds() - before;
+    // The full paper run, many draws: far more than the test waits for.
+    let mut child = Reaped(
+        Command::new(env!("CARGO_BIN_EXE_sosmc"))
+            .args(["montecarlo", "--runs", "100000", "--threads", "2", "--csv"])
+            .arg(&csv)
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("starts"),
+    );
+    let pid = child.0.id();
+    let guard = Instant::now() + Duration::from_secs(300);
+    // Start-up (the scenario, the handler) plus twenty runs' worth: run 0 has finished.
+    let enough = 0.3 + 20.0 * per_run;
+    if cpu_seconds(pid).is_some() {
+        while cpu_seconds(pid).unwrap_or(0.0) < enough {
+            assert!(
+                matches!(child.0.try_wait(), Ok(None)),
+                "the study ended before it was interrupted"
+            );
+            assert!(Instant::now() < guard, "the study used no CPU for 300 s");
+            std::thread::sleep(Duration::from_millis(20));
+        }
+    } else {
+        std::thread::sleep(Duration::from_millis(1500)); // no /proc
+    }
+    // SAFETY: kill sends a signal to the child we started (it has not been reaped).
+    assert_eq!(unsafe { libc::kill(pid as libc::pid_t, libc::SIGINT) }, 0);
+    while matches!(child.0.try_wait(), Ok(None)) {
+        assert!(Instant::now() < guard, "no exit 300 s after Ctrl-C");
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let mut stderr = String::new();
+    if let Some(mut e) = child.0.stderr.take() {
+        use std::io::Read;
+        let _ = e.read_to_string(&mut stderr);
+    }
+    let status = child.0.wait().expect("exited");
+    assert_eq!(status.code(), Some(130), "{stderr}");
     assert!(stderr.contains("interrupted: stopped after"), "{stderr}");
     let text = read(&csv);
     let rows = text.lines().count() - 1;

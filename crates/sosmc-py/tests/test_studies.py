@@ -6,6 +6,7 @@ import csv
 import io
 import json
 import math
+import os
 import pickle
 
 import numpy as np
@@ -208,20 +209,80 @@ def test_numpy_columns_mark_never_and_absent():
     assert np.isnan(c["rmse.x"][1]) and np.isfinite(c["rmse.x"][0])
 
 
+def _cpu_seconds(pid):
+    """The CPU time (user + system, every thread) process ``pid`` has used so far,
+    from /proc; None where there is no /proc."""
+    try:
+        with open(f"/proc/{pid}/stat") as f:
+            fields = f.read().rsplit(")", 1)[1].split()
+    except OSError:
+        return None
+    # Fields 14 and 15 (utime, stime) of proc(5), counted after the ")" closing the name.
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
 def test_ctrl_c_stops_a_study_with_keyboard_interrupt():
+    """SIGINT in the middle of a long study raises KeyboardInterrupt out of it.
+
+    Whatever this process inherited: started as a background job of a
+    non-interactive shell (``scripts/test &``, as some CI runners start their
+    jobs), SIGINT comes in *ignored*, and Python keeps ignoring it in a child,
+    so the child restores the default handler before anything else. It waits
+    on what the child has done, not on the clock: the child says when the study
+    starts, and the signal goes once the study has used CPU time (load-proof:
+    CPU time only grows while it runs). Stopping is told from finishing by the
+    CPU the child used in all, against what its 100,000 runs would take (the
+    cost of one run measured here). The child is killed in ``finally``,
+    whatever happens."""
+    import select
     import signal
     import subprocess
     import sys
     import time
 
-    code = "import sosmc\ntry:\n    sosmc.montecarlo(runs=100000)\nexcept KeyboardInterrupt:\n    print('interrupted')\n"
+    # The cost of one paper run here, CPU seconds (of this process: nothing else runs in it).
+    c0 = time.process_time()
+    for _ in range(3):
+        sosmc.run(sosmc.paper())
+    per_run = (time.process_time() - c0) / 3
+    runs = 100_000
+
+    code = (
+        "import signal, sys, time\n"
+        "signal.signal(signal.SIGINT, signal.default_int_handler)\n"
+        "import sosmc\n"
+        "try:\n"
+        "    print('started', flush=True)\n"
+        f"    sosmc.montecarlo(runs={runs})\n"
+        "    print('finished', flush=True)\n"
+        "except KeyboardInterrupt:\n"
+        "    print('interrupted', time.process_time(), flush=True)\n"
+    )
     p = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, text=True)
-    time.sleep(2.0)
-    t0 = time.monotonic()
-    p.send_signal(signal.SIGINT)
-    out, _ = p.communicate(timeout=60)
-    assert out.strip() == "interrupted"
-    assert time.monotonic() - t0 < 30
+    try:
+        # Guards against a hang only (generous: none of them is what is measured).
+        ready, _, _ = select.select([p.stdout], [], [], 120)
+        assert ready, "the child did not start its study within 120 s"
+        assert p.stdout.readline().strip() == "started"
+        base = _cpu_seconds(p.pid)
+        if base is None:
+            time.sleep(2.0)  # no /proc: let the study get under way
+        else:
+            deadline = time.monotonic() + 120
+            while (_cpu_seconds(p.pid) or 0.0) - base < 0.5:
+                assert p.poll() is None, "the child ended before it was interrupted"
+                assert time.monotonic() < deadline, "the study used no CPU for 120 s"
+                time.sleep(0.05)
+        p.send_signal(signal.SIGINT)
+        out, _ = p.communicate(timeout=300)
+        words = out.split()
+        assert words[:1] == ["interrupted"], out
+        # It stopped: far less CPU than the study's runs would have taken.
+        assert float(words[1]) < 0.1 * runs * per_run, (out, per_run)
+    finally:
+        if p.poll() is None:
+            p.kill()
+        p.wait()
 
 
 def short_paper(duration=8.0):
