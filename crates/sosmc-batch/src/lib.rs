@@ -6,7 +6,7 @@
 //! one thread or many (tested).
 
 use rayon::prelude::*;
-use sosmc::batch::{Row, Spec, run_one};
+use sosmc::batch::{Row, Spec, run_one, run_serial};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 /// Shared between a running batch and whoever watches it (a progress bar, a
@@ -74,6 +74,26 @@ pub fn run(spec: &Spec, indices: &[usize], threads: usize, progress: &Progress) 
     Outcome {
         cancelled: rows.len() < want,
         rows,
+    }
+}
+
+/// The runner the core's optimiser ([`sosmc::optimize::optimize`]) and the
+/// report take (`Fn(&Spec) -> Vec<Row>`), on `threads` threads (0: one per
+/// core): a batch of one run on the caller's thread (the optimiser's nominal
+/// evaluations: a pool per run would cost more than the run), a longer one on
+/// the pool. Once `progress` is cancelled every batch comes back empty or
+/// short (runs under way finish, no new one starts), so whoever loops over
+/// batches ends within a run or two.
+pub fn runner(threads: usize, progress: &Progress) -> impl Fn(&Spec) -> Vec<Row> + '_ {
+    move |spec: &Spec| -> Vec<Row> {
+        if progress.is_cancelled() {
+            Vec::new()
+        } else if spec.len() == 1 {
+            run_serial(spec, 0..1)
+        } else {
+            let all: Vec<usize> = (0..spec.len()).collect();
+            run(spec, &all, threads, progress).rows
+        }
     }
 }
 

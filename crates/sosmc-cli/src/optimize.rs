@@ -7,9 +7,7 @@ use crate::exit::{BadInput, emit, warn};
 use crate::overrides;
 use crate::table::Table;
 use sosmc::Design;
-use sosmc::batch::{Row, Spec, run_serial};
-use sosmc::cost::Cost;
-use sosmc::optimize::{Problem, Robust, optimize};
+use sosmc::optimize::{Settings, optimize};
 use std::time::Instant;
 
 pub fn run(a: &OptimizeArgs) -> Result<u8, BadInput> {
@@ -17,46 +15,25 @@ pub fn run(a: &OptimizeArgs) -> Result<u8, BadInput> {
         overrides::load(&a.scenario)?,
         &a.scenario,
     ))?;
-    let mut cost = Cost::parse(a.cost.as_deref().unwrap_or(sosmc::cost::DEFAULT))
-        .map_err(|e| BadInput::new(format!("--cost: {e}")))?;
-    if let Some(w) = &a.weights {
-        cost = cost
-            .with_weights(w)
-            .map_err(|e| BadInput::new(format!("--weights: {e}")))?;
-        if cost.terms.is_empty() {
-            return Err(BadInput::new(
-                "--weights: every term's weight is 0: nothing is left to minimise",
-            ));
-        }
-    }
-    let mut p = Problem::new(base);
-    p.cost = cost;
-    p.form = a.form;
-    p.max_pole = a.max_pole;
-    p.min_zeta = a.min_zeta;
-    p.min_decay = a.min_decay;
-    p.max_evals = a.max_evals;
-    p.starts = a.starts;
-    if !a.start.is_empty() {
-        p.presets = a.start.clone();
-    }
-    p.robust = a.robust.map(|draws| Robust {
-        draws,
+    let p = Settings {
+        cost: a.cost.clone(),
+        weights: a.weights.clone(),
+        start: a.start.clone(),
+        starts: a.starts,
+        robust: a.robust,
         spread_pct: a.spread,
         seed: a.seed,
-    });
-    p.validate()
-        .map_err(|(flag, msg)| BadInput::new(format!("--{flag}: {msg}")))?;
+        max_evals: a.max_evals,
+        form: a.form,
+        max_pole: a.max_pole,
+        min_zeta: a.min_zeta,
+        min_decay: a.min_decay,
+    }
+    .problem(base)
+    .map_err(|(flag, msg)| BadInput::new(format!("--{flag}: {msg}")))?;
     crate::study::install_ctrl_c();
-    let threads = a.threads;
-    let runner = |spec: &Spec| -> Vec<Row> {
-        if spec.len() == 1 {
-            run_serial(spec, 0..1)
-        } else {
-            let all: Vec<usize> = (0..spec.len()).collect();
-            sosmc_batch::run(spec, &all, threads, &sosmc_batch::Progress::new()).rows
-        }
-    };
+    let progress = sosmc_batch::Progress::new();
+    let runner = sosmc_batch::runner(a.threads, &progress);
     let t0 = Instant::now();
     let verbose = !a.json;
     let mut best = f64::INFINITY;

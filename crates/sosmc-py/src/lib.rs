@@ -601,15 +601,12 @@ fn merge(parts: Vec<PyRef<'_, PyPart>>) -> PyResult<PyPart> {
     Ok(PyPart { part })
 }
 
-/// A Monte Carlo study built as `sosmc montecarlo` builds it: the base
-/// scenario (the paper's without one) with `phi`/`dt`; the variants are each
-/// preset (the SOSMC with those poles), then each controller kind (with the
-/// scenario's own design), or the scenario as it is.
-#[pyfunction]
-#[pyo3(signature = (scenario, runs, spread, seed, presets, controllers, wind, vary_noise, phi, dt))]
-#[allow(clippy::too_many_arguments)] // the CLI's flags, one keyword each
-fn montecarlo_spec(
-    scenario: Option<&str>,
+/// The keywords of `sosmc.montecarlo` (the CLI's flags), one dict: the
+/// scenario's JSON text (None: the paper's), then as `sosmc montecarlo`.
+#[derive(FromPyObject)]
+#[pyo3(from_item_all)]
+struct MonteCarloOptions {
+    scenario: Option<String>,
     runs: usize,
     spread: f64,
     seed: u64,
@@ -619,7 +616,27 @@ fn montecarlo_spec(
     vary_noise: bool,
     phi: Option<f64>,
     dt: Option<f64>,
-) -> PyResult<PySpec> {
+}
+
+/// A Monte Carlo study built as `sosmc montecarlo` builds it: the base
+/// scenario (the paper's without one) with `phi`/`dt`; the variants are each
+/// preset (the SOSMC with those poles), then each controller kind (with the
+/// scenario's own design), or the scenario as it is.
+#[pyfunction]
+fn montecarlo_spec(options: MonteCarloOptions) -> PyResult<PySpec> {
+    let MonteCarloOptions {
+        scenario,
+        runs,
+        spread,
+        seed,
+        presets,
+        controllers,
+        wind,
+        vary_noise,
+        phi,
+        dt,
+    } = options;
+    let scenario = scenario.as_deref();
     let base = apply_common(scenario_of(scenario)?, phi, dt);
     let mut variants = Vec::new();
     for name in &presets {
@@ -777,6 +794,31 @@ fn patches_spec(
 }
 
 /// The threads `threads=0` stands for here (one per core).
+/// The keywords of `sosmc.optimize` (the CLI's flags), one dict: the
+/// scenario's JSON text (None: the paper's), the cost (None: the core's
+/// default) and `weights` as `NAME=W,...`, the start presets' names, the
+/// form's name, then as `sosmc optimize`.
+#[derive(FromPyObject)]
+#[pyo3(from_item_all)]
+struct OptimizeOptions {
+    scenario: Option<String>,
+    cost: Option<String>,
+    weights: Option<String>,
+    start: Vec<String>,
+    starts: usize,
+    robust: Option<usize>,
+    spread: f64,
+    seed: u64,
+    max_evals: usize,
+    form: String,
+    max_pole: f64,
+    min_zeta: f64,
+    min_decay: f64,
+    phi: Option<f64>,
+    dt: Option<f64>,
+    threads: usize,
+}
+
 /// `sosmc optimize` from Python: Nelder–Mead over the x–θ poles (y–φ
 /// linked) from the presets, inside the region Re p ≤ −min_decay,
 /// ζ ≥ min_zeta, |p| ≤ max_pole, minimising `cost` (the core's default when
@@ -786,78 +828,57 @@ fn patches_spec(
 /// with the interpreter detached; Ctrl-C stops it after the evaluation
 /// under way and raises KeyboardInterrupt.
 #[pyfunction]
-#[pyo3(signature = (scenario, cost, weights, start, starts, robust, spread, seed, max_evals, form, max_pole, min_zeta, min_decay, phi, dt, threads))]
-#[allow(clippy::too_many_arguments)] // the CLI's flags, one keyword each
-fn optimize_json(
-    py: Python<'_>,
-    scenario: Option<&str>,
-    cost: Option<&str>,
-    weights: Option<&str>,
-    start: Vec<String>,
-    starts: usize,
-    robust: Option<usize>,
-    spread: f64,
-    seed: u64,
-    max_evals: usize,
-    form: &str,
-    max_pole: f64,
-    min_zeta: f64,
-    min_decay: f64,
-    phi: Option<f64>,
-    dt: Option<f64>,
-    threads: usize,
-) -> PyResult<String> {
-    use sosmc::cost::Cost;
-    use sosmc::optimize::{Form, Problem, Robust, optimize, summary_json};
+fn optimize_json(py: Python<'_>, options: OptimizeOptions) -> PyResult<String> {
+    let OptimizeOptions {
+        scenario,
+        cost,
+        weights,
+        start,
+        starts,
+        robust,
+        spread,
+        seed,
+        max_evals,
+        form,
+        max_pole,
+        min_zeta,
+        min_decay,
+        phi,
+        dt,
+        threads,
+    } = options;
+    let (scenario, form) = (scenario.as_deref(), form.as_str());
+    use sosmc::optimize::{Form, Settings, optimize, summary_json};
     use std::sync::atomic::{AtomicBool, Ordering};
     let base = checked(apply_common(scenario_of(scenario)?, phi, dt))?;
-    let mut c = Cost::parse(cost.unwrap_or(sosmc::cost::DEFAULT))
-        .map_err(|e| value_error(format!("cost: {e}")))?;
-    if let Some(w) = weights {
-        c = c
-            .with_weights(w)
-            .map_err(|e| value_error(format!("weights: {e}")))?;
-        if c.terms.is_empty() {
-            return Err(value_error(
-                "weights: every term's weight is 0: nothing is left to minimise",
-            ));
-        }
-    }
-    let mut p = Problem::new(base);
-    p.cost = c;
-    p.form = Form::from_name(form).map_err(|e| value_error(format!("form: {e}")))?;
-    p.max_pole = max_pole;
-    p.min_zeta = min_zeta;
-    p.min_decay = min_decay;
-    p.max_evals = max_evals;
-    p.starts = starts;
-    if !start.is_empty() {
-        p.presets = start
-            .iter()
-            .map(|n| Preset::from_name(n.trim()).map_err(|e| value_error(format!("start: {e}"))))
-            .collect::<PyResult<_>>()?;
-    }
-    p.robust = robust.map(|draws| Robust {
-        draws,
+    let start = start
+        .iter()
+        .map(|n| Preset::from_name(n.trim()).map_err(|e| value_error(format!("start: {e}"))))
+        .collect::<PyResult<Vec<_>>>()?;
+    let form = Form::from_name(form).map_err(|e| value_error(format!("form: {e}")))?;
+    let p = Settings {
+        cost,
+        weights,
+        start,
+        starts,
+        robust,
         spread_pct: spread,
         seed,
-    });
-    p.validate()
-        .map_err(|(what, why)| value_error(format!("{}: {why}", what.replace('-', "_"))))?;
+        max_evals,
+        form,
+        max_pole,
+        min_zeta,
+        min_decay,
+    }
+    .problem(base)
+    .map_err(|(what, why)| value_error(format!("{}: {why}", what.replace('-', "_"))))?;
     let stop = AtomicBool::new(false);
     let progress = sosmc_batch::Progress::new();
     let (done_tx, done_rx) = std::sync::mpsc::channel::<()>();
     let (p, stop, progress) = (&p, &stop, &progress);
     std::thread::scope(|scope| {
         let worker = scope.spawn(move || {
-            let runner = |spec: &Spec| -> Vec<Row> {
-                if spec.len() == 1 {
-                    sosmc::batch::run_serial(spec, 0..1)
-                } else {
-                    let all: Vec<usize> = (0..spec.len()).collect();
-                    sosmc_batch::run(spec, &all, threads, progress).rows
-                }
-            };
+            let runner = sosmc_batch::runner(threads, progress);
             let t0 = std::time::Instant::now();
             let found = optimize(p, &runner, &mut |_| !stop.load(Ordering::Relaxed));
             let seconds = t0.elapsed().as_secs_f64();

@@ -152,6 +152,65 @@ pub struct Problem {
     pub robust: Option<Robust>,
 }
 
+/// A search as the CLI's `sosmc optimize` flags and Python's
+/// `sosmc.optimize` keywords give it, read into a [`Problem`] in one place:
+/// the cost and its weights, the region, the starts, the robust set.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Settings {
+    /// A cost expression (`rmse.x + 0.001*chattering.u2`); None: [`crate::cost::DEFAULT`].
+    pub cost: Option<String>,
+    /// `NAME=W,...` set on the cost (`chattering=0.01`).
+    pub weights: Option<String>,
+    /// The presets to start from; empty: all of them.
+    pub start: Vec<Preset>,
+    pub starts: usize,
+    /// Plants of the Monte Carlo set each design is priced over; None: the nominal plant.
+    pub robust: Option<usize>,
+    pub spread_pct: f64,
+    pub seed: u64,
+    pub max_evals: usize,
+    pub form: Form,
+    pub max_pole: f64,
+    pub min_zeta: f64,
+    pub min_decay: f64,
+}
+
+impl Settings {
+    /// The problem over `base`, checked ([`Problem::validate`]); refusals are
+    /// (setting, problem), the setting named as the CLI's flag (`max-pole`).
+    pub fn problem(&self, base: Scenario) -> Result<Problem, (&'static str, String)> {
+        let mut cost = Cost::parse(self.cost.as_deref().unwrap_or(crate::cost::DEFAULT))
+            .map_err(|e| ("cost", e))?;
+        if let Some(w) = &self.weights {
+            cost = cost.with_weights(w).map_err(|e| ("weights", e))?;
+            if cost.terms.is_empty() {
+                return Err((
+                    "weights",
+                    "every term's weight is 0: nothing is left to minimise".into(),
+                ));
+            }
+        }
+        let mut p = Problem::new(base);
+        p.cost = cost;
+        p.form = self.form;
+        p.max_pole = self.max_pole;
+        p.min_zeta = self.min_zeta;
+        p.min_decay = self.min_decay;
+        p.max_evals = self.max_evals;
+        p.starts = self.starts;
+        if !self.start.is_empty() {
+            p.presets = self.start.clone();
+        }
+        p.robust = self.robust.map(|draws| Robust {
+            draws,
+            spread_pct: self.spread_pct,
+            seed: self.seed,
+        });
+        p.validate()?;
+        Ok(p)
+    }
+}
+
 impl Problem {
     pub fn new(base: Scenario) -> Self {
         Self {

@@ -469,18 +469,18 @@ def montecarlo_spec(
         raise ValueError("runs: must be at least 1")
     if int(seed) < 0:
         raise ValueError("seed: must be 0 or more")
-    return _pretty_on_error(lambda pretty: _sosmc.montecarlo_spec(
-        _text(scenario, pretty=pretty),
-        int(runs),
-        float(spread),
-        int(seed),
-        [str(p) for p in presets],
-        [str(c) for c in controllers],
-        float(wind),
-        bool(vary_noise),
-        _opt_float(phi, "phi"),
-        _opt_float(dt, "dt"),
-    ))
+    options = dict(
+        runs=int(runs),
+        spread=float(spread),
+        seed=int(seed),
+        presets=[str(p) for p in presets],
+        controllers=[str(c) for c in controllers],
+        wind=float(wind),
+        vary_noise=bool(vary_noise),
+        phi=_opt_float(phi, "phi"),
+        dt=_opt_float(dt, "dt"),
+    )
+    return _pretty_on_error(lambda pretty: _sosmc.montecarlo_spec(dict(options, scenario=_text(scenario, pretty=pretty))))
 
 
 def montecarlo(
@@ -712,26 +712,23 @@ def optimize(
             raise ValueError(f"weights: a dict name → weight, not {type(weights).__name__}")
         w = ",".join(f"{k}={_opt_float(v, f'weights[{k!r}]')}" for k, v in weights.items())
     names = [start] if isinstance(start, str) else list(start or [])
-    text = json.loads(
-        _pretty_on_error(
-            lambda pretty: _sosmc.optimize_json(
-                _text(scenario, pretty=pretty),
-                cost,
-                w,
-                names,
-                int(starts),
-                None if robust is None else int(robust),
-                float(spread),
-                int(seed),
-                int(max_evals),
-                str(form),
-                float(max_pole),
-                float(min_zeta),
-                float(min_decay),
-                _opt_float(phi, "phi"),
-                _opt_float(dt, "dt"),
-                int(threads),
-            )
-        )
+    options = dict(
+        cost=cost,
+        weights=w,
+        start=names,
+        starts=int(starts),
+        robust=None if robust is None else int(robust),
+        spread=float(spread),
+        seed=int(seed),
+        max_evals=int(max_evals),
+        form=str(form),
+        max_pole=float(max_pole),
+        min_zeta=float(min_zeta),
+        min_decay=float(min_decay),
+        phi=_opt_float(phi, "phi"),
+        dt=_opt_float(dt, "dt"),
+        threads=int(threads),
     )
-    return text
+    return json.loads(
+        _pretty_on_error(lambda pretty: _sosmc.optimize_json(dict(options, scenario=_text(scenario, pretty=pretty))))
+    )

@@ -4,7 +4,7 @@ Use the package ``sosmc`` instead: it turns these JSON texts and buffers into
 dicts and numpy arrays. Every function that simulates releases the GIL.
 """
 
-from typing import Any, Dict, List, Optional, Sequence, Tuple
+from typing import Any, Dict, List, Optional, Sequence, Tuple, TypedDict
 
 __version__: str
 STATE_NAMES: List[str]
@@ -58,18 +58,21 @@ def realised_poles(text: Optional[str], pose: Optional[Sequence[float]] = None) 
 def spec_from_json(text: str) -> Spec: ...
 def part_from_state(header: str, rows: List[Tuple[Any, ...]]) -> Part: ...
 def merge(parts: Sequence[Part]) -> Part: ...
-def montecarlo_spec(
-    scenario: Optional[str],
-    runs: int,
-    spread: float,
-    seed: int,
-    presets: List[str],
-    controllers: List[str],
-    wind: float,
-    vary_noise: bool,
-    phi: Optional[float],
-    dt: Optional[float],
-) -> Spec: ...
+class MonteCarloOptions(TypedDict):
+    """The keywords of ``sosmc.montecarlo``; ``scenario`` is JSON text (None: the paper's)."""
+
+    scenario: Optional[str]
+    runs: int
+    spread: float
+    seed: int
+    presets: List[str]
+    controllers: List[str]
+    wind: float
+    vary_noise: bool
+    phi: Optional[float]
+    dt: Optional[float]
+
+def montecarlo_spec(options: MonteCarloOptions) -> Spec: ...
 def sweep_spec(
     scenario: Optional[str],
     x: str,
@@ -83,22 +86,25 @@ def list_spec(items: List[Tuple[str, str]], phi: Optional[float], dt: Optional[f
 def patches_spec(
     base: Optional[str], patches: List[Tuple[str, str]], phi: Optional[float], dt: Optional[float]
 ) -> Spec: ...
-def optimize_json(
-    scenario: Optional[str],
-    cost: Optional[str],
-    weights: Optional[str],
-    start: List[str],
-    starts: int,
-    robust: Optional[int],
-    spread: float,
-    seed: int,
-    max_evals: int,
-    form: str,
-    max_pole: float,
-    min_zeta: float,
-    min_decay: float,
-    phi: Optional[float],
-    dt: Optional[float],
-    threads: int,
-) -> str: ...
+class OptimizeOptions(TypedDict):
+    """The keywords of ``sosmc.optimize``; ``scenario`` is JSON text, ``weights`` ``NAME=W,...``."""
+
+    scenario: Optional[str]
+    cost: Optional[str]
+    weights: Optional[str]
+    start: List[str]
+    starts: int
+    robust: Optional[int]
+    spread: float
+    seed: int
+    max_evals: int
+    form: str
+    max_pole: float
+    min_zeta: float
+    min_decay: float
+    phi: Optional[float]
+    dt: Optional[float]
+    threads: int
+
+def optimize_json(options: OptimizeOptions) -> str: ...
 def default_threads() -> int: ...
