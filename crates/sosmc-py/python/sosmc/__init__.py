@@ -328,7 +328,10 @@ class Study:
     ``summary`` is one dict per group (its counts, and each metric's n, never,
     mean, p5, p50, p95, worst over the runs that flew), as ``--json``'s
     "summary". ``to_csv()`` and ``to_json()`` are the bytes ``--csv`` and
-    ``--json PATH`` write.
+    ``--json PATH`` write: the CSV a plain table (``pandas.read_csv`` reads it
+    as it is), its header (kind, version, fingerprint, runs, shard) in the
+    sidecar ``PATH.json`` beside it (``csv_sidecar()``; ``write_csv(path)``
+    writes both), which ``sosmc merge`` reads.
     """
 
     def __init__(self, part: Part) -> None:
@@ -403,6 +406,30 @@ class Study:
     def to_csv(self) -> str:
         return self.part.to_csv()
 
+    def csv_sidecar(self) -> str:
+        """The text of the CSV's sidecar ``PATH.json``: ``{"batch": header}``."""
+        return self.part.csv_sidecar()
+
+    def write_csv(self, path: Union[str, "os.PathLike[str]"]) -> None:
+        """Writes ``to_csv()`` to ``path`` and ``csv_sidecar()`` to ``path + ".json"``,
+        as ``--csv PATH`` does (so ``sosmc merge`` takes the part). Each file goes to
+        a temporary beside it first and is renamed into place once both are written."""
+        p = os.fspath(path)
+        files = [(p, self.to_csv()), (p + ".json", self.csv_sidecar())]
+        staged = []
+        try:
+            for dest, text in files:
+                tmp = os.path.join(os.path.dirname(dest) or ".", f".{os.path.basename(dest)}.{os.getpid()}.partial")
+                staged.append(tmp)
+                with open(tmp, "w", encoding="utf-8", newline="") as f:
+                    f.write(text)
+            for (dest, _), tmp in zip(files, staged):
+                os.replace(tmp, dest)
+        finally:
+            for tmp in staged:
+                if os.path.exists(tmp):
+                    os.remove(tmp)
+
     def to_json(self) -> str:
         return self.part.to_json()
 
@@ -459,18 +486,18 @@ def montecarlo_spec(
         raise ValueError("runs: must be at least 1")
     if int(seed) < 0:
         raise ValueError("seed: must be 0 or more")
-    return _pretty_on_error(lambda pretty: _sosmc.montecarlo_spec(
-        _text(scenario, pretty=pretty),
-        int(runs),
-        float(spread),
-        int(seed),
-        [str(p) for p in presets],
-        [str(c) for c in controllers],
-        float(wind),
-        bool(vary_noise),
-        _opt_float(phi, "phi"),
-        _opt_float(dt, "dt"),
-    ))
+    options = dict(
+        runs=int(runs),
+        spread=float(spread),
+        seed=int(seed),
+        presets=[str(p) for p in presets],
+        controllers=[str(c) for c in controllers],
+        wind=float(wind),
+        vary_noise=bool(vary_noise),
+        phi=_opt_float(phi, "phi"),
+        dt=_opt_float(dt, "dt"),
+    )
+    return _pretty_on_error(lambda pretty: _sosmc.montecarlo_spec(dict(options, scenario=_text(scenario, pretty=pretty))))
 
 
 def montecarlo(
@@ -702,26 +729,23 @@ def optimize(
             raise ValueError(f"weights: a dict name → weight, not {type(weights).__name__}")
         w = ",".join(f"{k}={_opt_float(v, f'weights[{k!r}]')}" for k, v in weights.items())
     names = [start] if isinstance(start, str) else list(start or [])
-    text = json.loads(
-        _pretty_on_error(
-            lambda pretty: _sosmc.optimize_json(
-                _text(scenario, pretty=pretty),
-                cost,
-                w,
-                names,
-                int(starts),
-                None if robust is None else int(robust),
-                float(spread),
-                int(seed),
-                int(max_evals),
-                str(form),
-                float(max_pole),
-                float(min_zeta),
-                float(min_decay),
-                _opt_float(phi, "phi"),
-                _opt_float(dt, "dt"),
-                int(threads),
-            )
-        )
+    options = dict(
+        cost=cost,
+        weights=w,
+        start=names,
+        starts=int(starts),
+        robust=None if robust is None else int(robust),
+        spread=float(spread),
+        seed=int(seed),
+        max_evals=int(max_evals),
+        form=str(form),
+        max_pole=float(max_pole),
+        min_zeta=float(min_zeta),
+        min_decay=float(min_decay),
+        phi=_opt_float(phi, "phi"),
+        dt=_opt_float(dt, "dt"),
+        threads=int(threads),
     )
-    return text
+    return json.loads(
+        _pretty_on_error(lambda pretty: _sosmc.optimize_json(dict(options, scenario=_text(scenario, pretty=pretty))))
+    )

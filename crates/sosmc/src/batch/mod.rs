@@ -14,7 +14,7 @@ mod output;
 mod shard;
 mod summary;
 
-pub use output::{Format, Header, Part, merge, merge_texts};
+pub use output::{Format, Header, Merged, Part, PartFile, merge, merge_files, sidecar_name};
 pub use shard::Shard;
 pub use summary::{GroupSummary, Stat, quantile, summarise};
 
@@ -63,7 +63,7 @@ pub struct Job {
 }
 
 impl Spec {
-    /// Which study this is: the first word of a part file's comment line.
+    /// Which study this is: the `kind` of a part's header.
     pub fn kind(&self) -> &'static str {
         match self {
             Spec::List(_) | Spec::Patches { .. } => "batch",
@@ -213,11 +213,15 @@ impl Cell {
         }
     }
 
-    /// CSV text: the shortest round-trip number, `never`, or empty.
+    /// CSV text: the shortest round-trip number, `inf` for a step that never
+    /// settled, or empty. `inf` rather than a word: it is how the step ranks
+    /// ([`Cell::score`]: +∞, a settling time that never ends), and pandas and
+    /// numpy read it as a number, so the column stays numeric (with a word it
+    /// would come back as text); the JSON form keeps `"never"`, JSON having no ∞.
     pub fn text(self) -> String {
         match self {
             Cell::Value(v) => v.to_string(),
-            Cell::Never => "never".into(),
+            Cell::Never => "inf".into(),
             Cell::Absent => String::new(),
         }
     }
