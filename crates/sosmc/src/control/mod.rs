@@ -7,8 +7,10 @@
 //! ([`crate::sim::run_with_controller`]); [`crate::realised_poles_of`]
 //! linearises any controller's closed loop, its own states included.
 
+pub mod linear_step;
 pub mod pid;
 pub mod placement;
+pub mod shape;
 pub mod sosmc;
 
 use crate::reference::RefSample;

@@ -20,8 +20,17 @@ use crate::complex::Complex;
 use serde::{Deserialize, Serialize};
 
 /// How one channel's three poles are specified.
+///
+/// Read from JSON as one of `{"real_poles": [..]}`, `{"real_and_pair": {..}}`,
+/// `{"coefficients": {..}}`, or a speed and a shape `{"shape": NAME | {"a2",
+/// "a1"}, "omega0": W}` ([`super::shape`]), which is resolved as it is read;
+/// written in the first three forms only.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case", deny_unknown_fields)]
+#[serde(
+    rename_all = "snake_case",
+    deny_unknown_fields,
+    try_from = "DesignRepr"
+)]
 pub enum Design {
     /// Three real poles.
     RealPoles([f64; 3]),
@@ -29,6 +38,74 @@ pub enum Design {
     RealAndPair { real: f64, re: f64, im: f64 },
     /// The monic cubic's coefficients λ³ + p2 λ² + p1 λ + p0.
     Coefficients { p2: f64, p1: f64, p0: f64 },
+}
+
+/// The JSON forms of a [`Design`], all optional so that exactly one can be
+/// required with a message naming them all.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct DesignRepr {
+    real_poles: Option<[f64; 3]>,
+    real_and_pair: Option<PairRepr>,
+    coefficients: Option<CoefRepr>,
+    shape: Option<super::shape::Shape>,
+    omega0: Option<f64>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CoefRepr {
+    p2: f64,
+    p1: f64,
+    p0: f64,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PairRepr {
+    real: f64,
+    re: f64,
+    im: f64,
+}
+
+impl TryFrom<DesignRepr> for Design {
+    type Error = String;
+    fn try_from(r: DesignRepr) -> Result<Design, String> {
+        const FORMS: &str = "a design is one of {\"real_poles\": [..]}, {\"real_and_pair\": \
+             {\"real\", \"re\", \"im\"}}, {\"coefficients\": {\"p2\", \"p1\", \"p0\"}} or \
+             {\"shape\": NAME | {\"a2\", \"a1\"}, \"omega0\": W}";
+        let given = usize::from(r.real_poles.is_some())
+            + usize::from(r.real_and_pair.is_some())
+            + usize::from(r.coefficients.is_some())
+            + usize::from(r.shape.is_some() || r.omega0.is_some());
+        if given != 1 {
+            return Err(format!("{FORMS}; got {given} of them"));
+        }
+        if let Some(p) = r.real_poles {
+            return Ok(Design::RealPoles(p));
+        }
+        if let Some(p) = r.real_and_pair {
+            return Ok(Design::RealAndPair {
+                real: p.real,
+                re: p.re,
+                im: p.im,
+            });
+        }
+        if let Some(c) = r.coefficients {
+            return Ok(Design::Coefficients {
+                p2: c.p2,
+                p1: c.p1,
+                p0: c.p0,
+            });
+        }
+        match (r.shape, r.omega0) {
+            (Some(shape), Some(omega0)) => super::shape::ShapedDesign { shape, omega0 }.design(),
+            (Some(_), None) => {
+                Err("a shape needs its speed: add \"omega0\": W (rad/s, > 0)".into())
+            }
+            _ => Err("omega0 needs a shape: add \"shape\": NAME or {\"a2\", \"a1\"}".into()),
+        }
+    }
 }
 
 impl Default for Design {

@@ -1,0 +1,278 @@
+//! The step response of the linear on-surface loop of one under-actuated
+//! channel, and its IAE, ISE and ITAE by quadrature; the shapes that minimise
+//! them.
+//!
+//! On s3 = 0 and for small angles the x–θ channel is
+//! x‴ + p2 ẍ + p1 ẋ + p0 x = p1 ẋ_d + p0 x_d ([`super::placement`]), so the loop
+//! from the reference the controller is given to x is
+//!
+//! ```text
+//! T(s) = (p1·s·[ẋ_d fed] + p0) / (s³ + p2 s² + p1 s + p0)
+//! ```
+//!
+//! Two cases, as [`Loop`] names them:
+//! - [`Loop::Held`]: a held setpoint step, whose derivative the controller is
+//!   not given (ẋ_d = 0: the paper's waypoints). T(s) = p0/den, no zero; the
+//!   error e = x_d − x after a unit step is the free response of
+//!   e‴ + p2 ë + p1 ė + p0 e = 0 from (e, ė, ë) = (1, 0, 0).
+//! - [`Loop::FedForward`]: the step's derivative fed forward (an ideal
+//!   impulse in ẋ_d): T(s) = (p1 s + p0)/den, a zero at −p0/p1; the impulse
+//!   gives ẍ(0⁺) = p1, so the free response starts at (1, 0, −p1).
+//!
+//! Both are homogeneous, so with time scaled by ω0 = p0^(1/3) they depend on
+//! the shape alone: IAE(ω0) = IAE(1)/ω0, ISE(ω0) = ISE(1)/ω0,
+//! ITAE(ω0) = ITAE(1)/ω0². The optimal shapes are therefore the same at
+//! every speed, and [`optimal_shape`] searches them at ω0 = 1.
+//!
+//! Quadrature (derived here, not taken from elsewhere): the state
+//! (e, ė, ë) and the three integrals ∫|e|, ∫e², ∫t|e| are advanced together
+//! by classic RK4 at h = 1/500 of the time unit 1/ω0, until the slowest mode
+//! has decayed by e^−40 (40/σ, σ the smallest |Re λ|). |e| has kinks at
+//! the error's zero crossings, where RK4's local error is O(h²) instead of
+//! O(h⁵): a handful per response, far below the differences the optimiser
+//! and the tests compare.
+
+use super::placement::Cubic;
+use argmin::core::{CostFunction, Error, Executor};
+use argmin::solver::neldermead::NelderMead;
+
+/// Which loop's step the integrals are of (see the module doc).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Loop {
+    /// A held setpoint step (no derivative fed forward): T(s) = p0/den.
+    Held,
+    /// The step's derivative fed forward: T(s) = (p1 s + p0)/den.
+    FedForward,
+}
+
+/// The integrals of |e|, e² and t·|e| over the unit step's response.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StepIntegrals {
+    pub iae: f64,
+    pub ise: f64,
+    pub itae: f64,
+}
+
+/// Steps of RK4 per time unit 1/ω0.
+const STEPS_PER_UNIT: f64 = 500.0;
+/// Decay (in units of the slowest mode's time constant) integrated over.
+const DECAYS: f64 = 40.0;
+/// At most this many RK4 steps (a shape with a pole near the axis is not worth more).
+const MAX_STEPS: usize = 2_000_000;
+
+/// IAE, ISE and ITAE of the unit step of `loop_` with polynomial `c`; None
+/// when `c` is not Hurwitz (the integrals diverge).
+pub fn step_integrals(c: &Cubic, loop_: Loop) -> Option<StepIntegrals> {
+    if !c.is_hurwitz() {
+        return None;
+    }
+    let sigma = c
+        .roots()
+        .iter()
+        .map(|r| -r.re)
+        .fold(f64::INFINITY, f64::min);
+    let w0 = libm::cbrt(c.p0);
+    let h = 1.0 / (STEPS_PER_UNIT * w0);
+    let n = ((DECAYS / sigma) / h).ceil();
+    if !(n.is_finite() && sigma > 0.0) {
+        return None;
+    }
+    let n = (n as usize).min(MAX_STEPS);
+    let (p2, p1, p0) = (c.p2, c.p1, c.p0);
+    // y = [e, ė, ë, ∫|e|, ∫e², ∫t|e|]; the integrands depend on t and e only.
+    let f = |t: f64, y: &[f64; 6]| -> [f64; 6] {
+        let e = y[0];
+        [
+            y[1],
+            y[2],
+            -p2 * y[2] - p1 * y[1] - p0 * e,
+            e.abs(),
+            e * e,
+            t * e.abs(),
+        ]
+    };
+    let mut y = [
+        1.0,
+        0.0,
+        match loop_ {
+            Loop::Held => 0.0,
+            Loop::FedForward => -p1,
+        },
+        0.0,
+        0.0,
+        0.0,
+    ];
+    let add = |y: &[f64; 6], k: &[f64; 6], s: f64| -> [f64; 6] {
+        std::array::from_fn(|i| y[i] + s * k[i])
+    };
+    for i in 0..n {
+        let t = i as f64 * h;
+        let k1 = f(t, &y);
+        let k2 = f(t + 0.5 * h, &add(&y, &k1, 0.5 * h));
+        let k3 = f(t + 0.5 * h, &add(&y, &k2, 0.5 * h));
+        let k4 = f(t + h, &add(&y, &k3, h));
+        for j in 0..6 {
+            y[j] += h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
+        }
+    }
+    Some(StepIntegrals {
+        iae: y[3],
+        ise: y[4],
+        itae: y[5],
+    })
+}
+
+/// The criterion an optimal shape minimises.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Criterion {
+    Iae,
+    Itae,
+}
+
+/// The criterion's value for the shape (a2, a1) at ω0 = 1, or +∞ when the
+/// shape is not Hurwitz (a2 > 0, a1 > 0, a2·a1 > 1).
+pub fn shape_cost(a2: f64, a1: f64, loop_: Loop, crit: Criterion) -> f64 {
+    let c = Cubic {
+        p2: a2,
+        p1: a1,
+        p0: 1.0,
+    };
+    match step_integrals(&c, loop_) {
+        Some(s) => match crit {
+            Criterion::Iae => s.iae,
+            Criterion::Itae => s.itae,
+        },
+        None => f64::INFINITY,
+    }
+}
+
+/// Two numbers with the vector arithmetic Nelder–Mead needs.
+#[derive(Clone, Debug, PartialEq)]
+struct P2([f64; 2]);
+
+impl argmin_math::ArgminAdd<P2, P2> for P2 {
+    fn add(&self, o: &P2) -> P2 {
+        P2([self.0[0] + o.0[0], self.0[1] + o.0[1]])
+    }
+}
+
+impl argmin_math::ArgminSub<P2, P2> for P2 {
+    fn sub(&self, o: &P2) -> P2 {
+        P2([self.0[0] - o.0[0], self.0[1] - o.0[1]])
+    }
+}
+
+impl argmin_math::ArgminMul<f64, P2> for P2 {
+    fn mul(&self, k: &f64) -> P2 {
+        P2([self.0[0] * k, self.0[1] * k])
+    }
+}
+
+struct ShapeCost(Loop, Criterion);
+
+impl CostFunction for ShapeCost {
+    type Param = P2;
+    type Output = f64;
+    fn cost(&self, x: &P2) -> Result<f64, Error> {
+        Ok(shape_cost(x.0[0], x.0[1], self.0, self.1))
+    }
+}
+
+/// The shape (a2, a1) minimising `crit` for `loop_`: argmin's Nelder–Mead
+/// from `start`, restarted from its best point with a smaller simplex until
+/// a restart no longer improves. Returns the shape and its cost.
+pub fn optimal_shape(loop_: Loop, crit: Criterion, start: [f64; 2]) -> ([f64; 2], f64) {
+    let mut x = start;
+    let mut best = shape_cost(x[0], x[1], loop_, crit);
+    let mut step = 0.3;
+    for _ in 0..6 {
+        let simplex = vec![
+            P2(x),
+            P2([x[0] * (1.0 + step), x[1]]),
+            P2([x[0], x[1] * (1.0 + step)]),
+        ];
+        let Ok(solver) = NelderMead::new(simplex).with_sd_tolerance(1e-12) else {
+            break;
+        };
+        let Ok(res) = Executor::new(ShapeCost(loop_, crit), solver)
+            .configure(|s| s.max_iters(300))
+            .timer(false)
+            .run()
+        else {
+            break;
+        };
+        let st = res.state();
+        let (Some(p), c) = (st.best_param.clone(), st.best_cost) else {
+            break;
+        };
+        let improved = c < best;
+        if improved {
+            x = p.0;
+            best = c;
+        }
+        step *= 0.3;
+        if !improved && step < 1e-3 {
+            break;
+        }
+    }
+    (x, best)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    /// (λ+ω)³ held: e = e^{−ωt}(1 + ωt + (ωt)²/2), so IAE = 3/ω,
+    /// ITAE = (1 + 2 + 3)/ω² = 6/ω², ISE = (1/2 + 2/4 + 2·2/8 + 6/16 + 24/128)/ω = 2.0625/ω.
+    #[test]
+    fn binomial_held_step_matches_its_closed_form() {
+        for w in [1.0, 2.0, 0.7] {
+            let c = Cubic {
+                p2: 3.0 * w,
+                p1: 3.0 * w * w,
+                p0: w * w * w,
+            };
+            let s = step_integrals(&c, Loop::Held).expect("Hurwitz");
+            assert!((s.iae - 3.0 / w).abs() < 1e-7, "iae {} at ω {w}", s.iae);
+            assert!((s.itae - 6.0 / (w * w)).abs() < 1e-7, "itae {}", s.itae);
+            assert!((s.ise - 2.0625 / w).abs() < 1e-7, "ise {}", s.ise);
+        }
+    }
+
+    /// (λ+1)³ fed forward: E(s) = s(s+3)/(s+1)³, e = e^{−t}(1 + t − t²),
+    /// which changes sign once at t* = (1+√5)/2; G(t) = e^{−t}(t² + t) has
+    /// G′ = e, G(0) = G(∞) = 0, so IAE = G(t*) − (0 − G(t*)) = 2·G(t*).
+    #[test]
+    fn binomial_fed_forward_matches_its_closed_form() {
+        let c = Cubic {
+            p2: 3.0,
+            p1: 3.0,
+            p0: 1.0,
+        };
+        let s = step_integrals(&c, Loop::FedForward).expect("Hurwitz");
+        let ts = 0.5 * (1.0 + libm::sqrt(5.0));
+        let g = libm::exp(-ts) * (ts * ts + ts);
+        assert!(
+            (s.iae - 2.0 * g).abs() < 1e-6,
+            "iae {} vs {}",
+            s.iae,
+            2.0 * g
+        );
+    }
+
+    #[test]
+    fn a_shape_that_is_not_hurwitz_has_no_integrals() {
+        let c = Cubic {
+            p2: 1.0,
+            p1: 0.5,
+            p0: 1.0,
+        };
+        assert!(step_integrals(&c, Loop::Held).is_none());
+        assert_eq!(
+            shape_cost(1.0, 0.5, Loop::Held, Criterion::Itae),
+            f64::INFINITY
+        );
+    }
+}
