@@ -92,6 +92,15 @@ pub struct DesignArgs {
     /// Sets controller.placement.y_phi.
     #[arg(long, value_name = "P1,P2,P3", value_parser = poles, allow_hyphen_values = true)]
     pub poles_y: Option<PoleSet>,
+    /// A shape for both channels: a prototype (binomial, butterworth, bessel, itae,
+    /// itae-opt, iae-opt, itae-opt-ff) or a preset's name; at --omega0, else at the
+    /// design's own ω0. Applied after --preset/--poles; y–φ linked.
+    #[arg(long, value_name = "NAME", value_parser = shape_name, conflicts_with = "poles")]
+    pub shape: Option<sosmc::control::shape::ShapeName>,
+    /// Re-time the design(s) to this speed ω0 = p0^(1/3) (rad/s, > 0), keeping each
+    /// one's shape: `--preset s33 --omega0 2`. Applied last, to both channels.
+    #[arg(long, value_name = "W", value_parser = positive, allow_negative_numbers = true)]
+    pub omega0: Option<f64>,
 }
 
 #[derive(Debug, Args)]
@@ -427,6 +436,10 @@ fn shard(s: &str) -> Result<Shard, String> {
 
 fn controller_kind(s: &str) -> Result<ControllerKind, String> {
     ControllerKind::from_name(s)
+}
+
+fn shape_name(s: &str) -> Result<sosmc::control::shape::ShapeName, String> {
+    sosmc::control::shape::ShapeName::from_name(s.trim())
 }
 
 fn preset(s: &str) -> Result<Preset, String> {

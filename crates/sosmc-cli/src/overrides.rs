@@ -10,6 +10,8 @@
 //! | `--preset`  | `controller.placement.x_theta`, `y_phi = null`    |
 //! | `--poles`   | `controller.placement.x_theta`, `y_phi = null`    |
 //! | `--poles-y` | `controller.placement.y_phi`                      |
+//! | `--shape`   | `controller.placement.x_theta` (that shape at the design's ω0 or `--omega0`), `y_phi = null` |
+//! | `--omega0`  | `controller.placement.x_theta` and `y_phi`, re-timed |
 //! | `--phi`     | `controller.gains.boundary_layer`                 |
 //! | `--dt`      | `dt`                                              |
 //! | `--every`   | `record_every`                                    |
@@ -68,8 +70,33 @@ pub fn with_design(mut sc: Scenario, d: Design) -> Scenario {
     sc
 }
 
-/// Applies `--controller`, `--preset`, then `--poles`, then `--poles-y`.
-pub fn apply_design(mut sc: Scenario, args: &DesignArgs) -> Scenario {
+/// Applies `--controller`, `--preset`, then `--poles`, then `--poles-y`, then
+/// `--shape` and `--omega0` (which can be refused: a design that is not
+/// Hurwitz has no speed to keep or change).
+pub fn apply_design(sc: Scenario, args: &DesignArgs) -> Result<Scenario, BadInput> {
+    use sosmc::control::shape::{omega0, retime};
+    let mut sc = apply_poles(sc, args);
+    let pl = &mut sc.controller.placement;
+    if let Some(shape) = args.shape {
+        let w = match args.omega0 {
+            Some(w) => w,
+            None => omega0(&pl.x_theta.cubic()),
+        };
+        pl.x_theta = shape
+            .at(w)
+            .map_err(|e| BadInput::new(format!("--shape {}: {e}", shape.name())))?;
+        pl.y_phi = None;
+    } else if let Some(w) = args.omega0 {
+        let bad = |e: String| BadInput::new(format!("--omega0 {w}: {e}"));
+        pl.x_theta = retime(&pl.x_theta, w).map_err(bad)?;
+        if let Some(y) = pl.y_phi {
+            pl.y_phi = Some(retime(&y, w).map_err(bad)?);
+        }
+    }
+    Ok(sc)
+}
+
+fn apply_poles(mut sc: Scenario, args: &DesignArgs) -> Scenario {
     if let Some(k) = args.controller {
         sc.controller.kind = k;
     }
@@ -99,7 +126,7 @@ pub fn scenario(
     design: &DesignArgs,
     every: Option<u32>,
 ) -> Result<Scenario, BadInput> {
-    let mut sc = apply_design(apply_common(load(args)?, args), design);
+    let mut sc = apply_design(apply_common(load(args)?, args), design)?;
     if let Some(n) = every {
         sc.record_every = n;
     }
@@ -130,6 +157,8 @@ mod tests {
             preset: None,
             poles: None,
             poles_y: None,
+            shape: None,
+            omega0: None,
         };
         assert_eq!(scenario(&no_files(), &design, None).ok(), Some(file));
     }
@@ -149,6 +178,8 @@ mod tests {
                 text: "-1,-2,-3".into(),
                 design: Design::RealPoles([-1.0, -2.0, -3.0]),
             }),
+            shape: None,
+            omega0: None,
         };
         let sc = scenario(&args, &design, Some(7)).expect("valid flags");
         assert_eq!(sc.controller.gains.boundary_layer, 0.0);
@@ -158,6 +189,51 @@ mod tests {
         assert_eq!(
             sc.controller.placement.y_phi,
             Some(Design::RealPoles([-1.0, -2.0, -3.0]))
+        );
+    }
+
+    #[test]
+    fn shape_and_speed_flags() {
+        use sosmc::control::shape::{ShapeName, omega0};
+        let mut design = DesignArgs {
+            controller: None,
+            preset: Some(Preset::S33),
+            poles: None,
+            poles_y: None,
+            shape: None,
+            omega0: Some(omega0(&Preset::S33.design().cubic())),
+        };
+        // Re-timed to its own speed: the very same design.
+        let sc = scenario(&no_files(), &design, None).expect("valid");
+        assert_eq!(sc.controller.placement.x_theta, Preset::S33.design());
+        design.omega0 = Some(2.0);
+        let c = scenario(&no_files(), &design, None)
+            .expect("valid")
+            .controller
+            .placement
+            .x_theta
+            .cubic();
+        assert!((omega0(&c) - 2.0).abs() < 1e-12);
+        design.preset = None;
+        design.shape = Some(ShapeName::Itae);
+        let c = scenario(&no_files(), &design, None)
+            .expect("valid")
+            .controller
+            .placement
+            .x_theta
+            .cubic();
+        assert_eq!((c.p2, c.p1, c.p0), (3.5, 8.6, 8.0));
+        // A design that is not Hurwitz has no speed.
+        design.shape = None;
+        design.poles = Some(PoleSet {
+            text: "1,-2,-3".into(),
+            design: Design::RealPoles([1.0, -2.0, -3.0]),
+        });
+        let e = scenario(&no_files(), &design, None).expect_err("no speed");
+        assert!(
+            e.0.contains("--omega0") && e.0.contains("not Hurwitz"),
+            "{}",
+            e.0
         );
     }
 
@@ -181,6 +257,8 @@ mod tests {
             preset: None,
             poles: None,
             poles_y: None,
+            shape: None,
+            omega0: None,
         };
         let err = scenario(&args, &design, None).expect_err("too many steps");
         assert!(err.0.contains("dt"), "{}", err.0);

@@ -40,7 +40,7 @@ fn pole_rows(t: &mut Table, what: &str, poles: &[Complex]) {
 
 pub fn poles(a: &PolesArgs) -> Result<Status, BadInput> {
     let sc = overrides::apply_common(overrides::load(&a.scenario)?, &a.scenario);
-    let sc = overrides::checked(overrides::apply_design(sc, &a.design))?;
+    let sc = overrides::checked(overrides::apply_design(sc, &a.design)?)?;
     let last = sc
         .reference
         .waypoints
@@ -68,10 +68,18 @@ pub fn poles(a: &PolesArgs) -> Result<Status, BadInput> {
             "residual": r.residual,
             "switching_included": r.switching_included,
             "designed": if sosmc {
-                json!({
-                    "x_theta": {"polynomial": polynomial(&designs[0].cubic), "poles": designs[0].poles.iter().map(pole_json).collect::<Vec<_>>()},
-                    "y_phi": {"polynomial": polynomial(&designs[1].cubic), "poles": designs[1].poles.iter().map(pole_json).collect::<Vec<_>>()},
-                })
+                {
+                    let one = |d: &ChannelDesign| {
+                        let (omega0, shape) = crate::report::speed_shape_json(&d.cubic);
+                        json!({
+                            "polynomial": polynomial(&d.cubic),
+                            "omega0": omega0,
+                            "shape": shape,
+                            "poles": d.poles.iter().map(pole_json).collect::<Vec<_>>(),
+                        })
+                    };
+                    json!({"x_theta": one(&designs[0]), "y_phi": one(&designs[1])})
+                }
             } else {
                 Value::Null
             },
@@ -93,9 +101,11 @@ pub fn poles(a: &PolesArgs) -> Result<Status, BadInput> {
         if sosmc {
             for (i, d) in designs.iter().enumerate() {
                 out.push_str(&format!(
-                    "designed {}: {}\n",
+                    "designed {}: {}   ω0 = {} rad/s, shape {}\n",
                     CHANNELS[i],
-                    polynomial(&d.cubic)
+                    polynomial(&d.cubic),
+                    crate::report::speed_text(&d.cubic),
+                    crate::report::shape_text(&d.cubic)
                 ));
             }
             out.push('\n');

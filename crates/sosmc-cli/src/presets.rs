@@ -19,8 +19,11 @@ pub fn presets(a: &PresetsArgs) -> Status {
         let v: Vec<Value> = all
             .iter()
             .map(|(p, d)| {
+                let (omega0, shape) = crate::report::speed_shape_json(&d.cubic);
                 json!({
                     "name": p.name(),
+                    "omega0": omega0,
+                    "shape": shape,
                     "description": p.description(),
                     "polynomial": polynomial(&d.cubic),
                     "cubic": d.cubic,
@@ -39,6 +42,8 @@ pub fn presets(a: &PresetsArgs) -> Status {
         "preset",
         "polynomial",
         "roots",
+        "ω0 (rad/s)",
+        "shape (μ = λ/ω0)",
         "Hurwitz",
         "ζ",
         "ωn (rad/s)",
@@ -49,6 +54,8 @@ pub fn presets(a: &PresetsArgs) -> Status {
             p.name().to_string(),
             polynomial(&d.cubic),
             poles_text(d),
+            crate::report::speed_text(&d.cubic),
+            crate::report::shape_text(&d.cubic),
             if d.hurwitz { "yes" } else { "no" }.to_string(),
             opt(d.zeta, "-"),
             opt(d.wn, "-"),

@@ -58,6 +58,50 @@ pub fn poles_text(d: &ChannelDesign) -> String {
     d.poles.map(pole).join(", ")
 }
 
+/// ω0 = p0^(1/3), or `-` when p0 ≤ 0 (no speed: not Hurwitz).
+pub fn speed_text(c: &sosmc::Cubic) -> String {
+    let w = sosmc::control::shape::omega0(c);
+    if w.is_finite() {
+        crate::table::num(w)
+    } else {
+        "-".into()
+    }
+}
+
+/// The normalised shape μ³ + a2 μ² + a1 μ + 1 (μ = λ/ω0), with the names of
+/// the known shapes it matches in brackets.
+pub fn shape_text(c: &sosmc::Cubic) -> String {
+    let w = sosmc::control::shape::omega0(c);
+    if !w.is_finite() {
+        return "-".into();
+    }
+    let [a2, a1] = sosmc::control::shape::shape_of(c);
+    let mut t = format!(
+        "μ³ + {}μ² + {}μ + 1",
+        crate::table::num(a2),
+        crate::table::num(a1)
+    );
+    let names = sosmc::control::shape::names_of(c);
+    if !names.is_empty() {
+        t.push_str(&format!(" ({})", names.join(" = ")));
+    }
+    t
+}
+
+/// The design's speed and shape as JSON: `omega0` and `shape` {a2, a1, names}
+/// (null when p0 ≤ 0).
+pub fn speed_shape_json(c: &sosmc::Cubic) -> (Value, Value) {
+    let w = sosmc::control::shape::omega0(c);
+    if !w.is_finite() {
+        return (Value::Null, Value::Null);
+    }
+    let [a2, a1] = sosmc::control::shape::shape_of(c);
+    (
+        json!(w),
+        json!({"a2": a2, "a1": a1, "names": sosmc::control::shape::names_of(c)}),
+    )
+}
+
 /// What a SOSMC-only row reads under another controller.
 const NOT_FLOWN: &str = "— (PID)";
 
@@ -74,6 +118,24 @@ pub fn rows(r: &SimResult, kind: ControllerKind) -> Vec<Row> {
             &format!("{} polynomial", CHANNELS[i]),
             if sosmc {
                 polynomial(&d.cubic)
+            } else {
+                NOT_FLOWN.into()
+            },
+        ));
+        v.push(text(
+            &format!("omega0.{}", CHANNEL_KEYS[i]),
+            &format!("{} speed ω0", CHANNELS[i]),
+            if sosmc {
+                format!("{} rad/s", speed_text(&d.cubic))
+            } else {
+                NOT_FLOWN.into()
+            },
+        ));
+        v.push(text(
+            &format!("shape.{}", CHANNEL_KEYS[i]),
+            &format!("{} shape", CHANNELS[i]),
+            if sosmc {
+                shape_text(&d.cubic)
             } else {
                 NOT_FLOWN.into()
             },
@@ -108,7 +170,10 @@ pub fn checksum_hex(c: u64) -> String {
 }
 
 fn design_json(d: &ChannelDesign) -> Value {
+    let (omega0, shape) = speed_shape_json(&d.cubic);
     json!({
+        "omega0": omega0,
+        "shape": shape,
         "polynomial": polynomial(&d.cubic),
         "cubic": d.cubic,
         "poles": d.poles.map(pole),

@@ -222,7 +222,7 @@ pub fn retime(d: &Design, omega0_new: f64) -> Result<Design, String> {
     let c = d.cubic();
     if !c.is_hurwitz() {
         return Err(format!(
-            "the design λ³ + {}λ² + {}λ + {} is not Hurwitz: it has no speed ω0 to re-time",
+            "the design (p2 {}, p1 {}, p0 {}) is not Hurwitz: it has no speed ω0 to re-time",
             c.p2, c.p1, c.p0
         ));
     }
