@@ -41,6 +41,7 @@ pub mod sim;
 pub mod state;
 pub mod sweep;
 pub mod table;
+pub mod yardstick;
 
 pub use complex::Complex;
 pub use control::pid::{Pid, PidGains};

@@ -125,6 +125,24 @@ pub struct Metrics {
     /// Off-axis excursion, zero crossings, decay ratio ([`crate::oscillation`]).
     #[serde(default)]
     pub oscillation: crate::oscillation::Oscillation,
+    /// Σ over the reference's segments of ∫|e| dt ([`crate::yardstick`]).
+    #[serde(default)]
+    pub iae: Axes,
+    /// Σ over the segments of ∫e² dt.
+    #[serde(default)]
+    pub ise: Axes,
+    /// Σ over the segments of ∫(t − t_switch)|e| dt.
+    #[serde(default)]
+    pub itae: Axes,
+    /// Worst time to enter and stay within 5 % of a step, each capped at its segment's length.
+    #[serde(default)]
+    pub settling_5pct: AxesOpt,
+    /// Axes where some step's 5 % settling was capped.
+    #[serde(default)]
+    pub settling_5pct_capped: crate::yardstick::AxesFlag,
+    /// The yardsticks of every axis in every segment.
+    #[serde(default)]
+    pub yardstick_segments: Vec<crate::yardstick::SegmentYardstick>,
 }
 
 #[derive(Clone, Debug)]
@@ -175,6 +193,7 @@ pub struct Accumulator {
     clamps: bool,
     unrealisable: u64,
     osc: crate::oscillation::Tracker,
+    yard: crate::yardstick::Tracker,
 }
 
 impl Accumulator {
@@ -216,6 +235,7 @@ impl Accumulator {
             clamps,
             unrealisable: 0,
             osc: crate::oscillation::Tracker::new(),
+            yard: crate::yardstick::Tracker::new(),
         }
     }
 
@@ -253,6 +273,7 @@ impl Accumulator {
             self.close_active(k);
             if self.seg.is_some() || seg.is_some() {
                 self.osc.switch(k, self.dt, &self.prev_target, target);
+                self.yard.switch(k, self.dt, &self.prev_target, target);
                 for a in 0..4 {
                     let size = target[a] - self.prev_target[a];
                     if size.abs() > 1e-9 {
@@ -279,6 +300,7 @@ impl Accumulator {
         }
         self.n += 1;
         self.osc.sample(&e);
+        self.yard.sample(k, &e, control.is_some());
         for s in &mut self.active {
             let y = x[AXIS_STATE[s.axis]];
             let dev = y - s.target;
@@ -369,6 +391,7 @@ impl Accumulator {
                 settle[a] = None;
             }
         }
+        let yard = self.yard.finish(k_end, self.dt);
         Metrics {
             rmse,
             steady_state_error: Axes::from_array(sse),
@@ -395,6 +418,12 @@ impl Accumulator {
             unrealisable_steps: self.unrealisable,
             samples: self.n,
             oscillation: self.osc.finish(self.dt),
+            iae: yard.iae,
+            ise: yard.ise,
+            itae: yard.itae,
+            settling_5pct: yard.settling_5pct,
+            settling_5pct_capped: yard.settling_5pct_capped,
+            yardstick_segments: yard.segments,
         }
     }
 }

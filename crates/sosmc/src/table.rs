@@ -203,6 +203,7 @@ pub fn metric_rows(m: &Metrics) -> Vec<MetricRow> {
             },
         });
     }
+    crate::yardstick::rows(m, &mut v);
     crate::oscillation::rows(&m.oscillation, &mut v);
     let mut other = |key: &str, group: &'static str, name: String, unit: &'static str, x: f64| {
         v.push(MetricRow {
