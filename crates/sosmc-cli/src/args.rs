@@ -50,6 +50,8 @@ pub enum Command {
     Optimize(OptimizeArgs),
     /// Join the `--shard` parts of one batch into the file the whole batch gives.
     Merge(MergeArgs),
+    /// Gain, phase and delay margins of the linearised loop per channel, broken at the actuator input.
+    Margins(PolesArgs),
     /// Redo the paper's study and write a report (HTML and Markdown with SVG
     /// figures) with a verdict on each of its claims.
     Reproduce(ReproduceArgs),

@@ -10,6 +10,7 @@ mod bench;
 mod compare;
 mod csv;
 mod exit;
+mod margins;
 mod merge;
 mod montecarlo;
 mod optimize;
@@ -40,6 +41,7 @@ fn main() -> ExitCode {
         args::Command::Sweep(a) => sweep::sweep(a).map(exit::Status::Code),
         args::Command::Optimize(a) => optimize::run(a).map(exit::Status::Code),
         args::Command::Merge(a) => merge::merge(a).map(exit::Status::Code),
+        args::Command::Margins(a) => margins::margins(a),
         args::Command::Reproduce(a) => reproduce::reproduce(a),
     };
     match result {

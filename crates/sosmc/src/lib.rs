@@ -25,6 +25,7 @@ pub mod disturbance;
 pub mod eigen;
 pub mod integrate;
 pub mod linearize;
+pub mod margins;
 pub mod metrics;
 pub mod mixer;
 pub mod montecarlo;
