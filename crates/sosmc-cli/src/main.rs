@@ -12,6 +12,7 @@ mod csv;
 mod exit;
 mod export;
 mod firmware;
+mod margins;
 mod merge;
 mod montecarlo;
 mod optimize;
@@ -48,6 +49,7 @@ fn main() -> ExitCode {
         args::Command::Sweep(a) => sweep::sweep(a).map(exit::Status::Code),
         args::Command::Optimize(a) => optimize::run(a).map(exit::Status::Code),
         args::Command::Merge(a) => merge::merge(a).map(exit::Status::Code),
+        args::Command::Margins(a) => margins::margins(a),
         args::Command::Reproduce(a) => reproduce::reproduce(a),
         args::Command::Export(a) => export::export(a),
     };

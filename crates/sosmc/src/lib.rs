@@ -25,6 +25,7 @@ pub mod disturbance;
 pub mod eigen;
 pub mod integrate;
 pub mod linearize;
+pub mod margins;
 pub mod metrics;
 pub mod mixer;
 pub mod montecarlo;
@@ -41,6 +42,7 @@ pub mod sim;
 pub mod state;
 pub mod sweep;
 pub mod table;
+pub mod yardstick;
 
 pub use complex::Complex;
 pub use control::pid::{Pid, PidGains};
