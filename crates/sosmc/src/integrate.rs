@@ -60,11 +60,13 @@ pub fn rk4_step(d: &Derived, x: &State, trig: &Trig, u: &Inputs, w: &Wrench, h: 
     let add =
         |a: &[f64; 3], s: f64, k: &[f64; 3]| [a[0] + s * k[0], a[1] + s * k[1], a[2] + s * k[2]];
     // A stage's angles are ang0 + s·rate: the rotation takes the increment
-    // s·rate itself (one operation sooner than ang − ang0, and exact).
+    // s·rate itself (one operation sooner than ang − ang0, and exact), and
+    // the angles are only made where the rotation falls back to sincos.
     let ang_at = |s: f64, rate: &[f64; 3]| {
         let inc = [s * rate[0], s * rate[1], s * rate[2]];
-        let ang = [ang0[0] + inc[0], ang0[1] + inc[1], ang0[2] + inc[2]];
-        (ang, trig.shifted_by(inc[0], inc[1], inc[2], &ang))
+        trig.shifted_from(&inc, || {
+            [ang0[0] + inc[0], ang0[1] + inc[1], ang0[2] + inc[2]]
+        })
     };
 
     let dr = Drive::new(d, u, w);
@@ -72,17 +74,17 @@ pub fn rk4_step(d: &Derived, x: &State, trig: &Trig, u: &Inputs, w: &Wrench, h: 
     let (aa1, la1) = accelerations(d, &dr, &rate0, &vel0, trig);
     // k2 at x + h/2·k1
     let hh = 0.5 * h;
-    let (_, trig2) = ang_at(hh, &rate0);
+    let trig2 = ang_at(hh, &rate0);
     let rate2 = add(&rate0, hh, &aa1);
     let vel2 = add(&vel0, hh, &la1);
     let (aa2, la2) = accelerations_staged(d, &dr, &rate2, &vel2, &trig2);
     // k3 at x + h/2·k2
-    let (_, trig3) = ang_at(hh, &rate2);
+    let trig3 = ang_at(hh, &rate2);
     let rate3 = add(&rate0, hh, &aa2);
     let vel3 = add(&vel0, hh, &la2);
     let (aa3, la3) = accelerations_staged(d, &dr, &rate3, &vel3, &trig3);
     // k4 at x + h·k3
-    let (_, trig4) = ang_at(h, &rate3);
+    let trig4 = ang_at(h, &rate3);
     let rate4 = add(&rate0, h, &aa3);
     let vel4 = add(&vel0, h, &la3);
     let (aa4, la4) = accelerations_staged(d, &dr, &rate4, &vel4, &trig4);

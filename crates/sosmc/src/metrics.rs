@@ -127,17 +127,41 @@ pub struct Metrics {
     pub oscillation: crate::oscillation::Oscillation,
 }
 
-#[derive(Clone, Debug)]
-struct StepTrack {
-    axis: usize,
+/// The setpoint steps open in the current segment, one lane per axis (x, y,
+/// z, ψ) so that the per-step update runs on the four side by side without a
+/// branch. An axis without an open step has `band` = +∞ (never outside) and
+/// `dir` = 0; only its `open` flag is read when the segment closes.
+#[derive(Clone, Copy, Debug)]
+struct Steps {
+    open: [bool; 4],
     k_start: u64,
-    target: f64,
-    size: f64,
+    target: [f64; 4],
+    size: [f64; 4],
     /// sign(size) and the 2 % band 0.02·|size|, kept to spare the per-step loop.
-    dir: f64,
-    band: f64,
-    peak: f64,
-    last_outside: Option<u64>,
+    dir: [f64; 4],
+    band: [f64; 4],
+    /// max over the segment of (y − target)·sign(size): the overshoot.
+    peak: [f64; 4],
+    /// The last step with |y − target| > band; [`NEVER`] while none.
+    last_outside: [u64; 4],
+}
+
+/// `last_outside` of a step that has not yet left its band.
+const NEVER: u64 = u64::MAX;
+
+impl Default for Steps {
+    fn default() -> Self {
+        Self {
+            open: [false; 4],
+            k_start: 0,
+            target: [0.0; 4],
+            size: [0.0; 4],
+            dir: [0.0; 4],
+            band: [f64::INFINITY; 4],
+            peak: [f64::NEG_INFINITY; 4],
+            last_outside: [NEVER; 4],
+        }
+    }
 }
 
 #[derive(Clone, Debug)]
@@ -158,7 +182,7 @@ pub struct Accumulator {
     windows: Vec<Window>,
     win_cursor: usize,
     seg: Option<Option<usize>>,
-    active: Vec<StepTrack>,
+    steps: Steps,
     done: Vec<StepResponse>,
     prev_target: [f64; 4],
     peak_tilt: Tilt,
@@ -203,7 +227,7 @@ impl Accumulator {
             windows,
             win_cursor: 0,
             seg: None,
-            active: Vec::with_capacity(4),
+            steps: Steps::default(),
             done: Vec::new(),
             prev_target: start,
             peak_tilt: Tilt::default(),
@@ -220,17 +244,18 @@ impl Accumulator {
     }
 
     fn close_active(&mut self, k_end: u64) {
-        for s in self.active.drain(..) {
-            let settled = match s.last_outside {
-                None => Some(0.0),
-                Some(k) if k + 1 >= k_end => None,
-                Some(k) => Some((k + 1 - s.k_start) as f64 * self.dt),
+        let s = std::mem::take(&mut self.steps);
+        for a in (0..4).filter(|&a| s.open[a]) {
+            let settled = match s.last_outside[a] {
+                NEVER => Some(0.0),
+                k if k + 1 >= k_end => None,
+                k => Some((k + 1 - s.k_start) as f64 * self.dt),
             };
             self.done.push(StepResponse {
-                axis: AXES[s.axis].to_string(),
+                axis: AXES[a].to_string(),
                 t: s.k_start as f64 * self.dt,
-                size: s.size,
-                overshoot_pct: 100.0 * s.peak.max(0.0) / s.size.abs(),
+                size: s.size[a],
+                overshoot_pct: 100.0 * s.peak[a].max(0.0) / s.size[a].abs(),
                 settling_time: settled,
             });
         }
@@ -253,19 +278,16 @@ impl Accumulator {
             self.close_active(k);
             if self.seg.is_some() || seg.is_some() {
                 self.osc.switch(k, self.dt, &self.prev_target, target);
+                let s = &mut self.steps;
+                s.k_start = k;
                 for a in 0..4 {
                     let size = target[a] - self.prev_target[a];
                     if size.abs() > 1e-9 {
-                        self.active.push(StepTrack {
-                            axis: a,
-                            k_start: k,
-                            target: target[a],
-                            size,
-                            dir: size.signum(),
-                            band: 0.02 * size.abs(),
-                            peak: f64::NEG_INFINITY,
-                            last_outside: None,
-                        });
+                        s.open[a] = true;
+                        s.target[a] = target[a];
+                        s.size[a] = size;
+                        s.dir[a] = size.signum();
+                        s.band[a] = 0.02 * size.abs();
                     }
                 }
             }
@@ -279,13 +301,15 @@ impl Accumulator {
         }
         self.n += 1;
         self.osc.sample(&e);
-        for s in &mut self.active {
-            let y = x[AXIS_STATE[s.axis]];
-            let dev = y - s.target;
-            s.peak = s.peak.max(dev * s.dir);
-            if dev.abs() > s.band {
-                s.last_outside = Some(k);
-            }
+        let s = &mut self.steps;
+        for a in 0..4 {
+            let dev = x[AXIS_STATE[a]] - s.target[a];
+            s.peak[a] = s.peak[a].max(dev * s.dir[a]);
+            s.last_outside[a] = if dev.abs() > s.band[a] {
+                k
+            } else {
+                s.last_outside[a]
+            };
         }
         while let Some(w) = self.windows.get_mut(self.win_cursor) {
             if k >= w.k1 {

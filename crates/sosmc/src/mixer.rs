@@ -47,8 +47,13 @@ pub struct Mixed {
 /// ω1² = (A + u2/b)/2, ω3² = (A − u2/b)/2, ω4² = (B + u3/b)/2, ω2² = (B − u3/b)/2.
 #[inline]
 pub fn omega_sq(b: f64, k: f64, u: &Inputs) -> [f64; 4] {
+    omega_sq_inv(1.0 / b, 1.0 / k, u)
+}
+
+/// [`omega_sq`] given 1/b and 1/k (a run's loop divides once, not every step).
+#[inline(always)]
+fn omega_sq_inv(ib: f64, ik: f64, u: &Inputs) -> [f64; 4] {
     let [u1, u2, u3, u4] = *u;
-    let (ib, ik) = (1.0 / b, 1.0 / k);
     let a = 0.5 * (u1 * ib - u4 * ik);
     let bb = 0.5 * (u1 * ib + u4 * ik);
     [
@@ -73,19 +78,48 @@ pub fn inputs_from_omega_sq(b: f64, k: f64, w: &[f64; 4]) -> Inputs {
 /// Mixes a command: rotor ω², the realisability flag and the realised u.
 #[inline]
 pub fn mix(cfg: &MixerConfig, b: f64, k: f64, u: &Inputs) -> Mixed {
-    let w = omega_sq(b, k, u);
-    // Not short-circuited: four comparisons side by side, no branches.
-    let realisable = w.iter().fold(true, |ok, &v| ok & (v >= 0.0));
-    let u_real = if cfg.saturate {
-        let c = w.map(|v| v.clamp(0.0, cfg.omega_sq_max));
-        inputs_from_omega_sq(b, k, &c)
-    } else {
-        *u
-    };
-    Mixed {
-        omega_sq: w,
-        realisable,
-        u: u_real,
+    Mixer::new(cfg, b, k).mix(u)
+}
+
+/// [`mix`] for one run's rotors: b, k and their reciprocals, computed once.
+#[derive(Clone, Copy, Debug)]
+pub struct Mixer {
+    cfg: MixerConfig,
+    b: f64,
+    k: f64,
+    ib: f64,
+    ik: f64,
+}
+
+impl Mixer {
+    pub fn new(cfg: &MixerConfig, b: f64, k: f64) -> Self {
+        Self {
+            cfg: *cfg,
+            b,
+            k,
+            ib: 1.0 / b,
+            ik: 1.0 / k,
+        }
+    }
+
+    /// The same bits as [`mix`]: 1/b and 1/k are the same divisions, made once.
+    #[inline(always)]
+    pub fn mix(&self, u: &Inputs) -> Mixed {
+        let (cfg, b, k) = (&self.cfg, self.b, self.k);
+        let w = omega_sq_inv(self.ib, self.ik, u);
+        // Not short-circuited: four comparisons side by side, no branches.
+        let realisable = w.iter().fold(true, |ok, &v| ok & (v >= 0.0));
+        let u_real = if cfg.saturate {
+            let c = w.map(|v| v.clamp(0.0, cfg.omega_sq_max));
+            inputs_from_omega_sq(b, k, &c)
+        } else {
+            *u
+        };
+        Mixed {
+            omega_sq: w,
+            realisable,
+            u: u_real,
+        }
     }
 }
 

@@ -12,7 +12,7 @@ use crate::control::sosmc::{COS_GUARD, Sosmc};
 use crate::control::{ControlInput, Controller};
 use crate::integrate::{Method, rk4_stage_step, rk4_step, rk45_interval};
 use crate::metrics::{Accumulator, Metrics};
-use crate::mixer::mix;
+use crate::mixer::Mixer;
 use crate::noise::{Pcg32, corrupt};
 use crate::plant::Wrench;
 use crate::reference::Track;
@@ -233,8 +233,43 @@ pub fn run_with_controller<C: Controller>(
     Ok(simulate(sc, ctl, opts))
 }
 
-/// Runs an already validated scenario.
+/// Runs an already validated scenario: on an x86-64 CPU with AVX2, the same
+/// loop compiled for it ([`simulate_avx2`]), else for the baseline target.
+///
+/// Why: the loop is bound by how many instructions it issues, not by its
+/// arithmetic. Compiled for baseline x86-64 (SSE2, two-operand instructions,
+/// 128-bit registers), a third of its instructions were register copies and
+/// the packing of pairs; with AVX's three-operand forms the paper run issues
+/// 19 % fewer instructions (callgrind: 1,625 → 1,316 per step). The results are
+/// the same bits: Rust never fuses a multiply and an add (no FMA contraction)
+/// and never reassociates, so the same IEEE operations run in the same order
+/// whichever encoding carries them (`avx2_and_baseline_loops_agree_bit_for_bit`).
 fn simulate<C: Controller>(sc: &Scenario, ctl: &mut C, opts: RunOptions) -> SimResult {
+    #[cfg(target_arch = "x86_64")]
+    if std::is_x86_feature_detected!("avx2") {
+        // SAFETY: `simulate_avx2` needs AVX2, which the CPU was just seen to have.
+        return unsafe { simulate_avx2(sc, ctl, opts) };
+    }
+    simulate_body(sc, ctl, opts)
+}
+
+/// [`simulate_body`] compiled with AVX2 enabled (see [`simulate`]).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn simulate_avx2<C: Controller>(sc: &Scenario, ctl: &mut C, opts: RunOptions) -> SimResult {
+    simulate_body(sc, ctl, opts)
+}
+
+/// The loop for the baseline target, for the test that compares it with
+/// [`simulate_avx2`].
+#[cfg(test)]
+fn simulate_baseline<C: Controller>(sc: &Scenario, ctl: &mut C, opts: RunOptions) -> SimResult {
+    simulate_body(sc, ctl, opts)
+}
+
+/// The simulation loop, inlined into each of its compiled forms.
+#[inline(always)]
+fn simulate_body<C: Controller>(sc: &Scenario, ctl: &mut C, opts: RunOptions) -> SimResult {
     let plant = sc.plant.derived();
     let pl = sc.controller.placement;
     let stage = sc.control_update == ControlUpdate::Stage;
@@ -251,7 +286,7 @@ fn simulate<C: Controller>(sc: &Scenario, ctl: &mut C, opts: RunOptions) -> SimR
     let every = u64::from(sc.record_every);
     let mut samples = Vec::with_capacity((n / every + 2) as usize);
     let mut checksum = opts.checksum.then_some(FNV_OFFSET);
-    let (b, kk) = (sc.plant.b, sc.plant.k);
+    let mixer = Mixer::new(&sc.mixer, sc.plant.b, sc.plant.k);
 
     let mut x = x0;
     let mut hint = 0usize;
@@ -264,6 +299,9 @@ fn simulate<C: Controller>(sc: &Scenario, ctl: &mut C, opts: RunOptions) -> SimR
     let mut k_end = 0;
     let mut prev: Option<([f64; 3], Trig)> = None;
     for k in 0..=n {
+        // t_k = k·dt. Through i64: the same value for every k below 2⁶³, and
+        // one conversion instruction where u64 → f64 takes several on x86-64.
+        let t = (k as i64) as f64 * dt;
         // sin/cos of the step-start angles: fresh every TRIG_REFRESH steps, in
         // between rotated on from the previous step's by the (small) increment.
         let trig = match &prev {
@@ -276,11 +314,7 @@ fn simulate<C: Controller>(sc: &Scenario, ctl: &mut C, opts: RunOptions) -> SimR
             _ => Trig::of(&x),
         };
         if let Some(reason) = divergence(&x, &trig, sc) {
-            outcome = Outcome::Diverged {
-                t: k as f64 * dt,
-                step: k,
-                reason,
-            };
+            outcome = Outcome::Diverged { t, step: k, reason };
             break;
         }
         if let Some(h) = checksum.as_mut() {
@@ -302,7 +336,6 @@ fn simulate<C: Controller>(sc: &Scenario, ctl: &mut C, opts: RunOptions) -> SimR
             Some(r) => r,
             None => track.sample(k, seg),
         };
-        let t = k as f64 * dt;
         // The noise drawn at the step's start; a per-stage evaluation sees the
         // same measurement error on the stage's state.
         let noise = noisy.then(|| {
@@ -329,7 +362,7 @@ fn simulate<C: Controller>(sc: &Scenario, ctl: &mut C, opts: RunOptions) -> SimR
                 r: &r,
             }),
         };
-        let mixed = mix(&sc.mixer, b, kk, &out.u);
+        let mixed = mixer.mix(&out.u);
         let last = k == n;
         acc.record(
             k,
@@ -343,7 +376,7 @@ fn simulate<C: Controller>(sc: &Scenario, ctl: &mut C, opts: RunOptions) -> SimR
         if until_record == 0 || last {
             until_record = every;
             samples.push(Sample {
-                t: k as f64 * dt,
+                t,
                 x,
                 u: out.u,
                 u_applied: mixed.u,
@@ -358,7 +391,7 @@ fn simulate<C: Controller>(sc: &Scenario, ctl: &mut C, opts: RunOptions) -> SimR
             break;
         }
         let w = if disturbed {
-            sc.disturbance.at(k as f64 * dt)
+            sc.disturbance.at(t)
         } else {
             Wrench::default()
         };
@@ -380,7 +413,7 @@ fn simulate<C: Controller>(sc: &Scenario, ctl: &mut C, opts: RunOptions) -> SimR
                         trig: &Trig::of(&xm),
                         r: &rs,
                     });
-                    mix(&sc.mixer, b, kk, &o.u).u
+                    mixer.mix(&o.u).u
                 };
                 rk4_stage_step(&plant, &x, t, mixed.u, &mut stage_u, &w, dt)
             }
@@ -389,7 +422,7 @@ fn simulate<C: Controller>(sc: &Scenario, ctl: &mut C, opts: RunOptions) -> SimR
                 Some((y, _)) => y,
                 None => {
                     outcome = Outcome::Diverged {
-                        t: k as f64 * dt,
+                        t,
                         step: k,
                         reason: "adaptive step size collapsed".into(),
                     };
@@ -408,5 +441,113 @@ fn simulate<C: Controller>(sc: &Scenario, ctl: &mut C, opts: RunOptions) -> SimR
         samples,
         steps: k_end.saturating_sub(1),
         checksum,
+    }
+}
+
+#[cfg(all(test, target_arch = "x86_64"))]
+mod tests {
+    use super::*;
+    use crate::noise::Pcg32;
+    use crate::{Design, Preset, Schedule};
+
+    /// A scenario off the paper's in many directions at once, from `rng`:
+    /// presets and poles anywhere, Φ = 0 or not, dt, both integrators, the
+    /// control per stage, the PID, noise, wind and gust, a model error, the
+    /// yaw frame, drag-aware placement, the mixer's clamp, a tilted start.
+    fn random_scenario(rng: &mut Pcg32) -> Scenario {
+        let mut u = |a: f64, b: f64| a + (b - a) * rng.next_f64();
+        let mut sc = Scenario::default();
+        sc.duration = u(0.5, 6.0);
+        sc.dt = [1e-3, 5e-4, 2e-3][(u(0.0, 3.0) as usize).min(2)];
+        sc.record_every = 1 + u(0.0, 20.0) as u32;
+        let pick = u(0.0, 1.0);
+        let pl = &mut sc.controller.placement;
+        pl.x_theta = if pick < 0.5 {
+            Preset::ALL[(u(0.0, 5.0) as usize).min(4)].design()
+        } else {
+            Design::RealAndPair {
+                real: u(-6.0, 1.0),
+                re: u(-6.0, 1.0),
+                im: u(0.01, 4.0),
+            }
+        };
+        pl.yaw_frame = u(0.0, 1.0) < 0.3;
+        pl.drag_aware = u(0.0, 1.0) < 0.3;
+        if u(0.0, 1.0) < 0.3 {
+            pl.schedule = Schedule::Hover;
+        }
+        sc.controller.gains.boundary_layer = if u(0.0, 1.0) < 0.2 { 0.0 } else { u(1e-3, 0.3) };
+        if u(0.0, 1.0) < 0.2 {
+            sc.controller.kind = ControllerKind::Pid;
+        }
+        if u(0.0, 1.0) < 0.2 {
+            sc.control_update = ControlUpdate::Stage;
+        }
+        if u(0.0, 1.0) < 0.15 {
+            sc.integrator = Method::Rk45;
+        }
+        if u(0.0, 1.0) < 0.3 {
+            sc.noise.seed = u(0.0, 1e6) as u64;
+            sc.noise.sigma_angle = u(0.0, 0.01);
+            sc.noise.sigma_position = u(0.0, 0.01);
+        }
+        if u(0.0, 1.0) < 0.3 {
+            sc.disturbance.wind_force = [u(-1.0, 1.0), u(-1.0, 1.0), 0.0];
+        }
+        if u(0.0, 1.0) < 0.3 {
+            sc.mixer.saturate = true;
+            sc.mixer.omega_sq_max = u(0.55, 2.0);
+        }
+        sc.controller.model.m *= u(0.8, 1.25);
+        sc.initial[idx::PHI] = u(-0.6, 0.6);
+        sc.initial[idx::DTHETA] = u(-3.0, 3.0);
+        sc
+    }
+
+    /// The AVX2 loop and the baseline loop give the same bits: every state at
+    /// every step (the checksum), every sample and metric, the outcome. Over
+    /// random scenarios, some of which diverge mid-run.
+    #[test]
+    fn avx2_and_baseline_loops_agree_bit_for_bit() {
+        if !std::is_x86_feature_detected!("avx2") {
+            eprintln!("no AVX2 on this CPU: only the baseline loop exists here");
+            return;
+        }
+        let opts = RunOptions { checksum: true };
+        let mut rng = Pcg32::new(22, 0);
+        let mut diverged = 0;
+        for case in 0..60 {
+            let sc = random_scenario(&mut rng);
+            sc.validate().expect("a valid scenario");
+            let run = |avx: bool| {
+                let c = &sc.controller;
+                let mut sosmc = Sosmc::new(&c.model, c.gains, c.placement);
+                let mut pid = Pid::new(&c.model, c.pid);
+                // SAFETY: AVX2 was detected above.
+                match (c.kind, avx) {
+                    (ControllerKind::Sosmc, true) => unsafe {
+                        simulate_avx2(&sc, &mut sosmc, opts)
+                    },
+                    (ControllerKind::Sosmc, false) => simulate_baseline(&sc, &mut sosmc, opts),
+                    (ControllerKind::Pid, true) => unsafe { simulate_avx2(&sc, &mut pid, opts) },
+                    (ControllerKind::Pid, false) => simulate_baseline(&sc, &mut pid, opts),
+                }
+            };
+            let (a, b) = (run(true), run(false));
+            diverged += usize::from(a.outcome.is_diverged());
+            // Debug prints every f64 so that it reads back to the same bits (NaN too).
+            assert_eq!(format!("{a:?}"), format!("{b:?}"), "case {case}: {sc:?}");
+        }
+        assert!(
+            diverged > 0 && diverged < 60,
+            "{diverged} of 60 diverged: widen the cases"
+        );
+    }
+
+    /// The paper run's checksum is the one `scripts/test` compares with wasm32.
+    #[test]
+    fn the_paper_run_keeps_its_checksum() {
+        let r = run_with(&Scenario::default(), RunOptions { checksum: true }).expect("valid");
+        assert_eq!(r.checksum, Some(0x05b3_ecac_beca_dd85));
     }
 }

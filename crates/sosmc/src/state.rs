@@ -131,8 +131,18 @@ impl Trig {
     /// As [`Trig::shifted`], with the increments (dp, dt, ds) and the new angles given.
     #[inline(always)]
     pub fn shifted_by(&self, dp: f64, dt: f64, ds: f64, angles: &[f64; 3]) -> Self {
-        if dp.abs() > SMALL_ANGLE || dt.abs() > SMALL_ANGLE || ds.abs() > SMALL_ANGLE {
-            return Self::of_angles_cold(angles);
+        self.shifted_from(&[dp, dt, ds], || *angles)
+    }
+
+    /// As [`Trig::shifted_by`], with the new angles made only when an increment
+    /// is not small (an RK4 stage needs its angles for nothing else: making
+    /// them on the common path cost nine additions a step).
+    #[inline(always)]
+    pub fn shifted_from(&self, inc: &[f64; 3], angles: impl FnOnce() -> [f64; 3]) -> Self {
+        let [dp, dt, ds] = *inc;
+        // Not short-circuited: one branch for the three tests.
+        if (dp.abs() > SMALL_ANGLE) | (dt.abs() > SMALL_ANGLE) | (ds.abs() > SMALL_ANGLE) {
+            return Self::of_angles_cold(&angles());
         }
         let rot = |s0: f64, c0: f64, (sd, cd): (f64, f64)| (s0 * cd + c0 * sd, c0 * cd - s0 * sd);
         let tiny = (dp.abs() <= TINY_ANGLE) & (dt.abs() <= TINY_ANGLE) & (ds.abs() <= TINY_ANGLE);

@@ -255,10 +255,14 @@ pub fn channel_coefficients(p: &Cubic, g: f64, drag: f64) -> [f64; 4] {
     channel_coefficients_inv(p, 1.0 / g, drag)
 }
 
+/// The rate coefficient c3 (and c7) of every channel: the surfaces are scaled
+/// so that it is 1. A constant, so the law's divisions by it fold away.
+pub const SURFACE_C3: f64 = 1.0;
+
 /// [`channel_coefficients`] given 1/g instead of g.
 #[inline]
 pub fn channel_coefficients_inv(p: &Cubic, inv_g: f64, drag: f64) -> [f64; 4] {
-    let c3 = 1.0;
+    let c3 = SURFACE_C3;
     let c4 = c3 * (p.p2 + drag);
     let c1 = c3 * (p.p1 + drag * p.p2 + drag * drag) * inv_g;
     let c2 = c3 * p.p0 * inv_g;

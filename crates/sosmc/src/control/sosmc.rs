@@ -16,7 +16,7 @@
 //! ```
 //! ẍ, ÿ are the model's eq. 6 at the current state and the unguarded u1.
 
-use super::placement::{Cubic, Design, channel_coefficients, channel_coefficients_inv};
+use super::placement::{Cubic, Design, SURFACE_C3, channel_coefficients, channel_coefficients_inv};
 use super::{ControlInput, ControlOutput, Controller};
 use crate::params::{Derived, QuadParams};
 use crate::plant::horizontal_accel;
@@ -166,18 +166,34 @@ pub struct Sosmc {
     /// 1/Φ (0 when Φ = 0): sat(s/Φ) is evaluated as clamp(s·(1/Φ)), a
     /// multiplication instead of a division on each step's critical path.
     inv_bl: f64,
+    /// Each channel's coefficients at 1/g = 1, [k1, k0, c3, c4] (x–θ) and
+    /// [k5, k4, c7, c8] (y–φ): fixed for a run, so made once here rather than
+    /// at every step (the same operations, so the same bits). c3 and c7 are
+    /// read from [`SURFACE_C3`], the constant, so that dividing by them folds away.
+    unit_x: [f64; 4],
+    unit_y: [f64; 4],
 }
 
 impl Sosmc {
     pub fn new(model: &QuadParams, gains: Gains, placement: Placement) -> Self {
         let bl = gains.boundary_layer;
+        let model = model.derived();
+        let (ax, ay) = if placement.drag_aware {
+            (model.a9, model.a10)
+        } else {
+            (0.0, 0.0)
+        };
+        let cubic_x = placement.x_theta.cubic();
+        let cubic_y = placement.y_design().cubic();
         Self {
-            model: model.derived(),
+            model,
             gains,
             placement,
-            cubic_x: placement.x_theta.cubic(),
-            cubic_y: placement.y_design().cubic(),
+            cubic_x,
+            cubic_y,
             inv_bl: if bl > 0.0 { 1.0 / bl } else { 0.0 },
+            unit_x: channel_coefficients_inv(&cubic_x, 1.0, ax),
+            unit_y: channel_coefficients_inv(&cubic_y, 1.0, ay),
         }
     }
 
@@ -284,15 +300,11 @@ impl Controller for Sosmc {
         // c1…c8 as [`Self::coefficients`] gives them (c3 = c7 = 1 and c4, c8
         // fixed by the design), with 1/gx, 1/gy from [`Self::inv_gains`].
         let (igx, igy) = self.inv_gains(n1, rcc, u1, t);
-        let (ax, ay) = if self.placement.drag_aware {
-            (d.a9, d.a10)
-        } else {
-            (0.0, 0.0)
-        };
         // Each channel's c1, c2 are numerators times 1/g: [k1, k0, c3, c4] is
         // the channel's coefficients at 1/g = 1, so c1 = k1·(1/gx), c2 = k0·(1/gx).
-        let [k1, k0, c3, c4] = channel_coefficients_inv(&self.cubic_x, 1.0, ax);
-        let [k5, k4, c7, c8] = channel_coefficients_inv(&self.cubic_y, 1.0, ay);
+        let [k1, k0, _, c4] = self.unit_x;
+        let [k5, k4, _, c8] = self.unit_y;
+        let (c3, c7) = (SURFACE_C3, SURFACE_C3);
         let c = [k1 * igx, k0 * igx, c3, c4, k5 * igy, k4 * igy, c7, c8];
         let (xdd, ydd) = horizontal_accel(d, x, t, u1);
         let mut ex = r.pos[0] - x[idx::X];
