@@ -163,12 +163,19 @@ pub struct BenchArgs {
     pub scenario: ScenarioArgs,
     #[command(flatten)]
     pub design: DesignArgs,
-    /// Timed runs (≥ 1), after 3 untimed warm-up runs.
+    /// Timed runs (≥ 1), after 3 untimed warm-up runs; with --throughput, the runs of each batch.
     #[arg(long, value_name = "N", default_value_t = 50, value_parser = clap::value_parser!(u32).range(1..))]
     pub runs: u32,
     /// Print one JSON object instead of text.
     #[arg(long)]
     pub json: bool,
+    /// Quad-steps per second (one vehicle advanced one step) of a batch of --runs, on one
+    /// core and on --threads: the scenario's copies and a Monte Carlo mix.
+    #[arg(long)]
+    pub throughput: bool,
+    /// Threads of --throughput's all-core batches (0: one per core).
+    #[arg(long, value_name = "N", default_value_t = 0, requires = "throughput")]
+    pub threads: usize,
 }
 
 #[derive(Debug, Args)]

@@ -41,6 +41,9 @@ pub fn summarise(times: &mut [f64]) -> Option<Summary> {
 }
 
 pub fn bench(a: &BenchArgs) -> Result<Status, BadInput> {
+    if a.throughput {
+        return crate::throughput::throughput(a);
+    }
     let sc = overrides::scenario(&a.scenario, &a.design, None)?;
     let err = |e: sosmc::ScenarioError| BadInput::new(e.to_string());
     let mut last = None;

@@ -22,6 +22,7 @@ mod run;
 mod study;
 mod sweep;
 mod table;
+mod throughput;
 
 use clap::Parser;
 use std::process::ExitCode;
