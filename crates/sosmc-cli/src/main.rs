@@ -25,6 +25,7 @@ mod run;
 mod study;
 mod sweep;
 mod table;
+mod throughput;
 
 use clap::Parser;
 use std::process::ExitCode;
