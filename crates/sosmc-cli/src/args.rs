@@ -339,6 +339,11 @@ pub struct OptimizeArgs {
     /// Threads for a robust set (0: one per core).
     #[arg(long, value_name = "N", default_value_t = 0)]
     pub threads: usize,
+    /// Search the optimum *shape* at this fixed speed ω0 (rad/s, > 0) instead of the
+    /// poles: Nelder–Mead over (a2, a1) from the best prototype or preset shape at ω0,
+    /// each of them priced too (--cost, --weights, --max-evals apply).
+    #[arg(long, value_name = "W", value_parser = positive, allow_negative_numbers = true)]
+    pub omega0: Option<f64>,
 }
 
 #[derive(Debug, Args)]

@@ -31,6 +31,9 @@ pub fn run(a: &OptimizeArgs) -> Result<u8, BadInput> {
     }
     .problem(base)
     .map_err(|(flag, msg)| BadInput::new(format!("--{flag}: {msg}")))?;
+    if let Some(w) = a.omega0 {
+        return shape_at(a, p.base.clone(), p.cost.clone(), w);
+    }
     crate::study::install_ctrl_c();
     let progress = sosmc_batch::Progress::new();
     let runner = sosmc_batch::runner(a.threads, &progress);
@@ -157,4 +160,66 @@ pub fn poles_text(d: &Design) -> String {
         }
     }
     parts.join(", ")
+}
+
+/// `--omega0 W`: the optimum shape at that speed, against every prototype
+/// and preset shape at the same ω0.
+fn shape_at(a: &OptimizeArgs, base: sosmc::Scenario, cost: sosmc::cost::Cost, w: f64) -> Result<u8, BadInput> {
+    use sosmc::shape_search::{ShapeSearch, optimum_shape};
+    crate::study::install_ctrl_c();
+    let progress = sosmc_batch::Progress::new();
+    let runner = sosmc_batch::runner(a.threads, &progress);
+    let s = ShapeSearch {
+        base,
+        omega0: w,
+        cost: cost.clone(),
+        max_evals: a.max_evals,
+    };
+    let found = optimum_shape(&s, &runner).map_err(|e| BadInput::new(format!("--omega0: {e}")))?;
+    let best_design = s
+        .scenario(found.best.a2, found.best.a1)
+        .map_err(|e| BadInput::new(format!("--omega0: {e}")))?
+        .controller
+        .placement
+        .x_theta;
+    let cubic = best_design.cubic();
+    if a.json {
+        let v = serde_json::json!({
+            "question": "optimum shape at fixed omega0",
+            "omega0": w,
+            "cost": cost.to_string(),
+            "best": found.best,
+            "polynomial": crate::table::polynomial(&cubic),
+            "cubic": cubic,
+            "poles": best_design.poles().map(crate::table::pole),
+            "candidates": found.candidates,
+            "evals": found.evals,
+        });
+        emit(&(serde_json::to_string_pretty(&v).unwrap_or_default() + "\n"));
+        return Ok(0);
+    }
+    let mut out = format!(
+        "optimum shape at ω0 = {} rad/s, cost {} ({} flights)\n\nbest: {} μ³ + {}μ² + {}μ + 1 = {} (poles {}), cost {}\n\n",
+        crate::table::num(w),
+        cost,
+        found.evals,
+        found.best.name,
+        crate::table::num(found.best.a2),
+        crate::table::num(found.best.a1),
+        crate::table::polynomial(&cubic),
+        poles_text(&best_design),
+        sosmc::table::number(found.best.cost)
+    );
+    let mut t = Table::with_header(["shape at this ω0", "a2", "a1", "cost"]);
+    for c in &found.candidates {
+        t.row([
+            c.name.clone(),
+            crate::table::num(c.a2),
+            crate::table::num(c.a1),
+            sosmc::table::number(c.cost),
+        ]);
+    }
+    out.push_str(&t.render());
+    emit(&out);
+    Ok(0)
 }

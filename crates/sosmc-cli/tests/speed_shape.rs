@@ -69,3 +69,39 @@ fn bad_speed_or_shape_is_refused_with_exit_2() {
         assert!(!out.stderr.contains("panicked"));
     }
 }
+
+#[test]
+fn optimize_at_a_fixed_speed_beats_every_shape_at_that_speed() {
+    let out = sosmc(&[
+        "optimize",
+        "--omega0",
+        "2",
+        "--cost",
+        "itae.x",
+        "--max-evals",
+        "20",
+        "--json",
+        "--dt",
+        "0.004",
+    ]);
+    assert_eq!(out.code, Some(0), "{}", out.all());
+    let v = json(&out);
+    let best = v["best"]["cost"].as_f64().expect("a cost");
+    let cands = v["candidates"].as_array().expect("candidates");
+    assert_eq!(cands.len(), 12);
+    for c in cands {
+        assert!(best <= c["cost"].as_f64().expect("priced"), "{c}");
+    }
+    // The candidates' costs are the flights' own ITAE: check one by running it.
+    let r = sosmc(&[
+        "run", "--json", "--shape", "itae", "--omega0", "2", "--dt", "0.004",
+    ]);
+    let itae = json(&r)["metrics"]["itae"]["x"].as_f64().expect("itae");
+    let c = cands
+        .iter()
+        .find(|c| c["name"] == "itae")
+        .expect("itae priced");
+    assert_eq!(c["cost"].as_f64(), Some(itae));
+    let bad = sosmc(&["optimize", "--omega0", "0"]);
+    assert_eq!(bad.code, Some(2), "{}", bad.all());
+}

@@ -38,6 +38,7 @@ pub mod path;
 pub mod plant;
 pub mod reference;
 pub mod scenario;
+pub mod shape_search;
 pub mod sim;
 pub mod state;
 pub mod sweep;
