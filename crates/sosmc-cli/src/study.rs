@@ -277,10 +277,6 @@ fn cell(c: Cell) -> String {
 
 /// One block per group: its counts, then each metric's mean, p5, p50, p95 and worst.
 pub fn summary_table(part: &Part, title: &str) -> String {
-    let labels: Vec<(String, String)> = sosmc::table::metric_rows(&sosmc::Metrics::default())
-        .into_iter()
-        .map(|r| (r.key.clone(), r.label()))
-        .collect();
     let mut s = format!("{title}\n");
     if let Some(sh) = part.batch.shard {
         s.push_str(&format!(
@@ -291,12 +287,12 @@ pub fn summary_table(part: &Part, title: &str) -> String {
     }
     for g in part.summary() {
         s.push('\n');
-        s.push_str(&group_block(&g, &labels));
+        s.push_str(&group_block(&g));
     }
     s
 }
 
-fn group_block(g: &GroupSummary, labels: &[(String, String)]) -> String {
+fn group_block(g: &GroupSummary) -> String {
     let mut head = format!(
         "{}: {} runs, {} ok, {} diverged",
         g.group, g.runs, g.ok, g.diverged
@@ -316,10 +312,7 @@ fn group_block(g: &GroupSummary, labels: &[(String, String)]) -> String {
         if st.n == 0 && st.never == 0 {
             continue;
         }
-        let label = labels
-            .iter()
-            .find(|(k, _)| *k == st.key)
-            .map_or(st.key.clone(), |(_, l)| l.clone());
+        let label = sosmc::table::label(&st.key).unwrap_or_else(|| st.key.clone());
         let label = if st.never > 0 {
             format!("{label} [{} never]", st.never)
         } else {

@@ -3,8 +3,6 @@
 //! coefficients as `sosmc presets` shows them (up to 6 significant digits,
 //! trailing zeros dropped), so a reader can check one against the other.
 
-use sosmc::Complex;
-
 /// A metric value, 4 significant digits (the CLI's and the lab's tables).
 pub fn num(v: f64) -> String {
     sosmc::table::number(v)
@@ -12,15 +10,9 @@ pub fn num(v: f64) -> String {
 
 pub use sosmc::table::{polynomial, short};
 
-/// A pole as `--poles` reads it: `-2`, `-2.2+2.2j`; finite-difference
-/// imaginary parts of ~1e-13 on a real pole are shown as real.
-pub fn pole(c: Complex) -> String {
-    if c.im.abs() <= 1e-9 * c.re.abs().max(1.0) {
-        short(c.re)
-    } else {
-        sosmc::table::pole(c)
-    }
-}
+/// A pole as `--poles` reads it: `-2`, `-2.2+2.2j` (a numerically real
+/// pole's imaginary part of ~1e-13 shown as real): the core's one formatter.
+pub use sosmc::table::pole;
 
 /// Markdown table cell text: `|` would end the cell.
 pub fn cell(s: &str) -> String {
@@ -30,6 +22,7 @@ pub fn cell(s: &str) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use sosmc::Complex;
 
     #[test]
     fn as_the_cli_prints_them() {

@@ -120,11 +120,11 @@ pub struct Summary {
 
 impl Summary {
     fn of(row: &Row) -> Self {
-        let template = metric_rows(&sosmc::Metrics::default());
-        let rows = template
-            .into_iter()
+        let rows = sosmc::table::catalogue()
+            .iter()
             .zip(&row.metrics)
-            .map(|(mut m, c)| {
+            .map(|(m, c)| {
+                let mut m = m.clone();
                 m.reading = match c {
                     Cell::Value(v) => Reading::Value(*v),
                     Cell::Never => Reading::Never,

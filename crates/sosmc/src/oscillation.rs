@@ -265,43 +265,6 @@ impl Tracker {
     }
 }
 
-/// The metrics table's rows of [`Oscillation`] (in [`crate::table::metric_rows`]'s
-/// order after settling), all lower-is-better: keys `off_axis_excursion.<axis>`,
-/// `crossings.<axis>`, `decay_ratio.<axis>`; an axis with nothing to measure
-/// reads [`Reading::Absent`](crate::table::Reading::Absent).
-pub fn rows(o: &Oscillation, v: &mut Vec<crate::table::MetricRow>) {
-    use crate::metrics::AXES;
-    use crate::table::{MetricRow, Reading};
-    const UNIT: [&str; 4] = ["m", "m", "m", "rad"];
-    let reading = |x: Option<f64>| x.map_or(Reading::Absent, Reading::Value);
-    let groups: [(&'static str, &str, [Option<f64>; 4], bool); 3] = [
-        (
-            "off-axis excursion",
-            "off_axis_excursion",
-            o.off_axis_excursion,
-            true,
-        ),
-        (
-            "zero crossings",
-            "crossings",
-            o.crossings.map(|c| c.map(|n| n as f64)),
-            false,
-        ),
-        ("decay ratio", "decay_ratio", o.decay_ratio, false),
-    ];
-    for (group, key, vals, united) in groups {
-        for (a, x) in vals.iter().enumerate() {
-            v.push(MetricRow {
-                key: format!("{key}.{}", AXES[a]),
-                group,
-                name: AXES[a].into(),
-                unit: if united { UNIT[a] } else { "" },
-                reading: reading(*x),
-            });
-        }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

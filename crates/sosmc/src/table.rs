@@ -116,9 +116,12 @@ pub fn short(v: f64) -> String {
     if s == "-0" { "0".into() } else { s }
 }
 
-/// A pole as `--poles` reads it back: `-2`, `-2.2+2.2j`.
+/// A pole as `--poles` reads it back: `-2`, `-2.2+2.2j`. An imaginary part
+/// within 1e-9 of the real part's size (at least 1) is shown as real: a real
+/// pole found numerically (a cubic's roots, an eigenvalue) carries one of
+/// ~1e-13 that is rounding, not a pair.
 pub fn pole(c: crate::Complex) -> String {
-    if c.im == 0.0 {
+    if c.im.abs() <= 1e-9 * c.re.abs().max(1.0) {
         short(c.re)
     } else {
         let sign = if c.im < 0.0 { '-' } else { '+' };
@@ -204,7 +207,7 @@ pub fn metric_rows(m: &Metrics) -> Vec<MetricRow> {
         });
     }
     crate::yardstick::rows(m, &mut v);
-    crate::oscillation::rows(&m.oscillation, &mut v);
+    oscillation_rows(&m.oscillation, &mut v);
     let mut other = |key: &str, group: &'static str, name: String, unit: &'static str, x: f64| {
         v.push(MetricRow {
             key: key.into(),
@@ -284,11 +287,91 @@ pub fn metric_rows(m: &Metrics) -> Vec<MetricRow> {
     v
 }
 
+/// The metrics table's rows of [`Oscillation`](crate::oscillation::Oscillation)
+/// (in [`metric_rows`]'s order after settling), all lower-is-better: keys
+/// `off_axis_excursion.<axis>`, `crossings.<axis>`, `decay_ratio.<axis>`; an
+/// axis with nothing to measure reads [`Reading::Absent`].
+fn oscillation_rows(o: &crate::oscillation::Oscillation, v: &mut Vec<MetricRow>) {
+    let reading = |x: Option<f64>| x.map_or(Reading::Absent, Reading::Value);
+    let groups: [(&'static str, &str, [Option<f64>; 4], bool); 3] = [
+        (
+            "off-axis excursion",
+            "off_axis_excursion",
+            o.off_axis_excursion,
+            true,
+        ),
+        (
+            "zero crossings",
+            "crossings",
+            o.crossings.map(|c| c.map(|n| n as f64)),
+            false,
+        ),
+        ("decay ratio", "decay_ratio", o.decay_ratio, false),
+    ];
+    for (group, key, vals, united) in groups {
+        for (a, x) in vals.iter().enumerate() {
+            v.push(MetricRow {
+                key: format!("{key}.{}", AXES[a]),
+                group,
+                name: AXES[a].into(),
+                unit: if united { AXIS_UNIT[a] } else { "" },
+                reading: reading(*x),
+            });
+        }
+    }
+}
+
+/// Every row's key, group, name and unit, in display order, without a
+/// reading (each `Absent`): what a row of a batch is read against. Built
+/// once; the rows do not depend on the readings.
+pub fn catalogue() -> &'static [MetricRow] {
+    static ROWS: std::sync::OnceLock<Vec<MetricRow>> = std::sync::OnceLock::new();
+    ROWS.get_or_init(|| {
+        metric_rows(&Metrics::default())
+            .into_iter()
+            .map(|mut r| {
+                r.reading = Reading::Absent;
+                r
+            })
+            .collect()
+    })
+}
+
+/// The row of metric `key` (`rmse.x`) in the [`catalogue`].
+pub fn row_of(key: &str) -> Option<&'static MetricRow> {
+    catalogue().iter().find(|r| r.key == key)
+}
+
+/// The label of metric `key` with its unit (`RMSE x (m)`).
+pub fn label(key: &str) -> Option<String> {
+    row_of(key).map(MetricRow::label)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     #[cfg(target_arch = "wasm32")]
     use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    #[test]
+    fn the_catalogue_is_the_tables_rows() {
+        let r = crate::run(&crate::Scenario::default()).expect("valid");
+        let rows = metric_rows(&r.metrics);
+        assert_eq!(catalogue().len(), rows.len());
+        for (c, row) in catalogue().iter().zip(&rows) {
+            assert_eq!((&c.key, c.label()), (&row.key, row.label()));
+        }
+        assert_eq!(label("rmse.x").as_deref(), Some("RMSE x (m)"));
+        assert_eq!(label("nope"), None);
+    }
+
+    #[test]
+    fn a_real_pole_found_numerically_reads_as_real() {
+        use crate::Complex;
+        assert_eq!(pole(Complex::new(-1.0, 1e-14)), "-1");
+        assert_eq!(pole(Complex::new(-2.2, -2.2)), "-2.2-2.2j");
+        assert_eq!(pole(Complex::new(-0.5, 1e-6)), "-0.5+1e-6j");
+    }
 
     #[test]
     fn labels_keys_and_units() {

@@ -292,7 +292,9 @@ pub struct Row {
 impl Row {
     /// The value of the metric `key` (as [`metric_keys`] names it).
     pub fn metric(&self, key: &str) -> Option<Cell> {
-        let i = metric_keys().iter().position(|k| k == key)?;
+        let i = crate::table::catalogue()
+            .iter()
+            .position(|r| r.key == key)?;
         self.metrics.get(i).copied()
     }
 }
@@ -300,9 +302,9 @@ impl Row {
 /// The metric columns of every row: the keys of [`metric_rows`] (`rmse.x`,
 /// `settling_time.y`, `peak_tilt.phi`, …), the names `sosmc compare --json` uses.
 pub fn metric_keys() -> Vec<String> {
-    metric_rows(&crate::metrics::Metrics::default())
-        .into_iter()
-        .map(|r| r.key)
+    crate::table::catalogue()
+        .iter()
+        .map(|r| r.key.clone())
         .collect()
 }
 
@@ -324,7 +326,7 @@ pub fn run_job(job: Job) -> Row {
         status: Status::Invalid,
         stopped_at: None,
         reason,
-        metrics: vec![Cell::Absent; metric_keys().len()],
+        metrics: vec![Cell::Absent; crate::table::catalogue().len()],
     };
     let mut sc = match &job.scenario {
         Ok(sc) => sc.clone(),
