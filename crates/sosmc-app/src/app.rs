@@ -184,79 +184,6 @@ impl SosmcApp {
         }
     }
 
-    fn hook_change(&mut self, change: &str) -> Result<Value, String> {
-        let mut parsed: Option<Value> = serde_json::from_str(change).ok();
-        let command = match parsed.as_mut().and_then(Value::as_object_mut) {
-            Some(o) => o.remove("study"),
-            None => None,
-        };
-        let Some(command) = command else {
-            // No study part: the scenario change as it was given (its parse
-            // errors are the patch module's).
-            let sides = self.apply_change(change)?;
-            let rerun: Vec<&str> = sides.iter().map(|s| s.key()).collect();
-            return Ok(json!({"ok": true, "rerun": rerun}));
-        };
-        let cmd = crate::study::hook::parse(&command)?;
-        cmd.check(&self.study)?;
-        crate::study::sweep_hook::check(
-            cmd.sweep.as_ref(),
-            cmd.sweep_pick,
-            cmd.optimise.as_ref(),
-            &self.sweep,
-            &self.optimiser,
-            &self.lab,
-        )?;
-        let rest = parsed.unwrap_or_default();
-        let sides = if rest.as_object().is_some_and(|o| o.is_empty()) {
-            Vec::new()
-        } else {
-            self.apply_change(&rest.to_string())?
-        };
-        let rerun: Vec<&str> = sides.iter().map(|s| s.key()).collect();
-        let started = self.apply_study_command(&cmd)?;
-        let cells = self.apply_sweep_command(&cmd)?;
-        if let Some(c) = &cmd.reproduce {
-            c.apply(&mut self.reproduce)?;
-        }
-        Ok(json!({"ok": true, "rerun": rerun, "study": {"started": started, "cells": cells}}))
-    }
-
-    /// Applies the checked sweep and optimiser parts of a study command: the
-    /// sweep's settings, cancel, run; a pick; the optimiser's settings, stop,
-    /// run, apply. Returns the number of cells started (None if none).
-    fn apply_sweep_command(
-        &mut self,
-        cmd: &crate::study::hook::Command,
-    ) -> Result<Option<usize>, String> {
-        let mut cells = None;
-        if let Some(c) = &cmd.sweep {
-            self.sweep.settings = c.settings(&self.sweep.settings);
-            if c.cancel {
-                self.sweep.cancel();
-            }
-            if c.run {
-                cells = Some(self.sweep.start_on(&self.lab, c.frames)?);
-            }
-        }
-        if let Some(k) = cmd.sweep_pick {
-            self.sweep.pick(&mut self.lab, k)?;
-        }
-        if let Some(c) = &cmd.optimise {
-            self.optimiser.settings = c.settings(self.optimiser.settings);
-            if c.stop {
-                self.optimiser.stop();
-            }
-            if c.run {
-                self.optimiser.start(&self.lab, c.frames)?;
-            }
-            if c.apply {
-                self.optimiser.apply(&mut self.lab)?;
-            }
-        }
-        Ok(cells)
-    }
-
     /// Applies what the Sweep tab asked for.
     pub fn sweep_action(&mut self, a: SweepAction) {
         let r = match a {
@@ -276,37 +203,6 @@ impl SosmcApp {
         if let Err(e) = r {
             self.notice = Some((format!("Refused: {e}"), true));
         }
-    }
-
-    /// Applies a checked study command: settings, cancel, run, back, load,
-    /// then the tab. Returns the number of runs started (None if none).
-    fn apply_study_command(
-        &mut self,
-        cmd: &crate::study::hook::Command,
-    ) -> Result<Option<usize>, String> {
-        self.study.settings = cmd.settings(self.study.settings);
-        if cmd.cancel {
-            self.study.cancel();
-        }
-        let mut started = None;
-        if cmd.run {
-            started = Some(if cmd.frames {
-                self.study.start_frames(&self.lab)?
-            } else {
-                self.study.start(&self.lab)?
-            });
-        }
-        if cmd.back {
-            self.study_action(Action::Back);
-        }
-        if let Some(k) = cmd.load {
-            self.study.load(&mut self.lab, k)?;
-            self.centre_tab = CentreTab::View3d;
-        }
-        if let Some(t) = cmd.tab {
-            self.centre_tab = t;
-        }
-        Ok(started)
     }
 
     /// Applies what the report's button or window asked for.

@@ -122,6 +122,27 @@ pub fn preset_of(sc: &Scenario) -> Option<Preset> {
     Preset::ALL.into_iter().find(|p| p.design() == pl.x_theta)
 }
 
+/// [`Lab::propose`] on a given pair (a change of several steps is checked
+/// step by step on the pairs it would make before any of it is stored).
+pub fn propose_in(pair: &[Scenario; 2], side: Side, sc: Scenario) -> Result<[Scenario; 2], String> {
+    sc.validate().map_err(|e| e.to_string())?;
+    let other = with_shared(&pair[side.other().index()], &sc);
+    let mut pair = pair.clone();
+    pair[side.index()] = sc;
+    pair[side.other().index()] = other;
+    Ok(pair)
+}
+
+/// `sc` flying the x–θ design `d` (y–φ linked) as a SOSMC: what a sweep's
+/// pick and the optimiser's "apply to B" give B.
+pub fn with_design(sc: &Scenario, d: sosmc::Design) -> Scenario {
+    let mut sc = sc.clone();
+    sc.controller.kind = ControllerKind::Sosmc;
+    sc.controller.placement.x_theta = d;
+    sc.controller.placement.y_phi = None;
+    sc
+}
+
 impl Lab {
     /// Runs both scenarios. `b`'s shared part is replaced by `a`'s.
     pub fn new(a: Scenario, b: Scenario) -> Self {
@@ -204,12 +225,12 @@ impl Lab {
     /// Returns the pair of scenarios that would result: the shared part of the
     /// edited one is copied to the other side.
     pub fn propose(&self, side: Side, sc: Scenario) -> Result<[Scenario; 2], String> {
-        sc.validate().map_err(|e| e.to_string())?;
-        let other = with_shared(self.scenario(side.other()), &sc);
-        let mut pair = self.scenarios.clone();
-        pair[side.index()] = sc;
-        pair[side.other().index()] = other;
-        Ok(pair)
+        propose_in(&self.scenarios, side, sc)
+    }
+
+    /// Both scenarios, A then B.
+    pub fn scenarios(&self) -> &[Scenario; 2] {
+        &self.scenarios
     }
 
     /// Stores a validated pair of scenarios and re-runs what changed.

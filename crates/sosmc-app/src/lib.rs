@@ -9,6 +9,7 @@ pub mod app;
 pub mod csv;
 pub mod files;
 pub mod hash;
+mod hook_change;
 pub mod lab;
 pub mod panels;
 pub mod patch;

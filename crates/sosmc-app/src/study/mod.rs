@@ -332,19 +332,7 @@ impl Robustness {
             .as_ref()
             .map(|r| r.spec.clone())
             .ok_or("no study has run yet")?;
-        let job = spec.job(k).ok_or_else(|| {
-            format!(
-                "run {k} is not in the study (it has runs 0…{})",
-                spec.len().saturating_sub(1)
-            )
-        })?;
-        let side = match job.group.as_str() {
-            "A" => Side::A,
-            "B" => Side::B,
-            g => return Err(format!("run {k} flies {g}, which is neither A nor B")),
-        };
-        let params = job.params.clone();
-        let sc = job.scenario.map_err(|e| e.to_string())?;
+        let (side, sc, params) = Self::load_target(&spec, k)?;
         let nominal = self.nominal(lab);
         let pair = lab.propose(side, sc)?;
         lab.commit(pair.clone());
@@ -358,6 +346,25 @@ impl Robustness {
             generation: self.generation,
         });
         Ok(())
+    }
+
+    /// Run `k` of a study's `spec`: the side it flies, its scenario and its
+    /// parameter values, or why it cannot be loaded.
+    pub fn load_target(spec: &Spec, k: usize) -> Result<(Side, Scenario, Vec<f64>), String> {
+        let job = spec.job(k).ok_or_else(|| {
+            format!(
+                "run {k} is not in the study (it has runs 0…{})",
+                spec.len().saturating_sub(1)
+            )
+        })?;
+        let side = match job.group.as_str() {
+            "A" => Side::A,
+            "B" => Side::B,
+            g => return Err(format!("run {k} flies {g}, which is neither A nor B")),
+        };
+        let params = job.params.clone();
+        let sc = job.scenario.map_err(|e| e.to_string())?;
+        Ok((side, sc, params))
     }
 
     /// The run of the study shown that is loaded in the 3D view, if any.

@@ -24,7 +24,7 @@ use super::sweep::{Weights, b_design};
 use crate::lab::{Lab, Side};
 use sosmc::batch::{Row, Spec, run_one};
 use sosmc::optimize::{Eval, Found, Problem, Robust, optimize};
-use sosmc::{ControllerKind, Design, Preset};
+use sosmc::{Design, Preset, Scenario};
 use std::cell::{Cell, RefCell};
 use std::collections::HashMap;
 use web_time::Instant;
@@ -69,8 +69,8 @@ impl Default for OptSettings {
 impl OptSettings {
     /// The core's problem of these settings over B's scenario, or the core's
     /// refusal.
-    pub fn problem(&self, lab: &Lab) -> Result<Problem, String> {
-        let mut p = Problem::new(lab.scenario(Side::B).clone());
+    pub fn problem(&self, b: &Scenario) -> Result<Problem, String> {
+        let mut p = Problem::new(b.clone());
         p.cost = self.weights.cost().map_err(|e| format!("cost: {e}"))?;
         if self.max_evals > MAX_EVALS {
             return Err(format!(
@@ -197,7 +197,7 @@ impl Optimiser {
     /// frames on wasm32 or when `frames`); the core's refusal otherwise, and
     /// then nothing changes.
     pub fn start(&mut self, lab: &Lab, frames: bool) -> Result<(), String> {
-        let problem = self.settings.problem(lab)?;
+        let problem = self.settings.problem(lab.scenario(Side::B))?;
         self.stop();
         self.path.clear();
         self.found = None;
@@ -379,14 +379,38 @@ impl Optimiser {
         }
     }
 
+    /// [`Optimiser::check_apply`] as it would answer after [`Optimiser::stop`],
+    /// changing nothing: a search in frames or in a worker ends on the stop
+    /// (with the best so far), one on a thread only after its evaluation
+    /// under way, so there it is still running.
+    pub fn check_apply_after_stop(&self) -> Result<Design, String> {
+        let found = match &self.job {
+            Job::Idle => return self.check_apply(),
+            #[cfg(not(target_arch = "wasm32"))]
+            Job::Thread { .. } => return self.check_apply(),
+            #[cfg(target_arch = "wasm32")]
+            Job::Worker(w) => {
+                let Some(p) = &self.problem else {
+                    return self.check_apply();
+                };
+                let mut path = self.path.clone();
+                path.extend(w.peek_evals());
+                let runs = path.len() * p.robust.map_or(1, |r| r.draws);
+                found_of(p, path, runs, true)
+            }
+            Job::Frames(r) => r.finished(),
+        };
+        if found.best.cost.is_finite() {
+            Ok(found.best.design)
+        } else {
+            Err("the search found no design that flew".into())
+        }
+    }
+
     /// Sets B's x–θ poles to the best design (y–φ linked), which re-runs B.
     pub fn apply(&mut self, lab: &mut Lab) -> Result<(), String> {
         let d = self.check_apply()?;
-        let mut sc = lab.scenario(Side::B).clone();
-        sc.controller.kind = ControllerKind::Sosmc;
-        sc.controller.placement.x_theta = d;
-        sc.controller.placement.y_phi = None;
-        lab.set(Side::B, sc)?;
+        lab.set(Side::B, crate::lab::with_design(lab.scenario(Side::B), d))?;
         self.applied = true;
         Ok(())
     }
@@ -518,6 +542,13 @@ impl Replay {
 
     /// The search as far as it got: a last replay that flies nothing new.
     pub fn finish(&mut self) -> Found {
+        let found = self.finished();
+        self.path = found.path.clone();
+        found
+    }
+
+    /// What [`Replay::finish`] would answer now, changing nothing.
+    pub fn finished(&self) -> Found {
         let cut = Cell::new(false);
         let runner = |spec: &Spec| -> Vec<Row> {
             match self.memo.borrow().get(&key_of(spec)) {
@@ -543,7 +574,6 @@ impl Replay {
                     .any(|e| e.start.is_none() && e.design == p.design())
             });
         }
-        self.path = found.path.clone();
         found
     }
 }

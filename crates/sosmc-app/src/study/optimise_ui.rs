@@ -5,7 +5,7 @@
 
 use super::optimise::{MAX_EVALS, MAX_ROBUST, Optimiser};
 use super::sweep_ui::{SweepAction, weights_ui};
-use crate::lab::Lab;
+use crate::lab::{Lab, Side};
 use crate::panels::{fmt_num, good_color, warn_color};
 use egui::{RichText, Ui};
 use egui_plot::{Line, Plot, Points};
@@ -92,7 +92,7 @@ pub fn optimise_ui(ui: &mut Ui, opt: &mut Optimiser, lab: &Lab, actions: &mut Ve
             );
             ui.end_row();
         });
-    let refusal = opt.settings.problem(lab).err();
+    let refusal = opt.settings.problem(lab.scenario(Side::B)).err();
     let running = opt.running();
     ui.horizontal(|ui| {
         let r = ui.add_enabled(

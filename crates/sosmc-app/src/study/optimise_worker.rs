@@ -110,6 +110,11 @@ impl OptimiseWorker {
         std::mem::take(&mut self.shared.borrow_mut().evals)
     }
 
+    /// The evaluations [`OptimiseWorker::take_evals`] would give now, left in place.
+    pub fn peek_evals(&self) -> Vec<Eval> {
+        self.shared.borrow().evals.clone()
+    }
+
     /// Simulations flown, once the search ended.
     pub fn done(&self) -> Option<usize> {
         self.shared.borrow().done

@@ -429,20 +429,38 @@ impl Reproduce {
     /// unless `force`, and then [`Reproduce::confirm`] asks), then builds the
     /// report on a background thread and writes it there.
     pub fn start_in(&mut self, dir: &std::path::Path, force: bool) -> Result<(), String> {
+        let staged = self.prepare_in(dir, force)?;
+        self.start_staged(staged)
+    }
+
+    /// The checks of [`Reproduce::start_in`], and the staging folder beside
+    /// `dir` (removed again if the returned value is dropped unused). A
+    /// refusal opens the window with its reason; a folder with something in
+    /// it asks there ([`Reproduce::confirm`]).
+    pub fn prepare_in(
+        &mut self,
+        dir: &std::path::Path,
+        force: bool,
+    ) -> Result<sosmc_report::write::Staged, String> {
         self.open = true;
         if self.running() {
             return Err("a report is being built already".into());
         }
         self.typed = None;
-        let staged = match sosmc_report::write::stage(dir, force) {
-            Ok(s) => s,
+        match sosmc_report::write::stage(dir, force) {
+            Ok(s) => Ok(s),
             Err(e @ sosmc_report::WriteError::NotEmpty(_)) => {
                 self.outcome = None;
                 self.confirm = Some(dir.to_path_buf());
-                return Err(format!("{e}: replace its contents?"));
+                Err(format!("{e}: replace its contents?"))
             }
-            Err(e) => return Err(format!("{e} (nothing written)")),
-        };
+            Err(e) => Err(format!("{e} (nothing written)")),
+        }
+    }
+
+    /// Builds the report on a background thread and writes it into the
+    /// folder [`Reproduce::prepare_in`] staged.
+    pub fn start_staged(&mut self, staged: sosmc_report::write::Staged) -> Result<(), String> {
         let progress = std::sync::Arc::new(sosmc_batch::Progress::new());
         let (tx, rx) = std::sync::mpsc::channel();
         let p = progress.clone();
@@ -739,23 +757,59 @@ pub fn parse(v: &Value) -> Result<Command, String> {
     })
 }
 
+/// A report command's start, checked (and natively its folder staged), to
+/// be done once the rest of the change is checked too.
+pub enum Prepared {
+    /// The command starts nothing.
+    Nothing,
+    /// Natively: the staged folder the build writes into.
+    #[cfg(not(target_arch = "wasm32"))]
+    Staged(sosmc_report::write::Staged),
+    /// In the browser: start, on the page's own thread if true.
+    #[cfg(target_arch = "wasm32")]
+    Web(bool),
+}
+
 impl Command {
-    /// Applies the command: cancel, then start. Err is the refusal to start.
-    pub fn apply(&self, r: &mut Reproduce) -> Result<(), String> {
-        if self.cancel {
-            r.cancel();
-        }
+    /// Checks the command's start without starting anything: Err is the
+    /// refusal to start (a build under way, a folder that is busy or not a
+    /// folder, a run natively without a folder).
+    pub fn prepare(&self, r: &mut Reproduce) -> Result<Prepared, String> {
         #[cfg(not(target_arch = "wasm32"))]
         if let Some(dir) = &self.dir {
-            r.start_in(std::path::Path::new(dir), self.force)?;
+            // Natively a cancel takes a run or two: a build under way still
+            // refuses the start, as it would after the cancel.
+            return r
+                .prepare_in(std::path::Path::new(dir), self.force)
+                .map(Prepared::Staged);
         } else if self.run {
             return Err("study.reproduce.run: natively the hook names the folder (\"dir\")".into());
         }
         #[cfg(target_arch = "wasm32")]
         if self.run {
-            r.start_web(self.main_thread)?;
+            // In the browser a cancel ends the build at once.
+            if r.running() && !self.cancel {
+                r.open = true;
+                return Err("a report is being built already".into());
+            }
+            return Ok(Prepared::Web(self.main_thread));
         }
-        Ok(())
+        Ok(Prepared::Nothing)
+    }
+
+    /// Applies the command, its start prepared by [`Command::prepare`]:
+    /// cancel, then start. Err is the refusal to start.
+    pub fn apply(&self, r: &mut Reproduce, start: Prepared) -> Result<(), String> {
+        if self.cancel {
+            r.cancel();
+        }
+        match start {
+            Prepared::Nothing => Ok(()),
+            #[cfg(not(target_arch = "wasm32"))]
+            Prepared::Staged(staged) => r.start_staged(staged),
+            #[cfg(target_arch = "wasm32")]
+            Prepared::Web(main_thread) => r.start_web(main_thread),
+        }
     }
 }
 

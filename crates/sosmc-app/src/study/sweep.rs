@@ -191,22 +191,26 @@ impl Default for SweepSettings {
 
 impl SweepSettings {
     /// The hold's value now (B's own when the user set none).
-    pub fn hold_value(&self, lab: &Lab) -> Option<(Param, f64)> {
-        self.hold
-            .map(|(p, v)| (p, v.unwrap_or_else(|| Coords::of(&b_design(lab)).get(p))))
+    pub fn hold_value(&self, b: &Scenario) -> Option<(Param, f64)> {
+        self.hold.map(|(p, v)| {
+            (
+                p,
+                v.unwrap_or_else(|| Coords::of(&b.controller.placement.x_theta).get(p)),
+            )
+        })
     }
 
-    /// The core's sweep of these settings over B's scenario, or the core's
+    /// The core's sweep of these settings over B's scenario `b`, or the core's
     /// refusal (and the cost's, for the weighted cost).
-    pub fn build(&self, lab: &Lab) -> Result<(Sweep, Option<Cost>), String> {
-        let mut base: Scenario = lab.scenario(Side::B).clone();
+    pub fn build(&self, b: &Scenario) -> Result<(Sweep, Option<Cost>), String> {
+        let mut base: Scenario = b.clone();
         // The cells are SOSMC designs whatever B flies now (as `sosmc sweep`).
         base.controller.kind = ControllerKind::Sosmc;
         let sweep = Sweep {
             base,
             x: self.x,
             y: self.y,
-            hold: self.hold_value(lab).into_iter().collect(),
+            hold: self.hold_value(b).into_iter().collect(),
         };
         sweep
             .validate()
@@ -389,7 +393,7 @@ impl SweepStudy {
 
     /// As [`SweepStudy::start`], on the runner's frame backend when `frames`.
     pub fn start_on(&mut self, lab: &Lab, frames: bool) -> Result<usize, String> {
-        let (sweep, cost) = self.settings.build(lab)?;
+        let (sweep, cost) = self.settings.build(lab.scenario(Side::B))?;
         let spec = Arc::new(Spec::Sweep(Box::new(sweep.clone())));
         let n = spec.len();
         if frames {
@@ -502,11 +506,7 @@ impl SweepStudy {
     /// Sets B's x–θ poles to cell k's design (y–φ linked), which re-runs B.
     pub fn pick(&mut self, lab: &mut Lab, k: usize) -> Result<(), String> {
         let d = self.check_pick(k)?;
-        let mut sc = lab.scenario(Side::B).clone();
-        sc.controller.kind = ControllerKind::Sosmc;
-        sc.controller.placement.x_theta = d;
-        sc.controller.placement.y_phi = None;
-        lab.set(Side::B, sc)?;
+        lab.set(Side::B, crate::lab::with_design(lab.scenario(Side::B), d))?;
         self.picked = Some(k);
         Ok(())
     }

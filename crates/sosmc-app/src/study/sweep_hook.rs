@@ -9,7 +9,7 @@
 
 use super::optimise::{OptSettings, Optimiser};
 use super::sweep::{Measure, SweepSettings, SweepStudy, Weights};
-use crate::lab::Lab;
+use crate::lab::{Lab, Side};
 use serde_json::{Map, Value, json};
 use sosmc::sweep::{Axis, Param};
 
@@ -200,7 +200,8 @@ fn with_weights(mut w: Weights, given: &[(String, f64)]) -> Weights {
 }
 
 impl SweepCommand {
-    fn touches(&self) -> bool {
+    /// Whether the command changes a setting.
+    pub fn touches(&self) -> bool {
         self.x.is_some()
             || self.y.is_some()
             || self.hold.is_some()
@@ -221,7 +222,8 @@ impl SweepCommand {
 }
 
 impl OptCommand {
-    fn touches(&self) -> bool {
+    /// Whether the command changes a setting.
+    pub fn touches(&self) -> bool {
         !self.weights.is_empty()
             || self.max_evals.is_some()
             || self.robust.is_some()
@@ -242,49 +244,6 @@ impl OptCommand {
             min_decay: self.min_decay.unwrap_or(now.min_decay),
         }
     }
-}
-
-/// Refuses the sweep's and the optimiser's parts of a command that could not
-/// be applied whole.
-pub fn check(
-    sweep: Option<&SweepCommand>,
-    pick: Option<usize>,
-    optimise: Option<&OptCommand>,
-    study: &SweepStudy,
-    opt: &Optimiser,
-    lab: &Lab,
-) -> Result<(), String> {
-    if let Some(c) = sweep
-        && (c.touches() || c.run)
-    {
-        c.settings(&study.settings)
-            .build(lab)
-            .map_err(|e| format!("study.sweep: {e}"))?;
-    }
-    if let Some(k) = pick {
-        if sweep.is_some_and(|c| c.run) {
-            return Err("study.sweep_pick: pick a cell once the sweep has run".into());
-        }
-        study
-            .check_pick(k)
-            .map_err(|e| format!("study.sweep_pick: {e}"))?;
-    }
-    if let Some(c) = optimise {
-        if c.touches() || c.run {
-            c.settings(opt.settings)
-                .problem(lab)
-                .map_err(|e| format!("study.optimise: {e}"))?;
-        }
-        if c.apply && c.run {
-            return Err("study.optimise.apply: apply once the search has ended".into());
-        }
-        // With a stop, the search may end on this command: checked then.
-        if c.apply && !c.stop {
-            opt.check_apply()
-                .map_err(|e| format!("study.optimise.apply: {e}"))?;
-        }
-    }
-    Ok(())
 }
 
 fn axis_text(a: &Axis) -> String {
@@ -323,11 +282,11 @@ pub fn sweep_state(s: &SweepStudy, lab: &Lab) -> Value {
         "settings": {
             "x": axis_text(&settings.x),
             "y": axis_text(&settings.y),
-            "hold": settings.hold_value(lab).map(|(p, v)| format!("{p}={v}")),
+            "hold": settings.hold_value(lab.scenario(Side::B)).map(|(p, v)| format!("{p}={v}")),
             "metric": settings.measure.key(),
             "weights": settings.weights.text(),
         },
-        "refused": settings.build(lab).err(),
+        "refused": settings.build(lab.scenario(Side::B)).err(),
         "spec": ran.map(|ran| json!({
             "x": axis_text(&ran.sweep.x),
             "y": axis_text(&ran.sweep.y),
@@ -386,6 +345,6 @@ pub fn optimise_state(o: &Optimiser, lab: &Lab) -> Value {
         "applied": o.is_applied(lab),
         "elapsed_ms": o.elapsed() * 1e3,
         "note": o.note,
-        "refused": o.settings.problem(lab).err(),
+        "refused": o.settings.problem(lab.scenario(Side::B)).err(),
     })
 }

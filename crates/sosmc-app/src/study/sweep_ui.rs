@@ -9,7 +9,7 @@
 use super::optimise::Optimiser;
 use super::stats::{cell_text, metric_label};
 use super::sweep::{CellState, METRICS, Measure, SweepStudy, Weights, b_design};
-use crate::lab::Lab;
+use crate::lab::{Lab, Side};
 use crate::panels::{COLOR_B, fmt_num, warn_color};
 use egui::{Color32, RichText, ScrollArea, Stroke, Ui};
 use egui_plot::{Heatmap, MarkerShape, Plot, PlotBounds, PlotPoint, Points, Text};
@@ -184,7 +184,7 @@ pub fn sweep_ui(
                 .weak(),
             );
             settings_ui(ui, study, lab);
-            let refusal = study.settings.build(lab).err();
+            let refusal = study.settings.build(lab.scenario(Side::B)).err();
             progress_ui(ui, study, refusal.as_deref(), &mut actions);
             if study.stale(lab) {
                 ui.label(
