@@ -3,14 +3,20 @@
 //!
 //! A command is read whole and checked before anything changes, so a refused
 //! one (an unknown field, a number out of range, a run that is not in the
-//! study) changes nothing, like a refused scenario change.
+//! study) changes nothing, like a refused scenario change. Commands are serde
+//! types that refuse unknown fields (`deny_unknown_fields`), read as the core
+//! reads a scenario; [`read`] names the field of a refusal
+//! (`serde_path_to_error`), e.g. `study.sweep.x: unknown axis `speed``.
 
 use super::{CentreTab, MAX_DRAWS, MAX_WIND, Robustness, Settings};
 use crate::lab::Lab;
-use serde_json::{Map, Value, json};
+use serde::Deserialize;
+use serde::de::DeserializeOwned;
+use serde_json::{Value, json};
 
 /// What a `{"study": {...}}` change asks for. Fields left out change nothing.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct Command {
     pub tab: Option<CentreTab>,
     pub draws: Option<usize>,
@@ -36,89 +42,66 @@ pub struct Command {
     pub reproduce: Option<super::reproduce::Command>,
 }
 
-const FIELDS: &str = "tab, draws, spread_pct, seed, wind, run, frames, cancel, load, back, sweep, sweep_pick, optimise, reproduce";
-
-fn flag(o: &Map<String, Value>, k: &str) -> Result<bool, String> {
-    match o.get(k) {
-        None => Ok(false),
-        Some(Value::Bool(b)) => Ok(*b),
-        Some(v) => Err(format!("study.{k}: expected true or false, not {v}")),
+/// Reads `v` as a command `T` whose place in the change is `what` (`study`,
+/// `study.reproduce`): a refusal names the field (`study.sweep.x: …`), an
+/// unknown one included (`study.bogus: unknown field, expected one of …`).
+pub fn read<T: DeserializeOwned>(v: &Value, what: &str) -> Result<T, String> {
+    if !v.is_object() {
+        return Err(format!("{what}: expected an object of settings, not {v}"));
     }
+    serde_path_to_error::deserialize(v).map_err(|e| {
+        let path = e.path().to_string();
+        let at = if path == "." {
+            what.to_string()
+        } else {
+            format!("{what}.{path}")
+        };
+        let msg = e.into_inner().to_string();
+        // serde names an unknown field in its message, the path is its parent's.
+        match msg
+            .strip_prefix("unknown field `")
+            .and_then(|r| r.split_once('`'))
+        {
+            Some((name, rest)) => format!("{at}.{name}: unknown field{rest}"),
+            None => format!("{at}: {msg}"),
+        }
+    })
 }
 
-fn count(v: &Value, k: &str, lo: u64, hi: u64) -> Result<u64, String> {
-    match v.as_u64() {
-        Some(n) if (lo..=hi).contains(&n) => Ok(n),
-        _ => Err(format!(
-            "study.{k}: expected a whole number in {lo}..={hi}, not {v}"
+/// A whole number within `lo..=hi`, or the field's refusal.
+fn within_count(n: Option<usize>, k: &str, lo: usize, hi: usize) -> Result<(), String> {
+    match n {
+        Some(n) if !(lo..=hi).contains(&n) => Err(format!(
+            "study.{k}: expected a whole number in {lo}..={hi}, not {n}"
         )),
+        _ => Ok(()),
     }
 }
 
-fn real(v: &Value, k: &str, lo: f64, hi: f64) -> Result<f64, String> {
-    match v.as_f64() {
-        Some(x) if x.is_finite() && (lo..=hi).contains(&x) => Ok(x),
-        _ => Err(format!(
-            "study.{k}: expected a number in {lo}..={hi}, not {v}"
+/// A finite number within `lo..=hi`, or the field's refusal.
+fn within(x: Option<f64>, k: &str, lo: f64, hi: f64) -> Result<(), String> {
+    match x {
+        Some(x) if !(x.is_finite() && (lo..=hi).contains(&x)) => Err(format!(
+            "study.{k}: expected a number in {lo}..={hi}, not {x}"
         )),
+        _ => Ok(()),
     }
 }
 
-/// Reads a command; an unknown field or a value out of range is refused.
+/// Reads a command; an unknown field, a wrong type or a value out of range
+/// is refused.
 pub fn parse(v: &Value) -> Result<Command, String> {
-    let o = v
-        .as_object()
-        .ok_or_else(|| format!("study: expected an object of {{{FIELDS}}}, not {v}"))?;
-    if let Some(k) = o
-        .keys()
-        .find(|k| !FIELDS.split(", ").any(|f| f == k.as_str()))
-    {
-        return Err(format!("study.{k}: unknown field (known: {FIELDS})"));
-    }
-    let mut c = Command {
-        run: flag(o, "run")?,
-        frames: flag(o, "frames")?,
-        cancel: flag(o, "cancel")?,
-        back: flag(o, "back")?,
-        ..Command::default()
-    };
-    if let Some(t) = o.get("tab") {
-        let name = t.as_str().unwrap_or_default();
-        c.tab = Some(CentreTab::from_key(name).ok_or_else(|| {
-            format!("study.tab: expected \"view3d\", \"robustness\" or \"sweep\", not {t}")
-        })?);
-    }
-    if let Some(x) = o.get("draws") {
-        c.draws = Some(count(x, "draws", 1, MAX_DRAWS as u64)? as usize);
-    }
-    if let Some(x) = o.get("seed") {
-        c.seed = Some(count(x, "seed", 0, u64::MAX)?);
-    }
-    if let Some(x) = o.get("spread_pct") {
-        c.spread_pct = Some(real(
-            x,
-            "spread_pct",
-            0.0,
-            sosmc::montecarlo::MAX_SPREAD_PCT,
-        )?);
-    }
-    if let Some(x) = o.get("wind") {
-        c.wind = Some(real(x, "wind", 0.0, MAX_WIND)?);
-    }
-    if let Some(x) = o.get("load") {
-        c.load = Some(count(x, "load", 0, u64::MAX)? as usize);
-    }
-    if let Some(x) = o.get("sweep") {
-        c.sweep = Some(super::sweep_hook::parse_sweep(x)?);
-    }
-    if let Some(x) = o.get("sweep_pick") {
-        c.sweep_pick = Some(count(x, "sweep_pick", 0, u64::MAX)? as usize);
-    }
-    if let Some(x) = o.get("optimise") {
-        c.optimise = Some(super::sweep_hook::parse_optimise(x)?);
-    }
-    if let Some(x) = o.get("reproduce") {
-        c.reproduce = Some(super::reproduce::parse(x)?);
+    let c: Command = read(v, "study")?;
+    within_count(c.draws, "draws", 1, MAX_DRAWS)?;
+    within(
+        c.spread_pct,
+        "spread_pct",
+        0.0,
+        sosmc::montecarlo::MAX_SPREAD_PCT,
+    )?;
+    within(c.wind, "wind", 0.0, MAX_WIND)?;
+    if let Some(r) = &c.reproduce {
+        r.check_here()?;
     }
     Ok(c)
 }

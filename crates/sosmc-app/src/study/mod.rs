@@ -38,7 +38,9 @@ use std::sync::Arc;
 use web_time::Instant;
 
 /// What the centre of the lab shows. New studies (a sweep) join as variants.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+/// In the browser hook's JSON it is its [`CentreTab::key`].
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum CentreTab {
     /// The 3D view and the time plots of A and B.
     #[default]

@@ -24,7 +24,8 @@
 //! The browser hook (`{"study": {"reproduce": {...}}}`, [`parse`]) drives the
 //! same path, natively naming the folder instead of the dialog.
 
-use serde_json::{Map, Value, json};
+use serde::Deserialize;
+use serde_json::{Value, json};
 use web_time::Instant;
 
 /// The name the browser offers the report under.
@@ -700,9 +701,11 @@ impl Reproduce {
 }
 
 /// What a `{"study": {"reproduce": {...}}}` command asks for.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct Command {
     /// Natively: the folder to write into (instead of the dialog).
+    #[serde(deserialize_with = "folder")]
     pub dir: Option<String>,
     /// Replace a folder's contents.
     pub force: bool,
@@ -713,48 +716,23 @@ pub struct Command {
     pub cancel: bool,
 }
 
-const FIELDS: &str = "dir, force, run, main_thread, cancel";
+/// A folder's path, trimmed; an empty one is refused.
+fn folder<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<String>, D::Error> {
+    let s = String::deserialize(d)?;
+    match s.trim() {
+        "" => Err(serde::de::Error::custom(
+            "expected a folder's path, not an empty text",
+        )),
+        t => Ok(Some(t.to_string())),
+    }
+}
 
 /// Reads a command; an unknown field, a wrong type or a folder in the
 /// browser is refused.
 pub fn parse(v: &Value) -> Result<Command, String> {
-    let o: &Map<String, Value> = v
-        .as_object()
-        .ok_or_else(|| format!("study.reproduce: expected an object of {{{FIELDS}}}, not {v}"))?;
-    if let Some(k) = o
-        .keys()
-        .find(|k| !FIELDS.split(", ").any(|f| f == k.as_str()))
-    {
-        return Err(format!(
-            "study.reproduce.{k}: unknown field (known: {FIELDS})"
-        ));
-    }
-    let flag = |k: &str| match o.get(k) {
-        None => Ok(false),
-        Some(Value::Bool(b)) => Ok(*b),
-        Some(v) => Err(format!(
-            "study.reproduce.{k}: expected true or false, not {v}"
-        )),
-    };
-    let dir = match o.get("dir") {
-        None => None,
-        Some(Value::String(s)) if !s.trim().is_empty() => Some(s.trim().to_string()),
-        Some(v) => {
-            return Err(format!(
-                "study.reproduce.dir: expected a folder's path, not {v}"
-            ));
-        }
-    };
-    if cfg!(target_arch = "wasm32") && dir.is_some() {
-        return Err("study.reproduce.dir: the browser offers the report as a download".into());
-    }
-    Ok(Command {
-        dir,
-        force: flag("force")?,
-        run: flag("run")?,
-        main_thread: flag("main_thread")?,
-        cancel: flag("cancel")?,
-    })
+    let c: Command = super::hook::read(v, "study.reproduce")?;
+    c.check_here()?;
+    Ok(c)
 }
 
 /// A report command's start, checked (and natively its folder staged), to
@@ -771,6 +749,15 @@ pub enum Prepared {
 }
 
 impl Command {
+    /// Refuses what this build cannot do: a folder in the browser (it
+    /// offers the report as a download).
+    pub fn check_here(&self) -> Result<(), String> {
+        if cfg!(target_arch = "wasm32") && self.dir.is_some() {
+            return Err("study.reproduce.dir: the browser offers the report as a download".into());
+        }
+        Ok(())
+    }
+
     /// Checks the command's start without starting anything: Err is the
     /// refusal to start (a build under way, a folder that is busy or not a
     /// folder, a run natively without a folder).

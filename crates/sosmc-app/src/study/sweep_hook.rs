@@ -2,25 +2,40 @@
 //! `state().study.optimise`, and the `{"study": {"sweep": {…}, "sweep_pick":
 //! k, "optimise": {…}}}` commands of `set()`.
 //!
-//! As the rest of the study's commands, each is read whole and checked
-//! (with the core's own checks: [`sosmc::sweep::Sweep::validate`],
-//! [`sosmc::cost::Cost::with_weights`], [`sosmc::optimize::Problem::validate`])
-//! before anything changes, so a refused one changes nothing.
+//! As the rest of the study's commands, each is a serde type that refuses
+//! unknown fields, read whole and checked (with the core's own checks:
+//! [`sosmc::sweep::Sweep::validate`], [`sosmc::cost::Cost::with_weights`],
+//! [`sosmc::optimize::Problem::validate`]) before anything changes, so a
+//! refused one changes nothing.
 
 use super::optimise::{OptSettings, Optimiser};
 use super::sweep::{Measure, SweepSettings, SweepStudy, Weights};
 use crate::lab::{Lab, Side};
+use serde::Deserialize;
+use serde::de::{Deserializer, Error as _};
 use serde_json::{Map, Value, json};
 use sosmc::sweep::{Axis, Param};
 
+/// A sweep's hold: none, or a parameter at a value (None: at B's own).
+pub type Hold = Option<(Param, Option<f64>)>;
+
 /// `{"sweep": {...}}`: the sweep's settings (each optional), run, cancel.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct SweepCommand {
+    /// `"NAME=FROM:TO:COUNT"`.
+    #[serde(deserialize_with = "axis")]
     pub x: Option<Axis>,
+    #[serde(deserialize_with = "axis")]
     pub y: Option<Axis>,
-    /// Some(None): hold nothing more; Some(Some((p, None))): hold p at B's value.
-    pub hold: Option<Option<(Param, Option<f64>)>>,
+    /// `"NAME=VALUE"`, `"NAME"` (B's own value) or null. Some(None): hold
+    /// nothing more; Some(Some((p, None))): hold p at B's value.
+    #[serde(deserialize_with = "hold")]
+    pub hold: Option<Hold>,
+    /// A metric key or `"cost"`.
+    #[serde(deserialize_with = "measure")]
     pub metric: Option<Measure>,
+    #[serde(deserialize_with = "weights")]
     pub weights: Vec<(String, f64)>,
     pub run: bool,
     pub frames: bool,
@@ -28,8 +43,10 @@ pub struct SweepCommand {
 }
 
 /// `{"optimise": {...}}`: the optimiser's settings (each optional), run, stop, apply.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct OptCommand {
+    #[serde(deserialize_with = "weights")]
     pub weights: Vec<(String, f64)>,
     pub max_evals: Option<usize>,
     pub robust: Option<usize>,
@@ -43,151 +60,57 @@ pub struct OptCommand {
     pub apply: bool,
 }
 
-const SWEEP_FIELDS: &str = "x, y, hold, metric, weights, run, frames, cancel";
-const OPT_FIELDS: &str =
-    "weights, max_evals, robust, spread_pct, seed, min_zeta, min_decay, run, frames, stop, apply";
-
-fn object<'a>(v: &'a Value, what: &str, fields: &str) -> Result<&'a Map<String, Value>, String> {
-    let o = v
-        .as_object()
-        .ok_or_else(|| format!("study.{what}: expected an object of {{{fields}}}, not {v}"))?;
-    if let Some(k) = o
-        .keys()
-        .find(|k| !fields.split(", ").any(|f| f == k.as_str()))
-    {
-        return Err(format!("study.{what}.{k}: unknown field (known: {fields})"));
-    }
-    Ok(o)
+/// A text field read by the core's own parser (its refusal is the message).
+fn text_of<'de, D: Deserializer<'de>, T>(
+    d: D,
+    parse: impl Fn(&str) -> Result<T, String>,
+) -> Result<Option<T>, D::Error> {
+    let s = String::deserialize(d)?;
+    parse(&s).map(Some).map_err(D::Error::custom)
 }
 
-fn flag(o: &Map<String, Value>, what: &str, k: &str) -> Result<bool, String> {
-    match o.get(k) {
-        None => Ok(false),
-        Some(Value::Bool(b)) => Ok(*b),
-        Some(v) => Err(format!("study.{what}.{k}: expected true or false, not {v}")),
-    }
+fn axis<'de, D: Deserializer<'de>>(d: D) -> Result<Option<Axis>, D::Error> {
+    text_of(d, Axis::parse)
 }
 
-fn whole(o: &Map<String, Value>, what: &str, k: &str) -> Result<Option<u64>, String> {
-    match o.get(k) {
-        None => Ok(None),
-        Some(v) => v
-            .as_u64()
-            .map(Some)
-            .ok_or_else(|| format!("study.{what}.{k}: expected a whole number ≥ 0, not {v}")),
-    }
+fn measure<'de, D: Deserializer<'de>>(d: D) -> Result<Option<Measure>, D::Error> {
+    text_of(d, Measure::parse)
 }
 
-fn weights(o: &Map<String, Value>, what: &str) -> Result<Vec<(String, f64)>, String> {
-    let Some(v) = o.get("weights") else {
-        return Ok(Vec::new());
-    };
+/// `{"rmse.x": 1, "chattering": 0.01, …}`: the weights named in [`Weights::NAMES`].
+fn weights<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<(String, f64)>, D::Error> {
+    let given = std::collections::BTreeMap::<String, f64>::deserialize(d)?;
     let names: Vec<&str> = Weights::NAMES.iter().map(|(n, _)| *n).collect();
-    let w = v.as_object().ok_or_else(|| {
-        format!(
-            "study.{what}.weights: expected an object of {{{}}} numbers, not {v}",
+    if let Some(k) = given.keys().find(|k| !names.contains(&k.as_str())) {
+        return Err(D::Error::custom(format!(
+            "unknown weight `{k}` (known: {})",
             names.join(", ")
-        )
-    })?;
-    w.iter()
-        .map(|(k, x)| {
-            if !names.contains(&k.as_str()) {
-                return Err(format!(
-                    "study.{what}.weights.{k}: unknown weight (known: {})",
-                    names.join(", ")
-                ));
-            }
-            x.as_f64()
-                .map(|x| (k.clone(), x))
-                .ok_or_else(|| format!("study.{what}.weights.{k}: expected a number, not {x}"))
-        })
-        .collect()
+        )));
+    }
+    Ok(given.into_iter().collect())
 }
 
-/// `im` (B's value) or `im=2.2`.
-fn hold(v: &Value) -> Result<Option<(Param, Option<f64>)>, String> {
-    let s = match v {
-        Value::Null => return Ok(None),
-        Value::String(s) => s.trim(),
-        _ => {
-            return Err(format!(
-                "study.sweep.hold: expected \"NAME\", \"NAME=VALUE\" or null, not {v}"
-            ));
-        }
+/// null, `"im"` (B's value) or `"im=2.2"`.
+fn hold<'de, D: Deserializer<'de>>(d: D) -> Result<Option<Hold>, D::Error> {
+    let Some(s) = Option::<String>::deserialize(d)? else {
+        return Ok(Some(None));
     };
+    let s = s.trim();
     let (name, value) = match s.split_once('=') {
         Some((n, x)) => (n.trim(), Some(x.trim())),
         None => (s, None),
     };
-    let p = Param::from_name(name).map_err(|e| format!("study.sweep.hold: {e}"))?;
+    let p = Param::from_name(name).map_err(D::Error::custom)?;
     let value = match value {
         None => None,
         Some(x) => Some(
             x.parse::<f64>()
                 .ok()
                 .filter(|x| x.is_finite())
-                .ok_or_else(|| format!("study.sweep.hold: `{x}` is not a finite number"))?,
+                .ok_or_else(|| D::Error::custom(format!("`{x}` is not a finite number")))?,
         ),
     };
-    Ok(Some((p, value)))
-}
-
-pub fn parse_sweep(v: &Value) -> Result<SweepCommand, String> {
-    let o = object(v, "sweep", SWEEP_FIELDS)?;
-    let axis = |k: &str| -> Result<Option<Axis>, String> {
-        match o.get(k) {
-            None => Ok(None),
-            Some(Value::String(s)) => Axis::parse(s)
-                .map(Some)
-                .map_err(|e| format!("study.sweep.{k}: {e}")),
-            Some(v) => Err(format!(
-                "study.sweep.{k}: expected \"NAME=FROM:TO:COUNT\", not {v}"
-            )),
-        }
-    };
-    Ok(SweepCommand {
-        x: axis("x")?,
-        y: axis("y")?,
-        hold: o.get("hold").map(hold).transpose()?,
-        metric: match o.get("metric") {
-            None => None,
-            Some(Value::String(s)) => {
-                Some(Measure::parse(s).map_err(|e| format!("study.sweep.metric: {e}"))?)
-            }
-            Some(v) => return Err(format!("study.sweep.metric: expected a name, not {v}")),
-        },
-        weights: weights(o, "sweep")?,
-        run: flag(o, "sweep", "run")?,
-        frames: flag(o, "sweep", "frames")?,
-        cancel: flag(o, "sweep", "cancel")?,
-    })
-}
-
-pub fn parse_optimise(v: &Value) -> Result<OptCommand, String> {
-    let o = object(v, "optimise", OPT_FIELDS)?;
-    let number = |k: &str| -> Result<Option<f64>, String> {
-        match o.get(k) {
-            None => Ok(None),
-            Some(x) => x
-                .as_f64()
-                .map(Some)
-                .ok_or_else(|| format!("study.optimise.{k}: expected a number, not {x}")),
-        }
-    };
-    let spread_pct = number("spread_pct")?;
-    Ok(OptCommand {
-        weights: weights(o, "optimise")?,
-        max_evals: whole(o, "optimise", "max_evals")?.map(|n| n as usize),
-        robust: whole(o, "optimise", "robust")?.map(|n| n as usize),
-        spread_pct,
-        seed: whole(o, "optimise", "seed")?,
-        min_zeta: number("min_zeta")?,
-        min_decay: number("min_decay")?,
-        run: flag(o, "optimise", "run")?,
-        frames: flag(o, "optimise", "frames")?,
-        stop: flag(o, "optimise", "stop")?,
-        apply: flag(o, "optimise", "apply")?,
-    })
+    Ok(Some(Some((p, value))))
 }
 
 fn with_weights(mut w: Weights, given: &[(String, f64)]) -> Weights {
