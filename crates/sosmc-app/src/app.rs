@@ -6,21 +6,22 @@
 //! between frames through the same methods ([`SosmcApp::apply_change`],
 //! [`SosmcApp::import_text`]).
 
+use crate::action::{Action, Edit, ReportAction, StudyAction, SweepAction};
 use crate::files::FileAction;
 use crate::lab::{Lab, Side};
 use crate::panels::banner::{self, UnreadLink};
-use crate::panels::controls::{Edit, controls_ui};
+use crate::panels::controls::controls_ui;
 use crate::panels::plots::{PlotTab, plots_ui};
 use crate::panels::{metrics::metrics_ui, splane::splane_ui, timeline::timeline_ui};
 use crate::playback::Playback;
 use crate::scene::SceneCache;
 use crate::study::optimise::Optimiser;
 use crate::study::reproduce::Reproduce;
-use crate::study::reproduce_ui::{self, Action as ReproAction};
-use crate::study::robustness::{Action, robustness_ui, viewing_banner_ui};
+use crate::study::reproduce_ui;
+use crate::study::robustness::{robustness_ui, viewing_banner_ui};
 use crate::study::sweep::SweepStudy;
-use crate::study::sweep_ui::{SweepAction, sweep_ui};
-use crate::study::{CentreTab, Robustness};
+use crate::study::sweep_ui::sweep_ui;
+use crate::study::{CentreTab, Robustness, Study};
 use crate::view3d::View3d;
 use egui::{Align, Layout, RichText, ScrollArea, Ui};
 use serde_json::{Value, json};
@@ -77,8 +78,6 @@ pub struct SosmcApp {
     pub frames: u64,
     /// Where the named widgets were drawn in the last frame (the browser hook publishes these).
     pub widgets: crate::widgets::WidgetRects,
-    /// What the report's button and window asked for this frame (applied after it).
-    repro_actions: Vec<ReproAction>,
 }
 
 impl SosmcApp {
@@ -110,10 +109,9 @@ impl SosmcApp {
             playing_last_frame: false,
             frames: 0,
             widgets: Default::default(),
-            repro_actions: Vec::new(),
         };
         #[cfg(target_arch = "wasm32")]
-        app.restore_from_hash(&crate::web::location_hash());
+        app.restore_from_hash(&crate::platform::location_hash());
         app
     }
 
@@ -206,9 +204,9 @@ impl SosmcApp {
     }
 
     /// Applies what the report's button or window asked for.
-    pub fn reproduce_action(&mut self, a: ReproAction) {
+    pub fn reproduce_action(&mut self, a: ReportAction) {
         match a {
-            ReproAction::Start => {
+            ReportAction::Start => {
                 #[cfg(not(target_arch = "wasm32"))]
                 self.reproduce.choose_and_start();
                 #[cfg(target_arch = "wasm32")]
@@ -217,13 +215,13 @@ impl SosmcApp {
                 }
             }
             #[cfg(not(target_arch = "wasm32"))]
-            ReproAction::StartIn(dir, force) => self.reproduce.start_or_report(&dir, force),
+            ReportAction::StartIn(dir, force) => self.reproduce.start_or_report(&dir, force),
             // The browser has no folders: its window never asks for one.
             #[cfg(target_arch = "wasm32")]
-            ReproAction::StartIn(..) => {}
-            ReproAction::Cancel => self.reproduce.cancel(),
-            ReproAction::Show => self.reproduce.open = true,
-            ReproAction::DownloadAgain =>
+            ReportAction::StartIn(..) => {}
+            ReportAction::Cancel => self.reproduce.cancel(),
+            ReportAction::Show => self.reproduce.open = true,
+            ReportAction::DownloadAgain =>
             {
                 #[cfg(target_arch = "wasm32")]
                 if let Err(e) = self.reproduce.download_again() {
@@ -234,20 +232,20 @@ impl SosmcApp {
     }
 
     /// Applies what the Robustness view or its banner asked for.
-    pub fn study_action(&mut self, a: Action) {
+    pub fn study_action(&mut self, a: StudyAction) {
         match a {
-            Action::Run => {
+            StudyAction::Run => {
                 if let Err(e) = self.study.start(&self.lab) {
                     self.notice = Some((format!("The study cannot run: {e}"), true));
                 }
             }
-            Action::Cancel => self.study.cancel(),
-            Action::Load(k) => match self.study.load(&mut self.lab, k) {
+            StudyAction::Cancel => self.study.cancel(),
+            StudyAction::Load(k) => match self.study.load(&mut self.lab, k) {
                 Ok(()) => self.centre_tab = CentreTab::View3d,
                 Err(e) => self.notice = Some((format!("Run {k} cannot be shown: {e}"), true)),
             },
-            Action::Back => self.study.back_to_nominal(&mut self.lab),
-            Action::Tab(t) => self.centre_tab = t,
+            StudyAction::Back => self.study.back_to_nominal(&mut self.lab),
+            StudyAction::Tab(t) => self.centre_tab = t,
         }
     }
 
@@ -322,9 +320,11 @@ impl SosmcApp {
     }
 
     /// Starts a file action: native dialog (or the typed-path prompt), browser download/upload.
-    fn file_action(&mut self, action: FileAction) {
+    fn file_action(&mut self, ctx: &egui::Context, action: FileAction) {
         #[cfg(not(target_arch = "wasm32"))]
-        match crate::files::dialog_path(action) {
+        let _ = ctx;
+        #[cfg(not(target_arch = "wasm32"))]
+        match crate::platform::dialog_path(action) {
             Some(path) => self.file_action_at(action, &path),
             None => {
                 self.prompt = Some(PathPrompt {
@@ -335,7 +335,11 @@ impl SosmcApp {
         }
         #[cfg(target_arch = "wasm32")]
         match action {
-            FileAction::Import(side) => crate::web::upload(side),
+            FileAction::Import(side) => crate::platform::upload(
+                ctx,
+                ".json,application/json",
+                crate::platform::Upload::Scenario(side),
+            ),
             _ => {
                 if let Some(text) = self.export_text(action) {
                     let mime = if matches!(action, FileAction::ExportCsv(_)) {
@@ -343,7 +347,7 @@ impl SosmcApp {
                     } else {
                         "application/json"
                     };
-                    if let Err(e) = crate::web::download(&action.default_name(), mime, &text) {
+                    if let Err(e) = crate::platform::download(&action.default_name(), mime, &text) {
                         self.notice = Some((format!("Download failed: {e}"), true));
                     }
                 }
@@ -355,7 +359,7 @@ impl SosmcApp {
     #[cfg(not(target_arch = "wasm32"))]
     pub fn file_action_at(&mut self, action: FileAction, path: &std::path::Path) {
         if let FileAction::Import(side) = action {
-            match crate::files::read_text(path) {
+            match crate::platform::read_text(path) {
                 Ok(text) => self.import_text(side, &text),
                 Err(e) => self.notice = Some((e, true)),
             }
@@ -365,18 +369,19 @@ impl SosmcApp {
             self.notice = Some(("Nothing to export: that run has no result.".into(), true));
             return;
         };
-        self.notice = Some(match crate::files::write_text(path, &text) {
+        self.notice = Some(match crate::platform::write_text(path, &text) {
             Ok(()) => (format!("Wrote {}.", path.display()), false),
             Err(e) => (e, true),
         });
     }
 
-    fn prompt_ui(&mut self, ctx: &egui::Context) {
+    /// The typed-path prompt (natively, when no file dialog opened); OK asks
+    /// for the file action at that path.
+    fn prompt_ui(&mut self, ctx: &egui::Context, actions: &mut Vec<Action>) {
         let Some(mut p) = self.prompt.take() else {
             return;
         };
         let mut keep = true;
-        #[allow(unused_mut)]
         let mut go = false;
         egui::Window::new(p.action.title())
             .collapsible(false)
@@ -393,10 +398,11 @@ impl SosmcApp {
                     }
                 });
             });
-        #[cfg(not(target_arch = "wasm32"))]
         if go {
-            let path = std::path::PathBuf::from(p.path.trim());
-            self.file_action_at(p.action, &path);
+            actions.push(Action::FileAt(
+                p.action,
+                std::path::PathBuf::from(p.path.trim()),
+            ));
             keep = false;
         }
         if keep {
@@ -404,55 +410,53 @@ impl SosmcApp {
         }
     }
 
-    fn menu_ui(&mut self, ui: &mut Ui) {
+    /// The menu bar: the File menu, theme, 3D view reset, the report's
+    /// button and the timing line. It reads the app and returns actions.
+    fn menu_ui(&self, ui: &mut Ui, actions: &mut Vec<Action>) {
         egui::MenuBar::new().ui(ui, |ui| {
             ui.menu_button("File", |ui| {
                 let mut act = None;
                 for side in Side::BOTH {
                     if ui.button(FileAction::Import(side).title() + "…").clicked() {
-                        act = Some(FileAction::Import(side));
+                        act = Some(Action::File(FileAction::Import(side)));
                     }
                 }
                 ui.separator();
                 for side in Side::BOTH {
                     if ui.button(FileAction::ExportScenario(side).title() + "…").clicked() {
-                        act = Some(FileAction::ExportScenario(side));
+                        act = Some(Action::File(FileAction::ExportScenario(side)));
                     }
                 }
                 for side in Side::BOTH {
                     if ui.button(FileAction::ExportCsv(side).title() + "…").clicked() {
-                        act = Some(FileAction::ExportCsv(side));
+                        act = Some(Action::File(FileAction::ExportCsv(side)));
                     }
                 }
                 #[cfg(target_arch = "wasm32")]
                 {
                     ui.separator();
                     if ui.button("Copy link to this experiment").clicked() {
-                        ui.ctx().copy_text(crate::web::page_url_with_hash(&crate::hash::encode(&self.lab)));
-                        self.notice = Some(("Link copied.".into(), false));
+                        act = Some(Action::CopyLink);
                     }
                 }
                 ui.separator();
                 if ui.button("Reset to the paper's comparison").clicked() {
-                    self.lab = Lab::default();
-                    self.study.viewing = None;
-                    self.playback = Playback::default();
-                    self.unread_link = None;
+                    act = Some(Action::ResetLab);
                 }
                 if let Some(a) = act {
                     ui.close();
-                    self.file_action(a);
+                    actions.push(a);
                 }
             });
             let theme = if self.dark { "light theme" } else { "dark theme" };
             if ui.button(theme).on_hover_text("switch theme").clicked() {
-                self.dark = !self.dark;
+                actions.push(Action::ToggleTheme);
             }
             if ui.button("reset 3D view").clicked() {
-                self.view3d.reset_view();
+                actions.push(Action::ResetView);
             }
             if let Some(a) = reproduce_ui::button(ui, &self.reproduce) {
-                self.repro_actions.push(a);
+                actions.push(Action::Report(a));
             }
             ui.label(RichText::new("SOSMC lab: A vs B on the same quadrotor").weak());
             ui.with_layout(Layout::right_to_left(Align::Center), |ui| {
@@ -476,14 +480,10 @@ impl SosmcApp {
         });
     }
 
-    /// The whole UI, one frame.
-    pub fn lab_ui(&mut self, ui: &mut Ui) {
-        let ctx = ui.ctx().clone();
-        ctx.set_theme(if self.dark {
-            egui::Theme::Dark
-        } else {
-            egui::Theme::Light
-        });
+    /// The frame's logic step, before any layout: playback advances by wall
+    /// time, and every study (they run whatever tab is shown) takes what its
+    /// background work did, asking for the next frame while it runs.
+    pub fn logic(&mut self, ctx: &egui::Context) {
         let duration = self.lab.scenario(Side::A).duration;
         // Wall time since the last frame, so ×1 is real time however slow the
         // renderer; a gap over MAX_PLAYBACK_STEP (a hidden tab, a stall) is not
@@ -498,139 +498,217 @@ impl SosmcApp {
         if self.playback.playing {
             ctx.request_repaint();
         }
-        // The study runs whatever tab is shown: poll it every frame, and ask
-        // for the next frame while it runs (at once on the frame backend,
-        // whose runs happen in frames; a little later for threads or workers,
-        // which only need the progress drawn).
-        if self.study.tick() {
-            if self.study.runner.backend() == crate::study::runner::Backend::Frames {
-                ctx.request_repaint();
-            } else {
-                ctx.request_repaint_after(std::time::Duration::from_millis(50));
+        // Files read in the browser since the last frame.
+        for (what, text) in crate::platform::take_uploads() {
+            match what {
+                crate::platform::Upload::Scenario(side) => self.import_text(side, &text),
+                crate::platform::Upload::ReferenceCsv => {
+                    crate::panels::reference::offer_csv(ctx, text);
+                }
             }
         }
-        if self.sweep.tick() {
-            if self.sweep.runner.backend() == crate::study::runner::Backend::Frames {
-                ctx.request_repaint();
-            } else {
-                // Only the progress and the filling grid to draw: two frames a
-                // second leave the cores to the runs (a software renderer in the
-                // browser takes a core of its own for every frame).
-                ctx.request_repaint_after(std::time::Duration::from_millis(500));
+        let studies: [&mut dyn Study; 4] = [
+            &mut self.study,
+            &mut self.sweep,
+            &mut self.optimiser,
+            &mut self.reproduce,
+        ];
+        for s in studies {
+            if s.tick() {
+                match s.repaint_after() {
+                    Some(d) => ctx.request_repaint_after(d),
+                    None => ctx.request_repaint(),
+                }
             }
         }
-        if self.optimiser.tick() {
-            if self.optimiser.backend() == crate::study::optimise::OptBackend::Frames {
-                ctx.request_repaint();
-            } else {
-                ctx.request_repaint_after(std::time::Duration::from_millis(30));
-            }
-        }
+    }
 
-        // The report builds whatever is shown; its window and the button's label show its stage.
-        if self.reproduce.tick() {
-            match self.reproduce.repaint_after() {
-                Some(d) => ctx.request_repaint_after(d),
-                None => ctx.request_repaint(),
-            }
-        }
-
-        egui::Panel::top("sosmc_menu").show(ui, |ui| self.menu_ui(ui));
+    /// The whole UI, one frame: the panels read the lab and return actions,
+    /// applied after the layout ([`SosmcApp::apply`]).
+    pub fn lab_ui(&mut self, ui: &mut Ui) {
+        let ctx = ui.ctx().clone();
+        ctx.set_theme(if self.dark {
+            egui::Theme::Dark
+        } else {
+            egui::Theme::Light
+        });
+        let duration = self.lab.scenario(Side::A).duration;
+        let mut actions = Vec::new();
+        egui::Panel::top("sosmc_menu").show(ui, |ui| self.menu_ui(ui, &mut actions));
         egui::Panel::bottom("sosmc_timeline").show(ui, |ui| {
             timeline_ui(ui, &mut self.playback, duration);
         });
-
-        let mut edits = Vec::new();
         egui::Panel::left("sosmc_controls")
             .resizable(true)
             .default_size(370.0)
             .min_size(300.0)
             .show(ui, |ui| {
                 ScrollArea::vertical().show(ui, |ui| {
-                    edits = controls_ui(ui, &self.lab, &mut self.editing);
+                    let edits = controls_ui(ui, &self.lab, &mut self.editing);
+                    actions.extend(edits.into_iter().map(Action::Edit));
                 });
             });
-
         egui::Panel::right("sosmc_results")
             .resizable(true)
             .default_size(310.0)
             .min_size(260.0)
-            .show(ui, |ui| {
-                let splane_h = (ui.available_height() * 0.36).clamp(170.0, 320.0);
-                ui.label(RichText::new("Metrics").strong());
-                let r = ScrollArea::vertical()
-                    .id_salt("metrics_scroll")
-                    // Room below for the s-plane and its lines of realised poles.
-                    .max_height(ui.available_height() - splane_h - 30.0)
-                    .show(ui, |ui| metrics_ui(ui, &self.lab));
-                crate::widgets::record(ui, "metrics", r.inner_rect);
-                ui.separator();
-                let side = self.editing;
-                let title = match self.lab.kind(side) {
-                    sosmc::ControllerKind::Sosmc => {
-                        format!("s-plane (drag {}'s poles)", side.name())
-                    }
-                    kind => format!(
-                        "s-plane ({} flies the {}: realised poles only)",
-                        side.name(),
-                        crate::lab::kind_label(kind)
-                    ),
-                };
-                ui.label(RichText::new(title).strong());
-                let mut pl = self.lab.scenario(side).controller.placement;
-                let search = (!self.optimiser.path.is_empty()).then_some(&self.optimiser.path[..]);
-                if splane_ui(ui, &self.lab, side, &mut pl, splane_h, search) {
-                    let mut sc = self.lab.scenario(side).clone();
-                    sc.controller.placement = pl;
-                    edits.push(Edit::Set(side, Box::new(sc)));
-                }
-            });
-
-        let mut actions = Vec::new();
-        let mut sweep_actions = Vec::new();
-        egui::CentralPanel::default().show(ui, |ui| {
-            self.tabs_ui(ui);
-            banner::unread_link_ui(ui, &mut self.unread_link);
-            banner::notice_ui(ui, &mut self.notice);
-            if self.centre_tab == CentreTab::Robustness {
-                actions = robustness_ui(ui, &mut self.study, &self.lab);
-                return;
-            }
-            if self.centre_tab == CentreTab::Sweep {
-                sweep_actions = sweep_ui(ui, &mut self.sweep, &mut self.optimiser, &self.lab);
-                return;
-            }
-            actions = viewing_banner_ui(ui, &self.study, &self.lab);
-            banner::banner_ui(ui, &self.lab);
-            let h = (ui.available_height() * 0.45).max(120.0);
-            let dark = self.dark;
-            let t = self.playback.t;
-            let scene = self.scene.scene(&self.lab, t, dark);
-            let r = ui
-                .allocate_ui(egui::vec2(ui.available_width(), h), |ui| {
-                    self.view3d.ui(ui, &scene)
-                })
-                .inner;
-            crate::widgets::record(ui, "canvas3d", r.rect);
-            let r = plots_ui(ui, &self.lab, t, &mut self.plot_tab);
-            crate::widgets::record(ui, "plots", r.rect);
-        });
-
-        self.prompt_ui(&ctx);
-        let mut repro = std::mem::take(&mut self.repro_actions);
-        repro.extend(reproduce_ui::window(&ctx, &mut self.reproduce));
-        for a in repro {
-            self.reproduce_action(a);
+            .show(ui, |ui| self.results_ui(ui, &mut actions));
+        egui::CentralPanel::default().show(ui, |ui| self.centre_ui(ui, &mut actions));
+        self.prompt_ui(&ctx, &mut actions);
+        if let Some(r) = crate::panels::reference::take_request(&ctx) {
+            actions.push(Action::ReferenceCsv(r));
         }
-        for e in edits {
-            self.apply_edit(e);
+        actions.extend(
+            reproduce_ui::window(&ctx, &mut self.reproduce)
+                .into_iter()
+                .map(Action::Report),
+        );
+        if !actions.is_empty() {
+            // What they change shows in the next frame.
+            ctx.request_repaint();
         }
         for a in actions {
-            self.study_action(a);
+            self.apply(&ctx, a);
         }
-        for a in sweep_actions {
-            self.sweep_action(a);
+    }
+
+    /// The right panel: the metrics table and the s-plane of the edited side
+    /// (dragging a pole is an edit).
+    fn results_ui(&self, ui: &mut Ui, actions: &mut Vec<Action>) {
+        let splane_h = (ui.available_height() * 0.36).clamp(170.0, 320.0);
+        ui.label(RichText::new("Metrics").strong());
+        let r = ScrollArea::vertical()
+            .id_salt("metrics_scroll")
+            // Room below for the s-plane and its lines of realised poles.
+            .max_height(ui.available_height() - splane_h - 30.0)
+            .show(ui, |ui| metrics_ui(ui, &self.lab));
+        crate::widgets::record(ui, "metrics", r.inner_rect);
+        ui.separator();
+        let side = self.editing;
+        let title = match self.lab.kind(side) {
+            sosmc::ControllerKind::Sosmc => {
+                format!("s-plane (drag {}'s poles)", side.name())
+            }
+            kind => format!(
+                "s-plane ({} flies the {}: realised poles only)",
+                side.name(),
+                crate::lab::kind_label(kind)
+            ),
+        };
+        ui.label(RichText::new(title).strong());
+        let mut pl = self.lab.scenario(side).controller.placement;
+        let search = (!self.optimiser.path.is_empty()).then_some(&self.optimiser.path[..]);
+        if splane_ui(ui, &self.lab, side, &mut pl, splane_h, search) {
+            let mut sc = self.lab.scenario(side).clone();
+            sc.controller.placement = pl;
+            actions.push(Action::Edit(Edit::Set(side, Box::new(sc))));
         }
+    }
+
+    /// The centre: the tabs, the banners, then the tab shown (the 3D view
+    /// with its plots, or a study's view).
+    fn centre_ui(&mut self, ui: &mut Ui, actions: &mut Vec<Action>) {
+        self.tabs_ui(ui);
+        banner::unread_link_ui(ui, &mut self.unread_link);
+        banner::notice_ui(ui, &mut self.notice);
+        match self.centre_tab {
+            CentreTab::Robustness => {
+                let asked = robustness_ui(ui, &mut self.study, &self.lab);
+                actions.extend(asked.into_iter().map(Action::Study));
+            }
+            CentreTab::Sweep => {
+                let asked = sweep_ui(ui, &mut self.sweep, &mut self.optimiser, &self.lab);
+                actions.extend(asked.into_iter().map(Action::Sweep));
+            }
+            CentreTab::View3d => {
+                let asked = viewing_banner_ui(ui, &self.study, &self.lab);
+                actions.extend(asked.into_iter().map(Action::Study));
+                self.view3d_ui(ui);
+            }
+        }
+    }
+
+    /// The 3D view and, below it, the time plots.
+    fn view3d_ui(&mut self, ui: &mut Ui) {
+        banner::banner_ui(ui, &self.lab);
+        let h = (ui.available_height() * 0.45).max(120.0);
+        let t = self.playback.t;
+        let scene = self.scene.scene(&self.lab, t, self.dark);
+        let r = ui
+            .allocate_ui(egui::vec2(ui.available_width(), h), |ui| {
+                self.view3d.ui(ui, &scene)
+            })
+            .inner;
+        crate::widgets::record(ui, "canvas3d", r.rect);
+        let r = plots_ui(ui, &self.lab, t, &mut self.plot_tab);
+        crate::widgets::record(ui, "plots", r.rect);
+    }
+
+    /// Does what the reference editor asked for: natively the dialog and the
+    /// read, in the browser the file picker; the answer goes back to the
+    /// editor (a file's text on a later frame in the browser).
+    #[cfg(not(target_arch = "wasm32"))]
+    fn reference_csv(&mut self, ctx: &egui::Context, r: crate::panels::reference::CsvRequest) {
+        use crate::panels::reference::{CsvReply, CsvRequest, offer_reply};
+        let path = match r {
+            CsvRequest::Pick => {
+                crate::platform::open_path("Import reference (CSV t,x,y,z,psi)", "CSV", "csv")
+            }
+            CsvRequest::Read(p) => Some(p),
+        };
+        let reply = match path {
+            Some(p) => match crate::platform::read_text(&p) {
+                Ok(text) => CsvReply::Text(text),
+                Err(e) => CsvReply::Failed(e),
+            },
+            None => CsvReply::NoDialog,
+        };
+        offer_reply(ctx, reply);
+    }
+
+    /// In the browser: the file picker (a typed path never shows there).
+    #[cfg(target_arch = "wasm32")]
+    fn reference_csv(&mut self, ctx: &egui::Context, r: crate::panels::reference::CsvRequest) {
+        if r == crate::panels::reference::CsvRequest::Pick {
+            crate::platform::upload(
+                ctx,
+                ".csv,text/csv,text/plain",
+                crate::platform::Upload::ReferenceCsv,
+            );
+        }
+    }
+
+    /// Applies one action: the one place the panels' requests change the lab.
+    pub fn apply(&mut self, ctx: &egui::Context, a: Action) {
+        match a {
+            Action::Edit(e) => self.apply_edit(e),
+            Action::Study(a) => self.study_action(a),
+            Action::Sweep(a) => self.sweep_action(a),
+            Action::Report(a) => self.reproduce_action(a),
+            Action::File(a) => self.file_action(ctx, a),
+            #[cfg(not(target_arch = "wasm32"))]
+            Action::FileAt(a, path) => self.file_action_at(a, &path),
+            // The browser has no typed paths: its prompt never shows.
+            #[cfg(target_arch = "wasm32")]
+            Action::FileAt(..) => {}
+            Action::ReferenceCsv(r) => self.reference_csv(ctx, r),
+            Action::ResetLab => {
+                self.lab = Lab::default();
+                self.study.viewing = None;
+                self.playback = Playback::default();
+                self.unread_link = None;
+            }
+            Action::CopyLink => {
+                #[cfg(target_arch = "wasm32")]
+                ctx.copy_text(crate::platform::page_url_with_hash(&crate::hash::encode(
+                    &self.lab,
+                )));
+                self.notice = Some(("Link copied.".into(), false));
+            }
+            Action::ToggleTheme => self.dark = !self.dark,
+            Action::ResetView => self.view3d.reset_view(),
+        }
+        let _ = ctx;
     }
 
     /// The tab strip at the top of the centre, with a study's progress
@@ -707,12 +785,12 @@ impl eframe::App for SosmcApp {
             self.fps = if avg > 0.0 { 1e3 / avg } else { 0.0 };
         }
         self.last_frame = Some(t0);
+        self.logic(ui.ctx());
         self.lab_ui(ui);
         self.frame_ms = t0.elapsed().as_secs_f64() * 1e3;
         self.frames += 1;
         self.widgets = crate::widgets::take(ui.ctx());
-        #[cfg(target_arch = "wasm32")]
-        crate::web::after_frame(&self.lab, ui.ctx());
+        crate::platform::after_frame(&self.lab, ui.ctx());
     }
 
     /// Lets the browser hook reach the running app (`WebRunner::app_mut`).

@@ -14,11 +14,11 @@
 //!
 //! May import: the app, the lab, the studies and their hook commands.
 
+use crate::action::StudyAction;
 use crate::app::SosmcApp;
 use crate::lab::{Side, propose_in, with_design};
 use crate::study::hook::Command;
 use crate::study::reproduce::Prepared;
-use crate::study::robustness::Action;
 use crate::study::{CentreTab, Robustness};
 use serde_json::{Value, json};
 use sosmc::Scenario;
@@ -183,7 +183,7 @@ impl SosmcApp {
             });
         }
         if cmd.back {
-            self.study_action(Action::Back);
+            self.study_action(StudyAction::Back);
         }
         if let Some(k) = cmd.load {
             self.study.load(&mut self.lab, k)?;

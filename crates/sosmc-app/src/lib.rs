@@ -5,6 +5,7 @@
 //! flows one way: a panel edits a draft [`sosmc::Scenario`], [`lab::Lab`]
 //! re-runs the controller the edit touched, and the views read the results.
 
+pub mod action;
 pub mod app;
 pub mod csv;
 pub mod files;
@@ -20,13 +21,10 @@ pub mod widgets;
 
 pub mod view3d;
 
-#[cfg(target_arch = "wasm32")]
-pub mod warmup;
+pub mod platform;
+/// The browser entry: owns the running app (`window.sosmcLab`).
 #[cfg(target_arch = "wasm32")]
 pub mod web;
-/// Web workers for the studies' batches.
-#[cfg(target_arch = "wasm32")]
-pub mod workers;
 
 pub use app::SosmcApp;
 pub use lab::{Lab, Side};

@@ -9,16 +9,7 @@ use crate::lab::{Lab, Side, kind_label};
 use egui::{CollapsingHeader, RichText, Ui};
 use sosmc::{ControllerKind, Preset, Scenario};
 
-/// What the user asked for in this frame.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Edit {
-    /// Set a side's poles to a preset.
-    Preset(Side, Preset),
-    /// Fly a side with another law (its other law's settings are kept).
-    Kind(Side, ControllerKind),
-    /// Replace a side's scenario (controller or shared part).
-    Set(Side, Box<Scenario>),
-}
+pub use crate::action::Edit;
 
 /// The accessible name of the switch that makes `side` fly `kind`
 /// ("controller B: PID"): the visible text ("PID") is the same on both rows.

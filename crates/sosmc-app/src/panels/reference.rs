@@ -67,10 +67,52 @@ fn mailbox_id() -> Id {
     Id::unique("sosmc_reference_csv_mailbox")
 }
 
+fn request_id() -> Id {
+    Id::unique("sosmc_reference_csv_request")
+}
+
+/// What the editor asks the app for: it opens no dialog and reads no file
+/// itself (the platform does, after the frame), and gets the answer through
+/// [`offer_csv`] / [`offer_reply`] on a later frame.
+#[derive(Clone, Debug, PartialEq)]
+pub enum CsvRequest {
+    /// Choose a CSV file (natively a dialog, in the browser the file picker).
+    Pick,
+    /// Natively: read the file at this typed path.
+    Read(std::path::PathBuf),
+}
+
+/// The answer to a [`CsvRequest`].
+#[derive(Clone, Debug, PartialEq)]
+pub enum CsvReply {
+    /// The file's text, to import (or refuse, saying why).
+    Text(String),
+    /// The file could not be read (the reason names the path).
+    Failed(String),
+    /// No dialog opened, or it was cancelled: ask for a typed path.
+    NoDialog,
+}
+
+/// What the editor asked for this frame, taken (the app turns it into an
+/// action after the layout).
+pub fn take_request(ctx: &Context) -> Option<CsvRequest> {
+    ctx.data_mut(|d| d.remove_temp::<Option<CsvRequest>>(request_id()))
+        .flatten()
+}
+
+fn ask(ui: &Ui, r: CsvRequest) {
+    ui.data_mut(|d| d.insert_temp(request_id(), Some(r)));
+}
+
 /// Posts a CSV file's text for the reference editor, which imports it (or
 /// refuses it, saying why) on its next frame.
 pub fn offer_csv(ctx: &Context, text: String) {
-    ctx.data_mut(|d| d.insert_temp(mailbox_id(), text));
+    offer_reply(ctx, CsvReply::Text(text));
+}
+
+/// Posts the answer to the editor's request, shown on its next frame.
+pub fn offer_reply(ctx: &Context, reply: CsvReply) {
+    ctx.data_mut(|d| d.insert_temp(mailbox_id(), Some(reply)));
     ctx.request_repaint();
 }
 
@@ -138,8 +180,17 @@ pub fn reference_ui(ui: &mut Ui, r: &mut ReferenceConfig, duration: f64) -> bool
     let mut st: EditorState = ui.data(|d| d.get_temp(state_id())).unwrap_or_default();
     let mut changed = false;
 
-    if let Some(text) = ui.data_mut(|d| d.remove_temp::<String>(mailbox_id())) {
-        changed |= take_csv(r, &mut st, &text);
+    match ui
+        .data_mut(|d| d.remove_temp::<Option<CsvReply>>(mailbox_id()))
+        .flatten()
+    {
+        Some(CsvReply::Text(text)) => changed |= take_csv(r, &mut st, &text),
+        Some(CsvReply::Failed(e)) => st.csv_message = Some(e),
+        #[cfg(not(target_arch = "wasm32"))]
+        Some(CsvReply::NoDialog) => st.typed_path = Some("reference.csv".into()),
+        #[cfg(target_arch = "wasm32")]
+        Some(CsvReply::NoDialog) => {}
+        None => {}
     }
 
     let kind = current_kind(r, &st);
@@ -165,7 +216,7 @@ pub fn reference_ui(ui: &mut Ui, r: &mut ReferenceConfig, duration: f64) -> bool
                 changed |= orbit_ui(ui, o, eight);
             }
         }
-        Kind::Csv => changed |= csv_ui(ui, r, &mut st),
+        Kind::Csv => csv_ui(ui, r, &mut st),
     }
 
     ui.data_mut(|d| d.insert_temp(state_id(), st));
@@ -416,20 +467,17 @@ fn orbit_ui(ui: &mut Ui, o: &mut Orbit, eight: bool) -> bool {
 
 /// The time-series reference: the import button, what is loaded, the last
 /// import's outcome.
-fn csv_ui(ui: &mut Ui, r: &mut ReferenceConfig, st: &mut EditorState) -> bool {
-    let mut changed = false;
+fn csv_ui(ui: &mut Ui, r: &mut ReferenceConfig, st: &mut EditorState) {
     ui.horizontal(|ui| {
         let import = ui
             .button("import CSV…")
             .on_hover_text("columns t,x,y,z,psi (optional vx,vy,vz,dpsi and ax,ay,az,ddpsi)");
         if import.clicked() {
-            changed |= pick_file(ui, r, st);
+            ask(ui, CsvRequest::Pick);
         }
     });
     #[cfg(not(target_arch = "wasm32"))]
-    {
-        changed |= typed_path_ui(ui, r, st);
-    }
+    typed_path_ui(ui, st);
     match &r.path {
         Some(Path::Samples(s)) => {
             ui.label(samples_summary(s));
@@ -448,54 +496,21 @@ fn csv_ui(ui: &mut Ui, r: &mut ReferenceConfig, st: &mut EditorState) -> bool {
             .small()
             .weak(),
     );
-    changed
 }
 
-/// Opens the native dialog and imports the chosen file; with no dialog (or
-/// cancelled) shows the typed-path prompt, as the scenario import does.
+/// The path typed by hand when no file dialog opened; "load" asks for it.
 #[cfg(not(target_arch = "wasm32"))]
-fn pick_file(_ui: &Ui, r: &mut ReferenceConfig, st: &mut EditorState) -> bool {
-    match crate::files::reference_csv_dialog() {
-        Some(path) => import_path(r, st, &path),
-        None => {
-            st.typed_path = Some("reference.csv".into());
-            false
-        }
-    }
-}
-
-/// Starts the browser upload; the file's text arrives through [`offer_csv`].
-#[cfg(target_arch = "wasm32")]
-fn pick_file(ui: &Ui, _r: &mut ReferenceConfig, _st: &mut EditorState) -> bool {
-    crate::files::upload_reference_csv(ui.ctx().clone());
-    false
-}
-
-#[cfg(not(target_arch = "wasm32"))]
-fn import_path(r: &mut ReferenceConfig, st: &mut EditorState, path: &std::path::Path) -> bool {
-    match crate::files::read_text(path) {
-        Ok(text) => take_csv(r, st, &text),
-        Err(e) => {
-            st.csv_message = Some(e);
-            false
-        }
-    }
-}
-
-/// The path typed by hand when no file dialog opened.
-#[cfg(not(target_arch = "wasm32"))]
-fn typed_path_ui(ui: &mut Ui, r: &mut ReferenceConfig, st: &mut EditorState) -> bool {
+fn typed_path_ui(ui: &mut Ui, st: &mut EditorState) {
     let Some(mut path) = st.typed_path.take() else {
-        return false;
+        return;
     };
-    let mut changed = false;
     let mut keep = true;
     ui.horizontal(|ui| {
         ui.label("path");
         ui.add(egui::TextEdit::singleline(&mut path).desired_width(150.0))
             .accessible_name("reference CSV path");
         if ui.button("load").clicked() {
-            changed = import_path(r, st, std::path::Path::new(path.trim()));
+            ask(ui, CsvRequest::Read(std::path::PathBuf::from(path.trim())));
             keep = false;
         }
         if ui.button("cancel").clicked() {
@@ -505,7 +520,6 @@ fn typed_path_ui(ui: &mut Ui, r: &mut ReferenceConfig, st: &mut EditorState) -> 
     if keep {
         st.typed_path = Some(path);
     }
-    changed
 }
 
 #[cfg(test)]

@@ -5,13 +5,13 @@
 //! one (an unknown field, a number out of range, a run that is not in the
 //! study) changes nothing, like a refused scenario change. Commands are serde
 //! types that refuse unknown fields (`deny_unknown_fields`), read as the core
-//! reads a scenario; [`read`] names the field of a refusal
+//! reads a scenario; [`super::command::read`] names the field of a refusal
 //! (`serde_path_to_error`), e.g. `study.sweep.x: unknown axis `speed``.
 
-use super::{CentreTab, MAX_DRAWS, MAX_WIND, Robustness, Settings};
+use super::command::read;
+use super::{CentreTab, MAX_DRAWS, MAX_WIND, Robustness, Settings, Study};
 use crate::lab::Lab;
 use serde::Deserialize;
-use serde::de::DeserializeOwned;
 use serde_json::{Value, json};
 
 /// What a `{"study": {...}}` change asks for. Fields left out change nothing.
@@ -40,32 +40,6 @@ pub struct Command {
     pub optimise: Option<super::sweep_hook::OptCommand>,
     /// "Reproduce the paper": start (natively into a named folder), cancel.
     pub reproduce: Option<super::reproduce::Command>,
-}
-
-/// Reads `v` as a command `T` whose place in the change is `what` (`study`,
-/// `study.reproduce`): a refusal names the field (`study.sweep.x: …`), an
-/// unknown one included (`study.bogus: unknown field, expected one of …`).
-pub fn read<T: DeserializeOwned>(v: &Value, what: &str) -> Result<T, String> {
-    if !v.is_object() {
-        return Err(format!("{what}: expected an object of settings, not {v}"));
-    }
-    serde_path_to_error::deserialize(v).map_err(|e| {
-        let path = e.path().to_string();
-        let at = if path == "." {
-            what.to_string()
-        } else {
-            format!("{what}.{path}")
-        };
-        let msg = e.into_inner().to_string();
-        // serde names an unknown field in its message, the path is its parent's.
-        match msg
-            .strip_prefix("unknown field `")
-            .and_then(|r| r.split_once('`'))
-        {
-            Some((name, rest)) => format!("{at}.{name}: unknown field{rest}"),
-            None => format!("{at}: {msg}"),
-        }
-    })
 }
 
 /// A whole number within `lo..=hi`, or the field's refusal.
@@ -151,11 +125,20 @@ pub fn state(
     tab: CentreTab,
     lab: &Lab,
 ) -> Value {
+    let mut v = study.hook_state(lab);
+    v["tab"] = json!(tab.key());
+    v["sweep"] = sweep.hook_state(lab);
+    v["optimise"] = opt.hook_state(lab);
+    v["reproduce"] = repro.hook_state(lab);
+    v
+}
+
+/// The Robustness study's part of `state().study`.
+pub fn robustness_state(study: &Robustness, lab: &Lab) -> Value {
     let r = &study.runner;
     let settings = |s: &Settings| json!({"draws": s.draws, "spread_pct": s.spread_pct, "seed": s.seed, "wind": s.wind});
     json!({
-        "tab": tab.key(),
-        "running": study.running(),
+        "running": Robustness::running(study),
         "done": r.done(),
         "total": r.total(),
         "rows": r.rows().len(),
@@ -174,8 +157,5 @@ pub fn state(
             "draw": v.draw,
             "edited": study.edited_since_load(lab),
         })),
-        "sweep": super::sweep_hook::sweep_state(sweep, lab),
-        "optimise": super::sweep_hook::optimise_state(opt, lab),
-        "reproduce": repro.state(),
     })
 }

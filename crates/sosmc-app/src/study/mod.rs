@@ -13,6 +13,7 @@
 //! Beside the tabs, the menu bar's "Reproduce the paper" builds the whole
 //! report of `sosmc reproduce` ([`reproduce::Reproduce`]).
 
+pub mod command;
 pub mod hook;
 pub mod optimise;
 pub mod optimise_ui;
@@ -28,13 +29,16 @@ pub mod stats;
 pub mod sweep;
 pub mod sweep_hook;
 pub mod sweep_ui;
+pub mod weights_ui;
 
 use crate::lab::{Lab, Side};
 use runner::Runner;
+use serde_json::Value;
 use sosmc::batch::{GroupSummary, Spec, Variant, metric_keys, summarise};
 use sosmc::{MonteCarlo, Scenario};
 use stats::{BoxStats, KEY_METRICS, box_stats};
 use std::sync::Arc;
+use std::time::Duration;
 use web_time::Instant;
 
 /// What the centre of the lab shows. New studies (a sweep) join as variants.
@@ -74,6 +78,105 @@ impl CentreTab {
 
     pub fn from_key(s: &str) -> Option<Self> {
         Self::ALL.into_iter().find(|t| t.key() == s)
+    }
+}
+
+/// What the app's logic step asks of each study (the Robustness study, the
+/// sweep, the optimiser, the report): all four run in the background
+/// whatever tab is shown, and are ticked once per frame before the layout.
+pub trait Study {
+    /// Takes what the background work did since the last frame. Returns
+    /// whether the study still runs.
+    fn tick(&mut self) -> bool;
+    fn running(&self) -> bool;
+    /// Stops it (what finished stays).
+    fn cancel(&mut self);
+    /// How soon the next frame is wanted while it runs: None for at once
+    /// (its runs happen in frames), else just often enough for the progress.
+    fn repaint_after(&self) -> Option<Duration>;
+    /// Its part of the browser hook's `state().study`.
+    fn hook_state(&self, lab: &Lab) -> Value;
+}
+
+/// `ms` while a runner's work is off the frame; at once on the frame backend.
+fn unless_frames(backend: runner::Backend, ms: u64) -> Option<Duration> {
+    (backend != runner::Backend::Frames).then(|| Duration::from_millis(ms))
+}
+
+impl Study for Robustness {
+    fn tick(&mut self) -> bool {
+        Robustness::tick(self)
+    }
+    fn running(&self) -> bool {
+        Robustness::running(self)
+    }
+    fn cancel(&mut self) {
+        Robustness::cancel(self)
+    }
+    /// Threads or workers only need the progress drawn.
+    fn repaint_after(&self) -> Option<Duration> {
+        unless_frames(self.runner.backend(), 50)
+    }
+    fn hook_state(&self, lab: &Lab) -> Value {
+        hook::robustness_state(self, lab)
+    }
+}
+
+impl Study for sweep::SweepStudy {
+    fn tick(&mut self) -> bool {
+        sweep::SweepStudy::tick(self)
+    }
+    fn running(&self) -> bool {
+        sweep::SweepStudy::running(self)
+    }
+    fn cancel(&mut self) {
+        sweep::SweepStudy::cancel(self)
+    }
+    /// Only the progress and the filling grid to draw: two frames a second
+    /// leave the cores to the runs (a software renderer in the browser takes
+    /// a core of its own for every frame).
+    fn repaint_after(&self) -> Option<Duration> {
+        unless_frames(self.runner.backend(), 500)
+    }
+    fn hook_state(&self, lab: &Lab) -> Value {
+        sweep_hook::sweep_state(self, lab)
+    }
+}
+
+impl Study for optimise::Optimiser {
+    fn tick(&mut self) -> bool {
+        optimise::Optimiser::tick(self)
+    }
+    fn running(&self) -> bool {
+        optimise::Optimiser::running(self)
+    }
+    /// The best so far is kept.
+    fn cancel(&mut self) {
+        self.stop()
+    }
+    fn repaint_after(&self) -> Option<Duration> {
+        (self.backend() != optimise::OptBackend::Frames).then(|| Duration::from_millis(30))
+    }
+    fn hook_state(&self, lab: &Lab) -> Value {
+        sweep_hook::optimise_state(self, lab)
+    }
+}
+
+impl Study for reproduce::Reproduce {
+    fn tick(&mut self) -> bool {
+        reproduce::Reproduce::tick(self)
+    }
+    fn running(&self) -> bool {
+        reproduce::Reproduce::running(self)
+    }
+    fn cancel(&mut self) {
+        reproduce::Reproduce::cancel(self)
+    }
+    fn repaint_after(&self) -> Option<Duration> {
+        reproduce::Reproduce::repaint_after(self)
+    }
+    fn hook_state(&self, _lab: &Lab) -> Value {
+        self.state()
     }
 }
 
@@ -265,7 +368,7 @@ impl Robustness {
         match &self.order_cache {
             Some((k, order)) if *k == key => order.clone(),
             _ => {
-                let order = robustness::worst_first(self.runner.rows(), col);
+                let order = stats::worst_first(self.runner.rows(), col);
                 self.order_cache = Some((key, order.clone()));
                 order
             }

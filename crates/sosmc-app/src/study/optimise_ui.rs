@@ -4,7 +4,8 @@
 //! is drawn on the s-plane (right panel) and on the heatmap.
 
 use super::optimise::{MAX_EVALS, MAX_ROBUST, Optimiser};
-use super::sweep_ui::{SweepAction, weights_ui};
+use super::weights_ui::weights_ui;
+use crate::action::SweepAction;
 use crate::lab::{Lab, Side};
 use crate::panels::{fmt_num, good_color, warn_color};
 use egui::{RichText, Ui};

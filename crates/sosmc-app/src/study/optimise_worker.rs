@@ -1,7 +1,7 @@
 //! The optimiser on a web worker (wasm32 only): the page never freezes while
 //! argmin's blocking search runs.
 //!
-//! One `batch-worker.js` ([`crate::workers::WORKER_SCRIPT`]) is given
+//! One `batch-worker.js` ([`crate::platform::workers::WORKER_SCRIPT`]) is given
 //! `{type: "optimise", problem}`; it runs the core's `optimize` with one run
 //! after another and posts every evaluation as it happens (`{type: "eval"}`,
 //! `sosmc_worker::encode_eval`'s text), then `{type: "optimised", done}`.
@@ -47,7 +47,7 @@ impl OptimiseWorker {
     /// `sosmc::optimize::Problem`); Err when no worker can start (the caller
     /// then searches in frames).
     pub fn start(problem_json: &str) -> Result<OptimiseWorker, String> {
-        let worker = crate::workers::spawn("sosmc optimiser")
+        let worker = crate::platform::workers::spawn("sosmc optimiser")
             .map_err(|e| format!("could not start the optimiser's web worker: {e}"))?;
         let shared = Rc::new(RefCell::new(Shared::default()));
         let on_message = {
@@ -81,7 +81,7 @@ impl OptimiseWorker {
         let on_error = {
             let shared = shared.clone();
             Closure::<dyn FnMut(_)>::new(move |ev: web_sys::Event| {
-                shared.borrow_mut().error = Some(crate::workers::error_text(&ev));
+                shared.borrow_mut().error = Some(crate::platform::workers::error_text(&ev));
             })
         };
         worker.set_onmessage(Some(on_message.as_ref().unchecked_ref()));
@@ -95,7 +95,7 @@ impl OptimiseWorker {
                 worker.terminate();
                 format!(
                     "could not reach the optimiser's web worker: {}",
-                    crate::workers::js_text(&e)
+                    crate::platform::workers::js_text(&e)
                 )
             })?;
         Ok(OptimiseWorker {

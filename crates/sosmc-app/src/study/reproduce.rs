@@ -380,9 +380,9 @@ impl Reproduce {
         if self.running() {
             return;
         }
-        let picked = rfd::FileDialog::new()
-            .set_title("Reproduce the paper: the folder for report.html, report.md and the figures")
-            .pick_folder();
+        let picked = crate::platform::pick_folder(
+            "Reproduce the paper: the folder for report.html, report.md and the figures",
+        );
         match picked {
             Some(dir) => self.start_or_report(&dir, false),
             None => {
@@ -616,7 +616,11 @@ impl Reproduce {
                 self.note = Some(n.to_string());
             }
             if b.finished() {
-                let rows: Vec<Value> = b.rows().iter().map(crate::workers::encode_row).collect();
+                let rows: Vec<Value> = b
+                    .rows()
+                    .iter()
+                    .map(crate::platform::workers::encode_row)
+                    .collect();
                 match report.send_rows(&Value::Array(rows).to_string()) {
                     Ok(()) => {
                         self.fraction = 0.95;
@@ -683,7 +687,7 @@ impl Reproduce {
             html_bytes: html.len(),
             seconds,
         };
-        let offered = crate::web::download(DOWNLOAD_NAME, "text/html", &html);
+        let offered = crate::platform::download(DOWNLOAD_NAME, "text/html", &html);
         self.html = Some(html);
         self.finish(match offered {
             Ok(()) => Outcome::Built(built),
@@ -694,7 +698,7 @@ impl Reproduce {
     /// Offers the last report's page again.
     pub fn download_again(&self) -> Result<(), String> {
         match &self.html {
-            Some(h) => crate::web::download(DOWNLOAD_NAME, "text/html", h),
+            Some(h) => crate::platform::download(DOWNLOAD_NAME, "text/html", h),
             None => Err("no report has been built yet".into()),
         }
     }
@@ -730,7 +734,7 @@ fn folder<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<String>, D::E
 /// Reads a command; an unknown field, a wrong type or a folder in the
 /// browser is refused.
 pub fn parse(v: &Value) -> Result<Command, String> {
-    let c: Command = super::hook::read(v, "study.reproduce")?;
+    let c: Command = super::command::read(v, "study.reproduce")?;
     c.check_here()?;
     Ok(c)
 }

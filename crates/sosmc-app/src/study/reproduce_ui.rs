@@ -7,19 +7,7 @@ use super::reproduce::{Outcome, Reproduce};
 use super::runner::fraction_bar;
 use egui::{Color32, RichText, Ui};
 
-/// What the window (or the button) asked for; the app applies it after the frame.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Action {
-    /// Start: natively choose a folder (dialog), in the browser build and download.
-    Start,
-    /// Natively: build into this folder (`force`: replace its contents).
-    StartIn(std::path::PathBuf, bool),
-    Cancel,
-    /// Show the window again (the build goes on).
-    Show,
-    /// In the browser: offer the last report again.
-    DownloadAgain,
-}
+use crate::action::ReportAction as Action;
 
 /// The menu bar's button.
 pub fn button(ui: &mut Ui, r: &Reproduce) -> Option<Action> {

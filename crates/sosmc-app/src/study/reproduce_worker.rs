@@ -2,7 +2,7 @@
 //! search is ([`super::optimise_worker`]): the page never freezes while the
 //! report's blocking build runs.
 //!
-//! One `batch-worker.js` ([`crate::workers::WORKER_SCRIPT`]) is given
+//! One `batch-worker.js` ([`crate::platform::workers::WORKER_SCRIPT`]) is given
 //! `{type: "report"}`; it builds everything but the robustness set
 //! (`sosmc_worker::ReportBuild`), posting `{type: "progress", fraction, what,
 //! runs}` as each stage starts (and every few runs), then `{type:
@@ -42,7 +42,7 @@ impl ReportWorker {
     /// Starts the build; Err when no worker can start (the caller then
     /// builds on the page's own thread).
     pub fn start() -> Result<ReportWorker, String> {
-        let worker = crate::workers::spawn("sosmc report")
+        let worker = crate::platform::workers::spawn("sosmc report")
             .map_err(|e| format!("could not start the report's web worker: {e}"))?;
         let shared = Rc::new(RefCell::new(Shared::default()));
         let on_message = {
@@ -77,7 +77,7 @@ impl ReportWorker {
         let on_error = {
             let shared = shared.clone();
             Closure::<dyn FnMut(_)>::new(move |ev: web_sys::Event| {
-                shared.borrow_mut().error = Some(crate::workers::error_text(&ev));
+                shared.borrow_mut().error = Some(crate::platform::workers::error_text(&ev));
             })
         };
         worker.set_onmessage(Some(on_message.as_ref().unchecked_ref()));
@@ -89,7 +89,7 @@ impl ReportWorker {
                 worker.terminate();
                 format!(
                     "could not reach the report's web worker: {}",
-                    crate::workers::js_text(&e)
+                    crate::platform::workers::js_text(&e)
                 )
             })?;
         Ok(ReportWorker {
@@ -120,7 +120,7 @@ impl ReportWorker {
             .map_err(|e| {
                 format!(
                     "could not reach the report's web worker: {}",
-                    crate::workers::js_text(&e)
+                    crate::platform::workers::js_text(&e)
                 )
             })
     }

@@ -1,7 +1,8 @@
 //! The Robustness tab: A and B flown on the same plants drawn around nominal,
 //! their distributions side by side, and every run one click from the 3D view.
 //!
-//! The panel only reads the study and returns [`Action`]s; the app applies
+//! The panel only reads the study and returns [`Action`]s (the app's
+//! [`crate::action::StudyAction`]); the app applies
 //! them (a run, a cancel, loading a run into the lab), the same path the
 //! browser hook takes.
 
@@ -11,20 +12,10 @@ use crate::lab::{Lab, Side, preset_of};
 use crate::panels::{good_color, side_color, side_title, warn_color};
 use egui::{Color32, RichText, ScrollArea, Ui};
 use egui_plot::{BoxElem, BoxPlot, BoxSpread, MarkerShape, Plot, PlotPoint, PlotPoints, Points};
-use sosmc::batch::{Cell, Row, Status, metric_keys};
+use sosmc::batch::{Cell, Status, metric_keys};
 use sosmc::montecarlo::PARAM_COLUMNS;
 
-/// What the user asked for this frame.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Action {
-    Run,
-    Cancel,
-    /// Load run k of the study into the 3D view and plots.
-    Load(usize),
-    /// Leave a loaded run for the nominal scenarios.
-    Back,
-    Tab(CentreTab),
-}
+use crate::action::StudyAction as Action;
 
 /// The parameter columns offered as the per-run view's x axis (not the draw
 /// number or the noise seed), with their labels.
@@ -391,28 +382,6 @@ fn table_ui(ui: &mut Ui, study: &Robustness, lab: &Lab) {
             }
         });
     }
-}
-
-/// The rows in the per-run list's order: diverged and refused runs first
-/// (the worst outcome), then by the metric, worst first; runs without a value last.
-pub fn worst_first(rows: &[Row], col: usize) -> Vec<usize> {
-    let rank = |r: &Row| -> (u8, f64) {
-        match r.status {
-            Status::Diverged | Status::Invalid | Status::Unstable => (0, 0.0),
-            Status::Ok => match r.metrics.get(col).and_then(|c| c.score()) {
-                Some(v) if !v.is_nan() => (1, -v),
-                _ => (2, 0.0),
-            },
-        }
-    };
-    let mut order: Vec<usize> = (0..rows.len()).collect();
-    order.sort_by(|&i, &j| {
-        let (a, b) = (rank(&rows[i]), rank(&rows[j]));
-        a.0.cmp(&b.0)
-            .then(a.1.total_cmp(&b.1))
-            .then(rows[i].run.cmp(&rows[j].run))
-    });
-    order
 }
 
 fn per_run_ui(ui: &mut Ui, study: &mut Robustness, lab: &Lab, actions: &mut Vec<Action>) {

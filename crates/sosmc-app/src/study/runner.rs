@@ -7,7 +7,7 @@
 //! - native: a background `std::thread` calling [`sosmc_batch::run`] on every
 //!   core, one chunk of indices at a time, so rows stream in while it runs and
 //!   a cancel keeps every run that finished;
-//! - wasm32: web workers (`crate::workers::Workers`, built for wasm32 only) when they start, and
+//! - wasm32: web workers (`crate::platform::workers::Workers`, built for wasm32 only) when they start, and
 //!   otherwise (or for the runs left when a worker fails) a few runs of
 //!   [`sosmc::batch::run_one`] inside each frame, ~[`FRAME_BUDGET_MS`] of them,
 //!   so the page never freezes.
@@ -69,7 +69,7 @@ enum Job {
         threads: usize,
     },
     #[cfg(target_arch = "wasm32")]
-    Workers(crate::workers::Workers),
+    Workers(crate::platform::workers::Workers),
     Frames(VecDeque<usize>),
 }
 
@@ -196,7 +196,7 @@ impl Runner {
         };
         let started = text
             .map_err(|e| e.to_string())
-            .and_then(|t| crate::workers::Workers::start(&t, &self.indices, 0));
+            .and_then(|t| crate::platform::workers::Workers::start(&t, &self.indices, 0));
         match started {
             Ok(w) => {
                 self.workers = w.worker_count();

@@ -88,6 +88,28 @@ pub fn metric_label(key: &str) -> String {
         .map_or_else(|| key.to_string(), |r| r.label())
 }
 
+/// The rows in the per-run list's order: diverged and refused runs first
+/// (the worst outcome), then by the metric, worst first; runs without a value last.
+pub fn worst_first(rows: &[Row], col: usize) -> Vec<usize> {
+    let rank = |r: &Row| -> (u8, f64) {
+        match r.status {
+            Status::Diverged | Status::Invalid | Status::Unstable => (0, 0.0),
+            Status::Ok => match r.metrics.get(col).and_then(|c| c.score()) {
+                Some(v) if !v.is_nan() => (1, -v),
+                _ => (2, 0.0),
+            },
+        }
+    };
+    let mut order: Vec<usize> = (0..rows.len()).collect();
+    order.sort_by(|&i, &j| {
+        let (a, b) = (rank(&rows[i]), rank(&rows[j]));
+        a.0.cmp(&b.0)
+            .then(a.1.total_cmp(&b.1))
+            .then(rows[i].run.cmp(&rows[j].run))
+    });
+    order
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

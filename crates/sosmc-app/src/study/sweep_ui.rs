@@ -8,7 +8,9 @@
 
 use super::optimise::Optimiser;
 use super::stats::{cell_text, metric_label};
-use super::sweep::{CellState, METRICS, Measure, SweepStudy, Weights, b_design};
+use super::sweep::{CellState, METRICS, Measure, SweepStudy, b_design};
+use super::weights_ui::weights_ui;
+use crate::action::SweepAction;
 use crate::lab::{Lab, Side};
 use crate::panels::{COLOR_B, fmt_num, warn_color};
 use egui::{Color32, RichText, ScrollArea, Stroke, Ui};
@@ -16,18 +18,6 @@ use egui_plot::{Heatmap, MarkerShape, Plot, PlotBounds, PlotPoint, Points, Text}
 use sosmc::Preset;
 use sosmc::batch::{Status, metric_keys};
 use sosmc::sweep::{Axis, Coords, MAX_COUNT, Param, Sweep};
-
-/// What the user asked for this frame.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum SweepAction {
-    Run,
-    Cancel,
-    /// Set B's poles to cell k's and re-run B.
-    Pick(usize),
-    Optimise,
-    Stop,
-    Apply,
-}
 
 /// Colours of the states that have no value (the legend's order).
 const PENDING: Color32 = Color32::from_rgba_premultiplied(40, 40, 40, 40);
@@ -321,27 +311,6 @@ fn settings_ui(ui: &mut Ui, study: &mut SweepStudy, lab: &Lab) {
         ran.cost = cost;
         study.recompute();
     }
-}
-
-/// The cost's weights (any number: the core refuses a negative one).
-pub fn weights_ui(ui: &mut Ui, w: &mut Weights, id: &str) {
-    egui::Grid::new(id)
-        .num_columns(6)
-        .spacing([6.0, 4.0])
-        .show(ui, |ui| {
-            for (i, (name, label)) in Weights::NAMES.iter().enumerate() {
-                let l = ui.label(*label);
-                if let Some(v) = w.get_mut(name) {
-                    ui.add(egui::DragValue::new(v).speed(0.01).max_decimals(4))
-                        .labelled_by(l.id)
-                        .on_hover_text(format!("weight of {name} in the cost (≥ 0)"));
-                }
-                if i % 3 == 2 {
-                    ui.end_row();
-                }
-            }
-            ui.end_row();
-        });
 }
 
 fn progress_ui(

@@ -1,0 +1,45 @@
+//! The platform behind one door: what differs between the native window and
+//! the browser page. The app calls the same functions on both targets; this
+//! module (and its files) is where the `cfg(target_arch)` code lives.
+//!
+//! - the address bar's hash ([`location_hash`], [`page_url_with_hash`],
+//!   [`after_frame`] keeps it on the experiment): the page's, none natively;
+//! - files: natively a dialog ([`open_path`], [`save_path`], [`pick_folder`])
+//!   and [`read_text`]/[`write_text`]; in the browser a [`download`] and an
+//!   [`upload`] whose text arrives on a later frame in [`take_uploads`],
+//!   which the app drains in its logic step (nothing reaches into the app
+//!   or a panel from a callback);
+//! - background work in the browser: `workers` (the batch web-worker pool,
+//!   the scripts the single workers share) and `warmup` (the simulation's
+//!   code warmed up after the first frames); natively the studies use
+//!   threads (`sosmc-batch`).
+//!
+//! May import: the lab (the hash it writes) and `files::FileAction`; never the
+//! app, a panel or a study.
+
+use crate::lab::Side;
+
+#[cfg(not(target_arch = "wasm32"))]
+mod native;
+#[cfg(not(target_arch = "wasm32"))]
+pub use native::*;
+
+#[cfg(target_arch = "wasm32")]
+mod web;
+#[cfg(target_arch = "wasm32")]
+pub use web::*;
+
+#[cfg(target_arch = "wasm32")]
+pub mod warmup;
+/// Web workers for the studies' batches.
+#[cfg(target_arch = "wasm32")]
+pub mod workers;
+
+/// What a file chosen in the browser is for (its text arrives on a later frame).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Upload {
+    /// A scenario file for a side.
+    Scenario(Side),
+    /// A reference time series for the reference editor.
+    ReferenceCsv,
+}
