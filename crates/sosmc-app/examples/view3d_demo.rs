@@ -11,8 +11,8 @@
 mod native {
     use glam::Vec3;
     use sosmc::{Preset, Scenario, SimResult};
-    use sosmc_app::playback::index_at;
-    use sosmc_app::scene;
+    use sosmc_app::model::playback::index_at;
+    use sosmc_app::view3d::scene;
     use sosmc_app::view3d::{QuadPose, Scene, View3d};
 
     struct Run {

@@ -5,26 +5,22 @@
 //! flows one way: a panel edits a draft [`sosmc::Scenario`], [`lab::Lab`]
 //! re-runs the controller the edit touched, and the views read the results.
 
-pub mod action;
+/// The eframe app: the one place the lab's state changes (actions, the
+/// hook's changes), the frame's logic step and layout.
 pub mod app;
-pub mod csv;
-pub mod files;
-pub mod hash;
-mod hook_change;
-pub mod lab;
-pub mod panels;
-pub mod patch;
-pub mod playback;
-pub mod scene;
-pub mod study;
-pub mod widgets;
-
-pub mod view3d;
-
+/// The lab's model: A and B and their runs, patches, the URL hash, files.
+pub mod model;
+/// The browser's and the native window's differences, behind one API.
 pub mod platform;
+/// The studies' models: Robustness, sweep, optimiser, report, their hook parts.
+pub mod study;
+/// The panels and the study views: they read state and return actions.
+pub mod ui;
+/// The 3D view: results → scene, camera, meshes, the GPU pass.
+pub mod view3d;
 /// The browser entry: owns the running app (`window.sosmcLab`).
 #[cfg(target_arch = "wasm32")]
 pub mod web;
 
 pub use app::SosmcApp;
-pub use lab::{Lab, Side};
+pub use model::lab::{Lab, Side};

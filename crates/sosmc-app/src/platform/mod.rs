@@ -17,7 +17,7 @@
 //! May import: the lab (the hash it writes) and `files::FileAction`; never the
 //! app, a panel or a study.
 
-use crate::lab::Side;
+use crate::model::lab::Side;
 
 #[cfg(not(target_arch = "wasm32"))]
 mod native;

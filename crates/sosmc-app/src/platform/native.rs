@@ -4,8 +4,8 @@
 //! May import: the lab, `files::FileAction`.
 
 use super::Upload;
-use crate::files::FileAction;
-use crate::lab::Lab;
+use crate::model::files::FileAction;
+use crate::model::lab::Lab;
 use std::path::{Path, PathBuf};
 
 /// Natively there is no address bar: "".

@@ -5,7 +5,7 @@
 //! May import: the lab (the hash it writes), egui, web-sys.
 
 use super::Upload;
-use crate::lab::{Lab, Side};
+use crate::model::lab::{Lab, Side};
 use sosmc::Scenario;
 use std::cell::RefCell;
 use wasm_bindgen::JsCast;
@@ -39,7 +39,7 @@ pub fn after_frame(lab: &Lab, ctx: &egui::Context) {
         if unchanged {
             return;
         }
-        let hash = crate::hash::encode(lab);
+        let hash = crate::model::hash::encode(lab);
         if set_location_hash(&hash).is_ok() {
             *w = Some((now.map(Clone::clone), hash));
         }

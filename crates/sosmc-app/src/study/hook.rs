@@ -10,7 +10,7 @@
 
 use super::command::read;
 use super::{CentreTab, MAX_DRAWS, MAX_WIND, Robustness, Settings, Study};
-use crate::lab::Lab;
+use crate::model::lab::Lab;
 use serde::Deserialize;
 use serde_json::{Value, json};
 

@@ -16,22 +16,17 @@
 pub mod command;
 pub mod hook;
 pub mod optimise;
-pub mod optimise_ui;
 #[cfg(target_arch = "wasm32")]
 pub mod optimise_worker;
 pub mod reproduce;
-pub mod reproduce_ui;
 #[cfg(target_arch = "wasm32")]
 pub mod reproduce_worker;
-pub mod robustness;
 pub mod runner;
 pub mod stats;
 pub mod sweep;
 pub mod sweep_hook;
-pub mod sweep_ui;
-pub mod weights_ui;
 
-use crate::lab::{Lab, Side};
+use crate::model::lab::{Lab, Side};
 use runner::Runner;
 use serde_json::Value;
 use sosmc::batch::{GroupSummary, Spec, Variant, metric_keys, summarise};

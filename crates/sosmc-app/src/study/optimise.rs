@@ -21,7 +21,7 @@
 
 use super::runner::FRAME_BUDGET_MS;
 use super::sweep::{Weights, b_design};
-use crate::lab::{Lab, Side};
+use crate::model::lab::{Lab, Side};
 use sosmc::batch::{Row, Spec, run_one};
 use sosmc::optimize::{Eval, Found, Problem, Robust, optimize};
 use sosmc::{Design, Preset, Scenario};
@@ -410,7 +410,10 @@ impl Optimiser {
     /// Sets B's x–θ poles to the best design (y–φ linked), which re-runs B.
     pub fn apply(&mut self, lab: &mut Lab) -> Result<(), String> {
         let d = self.check_apply()?;
-        lab.set(Side::B, crate::lab::with_design(lab.scenario(Side::B), d))?;
+        lab.set(
+            Side::B,
+            crate::model::lab::with_design(lab.scenario(Side::B), d),
+        )?;
         self.applied = true;
         Ok(())
     }

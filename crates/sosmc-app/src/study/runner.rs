@@ -407,5 +407,5 @@ pub fn fraction_bar(ui: &mut egui::Ui, fraction: f32, text: String, id: &'static
             .text(text)
             .desired_width(ui.available_width().max(120.0)),
     );
-    crate::widgets::record(ui, id, r.rect);
+    crate::ui::widgets::record(ui, id, r.rect);
 }

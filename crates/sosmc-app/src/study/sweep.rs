@@ -11,7 +11,7 @@
 //! refusal shows the core's message and runs nothing.
 
 use super::runner::Runner;
-use crate::lab::{Lab, Side};
+use crate::model::lab::{Lab, Side};
 use sosmc::batch::{Cell, Row, Spec, Status, metric_keys};
 use sosmc::cost::Cost;
 use sosmc::sweep::{Axis, Coords, Param, Sweep};
@@ -506,7 +506,10 @@ impl SweepStudy {
     /// Sets B's x–θ poles to cell k's design (y–φ linked), which re-runs B.
     pub fn pick(&mut self, lab: &mut Lab, k: usize) -> Result<(), String> {
         let d = self.check_pick(k)?;
-        lab.set(Side::B, crate::lab::with_design(lab.scenario(Side::B), d))?;
+        lab.set(
+            Side::B,
+            crate::model::lab::with_design(lab.scenario(Side::B), d),
+        )?;
         self.picked = Some(k);
         Ok(())
     }

@@ -10,7 +10,7 @@
 
 use super::optimise::{OptSettings, Optimiser};
 use super::sweep::{Measure, SweepSettings, SweepStudy, Weights};
-use crate::lab::{Lab, Side};
+use crate::model::lab::{Lab, Side};
 use serde::Deserialize;
 use serde::de::{Deserializer, Error as _};
 use serde_json::{Map, Value, json};

@@ -43,13 +43,6 @@ impl Bounds {
         }
     }
 
-    pub fn union(self, other: Self) -> Self {
-        Self {
-            min: self.min.min(other.min),
-            max: self.max.max(other.max),
-        }
-    }
-
     pub fn center(&self) -> Vec3 {
         0.5 * (self.min + self.max)
     }

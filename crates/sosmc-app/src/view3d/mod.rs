@@ -14,6 +14,7 @@ mod callback;
 pub mod camera;
 mod gpu;
 pub mod mesh;
+pub mod scene;
 
 use camera::{Bounds, OrbitCamera};
 use glam::Vec3;
@@ -138,10 +139,6 @@ impl View3d {
     /// The camera, e.g. for tests or to save a view.
     pub fn camera(&self) -> &OrbitCamera {
         &self.camera
-    }
-
-    pub fn camera_mut(&mut self) -> &mut OrbitCamera {
-        &mut self.camera
     }
 
     /// Whether a GPU is there to draw with.

@@ -12,7 +12,8 @@ use base64::engine::general_purpose::URL_SAFE_NO_PAD;
 use egui_kittest::Harness;
 use serde_json::{Map, Value, json};
 use sosmc::{Preset, Scenario};
-use sosmc_app::{Lab, Side, SosmcApp, hash};
+use sosmc_app::model::hash;
+use sosmc_app::{Lab, Side, SosmcApp};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::time::Instant;
 
@@ -269,8 +270,8 @@ fn assert_valid(pair: &[Scenario; 2], case: &str) {
 fn assert_valid_lab(pair: &[Scenario; 2], case: &str) {
     assert_valid(pair, case);
     assert_eq!(
-        sosmc_app::lab::shared_part(&pair[0]),
-        sosmc_app::lab::shared_part(&pair[1]),
+        sosmc_app::model::lab::shared_part(&pair[0]),
+        sosmc_app::model::lab::shared_part(&pair[1]),
         "A and B do not share the experiment after {}",
         short(case)
     );
@@ -399,7 +400,7 @@ fn corrupted_links_end_in_an_error_or_a_valid_state() {
             app.restore_from_hash(case);
             // The lab flies B on A's experiment.
             let [a, b] = r.scenarios;
-            let b = sosmc_app::lab::with_shared(&b, &a);
+            let b = sosmc_app::model::lab::with_shared(&b, &a);
             assert_eq!(scenarios(app), [a, b], "{}", short(case));
             assert_eq!(app.unread_link.is_some(), !r.problems.is_empty());
             app.lab = Lab::new(defaults[0].clone(), defaults[1].clone());

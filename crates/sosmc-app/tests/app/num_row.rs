@@ -4,7 +4,7 @@
 use egui::{Key, Modifiers};
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
-use sosmc_app::panels::field::NumRow;
+use sosmc_app::ui::panels::field::NumRow;
 
 /// The edited value, and `changed()` of every frame since the last clear.
 type State = (f64, Vec<bool>);

@@ -6,7 +6,7 @@
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use sosmc::path::Path;
-use sosmc_app::panels::reference::offer_csv;
+use sosmc_app::ui::panels::reference::offer_csv;
 use sosmc_app::{Side, SosmcApp};
 
 fn harness() -> Harness<'static, SosmcApp> {

@@ -1,7 +1,7 @@
 //! Time plots of both runs overlaid, x-axes linked, the playback time marked.
 
 use super::{COLOR_REF, side_color, side_title};
-use crate::lab::{Lab, Side};
+use crate::model::lab::{Lab, Side};
 use egui::{Id, Ui};
 use egui_plot::{AxisHints, Legend, Line, Plot, PlotPoints, VLine};
 use sosmc::state::idx;

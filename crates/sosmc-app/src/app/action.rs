@@ -7,8 +7,8 @@
 //! May import: the lab's vocabulary (sides, tabs, file actions) and the
 //! core's types; no UI and no app state.
 
-use crate::files::FileAction;
-use crate::lab::Side;
+use crate::model::files::FileAction;
+use crate::model::lab::Side;
 use crate::study::CentreTab;
 use sosmc::{ControllerKind, Preset, Scenario};
 
@@ -31,7 +31,7 @@ pub enum Action {
     FileAt(FileAction, std::path::PathBuf),
     /// The reference editor: choose or read a reference CSV (the platform
     /// does it; the answer goes back to the editor).
-    ReferenceCsv(crate::panels::reference::CsvRequest),
+    ReferenceCsv(crate::ui::panels::reference::CsvRequest),
     /// The File menu: back to the paper's comparison.
     ResetLab,
     /// The File menu, in the browser: copy the link to this experiment.

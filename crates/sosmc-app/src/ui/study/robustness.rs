@@ -2,20 +2,20 @@
 //! their distributions side by side, and every run one click from the 3D view.
 //!
 //! The panel only reads the study and returns [`Action`]s (the app's
-//! [`crate::action::StudyAction`]); the app applies
+//! [`crate::app::action::StudyAction`]); the app applies
 //! them (a run, a cancel, loading a run into the lab), the same path the
 //! browser hook takes.
 
-use super::stats::{KEY_METRICS, cell_text, metric_label};
-use super::{CentreTab, GROUPS, MAX_DRAWS, MAX_WIND, Robustness, Settings};
-use crate::lab::{Lab, Side, preset_of};
-use crate::panels::{good_color, side_color, side_title, warn_color};
+use crate::model::lab::{Lab, Side, preset_of};
+use crate::study::stats::{KEY_METRICS, cell_text, metric_label};
+use crate::study::{CentreTab, GROUPS, MAX_DRAWS, MAX_WIND, Robustness, Settings};
+use crate::ui::panels::{good_color, side_color, side_title, warn_color};
 use egui::{Color32, RichText, ScrollArea, Ui};
 use egui_plot::{BoxElem, BoxPlot, BoxSpread, MarkerShape, Plot, PlotPoint, PlotPoints, Points};
 use sosmc::batch::{Cell, Status, metric_keys};
 use sosmc::montecarlo::PARAM_COLUMNS;
 
-use crate::action::StudyAction as Action;
+use crate::app::action::StudyAction as Action;
 
 /// The parameter columns offered as the per-run view's x axis (not the draw
 /// number or the noise seed), with their labels.
@@ -117,12 +117,12 @@ fn progress_ui(ui: &mut Ui, study: &Robustness, lab: &Lab, actions: &mut Vec<Act
         let r = ui
             .button(RichText::new("Run").strong())
             .on_hover_text("fly A and B on the drawn plants (restarts a study under way)");
-        crate::widgets::record(ui, "study_run", r.rect);
+        crate::ui::widgets::record(ui, "study_run", r.rect);
         if r.clicked() {
             actions.push(Action::Run);
         }
         let r = ui.add_enabled(running, egui::Button::new("Cancel"));
-        crate::widgets::record(ui, "study_cancel", r.rect);
+        crate::ui::widgets::record(ui, "study_cancel", r.rect);
         if r.clicked() {
             actions.push(Action::Cancel);
         }
@@ -133,13 +133,13 @@ fn progress_ui(ui: &mut Ui, study: &Robustness, lab: &Lab, actions: &mut Vec<Act
         } else {
             0.0
         };
-        let backend = super::runner::backend_label(&study.runner);
+        let backend = crate::study::runner::backend_label(&study.runner);
         let text = if study.ran.is_none() {
             "not run yet".to_string()
         } else {
             format!("{done} / {total} runs · {rate:.0} runs/s · {elapsed:.1} s · {backend}")
         };
-        super::runner::progress_bar(ui, &study.runner, text, "study_progress");
+        crate::study::runner::progress_bar(ui, &study.runner, text, "study_progress");
     });
     if let Some(note) = study.runner.note() {
         ui.label(RichText::new(note).weak());
@@ -170,9 +170,9 @@ fn progress_ui(ui: &mut Ui, study: &Robustness, lab: &Lab, actions: &mut Vec<Act
             RichText::new(format!(
                 "Shown: {} draws, ± {} %, seed {}, wind {} N (the settings above differ: Run to apply them).",
                 s.draws,
-                crate::panels::fmt_num(s.spread_pct, 2),
+                crate::ui::panels::fmt_num(s.spread_pct, 2),
                 s.seed,
-                crate::panels::fmt_num(s.wind, 3)
+                crate::ui::panels::fmt_num(s.wind, 3)
             ))
             .weak(),
         );
@@ -240,7 +240,7 @@ fn boxes_ui(ui: &mut Ui, study: &Robustness, lab: &Lab) {
 fn box_plot(
     ui: &mut Ui,
     key: &str,
-    boxes: &[Option<super::stats::BoxStats>; 2],
+    boxes: &[Option<crate::study::stats::BoxStats>; 2],
     w: f32,
     lab: &Lab,
 ) {
@@ -467,7 +467,7 @@ fn per_run_ui(ui: &mut Ui, study: &mut Robustness, lab: &Lab, actions: &mut Vec<
                 );
             }
         });
-    crate::widgets::record(ui, "study_scatter", resp.response.rect);
+    crate::ui::widgets::record(ui, "study_scatter", resp.response.rect);
     if resp.response.clicked()
         && let Some(pos) = resp.response.interact_pointer_pos()
     {
@@ -613,7 +613,7 @@ pub fn viewing_banner_ui(ui: &mut Ui, study: &Robustness, lab: &Lab) -> Vec<Acti
                     v.draw
                 ));
                 let r = ui.button("back to nominal");
-                crate::widgets::record(ui, "study_back", r.rect);
+                crate::ui::widgets::record(ui, "study_back", r.rect);
                 if r.clicked() {
                     actions.push(Action::Back);
                 }

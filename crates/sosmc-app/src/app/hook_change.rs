@@ -14,9 +14,9 @@
 //!
 //! May import: the app, the lab, the studies and their hook commands.
 
-use crate::action::StudyAction;
 use crate::app::SosmcApp;
-use crate::lab::{Side, propose_in, with_design};
+use crate::app::action::StudyAction;
+use crate::model::lab::{Side, propose_in, with_design};
 use crate::study::hook::Command;
 use crate::study::reproduce::Prepared;
 use crate::study::{CentreTab, Robustness};
@@ -140,7 +140,7 @@ impl SosmcApp {
             None
         } else {
             let [a, b] = self.lab.scenarios();
-            Some(crate::patch::propose_on(a, b, &rest.to_string())?)
+            Some(crate::model::patch::propose_on(a, b, &rest.to_string())?)
         };
         Plan::check(self, &cmd, pair.as_ref().unwrap_or(self.lab.scenarios()))?;
         // Last, as it stages a folder natively (removed again if the plan is dropped).

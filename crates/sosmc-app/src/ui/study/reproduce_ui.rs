@@ -3,11 +3,11 @@
 //! for a folder with something in it, a typed folder when no dialog opens,
 //! and where the report went with the verdicts.
 
-use super::reproduce::{Outcome, Reproduce};
-use super::runner::fraction_bar;
+use crate::study::reproduce::{Outcome, Reproduce};
+use crate::study::runner::fraction_bar;
 use egui::{Color32, RichText, Ui};
 
-use crate::action::ReportAction as Action;
+use crate::app::action::ReportAction as Action;
 
 /// The menu bar's button.
 pub fn button(ui: &mut Ui, r: &Reproduce) -> Option<Action> {
@@ -22,7 +22,7 @@ pub fn button(ui: &mut Ui, r: &Reproduce) -> Option<Action> {
         "Build the paper's report (what `sosmc reproduce` writes) into a folder: report.html, report.md and the figures"
     };
     let resp = ui.button(label).on_hover_text(hover);
-    crate::widgets::record(ui, "reproduce_button", resp.rect);
+    crate::ui::widgets::record(ui, "reproduce_button", resp.rect);
     // While a build runs the button only shows its window again (it may have been closed).
     resp.clicked().then_some(if r.running() {
         Action::Show
@@ -86,7 +86,7 @@ fn body(ui: &mut Ui, r: &mut Reproduce, actions: &mut Vec<Action>) {
             .weak(),
         );
         let c = ui.button("Cancel");
-        crate::widgets::record(ui, "reproduce_cancel", c.rect);
+        crate::ui::widgets::record(ui, "reproduce_cancel", c.rect);
         if c.clicked() {
             actions.push(Action::Cancel);
         }
@@ -190,7 +190,7 @@ fn start_button(ui: &mut Ui, actions: &mut Vec<Action>) {
         "Choose a folder and build…"
     };
     let b = ui.button(label);
-    crate::widgets::record(ui, "reproduce_start", b.rect);
+    crate::ui::widgets::record(ui, "reproduce_start", b.rect);
     if b.clicked() {
         actions.push(Action::Start);
     }

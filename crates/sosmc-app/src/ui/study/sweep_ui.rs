@@ -6,13 +6,13 @@
 //! controls) and returns [`SweepAction`]s; the app applies them, the same
 //! path the browser hook takes.
 
-use super::optimise::Optimiser;
-use super::stats::{cell_text, metric_label};
-use super::sweep::{CellState, METRICS, Measure, SweepStudy, b_design};
 use super::weights_ui::weights_ui;
-use crate::action::SweepAction;
-use crate::lab::{Lab, Side};
-use crate::panels::{COLOR_B, fmt_num, warn_color};
+use crate::app::action::SweepAction;
+use crate::model::lab::{Lab, Side};
+use crate::study::optimise::Optimiser;
+use crate::study::stats::{cell_text, metric_label};
+use crate::study::sweep::{CellState, METRICS, Measure, SweepStudy, b_design};
+use crate::ui::panels::{COLOR_B, fmt_num, warn_color};
 use egui::{Color32, RichText, ScrollArea, Stroke, Ui};
 use egui_plot::{Heatmap, MarkerShape, Plot, PlotBounds, PlotPoint, Points, Text};
 use sosmc::Preset;
@@ -327,24 +327,24 @@ fn progress_ui(
                 egui::Button::new(RichText::new("Run").strong()),
             )
             .on_hover_text("fly every cell (restarts a sweep under way)");
-        crate::widgets::record(ui, "sweep_run", r.rect);
+        crate::ui::widgets::record(ui, "sweep_run", r.rect);
         if r.clicked() {
             actions.push(SweepAction::Run);
         }
         let r = ui.add_enabled(running, egui::Button::new("Cancel"));
-        crate::widgets::record(ui, "sweep_cancel", r.rect);
+        crate::ui::widgets::record(ui, "sweep_cancel", r.rect);
         if r.clicked() {
             actions.push(SweepAction::Cancel);
         }
         let (done, total) = (study.runner.done(), study.runner.total());
         let elapsed = study.runner.elapsed();
-        let backend = super::runner::backend_label(&study.runner);
+        let backend = crate::study::runner::backend_label(&study.runner);
         let text = if study.ran.is_none() {
             "not run yet".to_string()
         } else {
             format!("{done} / {total} cells · {elapsed:.2} s · {backend}")
         };
-        super::runner::progress_bar(ui, &study.runner, text, "sweep_progress");
+        crate::study::runner::progress_bar(ui, &study.runner, text, "sweep_progress");
     });
     if let Some(why) = refusal {
         ui.label(
@@ -528,7 +528,7 @@ fn heatmap_ui(
             }
             pui.pointer_coordinate()
         });
-    crate::widgets::record(ui, "sweep_heatmap", out.response.rect);
+    crate::ui::widgets::record(ui, "sweep_heatmap", out.response.rect);
     hatch(ui, study, sw, &out.transform, out.response.rect);
     let hovered = out.inner.and_then(|p| cell_at(sw, p));
     if out.response.clicked()

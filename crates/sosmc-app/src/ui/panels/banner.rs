@@ -2,7 +2,7 @@
 //! not be read in full, and notices.
 
 use super::{side_color, warn_color};
-use crate::lab::{Lab, Side};
+use crate::model::lab::{Lab, Side};
 use egui::{Frame, RichText, Ui};
 use sosmc::Outcome;
 

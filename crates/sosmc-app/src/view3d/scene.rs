@@ -1,7 +1,7 @@
 //! What the 3D view draws, taken from the runs: paths cached until a run changes.
 
-use crate::lab::{Lab, Side};
-use crate::playback::index_at;
+use crate::model::lab::{Lab, Side};
+use crate::model::playback::index_at;
 use crate::view3d::{QuadPose, Scene};
 use glam::Vec3;
 use sosmc::state::idx;

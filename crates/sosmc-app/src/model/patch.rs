@@ -6,7 +6,7 @@
 //! number. `{"b": {"preset": "eq19"}}` is a shortcut for that preset's poles.
 //! A change is checked whole before anything is stored: an invalid one changes nothing.
 
-use crate::lab::{Lab, Side};
+use crate::model::lab::{Lab, Side};
 use serde_json::Value;
 use sosmc::Scenario;
 
@@ -50,7 +50,7 @@ pub fn propose_on(a: &Scenario, b: &Scenario, change: &str) -> Result<[Scenario;
             let new = patch_scenario(&pair[side.index()], p)
                 .map_err(|e| format!("{}: {e}", side.key()))?;
             let other = side.other().index();
-            pair[other] = crate::lab::with_shared(&pair[other], &new);
+            pair[other] = crate::model::lab::with_shared(&pair[other], &new);
             pair[side.index()] = new;
         }
     }

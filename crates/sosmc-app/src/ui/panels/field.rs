@@ -243,7 +243,7 @@ impl Widget for NumRow<'_> {
             );
         }
         if let Some(widget) = record {
-            crate::widgets::record(ui, widget, slider_resp.rect);
+            crate::ui::widgets::record(ui, widget, slider_resp.rect);
         }
         with_changed(slider_resp, changed)
     }

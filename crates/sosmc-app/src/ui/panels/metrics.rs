@@ -1,7 +1,7 @@
 //! The metrics table: A beside B, the better (smaller) value of each row marked.
 
 use super::{good_color, side_color};
-use crate::lab::{Lab, Side, kind_label};
+use crate::model::lab::{Lab, Side, kind_label};
 use egui::{Grid, RichText, Ui};
 use sosmc::table::{MetricRow, best, metric_rows};
 

@@ -7,7 +7,7 @@
 //!
 //! May import: the lab's `Side`.
 
-use crate::lab::Side;
+use crate::model::lab::Side;
 
 /// What a file operation is for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -11,8 +11,8 @@
 //! for the lab to show. Only a link whose envelope cannot be read at all (no
 //! `s=`, not base64, not UTF-8, not a JSON object) is an error.
 
-use crate::lab::{Lab, Side, with_shared};
-use crate::patch::{diff, patch_scenario};
+use crate::model::lab::{Lab, Side, with_shared};
+use crate::model::patch::{diff, patch_scenario};
 use base64::Engine;
 use base64::engine::general_purpose::URL_SAFE_NO_PAD;
 use serde_json::{Map, Value};
@@ -185,7 +185,7 @@ fn pointer<S: AsRef<str>>(path: &[S]) -> String {
 }
 
 /// Whether a path lies in the part of a scenario A and B share (all but the
-/// controller's kind and each law's own settings: see [`crate::lab`]).
+/// controller's kind and each law's own settings: see [`crate::model::lab`]).
 fn is_shared(path: &[String]) -> bool {
     match path {
         [] => false,

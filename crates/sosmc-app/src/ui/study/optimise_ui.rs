@@ -3,11 +3,11 @@
 //! per evaluation, and each preset against the best. The search path itself
 //! is drawn on the s-plane (right panel) and on the heatmap.
 
-use super::optimise::{MAX_EVALS, MAX_ROBUST, Optimiser};
 use super::weights_ui::weights_ui;
-use crate::action::SweepAction;
-use crate::lab::{Lab, Side};
-use crate::panels::{fmt_num, good_color, warn_color};
+use crate::app::action::SweepAction;
+use crate::model::lab::{Lab, Side};
+use crate::study::optimise::{MAX_EVALS, MAX_ROBUST, Optimiser};
+use crate::ui::panels::{fmt_num, good_color, warn_color};
 use egui::{RichText, Ui};
 use egui_plot::{Line, Plot, Points};
 use sosmc::Design;
@@ -100,19 +100,19 @@ pub fn optimise_ui(ui: &mut Ui, opt: &mut Optimiser, lab: &Lab, actions: &mut Ve
             refusal.is_none(),
             egui::Button::new(RichText::new("Optimise").strong()),
         );
-        crate::widgets::record(ui, "opt_run", r.rect);
+        crate::ui::widgets::record(ui, "opt_run", r.rect);
         if r.clicked() {
             actions.push(SweepAction::Optimise);
         }
         let r = ui.add_enabled(running, egui::Button::new("Stop"));
-        crate::widgets::record(ui, "opt_stop", r.rect);
+        crate::ui::widgets::record(ui, "opt_stop", r.rect);
         if r.clicked() {
             actions.push(SweepAction::Stop);
         }
         let r = ui
             .add_enabled(opt.check_apply().is_ok(), egui::Button::new("Apply to B"))
             .on_hover_text("give B the best design found (y–φ linked) and re-run it");
-        crate::widgets::record(ui, "opt_apply", r.rect);
+        crate::ui::widgets::record(ui, "opt_apply", r.rect);
         if r.clicked() {
             actions.push(SweepAction::Apply);
         }

@@ -6,23 +6,26 @@
 //! between frames through the same methods ([`SosmcApp::apply_change`],
 //! [`SosmcApp::import_text`]).
 
-use crate::action::{Action, Edit, ReportAction, StudyAction, SweepAction};
-use crate::files::FileAction;
-use crate::lab::{Lab, Side};
-use crate::panels::banner::{self, UnreadLink};
-use crate::panels::controls::controls_ui;
-use crate::panels::plots::{PlotTab, plots_ui};
-use crate::panels::{metrics::metrics_ui, splane::splane_ui, timeline::timeline_ui};
-use crate::playback::Playback;
-use crate::scene::SceneCache;
+pub mod action;
+mod hook_change;
+
+use crate::model::files::FileAction;
+use crate::model::lab::{Lab, Side};
+use crate::model::playback::Playback;
 use crate::study::optimise::Optimiser;
 use crate::study::reproduce::Reproduce;
-use crate::study::reproduce_ui;
-use crate::study::robustness::{robustness_ui, viewing_banner_ui};
 use crate::study::sweep::SweepStudy;
-use crate::study::sweep_ui::sweep_ui;
 use crate::study::{CentreTab, Robustness, Study};
+use crate::ui::panels::banner::{self, UnreadLink};
+use crate::ui::panels::controls::controls_ui;
+use crate::ui::panels::plots::{PlotTab, plots_ui};
+use crate::ui::panels::{metrics::metrics_ui, splane::splane_ui, timeline::timeline_ui};
+use crate::ui::study::reproduce_ui;
+use crate::ui::study::robustness::{robustness_ui, viewing_banner_ui};
+use crate::ui::study::sweep_ui::sweep_ui;
 use crate::view3d::View3d;
+use crate::view3d::scene::SceneCache;
+use action::{Action, Edit, ReportAction, StudyAction, SweepAction};
 use egui::{Align, Layout, RichText, ScrollArea, Ui};
 use serde_json::{Value, json};
 use sosmc::Scenario;
@@ -77,7 +80,7 @@ pub struct SosmcApp {
     playing_last_frame: bool,
     pub frames: u64,
     /// Where the named widgets were drawn in the last frame (the browser hook publishes these).
-    pub widgets: crate::widgets::WidgetRects,
+    pub widgets: crate::ui::widgets::WidgetRects,
 }
 
 impl SosmcApp {
@@ -122,7 +125,7 @@ impl SosmcApp {
         if hash.trim_start_matches('#').is_empty() {
             return;
         }
-        match crate::hash::decode(hash) {
+        match crate::model::hash::decode(hash) {
             Ok(r) => {
                 // The link's scenarios are the new nominal ones.
                 self.study.viewing = None;
@@ -163,7 +166,7 @@ impl SosmcApp {
     /// `set`): parsed once, checked whole, then stored and re-run. Returns the
     /// sides re-run; a refused change changes nothing and says why.
     pub fn apply_change(&mut self, change: &str) -> Result<Vec<Side>, String> {
-        let pair = crate::patch::propose_on(
+        let pair = crate::model::patch::propose_on(
             self.lab.scenario(Side::A),
             self.lab.scenario(Side::B),
             change,
@@ -289,7 +292,7 @@ impl SosmcApp {
                 "partly_read": u.partly_read,
                 "problems": u.problems,
             })),
-            "hash": crate::hash::encode(lab),
+            "hash": crate::model::hash::encode(lab),
             "version": lab.version,
             "study": crate::study::hook::state(&self.study, &self.sweep, &self.optimiser, &self.reproduce, self.centre_tab, lab),
         })
@@ -314,7 +317,7 @@ impl SosmcApp {
     pub fn export_text(&self, action: FileAction) -> Option<String> {
         match action {
             FileAction::ExportScenario(s) => Some(self.lab.scenario(s).to_json_pretty()),
-            FileAction::ExportCsv(s) => self.lab.result(s).map(crate::csv::trajectory_csv),
+            FileAction::ExportCsv(s) => self.lab.result(s).map(crate::model::csv::trajectory_csv),
             FileAction::Import(_) => None,
         }
     }
@@ -503,7 +506,7 @@ impl SosmcApp {
             match what {
                 crate::platform::Upload::Scenario(side) => self.import_text(side, &text),
                 crate::platform::Upload::ReferenceCsv => {
-                    crate::panels::reference::offer_csv(ctx, text);
+                    crate::ui::panels::reference::offer_csv(ctx, text);
                 }
             }
         }
@@ -555,7 +558,7 @@ impl SosmcApp {
             .show(ui, |ui| self.results_ui(ui, &mut actions));
         egui::CentralPanel::default().show(ui, |ui| self.centre_ui(ui, &mut actions));
         self.prompt_ui(&ctx, &mut actions);
-        if let Some(r) = crate::panels::reference::take_request(&ctx) {
+        if let Some(r) = crate::ui::panels::reference::take_request(&ctx) {
             actions.push(Action::ReferenceCsv(r));
         }
         actions.extend(
@@ -582,7 +585,7 @@ impl SosmcApp {
             // Room below for the s-plane and its lines of realised poles.
             .max_height(ui.available_height() - splane_h - 30.0)
             .show(ui, |ui| metrics_ui(ui, &self.lab));
-        crate::widgets::record(ui, "metrics", r.inner_rect);
+        crate::ui::widgets::record(ui, "metrics", r.inner_rect);
         ui.separator();
         let side = self.editing;
         let title = match self.lab.kind(side) {
@@ -592,7 +595,7 @@ impl SosmcApp {
             kind => format!(
                 "s-plane ({} flies the {}: realised poles only)",
                 side.name(),
-                crate::lab::kind_label(kind)
+                crate::model::lab::kind_label(kind)
             ),
         };
         ui.label(RichText::new(title).strong());
@@ -639,17 +642,17 @@ impl SosmcApp {
                 self.view3d.ui(ui, &scene)
             })
             .inner;
-        crate::widgets::record(ui, "canvas3d", r.rect);
+        crate::ui::widgets::record(ui, "canvas3d", r.rect);
         let r = plots_ui(ui, &self.lab, t, &mut self.plot_tab);
-        crate::widgets::record(ui, "plots", r.rect);
+        crate::ui::widgets::record(ui, "plots", r.rect);
     }
 
     /// Does what the reference editor asked for: natively the dialog and the
     /// read, in the browser the file picker; the answer goes back to the
     /// editor (a file's text on a later frame in the browser).
     #[cfg(not(target_arch = "wasm32"))]
-    fn reference_csv(&mut self, ctx: &egui::Context, r: crate::panels::reference::CsvRequest) {
-        use crate::panels::reference::{CsvReply, CsvRequest, offer_reply};
+    fn reference_csv(&mut self, ctx: &egui::Context, r: crate::ui::panels::reference::CsvRequest) {
+        use crate::ui::panels::reference::{CsvReply, CsvRequest, offer_reply};
         let path = match r {
             CsvRequest::Pick => {
                 crate::platform::open_path("Import reference (CSV t,x,y,z,psi)", "CSV", "csv")
@@ -668,8 +671,8 @@ impl SosmcApp {
 
     /// In the browser: the file picker (a typed path never shows there).
     #[cfg(target_arch = "wasm32")]
-    fn reference_csv(&mut self, ctx: &egui::Context, r: crate::panels::reference::CsvRequest) {
-        if r == crate::panels::reference::CsvRequest::Pick {
+    fn reference_csv(&mut self, ctx: &egui::Context, r: crate::ui::panels::reference::CsvRequest) {
+        if r == crate::ui::panels::reference::CsvRequest::Pick {
             crate::platform::upload(
                 ctx,
                 ".csv,text/csv,text/plain",
@@ -700,9 +703,9 @@ impl SosmcApp {
             }
             Action::CopyLink => {
                 #[cfg(target_arch = "wasm32")]
-                ctx.copy_text(crate::platform::page_url_with_hash(&crate::hash::encode(
-                    &self.lab,
-                )));
+                ctx.copy_text(crate::platform::page_url_with_hash(
+                    &crate::model::hash::encode(&self.lab),
+                ));
                 self.notice = Some(("Link copied.".into(), false));
             }
             Action::ToggleTheme => self.dark = !self.dark,
@@ -726,7 +729,7 @@ impl SosmcApp {
                     CentreTab::Robustness => "tab_robustness",
                     CentreTab::Sweep => "tab_sweep",
                 };
-                crate::widgets::record(ui, name, r.rect);
+                crate::ui::widgets::record(ui, name, r.rect);
             }
             if self.reproduce.running() {
                 ui.label(
@@ -789,7 +792,7 @@ impl eframe::App for SosmcApp {
         self.lab_ui(ui);
         self.frame_ms = t0.elapsed().as_secs_f64() * 1e3;
         self.frames += 1;
-        self.widgets = crate::widgets::take(ui.ctx());
+        self.widgets = crate::ui::widgets::take(ui.ctx());
         crate::platform::after_frame(&self.lab, ui.ctx());
     }
 

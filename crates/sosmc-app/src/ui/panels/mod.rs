@@ -14,7 +14,7 @@ pub mod scenario;
 pub mod splane;
 pub mod timeline;
 
-use crate::lab::{Lab, Side, kind_label};
+use crate::model::lab::{Lab, Side, kind_label};
 use egui::Color32;
 use sosmc::ControllerKind;
 

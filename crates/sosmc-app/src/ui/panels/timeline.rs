@@ -1,6 +1,6 @@
 //! Playback: play/pause, a timeline to scrub, speed ×0.25 … ×8, loop.
 
-use crate::playback::{Playback, SPEEDS};
+use crate::model::playback::{Playback, SPEEDS};
 use egui::{Slider, Ui};
 
 /// The playback bar. `duration` is the run's length, s.
@@ -8,7 +8,7 @@ pub fn timeline_ui(ui: &mut Ui, pb: &mut Playback, duration: f64) {
     ui.horizontal(|ui| {
         let label = if pb.playing { "pause" } else { "play" };
         let play = ui.add_sized([76.0, 20.0], egui::Button::new(label));
-        crate::widgets::record(ui, "play", play.rect);
+        crate::ui::widgets::record(ui, "play", play.rect);
         if play.clicked() {
             pb.toggle(duration);
         }
@@ -30,7 +30,7 @@ pub fn timeline_ui(ui: &mut Ui, pb: &mut Playback, duration: f64) {
         let r = ui
             .add(Slider::new(&mut t, 0.0..=duration.max(1e-3)).show_value(false))
             .accessible_name("timeline");
-        crate::widgets::record(ui, "timeline", r.rect);
+        crate::ui::widgets::record(ui, "timeline", r.rect);
         if r.changed() {
             pb.t = t;
         }

@@ -16,7 +16,7 @@
 
 use super::poles::{Channel, move_pole};
 use super::{side_color, side_title, warn_color};
-use crate::lab::{Lab, Side};
+use crate::model::lab::{Lab, Side};
 use egui::{Id, RichText, TextStyle, TextWrapMode, Ui, WidgetText};
 use egui_plot::{HLine, MarkerShape, Plot, PlotPoint, Points, VLine};
 use sosmc::{ControllerKind, Design, Placement, RealisedPoles};
@@ -203,7 +203,7 @@ pub fn splane_ui(
         ui.label(galley).on_hover_text(hover);
     }
     ui.data_mut(|d| d.insert_temp(grab_id, grab));
-    crate::widgets::record(ui, "splane", out.response.rect);
+    crate::ui::widgets::record(ui, "splane", out.response.rect);
     if let Some(((ch, i), p)) = moved {
         let target = match ch {
             Channel::XTheta => &mut draft.x_theta,

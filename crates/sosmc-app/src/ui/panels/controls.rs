@@ -5,11 +5,11 @@
 use super::pid::pid_ui;
 use super::poles::{Channel, channel_ui};
 use super::{gains::gains_ui, scenario::scenario_ui, side_color};
-use crate::lab::{Lab, Side, kind_label};
+use crate::model::lab::{Lab, Side, kind_label};
 use egui::{CollapsingHeader, RichText, Ui};
 use sosmc::{ControllerKind, Preset, Scenario};
 
-pub use crate::action::Edit;
+pub use crate::app::action::Edit;
 
 /// The accessible name of the switch that makes `side` fly `kind`
 /// ("controller B: PID"): the visible text ("PID") is the same on both rows.
@@ -59,7 +59,7 @@ fn side_row(ui: &mut Ui, lab: &Lab, side: Side, edits: &mut Vec<Edit>) {
             let resp = resp.response.labelled_by(label.id).on_disabled_hover_text(
                 "presets place the SOSMC's poles: switch to SOSMC to use them",
             );
-            crate::widgets::record(
+            crate::ui::widgets::record(
                 ui,
                 match side {
                     Side::A => "preset_a",

@@ -3,7 +3,7 @@
 //!
 //! May import: the sweep's [`Weights`] and egui.
 
-use super::sweep::Weights;
+use crate::study::sweep::Weights;
 use egui::Ui;
 
 /// The cost's weights (any number: the core refuses a negative one).
