@@ -13,32 +13,33 @@
 //! Beside the tabs, the menu bar's "Reproduce the paper" builds the whole
 //! report of `sosmc reproduce` ([`reproduce::Reproduce`]).
 
+pub mod command;
 pub mod hook;
 pub mod optimise;
-pub mod optimise_ui;
 #[cfg(target_arch = "wasm32")]
 pub mod optimise_worker;
 pub mod reproduce;
-pub mod reproduce_ui;
 #[cfg(target_arch = "wasm32")]
 pub mod reproduce_worker;
-pub mod robustness;
 pub mod runner;
 pub mod stats;
 pub mod sweep;
 pub mod sweep_hook;
-pub mod sweep_ui;
 
-use crate::lab::{Lab, Side};
+use crate::model::lab::{Lab, Side};
 use runner::Runner;
+use serde_json::Value;
 use sosmc::batch::{GroupSummary, Spec, Variant, metric_keys, summarise};
 use sosmc::{MonteCarlo, Scenario};
 use stats::{BoxStats, KEY_METRICS, box_stats};
 use std::sync::Arc;
+use std::time::Duration;
 use web_time::Instant;
 
 /// What the centre of the lab shows. New studies (a sweep) join as variants.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+/// In the browser hook's JSON it is its [`CentreTab::key`].
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum CentreTab {
     /// The 3D view and the time plots of A and B.
     #[default]
@@ -72,6 +73,105 @@ impl CentreTab {
 
     pub fn from_key(s: &str) -> Option<Self> {
         Self::ALL.into_iter().find(|t| t.key() == s)
+    }
+}
+
+/// What the app's logic step asks of each study (the Robustness study, the
+/// sweep, the optimiser, the report): all four run in the background
+/// whatever tab is shown, and are ticked once per frame before the layout.
+pub trait Study {
+    /// Takes what the background work did since the last frame. Returns
+    /// whether the study still runs.
+    fn tick(&mut self) -> bool;
+    fn running(&self) -> bool;
+    /// Stops it (what finished stays).
+    fn cancel(&mut self);
+    /// How soon the next frame is wanted while it runs: None for at once
+    /// (its runs happen in frames), else just often enough for the progress.
+    fn repaint_after(&self) -> Option<Duration>;
+    /// Its part of the browser hook's `state().study`.
+    fn hook_state(&self, lab: &Lab) -> Value;
+}
+
+/// `ms` while a runner's work is off the frame; at once on the frame backend.
+fn unless_frames(backend: runner::Backend, ms: u64) -> Option<Duration> {
+    (backend != runner::Backend::Frames).then(|| Duration::from_millis(ms))
+}
+
+impl Study for Robustness {
+    fn tick(&mut self) -> bool {
+        Robustness::tick(self)
+    }
+    fn running(&self) -> bool {
+        Robustness::running(self)
+    }
+    fn cancel(&mut self) {
+        Robustness::cancel(self)
+    }
+    /// Threads or workers only need the progress drawn.
+    fn repaint_after(&self) -> Option<Duration> {
+        unless_frames(self.runner.backend(), 50)
+    }
+    fn hook_state(&self, lab: &Lab) -> Value {
+        hook::robustness_state(self, lab)
+    }
+}
+
+impl Study for sweep::SweepStudy {
+    fn tick(&mut self) -> bool {
+        sweep::SweepStudy::tick(self)
+    }
+    fn running(&self) -> bool {
+        sweep::SweepStudy::running(self)
+    }
+    fn cancel(&mut self) {
+        sweep::SweepStudy::cancel(self)
+    }
+    /// Only the progress and the filling grid to draw: two frames a second
+    /// leave the cores to the runs (a software renderer in the browser takes
+    /// a core of its own for every frame).
+    fn repaint_after(&self) -> Option<Duration> {
+        unless_frames(self.runner.backend(), 500)
+    }
+    fn hook_state(&self, lab: &Lab) -> Value {
+        sweep_hook::sweep_state(self, lab)
+    }
+}
+
+impl Study for optimise::Optimiser {
+    fn tick(&mut self) -> bool {
+        optimise::Optimiser::tick(self)
+    }
+    fn running(&self) -> bool {
+        optimise::Optimiser::running(self)
+    }
+    /// The best so far is kept.
+    fn cancel(&mut self) {
+        self.stop()
+    }
+    fn repaint_after(&self) -> Option<Duration> {
+        (self.backend() != optimise::OptBackend::Frames).then(|| Duration::from_millis(30))
+    }
+    fn hook_state(&self, lab: &Lab) -> Value {
+        sweep_hook::optimise_state(self, lab)
+    }
+}
+
+impl Study for reproduce::Reproduce {
+    fn tick(&mut self) -> bool {
+        reproduce::Reproduce::tick(self)
+    }
+    fn running(&self) -> bool {
+        reproduce::Reproduce::running(self)
+    }
+    fn cancel(&mut self) {
+        reproduce::Reproduce::cancel(self)
+    }
+    fn repaint_after(&self) -> Option<Duration> {
+        reproduce::Reproduce::repaint_after(self)
+    }
+    fn hook_state(&self, _lab: &Lab) -> Value {
+        self.state()
     }
 }
 
@@ -263,7 +363,7 @@ impl Robustness {
         match &self.order_cache {
             Some((k, order)) if *k == key => order.clone(),
             _ => {
-                let order = robustness::worst_first(self.runner.rows(), col);
+                let order = stats::worst_first(self.runner.rows(), col);
                 self.order_cache = Some((key, order.clone()));
                 order
             }
@@ -332,19 +432,7 @@ impl Robustness {
             .as_ref()
             .map(|r| r.spec.clone())
             .ok_or("no study has run yet")?;
-        let job = spec.job(k).ok_or_else(|| {
-            format!(
-                "run {k} is not in the study (it has runs 0…{})",
-                spec.len().saturating_sub(1)
-            )
-        })?;
-        let side = match job.group.as_str() {
-            "A" => Side::A,
-            "B" => Side::B,
-            g => return Err(format!("run {k} flies {g}, which is neither A nor B")),
-        };
-        let params = job.params.clone();
-        let sc = job.scenario.map_err(|e| e.to_string())?;
+        let (side, sc, params) = Self::load_target(&spec, k)?;
         let nominal = self.nominal(lab);
         let pair = lab.propose(side, sc)?;
         lab.commit(pair.clone());
@@ -358,6 +446,25 @@ impl Robustness {
             generation: self.generation,
         });
         Ok(())
+    }
+
+    /// Run `k` of a study's `spec`: the side it flies, its scenario and its
+    /// parameter values, or why it cannot be loaded.
+    pub fn load_target(spec: &Spec, k: usize) -> Result<(Side, Scenario, Vec<f64>), String> {
+        let job = spec.job(k).ok_or_else(|| {
+            format!(
+                "run {k} is not in the study (it has runs 0…{})",
+                spec.len().saturating_sub(1)
+            )
+        })?;
+        let side = match job.group.as_str() {
+            "A" => Side::A,
+            "B" => Side::B,
+            g => return Err(format!("run {k} flies {g}, which is neither A nor B")),
+        };
+        let params = job.params.clone();
+        let sc = job.scenario.map_err(|e| e.to_string())?;
+        Ok((side, sc, params))
     }
 
     /// The run of the study shown that is loaded in the 3D view, if any.

@@ -24,7 +24,8 @@
 //! The browser hook (`{"study": {"reproduce": {...}}}`, [`parse`]) drives the
 //! same path, natively naming the folder instead of the dialog.
 
-use serde_json::{Map, Value, json};
+use serde::Deserialize;
+use serde_json::{Value, json};
 use web_time::Instant;
 
 /// The name the browser offers the report under.
@@ -379,9 +380,9 @@ impl Reproduce {
         if self.running() {
             return;
         }
-        let picked = rfd::FileDialog::new()
-            .set_title("Reproduce the paper: the folder for report.html, report.md and the figures")
-            .pick_folder();
+        let picked = crate::platform::pick_folder(
+            "Reproduce the paper: the folder for report.html, report.md and the figures",
+        );
         match picked {
             Some(dir) => self.start_or_report(&dir, false),
             None => {
@@ -429,20 +430,38 @@ impl Reproduce {
     /// unless `force`, and then [`Reproduce::confirm`] asks), then builds the
     /// report on a background thread and writes it there.
     pub fn start_in(&mut self, dir: &std::path::Path, force: bool) -> Result<(), String> {
+        let staged = self.prepare_in(dir, force)?;
+        self.start_staged(staged)
+    }
+
+    /// The checks of [`Reproduce::start_in`], and the staging folder beside
+    /// `dir` (removed again if the returned value is dropped unused). A
+    /// refusal opens the window with its reason; a folder with something in
+    /// it asks there ([`Reproduce::confirm`]).
+    pub fn prepare_in(
+        &mut self,
+        dir: &std::path::Path,
+        force: bool,
+    ) -> Result<sosmc_report::write::Staged, String> {
         self.open = true;
         if self.running() {
             return Err("a report is being built already".into());
         }
         self.typed = None;
-        let staged = match sosmc_report::write::stage(dir, force) {
-            Ok(s) => s,
+        match sosmc_report::write::stage(dir, force) {
+            Ok(s) => Ok(s),
             Err(e @ sosmc_report::WriteError::NotEmpty(_)) => {
                 self.outcome = None;
                 self.confirm = Some(dir.to_path_buf());
-                return Err(format!("{e}: replace its contents?"));
+                Err(format!("{e}: replace its contents?"))
             }
-            Err(e) => return Err(format!("{e} (nothing written)")),
-        };
+            Err(e) => Err(format!("{e} (nothing written)")),
+        }
+    }
+
+    /// Builds the report on a background thread and writes it into the
+    /// folder [`Reproduce::prepare_in`] staged.
+    pub fn start_staged(&mut self, staged: sosmc_report::write::Staged) -> Result<(), String> {
         let progress = std::sync::Arc::new(sosmc_batch::Progress::new());
         let (tx, rx) = std::sync::mpsc::channel();
         let p = progress.clone();
@@ -597,7 +616,11 @@ impl Reproduce {
                 self.note = Some(n.to_string());
             }
             if b.finished() {
-                let rows: Vec<Value> = b.rows().iter().map(crate::workers::encode_row).collect();
+                let rows: Vec<Value> = b
+                    .rows()
+                    .iter()
+                    .map(crate::platform::workers::encode_row)
+                    .collect();
                 match report.send_rows(&Value::Array(rows).to_string()) {
                     Ok(()) => {
                         self.fraction = 0.95;
@@ -664,7 +687,7 @@ impl Reproduce {
             html_bytes: html.len(),
             seconds,
         };
-        let offered = crate::web::download(DOWNLOAD_NAME, "text/html", &html);
+        let offered = crate::platform::download(DOWNLOAD_NAME, "text/html", &html);
         self.html = Some(html);
         self.finish(match offered {
             Ok(()) => Outcome::Built(built),
@@ -675,16 +698,18 @@ impl Reproduce {
     /// Offers the last report's page again.
     pub fn download_again(&self) -> Result<(), String> {
         match &self.html {
-            Some(h) => crate::web::download(DOWNLOAD_NAME, "text/html", h),
+            Some(h) => crate::platform::download(DOWNLOAD_NAME, "text/html", h),
             None => Err("no report has been built yet".into()),
         }
     }
 }
 
 /// What a `{"study": {"reproduce": {...}}}` command asks for.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct Command {
     /// Natively: the folder to write into (instead of the dialog).
+    #[serde(deserialize_with = "folder")]
     pub dir: Option<String>,
     /// Replace a folder's contents.
     pub force: bool,
@@ -695,67 +720,87 @@ pub struct Command {
     pub cancel: bool,
 }
 
-const FIELDS: &str = "dir, force, run, main_thread, cancel";
+/// A folder's path, trimmed; an empty one is refused.
+fn folder<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<String>, D::Error> {
+    let s = String::deserialize(d)?;
+    match s.trim() {
+        "" => Err(serde::de::Error::custom(
+            "expected a folder's path, not an empty text",
+        )),
+        t => Ok(Some(t.to_string())),
+    }
+}
 
 /// Reads a command; an unknown field, a wrong type or a folder in the
 /// browser is refused.
 pub fn parse(v: &Value) -> Result<Command, String> {
-    let o: &Map<String, Value> = v
-        .as_object()
-        .ok_or_else(|| format!("study.reproduce: expected an object of {{{FIELDS}}}, not {v}"))?;
-    if let Some(k) = o
-        .keys()
-        .find(|k| !FIELDS.split(", ").any(|f| f == k.as_str()))
-    {
-        return Err(format!(
-            "study.reproduce.{k}: unknown field (known: {FIELDS})"
-        ));
-    }
-    let flag = |k: &str| match o.get(k) {
-        None => Ok(false),
-        Some(Value::Bool(b)) => Ok(*b),
-        Some(v) => Err(format!(
-            "study.reproduce.{k}: expected true or false, not {v}"
-        )),
-    };
-    let dir = match o.get("dir") {
-        None => None,
-        Some(Value::String(s)) if !s.trim().is_empty() => Some(s.trim().to_string()),
-        Some(v) => {
-            return Err(format!(
-                "study.reproduce.dir: expected a folder's path, not {v}"
-            ));
-        }
-    };
-    if cfg!(target_arch = "wasm32") && dir.is_some() {
-        return Err("study.reproduce.dir: the browser offers the report as a download".into());
-    }
-    Ok(Command {
-        dir,
-        force: flag("force")?,
-        run: flag("run")?,
-        main_thread: flag("main_thread")?,
-        cancel: flag("cancel")?,
-    })
+    let c: Command = super::command::read(v, "study.reproduce")?;
+    c.check_here()?;
+    Ok(c)
+}
+
+/// A report command's start, checked (and natively its folder staged), to
+/// be done once the rest of the change is checked too.
+pub enum Prepared {
+    /// The command starts nothing.
+    Nothing,
+    /// Natively: the staged folder the build writes into.
+    #[cfg(not(target_arch = "wasm32"))]
+    Staged(sosmc_report::write::Staged),
+    /// In the browser: start, on the page's own thread if true.
+    #[cfg(target_arch = "wasm32")]
+    Web(bool),
 }
 
 impl Command {
-    /// Applies the command: cancel, then start. Err is the refusal to start.
-    pub fn apply(&self, r: &mut Reproduce) -> Result<(), String> {
-        if self.cancel {
-            r.cancel();
+    /// Refuses what this build cannot do: a folder in the browser (it
+    /// offers the report as a download).
+    pub fn check_here(&self) -> Result<(), String> {
+        if cfg!(target_arch = "wasm32") && self.dir.is_some() {
+            return Err("study.reproduce.dir: the browser offers the report as a download".into());
         }
+        Ok(())
+    }
+
+    /// Checks the command's start without starting anything: Err is the
+    /// refusal to start (a build under way, a folder that is busy or not a
+    /// folder, a run natively without a folder).
+    pub fn prepare(&self, r: &mut Reproduce) -> Result<Prepared, String> {
         #[cfg(not(target_arch = "wasm32"))]
         if let Some(dir) = &self.dir {
-            r.start_in(std::path::Path::new(dir), self.force)?;
+            // Natively a cancel takes a run or two: a build under way still
+            // refuses the start, as it would after the cancel.
+            return r
+                .prepare_in(std::path::Path::new(dir), self.force)
+                .map(Prepared::Staged);
         } else if self.run {
             return Err("study.reproduce.run: natively the hook names the folder (\"dir\")".into());
         }
         #[cfg(target_arch = "wasm32")]
         if self.run {
-            r.start_web(self.main_thread)?;
+            // In the browser a cancel ends the build at once.
+            if r.running() && !self.cancel {
+                r.open = true;
+                return Err("a report is being built already".into());
+            }
+            return Ok(Prepared::Web(self.main_thread));
         }
-        Ok(())
+        Ok(Prepared::Nothing)
+    }
+
+    /// Applies the command, its start prepared by [`Command::prepare`]:
+    /// cancel, then start. Err is the refusal to start.
+    pub fn apply(&self, r: &mut Reproduce, start: Prepared) -> Result<(), String> {
+        if self.cancel {
+            r.cancel();
+        }
+        match start {
+            Prepared::Nothing => Ok(()),
+            #[cfg(not(target_arch = "wasm32"))]
+            Prepared::Staged(staged) => r.start_staged(staged),
+            #[cfg(target_arch = "wasm32")]
+            Prepared::Web(main_thread) => r.start_web(main_thread),
+        }
     }
 }
 

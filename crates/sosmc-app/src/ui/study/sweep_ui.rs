@@ -6,28 +6,18 @@
 //! controls) and returns [`SweepAction`]s; the app applies them, the same
 //! path the browser hook takes.
 
-use super::optimise::Optimiser;
-use super::stats::{cell_text, metric_label};
-use super::sweep::{CellState, METRICS, Measure, SweepStudy, Weights, b_design};
-use crate::lab::Lab;
-use crate::panels::{COLOR_B, fmt_num, warn_color};
+use super::weights_ui::weights_ui;
+use crate::app::action::SweepAction;
+use crate::model::lab::{Lab, Side};
+use crate::study::optimise::Optimiser;
+use crate::study::stats::{cell_text, metric_label};
+use crate::study::sweep::{CellState, METRICS, Measure, SweepStudy, b_design};
+use crate::ui::panels::{COLOR_B, fmt_num, warn_color};
 use egui::{Color32, RichText, ScrollArea, Stroke, Ui};
 use egui_plot::{Heatmap, MarkerShape, Plot, PlotBounds, PlotPoint, Points, Text};
 use sosmc::Preset;
 use sosmc::batch::{Status, metric_keys};
 use sosmc::sweep::{Axis, Coords, MAX_COUNT, Param, Sweep};
-
-/// What the user asked for this frame.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum SweepAction {
-    Run,
-    Cancel,
-    /// Set B's poles to cell k's and re-run B.
-    Pick(usize),
-    Optimise,
-    Stop,
-    Apply,
-}
 
 /// Colours of the states that have no value (the legend's order).
 const PENDING: Color32 = Color32::from_rgba_premultiplied(40, 40, 40, 40);
@@ -184,7 +174,7 @@ pub fn sweep_ui(
                 .weak(),
             );
             settings_ui(ui, study, lab);
-            let refusal = study.settings.build(lab).err();
+            let refusal = study.settings.build(lab.scenario(Side::B)).err();
             progress_ui(ui, study, refusal.as_deref(), &mut actions);
             if study.stale(lab) {
                 ui.label(
@@ -323,27 +313,6 @@ fn settings_ui(ui: &mut Ui, study: &mut SweepStudy, lab: &Lab) {
     }
 }
 
-/// The cost's weights (any number: the core refuses a negative one).
-pub fn weights_ui(ui: &mut Ui, w: &mut Weights, id: &str) {
-    egui::Grid::new(id)
-        .num_columns(6)
-        .spacing([6.0, 4.0])
-        .show(ui, |ui| {
-            for (i, (name, label)) in Weights::NAMES.iter().enumerate() {
-                let l = ui.label(*label);
-                if let Some(v) = w.get_mut(name) {
-                    ui.add(egui::DragValue::new(v).speed(0.01).max_decimals(4))
-                        .labelled_by(l.id)
-                        .on_hover_text(format!("weight of {name} in the cost (≥ 0)"));
-                }
-                if i % 3 == 2 {
-                    ui.end_row();
-                }
-            }
-            ui.end_row();
-        });
-}
-
 fn progress_ui(
     ui: &mut Ui,
     study: &SweepStudy,
@@ -358,24 +327,24 @@ fn progress_ui(
                 egui::Button::new(RichText::new("Run").strong()),
             )
             .on_hover_text("fly every cell (restarts a sweep under way)");
-        crate::widgets::record(ui, "sweep_run", r.rect);
+        crate::ui::widgets::record(ui, "sweep_run", r.rect);
         if r.clicked() {
             actions.push(SweepAction::Run);
         }
         let r = ui.add_enabled(running, egui::Button::new("Cancel"));
-        crate::widgets::record(ui, "sweep_cancel", r.rect);
+        crate::ui::widgets::record(ui, "sweep_cancel", r.rect);
         if r.clicked() {
             actions.push(SweepAction::Cancel);
         }
         let (done, total) = (study.runner.done(), study.runner.total());
         let elapsed = study.runner.elapsed();
-        let backend = super::runner::backend_label(&study.runner);
+        let backend = crate::study::runner::backend_label(&study.runner);
         let text = if study.ran.is_none() {
             "not run yet".to_string()
         } else {
             format!("{done} / {total} cells · {elapsed:.2} s · {backend}")
         };
-        super::runner::progress_bar(ui, &study.runner, text, "sweep_progress");
+        crate::study::runner::progress_bar(ui, &study.runner, text, "sweep_progress");
     });
     if let Some(why) = refusal {
         ui.label(
@@ -559,7 +528,7 @@ fn heatmap_ui(
             }
             pui.pointer_coordinate()
         });
-    crate::widgets::record(ui, "sweep_heatmap", out.response.rect);
+    crate::ui::widgets::record(ui, "sweep_heatmap", out.response.rect);
     hatch(ui, study, sw, &out.transform, out.response.rect);
     let hovered = out.inner.and_then(|p| cell_at(sw, p));
     if out.response.clicked()

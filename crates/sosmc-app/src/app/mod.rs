@@ -6,22 +6,26 @@
 //! between frames through the same methods ([`SosmcApp::apply_change`],
 //! [`SosmcApp::import_text`]).
 
-use crate::files::FileAction;
-use crate::lab::{Lab, Side};
-use crate::panels::banner::{self, UnreadLink};
-use crate::panels::controls::{Edit, controls_ui};
-use crate::panels::plots::{PlotTab, plots_ui};
-use crate::panels::{metrics::metrics_ui, splane::splane_ui, timeline::timeline_ui};
-use crate::playback::Playback;
-use crate::scene::SceneCache;
+pub mod action;
+mod hook_change;
+
+use crate::model::files::FileAction;
+use crate::model::lab::{Lab, Side};
+use crate::model::playback::Playback;
 use crate::study::optimise::Optimiser;
 use crate::study::reproduce::Reproduce;
-use crate::study::reproduce_ui::{self, Action as ReproAction};
-use crate::study::robustness::{Action, robustness_ui, viewing_banner_ui};
 use crate::study::sweep::SweepStudy;
-use crate::study::sweep_ui::{SweepAction, sweep_ui};
-use crate::study::{CentreTab, Robustness};
+use crate::study::{CentreTab, Robustness, Study};
+use crate::ui::panels::banner::{self, UnreadLink};
+use crate::ui::panels::controls::controls_ui;
+use crate::ui::panels::plots::{PlotTab, plots_ui};
+use crate::ui::panels::{metrics::metrics_ui, splane::splane_ui, timeline::timeline_ui};
+use crate::ui::study::reproduce_ui;
+use crate::ui::study::robustness::{robustness_ui, viewing_banner_ui};
+use crate::ui::study::sweep_ui::sweep_ui;
 use crate::view3d::View3d;
+use crate::view3d::scene::SceneCache;
+use action::{Action, Edit, ReportAction, StudyAction, SweepAction};
 use egui::{Align, Layout, RichText, ScrollArea, Ui};
 use serde_json::{Value, json};
 use sosmc::Scenario;
@@ -76,9 +80,7 @@ pub struct SosmcApp {
     playing_last_frame: bool,
     pub frames: u64,
     /// Where the named widgets were drawn in the last frame (the browser hook publishes these).
-    pub widgets: crate::widgets::WidgetRects,
-    /// What the report's button and window asked for this frame (applied after it).
-    repro_actions: Vec<ReproAction>,
+    pub widgets: crate::ui::widgets::WidgetRects,
 }
 
 impl SosmcApp {
@@ -110,10 +112,9 @@ impl SosmcApp {
             playing_last_frame: false,
             frames: 0,
             widgets: Default::default(),
-            repro_actions: Vec::new(),
         };
         #[cfg(target_arch = "wasm32")]
-        app.restore_from_hash(&crate::web::location_hash());
+        app.restore_from_hash(&crate::platform::location_hash());
         app
     }
 
@@ -124,7 +125,7 @@ impl SosmcApp {
         if hash.trim_start_matches('#').is_empty() {
             return;
         }
-        match crate::hash::decode(hash) {
+        match crate::model::hash::decode(hash) {
             Ok(r) => {
                 // The link's scenarios are the new nominal ones.
                 self.study.viewing = None;
@@ -165,7 +166,7 @@ impl SosmcApp {
     /// `set`): parsed once, checked whole, then stored and re-run. Returns the
     /// sides re-run; a refused change changes nothing and says why.
     pub fn apply_change(&mut self, change: &str) -> Result<Vec<Side>, String> {
-        let pair = crate::patch::propose_on(
+        let pair = crate::model::patch::propose_on(
             self.lab.scenario(Side::A),
             self.lab.scenario(Side::B),
             change,
@@ -182,79 +183,6 @@ impl SosmcApp {
             Ok(v) => v,
             Err(e) => json!({"ok": false, "error": e}),
         }
-    }
-
-    fn hook_change(&mut self, change: &str) -> Result<Value, String> {
-        let mut parsed: Option<Value> = serde_json::from_str(change).ok();
-        let command = match parsed.as_mut().and_then(Value::as_object_mut) {
-            Some(o) => o.remove("study"),
-            None => None,
-        };
-        let Some(command) = command else {
-            // No study part: the scenario change as it was given (its parse
-            // errors are the patch module's).
-            let sides = self.apply_change(change)?;
-            let rerun: Vec<&str> = sides.iter().map(|s| s.key()).collect();
-            return Ok(json!({"ok": true, "rerun": rerun}));
-        };
-        let cmd = crate::study::hook::parse(&command)?;
-        cmd.check(&self.study)?;
-        crate::study::sweep_hook::check(
-            cmd.sweep.as_ref(),
-            cmd.sweep_pick,
-            cmd.optimise.as_ref(),
-            &self.sweep,
-            &self.optimiser,
-            &self.lab,
-        )?;
-        let rest = parsed.unwrap_or_default();
-        let sides = if rest.as_object().is_some_and(|o| o.is_empty()) {
-            Vec::new()
-        } else {
-            self.apply_change(&rest.to_string())?
-        };
-        let rerun: Vec<&str> = sides.iter().map(|s| s.key()).collect();
-        let started = self.apply_study_command(&cmd)?;
-        let cells = self.apply_sweep_command(&cmd)?;
-        if let Some(c) = &cmd.reproduce {
-            c.apply(&mut self.reproduce)?;
-        }
-        Ok(json!({"ok": true, "rerun": rerun, "study": {"started": started, "cells": cells}}))
-    }
-
-    /// Applies the checked sweep and optimiser parts of a study command: the
-    /// sweep's settings, cancel, run; a pick; the optimiser's settings, stop,
-    /// run, apply. Returns the number of cells started (None if none).
-    fn apply_sweep_command(
-        &mut self,
-        cmd: &crate::study::hook::Command,
-    ) -> Result<Option<usize>, String> {
-        let mut cells = None;
-        if let Some(c) = &cmd.sweep {
-            self.sweep.settings = c.settings(&self.sweep.settings);
-            if c.cancel {
-                self.sweep.cancel();
-            }
-            if c.run {
-                cells = Some(self.sweep.start_on(&self.lab, c.frames)?);
-            }
-        }
-        if let Some(k) = cmd.sweep_pick {
-            self.sweep.pick(&mut self.lab, k)?;
-        }
-        if let Some(c) = &cmd.optimise {
-            self.optimiser.settings = c.settings(self.optimiser.settings);
-            if c.stop {
-                self.optimiser.stop();
-            }
-            if c.run {
-                self.optimiser.start(&self.lab, c.frames)?;
-            }
-            if c.apply {
-                self.optimiser.apply(&mut self.lab)?;
-            }
-        }
-        Ok(cells)
     }
 
     /// Applies what the Sweep tab asked for.
@@ -278,41 +206,10 @@ impl SosmcApp {
         }
     }
 
-    /// Applies a checked study command: settings, cancel, run, back, load,
-    /// then the tab. Returns the number of runs started (None if none).
-    fn apply_study_command(
-        &mut self,
-        cmd: &crate::study::hook::Command,
-    ) -> Result<Option<usize>, String> {
-        self.study.settings = cmd.settings(self.study.settings);
-        if cmd.cancel {
-            self.study.cancel();
-        }
-        let mut started = None;
-        if cmd.run {
-            started = Some(if cmd.frames {
-                self.study.start_frames(&self.lab)?
-            } else {
-                self.study.start(&self.lab)?
-            });
-        }
-        if cmd.back {
-            self.study_action(Action::Back);
-        }
-        if let Some(k) = cmd.load {
-            self.study.load(&mut self.lab, k)?;
-            self.centre_tab = CentreTab::View3d;
-        }
-        if let Some(t) = cmd.tab {
-            self.centre_tab = t;
-        }
-        Ok(started)
-    }
-
     /// Applies what the report's button or window asked for.
-    pub fn reproduce_action(&mut self, a: ReproAction) {
+    pub fn reproduce_action(&mut self, a: ReportAction) {
         match a {
-            ReproAction::Start => {
+            ReportAction::Start => {
                 #[cfg(not(target_arch = "wasm32"))]
                 self.reproduce.choose_and_start();
                 #[cfg(target_arch = "wasm32")]
@@ -321,13 +218,13 @@ impl SosmcApp {
                 }
             }
             #[cfg(not(target_arch = "wasm32"))]
-            ReproAction::StartIn(dir, force) => self.reproduce.start_or_report(&dir, force),
+            ReportAction::StartIn(dir, force) => self.reproduce.start_or_report(&dir, force),
             // The browser has no folders: its window never asks for one.
             #[cfg(target_arch = "wasm32")]
-            ReproAction::StartIn(..) => {}
-            ReproAction::Cancel => self.reproduce.cancel(),
-            ReproAction::Show => self.reproduce.open = true,
-            ReproAction::DownloadAgain =>
+            ReportAction::StartIn(..) => {}
+            ReportAction::Cancel => self.reproduce.cancel(),
+            ReportAction::Show => self.reproduce.open = true,
+            ReportAction::DownloadAgain =>
             {
                 #[cfg(target_arch = "wasm32")]
                 if let Err(e) = self.reproduce.download_again() {
@@ -338,20 +235,20 @@ impl SosmcApp {
     }
 
     /// Applies what the Robustness view or its banner asked for.
-    pub fn study_action(&mut self, a: Action) {
+    pub fn study_action(&mut self, a: StudyAction) {
         match a {
-            Action::Run => {
+            StudyAction::Run => {
                 if let Err(e) = self.study.start(&self.lab) {
                     self.notice = Some((format!("The study cannot run: {e}"), true));
                 }
             }
-            Action::Cancel => self.study.cancel(),
-            Action::Load(k) => match self.study.load(&mut self.lab, k) {
+            StudyAction::Cancel => self.study.cancel(),
+            StudyAction::Load(k) => match self.study.load(&mut self.lab, k) {
                 Ok(()) => self.centre_tab = CentreTab::View3d,
                 Err(e) => self.notice = Some((format!("Run {k} cannot be shown: {e}"), true)),
             },
-            Action::Back => self.study.back_to_nominal(&mut self.lab),
-            Action::Tab(t) => self.centre_tab = t,
+            StudyAction::Back => self.study.back_to_nominal(&mut self.lab),
+            StudyAction::Tab(t) => self.centre_tab = t,
         }
     }
 
@@ -395,7 +292,7 @@ impl SosmcApp {
                 "partly_read": u.partly_read,
                 "problems": u.problems,
             })),
-            "hash": crate::hash::encode(lab),
+            "hash": crate::model::hash::encode(lab),
             "version": lab.version,
             "study": crate::study::hook::state(&self.study, &self.sweep, &self.optimiser, &self.reproduce, self.centre_tab, lab),
         })
@@ -420,15 +317,17 @@ impl SosmcApp {
     pub fn export_text(&self, action: FileAction) -> Option<String> {
         match action {
             FileAction::ExportScenario(s) => Some(self.lab.scenario(s).to_json_pretty()),
-            FileAction::ExportCsv(s) => self.lab.result(s).map(crate::csv::trajectory_csv),
+            FileAction::ExportCsv(s) => self.lab.result(s).map(crate::model::csv::trajectory_csv),
             FileAction::Import(_) => None,
         }
     }
 
     /// Starts a file action: native dialog (or the typed-path prompt), browser download/upload.
-    fn file_action(&mut self, action: FileAction) {
+    fn file_action(&mut self, ctx: &egui::Context, action: FileAction) {
         #[cfg(not(target_arch = "wasm32"))]
-        match crate::files::dialog_path(action) {
+        let _ = ctx;
+        #[cfg(not(target_arch = "wasm32"))]
+        match crate::platform::dialog_path(action) {
             Some(path) => self.file_action_at(action, &path),
             None => {
                 self.prompt = Some(PathPrompt {
@@ -439,7 +338,11 @@ impl SosmcApp {
         }
         #[cfg(target_arch = "wasm32")]
         match action {
-            FileAction::Import(side) => crate::web::upload(side),
+            FileAction::Import(side) => crate::platform::upload(
+                ctx,
+                ".json,application/json",
+                crate::platform::Upload::Scenario(side),
+            ),
             _ => {
                 if let Some(text) = self.export_text(action) {
                     let mime = if matches!(action, FileAction::ExportCsv(_)) {
@@ -447,7 +350,7 @@ impl SosmcApp {
                     } else {
                         "application/json"
                     };
-                    if let Err(e) = crate::web::download(&action.default_name(), mime, &text) {
+                    if let Err(e) = crate::platform::download(&action.default_name(), mime, &text) {
                         self.notice = Some((format!("Download failed: {e}"), true));
                     }
                 }
@@ -459,7 +362,7 @@ impl SosmcApp {
     #[cfg(not(target_arch = "wasm32"))]
     pub fn file_action_at(&mut self, action: FileAction, path: &std::path::Path) {
         if let FileAction::Import(side) = action {
-            match crate::files::read_text(path) {
+            match crate::platform::read_text(path) {
                 Ok(text) => self.import_text(side, &text),
                 Err(e) => self.notice = Some((e, true)),
             }
@@ -469,18 +372,19 @@ impl SosmcApp {
             self.notice = Some(("Nothing to export: that run has no result.".into(), true));
             return;
         };
-        self.notice = Some(match crate::files::write_text(path, &text) {
+        self.notice = Some(match crate::platform::write_text(path, &text) {
             Ok(()) => (format!("Wrote {}.", path.display()), false),
             Err(e) => (e, true),
         });
     }
 
-    fn prompt_ui(&mut self, ctx: &egui::Context) {
+    /// The typed-path prompt (natively, when no file dialog opened); OK asks
+    /// for the file action at that path.
+    fn prompt_ui(&mut self, ctx: &egui::Context, actions: &mut Vec<Action>) {
         let Some(mut p) = self.prompt.take() else {
             return;
         };
         let mut keep = true;
-        #[allow(unused_mut)]
         let mut go = false;
         egui::Window::new(p.action.title())
             .collapsible(false)
@@ -497,10 +401,11 @@ impl SosmcApp {
                     }
                 });
             });
-        #[cfg(not(target_arch = "wasm32"))]
         if go {
-            let path = std::path::PathBuf::from(p.path.trim());
-            self.file_action_at(p.action, &path);
+            actions.push(Action::FileAt(
+                p.action,
+                std::path::PathBuf::from(p.path.trim()),
+            ));
             keep = false;
         }
         if keep {
@@ -508,55 +413,53 @@ impl SosmcApp {
         }
     }
 
-    fn menu_ui(&mut self, ui: &mut Ui) {
+    /// The menu bar: the File menu, theme, 3D view reset, the report's
+    /// button and the timing line. It reads the app and returns actions.
+    fn menu_ui(&self, ui: &mut Ui, actions: &mut Vec<Action>) {
         egui::MenuBar::new().ui(ui, |ui| {
             ui.menu_button("File", |ui| {
                 let mut act = None;
                 for side in Side::BOTH {
                     if ui.button(FileAction::Import(side).title() + "…").clicked() {
-                        act = Some(FileAction::Import(side));
+                        act = Some(Action::File(FileAction::Import(side)));
                     }
                 }
                 ui.separator();
                 for side in Side::BOTH {
                     if ui.button(FileAction::ExportScenario(side).title() + "…").clicked() {
-                        act = Some(FileAction::ExportScenario(side));
+                        act = Some(Action::File(FileAction::ExportScenario(side)));
                     }
                 }
                 for side in Side::BOTH {
                     if ui.button(FileAction::ExportCsv(side).title() + "…").clicked() {
-                        act = Some(FileAction::ExportCsv(side));
+                        act = Some(Action::File(FileAction::ExportCsv(side)));
                     }
                 }
                 #[cfg(target_arch = "wasm32")]
                 {
                     ui.separator();
                     if ui.button("Copy link to this experiment").clicked() {
-                        ui.ctx().copy_text(crate::web::page_url_with_hash(&crate::hash::encode(&self.lab)));
-                        self.notice = Some(("Link copied.".into(), false));
+                        act = Some(Action::CopyLink);
                     }
                 }
                 ui.separator();
                 if ui.button("Reset to the paper's comparison").clicked() {
-                    self.lab = Lab::default();
-                    self.study.viewing = None;
-                    self.playback = Playback::default();
-                    self.unread_link = None;
+                    act = Some(Action::ResetLab);
                 }
                 if let Some(a) = act {
                     ui.close();
-                    self.file_action(a);
+                    actions.push(a);
                 }
             });
             let theme = if self.dark { "light theme" } else { "dark theme" };
             if ui.button(theme).on_hover_text("switch theme").clicked() {
-                self.dark = !self.dark;
+                actions.push(Action::ToggleTheme);
             }
             if ui.button("reset 3D view").clicked() {
-                self.view3d.reset_view();
+                actions.push(Action::ResetView);
             }
             if let Some(a) = reproduce_ui::button(ui, &self.reproduce) {
-                self.repro_actions.push(a);
+                actions.push(Action::Report(a));
             }
             ui.label(RichText::new("SOSMC lab: A vs B on the same quadrotor").weak());
             ui.with_layout(Layout::right_to_left(Align::Center), |ui| {
@@ -580,14 +483,10 @@ impl SosmcApp {
         });
     }
 
-    /// The whole UI, one frame.
-    pub fn lab_ui(&mut self, ui: &mut Ui) {
-        let ctx = ui.ctx().clone();
-        ctx.set_theme(if self.dark {
-            egui::Theme::Dark
-        } else {
-            egui::Theme::Light
-        });
+    /// The frame's logic step, before any layout: playback advances by wall
+    /// time, and every study (they run whatever tab is shown) takes what its
+    /// background work did, asking for the next frame while it runs.
+    pub fn logic(&mut self, ctx: &egui::Context) {
         let duration = self.lab.scenario(Side::A).duration;
         // Wall time since the last frame, so ×1 is real time however slow the
         // renderer; a gap over MAX_PLAYBACK_STEP (a hidden tab, a stall) is not
@@ -602,139 +501,217 @@ impl SosmcApp {
         if self.playback.playing {
             ctx.request_repaint();
         }
-        // The study runs whatever tab is shown: poll it every frame, and ask
-        // for the next frame while it runs (at once on the frame backend,
-        // whose runs happen in frames; a little later for threads or workers,
-        // which only need the progress drawn).
-        if self.study.tick() {
-            if self.study.runner.backend() == crate::study::runner::Backend::Frames {
-                ctx.request_repaint();
-            } else {
-                ctx.request_repaint_after(std::time::Duration::from_millis(50));
+        // Files read in the browser since the last frame.
+        for (what, text) in crate::platform::take_uploads() {
+            match what {
+                crate::platform::Upload::Scenario(side) => self.import_text(side, &text),
+                crate::platform::Upload::ReferenceCsv => {
+                    crate::ui::panels::reference::offer_csv(ctx, text);
+                }
             }
         }
-        if self.sweep.tick() {
-            if self.sweep.runner.backend() == crate::study::runner::Backend::Frames {
-                ctx.request_repaint();
-            } else {
-                // Only the progress and the filling grid to draw: two frames a
-                // second leave the cores to the runs (a software renderer in the
-                // browser takes a core of its own for every frame).
-                ctx.request_repaint_after(std::time::Duration::from_millis(500));
+        let studies: [&mut dyn Study; 4] = [
+            &mut self.study,
+            &mut self.sweep,
+            &mut self.optimiser,
+            &mut self.reproduce,
+        ];
+        for s in studies {
+            if s.tick() {
+                match s.repaint_after() {
+                    Some(d) => ctx.request_repaint_after(d),
+                    None => ctx.request_repaint(),
+                }
             }
         }
-        if self.optimiser.tick() {
-            if self.optimiser.backend() == crate::study::optimise::OptBackend::Frames {
-                ctx.request_repaint();
-            } else {
-                ctx.request_repaint_after(std::time::Duration::from_millis(30));
-            }
-        }
+    }
 
-        // The report builds whatever is shown; its window and the button's label show its stage.
-        if self.reproduce.tick() {
-            match self.reproduce.repaint_after() {
-                Some(d) => ctx.request_repaint_after(d),
-                None => ctx.request_repaint(),
-            }
-        }
-
-        egui::Panel::top("sosmc_menu").show(ui, |ui| self.menu_ui(ui));
+    /// The whole UI, one frame: the panels read the lab and return actions,
+    /// applied after the layout ([`SosmcApp::apply`]).
+    pub fn lab_ui(&mut self, ui: &mut Ui) {
+        let ctx = ui.ctx().clone();
+        ctx.set_theme(if self.dark {
+            egui::Theme::Dark
+        } else {
+            egui::Theme::Light
+        });
+        let duration = self.lab.scenario(Side::A).duration;
+        let mut actions = Vec::new();
+        egui::Panel::top("sosmc_menu").show(ui, |ui| self.menu_ui(ui, &mut actions));
         egui::Panel::bottom("sosmc_timeline").show(ui, |ui| {
             timeline_ui(ui, &mut self.playback, duration);
         });
-
-        let mut edits = Vec::new();
         egui::Panel::left("sosmc_controls")
             .resizable(true)
             .default_size(370.0)
             .min_size(300.0)
             .show(ui, |ui| {
                 ScrollArea::vertical().show(ui, |ui| {
-                    edits = controls_ui(ui, &self.lab, &mut self.editing);
+                    let edits = controls_ui(ui, &self.lab, &mut self.editing);
+                    actions.extend(edits.into_iter().map(Action::Edit));
                 });
             });
-
         egui::Panel::right("sosmc_results")
             .resizable(true)
             .default_size(310.0)
             .min_size(260.0)
-            .show(ui, |ui| {
-                let splane_h = (ui.available_height() * 0.36).clamp(170.0, 320.0);
-                ui.label(RichText::new("Metrics").strong());
-                let r = ScrollArea::vertical()
-                    .id_salt("metrics_scroll")
-                    // Room below for the s-plane and its lines of realised poles.
-                    .max_height(ui.available_height() - splane_h - 30.0)
-                    .show(ui, |ui| metrics_ui(ui, &self.lab));
-                crate::widgets::record(ui, "metrics", r.inner_rect);
-                ui.separator();
-                let side = self.editing;
-                let title = match self.lab.kind(side) {
-                    sosmc::ControllerKind::Sosmc => {
-                        format!("s-plane (drag {}'s poles)", side.name())
-                    }
-                    kind => format!(
-                        "s-plane ({} flies the {}: realised poles only)",
-                        side.name(),
-                        crate::lab::kind_label(kind)
-                    ),
-                };
-                ui.label(RichText::new(title).strong());
-                let mut pl = self.lab.scenario(side).controller.placement;
-                let search = (!self.optimiser.path.is_empty()).then_some(&self.optimiser.path[..]);
-                if splane_ui(ui, &self.lab, side, &mut pl, splane_h, search) {
-                    let mut sc = self.lab.scenario(side).clone();
-                    sc.controller.placement = pl;
-                    edits.push(Edit::Set(side, Box::new(sc)));
-                }
-            });
-
-        let mut actions = Vec::new();
-        let mut sweep_actions = Vec::new();
-        egui::CentralPanel::default().show(ui, |ui| {
-            self.tabs_ui(ui);
-            banner::unread_link_ui(ui, &mut self.unread_link);
-            banner::notice_ui(ui, &mut self.notice);
-            if self.centre_tab == CentreTab::Robustness {
-                actions = robustness_ui(ui, &mut self.study, &self.lab);
-                return;
-            }
-            if self.centre_tab == CentreTab::Sweep {
-                sweep_actions = sweep_ui(ui, &mut self.sweep, &mut self.optimiser, &self.lab);
-                return;
-            }
-            actions = viewing_banner_ui(ui, &self.study, &self.lab);
-            banner::banner_ui(ui, &self.lab);
-            let h = (ui.available_height() * 0.45).max(120.0);
-            let dark = self.dark;
-            let t = self.playback.t;
-            let scene = self.scene.scene(&self.lab, t, dark);
-            let r = ui
-                .allocate_ui(egui::vec2(ui.available_width(), h), |ui| {
-                    self.view3d.ui(ui, &scene)
-                })
-                .inner;
-            crate::widgets::record(ui, "canvas3d", r.rect);
-            let r = plots_ui(ui, &self.lab, t, &mut self.plot_tab);
-            crate::widgets::record(ui, "plots", r.rect);
-        });
-
-        self.prompt_ui(&ctx);
-        let mut repro = std::mem::take(&mut self.repro_actions);
-        repro.extend(reproduce_ui::window(&ctx, &mut self.reproduce));
-        for a in repro {
-            self.reproduce_action(a);
+            .show(ui, |ui| self.results_ui(ui, &mut actions));
+        egui::CentralPanel::default().show(ui, |ui| self.centre_ui(ui, &mut actions));
+        self.prompt_ui(&ctx, &mut actions);
+        if let Some(r) = crate::ui::panels::reference::take_request(&ctx) {
+            actions.push(Action::ReferenceCsv(r));
         }
-        for e in edits {
-            self.apply_edit(e);
+        actions.extend(
+            reproduce_ui::window(&ctx, &mut self.reproduce)
+                .into_iter()
+                .map(Action::Report),
+        );
+        if !actions.is_empty() {
+            // What they change shows in the next frame.
+            ctx.request_repaint();
         }
         for a in actions {
-            self.study_action(a);
+            self.apply(&ctx, a);
         }
-        for a in sweep_actions {
-            self.sweep_action(a);
+    }
+
+    /// The right panel: the metrics table and the s-plane of the edited side
+    /// (dragging a pole is an edit).
+    fn results_ui(&self, ui: &mut Ui, actions: &mut Vec<Action>) {
+        let splane_h = (ui.available_height() * 0.36).clamp(170.0, 320.0);
+        ui.label(RichText::new("Metrics").strong());
+        let r = ScrollArea::vertical()
+            .id_salt("metrics_scroll")
+            // Room below for the s-plane and its lines of realised poles.
+            .max_height(ui.available_height() - splane_h - 30.0)
+            .show(ui, |ui| metrics_ui(ui, &self.lab));
+        crate::ui::widgets::record(ui, "metrics", r.inner_rect);
+        ui.separator();
+        let side = self.editing;
+        let title = match self.lab.kind(side) {
+            sosmc::ControllerKind::Sosmc => {
+                format!("s-plane (drag {}'s poles)", side.name())
+            }
+            kind => format!(
+                "s-plane ({} flies the {}: realised poles only)",
+                side.name(),
+                crate::model::lab::kind_label(kind)
+            ),
+        };
+        ui.label(RichText::new(title).strong());
+        let mut pl = self.lab.scenario(side).controller.placement;
+        let search = (!self.optimiser.path.is_empty()).then_some(&self.optimiser.path[..]);
+        if splane_ui(ui, &self.lab, side, &mut pl, splane_h, search) {
+            let mut sc = self.lab.scenario(side).clone();
+            sc.controller.placement = pl;
+            actions.push(Action::Edit(Edit::Set(side, Box::new(sc))));
         }
+    }
+
+    /// The centre: the tabs, the banners, then the tab shown (the 3D view
+    /// with its plots, or a study's view).
+    fn centre_ui(&mut self, ui: &mut Ui, actions: &mut Vec<Action>) {
+        self.tabs_ui(ui);
+        banner::unread_link_ui(ui, &mut self.unread_link);
+        banner::notice_ui(ui, &mut self.notice);
+        match self.centre_tab {
+            CentreTab::Robustness => {
+                let asked = robustness_ui(ui, &mut self.study, &self.lab);
+                actions.extend(asked.into_iter().map(Action::Study));
+            }
+            CentreTab::Sweep => {
+                let asked = sweep_ui(ui, &mut self.sweep, &mut self.optimiser, &self.lab);
+                actions.extend(asked.into_iter().map(Action::Sweep));
+            }
+            CentreTab::View3d => {
+                let asked = viewing_banner_ui(ui, &self.study, &self.lab);
+                actions.extend(asked.into_iter().map(Action::Study));
+                self.view3d_ui(ui);
+            }
+        }
+    }
+
+    /// The 3D view and, below it, the time plots.
+    fn view3d_ui(&mut self, ui: &mut Ui) {
+        banner::banner_ui(ui, &self.lab);
+        let h = (ui.available_height() * 0.45).max(120.0);
+        let t = self.playback.t;
+        let scene = self.scene.scene(&self.lab, t, self.dark);
+        let r = ui
+            .allocate_ui(egui::vec2(ui.available_width(), h), |ui| {
+                self.view3d.ui(ui, &scene)
+            })
+            .inner;
+        crate::ui::widgets::record(ui, "canvas3d", r.rect);
+        let r = plots_ui(ui, &self.lab, t, &mut self.plot_tab);
+        crate::ui::widgets::record(ui, "plots", r.rect);
+    }
+
+    /// Does what the reference editor asked for: natively the dialog and the
+    /// read, in the browser the file picker; the answer goes back to the
+    /// editor (a file's text on a later frame in the browser).
+    #[cfg(not(target_arch = "wasm32"))]
+    fn reference_csv(&mut self, ctx: &egui::Context, r: crate::ui::panels::reference::CsvRequest) {
+        use crate::ui::panels::reference::{CsvReply, CsvRequest, offer_reply};
+        let path = match r {
+            CsvRequest::Pick => {
+                crate::platform::open_path("Import reference (CSV t,x,y,z,psi)", "CSV", "csv")
+            }
+            CsvRequest::Read(p) => Some(p),
+        };
+        let reply = match path {
+            Some(p) => match crate::platform::read_text(&p) {
+                Ok(text) => CsvReply::Text(text),
+                Err(e) => CsvReply::Failed(e),
+            },
+            None => CsvReply::NoDialog,
+        };
+        offer_reply(ctx, reply);
+    }
+
+    /// In the browser: the file picker (a typed path never shows there).
+    #[cfg(target_arch = "wasm32")]
+    fn reference_csv(&mut self, ctx: &egui::Context, r: crate::ui::panels::reference::CsvRequest) {
+        if r == crate::ui::panels::reference::CsvRequest::Pick {
+            crate::platform::upload(
+                ctx,
+                ".csv,text/csv,text/plain",
+                crate::platform::Upload::ReferenceCsv,
+            );
+        }
+    }
+
+    /// Applies one action: the one place the panels' requests change the lab.
+    pub fn apply(&mut self, ctx: &egui::Context, a: Action) {
+        match a {
+            Action::Edit(e) => self.apply_edit(e),
+            Action::Study(a) => self.study_action(a),
+            Action::Sweep(a) => self.sweep_action(a),
+            Action::Report(a) => self.reproduce_action(a),
+            Action::File(a) => self.file_action(ctx, a),
+            #[cfg(not(target_arch = "wasm32"))]
+            Action::FileAt(a, path) => self.file_action_at(a, &path),
+            // The browser has no typed paths: its prompt never shows.
+            #[cfg(target_arch = "wasm32")]
+            Action::FileAt(..) => {}
+            Action::ReferenceCsv(r) => self.reference_csv(ctx, r),
+            Action::ResetLab => {
+                self.lab = Lab::default();
+                self.study.viewing = None;
+                self.playback = Playback::default();
+                self.unread_link = None;
+            }
+            Action::CopyLink => {
+                #[cfg(target_arch = "wasm32")]
+                ctx.copy_text(crate::platform::page_url_with_hash(
+                    &crate::model::hash::encode(&self.lab),
+                ));
+                self.notice = Some(("Link copied.".into(), false));
+            }
+            Action::ToggleTheme => self.dark = !self.dark,
+            Action::ResetView => self.view3d.reset_view(),
+        }
+        let _ = ctx;
     }
 
     /// The tab strip at the top of the centre, with a study's progress
@@ -752,7 +729,7 @@ impl SosmcApp {
                     CentreTab::Robustness => "tab_robustness",
                     CentreTab::Sweep => "tab_sweep",
                 };
-                crate::widgets::record(ui, name, r.rect);
+                crate::ui::widgets::record(ui, name, r.rect);
             }
             if self.reproduce.running() {
                 ui.label(
@@ -811,12 +788,12 @@ impl eframe::App for SosmcApp {
             self.fps = if avg > 0.0 { 1e3 / avg } else { 0.0 };
         }
         self.last_frame = Some(t0);
+        self.logic(ui.ctx());
         self.lab_ui(ui);
         self.frame_ms = t0.elapsed().as_secs_f64() * 1e3;
         self.frames += 1;
-        self.widgets = crate::widgets::take(ui.ctx());
-        #[cfg(target_arch = "wasm32")]
-        crate::web::after_frame(&self.lab, ui.ctx());
+        self.widgets = crate::ui::widgets::take(ui.ctx());
+        crate::platform::after_frame(&self.lab, ui.ctx());
     }
 
     /// Lets the browser hook reach the running app (`WebRunner::app_mut`).
