@@ -164,7 +164,12 @@ pub fn poles_text(d: &Design) -> String {
 
 /// `--omega0 W`: the optimum shape at that speed, against every prototype
 /// and preset shape at the same ω0.
-fn shape_at(a: &OptimizeArgs, base: sosmc::Scenario, cost: sosmc::cost::Cost, w: f64) -> Result<u8, BadInput> {
+fn shape_at(
+    a: &OptimizeArgs,
+    base: sosmc::Scenario,
+    cost: sosmc::cost::Cost,
+    w: f64,
+) -> Result<u8, BadInput> {
     use sosmc::shape_search::{ShapeSearch, optimum_shape};
     crate::study::install_ctrl_c();
     let progress = sosmc_batch::Progress::new();
