@@ -511,6 +511,7 @@ pub fn convert<F: sosmc_fw::Real>(c: &Config<f64>) -> Config<F> {
 
 /// The C ABI's configuration struct of a configuration (flags as 0/1, the law
 /// and schedule as their `SOSMC_FW_*` numbers).
+#[cfg(feature = "c-abi")]
 pub fn c_config(c: &Config<f32>) -> sosmc_fw_c::SosmcFwConfig {
     use sosmc_fw_c::*;
     let (m, s, p) = (&c.model, &c.sosmc, &c.pid);

@@ -101,3 +101,27 @@ fn a_500_hz_law_on_a_1_khz_plant() {
     }
     assert!(sosmc_export::sil::steps_per_period(&sc, 300.0).is_err());
 }
+
+/// The two doors to the law, the C ABI and `sosmc_fw` called directly (the lab's,
+/// in the browser too), hand it the same f32 numbers: the same run, bit for bit,
+/// for both laws; and both refuse per-stage control with the same message.
+#[test]
+fn the_rust_door_flies_what_the_c_abi_flies() {
+    use sosmc_export::sil::run_firmware_rust;
+    for kind in [ControllerKind::Sosmc, ControllerKind::Pid] {
+        let mut sc = Scenario::default();
+        sc.controller.kind = kind;
+        let (c, st_c) = run_firmware(&sc, RunOptions::default()).expect("valid");
+        let (r, st_r) = run_firmware_rust(&sc, RunOptions::default()).expect("valid");
+        assert_eq!(c.metrics, r.metrics, "{kind:?}");
+        assert_eq!(c.samples.len(), r.samples.len());
+        assert!(c.samples.iter().zip(&r.samples).all(|(a, b)| a.x == b.x));
+        assert_eq!(st_c, st_r);
+    }
+    let mut sc = Scenario::default();
+    sc.control_update = sosmc::ControlUpdate::Stage;
+    let e_c = run_firmware(&sc, RunOptions::default()).unwrap_err();
+    let e_r = run_firmware_rust(&sc, RunOptions::default()).unwrap_err();
+    assert_eq!(e_c, e_r);
+    assert!(e_r.contains("control_update"), "{e_r}");
+}
