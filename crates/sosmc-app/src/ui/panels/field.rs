@@ -7,7 +7,7 @@
 //! rows, each naming its value, its ranges and its unit:
 //!
 //! ```no_run
-//! # use sosmc_app::panels::field::NumRow;
+//! # use sosmc_app::ui::panels::field::NumRow;
 //! # fn gains_ui(ui: &mut egui::Ui, g: &mut sosmc::Gains) -> bool {
 //! ui.add(NumRow::new("cz", &mut g.cz).range(0.0..=5.0).accept(0.0..=100.0).tip("s1 = cz·e_z + ė_z"))
 //!     .changed()
