@@ -47,8 +47,10 @@ pub enum Action {
 pub enum Edit {
     /// Set a side's poles to a preset.
     Preset(Side, Preset),
-    /// Fly a side with another law (its other law's settings are kept).
+    /// Fly a side with another of the core's laws (its other law's settings are kept).
     Kind(Side, ControllerKind),
+    /// Fly a side's SOSMC as the firmware builds it (`sosmc-fw` in f32).
+    FirmwareSosmc(Side),
     /// Replace a side's scenario (controller or shared part).
     Set(Side, Box<Scenario>),
 }

@@ -130,7 +130,7 @@ impl SosmcApp {
                 // The link's scenarios are the new nominal ones.
                 self.study.viewing = None;
                 let [a, b] = r.scenarios;
-                self.lab = Lab::new(a, b);
+                self.lab = Lab::with_firmware(a, b, r.firmware);
                 self.unread_link = (!r.problems.is_empty()).then_some(UnreadLink {
                     partly_read: true,
                     problems: r.problems,
@@ -153,6 +153,11 @@ impl SosmcApp {
             }
             Edit::Kind(side, kind) => {
                 self.lab.set_kind(side, kind);
+            }
+            Edit::FirmwareSosmc(side) => {
+                if let Err(err) = self.lab.set_firmware_sosmc(side) {
+                    self.notice = Some((format!("Refused: {err}"), true));
+                }
             }
             Edit::Set(side, sc) => {
                 if let Err(err) = self.lab.set(side, *sc) {
@@ -288,6 +293,7 @@ impl SosmcApp {
             "metrics": per_side(&|s| json!(lab.result(s).map(|r| &r.metrics))),
             "params": per_side(&|s| json!(lab.scenario(s))),
             "presets": per_side(&|s| json!(lab.preset(s).map(|p| p.name()))),
+            "firmware": per_side(&|s| json!(lab.firmware(s))),
             "unread_link": self.unread_link.as_ref().map(|u| json!({
                 "partly_read": u.partly_read,
                 "problems": u.problems,
@@ -313,19 +319,41 @@ impl SosmcApp {
         }
     }
 
-    /// The text a file action writes.
-    pub fn export_text(&self, action: FileAction) -> Option<String> {
+    /// The text a file action writes, or why there is none (a side without a
+    /// result, a design a firmware export refuses).
+    pub fn export_text(&self, action: FileAction) -> Result<String, String> {
         match action {
-            FileAction::ExportScenario(s) => Some(self.lab.scenario(s).to_json_pretty()),
-            FileAction::ExportCsv(s) => self.lab.result(s).map(crate::model::csv::trajectory_csv),
-            FileAction::Import(_) => None,
+            FileAction::ExportScenario(s) => Ok(self.lab.scenario(s).to_json_pretty()),
+            FileAction::ExportCsv(s) => self
+                .lab
+                .result(s)
+                .map(crate::model::csv::trajectory_csv)
+                .ok_or_else(|| "Nothing to export: that run has no result.".to_string()),
+            FileAction::ExportFirmware(s, f) => {
+                crate::model::firmware::export_text(self.lab.scenario(s), s, f)
+                    .map_err(|e| format!("Export for firmware refused: {e}"))
+            }
+            FileAction::Import(_) => Err("an import writes nothing".into()),
         }
     }
 
-    /// Starts a file action: native dialog (or the typed-path prompt), browser download/upload.
+    /// Starts a file action: native dialog (or the typed-path prompt), browser
+    /// download/upload. An export that cannot be written says why before any
+    /// dialog opens.
     fn file_action(&mut self, ctx: &egui::Context, action: FileAction) {
+        let text = if action.is_import() {
+            None
+        } else {
+            match self.export_text(action) {
+                Ok(t) => Some(t),
+                Err(e) => {
+                    self.notice = Some((e, true));
+                    return;
+                }
+            }
+        };
         #[cfg(not(target_arch = "wasm32"))]
-        let _ = ctx;
+        let _ = (ctx, text);
         #[cfg(not(target_arch = "wasm32"))]
         match crate::platform::dialog_path(action) {
             Some(path) => self.file_action_at(action, &path),
@@ -337,24 +365,24 @@ impl SosmcApp {
             }
         }
         #[cfg(target_arch = "wasm32")]
-        match action {
-            FileAction::Import(side) => crate::platform::upload(
+        match (action, text) {
+            (FileAction::Import(side), _) => crate::platform::upload(
                 ctx,
                 ".json,application/json",
                 crate::platform::Upload::Scenario(side),
             ),
-            _ => {
-                if let Some(text) = self.export_text(action) {
-                    let mime = if matches!(action, FileAction::ExportCsv(_)) {
-                        "text/csv"
-                    } else {
-                        "application/json"
-                    };
-                    if let Err(e) = crate::platform::download(&action.default_name(), mime, &text) {
-                        self.notice = Some((format!("Download failed: {e}"), true));
+            (_, Some(text)) => {
+                let name = action.default_name();
+                match crate::platform::download(&name, action.mime(), &text) {
+                    Ok(()) => {
+                        if matches!(action, FileAction::ExportFirmware(..)) {
+                            self.notice = Some((format!("Downloaded {name}."), false));
+                        }
                     }
+                    Err(e) => self.notice = Some((format!("Download failed: {e}"), true)),
                 }
             }
+            (_, None) => {}
         }
     }
 
@@ -368,9 +396,12 @@ impl SosmcApp {
             }
             return;
         }
-        let Some(text) = self.export_text(action) else {
-            self.notice = Some(("Nothing to export: that run has no result.".into(), true));
-            return;
+        let text = match self.export_text(action) {
+            Ok(t) => t,
+            Err(e) => {
+                self.notice = Some((e, true));
+                return;
+            }
         };
         self.notice = Some(match crate::platform::write_text(path, &text) {
             Ok(()) => (format!("Wrote {}.", path.display()), false),
@@ -435,6 +466,20 @@ impl SosmcApp {
                         act = Some(Action::File(FileAction::ExportCsv(side)));
                     }
                 }
+                ui.separator();
+                ui.menu_button("Export for firmware", |ui| {
+                    for side in Side::BOTH {
+                        for f in crate::model::firmware::FORMATS {
+                            let a = FileAction::ExportFirmware(side, f);
+                            let r = ui.button(a.title() + "…").on_hover_text(
+                                "the gains and parameters a sosmc-fw firmware needs, as `sosmc export` writes them",
+                            );
+                            if r.clicked() {
+                                act = Some(Action::File(a));
+                            }
+                        }
+                    }
+                });
                 #[cfg(target_arch = "wasm32")]
                 {
                     ui.separator();

@@ -2,6 +2,9 @@
 //!
 //! Format: `#s=` + base64url(JSON `{"a": patch, "b": patch}`), each patch the
 //! merge-patch difference from the default scenario (short for small edits).
+//! A side flown by the firmware's build is listed beside them, `"firmware":
+//! ["b"]` (only when there is one, so a link without it is what it always was:
+//! the choice is the lab's, not the scenario's).
 //!
 //! Reading a link is lenient where it can be: a link is often hand-edited,
 //! truncated by a mail client, or written by an older lab, and losing a whole
@@ -32,7 +35,11 @@ fn default_value() -> Value {
     serde_json::to_value(Scenario::default()).unwrap_or(Value::Null)
 }
 
-/// The hash (without `#`) that encodes both scenarios.
+/// The envelope's key listing the sides flown by the firmware's build.
+const FIRMWARE_KEY: &str = "firmware";
+
+/// The hash (without `#`) that encodes both scenarios (and the sides flown by
+/// the firmware's build).
 pub fn encode(lab: &Lab) -> String {
     let base = default_value();
     let mut obj = Map::new();
@@ -42,6 +49,14 @@ pub fn encode(lab: &Lab) -> String {
             side.key().into(),
             diff(&base, &v).unwrap_or(Value::Object(Map::new())),
         );
+    }
+    let fw: Vec<Value> = Side::BOTH
+        .into_iter()
+        .filter(|s| lab.firmware(*s))
+        .map(|s| Value::from(s.key()))
+        .collect();
+    if !fw.is_empty() {
+        obj.insert(FIRMWARE_KEY.into(), Value::Array(fw));
     }
     let json = Value::Object(obj).to_string();
     format!("{PREFIX}{}", URL_SAFE_NO_PAD.encode(json))
@@ -53,6 +68,8 @@ pub struct Restored {
     /// A's and B's scenarios: every setting of the link that could be read,
     /// the defaults for the rest. Both are valid scenarios.
     pub scenarios: [Scenario; 2],
+    /// Which sides fly the firmware's build (A then B).
+    pub firmware: [bool; 2],
     /// One line per setting that could not be read, naming it (`b.plant.m: …`).
     /// Empty when the whole link was read.
     pub problems: Vec<String>,
@@ -259,9 +276,10 @@ pub fn decode(hash: &str) -> Result<Restored, String> {
     let obj = envelope(hash)?;
     let mut problems: Vec<String> = obj
         .keys()
-        .filter(|k| !Side::BOTH.iter().any(|s| s.key() == k.as_str()))
+        .filter(|k| !Side::BOTH.iter().any(|s| s.key() == k.as_str()) && *k != FIRMWARE_KEY)
         .map(|k| format!("`{k}`: not a side of the lab (expected a or b)"))
         .collect();
+    let firmware = read_firmware(obj.get(FIRMWARE_KEY), &mut problems);
     let mut a = SideReader::read(obj.get(Side::A.key()));
     let b = SideReader::read(obj.get(Side::B.key()));
     if obj.contains_key(Side::A.key()) {
@@ -280,8 +298,35 @@ pub fn decode(hash: &str) -> Result<Restored, String> {
     }
     Ok(Restored {
         scenarios: [a.sc, b.sc],
+        firmware,
         problems,
     })
+}
+
+/// The envelope's list of sides flown by the firmware's build: every side key
+/// that reads, each other entry named in `problems`.
+fn read_firmware(v: Option<&Value>, problems: &mut Vec<String>) -> [bool; 2] {
+    let mut fw = [false; 2];
+    let items = match v {
+        None => return fw,
+        Some(Value::Array(items)) => items,
+        Some(other) => {
+            problems.push(format!(
+                "`{FIRMWARE_KEY}`: expected a list of sides (\"a\", \"b\"), got {}",
+                kind(other)
+            ));
+            return fw;
+        }
+    };
+    for item in items {
+        match Side::BOTH.iter().find(|s| item.as_str() == Some(s.key())) {
+            Some(s) => fw[s.index()] = true,
+            None => problems.push(format!(
+                "`{FIRMWARE_KEY}`: {item} is not a side of the lab (expected \"a\" or \"b\")"
+            )),
+        }
+    }
+    fw
 }
 
 #[cfg(test)]
@@ -420,6 +465,30 @@ mod tests {
         assert_eq!(r.problems.len(), 1, "{:?}", r.problems);
         assert!(r.problems[0].contains("im"), "{:?}", r.problems);
         assert_eq!(r.scenarios[1], Scenario::default());
+    }
+
+    #[test]
+    fn the_firmware_choice_round_trips_and_is_absent_by_default() {
+        let mut lab = Lab::default();
+        let plain = encode(&lab);
+        let r = decode(&plain).unwrap();
+        assert_eq!(r.firmware, [false, false]);
+        lab.set_firmware_sosmc(Side::B)
+            .expect("the paper's scenario flies");
+        let h = encode(&lab);
+        assert_ne!(h, plain);
+        let r = decode(&h).unwrap();
+        assert!(r.problems.is_empty(), "{:?}", r.problems);
+        assert_eq!(r.firmware, [false, true]);
+        assert_eq!(&r.scenarios[1], lab.scenario(Side::B));
+        // A bad entry is named; the good ones and the scenarios are kept.
+        let bad = hash_of(&json!({"a": {}, "firmware": ["a", "c", 3]}));
+        let r = decode(&bad).unwrap();
+        assert_eq!(r.firmware, [true, false]);
+        assert_eq!(r.problems.len(), 2, "{:?}", r.problems);
+        let r = decode(&hash_of(&json!({"firmware": "b"}))).unwrap();
+        assert_eq!(r.firmware, [false, false]);
+        assert!(r.problems[0].contains("list of sides"), "{:?}", r.problems);
     }
 
     #[test]

@@ -7,6 +7,10 @@
 //! mass/inertia error is a property of the experiment, set for both) are shared. An edit of one controller re-runs that controller; an edit of the
 //! shared part re-runs both. Runs are synchronous: the paper's 50 s run takes a
 //! few milliseconds, well inside one frame.
+//!
+//! A side may also fly its law as the firmware builds it (`sosmc-fw` in f32,
+//! [`crate::model::firmware`]): a choice of the lab, not of the scenario, so a
+//! scenario file stays the core's (the link carries it beside the scenarios).
 
 use sosmc::{ControllerKind, Preset, Scenario, SimResult};
 use web_time::Instant;
@@ -57,6 +61,9 @@ pub struct Run {
     /// linearised at hover on the last waypoint, to show beside a SOSMC's
     /// designed ones (None if they could not be computed).
     pub realised: Option<sosmc::RealisedPoles>,
+    /// Flown by the firmware's build: the status bits its steps met
+    /// (`sosmc_fw::status`); None for the core's law.
+    pub firmware_status: Option<u32>,
 }
 
 /// The two scenarios and their runs.
@@ -64,7 +71,10 @@ pub struct Run {
 pub struct Lab {
     scenarios: [Scenario; 2],
     runs: [Option<Run>; 2],
-    /// Why the last run of a side produced no result (should not happen: scenarios are validated before they are stored).
+    /// Which sides fly their law as the firmware builds it (f32, `sosmc-fw`).
+    firmware: [bool; 2],
+    /// Why the last run of a side produced no result (scenarios are validated
+    /// before they are stored; the firmware refuses per-stage control).
     errors: [Option<String>; 2],
     /// Wall time of the most recent run, ms.
     pub last_sim_ms: f64,
@@ -146,10 +156,16 @@ pub fn with_design(sc: &Scenario, d: sosmc::Design) -> Scenario {
 impl Lab {
     /// Runs both scenarios. `b`'s shared part is replaced by `a`'s.
     pub fn new(a: Scenario, b: Scenario) -> Self {
+        Self::with_firmware(a, b, [false; 2])
+    }
+
+    /// [`Lab::new`], with the sides `firmware` marks flying the firmware's build.
+    pub fn with_firmware(a: Scenario, b: Scenario, firmware: [bool; 2]) -> Self {
         let b = with_shared(&b, &a);
         let mut lab = Self {
             scenarios: [a, b],
             runs: [None, None],
+            firmware,
             errors: [None, None],
             last_sim_ms: 0.0,
             version: 0,
@@ -184,25 +200,79 @@ impl Lab {
         self.scenario(side).controller.kind
     }
 
-    /// Switches `side` to another law; its other law's settings are kept, so
-    /// switching back restores them. Returns the sides re-run (none if `side`
-    /// already flies `kind`).
+    /// Whether `side` flies its law as the firmware builds it.
+    pub fn firmware(&self, side: Side) -> bool {
+        self.firmware[side.index()]
+    }
+
+    /// Both sides' firmware choice, A then B.
+    pub fn firmware_sides(&self) -> [bool; 2] {
+        self.firmware
+    }
+
+    /// What flies `side`, as the lab names it ("SOSMC", "PID", "SOSMC (firmware f32)").
+    pub fn flight_label(&self, side: Side) -> String {
+        let kind = kind_label(self.kind(side));
+        match (self.firmware(side), self.kind(side)) {
+            (false, _) => kind.to_string(),
+            (true, ControllerKind::Sosmc) => crate::model::firmware::SOSMC_FIRMWARE_LABEL.into(),
+            (true, _) => format!("{kind} (firmware f32)"),
+        }
+    }
+
+    /// Switches `side` to another of the core's laws (leaving the firmware's
+    /// build if it flew that); its other law's settings are kept, so switching
+    /// back restores them. Returns the sides re-run (none if `side` already
+    /// flies `kind` in the core).
     pub fn set_kind(&mut self, side: Side, kind: ControllerKind) -> Vec<Side> {
         let mut sc = self.scenario(side).clone();
         sc.controller.kind = kind;
+        let was_firmware = std::mem::replace(&mut self.firmware[side.index()], false);
         // The kind alone never makes a valid scenario invalid.
-        self.set(side, sc).unwrap_or_default()
+        let rerun = self.set(side, sc).unwrap_or_default();
+        if was_firmware && !rerun.contains(&side) {
+            self.rerun(side);
+            return vec![side];
+        }
+        rerun
+    }
+
+    /// Flies `side`'s SOSMC as the firmware builds it (f32, `sosmc-fw`), with
+    /// its poles and gains. Refused, changing nothing, where the firmware
+    /// cannot fly the scenario (per-stage control). Returns the sides re-run.
+    pub fn set_firmware_sosmc(&mut self, side: Side) -> Result<Vec<Side>, String> {
+        let mut sc = self.scenario(side).clone();
+        sc.controller.kind = ControllerKind::Sosmc;
+        if let Some(why) = crate::model::firmware::refusal(&sc) {
+            return Err(format!("the firmware cannot fly {}: {why}", side.name()));
+        }
+        let pair = self.propose(side, sc)?;
+        if self.firmware(side) && pair == self.scenarios {
+            return Ok(Vec::new());
+        }
+        self.firmware[side.index()] = true;
+        let mut rerun = self.commit(pair);
+        if !rerun.contains(&side) {
+            self.rerun(side);
+            rerun.push(side);
+        }
+        Ok(rerun)
     }
 
     /// Runs one side again and times it.
     pub fn rerun(&mut self, side: Side) {
         let t0 = Instant::now();
-        let out = sosmc::run(&self.scenarios[side.index()]);
+        let sc = &self.scenarios[side.index()];
+        let out = if self.firmware(side) {
+            crate::model::firmware::run(sc).map(|(r, st)| (r, Some(st)))
+        } else {
+            sosmc::run(sc).map(|r| (r, None)).map_err(|e| e.to_string())
+        };
         let ms = t0.elapsed().as_secs_f64() * 1e3;
         self.last_sim_ms = ms;
         self.version += 1;
         match out {
-            Ok(result) => {
+            Ok((result, firmware_status)) => {
                 let sc = &self.scenarios[side.index()];
                 let pose = sc.reference.waypoints.last().map_or([0.0; 4], |w| w.pose());
                 let realised = sosmc::realised_poles(sc, pose).ok();
@@ -210,12 +280,13 @@ impl Lab {
                     result,
                     sim_ms: ms,
                     realised,
+                    firmware_status,
                 });
                 self.errors[side.index()] = None;
             }
             Err(e) => {
                 self.runs[side.index()] = None;
-                self.errors[side.index()] = Some(e.to_string());
+                self.errors[side.index()] = Some(e);
             }
         }
     }

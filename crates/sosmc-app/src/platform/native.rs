@@ -39,10 +39,7 @@ pub fn take_uploads() -> Vec<(Upload, String)> {
 /// A path chosen with the native dialog for a file action, or None if it was
 /// cancelled or none could open.
 pub fn dialog_path(action: FileAction) -> Option<PathBuf> {
-    let (filter, ext) = match action {
-        FileAction::ExportCsv(_) => ("CSV", "csv"),
-        _ => ("Scenario JSON", "json"),
-    };
+    let (filter, ext) = action.filter();
     if action.is_import() {
         open_path(&action.title(), filter, ext)
     } else {

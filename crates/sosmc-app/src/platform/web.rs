@@ -12,8 +12,8 @@ use wasm_bindgen::JsCast;
 use wasm_bindgen::prelude::*;
 
 thread_local! {
-    /// The scenarios last encoded into the address bar, and that hash.
-    static WRITTEN: RefCell<Option<([Scenario; 2], String)>> = const { RefCell::new(None) };
+    /// The scenarios (and firmware sides) last encoded into the address bar, and that hash.
+    static WRITTEN: RefCell<Option<([Scenario; 2], [bool; 2], String)>> = const { RefCell::new(None) };
     /// Files read since the app last looked, with what they are for.
     static INBOX: RefCell<Vec<(Upload, String)>> = const { RefCell::new(Vec::new()) };
 }
@@ -33,15 +33,16 @@ pub fn after_frame(lab: &Lab, ctx: &egui::Context) {
     let now = [lab.scenario(Side::A), lab.scenario(Side::B)];
     WRITTEN.with(|w| {
         let mut w = w.borrow_mut();
+        let fw = lab.firmware_sides();
         let unchanged = w
             .as_ref()
-            .is_some_and(|(sc, _)| sc[0] == *now[0] && sc[1] == *now[1]);
+            .is_some_and(|(sc, f, _)| sc[0] == *now[0] && sc[1] == *now[1] && *f == fw);
         if unchanged {
             return;
         }
         let hash = crate::model::hash::encode(lab);
         if set_location_hash(&hash).is_ok() {
-            *w = Some((now.map(Clone::clone), hash));
+            *w = Some((now.map(Clone::clone), fw, hash));
         }
     });
 }

@@ -3,6 +3,7 @@
 
 mod combined_change;
 mod files_and_playback;
+mod firmware;
 mod hook_and_link;
 mod mutation;
 mod num_row;

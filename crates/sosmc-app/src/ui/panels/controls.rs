@@ -5,6 +5,7 @@
 use super::pid::pid_ui;
 use super::poles::{Channel, channel_ui};
 use super::{gains::gains_ui, scenario::scenario_ui, side_color};
+use crate::model::firmware::SOSMC_FIRMWARE_LABEL;
 use crate::model::lab::{Lab, Side, kind_label};
 use egui::{CollapsingHeader, RichText, Ui};
 use sosmc::{ControllerKind, Preset, Scenario};
@@ -17,25 +18,42 @@ pub fn kind_switch_name(side: Side, kind: ControllerKind) -> String {
     format!("controller {}: {}", side.name(), kind_label(kind))
 }
 
-/// One side's row: its law (SOSMC / PID) and its preset picker, which only a
-/// SOSMC side uses (a PID side keeps its poles for switching back, greyed);
-/// below it, what the preset is or that the side flies the PID.
+/// The accessible name of the switch that makes `side` fly its SOSMC as the
+/// firmware builds it ("controller B: SOSMC (firmware f32)").
+pub fn firmware_switch_name(side: Side) -> String {
+    format!("controller {}: {SOSMC_FIRMWARE_LABEL}", side.name())
+}
+
+/// One side's row: its law (SOSMC / PID / the SOSMC's firmware build) and its
+/// preset picker, which only a SOSMC side uses (a PID side keeps its poles for
+/// switching back, greyed); below it, what the preset is or what the side flies.
 fn side_row(ui: &mut Ui, lab: &Lab, side: Side, edits: &mut Vec<Edit>) {
     let kind = lab.kind(side);
+    let firmware = lab.firmware(side);
     let current = lab.preset(side);
-    ui.horizontal(|ui| {
+    ui.horizontal_wrapped(|ui| {
         ui.label(RichText::new(side.name()).strong().color(side_color(side)));
         for k in ControllerKind::ALL {
             let r = ui
-                .selectable_label(kind == k, kind_label(k))
+                .selectable_label(kind == k && !firmware, kind_label(k))
                 .accessible_name(kind_switch_name(side, k))
                 .on_hover_text(match k {
                     ControllerKind::Sosmc => "the paper's second-order sliding-mode controller",
                     ControllerKind::Pid => "the cascaded PID baseline (position → tilt → attitude)",
                 });
-            if r.clicked() && k != kind {
+            if r.clicked() && (k != kind || firmware) {
                 edits.push(Edit::Kind(side, k));
             }
+        }
+        let on = firmware && kind == ControllerKind::Sosmc;
+        let r = ui
+            .selectable_label(on, SOSMC_FIRMWARE_LABEL)
+            .accessible_name(firmware_switch_name(side))
+            .on_hover_text(
+                "this side's SOSMC as a flight controller runs it: sosmc-fw in f32 (the code `sosmc export` configures), once per simulation step",
+            );
+        if r.clicked() && !on {
+            edits.push(Edit::FirmwareSosmc(side));
         }
         ui.add_space(6.0);
         let sosmc = kind == ControllerKind::Sosmc;
@@ -70,6 +88,7 @@ fn side_row(ui: &mut Ui, lab: &Lab, side: Side, edits: &mut Vec<Edit>) {
         });
     });
     let note = match (kind, current) {
+        _ if firmware => firmware_note(lab, side),
         (ControllerKind::Sosmc, Some(p)) => p.description().to_string(),
         (ControllerKind::Sosmc, None) => String::new(),
         (_, _) => format!(
@@ -81,6 +100,23 @@ fn side_row(ui: &mut Ui, lab: &Lab, side: Side, edits: &mut Vec<Edit>) {
     if !note.is_empty() {
         ui.label(RichText::new(note).small().weak());
     }
+}
+
+/// What a side flown by the firmware's build says under its row: what flies,
+/// and whether the firmware held its output at some step.
+fn firmware_note(lab: &Lab, side: Side) -> String {
+    let mut note = format!(
+        "{} flies {} in f32 (sosmc-fw, the design below)",
+        side.name(),
+        lab.flight_label(side)
+    );
+    let status = lab.run(side).and_then(|r| r.firmware_status).unwrap_or(0);
+    if status & sosmc_export::sosmc_fw::status::HELD != 0 {
+        note.push_str(
+            "; the firmware held its last output at some step (a non-finite input or command)",
+        );
+    }
+    note
 }
 
 /// The controls. `editing` is the controller the pole and gain editors act on.

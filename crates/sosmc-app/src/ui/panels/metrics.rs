@@ -1,7 +1,7 @@
 //! The metrics table: A beside B, the better (smaller) value of each row marked.
 
 use super::{good_color, side_color};
-use crate::model::lab::{Lab, Side, kind_label};
+use crate::model::lab::{Lab, Side};
 use egui::{Grid, RichText, Ui};
 use sosmc::table::{MetricRow, best, metric_rows};
 
@@ -47,7 +47,7 @@ pub fn metrics_ui(ui: &mut Ui, lab: &Lab) -> egui::Response {
                 // Each column says which law it is: the rows are the same
                 // for any law, but "A beats B" means little without it.
                 for side in Side::BOTH {
-                    let title = format!("{} {}", side.name(), kind_label(lab.kind(side)));
+                    let title = format!("{} {}", side.name(), lab.flight_label(side));
                     ui.label(RichText::new(title).strong().color(side_color(side)));
                 }
                 ui.label("");

@@ -36,6 +36,16 @@ pub fn side_color(side: Side) -> Color32 {
 /// ("B (PID)"): wherever A and B are compared, a reader should not have to
 /// look elsewhere to know that one of them is the baseline.
 pub fn side_title(lab: &Lab, side: Side) -> String {
+    match (lab.kind(side), lab.firmware(side)) {
+        (ControllerKind::Sosmc, false) => side.name().to_string(),
+        (kind, true) => format!("{} ({}, firmware f32)", side.name(), kind_label(kind)),
+        (kind, false) => format!("{} ({})", side.name(), kind_label(kind)),
+    }
+}
+
+/// A side's name with the core's law it flies ("B (PID)"), whatever build the
+/// lab's nominal run uses: the studies' titles (their runs fly the core's law).
+pub fn law_title(lab: &Lab, side: Side) -> String {
     match lab.kind(side) {
         ControllerKind::Sosmc => side.name().to_string(),
         kind => format!("{} ({})", side.name(), kind_label(kind)),

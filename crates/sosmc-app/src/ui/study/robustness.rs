@@ -9,7 +9,7 @@
 use crate::model::lab::{Lab, Side, preset_of};
 use crate::study::stats::{KEY_METRICS, cell_text, metric_label};
 use crate::study::{CentreTab, GROUPS, MAX_DRAWS, MAX_WIND, Robustness, Settings};
-use crate::ui::panels::{good_color, side_color, side_title, warn_color};
+use crate::ui::panels::{good_color, law_title, side_color, warn_color};
 use egui::{Color32, RichText, ScrollArea, Ui};
 use egui_plot::{BoxElem, BoxPlot, BoxSpread, MarkerShape, Plot, PlotPoint, PlotPoints, Points};
 use sosmc::batch::{Cell, Status, metric_keys};
@@ -48,8 +48,8 @@ fn param_label(col: usize) -> &'static str {
 fn flew(study: &Robustness, lab: &Lab, side: Side) -> String {
     let sc = study.ran.as_ref().map(|r| &r.scenarios[side.index()]);
     match sc.and_then(preset_of) {
-        Some(p) => format!("{} ({})", side_title(lab, side), p.name()),
-        None => side_title(lab, side),
+        Some(p) => format!("{} ({})", law_title(lab, side), p.name()),
+        None => law_title(lab, side),
     }
 }
 
@@ -67,6 +67,15 @@ pub fn robustness_ui(ui: &mut Ui, study: &mut Robustness, lab: &Lab) -> Vec<Acti
                 )
                 .weak(),
             );
+            if Side::BOTH.iter().any(|s| lab.firmware(*s)) {
+                ui.label(
+                    RichText::new(
+                        "The study flies each side's law in the core (f64): the firmware's \
+                         f32 build flies the nominal run only.",
+                    )
+                    .weak(),
+                );
+            }
             settings_ui(ui, &mut study.settings);
             progress_ui(ui, study, lab, &mut actions);
             if study.ran.is_none() {
@@ -244,7 +253,7 @@ fn box_plot(
     w: f32,
     lab: &Lab,
 ) {
-    let names: [String; 2] = [side_title(lab, Side::A), side_title(lab, Side::B)];
+    let names: [String; 2] = [law_title(lab, Side::A), law_title(lab, Side::B)];
     let names_fmt = names.clone();
     Plot::new(("study_box", key))
         .width(w)
@@ -362,7 +371,7 @@ fn table_ui(ui: &mut Ui, study: &Robustness, lab: &Lab) {
         let marks = sosmc::table::best(&p50);
         grid(("study_table", key)).show(ui, |ui| {
             for side in Side::BOTH {
-                ui.label(RichText::new(side_title(lab, side)).color(side_color(side)));
+                ui.label(RichText::new(law_title(lab, side)).color(side_color(side)));
                 let Some(st) = stats[side.index()] else {
                     ui.end_row();
                     continue;
@@ -432,7 +441,7 @@ fn per_run_ui(ui: &mut Ui, study: &mut Robustness, lab: &Lab, actions: &mut Vec<
             .collect()
     });
     let viewing = study.viewing_run();
-    let names = [side_title(lab, Side::A), side_title(lab, Side::B)];
+    let names = [law_title(lab, Side::A), law_title(lab, Side::B)];
     let resp = Plot::new("study_scatter")
         .height(220.0)
         .x_axis_label(param_label(param))
