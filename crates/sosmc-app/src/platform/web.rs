@@ -11,9 +11,13 @@ use std::cell::RefCell;
 use wasm_bindgen::JsCast;
 use wasm_bindgen::prelude::*;
 
+/// What the address bar holds: both scenarios, the sides flown by the
+/// firmware's build, and the hash they encode to.
+type Written = ([Scenario; 2], [bool; 2], String);
+
 thread_local! {
-    /// The scenarios (and firmware sides) last encoded into the address bar, and that hash.
-    static WRITTEN: RefCell<Option<([Scenario; 2], [bool; 2], String)>> = const { RefCell::new(None) };
+    /// What was last encoded into the address bar.
+    static WRITTEN: RefCell<Option<Written>> = const { RefCell::new(None) };
     /// Files read since the app last looked, with what they are for.
     static INBOX: RefCell<Vec<(Upload, String)>> = const { RefCell::new(Vec::new()) };
 }
