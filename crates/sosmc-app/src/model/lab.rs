@@ -399,6 +399,34 @@ mod tests {
     }
 
     #[test]
+    fn the_firmware_build_is_a_sides_own_and_leaves_with_a_kind_switch() {
+        let mut lab = Lab::default();
+        lab.set_kind(Side::B, ControllerKind::Pid);
+        let a_before = lab.result(Side::A).unwrap().metrics.clone();
+        // From the PID straight to the SOSMC's firmware build: B flies its SOSMC again.
+        assert_eq!(lab.set_firmware_sosmc(Side::B), Ok(vec![Side::B]));
+        assert!(lab.firmware(Side::B) && !lab.firmware(Side::A));
+        assert_eq!(lab.kind(Side::B), ControllerKind::Sosmc);
+        assert_eq!(lab.flight_label(Side::B), "SOSMC (firmware f32)");
+        assert_eq!(lab.result(Side::A).unwrap().metrics, a_before);
+        let fw = lab.result(Side::B).unwrap().metrics.clone();
+        // Asked again: nothing to do.
+        assert_eq!(lab.set_firmware_sosmc(Side::B), Ok(vec![]));
+        // A shared edit re-runs B with the firmware still.
+        let mut sc = lab.scenario(Side::A).clone();
+        sc.noise.sigma_angle = 0.0;
+        lab.set(Side::A, sc).unwrap();
+        assert!(lab.firmware(Side::B));
+        assert_eq!(lab.result(Side::B).unwrap().metrics, fw);
+        // The core's SOSMC: same scenario, so only the build changes, and B re-runs.
+        assert_eq!(lab.set_kind(Side::B, ControllerKind::Sosmc), vec![Side::B]);
+        assert!(!lab.firmware(Side::B));
+        let core = sosmc::run(lab.scenario(Side::B)).unwrap();
+        assert_eq!(lab.result(Side::B).unwrap().metrics, core.metrics);
+        assert_ne!(core.metrics, fw);
+    }
+
+    #[test]
     fn invalid_scenario_changes_nothing() {
         let mut lab = Lab::default();
         let version = lab.version;
