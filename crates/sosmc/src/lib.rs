@@ -16,6 +16,7 @@
 //! assert!(result.metrics.rmse.x < 0.2);
 //! ```
 
+pub mod actuation;
 pub mod batch;
 pub mod complex;
 pub mod control;

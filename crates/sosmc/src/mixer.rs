@@ -9,17 +9,37 @@
 //! u2 and u3 already enter the plant multiplied by l, so rows 2 and 3 carry
 //! no l (the paper's printed eq. 7 counts it twice).
 
+use crate::actuation::MotorConfig;
 use crate::state::Inputs;
 use serde::{Deserialize, Serialize};
 
-/// Rotor limits. With `saturate` the commanded ω² is clamped to [0, ω²max]
-/// and the realised u (from the clamped ω²) is what the plant receives.
+/// Rotor limits, and the loop between the law and the rotors. With
+/// `saturate` the commanded ω² is clamped to [0, ω²max] and the realised u
+/// (from the clamped ω²) is what the plant receives.
+///
+/// The loop's fields (`crate::actuation`) are absent from a file, and not
+/// written, when ideal (the paper's loop: the law at every step, no delay,
+/// instant rotors).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct MixerConfig {
     pub saturate: bool,
     /// Upper bound on ω² (rad²/s²) when saturating.
     pub omega_sq_max: f64,
+    /// The law's sampling period, s: a whole number of steps (none: every step).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub control_period: Option<f64>,
+    /// Computation delay from a sample to its output taking effect, s (≥ 0;
+    /// rounded up to whole steps).
+    #[serde(skip_serializing_if = "is_zero")]
+    pub delay: f64,
+    /// The rotors' speed lag and limits (none: instant rotors).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub motor: Option<MotorConfig>,
+}
+
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
 }
 
 impl Default for MixerConfig {
@@ -27,6 +47,9 @@ impl Default for MixerConfig {
         Self {
             saturate: false,
             omega_sq_max: 10.0,
+            control_period: None,
+            delay: 0.0,
+            motor: None,
         }
     }
 }
@@ -193,6 +216,7 @@ mod tests {
         let cfg = MixerConfig {
             saturate: true,
             omega_sq_max: 100.0,
+            ..Default::default()
         };
         // A large roll moment with tiny thrust needs ω3² < 0.
         let m = mix(&cfg, 5.0, 2.0, &[1.0, 5.0, 0.0, 0.0]);

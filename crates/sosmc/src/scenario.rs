@@ -555,6 +555,7 @@ impl Scenario {
         non_negative("noise.sigma_position", n.sigma_position)?;
         non_negative("noise.sigma_velocity", n.sigma_velocity)?;
         positive("mixer.omega_sq_max", self.mixer.omega_sq_max)?;
+        crate::actuation::validate(self)?;
         positive("limits.max_translation", self.limits.max_translation)?;
         positive("limits.max_rate", self.limits.max_rate)?;
         Ok(())

@@ -5,6 +5,7 @@
 //! at t_k and held over [t_k, t_k+1); waypoint segments switch at integer step
 //! indices; the disturbance is sampled at t_k and held like the control.
 
+use crate::actuation::{Actuation, Ideal, Loop};
 use crate::complex::Complex;
 use crate::control::pid::Pid;
 use crate::control::placement::{Cubic, settling_estimate, zeta_wn};
@@ -244,32 +245,65 @@ pub fn run_with_controller<C: Controller>(
 /// the same bits: Rust never fuses a multiply and an add (no FMA contraction)
 /// and never reassociates, so the same IEEE operations run in the same order
 /// whichever encoding carries them (`avx2_and_baseline_loops_agree_bit_for_bit`).
+///
+/// The paper's ideal loop runs [`Ideal`], whose answers are constants, so its
+/// loop compiles to what it was before the sampled loop existed; a scenario
+/// with a control period, delay or motor model runs [`Loop`]
+/// ([`crate::actuation`]).
 fn simulate<C: Controller>(sc: &Scenario, ctl: &mut C, opts: RunOptions) -> SimResult {
+    match Loop::new(sc) {
+        None => simulate_on(sc, ctl, opts, Ideal),
+        Some(l) => simulate_on(sc, ctl, opts, l),
+    }
+}
+
+#[inline(always)]
+fn simulate_on<C: Controller, A: Actuation>(
+    sc: &Scenario,
+    ctl: &mut C,
+    opts: RunOptions,
+    act: A,
+) -> SimResult {
     #[cfg(target_arch = "x86_64")]
     if std::is_x86_feature_detected!("avx2") {
         // SAFETY: `simulate_avx2` needs AVX2, which the CPU was just seen to have.
-        return unsafe { simulate_avx2(sc, ctl, opts) };
+        return unsafe { simulate_avx2(sc, ctl, opts, act) };
     }
-    simulate_body(sc, ctl, opts)
+    simulate_body(sc, ctl, opts, act)
 }
 
 /// [`simulate_body`] compiled with AVX2 enabled (see [`simulate`]).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn simulate_avx2<C: Controller>(sc: &Scenario, ctl: &mut C, opts: RunOptions) -> SimResult {
-    simulate_body(sc, ctl, opts)
+fn simulate_avx2<C: Controller, A: Actuation>(
+    sc: &Scenario,
+    ctl: &mut C,
+    opts: RunOptions,
+    act: A,
+) -> SimResult {
+    simulate_body(sc, ctl, opts, act)
 }
 
 /// The loop for the baseline target, for the test that compares it with
 /// [`simulate_avx2`].
 #[cfg(test)]
-fn simulate_baseline<C: Controller>(sc: &Scenario, ctl: &mut C, opts: RunOptions) -> SimResult {
-    simulate_body(sc, ctl, opts)
+fn simulate_baseline<C: Controller, A: Actuation>(
+    sc: &Scenario,
+    ctl: &mut C,
+    opts: RunOptions,
+    act: A,
+) -> SimResult {
+    simulate_body(sc, ctl, opts, act)
 }
 
 /// The simulation loop, inlined into each of its compiled forms.
 #[inline(always)]
-fn simulate_body<C: Controller>(sc: &Scenario, ctl: &mut C, opts: RunOptions) -> SimResult {
+fn simulate_body<C: Controller, A: Actuation>(
+    sc: &Scenario,
+    ctl: &mut C,
+    opts: RunOptions,
+    mut act: A,
+) -> SimResult {
     let plant = sc.plant.derived();
     let pl = sc.controller.placement;
     let stage = sc.control_update == ControlUpdate::Stage;
@@ -278,7 +312,14 @@ fn simulate_body<C: Controller>(sc: &Scenario, ctl: &mut C, opts: RunOptions) ->
     let x0 = sc.initial;
     let start = [x0[idx::X], x0[idx::Y], x0[idx::Z], x0[idx::PSI]];
     let track = Track::new(&sc.reference, dt, start, n as f64 * dt);
-    let mut acc = Accumulator::new(&track, dt, start, n, sc.mixer.saturate);
+    let mut acc = Accumulator::new(
+        &track,
+        dt,
+        start,
+        n,
+        sc.mixer.saturate || crate::actuation::is_active(&sc.mixer),
+    );
+    let control_dt = act.control_dt(dt);
     let noisy = sc.noise.is_active();
     let sigma = sc.noise.sigmas();
     let mut rng = Pcg32::new(sc.noise.seed, 0);
@@ -336,9 +377,11 @@ fn simulate_body<C: Controller>(sc: &Scenario, ctl: &mut C, opts: RunOptions) ->
             Some(r) => r,
             None => track.sample(k, seg),
         };
-        // The noise drawn at the step's start; a per-stage evaluation sees the
-        // same measurement error on the stage's state.
-        let noise = noisy.then(|| {
+        // The law runs at this step (always, in the ideal loop).
+        let sampled = act.samples_at(k);
+        // The noise drawn at the step's start (when the law samples); a
+        // per-stage evaluation sees the same measurement error on the stage's state.
+        let noise = (noisy & sampled).then(|| {
             let xm = corrupt(&mut rng, &x, &sigma);
             let mut d = [0.0; crate::state::N_STATES];
             for i in 0..d.len() {
@@ -347,22 +390,23 @@ fn simulate_body<C: Controller>(sc: &Scenario, ctl: &mut C, opts: RunOptions) ->
             (xm, d)
         });
         let out = match &noise {
+            _ if !sampled => act.held(),
             Some((xm, _)) => ctl.compute(&ControlInput {
                 t,
-                dt,
+                dt: control_dt,
                 x: xm,
                 trig: &Trig::of(xm),
                 r: &r,
             }),
             None => ctl.compute(&ControlInput {
                 t,
-                dt,
+                dt: control_dt,
                 x: &x,
                 trig: &trig,
                 r: &r,
             }),
         };
-        let mixed = mixer.mix(&out.u);
+        let mixed = act.actuate(k, sampled, &out, &mixer);
         let last = k == n;
         acc.record(
             k,
@@ -398,6 +442,7 @@ fn simulate_body<C: Controller>(sc: &Scenario, ctl: &mut C, opts: RunOptions) ->
         // The angles and their sin/cos are all the next step's rotation needs.
         prev = Some(([x[idx::PHI], x[idx::THETA], x[idx::PSI]], trig));
         x = match sc.integrator {
+            _ if let Some(y) = act.step(&plant, &x, &mixed.u, &w, dt) => y,
             Method::Rk4 if stage => {
                 let offset = noise.as_ref().map(|(_, d)| *d);
                 let mut stage_u = |ts: f64, xs: &State| {
@@ -504,6 +549,48 @@ mod tests {
         sc
     }
 
+    /// Adds a sampled loop to some of the scenarios, from its own generator
+    /// (so the cases [`random_scenario`] draws stay what they were).
+    fn with_random_loop(mut sc: Scenario, rng: &mut Pcg32) -> Scenario {
+        let mut u = |a: f64, b: f64| a + (b - a) * rng.next_f64();
+        if sc.control_update == ControlUpdate::Held && u(0.0, 1.0) < 0.4 {
+            sc.mixer.control_period = Some(sc.dt * (1.0 + u(0.0, 5.0).floor()));
+            sc.mixer.delay = u(0.0, 3.0) * sc.dt;
+            if sc.integrator == Method::Rk4 && u(0.0, 1.0) < 0.5 {
+                sc.mixer.motor = Some(crate::actuation::MotorConfig {
+                    slew: (u(0.0, 1.0) < 0.5).then(|| u(20.0, 500.0)),
+                    omega_max: (u(0.0, 1.0) < 0.5).then(|| u(1.0, 3.0)),
+                    ..crate::actuation::MotorConfig::lag(u(1e-3, 0.05))
+                });
+            }
+        }
+        sc
+    }
+
+    /// Runs `sc` with its controller and the loop it asks for, in the AVX2
+    /// form or the baseline one.
+    fn run_form(sc: &Scenario, avx: bool, opts: RunOptions) -> SimResult {
+        fn with<C: Controller>(sc: &Scenario, ctl: &mut C, avx: bool, o: RunOptions) -> SimResult {
+            match (Loop::new(sc), avx) {
+                // SAFETY (all four `unsafe`): AVX2 was detected by the caller.
+                (None, true) => unsafe { simulate_avx2(sc, ctl, o, Ideal) },
+                (None, false) => simulate_baseline(sc, ctl, o, Ideal),
+                (Some(l), true) => unsafe { simulate_avx2(sc, ctl, o, l) },
+                (Some(l), false) => simulate_baseline(sc, ctl, o, l),
+            }
+        }
+        let c = &sc.controller;
+        match c.kind {
+            ControllerKind::Sosmc => with(
+                sc,
+                &mut Sosmc::new(&c.model, c.gains, c.placement),
+                avx,
+                opts,
+            ),
+            ControllerKind::Pid => with(sc, &mut Pid::new(&c.model, c.pid), avx, opts),
+        }
+    }
+
     /// The AVX2 loop and the baseline loop give the same bits: every state at
     /// every step (the checksum), every sample and metric, the outcome. Over
     /// random scenarios, some of which diverge mid-run.
@@ -515,25 +602,12 @@ mod tests {
         }
         let opts = RunOptions { checksum: true };
         let mut rng = Pcg32::new(22, 0);
+        let mut loop_rng = Pcg32::new(23, 0);
         let mut diverged = 0;
         for case in 0..60 {
-            let sc = random_scenario(&mut rng);
+            let sc = with_random_loop(random_scenario(&mut rng), &mut loop_rng);
             sc.validate().expect("a valid scenario");
-            let run = |avx: bool| {
-                let c = &sc.controller;
-                let mut sosmc = Sosmc::new(&c.model, c.gains, c.placement);
-                let mut pid = Pid::new(&c.model, c.pid);
-                // SAFETY: AVX2 was detected above.
-                match (c.kind, avx) {
-                    (ControllerKind::Sosmc, true) => unsafe {
-                        simulate_avx2(&sc, &mut sosmc, opts)
-                    },
-                    (ControllerKind::Sosmc, false) => simulate_baseline(&sc, &mut sosmc, opts),
-                    (ControllerKind::Pid, true) => unsafe { simulate_avx2(&sc, &mut pid, opts) },
-                    (ControllerKind::Pid, false) => simulate_baseline(&sc, &mut pid, opts),
-                }
-            };
-            let (a, b) = (run(true), run(false));
+            let (a, b) = (run_form(&sc, true, opts), run_form(&sc, false, opts));
             diverged += usize::from(a.outcome.is_diverged());
             // Debug prints every f64 so that it reads back to the same bits (NaN too).
             assert_eq!(format!("{a:?}"), format!("{b:?}"), "case {case}: {sc:?}");

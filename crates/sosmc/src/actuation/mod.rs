@@ -1,0 +1,176 @@
+//! The loop between the law and the plant: the controller sampled at its own
+//! period with its output held (zero-order hold), a computation delay, and the
+//! rotors' own dynamics. Off by default: for the paper's ideal loop
+//! [`Loop::new`] returns `None` and the simulation runs [`Ideal`], which
+//! compiles to exactly the loop it was before these options (same bits).
+//!
+//! Per step k of the simulation (t_k = k·dt), with N the period in steps and
+//! D_s the delay in steps ([`timing`]):
+//!
+//! ```text
+//! k mod N = 0:  y_k = law(x_k)          (else y_k = y_{k−1}: held)
+//! demand:       ω²_d(k) = M⁻¹ · y_{j},  j the latest sample with j + D_s ≤ k
+//! delivered:    ω²(t) from the rotors' lag ([`motor`]), or ω²_d itself without it
+//! plant:        ẋ = f(x, M·ω²(t))        (RK4; ω²(t) sampled at its stages)
+//! ```
+//!
+//! The law's own clock is its period: a controller with internal states
+//! (the PID's integrators) advances them by N·dt per sample.
+
+pub mod motor;
+pub mod timing;
+mod validate;
+
+pub use motor::{MotorConfig, Rotors};
+pub use validate::validate;
+
+use crate::control::ControlOutput;
+use crate::integrate::rk4_stage_step;
+use crate::mixer::{Mixed, Mixer, MixerConfig, inputs_from_omega_sq};
+use crate::params::Derived;
+use crate::plant::Wrench;
+use crate::scenario::Scenario;
+use crate::state::State;
+use timing::{DelayLine, delay_steps, whole_steps};
+
+/// True when the scenario asks for anything beyond the ideal loop.
+pub fn is_active(m: &MixerConfig) -> bool {
+    m.control_period.is_some() || m.delay != 0.0 || m.motor.is_some()
+}
+
+/// What the simulation loop asks of the path from the law to the plant.
+/// [`Ideal`] answers with constants, so its loop is today's.
+pub(crate) trait Actuation {
+    /// True when the law runs at step `k`.
+    fn samples_at(&self, k: u64) -> bool;
+    /// The law's sampling period, given the step.
+    fn control_dt(&self, dt: f64) -> f64;
+    /// The output held since the last sample.
+    fn held(&self) -> ControlOutput;
+    /// The rotors' demand and the u the plant gets at step `k`, given the
+    /// law's output at that step (fresh when `sampled`, else held).
+    fn actuate(&mut self, k: u64, sampled: bool, out: &ControlOutput, mixer: &Mixer) -> Mixed;
+    /// One step of the plant when the input varies within it (rotor
+    /// dynamics), the rotors moved to its end; `None`: the held-input step applies.
+    fn step(&mut self, d: &Derived, x: &State, u0: &crate::state::Inputs, w: &Wrench, h: f64)
+    -> Option<State>;
+}
+
+/// The paper's loop: the law at every step, no delay, instant rotors.
+pub(crate) struct Ideal;
+
+impl Actuation for Ideal {
+    #[inline(always)]
+    fn samples_at(&self, _k: u64) -> bool {
+        true
+    }
+    #[inline(always)]
+    fn control_dt(&self, dt: f64) -> f64 {
+        dt
+    }
+    #[inline(always)]
+    fn held(&self) -> ControlOutput {
+        ControlOutput::default()
+    }
+    #[inline(always)]
+    fn actuate(&mut self, _k: u64, _s: bool, out: &ControlOutput, mixer: &Mixer) -> Mixed {
+        mixer.mix(&out.u)
+    }
+    #[inline(always)]
+    fn step(
+        &mut self,
+        _d: &Derived,
+        _x: &State,
+        _u0: &crate::state::Inputs,
+        _w: &Wrench,
+        _h: f64,
+    ) -> Option<State> {
+        None
+    }
+}
+
+/// The sampled, delayed loop with optional rotor dynamics, over one run.
+#[derive(Clone, Debug)]
+pub struct Loop {
+    /// Control period in steps (N ≥ 1).
+    pub period: u64,
+    /// Delay in steps (D_s ≥ 0).
+    pub delay: u64,
+    held: ControlOutput,
+    line: DelayLine,
+    rotors: Option<Rotors>,
+    saturate: Option<f64>,
+    b: f64,
+    k: f64,
+}
+
+impl Loop {
+    /// The loop of a validated scenario, or `None` for the ideal one.
+    pub fn new(sc: &Scenario) -> Option<Self> {
+        let m = &sc.mixer;
+        if !is_active(m) {
+            return None;
+        }
+        let period = m
+            .control_period
+            .and_then(|p| whole_steps(p, sc.dt))
+            .unwrap_or(1);
+        let delay = delay_steps(m.delay, sc.dt);
+        Some(Self {
+            period,
+            delay,
+            held: ControlOutput::default(),
+            line: DelayLine::new(delay),
+            rotors: m.motor.map(Rotors::new),
+            saturate: m.saturate.then_some(m.omega_sq_max),
+            b: sc.plant.b,
+            k: sc.plant.k,
+        })
+    }
+}
+
+impl Actuation for Loop {
+    #[inline]
+    fn samples_at(&self, k: u64) -> bool {
+        k.is_multiple_of(self.period)
+    }
+    #[inline]
+    fn control_dt(&self, dt: f64) -> f64 {
+        self.period as f64 * dt
+    }
+    fn held(&self) -> ControlOutput {
+        self.held
+    }
+    fn actuate(&mut self, k: u64, sampled: bool, out: &ControlOutput, mixer: &Mixer) -> Mixed {
+        if sampled {
+            self.held = *out;
+            self.line.push(k, out.u);
+        }
+        let mut mixed = mixer.mix(&self.line.at(k));
+        if let Some(r) = self.rotors.as_mut() {
+            let demand = match self.saturate {
+                Some(max) => mixed.omega_sq.map(|v| v.clamp(0.0, max)),
+                None => mixed.omega_sq,
+            };
+            mixed.u = inputs_from_omega_sq(self.b, self.k, &r.demand(&demand));
+        }
+        mixed
+    }
+    fn step(
+        &mut self,
+        d: &Derived,
+        x: &State,
+        u0: &crate::state::Inputs,
+        w: &Wrench,
+        h: f64,
+    ) -> Option<State> {
+        let r = self.rotors.as_mut()?;
+        let (b, k, now) = (self.b, self.k, *r);
+        // Stage times measured from the step's start (t = 0 here), so the
+        // rotors are sampled at exactly h/2 and h.
+        let mut u_at = |ts: f64, _: &State| inputs_from_omega_sq(b, k, &now.omega_sq_at(ts));
+        let y = rk4_stage_step(d, x, 0.0, *u0, &mut u_at, w, h);
+        r.advance(h);
+        Some(y)
+    }
+}

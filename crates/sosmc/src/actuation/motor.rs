@@ -1,0 +1,207 @@
+//! Rotor dynamics: a first-order lag on each rotor's speed, with speed limits
+//! and an optional slew limit. The mixer's ω² is what a motor is asked for;
+//! the thrust and torques follow the ω² it delivers.
+//!
+//! Over one integration step the demand is held (it comes from the held
+//! control), so each rotor obeys
+//!
+//! ```text
+//! ω̇ = clamp((ω_d − ω)/τ, −r, r),   ω_d = clamp(√max(ω²_d, 0), ω_min, ω_max)
+//! ```
+//!
+//! (r the slew limit, ∞ without one), solved here in closed form. With
+//! Δ = ω_d − ω₀ and σ = sign Δ, the rate is clamped while |Δ|/τ > r: ω ramps
+//! at σ·r until the gap has shrunk to r·τ, at t₁ = (|Δ| − r·τ)/r, and decays
+//! exponentially after:
+//!
+//! ```text
+//! |Δ| ≤ r·τ:        ω(t) = ω_d − Δ·e^{−t/τ}
+//! |Δ| > r·τ, t ≤ t₁: ω(t) = ω₀ + σ·r·t
+//! |Δ| > r·τ, t > t₁: ω(t) = ω_d − σ·r·τ·e^{−(t − t₁)/τ}
+//! ```
+//!
+//! Being exact, this is stable for any τ > 0 however small against the step,
+//! so τ → 0 approaches the instant rotors. The rotor speeds are part of the
+//! simulated state, carried from step to step; the plant's RK4 samples the
+//! delivered ω²(t) at its stage times (`super::Loop::step`).
+
+use serde::{Deserialize, Serialize};
+
+/// The rotors' dynamics and limits (`mixer.motor` in a scenario; absent for
+/// the paper's instant rotors).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MotorConfig {
+    /// Time constant τ of the rotor-speed lag, s (> 0).
+    pub tau: f64,
+    /// Lowest rotor speed, rad/s (≥ 0; a demand below it, ω² < 0 included, gets it).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub omega_min: Option<f64>,
+    /// Highest rotor speed, rad/s.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub omega_max: Option<f64>,
+    /// Largest |ω̇|, rad/s² (> 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub slew: Option<f64>,
+}
+
+impl MotorConfig {
+    /// A lag of τ seconds without limits.
+    pub fn lag(tau: f64) -> Self {
+        Self {
+            tau,
+            omega_min: None,
+            omega_max: None,
+            slew: None,
+        }
+    }
+
+    /// The speed a demand of ω²_d asks for, within the limits.
+    #[inline]
+    pub fn target(&self, omega_sq: f64) -> f64 {
+        let w = libm::sqrt(omega_sq.max(0.0)).max(self.omega_min.unwrap_or(0.0));
+        match self.omega_max {
+            Some(m) => w.min(m),
+            None => w,
+        }
+    }
+
+    /// ω(t) of one rotor from ω₀ at t = 0 towards a held `target` (module doc).
+    #[inline]
+    pub fn speed_at(&self, w0: f64, target: f64, t: f64) -> f64 {
+        let tau = self.tau;
+        let gap = target - w0;
+        if let Some(r) = self.slew {
+            let ramp_gap = r * tau;
+            let mag = gap.abs();
+            if mag > ramp_gap {
+                let sigma = if gap < 0.0 { -1.0 } else { 1.0 };
+                let t1 = (mag - ramp_gap) / r;
+                if t <= t1 {
+                    return w0 + sigma * r * t;
+                }
+                return target - sigma * ramp_gap * libm::exp(-(t - t1) / tau);
+            }
+        }
+        target - gap * libm::exp(-t / tau)
+    }
+}
+
+/// The four rotors' delivered speeds.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Rotors {
+    pub cfg: MotorConfig,
+    /// ω at the current step's start, rad/s (NaN before the first demand).
+    pub omega: [f64; 4],
+    /// The held target speeds over the current step, rad/s.
+    pub target: [f64; 4],
+}
+
+impl Rotors {
+    /// Rotors that start at the speeds the first demand asks for: the run
+    /// starts in the state the first command would hold, as the instant
+    /// rotors do.
+    pub fn new(cfg: MotorConfig) -> Self {
+        Self {
+            cfg,
+            omega: [f64::NAN; 4],
+            target: [0.0; 4],
+        }
+    }
+
+    /// Takes the demand ω²_d for the step starting now; returns the ω² delivered now.
+    pub fn demand(&mut self, omega_sq: &[f64; 4]) -> [f64; 4] {
+        for i in 0..4 {
+            self.target[i] = self.cfg.target(omega_sq[i]);
+            if self.omega[i].is_nan() {
+                self.omega[i] = self.target[i];
+            }
+        }
+        self.omega.map(|w| w * w)
+    }
+
+    /// Delivered ω² at `t` seconds into the step.
+    pub fn omega_sq_at(&self, t: f64) -> [f64; 4] {
+        std::array::from_fn(|i| {
+            let w = self.cfg.speed_at(self.omega[i], self.target[i], t);
+            w * w
+        })
+    }
+
+    /// Moves the rotors to the end of a step of `h` seconds.
+    pub fn advance(&mut self, h: f64) {
+        for i in 0..4 {
+            self.omega[i] = self.cfg.speed_at(self.omega[i], self.target[i], h);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    /// Against a fine forward-Euler integration of ω̇ = clamp((ω_d − ω)/τ, −r, r),
+    /// rising and falling, ramp-limited and not.
+    #[test]
+    fn the_closed_form_solves_the_lag_with_a_slew_limit() {
+        let cfg = MotorConfig {
+            slew: Some(500.0),
+            ..MotorConfig::lag(0.02)
+        };
+        for (w0, wd) in [(0.0, 30.0), (30.0, 1.0), (5.0, 6.0), (6.0, 5.0)] {
+            let mut w = w0;
+            let h = 1e-6;
+            for k in 1..=100_000 {
+                w += h * ((wd - w) / cfg.tau).clamp(-500.0, 500.0);
+                if k % 10_000 == 0 {
+                    let exact = cfg.speed_at(w0, wd, k as f64 * h);
+                    assert!((exact - w).abs() < 2e-3, "{w0}→{wd} at step {k}: {exact} vs {w}");
+                }
+            }
+        }
+    }
+
+    /// A step in demand, carried over many steps: ω² at every step end is the
+    /// lag's closed form (ω_d − (ω_d − ω₀)·e^{−t/τ})², and the stage values
+    /// within a step lie on it too.
+    #[test]
+    fn the_delivered_omega_squared_follows_the_lag_for_a_step() {
+        let tau = 0.02;
+        let mut r = Rotors::new(MotorConfig::lag(tau));
+        let w0 = [1.0, 2.0, 3.0, 4.0];
+        r.demand(&w0.map(|w| w * w));
+        let wd = [3.0, 1.0, 5.0, 0.5];
+        let h = 1e-3;
+        for k in 0..200 {
+            let now = r.demand(&wd.map(|w| w * w));
+            for i in 0..4 {
+                let t = k as f64 * h;
+                let want = wd[i] - (wd[i] - w0[i]) * (-t / tau).exp();
+                assert!((now[i] - want * want).abs() < 1e-12, "k {k} rotor {i}");
+                let mid = r.omega_sq_at(0.5 * h)[i];
+                let want_mid = wd[i] - (wd[i] - w0[i]) * (-(t + 0.5 * h) / tau).exp();
+                assert!((mid - want_mid * want_mid).abs() < 1e-12, "k {k} rotor {i} mid");
+            }
+            r.advance(h);
+        }
+        // After 10 τ the gap is e^{-10} of the step.
+        for i in 0..4 {
+            assert!((r.omega[i] - wd[i]).abs() < 5e-5 * (wd[i] - w0[i]).abs());
+        }
+    }
+
+    #[test]
+    fn limits_clamp_the_target() {
+        let cfg = MotorConfig {
+            omega_min: Some(1.0),
+            omega_max: Some(3.0),
+            ..MotorConfig::lag(0.01)
+        };
+        assert_eq!(cfg.target(-4.0), 1.0);
+        assert_eq!(cfg.target(16.0), 3.0);
+        assert_eq!(cfg.target(4.0), 2.0);
+        assert_eq!(cfg.speed_at(2.0, 2.0, 0.3), 2.0);
+    }
+}
