@@ -442,7 +442,7 @@ fn simulate_body<C: Controller, A: Actuation>(
         // The angles and their sin/cos are all the next step's rotation needs.
         prev = Some(([x[idx::PHI], x[idx::THETA], x[idx::PSI]], trig));
         x = match sc.integrator {
-            _ if let Some(y) = act.step(&plant, &x, &mixed.u, &w, dt) => y,
+            _ if let Some(y) = act.step(&plant, &x, &w, dt) => y,
             Method::Rk4 if stage => {
                 let offset = noise.as_ref().map(|(_, d)| *d);
                 let mut stage_u = |ts: f64, xs: &State| {

@@ -11,7 +11,7 @@
 //! k mod N = 0:  y_k = law(x_k)          (else y_k = y_{k−1}: held)
 //! demand:       ω²_d(k) = M⁻¹ · y_{j},  j the latest sample with j + D_s ≤ k
 //! delivered:    ω²(t) from the rotors' lag ([`motor`]), or ω²_d itself without it
-//! plant:        ẋ = f(x, M·ω²(t))        (RK4; ω²(t) sampled at its stages)
+//! plant:        ẋ = f(x, M·ω²(t))        (RK4; ω²(t) as its mean over each half step)
 //! ```
 //!
 //! The law's own clock is its period: a controller with internal states
@@ -52,8 +52,7 @@ pub(crate) trait Actuation {
     fn actuate(&mut self, k: u64, sampled: bool, out: &ControlOutput, mixer: &Mixer) -> Mixed;
     /// One step of the plant when the input varies within it (rotor
     /// dynamics), the rotors moved to its end; `None`: the held-input step applies.
-    fn step(&mut self, d: &Derived, x: &State, u0: &crate::state::Inputs, w: &Wrench, h: f64)
-    -> Option<State>;
+    fn step(&mut self, d: &Derived, x: &State, w: &Wrench, h: f64) -> Option<State>;
 }
 
 /// The paper's loop: the law at every step, no delay, instant rotors.
@@ -77,14 +76,7 @@ impl Actuation for Ideal {
         mixer.mix(&out.u)
     }
     #[inline(always)]
-    fn step(
-        &mut self,
-        _d: &Derived,
-        _x: &State,
-        _u0: &crate::state::Inputs,
-        _w: &Wrench,
-        _h: f64,
-    ) -> Option<State> {
+    fn step(&mut self, _d: &Derived, _x: &State, _w: &Wrench, _h: f64) -> Option<State> {
         None
     }
 }
@@ -156,20 +148,23 @@ impl Actuation for Loop {
         }
         mixed
     }
-    fn step(
-        &mut self,
-        d: &Derived,
-        x: &State,
-        u0: &crate::state::Inputs,
-        w: &Wrench,
-        h: f64,
-    ) -> Option<State> {
+    fn step(&mut self, d: &Derived, x: &State, w: &Wrench, h: f64) -> Option<State> {
         let r = self.rotors.as_mut()?;
-        let (b, k, now) = (self.b, self.k, *r);
-        // Stage times measured from the step's start (t = 0 here), so the
-        // rotors are sampled at exactly h/2 and h.
-        let mut u_at = |ts: f64, _: &State| inputs_from_omega_sq(b, k, &now.omega_sq_at(ts));
-        let y = rk4_stage_step(d, x, 0.0, *u0, &mut u_at, w, h);
+        // The mean delivered u over each half of the step: RK4's k1 and k2
+        // see the first half's, k3 and k4 the second's, so its weights
+        // (1, 2, 2, 1)/6 integrate the thrust over the step exactly, however
+        // fast the lag (sampled at the stages, a lag much faster than the step
+        // would give k1 the old speed and a first-order error). The held
+        // input's own ZOH error (first order in dt) is what is left.
+        let hh = 0.5 * h;
+        let first = inputs_from_omega_sq(self.b, self.k, &r.mean_omega_sq(0.0, hh));
+        let second = inputs_from_omega_sq(self.b, self.k, &r.mean_omega_sq(hh, h));
+        let mut stage = 0;
+        let mut u_at = |_: f64, _: &State| {
+            stage += 1;
+            if stage == 1 { first } else { second }
+        };
+        let y = rk4_stage_step(d, x, 0.0, first, &mut u_at, w, h);
         r.advance(h);
         Some(y)
     }

@@ -22,8 +22,10 @@
 //!
 //! Being exact, this is stable for any τ > 0 however small against the step,
 //! so τ → 0 approaches the instant rotors. The rotor speeds are part of the
-//! simulated state, carried from step to step; the plant's RK4 samples the
-//! delivered ω²(t) at its stage times (`super::Loop::step`).
+//! simulated state, carried from step to step. The plant's RK4 sees the mean
+//! of the delivered ω²(t) over each half of the step ([`MotorConfig::mean_sq`],
+//! `super::Loop::step`), so the impulse of the thrust over the step is exact
+//! however fast the lag.
 
 use serde::{Deserialize, Serialize};
 
@@ -85,6 +87,43 @@ impl MotorConfig {
         }
         target - gap * libm::exp(-t / tau)
     }
+
+    /// The mean of ω(t)² over [a, b] (0 ≤ a < b), from ω₀ at t = 0 towards a
+    /// held `target`: (P(b) − P(a))/(b − a) with P a primitive of ω², piecewise
+    /// as ω is (module doc; G = σ·min(|Δ|, r·τ) the gap left at t₁):
+    ///
+    /// ```text
+    /// ramp:        P(t) = ((ω₀ + σ·r·t)³ − ω₀³)/(3σ·r)
+    /// exponential: P(t) = P(t₁) + E(t) − E(t₁),
+    ///              E(t) = ω_d²·t + 2ω_d·G·τ·e^{−(t−t₁)/τ} − G²·(τ/2)·e^{−2(t−t₁)/τ}
+    /// ```
+    pub fn mean_sq(&self, w0: f64, target: f64, a: f64, b: f64) -> f64 {
+        let tau = self.tau;
+        let gap = target - w0;
+        let sigma = if gap < 0.0 { -1.0 } else { 1.0 };
+        // The ramp's rate and end, and the gap left when it ends.
+        let (rate, t1, g) = match self.slew {
+            Some(r) if gap.abs() > r * tau => (r, (gap.abs() - r * tau) / r, sigma * r * tau),
+            _ => (0.0, 0.0, gap),
+        };
+        let ramp = |t: f64| {
+            let w = w0 + sigma * rate * t;
+            (w * w * w - w0 * w0 * w0) / (3.0 * sigma * rate)
+        };
+        let e = |t: f64| {
+            let q = libm::exp(-(t - t1) / tau);
+            target * target * t + 2.0 * target * g * tau * q - g * g * 0.5 * tau * q * q
+        };
+        let p = |t: f64| {
+            if rate > 0.0 && t <= t1 {
+                ramp(t)
+            } else {
+                let at_t1 = if rate > 0.0 { ramp(t1) } else { 0.0 };
+                at_t1 + e(t) - e(t1)
+            }
+        };
+        (p(b) - p(a)) / (b - a)
+    }
 }
 
 /// The four rotors' delivered speeds.
@@ -128,6 +167,11 @@ impl Rotors {
         })
     }
 
+    /// Mean delivered ω² over [a, b] seconds into the step.
+    pub fn mean_omega_sq(&self, a: f64, b: f64) -> [f64; 4] {
+        std::array::from_fn(|i| self.cfg.mean_sq(self.omega[i], self.target[i], a, b))
+    }
+
     /// Moves the rotors to the end of a step of `h` seconds.
     pub fn advance(&mut self, h: f64) {
         for i in 0..4 {
@@ -157,7 +201,10 @@ mod tests {
                 w += h * ((wd - w) / cfg.tau).clamp(-500.0, 500.0);
                 if k % 10_000 == 0 {
                     let exact = cfg.speed_at(w0, wd, k as f64 * h);
-                    assert!((exact - w).abs() < 2e-3, "{w0}→{wd} at step {k}: {exact} vs {w}");
+                    assert!(
+                        (exact - w).abs() < 2e-3,
+                        "{w0}→{wd} at step {k}: {exact} vs {w}"
+                    );
                 }
             }
         }
@@ -182,13 +229,43 @@ mod tests {
                 assert!((now[i] - want * want).abs() < 1e-12, "k {k} rotor {i}");
                 let mid = r.omega_sq_at(0.5 * h)[i];
                 let want_mid = wd[i] - (wd[i] - w0[i]) * (-(t + 0.5 * h) / tau).exp();
-                assert!((mid - want_mid * want_mid).abs() < 1e-12, "k {k} rotor {i} mid");
+                assert!(
+                    (mid - want_mid * want_mid).abs() < 1e-12,
+                    "k {k} rotor {i} mid"
+                );
             }
             r.advance(h);
         }
         // After 10 τ the gap is e^{-10} of the step.
         for i in 0..4 {
             assert!((r.omega[i] - wd[i]).abs() < 5e-5 * (wd[i] - w0[i]).abs());
+        }
+    }
+
+    /// The closed-form mean of ω² against a fine midpoint sum of ω(t)², over
+    /// intervals within the ramp, across its end and in the exponential tail.
+    #[test]
+    fn the_mean_of_omega_squared_is_the_integral_of_the_closed_form() {
+        for slew in [None, Some(500.0)] {
+            let cfg = MotorConfig {
+                slew,
+                ..MotorConfig::lag(0.02)
+            };
+            for (w0, wd) in [(0.0, 30.0), (30.0, 1.0), (5.0, 6.0), (6.0, 5.0)] {
+                for (a, b) in [(0.0, 0.01), (0.01, 0.05), (0.0, 0.2), (0.05, 0.2)] {
+                    let m = 20_000;
+                    let h = (b - a) / m as f64;
+                    let sum: f64 = (0..m)
+                        .map(|i| cfg.speed_at(w0, wd, a + (i as f64 + 0.5) * h).powi(2))
+                        .sum();
+                    let want = sum / m as f64;
+                    let got = cfg.mean_sq(w0, wd, a, b);
+                    assert!(
+                        (got - want).abs() < 1e-6 * (1.0 + want),
+                        "{slew:?} {w0}→{wd} over [{a}, {b}]: {got} vs {want}"
+                    );
+                }
+            }
         }
     }
 
