@@ -1,7 +1,8 @@
 //! Command-line definitions (clap derive).
 //!
 //! Two kinds of flags: those that change the *simulation* (`--preset`, `--poles`,
-//! `--poles-y`, `--phi`, `--dt`, `--every`) are fields of the scenario and override
+//! `--poles-y`, `--phi`, `--dt`, `--every`, `--control-rate`, `--delay`,
+//! `--motor-tau` and its limits) are fields of the scenario and override
 //! what the `--scenario` file says; those that only choose the *output*
 //! (`--csv`, `--json`, `--checksum`) exist on the command line only.
 //!
@@ -75,6 +76,33 @@ pub struct ScenarioArgs {
     /// vx,vy,vz,dpsi and ax,ay,az,ddpsi). Sets reference.path.
     #[arg(long, value_name = "CSV")]
     pub reference: Option<PathBuf>,
+    #[command(flatten)]
+    pub actuation: LoopArgs,
+}
+
+/// The loop between the law and the plant (default: the paper's ideal loop).
+#[derive(Clone, Debug, Default, Args)]
+pub struct LoopArgs {
+    /// Run the law at HZ (its period a whole number of steps), output held in
+    /// between. Sets mixer.control_period = 1/HZ.
+    #[arg(long, value_name = "HZ", value_parser = positive, allow_negative_numbers = true)]
+    pub control_rate: Option<f64>,
+    /// Computation delay, s (≥ 0), from a sample to its output taking effect,
+    /// rounded up to whole steps. Sets mixer.delay.
+    #[arg(long, value_name = "S", value_parser = non_negative, allow_negative_numbers = true)]
+    pub delay: Option<f64>,
+    /// First-order lag of the rotor speeds, time constant in s (> 0). Sets mixer.motor.tau.
+    #[arg(long, value_name = "S", value_parser = positive, allow_negative_numbers = true)]
+    pub motor_tau: Option<f64>,
+    /// Lowest rotor speed, rad/s (≥ 0). Sets mixer.motor.omega_min (needs a motor).
+    #[arg(long, value_name = "W", value_parser = non_negative, allow_negative_numbers = true)]
+    pub motor_omega_min: Option<f64>,
+    /// Highest rotor speed, rad/s (≥ 0). Sets mixer.motor.omega_max (needs a motor).
+    #[arg(long, value_name = "W", value_parser = non_negative, allow_negative_numbers = true)]
+    pub motor_omega_max: Option<f64>,
+    /// Largest rotor acceleration |dω/dt|, rad/s² (> 0). Sets mixer.motor.slew (needs a motor).
+    #[arg(long, value_name = "R", value_parser = positive, allow_negative_numbers = true)]
+    pub motor_slew: Option<f64>,
 }
 
 /// The pole design of one run.
@@ -517,6 +545,39 @@ mod tests {
         assert!(e.to_string().contains("must be > 0"), "{e}");
         let e = Cli::try_parse_from(["sosmc", "run", "--phi", "-0.1"]).expect_err("phi < 0");
         assert!(e.to_string().contains("must be >= 0"), "{e}");
+    }
+
+    #[test]
+    fn loop_flags_parse_and_are_checked() {
+        let cli = Cli::try_parse_from([
+            "sosmc",
+            "run",
+            "--control-rate",
+            "250",
+            "--delay",
+            "0.002",
+            "--motor-tau",
+            "0.02",
+            "--motor-omega-max",
+            "3",
+        ])
+        .expect("loop flags parse");
+        let Command::Run(r) = cli.command else {
+            panic!("parsed as another command")
+        };
+        let l = &r.scenario.actuation;
+        assert_eq!(
+            (l.control_rate, l.delay, l.motor_tau, l.motor_omega_max),
+            (Some(250.0), Some(0.002), Some(0.02), Some(3.0))
+        );
+        for (flag, v, want) in [
+            ("--delay", "-0.001", "must be >= 0"),
+            ("--motor-tau", "0", "must be > 0"),
+            ("--control-rate", "-5", "must be > 0"),
+        ] {
+            let e = Cli::try_parse_from(["sosmc", "run", flag, v]).expect_err(flag);
+            assert!(e.to_string().contains(want), "{flag}: {e}");
+        }
     }
 
     #[test]

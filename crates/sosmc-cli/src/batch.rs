@@ -71,7 +71,7 @@ pub fn batch(a: &BatchArgs) -> Result<u8, BadInput> {
             let base = overrides::checked(overrides::apply_common(
                 overrides::load(&a.scenario)?,
                 &a.scenario,
-            ))?;
+            )?)?;
             Spec::Patches {
                 base: Box::new(base),
                 patches: read_patches(p)?,
@@ -84,7 +84,7 @@ pub fn batch(a: &BatchArgs) -> Result<u8, BadInput> {
                     .map_err(|e| BadInput::new(format!("cannot read `{}`: {e}", f.display())))?;
                 let sc = Scenario::from_json(&text)
                     .map_err(|e| BadInput::new(format!("scenario file `{}`: {e}", f.display())))?;
-                let sc = overrides::apply_common(sc, &a.scenario);
+                let sc = overrides::apply_common(sc, &a.scenario)?;
                 v.push(Variant {
                     name: f.display().to_string(),
                     scenario: sc,

@@ -25,7 +25,7 @@ struct Entry {
 }
 
 pub fn compare(a: &CompareArgs) -> Result<Status, BadInput> {
-    let base = overrides::apply_common(overrides::load(&a.scenario)?, &a.scenario);
+    let base = overrides::apply_common(overrides::load(&a.scenario)?, &a.scenario)?;
     // Pole designs fly the SOSMC; a controller kind flies the base scenario's design.
     let designs: Vec<(String, Scenario)> = a
         .presets

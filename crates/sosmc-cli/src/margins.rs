@@ -19,8 +19,9 @@ fn gain_text(m: &ChannelMargins) -> String {
 }
 
 pub fn margins(a: &PolesArgs) -> Result<Status, BadInput> {
-    let sc = overrides::apply_common(overrides::load(&a.scenario)?, &a.scenario);
+    let sc = overrides::apply_common(overrides::load(&a.scenario)?, &a.scenario)?;
     let sc = overrides::checked(overrides::apply_design(sc, &a.design)?)?;
+    overrides::warn_linearised(&sc);
     let last = sc
         .reference
         .waypoints

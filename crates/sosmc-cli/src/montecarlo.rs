@@ -52,7 +52,7 @@ pub fn variants(a: &MonteCarloArgs, base: &Scenario) -> Result<Vec<Variant>, Bad
 }
 
 pub fn montecarlo(a: &MonteCarloArgs) -> Result<u8, BadInput> {
-    let base = overrides::apply_common(overrides::load(&a.scenario)?, &a.scenario);
+    let base = overrides::apply_common(overrides::load(&a.scenario)?, &a.scenario)?;
     let mut mc = MonteCarlo::new(a.runs, a.spread, a.seed, variants(a, &base)?);
     mc.wind = a.wind;
     mc.vary_noise = a.vary_noise;

@@ -14,7 +14,7 @@ pub fn run(a: &OptimizeArgs) -> Result<u8, BadInput> {
     let base = overrides::checked(overrides::apply_common(
         overrides::load(&a.scenario)?,
         &a.scenario,
-    ))?;
+    )?)?;
     let p = Settings {
         cost: a.cost.clone(),
         weights: a.weights.clone(),

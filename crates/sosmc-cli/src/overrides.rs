@@ -15,8 +15,12 @@
 //! | `--phi`     | `controller.gains.boundary_layer`                 |
 //! | `--dt`      | `dt`                                              |
 //! | `--every`   | `record_every`                                    |
+//! | `--control-rate` | `mixer.control_period` = 1/HZ                |
+//! | `--delay`   | `mixer.delay`                                     |
+//! | `--motor-tau` | `mixer.motor.tau` (a lag without limits if the file has no motor) |
+//! | `--motor-omega-min`, `--motor-omega-max`, `--motor-slew` | `mixer.motor.omega_min`, `.omega_max`, `.slew` |
 
-use crate::args::{DesignArgs, ScenarioArgs};
+use crate::args::{DesignArgs, LoopArgs, ScenarioArgs};
 use crate::exit::BadInput;
 use sosmc::{Design, Scenario};
 
@@ -52,15 +56,63 @@ fn apply_reference(mut sc: Scenario, args: &ScenarioArgs) -> Result<Scenario, Ba
     Ok(sc)
 }
 
-/// Applies `--phi` and `--dt`.
-pub fn apply_common(mut sc: Scenario, args: &ScenarioArgs) -> Scenario {
+/// Applies `--phi`, `--dt` and the loop's flags ([`apply_loop`]).
+pub fn apply_common(mut sc: Scenario, args: &ScenarioArgs) -> Result<Scenario, BadInput> {
     if let Some(phi) = args.phi {
         sc.controller.gains.boundary_layer = phi;
     }
     if let Some(dt) = args.dt {
         sc.dt = dt;
     }
-    sc
+    apply_loop(sc, &args.actuation)
+}
+
+/// Applies `--control-rate`, `--delay`, `--motor-tau` and the motor's limits
+/// (after `--dt`, which the rate must divide).
+pub fn apply_loop(mut sc: Scenario, a: &LoopArgs) -> Result<Scenario, BadInput> {
+    use sosmc::actuation::{MotorConfig, timing::whole_steps};
+    if let Some(hz) = a.control_rate {
+        let period = 1.0 / hz;
+        if whole_steps(period, sc.dt).is_none() {
+            return Err(BadInput::new(format!(
+                "--control-rate {hz}: its period {period} s is not a whole number (≥ 1) of steps of dt = {} s (the rate must divide 1/dt = {} Hz)",
+                sc.dt,
+                1.0 / sc.dt
+            )));
+        }
+        sc.mixer.control_period = Some(period);
+    }
+    if let Some(d) = a.delay {
+        sc.mixer.delay = d;
+    }
+    if let Some(tau) = a.motor_tau {
+        sc.mixer.motor = Some(match sc.mixer.motor {
+            Some(m) => MotorConfig { tau, ..m },
+            None => MotorConfig::lag(tau),
+        });
+    }
+    let limits = [
+        ("--motor-omega-min", a.motor_omega_min),
+        ("--motor-omega-max", a.motor_omega_max),
+        ("--motor-slew", a.motor_slew),
+    ];
+    if let Some((flag, _)) = limits.iter().find(|(_, v)| v.is_some()) {
+        let Some(m) = sc.mixer.motor.as_mut() else {
+            return Err(BadInput::new(format!(
+                "{flag} limits the motors, and there are none: give --motor-tau S (or mixer.motor in the scenario)"
+            )));
+        };
+        if let Some(v) = a.motor_omega_min {
+            m.omega_min = Some(v);
+        }
+        if let Some(v) = a.motor_omega_max {
+            m.omega_max = Some(v);
+        }
+        if let Some(v) = a.motor_slew {
+            m.slew = Some(v);
+        }
+    }
+    Ok(sc)
 }
 
 /// Sets both channels to one design, y–φ linked to x–θ (as `--preset` and `--poles` do).
@@ -113,6 +165,16 @@ fn apply_poles(mut sc: Scenario, args: &DesignArgs) -> Scenario {
     sc
 }
 
+/// Says on stderr that a linearised analysis (`poles`, `margins`) is of the
+/// ideal loop: the control period, delay and motors are not in it.
+pub fn warn_linearised(sc: &Scenario) {
+    if sosmc::actuation::is_active(&sc.mixer) {
+        crate::exit::warn(
+            "warning: the linearised loop is the ideal one: mixer.control_period, mixer.delay and mixer.motor are not in it",
+        );
+    }
+}
+
 /// Re-validates after the flags: a flag can make a valid file invalid
 /// (e.g. `--dt 1e-9` asks for more steps than the core allows).
 pub fn checked(sc: Scenario) -> Result<Scenario, BadInput> {
@@ -127,7 +189,7 @@ pub fn scenario(
     design: &DesignArgs,
     every: Option<u32>,
 ) -> Result<Scenario, BadInput> {
-    let mut sc = apply_design(apply_common(load(args)?, args), design)?;
+    let mut sc = apply_design(apply_common(load(args)?, args)?, design)?;
     if let Some(n) = every {
         sc.record_every = n;
     }
@@ -146,6 +208,7 @@ mod tests {
             phi: None,
             dt: None,
             reference: None,
+            actuation: LoopArgs::default(),
         }
     }
 
@@ -245,6 +308,61 @@ mod tests {
         let d = Design::RealPoles([-3.0, -3.0, -3.0]);
         let sc = with_design(sc, d);
         assert_eq!(sc.controller.placement.y_design(), d);
+    }
+
+    #[test]
+    fn loop_flags_set_their_fields_and_refuse_what_cannot_run() {
+        let with = |a: LoopArgs| {
+            apply_common(
+                Scenario::default(),
+                &ScenarioArgs {
+                    actuation: a,
+                    ..no_files()
+                },
+            )
+        };
+        let sc = with(LoopArgs {
+            control_rate: Some(250.0),
+            delay: Some(0.002),
+            motor_tau: Some(0.02),
+            motor_slew: Some(400.0),
+            ..Default::default()
+        })
+        .expect("valid flags");
+        assert_eq!(sc.mixer.control_period, Some(0.004));
+        assert_eq!(sc.mixer.delay, 0.002);
+        let m = sc.mixer.motor.expect("a motor");
+        assert_eq!((m.tau, m.slew, m.omega_max), (0.02, Some(400.0), None));
+        let e = with(LoopArgs {
+            control_rate: Some(300.0),
+            ..Default::default()
+        })
+        .expect_err("not whole steps");
+        assert!(
+            e.0.starts_with("--control-rate 300:") && e.0.contains("whole number"),
+            "{}",
+            e.0
+        );
+        let e = with(LoopArgs {
+            motor_omega_max: Some(3.0),
+            ..Default::default()
+        })
+        .expect_err("no motor");
+        assert!(
+            e.0.contains("--motor-omega-max") && e.0.contains("--motor-tau"),
+            "{}",
+            e.0
+        );
+        // min > max passes the flags and is refused by the scenario, by field.
+        let sc = with(LoopArgs {
+            motor_tau: Some(0.02),
+            motor_omega_min: Some(5.0),
+            motor_omega_max: Some(3.0),
+            ..Default::default()
+        })
+        .expect("flags apply");
+        let e = checked(sc).expect_err("min > max");
+        assert!(e.0.contains("mixer.motor.omega_min"), "{}", e.0);
     }
 
     #[test]

@@ -39,8 +39,9 @@ fn pole_rows(t: &mut Table, what: &str, poles: &[Complex]) {
 }
 
 pub fn poles(a: &PolesArgs) -> Result<Status, BadInput> {
-    let sc = overrides::apply_common(overrides::load(&a.scenario)?, &a.scenario);
+    let sc = overrides::apply_common(overrides::load(&a.scenario)?, &a.scenario)?;
     let sc = overrides::checked(overrides::apply_design(sc, &a.design)?)?;
+    overrides::warn_linearised(&sc);
     let last = sc
         .reference
         .waypoints

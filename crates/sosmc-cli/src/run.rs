@@ -53,9 +53,9 @@ pub fn finish(r: &SimResult) -> Status {
     }
 }
 
-/// One line naming what was run.
+/// One line naming what was run (and a second for a loop other than the ideal one).
 pub fn scenario_line(sc: &Scenario) -> String {
-    format!(
+    let mut line = format!(
         "scenario `{}`: {} s, dt {} s ({} steps), {}, {}\n",
         sc.name,
         sc.duration,
@@ -72,7 +72,22 @@ pub fn scenario_line(sc: &Scenario) -> String {
             ),
             ControllerKind::Pid => "cascaded PID baseline".to_string(),
         }
-    )
+    );
+    if let Some(l) = sosmc::actuation::Loop::new(sc) {
+        let m = &sc.mixer;
+        line.push_str(&format!(
+            "loop: law every {} step(s) ({} Hz), delay {} s ({} step(s)), {}\n",
+            l.period,
+            1.0 / (l.period as f64 * sc.dt),
+            m.delay,
+            l.delay,
+            match &m.motor {
+                Some(mo) => format!("rotor lag τ = {} s", mo.tau),
+                None => "instant rotors".to_string(),
+            }
+        ));
+    }
+    line
 }
 
 /// The table of one run: every metric row, then the steady-state error per switch.

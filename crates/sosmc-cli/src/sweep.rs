@@ -67,7 +67,7 @@ impl Measure {
 
 pub fn sweep(a: &SweepArgs) -> Result<u8, BadInput> {
     let measure = Measure::parse(&a.metric, a.cost.as_deref())?;
-    let mut base = overrides::apply_common(overrides::load(&a.scenario)?, &a.scenario);
+    let mut base = overrides::apply_common(overrides::load(&a.scenario)?, &a.scenario)?;
     if let Some(p) = a.preset {
         base = base.with_preset(p);
     }

@@ -150,3 +150,39 @@ fn a_reference_csv_is_flown_and_a_bad_row_is_named() {
         out.all()
     );
 }
+
+#[test]
+fn loop_fields_and_flags_are_refused_by_name() {
+    with_file(
+        "bad-period",
+        r#"{"mixer": {"control_period": 0.0025}}"#,
+        &["mixer.control_period", "whole number of steps"],
+    );
+    with_file(
+        "bad-tau",
+        r#"{"mixer": {"motor": {"tau": 0}}}"#,
+        &["mixer.motor.tau", "> 0"],
+    );
+    with_file(
+        "bad-limits",
+        r#"{"mixer": {"motor": {"tau": 0.02, "omega_min": 4, "omega_max": 2}}}"#,
+        &["mixer.motor.omega_min", "above omega_max"],
+    );
+    refused(
+        &sosmc(&["run", "--control-rate", "300"]),
+        &["--control-rate 300", "whole number"],
+    );
+    refused(&sosmc(&["run", "--delay", "-0.002"]), &["--delay", ">= 0"]);
+    refused(
+        &sosmc(&["run", "--delay", "80"]),
+        &["mixer.delay", "longer than the run"],
+    );
+    refused(
+        &sosmc(&["run", "--motor-tau", "0"]),
+        &["--motor-tau", "> 0"],
+    );
+    refused(
+        &sosmc(&["run", "--motor-omega-max", "3"]),
+        &["--motor-omega-max", "--motor-tau"],
+    );
+}
