@@ -4,6 +4,8 @@
 //! Conventions: t_k = k·dt; the control is computed from the (measured) state
 //! at t_k and held over [t_k, t_k+1); waypoint segments switch at integer step
 //! indices; the disturbance is sampled at t_k and held like the control.
+//! With a control period, delay or motor model the law is sampled every N
+//! steps and its output reaches the rotors later ([`crate::actuation`]).
 
 use crate::actuation::{Actuation, Ideal, Loop};
 use crate::complex::Complex;
