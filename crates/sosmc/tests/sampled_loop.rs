@@ -67,7 +67,13 @@ impl Controller for OpenLoop {
         } else {
             self.hover
         };
-        [u1, 1e-3 * (7.0 * t).sin(), 1e-3 * (5.0 * t).cos(), 1e-4 * t].into()
+        [
+            u1,
+            1e-3 * libm::sin(7.0 * t),
+            1e-3 * libm::cos(5.0 * t),
+            1e-4 * t,
+        ]
+        .into()
     }
 }
 
@@ -148,7 +154,7 @@ fn the_held_output_is_constant_between_samples_and_changes_at_them() {
     let mut changes = 0;
     for (k, w) in r.samples.windows(2).enumerate() {
         let next = k as u64 + 1;
-        if next % 4 != 0 {
+        if !next.is_multiple_of(4) {
             assert_eq!(w[0].u, w[1].u, "u changed at step {next}, not a sample");
             assert_eq!(w[0].s, w[1].s, "s changed at step {next}");
             assert_eq!(w[0].u_applied, w[1].u_applied, "applied u at {next}");
@@ -262,7 +268,7 @@ fn the_delivered_thrust_follows_the_lag_for_a_step_in_demand() {
         let want = if q.t < ts {
             hover
         } else {
-            let w = wd - (wd - w0) * (-(q.t - ts) / tau).exp();
+            let w = wd - (wd - w0) * libm::exp(-(q.t - ts) / tau);
             4.0 * b * w * w
         };
         assert!(

@@ -225,10 +225,10 @@ mod tests {
             let now = r.demand(&wd.map(|w| w * w));
             for i in 0..4 {
                 let t = k as f64 * h;
-                let want = wd[i] - (wd[i] - w0[i]) * (-t / tau).exp();
+                let want = wd[i] - (wd[i] - w0[i]) * libm::exp(-t / tau);
                 assert!((now[i] - want * want).abs() < 1e-12, "k {k} rotor {i}");
                 let mid = r.omega_sq_at(0.5 * h)[i];
-                let want_mid = wd[i] - (wd[i] - w0[i]) * (-(t + 0.5 * h) / tau).exp();
+                let want_mid = wd[i] - (wd[i] - w0[i]) * libm::exp(-(t + 0.5 * h) / tau);
                 assert!(
                     (mid - want_mid * want_mid).abs() < 1e-12,
                     "k {k} rotor {i} mid"
@@ -256,7 +256,10 @@ mod tests {
                     let m = 20_000;
                     let h = (b - a) / m as f64;
                     let sum: f64 = (0..m)
-                        .map(|i| cfg.speed_at(w0, wd, a + (i as f64 + 0.5) * h).powi(2))
+                        .map(|i| {
+                            let w = cfg.speed_at(w0, wd, a + (i as f64 + 0.5) * h);
+                            w * w
+                        })
                         .sum();
                     let want = sum / m as f64;
                     let got = cfg.mean_sq(w0, wd, a, b);
