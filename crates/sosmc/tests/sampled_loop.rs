@@ -329,3 +329,63 @@ fn the_paper_run_through_a_realistic_loop_flies_and_tracks_worse() {
     let (a, b) = (&ideal.metrics.rmse, &real.metrics.rmse);
     assert!(b.z > 2.0 * a.z, "Φ = 0: {b:?} vs {a:?}");
 }
+
+/// Loops drawn at random, valid or not, on short runs of the paper's and the
+/// PID's: each is refused with a named field, completes or diverges; none
+/// panics, and a completed one has finite metrics.
+#[test]
+fn random_loops_never_panic() {
+    let mut rng = sosmc::noise::Pcg32::new(7, 0);
+    let mut u = |a: f64, b: f64| a + (b - a) * rng.next_f64();
+    let (mut refused, mut flown) = (0, 0);
+    for case in 0..60 {
+        let mut sc = paper(2.0);
+        sc.record_every = 10;
+        if u(0.0, 1.0) < 0.3 {
+            sc.controller.kind = ControllerKind::Pid;
+        }
+        if u(0.0, 1.0) < 0.3 {
+            sc.controller.gains.boundary_layer = 0.0;
+        }
+        sc.dt = [1e-3, 2e-3, 5e-4][(u(0.0, 3.0) as usize).min(2)];
+        if u(0.0, 1.0) < 0.8 {
+            let jitter = if u(0.0, 1.0) < 0.15 {
+                u(0.98, 1.02)
+            } else {
+                1.0
+            };
+            sc.mixer.control_period = Some(sc.dt * u(0.5, 12.0).round() * jitter);
+        }
+        if u(0.0, 1.0) < 0.7 {
+            sc.mixer.delay = u(-0.002, 0.05);
+        }
+        if u(0.0, 1.0) < 0.7 {
+            let lo = u(-1.0, 2.0);
+            sc.mixer.motor = Some(MotorConfig {
+                tau: u(-0.005, 0.1),
+                omega_min: (u(0.0, 1.0) < 0.3).then_some(lo),
+                omega_max: (u(0.0, 1.0) < 0.3).then(|| u(0.5, 3.0)),
+                slew: (u(0.0, 1.0) < 0.3).then(|| u(-10.0, 500.0)),
+            });
+        }
+        sc.mixer.saturate = u(0.0, 1.0) < 0.3;
+        let r = std::panic::catch_unwind(|| run_with(&sc, RunOptions::default()));
+        let Ok(r) = r else {
+            panic!("case {case} panicked: {sc:?}");
+        };
+        match r {
+            Err(e) => {
+                let text = e.to_string();
+                assert!(text.starts_with("mixer."), "case {case}: {text}");
+                refused += 1;
+            }
+            Ok(res) => {
+                if !res.outcome.is_diverged() {
+                    assert!(res.metrics.rmse.to_array().iter().all(|v| v.is_finite()));
+                }
+                flown += 1;
+            }
+        }
+    }
+    assert!(refused > 5 && flown > 5, "{refused} refused, {flown} flown");
+}
