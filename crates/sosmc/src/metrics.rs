@@ -16,7 +16,8 @@
 //! Effort and chattering are measured twice: on the **commanded** u (what the
 //! controller asks for; the paper's figures show it) and on the **applied** u
 //! (what the plant receives). The two differ only when `mixer.saturate` clamps
-//! the rotors; without it they are equal bit for bit.
+//! the rotors, or a delay or motor model stands between them
+//! ([`crate::actuation`]); otherwise they are equal bit for bit.
 
 use crate::reference::Track;
 use crate::state::{Inputs, State, idx};

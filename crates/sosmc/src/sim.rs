@@ -28,10 +28,11 @@ use serde::{Deserialize, Serialize};
 pub struct Sample {
     pub t: f64,
     pub x: State,
-    /// Commanded u1…u4 at this sample.
+    /// Commanded u1…u4 at this sample (with a control period: the law's held output).
     pub u: Inputs,
     /// The u1…u4 the plant received over the step (differs from `u` only when the
-    /// mixer saturates).
+    /// mixer saturates, or with a delay or motors: then the u the rotors
+    /// deliver at the step's start).
     pub u_applied: Inputs,
     /// Sliding variables s1…s4.
     pub s: [f64; 4],
@@ -39,7 +40,8 @@ pub struct Sample {
     pub c: [f64; 8],
     /// Reference (x, y, z, ψ).
     pub r: [f64; 4],
-    /// Commanded rotor ω².
+    /// Commanded rotor ω² (with a delay: of the delayed output; with motors:
+    /// their demand, not what they deliver).
     pub omega_sq: [f64; 4],
 }
 
