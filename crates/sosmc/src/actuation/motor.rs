@@ -58,9 +58,14 @@ impl MotorConfig {
         }
     }
 
-    /// The speed a demand of ω²_d asks for, within the limits.
+    /// The speed a demand of ω²_d asks for, within the limits (NaN for a NaN
+    /// demand, so that a law's NaN reaches the state and stops the run as
+    /// diverged instead of reading as a stopped rotor).
     #[inline]
     pub fn target(&self, omega_sq: f64) -> f64 {
+        if omega_sq.is_nan() {
+            return f64::NAN;
+        }
         let w = libm::sqrt(omega_sq.max(0.0)).max(self.omega_min.unwrap_or(0.0));
         match self.omega_max {
             Some(m) => w.min(m),
@@ -130,10 +135,12 @@ impl MotorConfig {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Rotors {
     pub cfg: MotorConfig,
-    /// ω at the current step's start, rad/s (NaN before the first demand).
+    /// ω at the current step's start, rad/s.
     pub omega: [f64; 4],
     /// The held target speeds over the current step, rad/s.
     pub target: [f64; 4],
+    /// False until the first demand sets the speeds.
+    started: bool,
 }
 
 impl Rotors {
@@ -143,18 +150,18 @@ impl Rotors {
     pub fn new(cfg: MotorConfig) -> Self {
         Self {
             cfg,
-            omega: [f64::NAN; 4],
+            omega: [0.0; 4],
             target: [0.0; 4],
+            started: false,
         }
     }
 
     /// Takes the demand ω²_d for the step starting now; returns the ω² delivered now.
     pub fn demand(&mut self, omega_sq: &[f64; 4]) -> [f64; 4] {
-        for i in 0..4 {
-            self.target[i] = self.cfg.target(omega_sq[i]);
-            if self.omega[i].is_nan() {
-                self.omega[i] = self.target[i];
-            }
+        self.target = omega_sq.map(|v| self.cfg.target(v));
+        if !self.started {
+            self.omega = self.target;
+            self.started = true;
         }
         self.omega.map(|w| w * w)
     }
@@ -282,6 +289,7 @@ mod tests {
         assert_eq!(cfg.target(-4.0), 1.0);
         assert_eq!(cfg.target(16.0), 3.0);
         assert_eq!(cfg.target(4.0), 2.0);
+        assert!(cfg.target(f64::NAN).is_nan(), "a NaN demand stays NaN");
         assert_eq!(cfg.speed_at(2.0, 2.0, 0.3), 2.0);
     }
 }
