@@ -21,7 +21,7 @@ pub mod motor;
 pub mod timing;
 mod validate;
 
-pub use motor::{MotorConfig, Rotors};
+pub use motor::{MotorConfig, Rotors, StepDecay};
 pub use validate::validate;
 
 use crate::control::ControlOutput;
@@ -91,6 +91,8 @@ pub struct Loop {
     held: ControlOutput,
     line: DelayLine,
     rotors: Option<Rotors>,
+    /// The lag's exponentials over one step (unused without motors).
+    decay: StepDecay,
     saturate: Option<f64>,
     b: f64,
     k: f64,
@@ -114,6 +116,7 @@ impl Loop {
             held: ControlOutput::default(),
             line: DelayLine::new(delay),
             rotors: m.motor.map(Rotors::new),
+            decay: StepDecay::new(m.motor.map_or(1.0, |mo| mo.tau), sc.dt),
             saturate: m.saturate.then_some(m.omega_sq_max),
             b: sc.plant.b,
             k: sc.plant.k,
@@ -156,16 +159,16 @@ impl Actuation for Loop {
         // fast the lag (sampled at the stages, a lag much faster than the step
         // would give k1 the old speed and a first-order error). The held
         // input's own ZOH error (first order in dt) is what is left.
-        let hh = 0.5 * h;
-        let first = inputs_from_omega_sq(self.b, self.k, &r.mean_omega_sq(0.0, hh));
-        let second = inputs_from_omega_sq(self.b, self.k, &r.mean_omega_sq(hh, h));
+        let [m1, m2] = r.half_step_means(h, &self.decay);
+        let first = inputs_from_omega_sq(self.b, self.k, &m1);
+        let second = inputs_from_omega_sq(self.b, self.k, &m2);
         let mut stage = 0;
         let mut u_at = |_: f64, _: &State| {
             stage += 1;
             if stage == 1 { first } else { second }
         };
         let y = rk4_stage_step(d, x, 0.0, first, &mut u_at, w, h);
-        r.advance(h);
+        r.advance_step(h, &self.decay);
         Some(y)
     }
 }

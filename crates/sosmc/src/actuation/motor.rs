@@ -179,10 +179,77 @@ impl Rotors {
         std::array::from_fn(|i| self.cfg.mean_sq(self.omega[i], self.target[i], a, b))
     }
 
+    /// The mean delivered ω² over each half of a step of `h` seconds:
+    /// [`Rotors::mean_omega_sq`] over [0, h/2] and [h/2, h], from `decay`'s
+    /// constants when it is of this `h` and there is no slew limit.
+    pub fn half_step_means(&self, h: f64, decay: &StepDecay) -> [[f64; 4]; 2] {
+        if self.cfg.slew.is_some() || decay.h != h {
+            return [
+                self.mean_omega_sq(0.0, 0.5 * h),
+                self.mean_omega_sq(0.5 * h, h),
+            ];
+        }
+        let mut out = [[0.0; 4]; 2];
+        for i in 0..4 {
+            let (wd, g) = (self.target[i], self.target[i] - self.omega[i]);
+            let lin = 2.0 * wd * g * decay.tau;
+            let quad = g * g * 0.5 * decay.tau;
+            // (E(b) − E(a))/(h/2) less ω_d², E of `MotorConfig::mean_sq`.
+            out[0][i] = wd * wd + (lin * decay.d1 - quad * decay.d1_sq) * decay.inv_half;
+            out[1][i] = wd * wd + (lin * decay.d2 - quad * decay.d2_sq) * decay.inv_half;
+        }
+        out
+    }
+
     /// Moves the rotors to the end of a step of `h` seconds.
     pub fn advance(&mut self, h: f64) {
         for i in 0..4 {
             self.omega[i] = self.cfg.speed_at(self.omega[i], self.target[i], h);
+        }
+    }
+
+    /// [`Rotors::advance`] with `decay`'s constants when they apply (as in
+    /// [`Rotors::half_step_means`]): ω(h) = ω_d − Δ·e^{−h/τ}, e^{−h/τ} = 1 + d1_sq.
+    pub fn advance_step(&mut self, h: f64, decay: &StepDecay) {
+        if self.cfg.slew.is_some() || decay.h != h {
+            return self.advance(h);
+        }
+        let e = 1.0 + decay.d1_sq;
+        for i in 0..4 {
+            self.omega[i] = self.target[i] - (self.target[i] - self.omega[i]) * e;
+        }
+    }
+}
+
+/// The exponentials of one step of `h` under a lag τ without slew limit,
+/// computed once per run: with q = e^{−h/(2τ)} (from expm1, exact near 1),
+/// d1 = q − 1, d2 = q² − q (the changes of e^{−t/τ} over each half) and
+/// d1_sq, d2_sq those of e^{−2t/τ}.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StepDecay {
+    h: f64,
+    tau: f64,
+    inv_half: f64,
+    d1: f64,
+    d2: f64,
+    d1_sq: f64,
+    d2_sq: f64,
+}
+
+impl StepDecay {
+    pub fn new(tau: f64, h: f64) -> Self {
+        let m = libm::expm1(-0.5 * h / tau);
+        let q = 1.0 + m;
+        let d2 = q * m;
+        Self {
+            h,
+            tau,
+            inv_half: 2.0 / h,
+            d1: m,
+            d2,
+            // q² − 1 = m(2 + m); q⁴ − q² = q²·(q² − 1).
+            d1_sq: m * (2.0 + m),
+            d2_sq: q * q * m * (2.0 + m),
         }
     }
 }
@@ -275,6 +342,42 @@ mod tests {
                         "{slew:?} {w0}→{wd} over [{a}, {b}]: {got} vs {want}"
                     );
                 }
+            }
+        }
+    }
+
+    /// The per-run constants give the means [`MotorConfig::mean_sq`] gives.
+    #[test]
+    fn the_precomputed_half_step_means_agree_with_the_closed_form() {
+        for tau in [1e-5, 1e-3, 0.02, 5.0] {
+            let h = 1e-3;
+            let decay = StepDecay::new(tau, h);
+            let mut r = Rotors::new(MotorConfig::lag(tau));
+            r.demand(&[1.0, 4.0, 9.0, 0.25]);
+            r.demand(&[9.0, 1.0, 2.0, 0.0]);
+            let fast = r.half_step_means(h, &decay);
+            let slow = [r.mean_omega_sq(0.0, 0.5 * h), r.mean_omega_sq(0.5 * h, h)];
+            // The general form loses ~1e-11 to cancellation when τ ≫ h; the
+            // per-run constants (from expm1) do not.
+            for (f, s) in fast.iter().flatten().zip(slow.iter().flatten()) {
+                assert!(
+                    (f - s).abs() <= 1e-10 * (1.0 + s.abs()),
+                    "τ {tau}: {f} vs {s}"
+                );
+            }
+            if tau == 5.0 {
+                // ∫ (3 − 2e^{−t/5})² dt / (h/2) over [0, h/2], to 40 digits elsewhere.
+                let exact = 1.000_200_006_665_833_4;
+                assert!((fast[0][0] - exact).abs() < 4e-16, "{}", fast[0][0]);
+            }
+            let mut by_exp = r;
+            by_exp.advance(h);
+            r.advance_step(h, &decay);
+            for (f, s) in r.omega.iter().zip(&by_exp.omega) {
+                assert!(
+                    (f - s).abs() <= 1e-14 * (1.0 + s.abs()),
+                    "τ {tau}: {f} vs {s}"
+                );
             }
         }
     }
