@@ -1,7 +1,7 @@
 //! The loop between the law and the plant: the controller sampled at its own
 //! period with its output held (zero-order hold), a computation delay, and the
 //! rotors' own dynamics. Off by default: for the paper's ideal loop
-//! [`Loop::new`] returns `None` and the simulation runs [`Ideal`], which
+//! [`Loop::new`] returns `None` and the simulation runs `Ideal`, which
 //! compiles to exactly the loop it was before these options (same bits).
 //!
 //! Per step k of the simulation (t_k = k·dt), with N the period in steps and
