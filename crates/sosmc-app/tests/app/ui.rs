@@ -172,3 +172,20 @@ fn a_model_mass_error_applies_to_both_controllers() {
         lab.scenario(Side::B).controller.model
     );
 }
+
+#[test]
+fn the_pole_panel_shows_each_designs_speed_and_shape() {
+    let mut h = harness();
+    // B starts on s33: λ³ + 5λ² + 12λ + 5, so ω0 = 5^(1/3) = 1.70998 and the
+    // shape is (5/ω0, 12/ω0²) = (2.92401, 4.10394), at three decimals.
+    let w = 5f64.cbrt();
+    assert!((w - 1.70998).abs() < 1e-5 && (5.0 / w - 2.92401).abs() < 1e-5);
+    let s33 = "ω0 1.71 rad/s · shape μ³ + 2.924 μ² + 4.104 μ + 1 (s33)";
+    assert!(h.query_by_label(s33).is_some(), "{s33}");
+    // The reference's shape is the binomial one, at ω0 = 2.
+    h.state_mut().lab.set_preset(Side::B, Preset::Reference);
+    h.run();
+    let reference = "ω0 2 rad/s · shape μ³ + 3 μ² + 3 μ + 1 (binomial = reference)";
+    assert!(h.query_by_label(reference).is_some(), "{reference}");
+    assert!(h.query_by_label(s33).is_none());
+}

@@ -91,7 +91,32 @@ pub fn move_pole(d: Design, i: usize, re: f64, im: f64) -> Design {
     }
 }
 
-/// The live figures of a design: polynomial, Hurwitz, ζ and ωn, predicted settling.
+/// The design's speed and shape: ω0 = p0^(1/3) and the monic polynomial of
+/// μ = λ/ω0 with constant 1, μ³ + a2 μ² + a1 μ + 1 (a2 = p2/ω0, a1 = p1/ω0²),
+/// named when it is a prototype's or a preset's (`sosmc::control::shape`).
+/// Held steps reward speed; the shape is what a comparison at equal ω0 judges.
+pub fn speed_shape_text(c: &sosmc::Cubic) -> String {
+    use sosmc::control::shape::{names_of, omega0, shape_of};
+    let w = omega0(c);
+    if !w.is_finite() {
+        return "ω0: none (p0 ≤ 0)".into();
+    }
+    let [a2, a1] = shape_of(c);
+    let mut t = format!(
+        "ω0 {} rad/s · shape μ³ + {} μ² + {} μ + 1",
+        fmt_num(w, 3),
+        fmt_num(a2, 3),
+        fmt_num(a1, 3)
+    );
+    let names = names_of(c);
+    if !names.is_empty() {
+        t.push_str(&format!(" ({})", names.join(" = ")));
+    }
+    t
+}
+
+/// The live figures of a design: polynomial, speed and shape, Hurwitz, ζ and
+/// ωn, predicted settling.
 pub fn design_info_ui(ui: &mut Ui, d: &Design) {
     let cd = ChannelDesign::of(d);
     let c = cd.cubic;
@@ -104,6 +129,7 @@ pub fn design_info_ui(ui: &mut Ui, d: &Design) {
         ))
         .monospace(),
     );
+    ui.label(RichText::new(speed_shape_text(&c)).small());
     ui.horizontal_wrapped(|ui| {
         if cd.hurwitz {
             ui.label(RichText::new("Hurwitz (stable)").color(good_color(ui)));
