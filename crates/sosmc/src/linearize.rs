@@ -68,38 +68,12 @@ fn linearise<C: Controller>(
     pose: [f64; 4],
     switching_included: bool,
 ) -> Result<RealisedPoles, ScenarioError> {
-    let plant = sc.plant.derived();
-    // The steady part of the disturbance (wind); a gust is transient.
-    let wind = Wrench {
-        force: sc.disturbance.wind_force,
-        torque: sc.disturbance.wind_torque,
-    };
-    let r = RefSample {
-        pos: pose,
-        ..Default::default()
-    };
-    let z0 = ctl.internal();
-    let n = N_STATES + z0.len();
-    let mut x0 = vec![0.0; n];
-    x0[idx::X] = pose[0];
-    x0[idx::Y] = pose[1];
-    x0[idx::Z] = pose[2];
-    x0[idx::PSI] = pose[3];
-    x0[N_STATES..].copy_from_slice(&z0);
+    let hp = HoverPoint::new(sc, ctl, pose);
+    let (n, x0, z0) = (hp.x0.len(), hp.x0.clone(), hp.z0.clone());
     let mut f = |xa: &[f64]| -> Vec<f64> {
-        let x: State = std::array::from_fn(|i| xa[i]);
-        ctl.set_internal(&xa[N_STATES..]);
-        let t = Trig::of(&x);
-        let inp = ControlInput {
-            t: 0.0,
-            dt: sc.dt,
-            x: &x,
-            trig: &t,
-            r: &r,
-        };
-        let u = ctl.peek(&inp).u;
-        let mut d = derivative(&plant, &x, &t, &u, &wind).to_vec();
-        d.extend(ctl.internal_rate(&inp));
+        let (u, g) = hp.law(ctl, xa);
+        let mut d = hp.rates(xa, &u);
+        d.extend(g);
         d
     };
     let residual = f(&x0).iter().fold(0.0f64, |m, v| m.max(v.abs()));
@@ -139,6 +113,68 @@ fn linearise<C: Controller>(
         at_equilibrium: residual.is_finite() && residual <= EQUILIBRIUM_TOL,
         modes,
     })
+}
+
+/// The hover point a linearisation is taken at, shared by the realised poles
+/// and the margins ([`crate::margins`]): the plant, the steady part of the
+/// disturbance (wind; a gust is transient), the reference held at `pose`, and
+/// the loop's state X0 = (x0, z0) with the controller's own states z0 as it has them.
+pub(crate) struct HoverPoint {
+    plant: crate::params::Derived,
+    wind: Wrench,
+    r: RefSample,
+    dt: f64,
+    /// X0: the 12 plant states at `pose`, then z0.
+    pub x0: Vec<f64>,
+    /// The controller's own states at the start, restored after a linearisation.
+    pub z0: Vec<f64>,
+}
+
+impl HoverPoint {
+    pub fn new<C: Controller>(sc: &Scenario, ctl: &C, pose: [f64; 4]) -> Self {
+        let z0 = ctl.internal();
+        let mut x0 = vec![0.0; N_STATES + z0.len()];
+        x0[idx::X] = pose[0];
+        x0[idx::Y] = pose[1];
+        x0[idx::Z] = pose[2];
+        x0[idx::PSI] = pose[3];
+        x0[N_STATES..].copy_from_slice(&z0);
+        Self {
+            plant: sc.plant.derived(),
+            wind: Wrench {
+                force: sc.disturbance.wind_force,
+                torque: sc.disturbance.wind_torque,
+            },
+            r: RefSample {
+                pos: pose,
+                ..Default::default()
+            },
+            dt: sc.dt,
+            x0,
+            z0,
+        }
+    }
+
+    /// The law at X = (x, z): u(x, z) and the controller states' rates g(x, z).
+    pub fn law<C: Controller>(&self, ctl: &mut C, xa: &[f64]) -> ([f64; 4], Vec<f64>) {
+        let x: State = std::array::from_fn(|i| xa[i]);
+        ctl.set_internal(&xa[N_STATES..]);
+        let t = Trig::of(&x);
+        let inp = ControlInput {
+            t: 0.0,
+            dt: self.dt,
+            x: &x,
+            trig: &t,
+            r: &self.r,
+        };
+        (ctl.peek(&inp).u, ctl.internal_rate(&inp))
+    }
+
+    /// The plant's rates f(x, u) at X's plant part.
+    pub fn rates(&self, xa: &[f64], u: &[f64; 4]) -> Vec<f64> {
+        let x: State = std::array::from_fn(|i| xa[i]);
+        derivative(&self.plant, &x, &Trig::of(&x), u, &self.wind).to_vec()
+    }
 }
 
 /// Entries of the Jacobian at most this large count as "no coupling" (central

@@ -30,14 +30,11 @@
 //! crossing then bisected to 1e-12 relative. An unstable design has no
 //! margins: [`Margins::Unstable`].
 
+use crate::control::Controller;
 use crate::control::pid::Pid;
 use crate::control::sosmc::Sosmc;
-use crate::control::{ControlInput, Controller};
 use crate::eigen::eigenvalues;
-use crate::plant::{Wrench, derivative};
-use crate::reference::RefSample;
 use crate::scenario::{ControllerKind, Scenario, ScenarioError};
-use crate::state::{N_STATES, State, Trig, idx};
 use nalgebra::{Complex as C64, DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
@@ -153,41 +150,12 @@ fn split<Ctl: Controller>(
     ctl: &mut Ctl,
     pose: [f64; 4],
 ) -> Result<SplitLoop, ScenarioError> {
-    let plant = sc.plant.derived();
-    let wind = Wrench {
-        force: sc.disturbance.wind_force,
-        torque: sc.disturbance.wind_torque,
-    };
-    let r = RefSample {
-        pos: pose,
-        ..Default::default()
-    };
-    let z0 = ctl.internal();
-    let n = N_STATES + z0.len();
-    let mut x0 = vec![0.0; n];
-    x0[idx::X] = pose[0];
-    x0[idx::Y] = pose[1];
-    x0[idx::Z] = pose[2];
-    x0[idx::PSI] = pose[3];
-    x0[N_STATES..].copy_from_slice(&z0);
+    let hp = crate::linearize::HoverPoint::new(sc, ctl, pose);
+    let (n, x0, z0) = (hp.x0.len(), hp.x0.clone(), hp.z0.clone());
     // u(X) and the rates (f(x, u), g(x, z)) for a given u.
-    let mut law = |xa: &[f64]| -> ([f64; 4], Vec<f64>) {
-        let x: State = std::array::from_fn(|i| xa[i]);
-        ctl.set_internal(&xa[N_STATES..]);
-        let t = Trig::of(&x);
-        let inp = ControlInput {
-            t: 0.0,
-            dt: sc.dt,
-            x: &x,
-            trig: &t,
-            r: &r,
-        };
-        (ctl.peek(&inp).u, ctl.internal_rate(&inp))
-    };
+    let mut law = |xa: &[f64]| hp.law(ctl, xa);
     let rates = |xa: &[f64], u: &[f64; 4], g: &[f64]| -> Vec<f64> {
-        let x: State = std::array::from_fn(|i| xa[i]);
-        let t = Trig::of(&x);
-        let mut d = derivative(&plant, &x, &t, u, &wind).to_vec();
+        let mut d = hp.rates(xa, u);
         d.extend_from_slice(g);
         d
     };
