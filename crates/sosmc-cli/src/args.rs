@@ -289,15 +289,19 @@ pub struct BatchArgs {
 pub struct SweepArgs {
     #[command(flatten)]
     pub scenario: ScenarioArgs,
-    /// The x axis: NAME=FROM:TO:COUNT, NAME one of real, re, im, zeta, wn (COUNT 1..=200;
-    /// either direction), e.g. real=0.5:-3:8.
+    /// The x axis: NAME=FROM:TO:COUNT (COUNT 1..=200; either direction), e.g. real=0.5:-3:8.
+    /// NAME is a pole parameter (real, re, im, zeta, wn) or a speed-and-shape one (omega0,
+    /// a2, a1 of λ³ + a2ω0 λ² + a1ω0² λ + ω0³); the axes and holds are of one family.
     #[arg(long, value_name = "NAME=FROM:TO:COUNT", value_parser = axis, allow_hyphen_values = true)]
     pub x: sosmc::sweep::Axis,
-    /// The y axis, as --x, e.g. re=-2.2:-4.2:5.
+    /// The y axis, as --x, e.g. re=-2.2:-4.2:5. Without it, a line along x: one cell at the
+    /// base design's value of the family's next free parameter (im, zeta, …; a2, a1, omega0),
+    /// e.g. `--preset s33 --x omega0=1:3:9` flies s33's shape at nine speeds.
     #[arg(long, value_name = "NAME=FROM:TO:COUNT", value_parser = axis, allow_hyphen_values = true)]
-    pub y: sosmc::sweep::Axis,
-    /// Hold a parameter (repeatable), e.g. im=2.2 or zeta=0.7. What neither the axes nor
-    /// --hold give comes from the base design (--preset, or the scenario's): its im first.
+    pub y: Option<sosmc::sweep::Axis>,
+    /// Hold a parameter (repeatable), e.g. im=2.2, zeta=0.7 or omega0=2. What neither the axes
+    /// nor --hold give comes from the base design (--preset, or the scenario's): its im first;
+    /// for omega0, a2, a1 its speed and shape.
     #[arg(long, value_name = "NAME=VALUE", value_parser = hold, allow_hyphen_values = true)]
     pub hold: Vec<(sosmc::sweep::Param, f64)>,
     /// The base design (what the axes and holds leave open).

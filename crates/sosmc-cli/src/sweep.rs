@@ -72,40 +72,20 @@ pub fn sweep(a: &SweepArgs) -> Result<u8, BadInput> {
         base = base.with_preset(p);
     }
     base.controller.kind = sosmc::ControllerKind::Sosmc;
+    let base = overrides::checked(base)?;
+    let y =
+        a.y.unwrap_or_else(|| Sweep::one_cell_y(&base, &a.x, &a.hold));
     let sw = Sweep {
-        base: overrides::checked(base)?,
+        base,
         x: a.x,
-        y: a.y,
+        y,
         hold: a.hold.clone(),
     };
     sw.validate()
         .map_err(|(flag, msg)| BadInput::new(format!("--{flag}: {msg}")))?;
     let out = Outputs::from(&a.out);
     out.check()?;
-    let title = format!(
-        "sweep of the x–θ poles (y–φ linked): {} = {} … {} ({} cells) × {} = {} … {} ({} cells){}",
-        sw.x.param,
-        sw.x.from,
-        sw.x.to,
-        sw.x.count,
-        sw.y.param,
-        sw.y.from,
-        sw.y.to,
-        sw.y.count,
-        {
-            let mut held: Vec<String> = sw.hold.iter().map(|(p, v)| format!("{p} = {v}")).collect();
-            held.extend(
-                sw.from_base()
-                    .iter()
-                    .map(|(p, v)| format!("{p} = {v} (base)")),
-            );
-            if held.is_empty() {
-                String::new()
-            } else {
-                format!(", {}", held.join(", "))
-            }
-        }
-    );
+    let title = title(&sw);
     let spec = Spec::Sweep(Box::new(sw.clone()));
     let ran = study::run(&spec, &out);
     let code = study::finish_files(&ran, &out)?;
@@ -114,6 +94,37 @@ pub fn sweep(a: &SweepArgs) -> Result<u8, BadInput> {
     }
     study::report_rate(&ran, &out);
     Ok(code)
+}
+
+/// The sweep's first line: its family, axes, holds and what the base gives.
+fn title(sw: &Sweep) -> String {
+    let axis = |a: &sosmc::sweep::Axis| {
+        if a.count == 1 {
+            format!("{} = {} (1 cell)", a.param, a.from)
+        } else {
+            format!("{} = {} … {} ({} cells)", a.param, a.from, a.to, a.count)
+        }
+    };
+    let mut held: Vec<String> = sw.hold.iter().map(|(p, v)| format!("{p} = {v}")).collect();
+    held.extend(
+        sw.from_base()
+            .iter()
+            .map(|(p, v)| format!("{p} = {v} (base)")),
+    );
+    format!(
+        "sweep of the x–θ {} (y–φ linked): {} × {}{}",
+        match sw.family() {
+            sosmc::sweep::Family::Poles => "poles",
+            sosmc::sweep::Family::Shape => "speed and shape",
+        },
+        axis(&sw.x),
+        axis(&sw.y),
+        if held.is_empty() {
+            String::new()
+        } else {
+            format!(", {}", held.join(", "))
+        }
+    )
 }
 
 /// The grid of the measure: y down, x across; the best cell named below.
@@ -146,14 +157,17 @@ pub fn grid(part: &Part, sw: &Sweep, m: &Measure) -> String {
     if let Some((v, r)) = best {
         let p = &r.params;
         s.push_str(&format!(
-            "best: {} = {} at real = {}, pair {} ± {}j (zeta {}, wn {})\n",
+            "best: {} = {} at real = {}, pair {} ± {}j (zeta {}, wn {}); omega0 {}, shape a2 {}, a1 {}\n",
             m.name(),
             sosmc::table::number(v),
             p[2],
             p[3],
             p[4],
             sosmc::table::number(p[5]),
-            sosmc::table::number(p[6])
+            sosmc::table::number(p[6]),
+            sosmc::table::number(p[7]),
+            sosmc::table::number(p[8]),
+            sosmc::table::number(p[9])
         ));
     }
     s

@@ -172,3 +172,46 @@ fn bad_sweeps_exit_2_naming_what_is_wrong() {
         assert!(o.stderr.contains(needle), "{args:?}: {}", o.stderr);
     }
 }
+
+#[test]
+fn one_shape_over_speed_needs_no_y_axis_and_the_families_do_not_mix() {
+    let sc = short("sweep-omega0");
+    let o = sosmc(&[
+        "sweep",
+        "--scenario",
+        &sc,
+        "--preset",
+        "s33",
+        "--x",
+        "omega0=1.5:2.5:3",
+        "--metric",
+        "itae.x",
+        "--json",
+    ]);
+    assert_eq!(o.code, Some(0), "{}", o.all());
+    let v = json(&o);
+    let rows = v["rows"].as_array().expect("rows");
+    assert_eq!(rows.len(), 3);
+    // ix, iy, real, re, im, zeta, wn, omega0, a2, a1.
+    assert_eq!(rows[0]["params"].as_array().map(|p| p.len()), Some(10));
+    let a2: Vec<f64> = rows
+        .iter()
+        .map(|r| r["params"][8].as_f64().unwrap_or(f64::NAN))
+        .collect();
+    assert!(
+        a2.iter().all(|v| (v - a2[0]).abs() < 1e-9),
+        "one shape: {a2:?}"
+    );
+    assert!((rows[2]["params"][7].as_f64().unwrap_or(0.0) - 2.5).abs() < 1e-9);
+    let bad = sosmc(&[
+        "sweep",
+        "--scenario",
+        &sc,
+        "--x",
+        "omega0=1:2:2",
+        "--y",
+        "zeta=0.5:0.7:2",
+    ]);
+    assert_eq!(bad.code, Some(2), "{}", bad.all());
+    assert!(bad.stderr.contains("different families"), "{}", bad.stderr);
+}

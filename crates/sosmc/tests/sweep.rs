@@ -169,3 +169,85 @@ fn sweep_shards_merge_to_the_whole() {
     assert!(whole.to_csv().starts_with("run,group,ix,iy,"));
     assert!(whole.csv_sidecar().contains("\"kind\": \"sweep\""));
 }
+
+#[test]
+fn every_shape_at_one_speed_is_one_grid() {
+    // a2 × a1 with ω0 held at 2: each cell's polynomial is
+    // λ³ + a2·2 λ² + a1·4 λ + 8; a2·a1 ≤ 1 is not Hurwitz and names no design.
+    let sw = sweep("a2=0.5:3:2", "a1=1:3:2", &[(Param::Omega0, 2.0)]);
+    sw.validate().expect("a shape grid");
+    assert!(sw.from_base().is_empty(), "{:?}", sw.from_base());
+    let (bad, good) = (sw.cell(0), sw.cell(3));
+    assert!(bad.design.is_none(), "a2·a1 = 0.5 is not Hurwitz");
+    assert!(
+        sw.job(0)
+            .scenario
+            .unwrap_err()
+            .to_string()
+            .contains("no Hurwitz design")
+    );
+    let d = good.design.expect("a2·a1 = 9 is Hurwitz");
+    let c = d.cubic();
+    assert_eq!((c.p2, c.p1, c.p0), (6.0, 12.0, 8.0));
+    assert_eq!(
+        (good.coords.omega0, good.coords.a2, good.coords.a1),
+        (2.0, 3.0, 3.0)
+    );
+    // (λ+2)³: the pole coordinates of the same cell.
+    assert!((good.coords.real + 2.0).abs() < 1e-5, "{:?}", good.coords);
+}
+
+#[test]
+fn one_shape_over_speed_retimes_the_base_and_keeps_it_at_its_own_speed() {
+    let base = short().with_preset(Preset::S33);
+    let own = Coords::of(&base.controller.placement.x_theta);
+    let x = axis(&format!("omega0={}:2:2", own.omega0));
+    let y = Sweep::one_cell_y(&base, &x, &[]);
+    assert_eq!((y.param, y.count, y.from), (Param::A2, 1, own.a2));
+    let sw = Sweep {
+        base: base.clone(),
+        x,
+        y,
+        hold: vec![],
+    };
+    sw.validate().expect("an ω0 line");
+    assert_eq!(sw.cell(0).design, Some(base.controller.placement.x_theta));
+    let at2 = sw.cell(1).design.expect("s33 at ω0 = 2");
+    assert_eq!(
+        at2,
+        sosmc::control::shape::retime(&base.controller.placement.x_theta, 2.0).unwrap()
+    );
+    let spec = Spec::Sweep(Box::new(sw));
+    let row = batch::run_one(&spec, 0).expect("cell 0");
+    let alone = batch::run_one(
+        &Spec::List(vec![batch::Variant {
+            name: "sweep".into(),
+            scenario: base,
+        }]),
+        0,
+    )
+    .expect("s33's run");
+    assert_eq!(row.metrics, alone.metrics);
+    // The columns end with omega0, a2, a1.
+    assert_eq!(row.params[7], own.omega0);
+    assert_eq!(row.params.len(), sosmc::sweep::PARAM_COLUMNS.len());
+}
+
+#[test]
+fn the_two_families_do_not_mix() {
+    let e = sweep("omega0=1:2:2", "zeta=0.5:0.7:2", &[])
+        .validate()
+        .unwrap_err();
+    assert_eq!(e.0, "y");
+    assert!(e.1.contains("different families"), "{}", e.1);
+    let e = sweep("real=-1:-2:2", "re=-1:-2:2", &[(Param::A2, 2.0)])
+        .validate()
+        .unwrap_err();
+    assert_eq!(e.0, "hold");
+    assert!(axis("a1=1:4:3").param == Param::A1);
+    assert!(
+        Axis::parse("omega=1:2:2")
+            .unwrap_err()
+            .contains("omega0, a2, a1")
+    );
+}

@@ -595,7 +595,9 @@ def sweep(
     parameters of the x–θ polynomial (y–φ linked).
 
     ``x`` and ``y`` are axes ``"NAME=FROM:TO:COUNT"`` (or (name, from, to,
-    count)), NAME one of real, re, im, zeta, wn; ``hold`` fixes others
+    count)), NAME one of real, re, im, zeta, wn (the poles) or omega0, a2, a1
+    (speed and shape, λ³ + a2ω0 λ² + a1ω0² λ + ω0³; one family per sweep);
+    ``hold`` fixes others
     (``{"im": 2.2}`` or ``["im=2.2"]``); what neither gives comes from the base
     design (``preset``, or the scenario's), its im first. Run k is cell
     (k mod nx, k // nx); ``Study.grid(metric)`` gives the grid.

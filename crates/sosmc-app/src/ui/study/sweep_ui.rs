@@ -144,6 +144,9 @@ fn param_label(p: Param) -> &'static str {
         Param::Im => "pair's Im",
         Param::Zeta => "pair's ζ",
         Param::Wn => "pair's ωn",
+        Param::Omega0 => "speed ω0",
+        Param::A2 => "shape's a2",
+        Param::A1 => "shape's a1",
     }
 }
 
@@ -388,14 +391,17 @@ fn counts_ui(ui: &mut Ui, study: &SweepStudy) {
         let c = ran.sweep.cell(k).coords;
         ui.label(
             RichText::new(format!(
-                "best {} = {} at r = {}, pair {} ± {}j (ζ {}, ωn {})",
+                "best {} = {} at r = {}, pair {} ± {}j (ζ {}, ωn {}); ω0 {}, shape a2 {}, a1 {}",
                 measure_label(&ran.measure),
                 sosmc::table::number(v),
                 fmt_num(c.real, 3),
                 fmt_num(c.re, 3),
                 fmt_num(c.im, 3),
                 fmt_num(c.zeta, 3),
-                fmt_num(c.wn, 3)
+                fmt_num(c.wn, 3),
+                fmt_num(c.omega0, 3),
+                fmt_num(c.a2, 3),
+                fmt_num(c.a1, 3)
             ))
             .strong(),
         );
@@ -659,6 +665,12 @@ fn cell_tooltip(ui: &mut Ui, study: &SweepStudy, k: usize) {
         fmt_num(c.im, 4),
         fmt_num(c.zeta, 4),
         fmt_num(c.wn, 4)
+    ));
+    ui.label(format!(
+        "ω0 = {}, shape μ³ + {}μ² + {}μ + 1",
+        fmt_num(c.omega0, 4),
+        fmt_num(c.a2, 4),
+        fmt_num(c.a1, 4)
     ));
     let state = study.cells.get(k).copied().unwrap_or(CellState::Pending);
     let Some(row) = study.row(k) else {
