@@ -125,10 +125,13 @@ fn the_report_holds_every_presets_metrics_as_compare_prints_them() {
     assert!(n_svg >= 21, "{n_svg} figures");
     // Each verdict is stated.
     for claim in [
+        "A better step response",
         "Smaller steady-state error",
         "Less oscillation",
         "More precise tracking",
+        "Better flight stability",
         "Robustness",
+        "Chattering removed by the saturation function",
     ] {
         assert!(md.contains(&format!("### {claim}: **")), "{claim}");
     }

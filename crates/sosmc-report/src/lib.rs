@@ -26,6 +26,8 @@
 //! assert!(report.html.starts_with("<!doctype html>"));
 //! ```
 
+pub mod fair;
+mod fair_md;
 pub mod fmt;
 pub mod render;
 pub mod study;

@@ -50,7 +50,7 @@ pub const KEY_METRICS: [(&str, &str); 10] = [
     ("unrealisable_steps", "ω² < 0 steps"),
 ];
 
-fn row_of<'a>(rows: &'a [MetricRow], key: &str) -> Option<&'a MetricRow> {
+pub(crate) fn row_of<'a>(rows: &'a [MetricRow], key: &str) -> Option<&'a MetricRow> {
     rows.iter().find(|r| r.key == key)
 }
 
@@ -74,6 +74,14 @@ fn scores_of(name: &str, rows: &[MetricRow], completed: bool) -> Scores {
 
 /// The numbers the verdicts read, taken from the tables' own rows.
 pub fn findings(s: &Study) -> Findings {
+    let margins = |name: &str, equal: bool| {
+        s.fair
+            .margins
+            .iter()
+            .find(|m| m.name == name)
+            .map(|m| crate::fair::margin_values(if equal { &m.equal } else { &m.own }))
+            .unwrap_or_default()
+    };
     let nominal = s
         .presets
         .iter()
@@ -83,8 +91,25 @@ pub fn findings(s: &Study) -> Findings {
                 sc.values.insert("carried.y@10".into(), carried);
                 sc.values.insert("rise.y@10".into(), rise);
             }
+            sc.values.extend(margins(&f.name, false));
             sc
         })
+        .collect();
+    let equal_speed = s
+        .fair
+        .equal_speed
+        .iter()
+        .map(|r| {
+            let mut sc = scores_of(&r.name, &r.rows, r.completed());
+            sc.values.extend(margins(&r.name, true));
+            sc
+        })
+        .collect();
+    let pure_sign = s
+        .fair
+        .pure_sign
+        .iter()
+        .map(|r| scores_of(&r.name, &r.rows, r.completed()))
         .collect();
     let options = s
         .option_sets
@@ -126,6 +151,9 @@ pub fn findings(s: &Study) -> Findings {
         options,
         robust,
         robust_set: robust_set_text(s),
+        equal_speed,
+        omega0: s.fair.omega0,
+        pure_sign,
     }
 }
 
@@ -324,7 +352,7 @@ fn key_table(runs: &[&Summary]) -> String {
     out
 }
 
-fn nominal_summary(f: &Flown) -> Summary {
+pub(crate) fn nominal_summary(f: &Flown) -> Summary {
     Summary {
         name: f.name.clone(),
         status: if f.completed() {
@@ -614,6 +642,16 @@ fn verdict_md(v: &Verdict) -> String {
     );
     for d in &v.designs {
         let _ = writeln!(out, "- {}", crate::verdict::design_line(d));
+    }
+    if let Some((h, designs)) = &v.equal_speed {
+        let _ = writeln!(
+            out,
+            "- **At equal speed** (every design re-timed to ω0 = 2, the reference's): the claim {}.",
+            h.text()
+        );
+        for d in designs {
+            let _ = writeln!(out, "  - {}", crate::verdict::design_line(d));
+        }
     }
     if !v.under_options.is_empty() {
         let parts: Vec<String> = v
@@ -941,9 +979,19 @@ pub fn blocks(s: &Study) -> (Vec<Block>, Vec<Figure>, Vec<Verdict>) {
          read the same at 4 digits being level).\n\n## Verdicts\n\n",
         env!("CARGO_PKG_VERSION")
     );
-    head.push_str("| claim | verdict |\n|---|---|\n");
+    head.push_str(
+        "| claim | at each design's own speed | at equal speed (ω0 = 2) |\n|---|---|---|\n",
+    );
     for v in &vs {
-        let _ = writeln!(head, "| {} | {} |", v.claim.title(), v.holds.text());
+        let _ = writeln!(
+            head,
+            "| {} | {} | {} |",
+            v.claim.title(),
+            v.holds.text(),
+            v.equal_speed
+                .as_ref()
+                .map_or("(flown at its own speed only)", |(h, _)| h.text())
+        );
     }
     head.push('\n');
     for v in &vs {
@@ -968,6 +1016,7 @@ pub fn blocks(s: &Study) -> (Vec<Block>, Vec<Figure>, Vec<Verdict>) {
         metrics_table(&flown),
         model_section("Metrics")
     )));
+    b.push(Block::Md(crate::fair_md::speed_md(s)));
     b.push(Block::Md(poles_md(s)));
     b.push(Block::Md(options_md(s)));
     b.push(Block::Md(optimiser_md(s)));

@@ -119,7 +119,7 @@ pub struct Summary {
 }
 
 impl Summary {
-    fn of(row: &Row) -> Self {
+    pub(crate) fn of(row: &Row) -> Self {
         let rows = sosmc::table::catalogue()
             .iter()
             .zip(&row.metrics)
@@ -186,6 +186,8 @@ pub struct Study {
     pub pid: Summary,
     pub optimised: Optimised,
     pub robustness: Robustness,
+    /// Every preset at the reference's speed, the margins, the pure sign.
+    pub fair: crate::fair::Fair,
 }
 
 /// The pose the poles are linearised at: hover on the last waypoint, as `sosmc poles` does.
@@ -246,6 +248,7 @@ pub struct Pending {
     option_sets: Vec<OptionSet>,
     pid: Summary,
     optimised: Optimised,
+    fair: crate::fair::Fair,
     study: MonteCarlo,
 }
 
@@ -269,6 +272,7 @@ impl Pending {
                 study: self.study,
                 summaries,
             },
+            fair: self.fair,
         }
     }
 }
@@ -363,6 +367,12 @@ pub fn gather_until_robustness(
         .cloned()
         .ok_or_else(|| "the options batch returned no PID run".to_string())?;
 
+    progress(
+        0.15,
+        "every preset at the reference's speed, the margins, the pure sign",
+    );
+    let fair = crate::fair::gather(&base, runner)?;
+
     progress(0.2, "the optimiser (Nelder–Mead from the presets)");
     let mut problem = Problem::new(base.clone());
     problem.max_evals = opts.optimize_evals;
@@ -413,6 +423,7 @@ pub fn gather_until_robustness(
         option_sets,
         pid: pid_summary,
         optimised,
+        fair,
         study,
     })
 }

@@ -42,26 +42,49 @@ pub struct Findings {
     pub robust: Vec<Scores>,
     /// The robustness set in words (plants, wind, noise).
     pub robust_set: String,
+    /// The paper's scenario with every preset re-timed to the reference's
+    /// speed (the nominal claims judged again on shape alone).
+    pub equal_speed: Vec<Scores>,
+    /// That speed, ω0 = p0^(1/3) of the reference.
+    pub omega0: f64,
+    /// Every preset with the pure sign (Φ = 0), for the chattering claim.
+    pub pure_sign: Vec<Scores>,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Claim {
+    StepResponse,
     SteadyState,
     Oscillation,
     Tracking,
+    Stability,
     Robustness,
+    Chattering,
 }
 
 impl Claim {
-    pub const ALL: [Claim; 4] = [
+    pub const ALL: [Claim; 7] = [
+        Claim::StepResponse,
         Claim::SteadyState,
         Claim::Oscillation,
         Claim::Tracking,
+        Claim::Stability,
         Claim::Robustness,
+        Claim::Chattering,
     ];
+
+    /// Whether the claim is judged again with every design at the
+    /// reference's speed (the robustness set and the pure-sign comparison are
+    /// flown at each design's own speed only).
+    pub fn at_equal_speed(self) -> bool {
+        !matches!(self, Claim::Robustness | Claim::Chattering)
+    }
 
     pub fn title(self) -> &'static str {
         match self {
+            Claim::StepResponse => "a better step response",
+            Claim::Stability => "better flight stability",
+            Claim::Chattering => "chattering removed by the saturation function",
             Claim::SteadyState => "smaller steady-state error",
             Claim::Oscillation => "less oscillation",
             Claim::Tracking => "more precise tracking",
@@ -72,6 +95,15 @@ impl Claim {
     /// Where the paper says it.
     pub fn quote(self) -> &'static str {
         match self {
+            Claim::StepResponse => {
+                "\"It is foreseen that the proposed characteristic equation will provide less oscillations and better flight stability with less steady state error since its step response is better than the reference characteristic equation\" (§1)"
+            }
+            Claim::Stability => {
+                "\"proposed controller better flight stability and less oscillation against noises are proved in the results\" (§1)"
+            }
+            Claim::Chattering => {
+                "\"chattering effects on the torque inputs are eliminated by using saturation function\" (§4)"
+            }
             Claim::SteadyState => {
                 "\"Proposed optimum characteristic equation has small steady state errors when compared to the reference characteristic equation result\" (§4)"
             }
@@ -90,6 +122,19 @@ impl Claim {
     /// The metrics the claim is judged on, and what they measure.
     pub fn keys(self) -> &'static [&'static str] {
         match self {
+            Claim::StepResponse => &[
+                "overshoot_pct.x",
+                "overshoot_pct.y",
+                "settling_5pct.x",
+                "settling_5pct.y",
+            ],
+            Claim::Stability => &[
+                "margin.delay.x",
+                "margin.delay.y",
+                "margin.phase.x",
+                "margin.phase.y",
+            ],
+            Claim::Chattering => &["chattering.u2", "chattering.u3"],
             Claim::SteadyState => &["steady_state_error.x", "steady_state_error.y"],
             Claim::Oscillation => &[
                 "off_axis_excursion.x",
@@ -128,6 +173,11 @@ pub enum Outcome {
 }
 
 impl Outcome {
+    /// [`Outcome::text`] with `against` in place of "the reference".
+    pub fn text_against(self, against: &str) -> String {
+        self.text().replace("the reference", against)
+    }
+
     pub fn text(self) -> &'static str {
         match self {
             Outcome::Beats => "beats the reference",
@@ -170,6 +220,9 @@ pub struct KeyResult {
 #[derive(Clone, Debug, PartialEq)]
 pub struct DesignResult {
     pub name: String,
+    /// What it is set against: `the reference`, or for the chattering
+    /// claim `its pure-sign run`.
+    pub against: String,
     pub outcome: Outcome,
     pub keys: Vec<KeyResult>,
 }
@@ -182,14 +235,26 @@ pub struct Verdict {
     pub designs: Vec<DesignResult>,
     /// The same rule under each option of the lab (for the nominal claims).
     pub under_options: Vec<(String, Holds)>,
+    /// The same rule with every design re-timed to the reference's speed
+    /// (None for the claims flown at their own speed only).
+    pub equal_speed: Option<(Holds, Vec<DesignResult>)>,
     /// What the verdict rests on, in words, with the numbers.
     pub notes: Vec<String>,
 }
 
 impl Verdict {
-    /// `claim: holds` (the CLI's line per verdict, and the lab's summary).
+    /// `claim: holds (at equal speed: holds)` (the CLI's line per verdict,
+    /// and the lab's summary).
     pub fn line(&self) -> String {
-        format!("{}: {}", self.claim.title(), self.holds.text())
+        match &self.equal_speed {
+            Some((h, _)) => format!(
+                "{}: {} (at equal speed: {})",
+                self.claim.title(),
+                self.holds.text(),
+                h.text()
+            ),
+            None => format!("{}: {}", self.claim.title(), self.holds.text()),
+        }
     }
 }
 
@@ -217,6 +282,45 @@ fn find<'a>(set: &'a [Scores], name: &str) -> Option<&'a Scores> {
     set.iter().find(|s| s.name == name)
 }
 
+/// [`side`] for `key`: the margins are better when higher.
+pub fn side_of(key: &str, design: Option<f64>, reference: Option<f64>) -> Side {
+    if crate::fair::higher_is_better(key) {
+        side(reference, design)
+    } else {
+        side(design, reference)
+    }
+}
+
+/// Design `d` against `r` (named `against`) on `keys`.
+pub fn compare_pair(d: &Scores, r: &Scores, against: &str, keys: &[&str]) -> DesignResult {
+    let keys: Vec<KeyResult> = keys
+        .iter()
+        .map(|k| {
+            let (dv, rv) = (d.values.get(*k).copied(), r.values.get(*k).copied());
+            KeyResult {
+                key: k.to_string(),
+                design: dv,
+                reference: rv,
+                side: side_of(k, dv, rv),
+            }
+        })
+        .collect();
+    let better = keys.iter().any(|k| k.side == Side::Better);
+    let worse = keys.iter().any(|k| k.side == Side::Worse);
+    let outcome = match (better, worse) {
+        (true, false) => Outcome::Beats,
+        (false, true) => Outcome::Loses,
+        (true, true) => Outcome::Mixed,
+        (false, false) => Outcome::Level,
+    };
+    DesignResult {
+        name: d.name.clone(),
+        against: against.into(),
+        outcome,
+        keys,
+    }
+}
+
 /// Each paper reading against the reference on `keys`.
 pub fn compare(set: &[Scores], keys: &[&str]) -> Vec<DesignResult> {
     let Some(r) = find(set, REFERENCE) else {
@@ -225,33 +329,17 @@ pub fn compare(set: &[Scores], keys: &[&str]) -> Vec<DesignResult> {
     PAPER
         .iter()
         .filter_map(|name| find(set, name))
-        .map(|d| {
-            let keys: Vec<KeyResult> = keys
-                .iter()
-                .map(|k| {
-                    let (dv, rv) = (d.values.get(*k).copied(), r.values.get(*k).copied());
-                    KeyResult {
-                        key: k.to_string(),
-                        design: dv,
-                        reference: rv,
-                        side: side(dv, rv),
-                    }
-                })
-                .collect();
-            let better = keys.iter().any(|k| k.side == Side::Better);
-            let worse = keys.iter().any(|k| k.side == Side::Worse);
-            let outcome = match (better, worse) {
-                (true, false) => Outcome::Beats,
-                (false, true) => Outcome::Loses,
-                (true, true) => Outcome::Mixed,
-                (false, false) => Outcome::Level,
-            };
-            DesignResult {
-                name: d.name.clone(),
-                outcome,
-                keys,
-            }
-        })
+        .map(|d| compare_pair(d, r, "the reference", keys))
+        .collect()
+}
+
+/// The reference and each paper reading with the saturation function
+/// against the same design with the pure sign, on `keys`.
+pub fn compare_with_pure_sign(f: &Findings, keys: &[&str]) -> Vec<DesignResult> {
+    std::iter::once(REFERENCE)
+        .chain(PAPER)
+        .filter_map(|n| Some((find(&f.nominal, n)?, find(&f.pure_sign, n)?)))
+        .map(|(d, r)| compare_pair(d, r, "its pure-sign run", keys))
         .collect()
 }
 
@@ -271,8 +359,11 @@ pub fn holds(designs: &[DesignResult]) -> Holds {
 fn shown(key: &str, v: Option<f64>) -> String {
     match v {
         None => "—".into(),
+        Some(x) if x == f64::INFINITY && crate::fair::higher_is_better(key) => "unbounded".into(),
         Some(x) if x == f64::INFINITY => "never".into(),
         Some(x) if key == "diverged" => format!("{} %", crate::fmt::num(100.0 * x)),
+        Some(x) if key.starts_with("margin.delay") => format!("{} ms", crate::fmt::num(1e3 * x)),
+        Some(x) if key.starts_with("margin.phase") => format!("{}°", crate::fmt::num(x)),
         Some(x) => crate::fmt::num(x),
     }
 }
@@ -296,7 +387,12 @@ pub fn design_line(d: &DesignResult) -> String {
             )
         })
         .collect();
-    format!("`{}` {}: {}", d.name, d.outcome.text(), parts.join("; "))
+    format!(
+        "`{}` {}: {}",
+        d.name,
+        d.outcome.text_against(&d.against),
+        parts.join("; ")
+    )
 }
 
 fn outcome_of<'a>(designs: &'a [DesignResult], name: &str) -> Option<&'a DesignResult> {
@@ -332,8 +428,16 @@ pub fn verdict(f: &Findings, claim: Claim) -> Verdict {
             keys.truncate(2);
         }
     }
-    let designs = compare(set, &keys);
+    let designs = if claim == Claim::Chattering {
+        compare_with_pure_sign(f, &keys)
+    } else {
+        compare(set, &keys)
+    };
     let h = holds(&designs);
+    let equal_speed = (claim.at_equal_speed() && !f.equal_speed.is_empty()).then(|| {
+        let d = compare(&f.equal_speed, &keys);
+        (holds(&d), d)
+    });
     if claim == Claim::Oscillation {
         let rise = compare(set, &["rise.y@10"]);
         if !rise.is_empty() {
@@ -356,7 +460,11 @@ pub fn verdict(f: &Findings, claim: Claim) -> Verdict {
             ));
         }
     }
-    let under_options = if claim == Claim::Robustness {
+    // The option sets have no margins and no pure-sign twins.
+    let under_options = if matches!(
+        claim,
+        Claim::Robustness | Claim::Stability | Claim::Chattering
+    ) {
         Vec::new()
     } else {
         f.options
@@ -376,6 +484,7 @@ pub fn verdict(f: &Findings, claim: Claim) -> Verdict {
             b.outcome.text()
         ));
     }
+    notes.extend(claim_notes(f, claim, equal_speed.as_ref().map(|(h, _)| *h)));
     notes.push(
         "The reference is (λ + 2)³, the lab's reading of the reference study [20]: the paper does not \
          print that study's polynomial (docs/model.md, \"What the paper does not state\")."
@@ -400,11 +509,51 @@ pub fn verdict(f: &Findings, claim: Claim) -> Verdict {
         holds: h,
         designs,
         under_options,
+        equal_speed,
         notes,
     }
 }
 
-/// All four verdicts.
+/// What a claim's metrics are, and what the equal-speed verdict adds.
+fn claim_notes(f: &Findings, claim: Claim, equal: Option<Holds>) -> Vec<String> {
+    let mut notes = Vec::new();
+    match claim {
+        Claim::StepResponse => notes.push(
+            "Judged on the flight's steps: the overshoot past each commanded step of x and y, and the \
+             time to enter and stay within 5 % of it (capped at the step's length, so a step that never \
+             settles reads as its length, not as infinity). The design ignores drag (K = 1), the plant \
+             has it."
+                .into(),
+        ),
+        Claim::Stability => notes.push(
+            "Judged on the margins of the whole 12-state loop linearised at hover on the last waypoint, \
+             broken at the actuator input of the x–θ and y–φ channels: the delay margin (the smallest \
+             input delay that destabilises the loop) and the phase margin, higher being better; an \
+             unstable loop has none (0). The paper calls a design stable when its poles are in the left \
+             half plane; every preset is, so the margins are what can tell them apart."
+                .into(),
+        ),
+        Claim::Chattering => notes.push(
+            "Each design flown with the boundary layer Φ = 0.05 (the saturation function) against the same \
+             design with Φ = 0 (the pure sign), on the chattering Σ|Δu| of the commanded torques u2, u3: \
+             the claim holds when the saturation function lowers both for every reading, the reference's \
+             (λ + 2)³ included. It is a claim about the switching term, not about the poles."
+                .into(),
+        ),
+        _ => {}
+    }
+    if let Some(h) = equal {
+        notes.push(format!(
+            "At equal speed (every design re-timed to the reference's ω0 = p0^(1/3) = {}, its shape kept, \
+             so the comparison is of shapes alone) the same rule says the claim {}.",
+            crate::fmt::short(f.omega0),
+            h.text()
+        ));
+    }
+    notes
+}
+
+/// Every claim's verdict.
 pub fn verdicts(f: &Findings) -> Vec<Verdict> {
     Claim::ALL.iter().map(|c| verdict(f, *c)).collect()
 }

@@ -79,3 +79,93 @@ fn verdicts_are_computed_from_the_reports_numbers_and_flip_with_them() {
     }
     assert_eq!(verdict(&g, Claim::Robustness).holds, Holds::Yes);
 }
+
+/// The equal-speed set, the margins and the pure-sign runs are what the
+/// verdicts read: recomputed here from the core, and moved one at a time.
+#[test]
+fn the_fair_verdicts_rest_on_numbers_the_test_recomputes() {
+    use sosmc::control::shape;
+    use sosmc_report::fair::margin_values;
+    use sosmc_report::study::{hover_pose, with_design};
+    let s = small_study();
+    let f = findings(&s);
+    assert_eq!(f.omega0, 2.0);
+    // s33 at the reference's speed, flown here: its RMSE is the set's.
+    let re = shape::retime(&sosmc::Preset::S33.design(), 2.0).expect("re-timed");
+    let sc = with_design(&sosmc::Scenario::default(), re);
+    let flown = sosmc::run(&sc).expect("flies");
+    let s33 = f
+        .equal_speed
+        .iter()
+        .find(|x| x.name == "s33")
+        .expect("s33 at ω0 = 2");
+    assert_eq!(s33.values["rmse.x"], flown.metrics.rmse.x);
+    // Its margins, computed here, are the scores the stability verdict reads.
+    let m = sosmc::margins::margins(&sc, hover_pose(&sc)).map_err(|e| e.to_string());
+    for (k, v) in margin_values(&m) {
+        assert_eq!(s33.values[&k], v, "{k}");
+    }
+    assert!(s33.values["margin.delay.x"] > 0.05, "{:?}", s33.values);
+    // The reference re-timed to its own speed is the reference, bit for bit.
+    let own = f.nominal.iter().find(|x| x.name == REFERENCE).expect("ref");
+    let eq = f
+        .equal_speed
+        .iter()
+        .find(|x| x.name == REFERENCE)
+        .expect("ref");
+    assert_eq!(own.values["rmse.x"], eq.values["rmse.x"]);
+
+    // Stability: higher margins are better. Give the reference margins larger
+    // than every reading's and the claim does not hold, at either speed.
+    let mut g = f.clone();
+    for set in [&mut g.nominal, &mut g.equal_speed] {
+        let r = set.iter_mut().find(|x| x.name == REFERENCE).expect("ref");
+        for k in Claim::Stability.keys() {
+            r.values.insert(k.to_string(), 1e3);
+        }
+    }
+    let v = verdict(&g, Claim::Stability);
+    assert_eq!(v.holds, Holds::No);
+    assert_eq!(v.equal_speed.as_ref().map(|(h, _)| *h), Some(Holds::No));
+    // … and smaller than every reading's: it holds.
+    for set in [&mut g.nominal, &mut g.equal_speed] {
+        let r = set.iter_mut().find(|x| x.name == REFERENCE).expect("ref");
+        for k in Claim::Stability.keys() {
+            r.values.insert(k.to_string(), 1e-6);
+        }
+    }
+    let v = verdict(&g, Claim::Stability);
+    assert_eq!(
+        (v.holds, v.equal_speed.map(|(h, _)| h)),
+        (Holds::Yes, Some(Holds::Yes))
+    );
+
+    // Equal speed moves on its own numbers: the reference's tracking at ω0 = 2
+    // made worse than every reading's flips that verdict, not the own-speed one.
+    let base = verdict(&f, Claim::Tracking);
+    let mut g = f.clone();
+    let r = g
+        .equal_speed
+        .iter_mut()
+        .find(|x| x.name == REFERENCE)
+        .expect("ref");
+    r.values.insert("rmse.x".into(), 10.0);
+    r.values.insert("rmse.y".into(), 10.0);
+    let v = verdict(&g, Claim::Tracking);
+    assert_eq!(v.holds, base.holds);
+    assert_eq!(v.equal_speed.map(|(h, _)| h), Some(Holds::Yes));
+
+    // Chattering: every design's saturation function beats its pure sign on
+    // this plant; a pure-sign run of s33 that chatters less makes it "some".
+    assert_eq!(verdict(&f, Claim::Chattering).holds, Holds::Yes);
+    let mut g = f.clone();
+    let p = g
+        .pure_sign
+        .iter_mut()
+        .find(|x| x.name == "s33")
+        .expect("s33");
+    p.values.insert("chattering.u2".into(), 0.0);
+    p.values.insert("chattering.u3".into(), 0.0);
+    assert_eq!(verdict(&g, Claim::Chattering).holds, Holds::Some);
+    assert!(verdict(&g, Claim::Chattering).equal_speed.is_none());
+}

@@ -142,7 +142,7 @@ fn the_report_is_written_to_the_named_folder_with_every_preset_and_the_verdicts(
         .iter()
         .filter_map(Value::as_str)
         .collect();
-    assert_eq!(claims.len(), 4, "{claims:?}");
+    assert_eq!(claims.len(), sosmc_report::Claim::ALL.len(), "{claims:?}");
     for c in &claims {
         let (title, holds) = c.split_once(": ").expect("claim: holds");
         let stated = format!("{}: <strong>{holds}</strong>", capitalise(title));
