@@ -145,8 +145,16 @@ fn the_report_is_written_to_the_named_folder_with_every_preset_and_the_verdicts(
     assert_eq!(claims.len(), sosmc_report::Claim::ALL.len(), "{claims:?}");
     for c in &claims {
         let (title, holds) = c.split_once(": ").expect("claim: holds");
-        let stated = format!("{}: <strong>{holds}</strong>", capitalise(title));
+        // `holds (at equal speed: holds)` for the claims judged at both speeds.
+        let (own, equal) = match holds.split_once(" (at equal speed: ") {
+            Some((own, rest)) => (own, rest.strip_suffix(')')),
+            None => (holds, None),
+        };
+        let stated = format!("{}: <strong>{own}</strong>", capitalise(title));
         assert!(html.contains(&stated), "the HTML states {stated}");
+        if let Some(e) = equal {
+            assert!(html.contains(&format!("the claim {e}.")), "{c}");
+        }
     }
     assert_eq!(out["verdicts"], json!(claims.join(" · ")));
     // Figures inline in the page and as files beside it.
