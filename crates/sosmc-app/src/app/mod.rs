@@ -624,11 +624,16 @@ impl SosmcApp {
     /// (dragging a pole is an edit).
     fn results_ui(&self, ui: &mut Ui, actions: &mut Vec<Action>) {
         let splane_h = (ui.available_height() * 0.36).clamp(170.0, 320.0);
+        let margins_h = if crate::ui::panels::margins::is_open(ui) {
+            crate::ui::panels::margins::OPEN_HEIGHT
+        } else {
+            24.0
+        };
         ui.label(RichText::new("Metrics").strong());
         let r = ScrollArea::vertical()
             .id_salt("metrics_scroll")
-            // Room below for the s-plane and its lines of realised poles.
-            .max_height(ui.available_height() - splane_h - 30.0)
+            // Room below for the s-plane, its lines of realised poles and the margins.
+            .max_height(ui.available_height() - splane_h - margins_h - 30.0)
             .show(ui, |ui| metrics_ui(ui, &self.lab));
         crate::ui::widgets::record(ui, "metrics", r.inner_rect);
         ui.separator();
@@ -651,6 +656,7 @@ impl SosmcApp {
             sc.controller.placement = pl;
             actions.push(Action::Edit(Edit::Set(side, Box::new(sc))));
         }
+        crate::ui::panels::margins::margins_ui(ui, &self.lab);
     }
 
     /// The centre: the tabs, the banners, then the tab shown (the 3D view

@@ -64,6 +64,11 @@ pub struct Run {
     /// Flown by the firmware's build: the status bits its steps met
     /// (`sosmc_fw::status`); None for the core's law.
     pub firmware_status: Option<u32>,
+    /// The loop's stability margins at the same hover, computed the first
+    /// time they are asked for ([`Lab::margins`]): a frequency sweep per
+    /// channel costs tens of milliseconds, several re-runs' worth, so a
+    /// re-run does not pay for it unless the margins are on screen.
+    pub margins: std::cell::OnceCell<Result<sosmc::margins::Margins, String>>,
 }
 
 /// The two scenarios and their runs.
@@ -183,6 +188,18 @@ impl Lab {
         self.runs[side.index()].as_ref()
     }
 
+    /// `side`'s stability margins (`sosmc::margins`, the loop broken at each
+    /// actuator input, linearised at hover on the last waypoint as the
+    /// realised poles are), computed once per run; None without a run.
+    pub fn margins(&self, side: Side) -> Option<&Result<sosmc::margins::Margins, String>> {
+        let run = self.run(side)?;
+        Some(run.margins.get_or_init(|| {
+            let sc = self.scenario(side);
+            let pose = sc.reference.waypoints.last().map_or([0.0; 4], |w| w.pose());
+            sosmc::margins::margins(sc, pose).map_err(|e| e.to_string())
+        }))
+    }
+
     pub fn result(&self, side: Side) -> Option<&SimResult> {
         self.run(side).map(|r| &r.result)
     }
@@ -281,6 +298,7 @@ impl Lab {
                     sim_ms: ms,
                     realised,
                     firmware_status,
+                    margins: std::cell::OnceCell::new(),
                 });
                 self.errors[side.index()] = None;
             }
