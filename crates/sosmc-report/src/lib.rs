@@ -30,6 +30,7 @@ pub mod fair;
 mod fair_md;
 pub mod fmt;
 pub mod render;
+pub mod sensitivity;
 pub mod study;
 pub mod svg;
 #[cfg(not(target_arch = "wasm32"))]

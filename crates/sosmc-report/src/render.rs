@@ -140,6 +140,11 @@ pub fn findings(s: &Study) -> Findings {
                     values.insert(format!("mean.{}", st.key), v);
                 }
             }
+            if let Some(sens) = s.robustness.sensitivity.iter().find(|x| x.group == g.group) {
+                for (k, [_, _, p95, _]) in &sens.keys {
+                    values.insert(format!("p95d.{k}"), *p95);
+                }
+            }
             Scores {
                 name: g.group.clone(),
                 values,
@@ -954,6 +959,34 @@ fn robustness_md(s: &Study) -> String {
                         Cell::Absent => "-".into(),
                     })
                     .join(" / ")
+            });
+            let _ = write!(out, " {txt} |");
+        }
+        out.push('\n');
+    }
+    out.push_str(&sensitivity_md(s));
+    out
+}
+
+/// The robustness set as sensitivity: |Δ| from each variant's nominal run.
+fn sensitivity_md(s: &Study) -> String {
+    let mut out = String::from(
+        "\n### Sensitivity\n\nHow far the plants move each variant from its own run on the nominal plant (the \
+         set's scenario, no wind): |Δ| = |metric(plant) − metric(nominal)| over the runs that flew, \
+         median / 95th percentile / worst, beside the nominal value. This, not the absolute percentiles \
+         above, is what the robustness verdict reads.\n\n| variant | flew |",
+    );
+    for k in crate::sensitivity::KEYS {
+        let _ = write!(out, " {k}: nominal, \\|Δ\\| p50 / p95 / worst |");
+    }
+    out.push_str("\n|---|---:|");
+    out.push_str(&"---:|".repeat(crate::sensitivity::KEYS.len()));
+    out.push('\n');
+    for g in &s.robustness.sensitivity {
+        let _ = write!(out, "| {} | {} |", g.group, g.flew);
+        for k in crate::sensitivity::KEYS {
+            let txt = g.get(k).map_or("-".to_string(), |[b, p50, p95, w]| {
+                format!("{}: {} / {} / {}", num(b), num(p50), num(p95), num(w))
             });
             let _ = write!(out, " {txt} |");
         }

@@ -174,6 +174,10 @@ pub struct Optimised {
 pub struct Robustness {
     pub study: MonteCarlo,
     pub summaries: Vec<GroupSummary>,
+    /// Each variant's own run on the nominal plant (the set's base scenario).
+    pub nominal: Vec<Row>,
+    /// How far the plants move each variant from that run.
+    pub sensitivity: Vec<crate::sensitivity::GroupSensitivity>,
 }
 
 /// Everything the report shows.
@@ -250,6 +254,7 @@ pub struct Pending {
     optimised: Optimised,
     fair: crate::fair::Fair,
     study: MonteCarlo,
+    robust_nominal: Vec<Row>,
 }
 
 impl Pending {
@@ -271,6 +276,8 @@ impl Pending {
             robustness: Robustness {
                 study: self.study,
                 summaries,
+                sensitivity: crate::sensitivity::of(rows, &self.robust_nominal),
+                nominal: self.robust_nominal,
             },
             fair: self.fair,
         }
@@ -412,6 +419,16 @@ pub fn gather_until_robustness(
         name: "optimised".into(),
         scenario: with_design(&mc_base, optimised.found.best.design),
     });
+    let nominal_spec = Spec::List(
+        mc_variants
+            .iter()
+            .map(|v| Variant {
+                name: v.name.clone(),
+                scenario: quiet(v.scenario.clone()),
+            })
+            .collect(),
+    );
+    let robust_nominal = runner(&nominal_spec);
     let study = opts.robust_set(mc_variants, &mc_base);
     study
         .validate()
@@ -425,6 +442,7 @@ pub fn gather_until_robustness(
         optimised,
         fair,
         study,
+        robust_nominal,
     })
 }
 

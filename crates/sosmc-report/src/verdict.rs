@@ -37,8 +37,10 @@ pub struct Findings {
     pub nominal: Vec<Scores>,
     /// The same under each option (name, scores per preset).
     pub options: Vec<(String, Vec<Scores>)>,
-    /// The robustness set: `p95.<key>`, `mean.<key>` and `diverged` (the
-    /// fraction of runs that did not fly the whole duration) per variant.
+    /// The robustness set: `p95.<key>`, `mean.<key>`, `p95d.<key>` (the 95th
+    /// percentile of |Δ| from the variant's own nominal run,
+    /// [`crate::sensitivity`]) and `diverged` (the fraction of runs that did
+    /// not fly the whole duration) per variant.
     pub robust: Vec<Scores>,
     /// The robustness set in words (plants, wind, noise).
     pub robust_set: String,
@@ -147,11 +149,11 @@ impl Claim {
             Claim::Tracking => &["rmse.x", "rmse.y"],
             Claim::Robustness => &[
                 "diverged",
-                "p95.rmse.x",
-                "p95.rmse.y",
-                "p95.steady_state_error.x",
-                "p95.steady_state_error.y",
-                "p95.off_axis_excursion.y",
+                "p95d.rmse.x",
+                "p95d.rmse.y",
+                "p95d.steady_state_error.x",
+                "p95d.steady_state_error.y",
+                "p95d.off_axis_excursion.y",
             ],
         }
     }
@@ -493,9 +495,24 @@ pub fn verdict(f: &Findings, claim: Claim) -> Verdict {
     if claim == Claim::Robustness {
         notes.push(format!(
             "The set is the lab's, not the paper's (the paper gives no magnitudes for its noise and \
-             disturbance): {}. Judged on the share of runs that diverged and the 95th percentile of each \
-             metric over the runs that flew the whole duration.",
-            f.robust_set
+             disturbance): {}. Judged on sensitivity, not on absolute values: the share of runs that \
+             diverged and, over the runs that flew the whole duration, the 95th percentile of |Δ|, how far \
+             a plant moves each metric from the same design's run on the nominal plant (`p95d.`). On the \
+             absolute 95th percentiles (which also reward a design that performs better everywhere) the \
+             same rule says the claim {}.",
+            f.robust_set,
+            holds(&compare(
+                &f.robust,
+                &[
+                    "diverged",
+                    "p95.rmse.x",
+                    "p95.rmse.y",
+                    "p95.steady_state_error.x",
+                    "p95.steady_state_error.y",
+                    "p95.off_axis_excursion.y",
+                ],
+            ))
+            .text()
         ));
     } else {
         notes.push(
