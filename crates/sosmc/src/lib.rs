@@ -42,6 +42,7 @@ pub mod scenario;
 pub mod shape_search;
 pub mod sim;
 pub mod state;
+pub mod stepper;
 pub mod sweep;
 pub mod table;
 pub mod yardstick;

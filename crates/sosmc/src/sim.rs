@@ -146,8 +146,54 @@ fn fnv_state(mut h: u64, x: &State) -> u64 {
     h
 }
 
+/// sin/cos of the step-start angles at step `k`: fresh every [`TRIG_REFRESH`]
+/// steps (and at the first), in between rotated on from the previous step's
+/// (`prev`: its angles and their sin/cos) by the small increment,
+/// sin(a+δ) = sin a·cos δ + cos a·sin δ. Shared by the run's loop and
+/// [`crate::stepper`], so that both see the same bits.
+#[inline(always)]
+pub(crate) fn step_trig(prev: Option<&([f64; 3], Trig)>, k: u64, x: &State) -> Trig {
+    match prev {
+        Some((ap, tp)) if k % TRIG_REFRESH != 0 => tp.shifted_by(
+            x[idx::PHI] - ap[0],
+            x[idx::THETA] - ap[1],
+            x[idx::PSI] - ap[2],
+            &[x[idx::PHI], x[idx::THETA], x[idx::PSI]],
+        ),
+        _ => Trig::of(x),
+    }
+}
+
+/// Why a run stops when RK45 cannot meet its tolerances within a step.
+pub(crate) const RK45_COLLAPSED: &str = "adaptive step size collapsed";
+
+/// One plant step x(t+dt) = Φ(x(t), u) with the input and the wrench held
+/// (zero-order hold), by the scenario's integrator, or by the actuation's own
+/// step when the rotors move within it. `None`: RK45's step size collapsed.
+/// Shared by the run's loop and [`crate::stepper`].
+#[inline(always)]
+pub(crate) fn held_step<A: Actuation>(
+    sc: &Scenario,
+    plant: &crate::params::Derived,
+    act: &mut A,
+    x: &State,
+    trig: &Trig,
+    u: &Inputs,
+    w: &Wrench,
+) -> Option<State> {
+    let dt = sc.dt;
+    if let Some(y) = act.step(plant, x, w, dt) {
+        return Some(y);
+    }
+    match sc.integrator {
+        Method::Rk4 => Some(rk4_step(plant, x, trig, u, w, dt)),
+        Method::Rk45 => rk45_interval(plant, x, u, w, dt, &sc.rk45).map(|(y, _)| y),
+    }
+}
+
+/// The divergence checks at a step's start: the reason the run stops, or `None`.
 #[inline]
-fn divergence(x: &State, trig: &Trig, sc: &Scenario) -> Option<String> {
+pub(crate) fn divergence(x: &State, trig: &Trig, sc: &Scenario) -> Option<String> {
     // A filter for the common case, the slow path below decides and names the
     // culprit. Every comparison is false for NaN, and the bounds are capped at
     // f64::MAX so that an infinite state fails them even under an infinite
@@ -349,15 +395,7 @@ fn simulate_body<C: Controller, A: Actuation>(
         let t = (k as i64) as f64 * dt;
         // sin/cos of the step-start angles: fresh every TRIG_REFRESH steps, in
         // between rotated on from the previous step's by the (small) increment.
-        let trig = match &prev {
-            Some((ap, tp)) if k % TRIG_REFRESH != 0 => tp.shifted_by(
-                x[idx::PHI] - ap[0],
-                x[idx::THETA] - ap[1],
-                x[idx::PSI] - ap[2],
-                &[x[idx::PHI], x[idx::THETA], x[idx::PSI]],
-            ),
-            _ => Trig::of(&x),
-        };
+        let trig = step_trig(prev.as_ref(), k, &x);
         if let Some(reason) = divergence(&x, &trig, sc) {
             outcome = Outcome::Diverged { t, step: k, reason };
             break;
@@ -445,39 +483,41 @@ fn simulate_body<C: Controller, A: Actuation>(
         };
         // The angles and their sin/cos are all the next step's rotation needs.
         prev = Some(([x[idx::PHI], x[idx::THETA], x[idx::PSI]], trig));
-        x = match sc.integrator {
-            _ if let Some(y) = act.step(&plant, &x, &w, dt) => y,
-            Method::Rk4 if stage => {
-                let offset = noise.as_ref().map(|(_, d)| *d);
-                let mut stage_u = |ts: f64, xs: &State| {
-                    let xm = match offset {
-                        Some(d) => std::array::from_fn(|i| xs[i] + d[i]),
-                        None => *xs,
-                    };
-                    let rs = track.sample_at(ts, seg);
-                    let o = ctl.peek(&ControlInput {
-                        t: ts,
-                        dt,
-                        x: &xm,
-                        trig: &Trig::of(&xm),
-                        r: &rs,
-                    });
-                    mixer.mix(&o.u).u
-                };
-                rk4_stage_step(&plant, &x, t, mixed.u, &mut stage_u, &w, dt)
-            }
-            Method::Rk4 => rk4_step(&plant, &x, &trig, &mixed.u, &w, dt),
-            Method::Rk45 => match rk45_interval(&plant, &x, &mixed.u, &w, dt, &sc.rk45) {
-                Some((y, _)) => y,
+        let next = match sc.integrator {
+            Method::Rk4 if stage => Some(match act.step(&plant, &x, &w, dt) {
+                Some(y) => y,
                 None => {
-                    outcome = Outcome::Diverged {
-                        t,
-                        step: k,
-                        reason: "adaptive step size collapsed".into(),
+                    let offset = noise.as_ref().map(|(_, d)| *d);
+                    let mut stage_u = |ts: f64, xs: &State| {
+                        let xm = match offset {
+                            Some(d) => std::array::from_fn(|i| xs[i] + d[i]),
+                            None => *xs,
+                        };
+                        let rs = track.sample_at(ts, seg);
+                        let o = ctl.peek(&ControlInput {
+                            t: ts,
+                            dt,
+                            x: &xm,
+                            trig: &Trig::of(&xm),
+                            r: &rs,
+                        });
+                        mixer.mix(&o.u).u
                     };
-                    break;
+                    rk4_stage_step(&plant, &x, t, mixed.u, &mut stage_u, &w, dt)
                 }
-            },
+            }),
+            _ => held_step(sc, &plant, &mut act, &x, &trig, &mixed.u, &w),
+        };
+        x = match next {
+            Some(y) => y,
+            None => {
+                outcome = Outcome::Diverged {
+                    t,
+                    step: k,
+                    reason: RK45_COLLAPSED.into(),
+                };
+                break;
+            }
         };
     }
     SimResult {

@@ -56,6 +56,7 @@ pub(crate) trait Actuation {
 }
 
 /// The paper's loop: the law at every step, no delay, instant rotors.
+#[derive(Clone, Copy, Debug)]
 pub(crate) struct Ideal;
 
 impl Actuation for Ideal {
