@@ -11,6 +11,10 @@
 //! released), so other Python threads (a Dask worker's, a notebook's) go on.
 
 mod export;
+mod floats;
+mod law;
+mod pyctl;
+mod vecenv;
 
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
@@ -165,18 +169,47 @@ impl Block {
 /// `coefficients`, `u_applied`) for `numpy.asarray`; `metrics`, `outcome` and `design` as JSON text
 /// (serde of the core's types, as `sosmc run --json`); `steps`; `checksum`
 /// (16 hex digits) when asked for.
+///
+/// With `controller` (any object with `update(t, state, reference)`, see
+/// [`pyctl`]) that object is the law, in the core's loop, with the
+/// interpreter attached; without, the scenario's own law, detached.
 #[pyfunction]
-#[pyo3(signature = (text, checksum = false))]
-fn run<'py>(py: Python<'py>, text: Option<&str>, checksum: bool) -> PyResult<Bound<'py, PyDict>> {
-    let text = text.map(str::to_owned);
-    let r = py.detach(move || {
-        let sc = match text {
-            None => Scenario::default(),
-            Some(t) => Scenario::from_json(&t)?,
-        };
-        sosmc::run_with(&sc, RunOptions { checksum })
-    });
-    let r = r.map_err(|e| value_error(e.to_string()))?;
+#[pyo3(signature = (text, checksum = false, controller = None))]
+fn run<'py>(
+    py: Python<'py>,
+    text: Option<&str>,
+    checksum: bool,
+    controller: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let opts = RunOptions { checksum };
+    let r = match controller {
+        None => {
+            let text = text.map(str::to_owned);
+            py.detach(move || {
+                let sc = match text {
+                    None => Scenario::default(),
+                    Some(t) => Scenario::from_json(&t)?,
+                };
+                sosmc::run_with(&sc, opts)
+            })
+            .map_err(|e| value_error(e.to_string()))?
+        }
+        Some(obj) => {
+            let sc = scenario_of(text)?;
+            let mut law = pyctl::PyLaw::new(obj)?;
+            let r = sosmc::run_with_controller(&sc, &mut law, opts)
+                .map_err(|e| value_error(e.to_string()))?;
+            if let Some(e) = law.take_error() {
+                return Err(e);
+            }
+            r
+        }
+    };
+    result_dict(py, r)
+}
+
+/// A run's result as the dict [`run`] returns.
+fn result_dict(py: Python<'_>, r: sosmc::SimResult) -> PyResult<Bound<'_, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("n", r.samples.len())?;
     let owner = Py::new(
@@ -916,6 +949,8 @@ fn _sosmc(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyPart>()?;
     m.add_class::<Trajectory>()?;
     m.add_class::<Block>()?;
+    m.add_class::<vecenv::VecEnvCore>()?;
+    m.add_class::<law::Law>()?;
     m.add_function(wrap_pyfunction!(paper_json, m)?)?;
     m.add_function(wrap_pyfunction!(normalise, m)?)?;
     m.add_function(wrap_pyfunction!(preset_names, m)?)?;

@@ -154,7 +154,7 @@ fn fnv_state(mut h: u64, x: &State) -> u64 {
 #[inline(always)]
 pub(crate) fn step_trig(prev: Option<&([f64; 3], Trig)>, k: u64, x: &State) -> Trig {
     match prev {
-        Some((ap, tp)) if k % TRIG_REFRESH != 0 => tp.shifted_by(
+        Some((ap, tp)) if !k.is_multiple_of(TRIG_REFRESH) => tp.shifted_by(
             x[idx::PHI] - ap[0],
             x[idx::THETA] - ap[1],
             x[idx::PSI] - ap[2],

@@ -232,6 +232,18 @@ impl Vehicle {
         self.status == Status::Flying
     }
 
+    /// Stops a flying vehicle here, as diverged for `reason` (an output the
+    /// caller found unusable, such as a NaN).
+    pub fn fail(&mut self, st: &Stepper, reason: String) {
+        if self.is_flying() {
+            self.status = Status::Diverged {
+                t: self.t(st),
+                step: self.k,
+                reason,
+            };
+        }
+    }
+
     /// Applies the law's output `u` (u1…u4) and advances to the next control
     /// sample, the end of the scenario, or a divergence. Does nothing and
     /// returns false if the vehicle was not flying.

@@ -27,6 +27,7 @@ import numpy as np
 
 from . import _sosmc
 from ._sosmc import Part, Spec
+from .vecenv import Law, VecEnv
 
 __version__: str = _sosmc.__version__
 
@@ -46,6 +47,7 @@ __all__ = [
     "STATE_NAMES",
     "CSV_COLUMNS",
     "METRIC_KEYS",
+    "Law",
     "Part",
     "Result",
     "Spec",
@@ -64,6 +66,7 @@ __all__ = [
     "run",
     "sweep",
     "sweep_spec",
+    "VecEnv",
 ]
 
 
@@ -256,15 +259,35 @@ class Result:
         return f"<sosmc.Result {len(self)} samples, {self.steps} steps, {how}>"
 
 
-def run(scenario: ScenarioLike = None, *, checksum: bool = False) -> Result:
+def run(scenario: ScenarioLike = None, *, checksum: bool = False, controller: Any = None) -> Result:
     """Flies one scenario (a dict, JSON text or a path; None: the paper's).
 
     ``checksum=True`` also hashes every state at every step (FNV-1a), the
     ``checksum`` of ``sosmc run --json --checksum``. The GIL is released while
     it simulates. Raises ValueError (the core's message, naming the field) for
     a scenario the core refuses; a diverged run is returned, not raised.
+
+    ``controller``: any object with ``update(t, state, reference)`` returning
+    u1..u4 (4 numbers: a tuple, a list or a numpy array) flies instead of the
+    scenario's law, in the same loop, so the result has every metric, array
+    and check a Rust law's has (the ``design`` and ``surfaces`` are the
+    scenario's and zero). ``state`` is the measured state (12, the lab's
+    order, with the scenario's noise), ``reference`` 12 numbers: x, y, z, ψ
+    references, their velocities, their accelerations; both are fresh
+    read-only float64 arrays each call. Its ``reset()``, if it has one, is
+    called first. The GIL is held (the law is Python). No ``update`` →
+    TypeError; a result that is not 4 numbers → TypeError or ValueError; an
+    exception in ``update`` (Ctrl-C's KeyboardInterrupt too) stops the run and
+    is raised.
     """
-    return Result(_pretty_on_error(lambda pretty: _sosmc.run(_text(scenario, pretty=pretty), checksum)))
+    if controller is None:
+        return Result(_pretty_on_error(lambda pretty: _sosmc.run(_text(scenario, pretty=pretty), checksum)))
+    # The scenario is read first, so that a law's own ValueError is not taken
+    # for the scenario's (and the run is not flown twice).
+    text = _text(scenario)
+    if text is not None:
+        _pretty_on_error(lambda pretty: _sosmc.normalise(_text(scenario, pretty=pretty)))
+    return Result(_sosmc.run(text, checksum, controller))
 
 
 def export(

@@ -1,0 +1,243 @@
+"""sosmc.VecEnv and sosmc.run(..., controller=...): the Python law's paths."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import sosmc
+
+
+def short(duration: float = 3.0, **changes: object) -> dict:
+    sc = sosmc.paper()
+    sc["duration"] = duration
+    sc["record_every"] = 1
+    sc.update(changes)
+    return sc
+
+
+def fly(env: sosmc.VecEnv, law: sosmc.Law):
+    """Flies env (one vehicle) with law, returning the states at every step."""
+    obs, info = env.reset()
+    states = [env.states()[0].copy()]
+    while True:
+        u = np.array([law.update(info["t"], obs[0], info["reference"][0])])
+        obs, _, term, trunc, info = env.step(u)
+        if term[0]:
+            break
+        states.append(env.states()[0].copy())
+        if trunc[0]:
+            break
+    return np.array(states)
+
+
+def test_vecenv_shapes_and_first_observation():
+    env = sosmc.VecEnv(3, short())
+    obs, info = env.reset()
+    assert obs.shape == (3, 12) and obs.dtype == np.float64
+    assert info["reference"].shape == (3, 12) and info["t"] == 0.0
+    np.testing.assert_array_equal(obs, np.zeros((3, 12)))
+    hover = np.tile([1.0, 0, 0, 0], (3, 1))
+    obs, reward, term, trunc, info = env.step(hover)
+    assert reward.shape == (3,) and term.dtype == np.bool_ and trunc.dtype == np.bool_
+    assert info["t"] == pytest.approx(env.dt) and env.t == info["t"]
+    assert not term.any() and not trunc.any()
+
+
+def test_vecenv_with_the_labs_law_is_sosmc_run_with_that_law_bit_for_bit():
+    """The same law (sosmc.Law, sin/cos fresh from the state) through VecEnv
+    and through sosmc.run(controller=...): the same states, bit for bit."""
+    sc = short(3.0)
+    via_env = fly(sosmc.VecEnv(1, sc), sosmc.Law(sc))
+    r = sosmc.run(sc, controller=sosmc.Law(sc))
+    assert not r.diverged
+    assert via_env.shape == r.states.shape
+    np.testing.assert_array_equal(via_env, r.states)
+
+
+def test_vecenv_with_the_labs_law_matches_sosmc_run_to_1e_9():
+    """Against the Rust run (whose law gets sin/cos chained from the previous
+    step's, within 1.3e-15 of fresh ones): the same trajectory to 1e-9."""
+    sc = short(5.0)
+    via_env = fly(sosmc.VecEnv(1, sc), sosmc.Law(sc))
+    r = sosmc.run(sc)
+    assert via_env.shape == r.states.shape
+    err = np.abs(via_env - r.states).max()
+    assert err < 1e-9, err
+    # And the comparison can fail: a different law does not match.
+    other = short(5.0)
+    other["controller"]["gains"]["boundary_layer"] = 0.3
+    far = fly(sosmc.VecEnv(1, sc), sosmc.Law(other))
+    assert np.abs(far - r.states).max() > 1e-6
+
+
+def test_vecenv_noise_seeds_follow_the_scenario():
+    sc = short(1.0)
+    sc["noise"].update(seed=5, sigma_angle=0.01)
+    env = sosmc.VecEnv(2, sc)
+    obs, _ = env.reset()
+    # Vehicle 0 draws from seed 5 (the scenario's), vehicle 1 from 6.
+    assert not np.array_equal(obs[0], obs[1])
+    first = obs.copy()
+    obs, _ = env.reset(seed=5)
+    np.testing.assert_array_equal(obs, first)
+    obs, _ = env.reset(seed=6)
+    np.testing.assert_array_equal(obs[0], first[1])
+    np.testing.assert_array_equal(env.states(), np.zeros((2, 12)))
+
+
+def test_vecenv_truncates_at_the_end_and_refuses_to_step_past_it():
+    sc = short(0.01)
+    env = sosmc.VecEnv(2, sc)
+    env.reset()
+    u = np.tile([sc["plant"]["m"] * sc["plant"]["g"], 0, 0, 0], (2, 1))
+    for k in range(10):
+        _, _, term, trunc, info = env.step(u)
+        assert trunc.all() == (k == 9)
+    assert not term.any()
+    assert info["t"] == pytest.approx(0.01)
+    assert [s["status"] for s in env.statuses()] == ["ended", "ended"]
+    with pytest.raises(ValueError, match="call reset"):
+        env.step(u)
+    env.reset()
+    env.step(u)
+
+
+def test_vecenv_nan_row_stops_only_that_vehicle():
+    env = sosmc.VecEnv(3, short())
+    env.reset()
+    u = np.tile([5.0, 0, 0, 0], (3, 1))
+    u[1, 2] = np.nan
+    _, reward, term, _, _ = env.step(u)
+    assert list(term) == [False, True, False]
+    st = env.statuses()[1]
+    assert st["status"] == "diverged" and "u3 = NaN is not finite" in st["reason"], st
+    assert reward[1] == 0.0
+    # The stopped vehicle ignores its row; the flags stay.
+    _, _, term, _, _ = env.step(u)
+    assert list(term) == [False, True, False]
+
+
+def test_vecenv_bad_input_is_refused_by_name():
+    with pytest.raises(ValueError, match="at least 1"):
+        sosmc.VecEnv(0)
+    with pytest.raises(TypeError, match="n: expected an int"):
+        sosmc.VecEnv(2.5)
+    with pytest.raises(ValueError, match="action"):
+        sosmc.VecEnv(1, action="thrust")
+    stage = short()
+    stage["control_update"] = "stage"
+    with pytest.raises(ValueError, match="control_update"):
+        sosmc.VecEnv(1, stage)
+    with pytest.raises(ValueError, match="plant.m"):
+        sosmc.VecEnv(1, {"plant": {"m": -1.0}})
+    env = sosmc.VecEnv(2, short())
+    env.reset()
+    with pytest.raises(ValueError, match=r"shape \(2, 3\), expected \(2, 4\)"):
+        env.step(np.zeros((2, 3)))
+    with pytest.raises(ValueError, match="shape"):
+        env.step(np.zeros(8))
+    with pytest.raises(TypeError, match="dtype float32"):
+        env.step(np.zeros((2, 4), dtype=np.float32))
+    with pytest.raises(TypeError, match="cannot be read"):
+        env.step([["a", "b", "c", "d"]] * 2)
+    # A list of lists is read as float64.
+    env.step([[5.0, 0, 0, 0]] * 2)
+
+
+def test_vecenv_omega2_actions_are_the_mixers_inverse():
+    sc = short(0.5)
+    p = sc["plant"]
+    hover_w2 = p["m"] * p["g"] / (4 * p["b"])
+    a = sosmc.VecEnv(1, sc, action="omega2")
+    b = sosmc.VecEnv(1, sc)
+    a.reset()
+    b.reset()
+    for _ in range(100):
+        oa = a.step(np.full((1, 4), hover_w2 * 1.01))[0]
+        ob = b.step(np.array([[p["m"] * p["g"] * 1.01, 0, 0, 0]]))[0]
+    np.testing.assert_allclose(oa, ob, atol=1e-12)
+    assert oa[0, 10] > 0.0  # climbing
+
+
+def test_vecenv_control_period_steps_whole_samples():
+    sc = short(0.1)
+    sc["mixer"]["control_period"] = 0.005
+    env = sosmc.VecEnv(1, sc)
+    assert env.control_dt == pytest.approx(0.005)
+    env.reset()
+    n = 0
+    trunc = np.array([False])
+    while not trunc[0]:
+        _, _, _, trunc, info = env.step(np.array([[5.0, 0, 0, 0]]))
+        n += 1
+    assert n == 20 and info["t"] == pytest.approx(0.1)
+
+
+class Hover:
+    def __init__(self, thrust: float) -> None:
+        self.thrust = thrust
+        self.calls = 0
+        self.resets = 0
+
+    def reset(self) -> None:
+        self.resets += 1
+
+    def update(self, t, state, reference):
+        self.calls += 1
+        assert state.shape == (12,) and reference.shape == (12,)
+        return (self.thrust, 0.0, 0.0, 0.0)
+
+
+def test_run_with_a_python_controller_has_the_runs_dict():
+    sc = short(1.0)
+    sc["reference"]["waypoints"] = [{"t": 0.0, "x": 0.0, "y": 0.0, "z": 0.0, "psi": 0.0}]
+    p = sc["plant"]
+    law = Hover(p["m"] * p["g"])
+    r = sosmc.run(sc, controller=law, checksum=True)
+    assert law.resets == 1 and law.calls == 1001
+    assert not r.diverged and r.checksum is not None
+    np.testing.assert_allclose(r.states, 0.0, atol=1e-12)
+    np.testing.assert_array_equal(r.u[:, 0], p["m"] * p["g"])
+    assert r.metrics["rmse"]["z"] < 1e-12
+
+
+def test_run_with_the_labs_law_as_a_python_controller_matches_the_rust_run():
+    sc = short(5.0)
+    a = sosmc.run(sc, controller=sosmc.Law(sc))
+    b = sosmc.run(sc)
+    assert np.abs(a.states - b.states).max() < 1e-9
+    for axis in ("x", "y", "z", "psi"):
+        assert a.metrics["rmse"][axis] == pytest.approx(b.metrics["rmse"][axis], rel=1e-9, abs=1e-12)
+
+
+def test_run_with_a_bad_controller_is_refused_by_name():
+    with pytest.raises(TypeError, match="no method update"):
+        sosmc.run(short(), controller=object())
+
+    class Three:
+        def update(self, t, x, r):
+            return (1.0, 2.0, 3.0)
+
+    with pytest.raises(ValueError, match="expected 4 numbers, got 3"):
+        sosmc.run(short(), controller=Three())
+
+    class Words:
+        def update(self, t, x, r):
+            return ("a", 0, 0, 0)
+
+    with pytest.raises(TypeError, match=r"\[0\]: expected a number"):
+        sosmc.run(short(), controller=Words())
+
+    class Boom:
+        calls = 0
+
+        def update(self, t, x, r):
+            Boom.calls += 1
+            if Boom.calls == 50:
+                raise KeyboardInterrupt
+            return (5.0, 0, 0, 0)
+
+    with pytest.raises(KeyboardInterrupt):
+        sosmc.run(short(), controller=Boom())
+    assert Boom.calls == 50, "the law is not called after it raised"
