@@ -10,6 +10,10 @@ use sosmc::Scenario;
 use sosmc::mixer::inputs_from_omega_sq;
 use sosmc::stepper::{Status, Stepper, Vehicle, reference_row, tracking_error_sq};
 
+/// Most vehicles one environment holds: a bound on memory (a vehicle is
+/// about half a kilobyte), so a mistyped n is refused instead of exhausting it.
+const MAX_VEHICLES: usize = 10_000_000;
+
 /// What `step`'s u holds per vehicle.
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Action {
@@ -70,6 +74,11 @@ impl VecEnvCore {
             return Err(PyValueError::new_err(
                 "n: the number of vehicles must be at least 1",
             ));
+        }
+        if n > MAX_VEHICLES {
+            return Err(PyValueError::new_err(format!(
+                "n: {n} vehicles is more than the {MAX_VEHICLES} one environment holds (about 0.5 kB each)"
+            )));
         }
         let action = match action {
             "inputs" => Action::Inputs,

@@ -121,6 +121,8 @@ def test_vecenv_nan_row_stops_only_that_vehicle():
 def test_vecenv_bad_input_is_refused_by_name():
     with pytest.raises(ValueError, match="at least 1"):
         sosmc.VecEnv(0)
+    with pytest.raises(ValueError, match="more than the 10000000"):
+        sosmc.VecEnv(10**9)
     with pytest.raises(TypeError, match="n: expected an int"):
         sosmc.VecEnv(2.5)
     with pytest.raises(ValueError, match="action"):
