@@ -22,6 +22,8 @@ pub struct Law {
     kind: Kind,
     /// The law's sampling period, s (what the PID's integrators advance by).
     dt: f64,
+    /// `update` calls since construction.
+    calls: u64,
 }
 
 #[pymethods]
@@ -46,6 +48,7 @@ impl Law {
         Ok(Self {
             kind,
             dt: period as f64 * sc.dt,
+            calls: 0,
         })
     }
 
@@ -58,6 +61,7 @@ impl Law {
         state: &Bound<'_, PyAny>,
         reference: &Bound<'_, PyAny>,
     ) -> PyResult<(f64, f64, f64, f64)> {
+        self.calls += 1;
         let x: [f64; 12] = floats(state, "state")?;
         let r: [f64; 12] = floats(reference, "reference")?;
         let rs = RefSample {
@@ -77,6 +81,12 @@ impl Law {
             Kind::Pid(c) => c.compute(&inp).u,
         };
         Ok((u[0], u[1], u[2], u[3]))
+    }
+
+    /// How many times `update` was called (a run calls it once per control sample).
+    #[getter]
+    fn calls(&self) -> u64 {
+        self.calls
     }
 
     /// Back to the state before the first update (the PID's integrators at zero).

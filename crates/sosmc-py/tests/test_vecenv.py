@@ -243,3 +243,45 @@ def test_run_with_a_bad_controller_is_refused_by_name():
     with pytest.raises(KeyboardInterrupt):
         sosmc.run(short(), controller=Boom())
     assert Boom.calls == 50, "the law is not called after it raised"
+
+
+def test_vecenv_with_noise_and_the_labs_law_is_the_rust_run_bit_for_bit():
+    """With noise the run hands its law sin/cos fresh from the measured state,
+    as sosmc.Law computes them: VecEnv driven by it is sosmc.run itself, bit
+    for bit (noise, wind, gust and the mixer's clamp included)."""
+    sc = short(4.0)
+    sc["noise"].update(seed=3, sigma_angle=0.002, sigma_position=0.002, sigma_rate=0.01)
+    sc["disturbance"].update(wind_force=[0.3, -0.2, 0.0])
+    sc["disturbance"]["gust"] = {"start": 1.0, "duration": 0.5, "force": [0.8, 0, 0], "torque": [0, 0.01, 0]}
+    sc["mixer"].update(saturate=True, omega_sq_max=1.2)
+    via_env = fly(sosmc.VecEnv(1, sc), sosmc.Law(sc))
+    r = sosmc.run(sc)
+    assert via_env.shape == r.states.shape
+    np.testing.assert_array_equal(via_env, r.states)
+    # Another seed is another run.
+    other = fly(sosmc.VecEnv(1, sc, seed=4), sosmc.Law(sc))
+    assert not np.array_equal(other, r.states)
+
+
+def test_a_signal_stops_a_run_whose_law_runs_no_python_code():
+    """The law here is native (no bytecode, so the interpreter never looks at
+    signals by itself): the run's own periodic check raises the handler's
+    KeyboardInterrupt, as Ctrl-C would."""
+    import signal
+
+    def handler(signum, frame):
+        raise KeyboardInterrupt
+
+    sc = short(500.0)
+    sc["record_every"] = 100
+    law = sosmc._sosmc.Law(None)
+    old = signal.signal(signal.SIGALRM, handler)
+    try:
+        signal.setitimer(signal.ITIMER_REAL, 0.01)
+        with pytest.raises(KeyboardInterrupt):
+            sosmc.run(sc, controller=law)
+        # Stopped by the run's check, not after it: the law was not asked again.
+        assert 0 < law.calls < 500_001, law.calls
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, old)
