@@ -14,6 +14,43 @@ use sosmc::stepper::{Status, Stepper, Vehicle, reference_row, tracking_error_sq}
 /// about half a kilobyte), so a mistyped n is refused instead of exhausting it.
 const MAX_VEHICLES: usize = 10_000_000;
 
+/// Fewest vehicles worth a thread of their own: below this a thread's start
+/// (tens of µs) costs more than the vehicles' steps (~0.1 µs each) save.
+const MIN_PER_THREAD: usize = 512;
+
+/// One control sample of every flying vehicle in `vehicles`, with its row
+/// of `rows`; `moved` says which stepped. A row that is not finite stops its
+/// vehicle as diverged, naming the entry.
+fn advance(
+    st: &Stepper,
+    action: Action,
+    vehicles: &mut [Vehicle],
+    rows: &[[f64; 4]],
+    moved: &mut [bool],
+) {
+    let (b, k) = (st.scenario().plant.b, st.scenario().plant.k);
+    for ((v, row), m) in vehicles.iter_mut().zip(rows).zip(moved.iter_mut()) {
+        *m = v.is_flying();
+        if !*m {
+            continue;
+        }
+        if let Some(j) = row.iter().position(|x| !x.is_finite()) {
+            let name = match action {
+                Action::Inputs => format!("u{}", j + 1),
+                Action::OmegaSq => format!("omega{}^2", j + 1),
+            };
+            v.fail(st, format!("action {name} = {} is not finite", row[j]));
+            *m = false;
+            continue;
+        }
+        let u = match action {
+            Action::Inputs => *row,
+            Action::OmegaSq => inputs_from_omega_sq(b, k, row),
+        };
+        v.step(st, &u);
+    }
+}
+
 /// What `step`'s u holds per vehicle.
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Action {
@@ -31,6 +68,8 @@ pub struct VecEnvCore {
     action: Action,
     /// Whether each vehicle moved in the last step (for its reward).
     moved: Vec<bool>,
+    /// Threads a step may use (at least [`MIN_PER_THREAD`] vehicles each).
+    threads: usize,
 }
 
 type Arrays<'py> = (
@@ -62,13 +101,14 @@ impl VecEnvCore {
 #[pymethods]
 impl VecEnvCore {
     #[new]
-    #[pyo3(signature = (text, n, seed = None, action = "inputs"))]
+    #[pyo3(signature = (text, n, seed = None, action = "inputs", threads = 1))]
     fn new(
         py: Python<'_>,
         text: Option<&str>,
         n: usize,
         seed: Option<u64>,
         action: &str,
+        threads: usize,
     ) -> PyResult<Self> {
         if n == 0 {
             return Err(PyValueError::new_err(
@@ -101,6 +141,11 @@ impl VecEnvCore {
             seed,
             action,
             moved: vec![false; n],
+            threads: if threads == 0 {
+                sosmc_batch::default_threads()
+            } else {
+                threads
+            },
         };
         env.vehicles = py.detach(|| {
             (0..n)
@@ -144,30 +189,46 @@ impl VecEnvCore {
                 "step: every vehicle has terminated (diverged) or been truncated (the scenario's end); call reset()",
             ));
         }
-        let (st, action) = (&self.stepper, self.action);
-        let (b, k) = (st.scenario().plant.b, st.scenario().plant.k);
+        let (st, action, threads) = (&self.stepper, self.action, self.threads);
         let vehicles = &mut self.vehicles;
         let moved = &mut self.moved;
         py.detach(|| {
-            for ((v, row), m) in vehicles.iter_mut().zip(&rows).zip(moved.iter_mut()) {
-                *m = v.is_flying();
-                if !*m {
-                    continue;
+            let chunk = n.div_ceil(threads.max(1)).max(MIN_PER_THREAD);
+            if chunk >= n {
+                return advance(st, action, vehicles, &rows, moved);
+            }
+            // Each vehicle is its own: split into chunks, one per thread, the
+            // first in this thread (the same results, any split). A chunk whose
+            // thread could not be started is stepped here after the others.
+            let mut failed = Vec::new();
+            std::thread::scope(|s| {
+                let mut parts = vehicles
+                    .chunks_mut(chunk)
+                    .zip(rows.chunks(chunk))
+                    .zip(moved.chunks_mut(chunk))
+                    .enumerate();
+                let here = parts.next();
+                for (i, ((v, r), m)) in parts {
+                    let spawned = std::thread::Builder::new()
+                        .name("sosmc-vecenv".into())
+                        .spawn_scoped(s, move || advance(st, action, v, r, m));
+                    if spawned.is_err() {
+                        failed.push(i);
+                    }
                 }
-                if let Some(j) = row.iter().position(|x| !x.is_finite()) {
-                    let name = match action {
-                        Action::Inputs => format!("u{}", j + 1),
-                        Action::OmegaSq => format!("omega{}^2", j + 1),
-                    };
-                    v.fail(st, format!("action {name} = {} is not finite", row[j]));
-                    *m = false;
-                    continue;
+                if let Some((_, ((v, r), m))) = here {
+                    advance(st, action, v, r, m);
                 }
-                let u = match action {
-                    Action::Inputs => *row,
-                    Action::OmegaSq => inputs_from_omega_sq(b, k, row),
-                };
-                v.step(st, &u);
+            });
+            for i in failed {
+                let span = i * chunk..((i + 1) * chunk).min(n);
+                advance(
+                    st,
+                    action,
+                    &mut vehicles[span.clone()],
+                    &rows[span.clone()],
+                    &mut moved[span],
+                );
             }
         });
         let reward: Vec<f64> = self

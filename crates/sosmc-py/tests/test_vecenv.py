@@ -285,3 +285,28 @@ def test_a_signal_stops_a_run_whose_law_runs_no_python_code():
     finally:
         signal.setitimer(signal.ITIMER_REAL, 0)
         signal.signal(signal.SIGALRM, old)
+
+
+def test_vecenv_threads_give_the_same_bits():
+    """Split over threads (chunks of at least 512), every vehicle steps as it
+    does alone: noise per vehicle, a NaN row in the second chunk."""
+    sc = short(0.2)
+    sc["noise"].update(seed=2, sigma_angle=0.003, sigma_position=0.003)
+    n = 1100
+    envs = [sosmc.VecEnv(n, sc, threads=t) for t in (1, 2, 0)]
+    outs = [e.reset()[0] for e in envs]
+    for o in outs[1:]:
+        np.testing.assert_array_equal(o, outs[0])
+    law = np.zeros((n, 4))
+    for k in range(50):
+        law[:, 0] = 10.8 - 1.5 * outs[0][:, 11]
+        if k == 10:
+            law[900, 1] = np.nan
+        res = [e.step(law) for e in envs]
+        for r in res[1:]:
+            for a, b in zip(r[:4], res[0][:4]):
+                np.testing.assert_array_equal(a, b)
+        outs = [r[0] for r in res]
+    assert res[0][2][900] and res[1][2][900]
+    with pytest.raises(ValueError, match="threads"):
+        sosmc.VecEnv(2, threads=-1)

@@ -61,7 +61,9 @@ class VecEnvCore:
     """n vehicles of one scenario stepped from outside (``sosmc::stepper``);
     arrays as native float64 / bool bytes. Use ``sosmc.VecEnv``."""
 
-    def __init__(self, text: Optional[str], n: int, seed: Optional[int] = None, action: str = "inputs") -> None: ...
+    def __init__(
+        self, text: Optional[str], n: int, seed: Optional[int] = None, action: str = "inputs", threads: int = 1
+    ) -> None: ...
     def reset(self, seed: Optional[int] = None) -> Tuple[bytes, bytes, float]:
         """(obs n×12, reference n×12, t)."""
     def step(self, u: bytes) -> Tuple[bytes, bytes, bytes, bytes, bytes, float]:

@@ -27,7 +27,7 @@ def _rows(b: bytes, n: int, width: int) -> np.ndarray:
 class VecEnv:
     """n quadrotors flying one scenario side by side, the law given from Python.
 
-    ``VecEnv(n, scenario=None, seed=None, action="inputs")``: ``scenario`` as
+    ``VecEnv(n, scenario=None, seed=None, action="inputs", threads=1)``: ``scenario`` as
     everywhere in ``sosmc`` (a dict, JSON text, a path; None: the paper's);
     ``action`` ``"inputs"`` (u1..u4: thrust in N and the three moment inputs,
     what the lab's laws output) or ``"omega2"`` (the rotors' ω1²..ω4², turned
@@ -35,6 +35,8 @@ class VecEnv:
     draws its measurement noise from ``seed + i`` (default seed: the
     scenario's ``noise.seed``, so vehicle 0 is ``sosmc.run(scenario)``'s
     noise); every vehicle starts at the scenario's ``initial`` state.
+    ``threads`` (default 1; 0: every core): threads a step may use, at least
+    512 vehicles each; the results are the same bits whatever the split.
 
     The interface follows Gymnasium's ``VectorEnv`` (gymnasium is not needed):
 
@@ -78,7 +80,9 @@ class VecEnv:
         f"{a}_ref{d}" for d in ("", "_dot", "_ddot") for a in ("x", "y", "z", "psi")
     ]
 
-    def __init__(self, n: int, scenario: Any = None, seed: Optional[int] = None, action: str = "inputs") -> None:
+    def __init__(
+        self, n: int, scenario: Any = None, seed: Optional[int] = None, action: str = "inputs", threads: int = 1
+    ) -> None:
         from . import _pretty_on_error, _text
 
         if isinstance(n, bool) or not isinstance(n, (int, np.integer)):
@@ -87,8 +91,10 @@ class VecEnv:
             raise ValueError(f"n: the number of vehicles must be at least 1, got {n}")
         if seed is not None and (not isinstance(seed, (int, np.integer)) or seed < 0):
             raise ValueError(f"seed: expected a non-negative int or None, got {seed!r}")
+        if isinstance(threads, bool) or not isinstance(threads, (int, np.integer)) or threads < 0:
+            raise ValueError(f"threads: expected an int >= 0 (0: every core), got {threads!r}")
         self._core = _pretty_on_error(
-            lambda pretty: _sosmc.VecEnvCore(_text(scenario, pretty=pretty), int(n), seed, action)
+            lambda pretty: _sosmc.VecEnvCore(_text(scenario, pretty=pretty), int(n), seed, action, int(threads))
         )
         self.num_envs: int = int(n)
         self.action: str = action
