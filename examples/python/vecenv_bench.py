@@ -1,7 +1,7 @@
 """Throughput of the Python-law paths: sosmc.VecEnv in quad-steps per second, and
 sosmc.run(controller=...) against the Rust law's run.
 
-    python examples/python/vecenv_bench.py [--n 1024] [--steps 2000] [--rounds 5] [--runs 5]
+    python examples/python/vecenv_bench.py [--n 1024] [--steps 2000] [--rounds 5] [--runs 5] [--threads 1]
 
 Build the wheel with the release profile first (``scripts/test-python --profile
 release``). Per round, alternating so that a load change on a shared machine
@@ -39,9 +39,9 @@ class PdZ:
         return (self.mg + 2.0 * (reference[2] - state[10]) - 1.5 * state[11], 0.0, 0.0, 0.0)
 
 
-def vecenv_round(n: int, steps: int) -> float:
+def vecenv_round(n: int, steps: int, threads: int = 1) -> float:
     sc = sosmc.paper()
-    env = sosmc.VecEnv(n, sc)
+    env = sosmc.VecEnv(n, sc, threads=threads)
     p = sc["plant"]
     mg = p["m"] * p["g"]
     obs, info = env.reset()
@@ -75,19 +75,21 @@ def main() -> None:
     ap.add_argument("--steps", type=int, default=2000)
     ap.add_argument("--rounds", type=int, default=5)
     ap.add_argument("--runs", type=int, default=5, help="runs of each law per round")
+    ap.add_argument("--threads", type=int, default=1, help="VecEnv's threads (0: every core)")
     args = ap.parse_args()
 
     vecenv_round(args.n, 50)  # warm-up
     run_round(1)
     rates, py_s, rust_s, ratios = [], [], [], []
     for _ in range(args.rounds):
-        rates.append(vecenv_round(args.n, args.steps))
+        rates.append(vecenv_round(args.n, args.steps, args.threads))
         p, r = run_round(args.runs)
         py_s.append(p)
         rust_s.append(r)
         ratios.append(p / r)
     med = statistics.median
-    print(f"VecEnv, n = {args.n}, trivial numpy law, {args.steps} steps a round, {args.rounds} rounds:")
+    print(f"VecEnv, n = {args.n}, threads = {args.threads}, trivial numpy law, {args.steps} steps a round, "
+          f"{args.rounds} rounds:")
     print(f"  {med(rates):.3g} quad-steps/s median ({min(rates):.3g} min, {max(rates):.3g} max)")
     print(f"  {med(rates) / args.n:.3g} env steps/s; goal 1e6 quad-steps/s: {'met' if med(rates) >= 1e6 else 'NOT met'}")
     print(f"sosmc.run of the paper's scenario (50,000 steps), median of {args.runs} runs a round:")

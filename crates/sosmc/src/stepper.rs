@@ -30,7 +30,7 @@ use crate::plant::Wrench;
 use crate::reference::{RefSample, Track};
 use crate::scenario::{ControlUpdate, Scenario, ScenarioError};
 use crate::sim::{RK45_COLLAPSED, divergence, held_step, step_trig};
-use crate::state::{Inputs, N_STATES, State, Trig, idx};
+use crate::state::{Inputs, State, Trig, idx};
 
 /// A validated scenario compiled once for any number of [`Vehicle`]s.
 #[derive(Clone, Debug)]
@@ -342,8 +342,6 @@ pub fn tracking_error_sq(x: &State, r: &RefSample) -> f64 {
     let p = [x[idx::X], x[idx::Y], x[idx::Z], x[idx::PSI]];
     (0..4).map(|i| (p[i] - r.pos[i]) * (p[i] - r.pos[i])).sum()
 }
-
-const _: () = assert!(N_STATES == 12);
 
 #[cfg(test)]
 mod tests {
