@@ -466,6 +466,47 @@ mod tests {
         assert_eq!(diverged, 1, "the diverging case must diverge");
     }
 
+    /// With a control period, a delay and the rotors' lag, the stepper's
+    /// states at the samples are the run's (recorded every period) bit for bit.
+    #[test]
+    fn the_sampled_loop_is_the_runs_at_every_sample() {
+        let mut sc = Scenario::default();
+        sc.duration = 5.0;
+        sc.mixer.control_period = Some(0.003);
+        sc.mixer.delay = 0.002;
+        sc.mixer.motor = Some(crate::actuation::MotorConfig::lag(0.02));
+        sc.record_every = 3;
+        let run = run_with(&sc, RunOptions::default()).expect("valid");
+        let st = Stepper::new(&sc).expect("valid");
+        let c = &sc.controller;
+        let mut law = Sosmc::new(&c.model, c.gains, c.placement);
+        let mut v = st.vehicle(sc.noise.seed);
+        let mut i = 0;
+        while v.is_flying() {
+            let s = &run.samples[i];
+            assert_eq!(s.t.to_bits(), v.t(&st).to_bits(), "sample {i}");
+            assert_eq!(
+                format!("{:?}", s.x),
+                format!("{:?}", v.state()),
+                "sample {i}"
+            );
+            let out = law.compute(&ControlInput {
+                t: v.t(&st),
+                dt: st.control_dt(),
+                x: v.measured(),
+                trig: v.trig(),
+                r: v.reference(),
+            });
+            v.step(&st, &out.u);
+            i += 1;
+        }
+        assert_eq!(v.status(), &Status::Ended);
+        // 5 s at 3 ms: 1,667 samples (k = 0, 3, …, 4,998) and the last state at k = 5,000.
+        assert_eq!(i, 1667);
+        let last = run.samples.last().expect("samples");
+        assert_eq!(format!("{:?}", last.x), format!("{:?}", v.state()));
+    }
+
     /// With a control period of N steps, one `step` advances N plant steps,
     /// and the law is asked only at the samples.
     #[test]
