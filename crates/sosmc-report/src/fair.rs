@@ -86,7 +86,7 @@ pub fn margin_values(m: &Result<Margins, String>) -> BTreeMap<String, f64> {
 
 /// Whether a verdict key is better when higher (the margins).
 pub fn higher_is_better(key: &str) -> bool {
-    key.starts_with("margin.")
+    key.starts_with("margin.") || key == "boundary.spread"
 }
 
 fn margins_of(sc: &Scenario) -> Result<Margins, String> {

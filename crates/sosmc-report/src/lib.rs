@@ -26,6 +26,7 @@
 //! assert!(report.html.starts_with("<!doctype html>"));
 //! ```
 
+pub mod boundary;
 pub mod fair;
 mod fair_md;
 pub mod fmt;

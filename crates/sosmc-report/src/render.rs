@@ -145,6 +145,15 @@ pub fn findings(s: &Study) -> Findings {
                     values.insert(format!("p95d.{k}"), *p95);
                 }
             }
+            if let Some(b) = s.robustness.boundary.iter().find(|b| b.name == g.group) {
+                // Inside at the largest spread the set allows: no boundary found.
+                let v = if b.outside.is_some() {
+                    b.inside
+                } else {
+                    f64::INFINITY
+                };
+                values.insert("boundary.spread".to_string(), v);
+            }
             Scores {
                 name: g.group.clone(),
                 values,
@@ -965,6 +974,38 @@ fn robustness_md(s: &Study) -> String {
         out.push('\n');
     }
     out.push_str(&sensitivity_md(s));
+    out.push_str(&boundary_md(s));
+    out
+}
+
+/// Each preset's stability boundary.
+fn boundary_md(s: &Study) -> String {
+    use crate::boundary::{DRAWS, SEED, STEPS, TOLERANCE};
+    let mut out = format!(
+        "\n### Stability boundary\n\nThe largest spread s of mass, Jx, Jy, Jz and the six drag coefficients \
+         (each factor 1 + s·u with the same u ∈ [−1, 1] per plant at every s: {DRAWS} plants, seed {SEED}, \
+         no wind, no noise) at which every plant flies the whole run with RMSE x and y at most {TOLERANCE} × \
+         the design's own on the nominal plant; a bisection of {STEPS} steps after a first test at ±{} %.\n\n\
+         | design | nominal RMSE x, y (m) | inside up to | outside from | what broke the spec there |\n\
+         |---|---:|---:|---:|---|\n",
+        short(sosmc::montecarlo::MAX_SPREAD_PCT)
+    );
+    for b in &s.robustness.boundary {
+        let _ = writeln!(
+            out,
+            "| {} | {}, {} | ±{} % | {} | {} |",
+            b.name,
+            num(b.nominal[0]),
+            num(b.nominal[1]),
+            num(b.inside),
+            b.outside
+                .map_or("(none up to the largest)".into(), |o| format!(
+                    "±{} %",
+                    num(o)
+                )),
+            cell(&b.why)
+        );
+    }
     out
 }
 

@@ -178,6 +178,8 @@ pub struct Robustness {
     pub nominal: Vec<Row>,
     /// How far the plants move each variant from that run.
     pub sensitivity: Vec<crate::sensitivity::GroupSensitivity>,
+    /// Each preset's stability boundary (the largest plant spread inside the spec).
+    pub boundary: Vec<crate::boundary::Boundary>,
 }
 
 /// Everything the report shows.
@@ -255,6 +257,7 @@ pub struct Pending {
     fair: crate::fair::Fair,
     study: MonteCarlo,
     robust_nominal: Vec<Row>,
+    boundary: Vec<crate::boundary::Boundary>,
 }
 
 impl Pending {
@@ -278,6 +281,7 @@ impl Pending {
                 summaries,
                 sensitivity: crate::sensitivity::of(rows, &self.robust_nominal),
                 nominal: self.robust_nominal,
+                boundary: self.boundary,
             },
             fair: self.fair,
         }
@@ -429,6 +433,15 @@ pub fn gather_until_robustness(
             .collect(),
     );
     let robust_nominal = runner(&nominal_spec);
+    progress(
+        0.3,
+        "each preset's stability boundary (bisection over the plant spread)",
+    );
+    let designs: Vec<(String, Design)> = Preset::ALL
+        .iter()
+        .map(|p| (p.name().to_string(), p.design()))
+        .collect();
+    let boundary = crate::boundary::gather(&base, &designs, runner)?;
     let study = opts.robust_set(mc_variants, &mc_base);
     study
         .validate()
@@ -443,6 +456,7 @@ pub fn gather_until_robustness(
         fair,
         study,
         robust_nominal,
+        boundary,
     })
 }
 

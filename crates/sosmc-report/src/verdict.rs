@@ -149,6 +149,7 @@ impl Claim {
             Claim::Tracking => &["rmse.x", "rmse.y"],
             Claim::Robustness => &[
                 "diverged",
+                "boundary.spread",
                 "p95d.rmse.x",
                 "p95d.rmse.y",
                 "p95d.steady_state_error.x",
@@ -361,11 +362,16 @@ pub fn holds(designs: &[DesignResult]) -> Holds {
 fn shown(key: &str, v: Option<f64>) -> String {
     match v {
         None => "—".into(),
+        Some(x) if x == f64::INFINITY && key == "boundary.spread" => format!(
+            "beyond ±{} % (the largest tested)",
+            crate::fmt::short(sosmc::montecarlo::MAX_SPREAD_PCT)
+        ),
         Some(x) if x == f64::INFINITY && crate::fair::higher_is_better(key) => "unbounded".into(),
         Some(x) if x == f64::INFINITY => "never".into(),
         Some(x) if key == "diverged" => format!("{} %", crate::fmt::num(100.0 * x)),
         Some(x) if key.starts_with("margin.delay") => format!("{} ms", crate::fmt::num(1e3 * x)),
         Some(x) if key.starts_with("margin.phase") => format!("{}°", crate::fmt::num(x)),
+        Some(x) if key == "boundary.spread" => format!("±{} %", crate::fmt::num(x)),
         Some(x) => crate::fmt::num(x),
     }
 }
@@ -496,7 +502,9 @@ pub fn verdict(f: &Findings, claim: Claim) -> Verdict {
         notes.push(format!(
             "The set is the lab's, not the paper's (the paper gives no magnitudes for its noise and \
              disturbance): {}. Judged on sensitivity, not on absolute values: the share of runs that \
-             diverged and, over the runs that flew the whole duration, the 95th percentile of |Δ|, how far \
+             diverged, the stability boundary (the largest spread of mass, inertias and drag at which a \
+             fixed set of plants all fly within the spec of the report's \"Stability boundary\" table; higher \
+             is better) and, over the runs that flew the whole duration, the 95th percentile of |Δ|, how far \
              a plant moves each metric from the same design's run on the nominal plant (`p95d.`). On the \
              absolute 95th percentiles (which also reward a design that performs better everywhere) the \
              same rule says the claim {}.",

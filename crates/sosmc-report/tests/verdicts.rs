@@ -169,3 +169,52 @@ fn the_fair_verdicts_rest_on_numbers_the_test_recomputes() {
     assert_eq!(verdict(&g, Claim::Chattering).holds, Holds::Some);
     assert!(verdict(&g, Claim::Chattering).equal_speed.is_none());
 }
+
+/// The stability boundary: at the spread the report says is inside every
+/// plant of the set flies within the spec, and at the one it says is outside
+/// one does not (recomputed here from the core's Monte Carlo draws).
+#[test]
+fn the_stability_boundary_is_inside_and_outside_where_the_report_says() {
+    use sosmc_report::boundary::{DRAWS, SEED, TOLERANCE};
+    let s = small_study();
+    let b = s
+        .robustness
+        .boundary
+        .iter()
+        .find(|b| b.name == REFERENCE)
+        .expect("the reference's boundary");
+    let outside = b
+        .outside
+        .expect("the reference leaves the spec below ±90 %");
+    assert!(b.inside < outside && b.inside > 10.0, "{b:?}");
+    let mut base = sosmc::Scenario::default();
+    base.noise = Default::default();
+    let sc = sosmc_report::study::with_design(&base, sosmc::Preset::Reference.design());
+    let fly = |spread: f64| -> bool {
+        let mc = sosmc::montecarlo::MonteCarlo::new(
+            DRAWS,
+            spread,
+            SEED,
+            vec![sosmc::batch::Variant {
+                name: "reference".into(),
+                scenario: sc.clone(),
+            }],
+        );
+        (0..mc.len()).all(|k| {
+            let plant = mc.job(k).scenario.expect("a draw");
+            match sosmc::run(&plant) {
+                Ok(r) if !r.outcome.is_diverged() => {
+                    r.metrics.rmse.x <= TOLERANCE * b.nominal[0]
+                        && r.metrics.rmse.y <= TOLERANCE * b.nominal[1]
+                }
+                _ => false,
+            }
+        })
+    };
+    assert!(fly(b.inside), "inside at ±{} %", b.inside);
+    assert!(!fly(outside), "outside at ±{outside} %");
+    // The verdict reads it, higher being better.
+    let f = findings(&s);
+    let r = f.robust.iter().find(|x| x.name == REFERENCE).expect("ref");
+    assert_eq!(r.values["boundary.spread"], b.inside);
+}
