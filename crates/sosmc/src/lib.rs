@@ -41,6 +41,7 @@ pub mod reference;
 pub mod scenario;
 pub mod shape_search;
 pub mod sim;
+pub mod spectrum;
 pub mod state;
 pub mod sweep;
 pub mod table;

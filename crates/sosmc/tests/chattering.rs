@@ -1,0 +1,83 @@
+//! Chattering measured on finished runs ([`sosmc::spectrum`]): the index
+//! against the metrics' total variation, the pure sign's half-rate flip, and
+//! the boundary layer's quiet spectrum.
+
+use sosmc::spectrum::{SpectrumOptions, analyse};
+use sosmc::{Scenario, run};
+
+fn paper(phi: f64) -> Scenario {
+    let mut sc = Scenario {
+        record_every: 1,
+        ..Default::default()
+    };
+    sc.controller.gains.boundary_layer = phi;
+    sc
+}
+
+/// With every step recorded, the index times the run's length is the
+/// metrics' total variation of u2 and u3 (commanded and applied).
+#[test]
+fn the_index_is_the_metrics_total_variation_per_second() {
+    let sc = paper(0.05);
+    let r = run(&sc).expect("valid");
+    let c = analyse(&sc, &r, &SpectrumOptions::default());
+    let m = &r.metrics;
+    let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * b.abs().max(1e-12);
+    assert!(close(c.index.commanded[1] * sc.duration, m.chattering.u2));
+    assert!(close(c.index.commanded[2] * sc.duration, m.chattering.u3));
+    assert!(close(
+        c.index.applied[2] * sc.duration,
+        m.chattering_applied.u3
+    ));
+    assert_eq!(c.sample_rate, 1000.0);
+    assert_eq!(c.segment, 2048);
+    assert_eq!(c.segments, (50_000 - 2048) / 1024 + 1);
+    assert_eq!(c.bandwidth_from, "default");
+}
+
+/// The pure sign (Φ = 0) at dt = 1 ms: u2, u3 and s3 flip at every step, so
+/// their dominant line is the half-rate artefact, within 2 % of 500 Hz; with
+/// Φ = 0.05 the power of u2, u3 above the bandwidth is at least a hundred
+/// times lower (3.5e-3 of it measured), and so is the index (3e-4 measured).
+#[test]
+fn the_pure_sign_flips_at_half_the_rate_and_the_boundary_layer_does_not() {
+    let (sc0, sc1) = (paper(0.0), paper(0.05));
+    let (r0, r1) = (run(&sc0).expect("valid"), run(&sc1).expect("valid"));
+    assert!(!r0.outcome.is_diverged() && !r1.outcome.is_diverged());
+    let opts = SpectrumOptions::default();
+    let (c0, c1) = (analyse(&sc0, &r0, &opts), analyse(&sc1, &r1, &opts));
+    let (s0, s1) = (c0.spectra.expect("long"), c1.spectra.expect("long"));
+    for (name, sp) in [("u2", &s0.u2), ("u3", &s0.u3)] {
+        let l = sp.dominant.expect("a line");
+        assert!((l.freq - 500.0).abs() < 10.0, "{name}: {l:?}");
+        assert!(sp.fraction_above_bandwidth > 0.5, "{name}: {sp:?}");
+    }
+    for (name, a, b) in [("u2", &s0.u2, &s1.u2), ("u3", &s0.u3, &s1.u3)] {
+        assert!(
+            b.power_above_bandwidth < 1e-2 * a.power_above_bandwidth,
+            "{name}: {} vs {}",
+            b.power_above_bandwidth,
+            a.power_above_bandwidth
+        );
+    }
+    assert!(c1.index.commanded[2] < 1e-2 * c0.index.commanded[2]);
+}
+
+/// A recorded trajectory decimated by 10 is analysed at 100 Hz, and too short
+/// a run has an index but no spectra.
+#[test]
+fn the_rate_follows_the_recording_and_a_short_run_has_no_spectrum() {
+    let mut sc = paper(0.05);
+    sc.record_every = 10;
+    let r = run(&sc).expect("valid");
+    let c = analyse(&sc, &r, &SpectrumOptions::default());
+    assert_eq!(c.sample_rate, 100.0);
+    assert_eq!(c.segment, 256);
+    let mut short = paper(0.05);
+    short.duration = 0.03;
+    let r = run(&short).expect("valid");
+    let c = analyse(&short, &r, &SpectrumOptions::default());
+    assert!(c.spectra.is_none());
+    assert_eq!(c.segment, 0);
+    assert!(c.index.commanded[0] > 0.0);
+}
