@@ -1,4 +1,10 @@
 //! `sosmc run`: one simulation, its metrics as a table or JSON, the trajectory as CSV.
+//!
+//! The run records every step, whatever `record_every` says, so that the
+//! chattering spectrum ([`sosmc::spectrum`]) sees the law's output at the
+//! simulation's rate (the pure sign's flip is at half of it); the trajectory
+//! is then thinned to `record_every` ([`sosmc::record`]) for the CSV and the
+//! sample count, exactly the samples a run at that setting stores.
 
 use crate::args::RunArgs;
 use crate::exit::{BadInput, Status, emit, warn};
@@ -6,17 +12,24 @@ use crate::report::{self, outcome_text};
 use crate::table::{Table, num};
 use crate::{csv, overrides};
 use sosmc::metrics::AXES;
+use sosmc::spectrum::{ChatteringSpectrum, SignalSpectrum, SpectrumOptions};
 use sosmc::{ControllerKind, RunOptions, Scenario, SimResult};
 
 pub fn run(a: &RunArgs) -> Result<Status, BadInput> {
     let sc = overrides::scenario(&a.scenario, &a.design, a.every)?;
-    let r = sosmc::run_with(
-        &sc,
+    let every_step = Scenario {
+        record_every: 1,
+        ..sc.clone()
+    };
+    let mut r = sosmc::run_with(
+        &every_step,
         RunOptions {
             checksum: a.checksum,
         },
     )
     .map_err(|e| BadInput::new(e.to_string()))?;
+    let chatter = sosmc::spectrum::analyse(&every_step, &r, &SpectrumOptions::default());
+    r.samples = sosmc::record::decimated(&r, sc.record_every);
     for w in report::stability_warnings(&r, sc.controller.kind) {
         warn(&w);
     }
@@ -26,10 +39,17 @@ pub fn run(a: &RunArgs) -> Result<Status, BadInput> {
         })?;
     }
     if a.json {
-        let v = report::json(&sc, &r, None);
+        let mut v = report::json(&sc, &r, None);
+        if let Some(m) = v.get_mut("metrics").and_then(|m| m.as_object_mut()) {
+            m.insert(
+                "chattering_spectrum".into(),
+                serde_json::to_value(&chatter).unwrap_or_default(),
+            );
+        }
         emit(&(serde_json::to_string_pretty(&v).unwrap_or_default() + "\n"));
     } else {
         let mut text = summary(&sc, &r);
+        text.push_str(&chattering_text(&chatter));
         if let Some(path) = &a.csv {
             text.push_str(&format!(
                 "\ntrajectory: {} rows (every {} steps) written to {}\n",
@@ -88,6 +108,44 @@ pub fn scenario_line(sc: &Scenario) -> String {
         ));
     }
     line
+}
+
+/// `u3: line at 12.3 Hz, amplitude 0.045` or `u3: no line`.
+fn line_text(name: &str, sp: &SignalSpectrum) -> String {
+    match sp.dominant {
+        Some(l) => format!(
+            "{name} line {} Hz amplitude {}, {} % above",
+            num(l.freq),
+            num(l.amplitude),
+            num(100.0 * sp.fraction_above_bandwidth)
+        ),
+        None => format!("{name} no line"),
+    }
+}
+
+/// Two lines on the measured chattering: the index of u2, u3 and each
+/// one's dominant line with the share of its variance above the bandwidth.
+pub fn chattering_text(c: &ChatteringSpectrum) -> String {
+    let mut out = format!(
+        "\nchattering: Σ|Δu|/s u2 {} N·m/s, u3 {} N·m/s (commanded; applied {}, {})\n",
+        num(c.index.commanded[1]),
+        num(c.index.commanded[2]),
+        num(c.index.applied[1]),
+        num(c.index.applied[2])
+    );
+    match &c.spectra {
+        Some(s) => out.push_str(&format!(
+            "spectrum ({} Hz, {}-sample Hann segments, bandwidth {} Hz, {}): {}; {}\n",
+            num(c.sample_rate),
+            c.segment,
+            num(c.bandwidth),
+            c.bandwidth_from,
+            line_text("u2", &s.u2),
+            line_text("u3", &s.u3)
+        )),
+        None => out.push_str("spectrum: the run is shorter than one segment\n"),
+    }
+    out
 }
 
 /// The table of one run: every metric row, then the steady-state error per switch.

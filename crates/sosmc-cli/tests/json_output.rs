@@ -160,3 +160,49 @@ fn default_run_is_the_shipped_paper_file() {
     assert_eq!(a["checksum"], b["checksum"]);
     assert_eq!(a["metrics"], b["metrics"]);
 }
+
+/// `metrics.chattering_spectrum`: measured on every step whatever `--every`
+/// (the pure sign's 500 Hz flip), with the describing function's prediction
+/// beside it; the sample count still follows `--every`.
+#[test]
+fn the_chattering_spectrum_sits_in_the_metrics() {
+    let sc = scenario_file("json-chatter", r#"{"duration": 6.0}"#);
+    let v = json(&sosmc(&[
+        "run",
+        "--scenario",
+        &sc,
+        "--json",
+        "--phi",
+        "0",
+        "--every",
+        "10",
+    ]));
+    assert_eq!(v["samples"], 601);
+    let c = &v["metrics"]["chattering_spectrum"];
+    assert_eq!(c["sample_rate"], 1000.0);
+    assert_eq!(c["segment"], 2048);
+    assert_eq!(c["bandwidth_from"], "default");
+    let f = c["spectra"]["u3"]["dominant"]["freq"]
+        .as_f64()
+        .expect("a line");
+    assert!((f - 500.0).abs() < 10.0, "{f}");
+    let tv = c["index"]["commanded"][2].as_f64().expect("an index");
+    let total = v["metrics"]["chattering"]["u3"].as_f64().expect("a number");
+    assert!((tv * 6.0 - total).abs() < 1e-9 * total, "{tv} vs {total}");
+    let p = &c["predicted"]["x_theta"];
+    assert_eq!(p["nonlinearity"], "relay");
+    let pf = p["cycle"]["freq"].as_f64().expect("a cycle");
+    assert!((pf - 500.0).abs() < 5.0, "{pf}");
+    for key in [
+        "u2",
+        "u3",
+        "u2_applied",
+        "u3_applied",
+        "s1",
+        "s2",
+        "s3",
+        "s4",
+    ] {
+        assert!(c["spectra"][key]["power_above_bandwidth"].is_f64(), "{key}");
+    }
+}

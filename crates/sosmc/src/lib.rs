@@ -37,6 +37,7 @@ pub mod params;
 pub mod patch;
 pub mod path;
 pub mod plant;
+pub mod record;
 pub mod reference;
 pub mod scenario;
 pub mod shape_search;

@@ -170,6 +170,21 @@ impl HoverPoint {
         (ctl.peek(&inp).u, ctl.internal_rate(&inp))
     }
 
+    /// The law's sliding variables s1…s4 at X = (x, z).
+    pub fn sliding<C: Controller>(&self, ctl: &mut C, xa: &[f64]) -> [f64; 4] {
+        let x: State = std::array::from_fn(|i| xa[i]);
+        ctl.set_internal(&xa[N_STATES..]);
+        let t = Trig::of(&x);
+        let inp = ControlInput {
+            t: 0.0,
+            dt: self.dt,
+            x: &x,
+            trig: &t,
+            r: &self.r,
+        };
+        ctl.peek(&inp).s
+    }
+
     /// The plant's rates f(x, u) at X's plant part.
     pub fn rates(&self, xa: &[f64], u: &[f64; 4]) -> Vec<f64> {
         let x: State = std::array::from_fn(|i| xa[i]);

@@ -81,3 +81,49 @@ fn the_rate_follows_the_recording_and_a_short_run_has_no_spectrum() {
     assert_eq!(c.segment, 0);
     assert!(c.index.commanded[0] > 0.0);
 }
+
+/// A hover where the describing function's assumptions hold: ψ = 0 (x–θ
+/// alone), the pure sign with ε3 = ε4 = 0.1 (the rotors never asked for
+/// ω² < 0), a small offset to start it, the law at 250 Hz and motors of
+/// τ = 30 ms. Measured: a limit cycle at 16.5 Hz in u3 (s3's line at
+/// 14.7 Hz, a broader peak); predicted 18.4 Hz. The
+/// prediction lies within 15 % of the measured frequency (above it: the
+/// sampled relay switches later than its hold's mean lag says), and its s3
+/// amplitude within 20 %.
+#[test]
+fn the_describing_function_predicts_the_sampled_relays_cycle() {
+    use sosmc::actuation::MotorConfig;
+    let mut sc = paper(0.0);
+    sc.duration = 20.0;
+    sc.controller.gains.eps[2] = 0.1;
+    sc.controller.gains.eps[3] = 0.1;
+    let w = &mut sc.reference.waypoints;
+    w.truncate(1);
+    w[0].psi = 0.0;
+    sc.initial = [0.0; 12];
+    sc.initial[sosmc::state::idx::X] = 0.59;
+    sc.initial[sosmc::state::idx::Y] = 0.61;
+    sc.initial[sosmc::state::idx::Z] = 0.5;
+    sc.mixer.control_period = Some(0.004);
+    sc.mixer.motor = Some(MotorConfig::lag(0.03));
+    let r = run(&sc).expect("valid");
+    assert!(!r.outcome.is_diverged());
+    assert_eq!(r.metrics.unrealisable_steps, 0, "the rotors stay above 0");
+    let c = analyse(&sc, &r, &SpectrumOptions::default());
+    let s = c.spectra.expect("long enough");
+    let measured = s.u3.dominant.expect("a line");
+    let s3 = s.s3.dominant.expect("a line");
+    let p = c.predicted.expect("sosmc").x_theta;
+    let cycle = p.cycle.expect("the relay cycles");
+    assert!(!cycle.half_rate);
+    let rel = |a: f64, b: f64| (a - b).abs() / b;
+    assert!(
+        rel(cycle.freq, measured.freq) < 0.15,
+        "{cycle:?} vs {measured:?}"
+    );
+    assert!(rel(s3.freq, measured.freq) < 0.15, "{s3:?}");
+    assert!(
+        rel(cycle.amplitude_s, s3.amplitude) < 0.2,
+        "{cycle:?} vs {s3:?}"
+    );
+}

@@ -26,11 +26,16 @@
 //! **Floor.** The dominant line is looked for at f ≥ [`DEFAULT_FLOOR_HZ`]
 //! (1 Hz): the reference's moves and the designs' poles (≤ 2 rad/s for the
 //! paper's) live below it.
+//!
+//! **Predicted.** Beside the measured figures, [`describing`]'s limit cycle
+//! of each tilt channel at hover on the last waypoint.
 
+pub mod describing;
 pub mod peak;
 pub mod variation;
 pub mod welch;
 
+pub use describing::{Cycle, Predicted, Prediction, predict};
 pub use peak::{Line, dominant};
 pub use variation::{ChatterIndex, chatter_index};
 pub use welch::{Psd, welch};
@@ -125,6 +130,24 @@ pub struct ChatteringSpectrum {
     /// The floor of the dominant lines, Hz.
     pub floor: f64,
     pub spectra: Option<Spectra>,
+    /// The describing function's limit cycles at hover on the last waypoint
+    /// (the initial pose without one); None for a controller without a
+    /// switching term, or a loop that cannot be linearised there.
+    #[serde(default)]
+    pub predicted: Option<Predicted>,
+}
+
+/// The hover pose the prediction linearises at: the last waypoint's, else
+/// the initial state's.
+pub fn hover_pose(sc: &Scenario) -> [f64; 4] {
+    use crate::state::idx;
+    match sc.reference.waypoints.last() {
+        Some(w) => w.pose(),
+        None => {
+            let x = &sc.initial;
+            [x[idx::X], x[idx::Y], x[idx::Z], x[idx::PSI]]
+        }
+    }
 }
 
 /// The samples whose control was held over a recording interval: all but a
@@ -204,5 +227,6 @@ pub fn analyse(sc: &Scenario, r: &SimResult, opts: &SpectrumOptions) -> Chatteri
         bandwidth_from: from.into(),
         floor,
         spectra,
+        predicted: predict(sc, hover_pose(sc)).ok().flatten(),
     }
 }
