@@ -113,6 +113,9 @@ fn the_describing_function_predicts_the_sampled_relays_cycle() {
     let s = c.spectra.expect("long enough");
     let measured = s.u3.dominant.expect("a line");
     let s3 = s.s3.dominant.expect("a line");
+    let m = c.measured.and_then(|m| m.x_theta).expect("a cycle");
+    assert_eq!(m.freq, measured.freq);
+    let s3_at = m.amplitude_s.expect("s3 at u3's line");
     let p = c.predicted.expect("sosmc").x_theta;
     let cycle = p.cycle.expect("the relay cycles");
     assert!(!cycle.half_rate);
@@ -122,8 +125,5 @@ fn the_describing_function_predicts_the_sampled_relays_cycle() {
         "{cycle:?} vs {measured:?}"
     );
     assert!(rel(s3.freq, measured.freq) < 0.15, "{s3:?}");
-    assert!(
-        rel(cycle.amplitude_s, s3.amplitude) < 0.2,
-        "{cycle:?} vs {s3:?}"
-    );
+    assert!(rel(cycle.amplitude_s, s3_at) < 0.2, "{cycle:?} vs {s3_at}");
 }

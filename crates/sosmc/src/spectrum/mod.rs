@@ -110,6 +110,25 @@ pub struct Spectra {
     pub s4: SignalSpectrum,
 }
 
+/// One tilt channel's measured cycle: the commanded input's dominant line
+/// (u3 for x–θ, u2 for y–φ) and the sliding variable read at that line
+/// (s3, s4), beside [`Predicted`]'s figures.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct MeasuredCycle {
+    /// Frequency of the input's line, Hz.
+    pub freq: f64,
+    /// First-harmonic amplitudes of the input and of the sliding variable.
+    pub amplitude_u: f64,
+    pub amplitude_s: Option<f64>,
+}
+
+/// Both tilt channels' measured cycles.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct MeasuredCycles {
+    pub x_theta: Option<MeasuredCycle>,
+    pub y_phi: Option<MeasuredCycle>,
+}
+
 /// The measured chattering of one run (`metrics.chattering_spectrum` in
 /// `sosmc run --json`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -130,6 +149,9 @@ pub struct ChatteringSpectrum {
     /// The floor of the dominant lines, Hz.
     pub floor: f64,
     pub spectra: Option<Spectra>,
+    /// The cycle each tilt channel shows (from the spectra).
+    #[serde(default)]
+    pub measured: Option<MeasuredCycles>,
     /// The describing function's limit cycles at hover on the last waypoint
     /// (the initial pose without one); None for a controller without a
     /// switching term, or a loop that cannot be linearised there.
@@ -216,6 +238,20 @@ pub fn analyse(sc: &Scenario, r: &SimResult, opts: &SpectrumOptions) -> Chatteri
             s4: one(7),
         }
     });
+    let measured = p.as_ref().map(|p| {
+        let cycle = |u: usize, s: usize| {
+            let l = dominant(&p[u], floor)?;
+            Some(MeasuredCycle {
+                freq: l.freq,
+                amplitude_u: l.amplitude,
+                amplitude_s: peak::line_at(&p[s], l.freq).map(|m| m.amplitude),
+            })
+        };
+        MeasuredCycles {
+            x_theta: cycle(1, 6),
+            y_phi: cycle(0, 7),
+        }
+    });
     let (df, segments) = p.as_ref().map_or((0.0, 0), |p| (p[0].df, p[0].segments));
     ChatteringSpectrum {
         sample_rate: fs,
@@ -227,6 +263,7 @@ pub fn analyse(sc: &Scenario, r: &SimResult, opts: &SpectrumOptions) -> Chatteri
         bandwidth_from: from.into(),
         floor,
         spectra,
+        measured,
         predicted: predict(sc, hover_pose(sc)).ok().flatten(),
     }
 }

@@ -4,7 +4,7 @@
 //! where chattering is looked for; below it lie the manoeuvre's own slow
 //! moves). A sinusoid's power leaks over the Hann window's main lobe (±2 bins)
 //! and a little beyond, so the line is read over the bins k_p − 3 … k_p + 3
-//! (clipped to the spectrum):
+//! (clipped to the spectrum and to the floor):
 //!
 //! ```text
 //! power  p = Σ P_k·Δf                 (a sinusoid of amplitude A has p = A²/2)
@@ -49,7 +49,29 @@ pub fn dominant(p: &Psd, f_min: f64) -> Option<Line> {
     if peak <= 0.0 {
         return None;
     }
-    let lo = kp.saturating_sub(LINE_HALF_WIDTH);
+    line_around(p, kp, from)
+}
+
+/// The line read over the bins around the largest one within ±3 bins of
+/// `freq` Hz: how strongly one signal holds another's line (s3 at u3's).
+pub fn line_at(p: &Psd, freq: f64) -> Option<Line> {
+    let k = libm::round(freq / p.df);
+    if !(k >= 1.0 && (k as usize) < p.density.len()) {
+        return None;
+    }
+    let k = k as usize;
+    let lo = k.saturating_sub(LINE_HALF_WIDTH).max(1);
+    let hi = (k + LINE_HALF_WIDTH).min(p.density.len() - 1);
+    let kp = (lo..=hi).max_by(|a, b| p.density[*a].total_cmp(&p.density[*b]))?;
+    if p.density[kp] <= 0.0 {
+        return None;
+    }
+    line_around(p, kp, 1)
+}
+
+/// The line over bins kp − 3 … kp + 3, none below `first`.
+fn line_around(p: &Psd, kp: usize, first: usize) -> Option<Line> {
+    let lo = kp.saturating_sub(LINE_HALF_WIDTH).max(first);
     let hi = (kp + LINE_HALF_WIDTH).min(p.density.len() - 1);
     let bins = &p.density[lo..=hi];
     let sum: f64 = bins.iter().sum();
@@ -107,6 +129,23 @@ mod tests {
         assert!((l.freq - 12.5).abs() < 0.02, "{l:?}");
         let want = 4.0 * a / core::f64::consts::PI;
         assert!((l.amplitude - want).abs() < 0.01 * want, "{l:?}");
+    }
+
+    /// Beside a stronger line, `line_at` reads the weaker one where asked.
+    #[test]
+    fn a_line_is_read_where_asked() {
+        let fs = 1000.0;
+        let x: Vec<f64> = (0..40_000)
+            .map(|i| {
+                let t = i as f64 / fs;
+                0.3 * libm::sin(TWO_PI * 23.3 * t) + libm::sin(TWO_PI * 61.0 * t)
+            })
+            .collect();
+        let p = welch(&x, fs, 1024).expect("long enough");
+        assert!((dominant(&p, 1.0).expect("a line").freq - 61.0).abs() < 0.05);
+        let l = line_at(&p, 23.0).expect("a line");
+        assert!((l.amplitude - 0.3).abs() < 0.01 * 0.3, "{l:?}");
+        assert!(line_at(&p, 0.0).is_none() && line_at(&p, 600.0).is_none());
     }
 
     #[test]
