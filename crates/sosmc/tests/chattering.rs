@@ -86,10 +86,10 @@ fn the_rate_follows_the_recording_and_a_short_run_has_no_spectrum() {
 /// alone), the pure sign with ε3 = ε4 = 0.1 (the rotors never asked for
 /// ω² < 0), a small offset to start it, the law at 250 Hz and motors of
 /// τ = 30 ms. Measured: a limit cycle at 16.5 Hz in u3 (s3's line at
-/// 14.7 Hz, a broader peak); predicted 18.4 Hz. The
-/// prediction lies within 15 % of the measured frequency (above it: the
-/// sampled relay switches later than its hold's mean lag says), and its s3
-/// amplitude within 20 %.
+/// 14.7 Hz, a broader peak); predicted 18.4 Hz by the describing function
+/// (within 15 %), 17.3 Hz with all the relay's harmonics (within 7 %); both
+/// above it (the continuous loop with the hold's mean lag switches sooner
+/// than the sampled one). The s3 amplitude at u3's line within 20 %.
 #[test]
 fn the_describing_function_predicts_the_sampled_relays_cycle() {
     use sosmc::actuation::MotorConfig;
@@ -125,5 +125,11 @@ fn the_describing_function_predicts_the_sampled_relays_cycle() {
         "{cycle:?} vs {measured:?}"
     );
     assert!(rel(s3.freq, measured.freq) < 0.15, "{s3:?}");
+    // All the relay's harmonics (Tsypkin): 17.3 Hz, within 7 %.
+    let exact = p.exact.expect("the relay's exact cycle");
+    assert!(
+        rel(exact.freq, measured.freq) < 0.07 && exact.freq < cycle.freq,
+        "{exact:?} vs {measured:?}"
+    );
     assert!(rel(cycle.amplitude_s, s3_at) < 0.2, "{cycle:?} vs {s3_at}");
 }

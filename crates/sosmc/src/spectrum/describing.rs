@@ -42,6 +42,19 @@
 //! from |P(jπ/T)|. The commanded u_i's first harmonic is
 //! |g·(1 + a·K_i·M⁻¹·b_i)|·N(A)·A.
 //!
+//! **Relay, all harmonics.** The describing function keeps the first
+//! harmonic only. For the relay the switching condition can be written with
+//! all of them (Tsypkin's): v = ε·sign(s) is the square wave
+//! (4ε/π)·Σ_{k odd} sin(kωt)/k, so s = −P·v is zero at the switching instant
+//! t = 0 when
+//!
+//! ```text
+//! Σ_{k odd} Im P(jkω)/k = 0      (k = 1 alone: the describing function's Im P = 0)
+//! ```
+//!
+//! which is exact for the continuous loop; `exact` is its zero nearest the
+//! describing function's (searched within a factor 2 of it), with the first harmonic's amplitudes there.
+//!
 //! Assumptions, as in any describing-function analysis: the loop filters
 //! the harmonics (the motors' lag does), the channel is alone (at ψ ≠ 0 the
 //! x–θ and y–φ chains couple and each chatters into the other's loop), the
@@ -86,6 +99,10 @@ pub struct Prediction {
     pub gain: Option<f64>,
     /// The limit cycle, or None when the linear part never meets −1/N(A).
     pub cycle: Option<Cycle>,
+    /// The relay's cycle by Tsypkin's condition, all odd harmonics kept
+    /// (module doc); None for the saturation and the half-rate cycle.
+    #[serde(default)]
+    pub exact: Option<Cycle>,
 }
 
 /// The predictions for both channels, at hover on `pose`.
@@ -249,6 +266,57 @@ fn saturation_amplitude(eps: f64, phi: f64, target: f64) -> Option<f64> {
     Some(libm::sqrt(lo * hi))
 }
 
+/// Odd harmonics kept in Tsypkin's sum (its terms fall as 1/k³ once past
+/// the lag's and the hold's corners: at 250 Hz with τ = 30 ms the frequency
+/// moves by less than 0.01 Hz past k = 21).
+pub const TSYPKIN_HARMONICS: usize = 61;
+
+/// Σ_{k odd ≤ 61} Im P(jkω)/k: zero at a relay's symmetric cycle.
+fn tsypkin_sum(l: &Channel, w: f64) -> Option<f64> {
+    (1..=TSYPKIN_HARMONICS)
+        .step_by(2)
+        .map(|k| l.response(k as f64 * w).map(|(p, _)| p.im / k as f64))
+        .sum()
+}
+
+/// The zero of Tsypkin's sum nearest (in log ω) to the describing
+/// function's ω `near`, searched on 200 log-spaced points over
+/// [near/2, min(2·near, `w_hi`)] and bisected.
+fn tsypkin_omega(l: &Channel, w_hi: f64, near: f64) -> Option<f64> {
+    let f = |w: f64| tsypkin_sum(l, w).unwrap_or(0.0);
+    let (lo, hi) = (0.5 * near, (2.0 * near).min(w_hi));
+    let ws: Vec<f64> = (0..200)
+        .map(|i| lo * libm::pow(hi / lo, f64::from(i) / 199.0))
+        .collect();
+    let mut best: Option<f64> = None;
+    let mut prev = f(ws[0]);
+    for i in 1..ws.len() {
+        let cur = f(ws[i]);
+        if (cur > 0.0) != (prev > 0.0) {
+            let (mut a, mut b) = (ws[i - 1], ws[i]);
+            let fa = prev > 0.0;
+            for _ in 0..100 {
+                let m = libm::sqrt(a * b);
+                if (f(m) > 0.0) == fa {
+                    a = m;
+                } else {
+                    b = m;
+                }
+                if b - a <= 1e-12 * b {
+                    break;
+                }
+            }
+            let w = libm::sqrt(a * b);
+            let far = |x: f64| libm::log(x / near).abs();
+            if best.is_none_or(|bw| far(w) < far(bw)) {
+                best = Some(w);
+            }
+        }
+        prev = cur;
+    }
+    best
+}
+
 /// Frequencies searched: from 0.05 Hz, 4,000 log-spaced points up to π/T.
 const GRID: usize = 4000;
 const F_LO: f64 = 0.05;
@@ -322,12 +390,27 @@ pub fn predict_channel(
             half_rate,
         })
     });
+    let exact = match cycle {
+        Some(c) if phi <= 0.0 && !c.half_rate => tsypkin_omega(&l, w_hi, c.omega).and_then(|w| {
+            let (p, u) = l.response(w)?;
+            let a = 4.0 * eps * p.norm() / core::f64::consts::PI;
+            Some(Cycle {
+                freq: w / two_pi,
+                omega: w,
+                amplitude_s: a,
+                amplitude_u: u.norm() * describing_gain(eps, 0.0, a) * a,
+                half_rate: false,
+            })
+        }),
+        _ => None,
+    };
     Ok(Prediction {
         channel: name.into(),
         nonlinearity: if phi > 0.0 { "saturation" } else { "relay" }.into(),
         crossover: best.map(|(w, _)| w / two_pi),
         gain: best.map(|(_, g)| g),
         cycle,
+        exact,
     })
 }
 
