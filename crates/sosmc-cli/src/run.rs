@@ -1,6 +1,7 @@
 //! `sosmc run`: one simulation, its metrics as a table or JSON, the trajectory as CSV.
 //!
-//! The run records every step, whatever `record_every` says, so that the
+//! The run records every step (up to [`EVERY_STEP_LIMIT`] steps; a longer
+//! one is analysed at its `record_every`), whatever `record_every` says, so that the
 //! chattering spectrum ([`sosmc::spectrum`]) sees the law's output at the
 //! simulation's rate (the pure sign's flip is at half of it); the trajectory
 //! is then thinned to `record_every` ([`sosmc::record`]) for the CSV and the
@@ -15,10 +16,19 @@ use sosmc::metrics::AXES;
 use sosmc::spectrum::{ChatteringSpectrum, SignalSpectrum, SpectrumOptions};
 use sosmc::{ControllerKind, RunOptions, Scenario, SimResult};
 
+/// Runs longer than this many steps are analysed at their own `record_every`
+/// (500,000 samples at every step is about 165 MB).
+pub const EVERY_STEP_LIMIT: u64 = 500_000;
+
 pub fn run(a: &RunArgs) -> Result<Status, BadInput> {
     let sc = overrides::scenario(&a.scenario, &a.design, a.every)?;
+    // Every step, up to a memory bound (a sample is ~330 bytes).
     let every_step = Scenario {
-        record_every: 1,
+        record_every: if sc.steps() <= EVERY_STEP_LIMIT {
+            1
+        } else {
+            sc.record_every
+        },
         ..sc.clone()
     };
     let mut r = sosmc::run_with(
