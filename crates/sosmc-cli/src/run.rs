@@ -120,21 +120,23 @@ pub fn scenario_line(sc: &Scenario) -> String {
     line
 }
 
-/// `u3: line at 12.3 Hz, amplitude 0.045` or `u3: no line`.
+/// `u3 peak 15.87 Hz (amplitude 2.788), 94.54 % of its variance above`, or `u3 no peak`.
 fn line_text(name: &str, sp: &SignalSpectrum) -> String {
     match sp.dominant {
         Some(l) => format!(
-            "{name} line {} Hz amplitude {}, {} % above",
+            "{name} peak {} Hz (amplitude {}), {} % of its variance above",
             num(l.freq),
             num(l.amplitude),
             num(100.0 * sp.fraction_above_bandwidth)
         ),
-        None => format!("{name} no line"),
+        None => format!("{name} no peak"),
     }
 }
 
-/// Two lines on the measured chattering: the index of u2, u3 and each
-/// one's dominant line with the share of its variance above the bandwidth.
+/// Lines on the measured chattering: the index of u2, u3, and each
+/// one's strongest line above the floor with the share of its variance
+/// above the bandwidth; a third with the x–θ limit cycle the describing
+/// function predicts (both channels' in `--json`).
 pub fn chattering_text(c: &ChatteringSpectrum) -> String {
     let mut out = format!(
         "\nchattering: Σ|Δu|/s u2 {} N·m/s, u3 {} N·m/s (commanded; applied {}, {})\n",
@@ -145,15 +147,35 @@ pub fn chattering_text(c: &ChatteringSpectrum) -> String {
     );
     match &c.spectra {
         Some(s) => out.push_str(&format!(
-            "spectrum ({} Hz, {}-sample Hann segments, bandwidth {} Hz, {}): {}; {}\n",
+            "spectrum ({} Hz, {}-sample Hann segments, peaks above {} Hz, bandwidth {} Hz ({})): {}; {}\n",
             num(c.sample_rate),
             c.segment,
+            num(c.floor),
             num(c.bandwidth),
             c.bandwidth_from,
             line_text("u2", &s.u2),
             line_text("u3", &s.u3)
         )),
         None => out.push_str("spectrum: the run is shorter than one segment\n"),
+    }
+    if let Some(p) = &c.predicted {
+        let x = &p.x_theta;
+        out.push_str(&match (&x.cycle, &x.exact) {
+            (Some(cy), exact) => format!(
+                "predicted x–θ limit cycle ({}, hover on the last waypoint): {} Hz, u3 amplitude {}{}\n",
+                x.nonlinearity,
+                num(cy.freq),
+                num(cy.amplitude_u),
+                exact.map_or(String::new(), |e| format!(
+                    "; all harmonics {} Hz",
+                    num(e.freq)
+                ))
+            ),
+            (None, _) => format!(
+                "predicted x–θ limit cycle ({}, hover on the last waypoint): none\n",
+                x.nonlinearity
+            ),
+        });
     }
     out
 }
