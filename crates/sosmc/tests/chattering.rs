@@ -133,3 +133,52 @@ fn the_describing_function_predicts_the_sampled_relays_cycle() {
     );
     assert!(rel(cycle.amplitude_s, s3_at) < 0.2, "{cycle:?} vs {s3_at}");
 }
+
+/// The same hover through the other paths of the prediction: a delay of
+/// one period (4 ms: the cycle slows to 9.7 Hz, predicted 10.3 Hz by the
+/// describing function), a boundary layer thin enough that its slope
+/// ε/Φ = 1000 overcomes the loop's 1/|P| (a saturation cycle, as the
+/// relay's), and the paper's Φ = 0.05 (no cycle predicted, and the commanded
+/// u3's power above the motors' 5.3 Hz is below 1e-6 of the relay's).
+#[test]
+fn delay_and_boundary_layer_move_the_prediction_as_the_runs_move() {
+    use sosmc::actuation::MotorConfig;
+    let hover = |phi: f64, delay: f64| {
+        let mut sc = paper(phi);
+        sc.duration = 20.0;
+        sc.controller.gains.eps[2] = 0.1;
+        sc.controller.gains.eps[3] = 0.1;
+        sc.reference.waypoints.truncate(1);
+        sc.reference.waypoints[0].psi = 0.0;
+        sc.initial = [0.0; 12];
+        sc.initial[sosmc::state::idx::X] = 0.59;
+        sc.initial[sosmc::state::idx::Y] = 0.61;
+        sc.initial[sosmc::state::idx::Z] = 0.5;
+        sc.mixer.control_period = Some(0.004);
+        sc.mixer.delay = delay;
+        sc.mixer.motor = Some(MotorConfig::lag(0.03));
+        let r = run(&sc).expect("valid");
+        assert!(!r.outcome.is_diverged());
+        analyse(&sc, &r, &SpectrumOptions::default())
+    };
+    let rel = |a: f64, b: f64| (a - b).abs() / b;
+    let relay = hover(0.0, 0.0);
+    for (name, c) in [("delay", hover(0.0, 0.004)), ("thin", hover(1e-4, 0.0))] {
+        let m = c.measured.and_then(|m| m.x_theta).expect("a cycle");
+        let p = c.predicted.expect("sosmc").x_theta;
+        let cy = p.cycle.expect("a predicted cycle");
+        assert!(rel(cy.freq, m.freq) < 0.15, "{name}: {cy:?} vs {m:?}");
+        if name == "delay" {
+            assert!(m.freq < 11.0 && cy.freq < 11.0, "{name}: {cy:?} vs {m:?}");
+        } else {
+            assert_eq!(p.nonlinearity, "saturation");
+        }
+    }
+    let layer = hover(0.05, 0.0);
+    assert!(layer.predicted.expect("sosmc").x_theta.cycle.is_none());
+    let (a, b) = (
+        layer.spectra.expect("long").u3.power_above_bandwidth,
+        relay.spectra.expect("long").u3.power_above_bandwidth,
+    );
+    assert!(a < 1e-6 * b, "{a} vs {b}");
+}
