@@ -136,7 +136,7 @@ fn the_describing_function_predicts_the_sampled_relays_cycle() {
 
 /// The same hover through the other paths of the prediction: a delay of
 /// one period (4 ms: the cycle slows to 9.7 Hz, predicted 10.3 Hz by the
-/// describing function), a boundary layer thin enough that its slope
+/// describing function and 9.8 Hz, within 2 %, with all harmonics), a boundary layer thin enough that its slope
 /// ε/Φ = 1000 overcomes the loop's 1/|P| (a saturation cycle, as the
 /// relay's), and the paper's Φ = 0.05 (no cycle predicted, and the commanded
 /// u3's power above the motors' 5.3 Hz is below 1e-6 of the relay's).
@@ -170,6 +170,10 @@ fn delay_and_boundary_layer_move_the_prediction_as_the_runs_move() {
         assert!(rel(cy.freq, m.freq) < 0.15, "{name}: {cy:?} vs {m:?}");
         if name == "delay" {
             assert!(m.freq < 11.0 && cy.freq < 11.0, "{name}: {cy:?} vs {m:?}");
+            // All harmonics: 9.79 Hz against 9.73, amplitudes within 3 %.
+            let e = p.exact.expect("the relay's exact cycle");
+            assert!(rel(e.freq, m.freq) < 0.02, "{e:?} vs {m:?}");
+            assert!(rel(e.amplitude_u, m.amplitude_u) < 0.05, "{e:?} vs {m:?}");
         } else {
             assert_eq!(p.nonlinearity, "saturation");
         }
