@@ -1,4 +1,11 @@
 //! `sosmc run`: one simulation, its metrics as a table or JSON, the trajectory as CSV.
+//!
+//! The run records every step (up to [`EVERY_STEP_LIMIT`] steps; a longer
+//! one is analysed at its `record_every`), whatever `record_every` says, so that the
+//! chattering spectrum ([`sosmc::spectrum`]) sees the law's output at the
+//! simulation's rate (the pure sign's flip is at half of it); the trajectory
+//! is then thinned to `record_every` ([`sosmc::record`]) for the CSV and the
+//! sample count, exactly the samples a run at that setting stores.
 
 use crate::args::RunArgs;
 use crate::exit::{BadInput, Status, emit, warn};
@@ -6,17 +13,33 @@ use crate::report::{self, outcome_text};
 use crate::table::{Table, num};
 use crate::{csv, overrides};
 use sosmc::metrics::AXES;
+use sosmc::spectrum::{ChatteringSpectrum, SignalSpectrum, SpectrumOptions};
 use sosmc::{ControllerKind, RunOptions, Scenario, SimResult};
+
+/// Runs longer than this many steps are analysed at their own `record_every`
+/// (500,000 samples at every step is about 165 MB).
+pub const EVERY_STEP_LIMIT: u64 = 500_000;
 
 pub fn run(a: &RunArgs) -> Result<Status, BadInput> {
     let sc = overrides::scenario(&a.scenario, &a.design, a.every)?;
-    let r = sosmc::run_with(
-        &sc,
+    // Every step, up to a memory bound (a sample is ~330 bytes).
+    let every_step = Scenario {
+        record_every: if sc.steps() <= EVERY_STEP_LIMIT {
+            1
+        } else {
+            sc.record_every
+        },
+        ..sc.clone()
+    };
+    let mut r = sosmc::run_with(
+        &every_step,
         RunOptions {
             checksum: a.checksum,
         },
     )
     .map_err(|e| BadInput::new(e.to_string()))?;
+    let chatter = sosmc::spectrum::analyse(&every_step, &r, &SpectrumOptions::default());
+    r.samples = sosmc::record::decimated(&r, sc.record_every);
     for w in report::stability_warnings(&r, sc.controller.kind) {
         warn(&w);
     }
@@ -26,10 +49,17 @@ pub fn run(a: &RunArgs) -> Result<Status, BadInput> {
         })?;
     }
     if a.json {
-        let v = report::json(&sc, &r, None);
+        let mut v = report::json(&sc, &r, None);
+        if let Some(m) = v.get_mut("metrics").and_then(|m| m.as_object_mut()) {
+            m.insert(
+                "chattering_spectrum".into(),
+                serde_json::to_value(&chatter).unwrap_or_default(),
+            );
+        }
         emit(&(serde_json::to_string_pretty(&v).unwrap_or_default() + "\n"));
     } else {
         let mut text = summary(&sc, &r);
+        text.push_str(&chattering_text(&chatter));
         if let Some(path) = &a.csv {
             text.push_str(&format!(
                 "\ntrajectory: {} rows (every {} steps) written to {}\n",
@@ -88,6 +118,66 @@ pub fn scenario_line(sc: &Scenario) -> String {
         ));
     }
     line
+}
+
+/// `u3 peak 15.87 Hz (amplitude 2.788), 94.54 % of its variance above`, or `u3 no peak`.
+fn line_text(name: &str, sp: &SignalSpectrum) -> String {
+    match sp.dominant {
+        Some(l) => format!(
+            "{name} peak {} Hz (amplitude {}), {} % of its variance above",
+            num(l.freq),
+            num(l.amplitude),
+            num(100.0 * sp.fraction_above_bandwidth)
+        ),
+        None => format!("{name} no peak"),
+    }
+}
+
+/// Lines on the measured chattering: the index of u2, u3, and each
+/// one's strongest line above the floor with the share of its variance
+/// above the bandwidth; a third with the x–θ limit cycle the describing
+/// function predicts (both channels' in `--json`).
+pub fn chattering_text(c: &ChatteringSpectrum) -> String {
+    let mut out = format!(
+        "\nchattering: Σ|Δu|/s u2 {} N·m/s, u3 {} N·m/s (commanded; applied {}, {})\n",
+        num(c.index.commanded[1]),
+        num(c.index.commanded[2]),
+        num(c.index.applied[1]),
+        num(c.index.applied[2])
+    );
+    match &c.spectra {
+        Some(s) => out.push_str(&format!(
+            "spectrum ({} Hz, {}-sample Hann segments, peaks above {} Hz, bandwidth {} Hz ({})): {}; {}\n",
+            num(c.sample_rate),
+            c.segment,
+            num(c.floor),
+            num(c.bandwidth),
+            c.bandwidth_from,
+            line_text("u2", &s.u2),
+            line_text("u3", &s.u3)
+        )),
+        None => out.push_str("spectrum: the run is shorter than one segment\n"),
+    }
+    if let Some(p) = &c.predicted {
+        let x = &p.x_theta;
+        out.push_str(&match (&x.cycle, &x.exact) {
+            (Some(cy), exact) => format!(
+                "predicted x–θ limit cycle ({}, hover on the last waypoint): {} Hz, u3 amplitude {}{}\n",
+                x.nonlinearity,
+                num(cy.freq),
+                num(cy.amplitude_u),
+                exact.map_or(String::new(), |e| format!(
+                    "; all harmonics {} Hz",
+                    num(e.freq)
+                ))
+            ),
+            (None, _) => format!(
+                "predicted x–θ limit cycle ({}, hover on the last waypoint): none\n",
+                x.nonlinearity
+            ),
+        });
+    }
+    out
 }
 
 /// The table of one run: every metric row, then the steady-state error per switch.
