@@ -1,6 +1,6 @@
 //! `sosmc run`: one simulation, its metrics as a table or JSON, the trajectory as CSV.
 //!
-//! The run records every step (up to [`EVERY_STEP_LIMIT`] steps; a longer
+//! The run records every step (up to [`sosmc::record::EVERY_STEP_LIMIT`] steps; a longer
 //! one is analysed at its `record_every`), whatever `record_every` says, so that the
 //! chattering spectrum ([`sosmc::spectrum`]) sees the law's output at the
 //! simulation's rate (the pure sign's flip is at half of it); the trajectory
@@ -13,33 +13,19 @@ use crate::report::{self, outcome_text};
 use crate::table::{Table, num};
 use crate::{csv, overrides};
 use sosmc::metrics::AXES;
-use sosmc::spectrum::{ChatteringSpectrum, SignalSpectrum, SpectrumOptions};
+use sosmc::spectrum::{ChatteringSpectrum, SignalSpectrum};
 use sosmc::{ControllerKind, RunOptions, Scenario, SimResult};
-
-/// Runs longer than this many steps are analysed at their own `record_every`
-/// (500,000 samples at every step is about 165 MB).
-pub const EVERY_STEP_LIMIT: u64 = 500_000;
 
 pub fn run(a: &RunArgs) -> Result<Status, BadInput> {
     let sc = overrides::scenario(&a.scenario, &a.design, a.every)?;
     // Every step, up to a memory bound (a sample is ~330 bytes).
-    let every_step = Scenario {
-        record_every: if sc.steps() <= EVERY_STEP_LIMIT {
-            1
-        } else {
-            sc.record_every
-        },
-        ..sc.clone()
-    };
-    let mut r = sosmc::run_with(
-        &every_step,
+    let (r, chatter) = sosmc::record::run_analysed(
+        &sc,
         RunOptions {
             checksum: a.checksum,
         },
     )
     .map_err(|e| BadInput::new(e.to_string()))?;
-    let chatter = sosmc::spectrum::analyse(&every_step, &r, &SpectrumOptions::default());
-    r.samples = sosmc::record::decimated(&r, sc.record_every);
     for w in report::stability_warnings(&r, sc.controller.kind) {
         warn(&w);
     }

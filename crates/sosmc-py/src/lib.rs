@@ -182,7 +182,9 @@ fn run<'py>(
     controller: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let opts = RunOptions { checksum };
-    let r = match controller {
+    // Every step recorded for the chattering spectrum, then thinned back to
+    // the scenario's record_every (as `sosmc run` does).
+    let (r, chatter) = match controller {
         None => {
             let text = text.map(str::to_owned);
             py.detach(move || {
@@ -190,26 +192,33 @@ fn run<'py>(
                     None => Scenario::default(),
                     Some(t) => Scenario::from_json(&t)?,
                 };
-                sosmc::run_with(&sc, opts)
+                sosmc::record::run_analysed(&sc, opts)
             })
             .map_err(|e| value_error(e.to_string()))?
         }
         Some(obj) => {
             let sc = scenario_of(text)?;
+            let every = sosmc::record::every_step(&sc);
             let mut law = pyctl::PyLaw::new(obj)?;
-            let r = sosmc::run_with_controller(&sc, &mut law, opts)
+            let r = sosmc::run_with_controller(&every, &mut law, opts)
                 .map_err(|e| value_error(e.to_string()))?;
             if let Some(e) = law.take_error() {
                 return Err(e);
             }
-            r
+            sosmc::record::analysed(&sc, &every, r)
         }
     };
-    result_dict(py, r)
+    result_dict(py, r, Some(&chatter))
 }
 
 /// A run's result as the dict [`run`] returns.
-fn result_dict(py: Python<'_>, r: sosmc::SimResult) -> PyResult<Bound<'_, PyDict>> {
+/// With `chatter`, `metrics` carries it as `chattering_spectrum`, as in
+/// `sosmc run --json`.
+fn result_dict<'py>(
+    py: Python<'py>,
+    r: sosmc::SimResult,
+    chatter: Option<&sosmc::spectrum::ChatteringSpectrum>,
+) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("n", r.samples.len())?;
     let owner = Py::new(
@@ -228,7 +237,14 @@ fn result_dict(py: Python<'_>, r: sosmc::SimResult) -> PyResult<Bound<'_, PyDict
         blocks.set_item(name, Py::new(py, b)?)?;
     }
     d.set_item("blocks", blocks)?;
-    d.set_item("metrics", to_json(&r.metrics))?;
+    let mut metrics = serde_json::to_value(&r.metrics).unwrap_or_default();
+    if let (Some(c), Some(m)) = (chatter, metrics.as_object_mut()) {
+        m.insert(
+            "chattering_spectrum".into(),
+            serde_json::to_value(c).unwrap_or_default(),
+        );
+    }
+    d.set_item("metrics", to_json(&metrics))?;
     d.set_item("outcome", to_json(&r.outcome))?;
     d.set_item("design", to_json(&r.design))?;
     d.set_item("steps", r.steps)?;

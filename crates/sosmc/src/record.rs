@@ -5,7 +5,53 @@
 //! chattering spectrum, [`crate::spectrum`]) runs once at `record_every = 1`
 //! and still writes the trajectory the user asked for.
 
-use crate::sim::{Outcome, Sample, SimResult};
+use crate::scenario::{Scenario, ScenarioError};
+use crate::sim::{Outcome, RunOptions, Sample, SimResult};
+use crate::spectrum::{ChatteringSpectrum, SpectrumOptions};
+
+/// Runs that would store more samples than this at every step are analysed
+/// at their own `record_every` (the most a scenario may store,
+/// [`crate::scenario::MAX_SAMPLES`]; 500,000 samples are about 165 MB).
+pub const EVERY_STEP_LIMIT: u64 = crate::scenario::MAX_SAMPLES;
+
+/// `sc` recording every step when its steps + 1 samples (the initial state
+/// and one per step) fit in [`EVERY_STEP_LIMIT`]; a longer run keeps its own
+/// `record_every`.
+pub fn every_step(sc: &Scenario) -> Scenario {
+    Scenario {
+        record_every: if sc.steps() < EVERY_STEP_LIMIT {
+            1
+        } else {
+            sc.record_every
+        },
+        ..sc.clone()
+    }
+}
+
+/// Flies `sc` at every step, analyses its chattering
+/// ([`crate::spectrum::analyse`], default options) and thins the trajectory
+/// back to `sc.record_every`: the run a user asked for, plus the spectrum
+/// (what `sosmc run` and Python's `sosmc.run` report).
+pub fn run_analysed(
+    sc: &Scenario,
+    opts: RunOptions,
+) -> Result<(SimResult, ChatteringSpectrum), ScenarioError> {
+    let every = every_step(sc);
+    let r = crate::run_with(&every, opts)?;
+    Ok(analysed(sc, &every, r))
+}
+
+/// A run of [`every_step`]`(sc)` (by any law): its chattering spectrum, and
+/// the run with its trajectory thinned back to `sc.record_every`.
+pub fn analysed(
+    sc: &Scenario,
+    every: &Scenario,
+    mut r: SimResult,
+) -> (SimResult, ChatteringSpectrum) {
+    let chatter = crate::spectrum::analyse(every, &r, &SpectrumOptions::default());
+    r.samples = decimated(&r, sc.record_every);
+    (r, chatter)
+}
 
 /// The samples of `r` (recorded at every step) that `record_every = every` keeps.
 pub fn decimated(r: &SimResult, every: u32) -> Vec<Sample> {
@@ -26,6 +72,26 @@ mod tests {
     use crate::Scenario;
     #[cfg(target_arch = "wasm32")]
     use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    /// Every step is recorded only where steps + 1 samples are allowed: a
+    /// run of exactly MAX_SAMPLES steps keeps its own record_every (and the
+    /// scenario that results still validates).
+    #[test]
+    fn every_step_stays_within_the_sample_limit() {
+        let at = |steps: u64| Scenario {
+            duration: steps as f64 * 1e-3,
+            dt: 1e-3,
+            record_every: 100,
+            ..Default::default()
+        };
+        let limit = crate::scenario::MAX_SAMPLES;
+        assert_eq!(at(limit).steps(), limit);
+        assert_eq!(every_step(&at(limit)).record_every, 100);
+        let e = every_step(&at(limit - 1));
+        assert_eq!(e.record_every, 1);
+        assert!(e.validate().is_ok(), "{:?}", e.validate());
+        assert!(every_step(&at(limit)).validate().is_ok());
+    }
 
     /// Thinning a run recorded at every step gives exactly the samples of the
     /// run recorded every N steps: a completed run whose length is not a
