@@ -1,7 +1,7 @@
 //! Command-line definitions (clap derive).
 //!
 //! Two kinds of flags: those that change the *simulation* (`--preset`, `--poles`,
-//! `--poles-y`, `--phi`, `--dt`, `--every`, `--control-rate`, `--delay`,
+//! `--poles-y`, `--phi`, `--sliding`, `--dt`, `--every`, `--control-rate`, `--delay`,
 //! `--motor-tau` and its limits) are fields of the scenario and override
 //! what the `--scenario` file says; those that only choose the *output*
 //! (`--csv`, `--json`, `--checksum`) exist on the command line only.
@@ -69,6 +69,11 @@ pub struct ScenarioArgs {
     /// Boundary layer Φ of sat(s/Φ), ≥ 0 (0 = pure sign). Sets controller.gains.boundary_layer.
     #[arg(long, value_name = "X", value_parser = non_negative, allow_negative_numbers = true)]
     pub phi: Option<f64>,
+    /// Discretisation of the SOSMC's reaching law at the control period: explicit
+    /// (the paper's) or implicit (the set-valued sign solved at each sample, no
+    /// numerical chattering with --phi 0). Sets controller.gains.sliding.
+    #[arg(long, value_name = "FORM", value_parser = sliding)]
+    pub sliding: Option<sosmc::Sliding>,
     /// Control period and RK4 step in seconds, > 0. Sets dt.
     #[arg(long, value_name = "S", value_parser = positive, allow_negative_numbers = true)]
     pub dt: Option<f64>,
@@ -481,6 +486,10 @@ fn shard(s: &str) -> Result<Shard, String> {
     Shard::parse(s)
 }
 
+fn sliding(s: &str) -> Result<sosmc::Sliding, String> {
+    sosmc::Sliding::from_name(s)
+}
+
 fn controller_kind(s: &str) -> Result<ControllerKind, String> {
     ControllerKind::from_name(s)
 }
@@ -578,6 +587,18 @@ mod tests {
             let e = Cli::try_parse_from(["sosmc", "run", flag, v]).expect_err(flag);
             assert!(e.to_string().contains(want), "{flag}: {e}");
         }
+    }
+
+    #[test]
+    fn sliding_parses_and_refuses_other_names() {
+        let cli = Cli::try_parse_from(["sosmc", "compare", "--sliding", "implicit"])
+            .expect("--sliding implicit parses");
+        let Command::Compare(c) = cli.command else {
+            panic!("parsed as another command")
+        };
+        assert_eq!(c.scenario.sliding, Some(sosmc::Sliding::Implicit));
+        let e = Cli::try_parse_from(["sosmc", "run", "--sliding", "semi"]).expect_err("bad name");
+        assert!(e.to_string().contains("explicit, implicit"), "{e}");
     }
 
     #[test]

@@ -13,6 +13,7 @@
 //! | `--shape`   | `controller.placement.x_theta` (that shape at the design's ω0 or `--omega0`), `y_phi = null` |
 //! | `--omega0`  | `controller.placement.x_theta` and `y_phi`, re-timed |
 //! | `--phi`     | `controller.gains.boundary_layer`                 |
+//! | `--sliding` | `controller.gains.sliding`                        |
 //! | `--dt`      | `dt`                                              |
 //! | `--every`   | `record_every`                                    |
 //! | `--control-rate` | `mixer.control_period` = 1/HZ                |
@@ -56,10 +57,13 @@ fn apply_reference(mut sc: Scenario, args: &ScenarioArgs) -> Result<Scenario, Ba
     Ok(sc)
 }
 
-/// Applies `--phi`, `--dt` and the loop's flags ([`apply_loop`]).
+/// Applies `--phi`, `--sliding`, `--dt` and the loop's flags ([`apply_loop`]).
 pub fn apply_common(mut sc: Scenario, args: &ScenarioArgs) -> Result<Scenario, BadInput> {
     if let Some(phi) = args.phi {
         sc.controller.gains.boundary_layer = phi;
+    }
+    if let Some(form) = args.sliding {
+        sc.controller.gains.sliding = form;
     }
     if let Some(dt) = args.dt {
         sc.dt = dt;
@@ -206,6 +210,7 @@ mod tests {
         ScenarioArgs {
             scenario: None,
             phi: None,
+            sliding: None,
             dt: None,
             reference: None,
             actuation: LoopArgs::default(),
@@ -231,6 +236,7 @@ mod tests {
     fn each_flag_sets_its_field() {
         let args = ScenarioArgs {
             phi: Some(0.0),
+            sliding: Some(sosmc::Sliding::Implicit),
             dt: Some(0.002),
             ..no_files()
         };
@@ -247,6 +253,7 @@ mod tests {
         };
         let sc = scenario(&args, &design, Some(7)).expect("valid flags");
         assert_eq!(sc.controller.gains.boundary_layer, 0.0);
+        assert_eq!(sc.controller.gains.sliding, sosmc::Sliding::Implicit);
         assert_eq!(sc.dt, 0.002);
         assert_eq!(sc.record_every, 7);
         assert_eq!(sc.controller.placement.x_theta, Preset::S33.design());

@@ -3,8 +3,22 @@
 //! (the poles are the lab's business; a firmware only needs p2, p1, p0), the
 //! mixer's limits and the control period.
 
-use sosmc::{ControllerKind, Scenario, Schedule};
+use sosmc::{ControllerKind, Scenario, Schedule, Sliding};
 use sosmc_fw::{Config, Cubic, Design, Gains, Law, Limits, Model, PidGains, Real};
+
+/// Why the firmware cannot run `sc`'s law, if it cannot: it has the explicit
+/// SOSMC and the PID only. [`fw_config`] would hand it the nearest law it has,
+/// so every caller that flies or exports asks this first.
+pub fn firmware_lacks(sc: &Scenario) -> Option<String> {
+    let c = &sc.controller;
+    if c.kind == ControllerKind::Sosmc && c.gains.sliding == Sliding::Implicit {
+        return Some(
+            "controller.gains.sliding: the firmware has the explicit reaching law only; \"implicit\" is the lab's"
+                .to_string(),
+        );
+    }
+    None
+}
 
 /// The firmware configuration of `sc`'s controller, in `F` (each value the
 /// nearest `F` to the scenario's f64).

@@ -80,6 +80,10 @@ pub struct Export {
 
 /// The export of `sc` (refused with the reason unless `force`).
 pub fn export(sc: &Scenario, source: &str, force: bool) -> Result<Export, String> {
+    // Not forcible: the firmware would run another law than the lab's.
+    if let Some(why) = crate::firmware_lacks(sc) {
+        return Err(format!("cannot export: {why}"));
+    }
     let verdict = verdict(sc)?;
     let refused = verdict.refusal();
     if let (Some(why), false) = (&refused, force) {

@@ -15,7 +15,7 @@ pub mod sil;
 pub mod tolerance;
 pub mod vectors;
 
-pub use config::fw_config;
+pub use config::{firmware_lacks, fw_config};
 #[cfg(feature = "c-abi")]
 pub use export::c_config;
 pub use export::{Export, Format, config_from_json, convert, export};

@@ -225,11 +225,13 @@ pub fn steps_per_period(sc: &Scenario, hz: f64) -> Result<u64, String> {
 
 /// Why a scenario cannot be flown by the firmware at all: per-stage control
 /// (a firmware computes once per control period, and its PID integrals would
-/// advance at each stage).
+/// advance at each stage), or a law the firmware does not have
+/// ([`crate::firmware_lacks`]).
 pub fn refusal(sc: &Scenario) -> Option<String> {
-    (sc.control_update == ControlUpdate::Stage).then(|| {
-        "control_update: the firmware computes once per control period; \"stage\" is for the lab's laws".to_string()
-    })
+    if sc.control_update == ControlUpdate::Stage {
+        return Some("control_update: the firmware computes once per control period; \"stage\" is for the lab's laws".to_string());
+    }
+    crate::firmware_lacks(sc)
 }
 
 /// Flies `sc` with the firmware law `L`: every plant step (`hz` None), or at

@@ -125,3 +125,19 @@ fn the_rust_door_flies_what_the_c_abi_flies() {
     assert_eq!(e_c, e_r);
     assert!(e_r.contains("control_update"), "{e_r}");
 }
+
+/// A law the firmware does not have is refused by both doors and by the
+/// export, naming the field, instead of flying the nearest law it has.
+#[test]
+fn laws_the_firmware_lacks_are_refused() {
+    use sosmc_export::sil::run_firmware_rust;
+    let mut sc = Scenario::default();
+    sc.controller.gains.sliding = sosmc::Sliding::Implicit;
+    for e in [
+        run_firmware(&sc, RunOptions::default()).unwrap_err(),
+        run_firmware_rust(&sc, RunOptions::default()).unwrap_err(),
+        sosmc_export::export(&sc, "test", true).unwrap_err(),
+    ] {
+        assert!(e.contains("controller.gains.sliding"), "{e}");
+    }
+}

@@ -49,6 +49,7 @@ pub mod yardstick;
 pub use complex::Complex;
 pub use control::pid::{Pid, PidGains};
 pub use control::placement::{Cubic, Design, Preset};
+pub use control::sliding::Sliding;
 pub use control::sosmc::{Gains, Placement, Schedule, Sosmc};
 pub use control::{ControlInput, ControlOutput, Controller};
 pub use linearize::{RealisedPoles, realised_poles, realised_poles_of};

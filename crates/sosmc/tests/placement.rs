@@ -303,6 +303,7 @@ mod random {
                 eps,
                 n,
                 boundary_layer,
+                ..Gains::default()
             })
     }
 

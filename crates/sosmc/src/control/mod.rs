@@ -11,6 +11,7 @@ pub mod linear_step;
 pub mod pid;
 pub mod placement;
 pub mod shape;
+pub mod sliding;
 pub mod sosmc;
 
 use crate::reference::RefSample;

@@ -17,6 +17,7 @@
 //! ẍ, ÿ are the model's eq. 6 at the current state and the unguarded u1.
 
 use super::placement::{Cubic, Design, SURFACE_C3, channel_coefficients, channel_coefficients_inv};
+use super::sliding::{Sliding, implicit_reach};
 use super::{ControlInput, ControlOutput, Controller};
 use crate::params::{Derived, QuadParams};
 use crate::plant::horizontal_accel;
@@ -39,6 +40,9 @@ pub struct Gains {
     pub n: [f64; 4],
     /// Boundary layer Φ of sat(s/Φ); 0 gives the pure sign function.
     pub boundary_layer: f64,
+    /// How the reaching law is discretised at the control period (`explicit`,
+    /// the paper's, or `implicit`: see [`super::sliding`]).
+    pub sliding: Sliding,
 }
 
 impl Default for Gains {
@@ -49,6 +53,7 @@ impl Default for Gains {
             eps: [0.8, 0.8, 0.5, 0.5],
             n: [2.0, 2.0, 5.0, 5.0],
             boundary_layer: 0.05,
+            sliding: Sliding::Explicit,
         }
     }
 }
@@ -270,6 +275,43 @@ impl Sosmc {
 impl Controller for Sosmc {
     #[inline(always)]
     fn compute(&mut self, inp: &ControlInput) -> ControlOutput {
+        match self.gains.sliding {
+            Sliding::Explicit => self.law::<false>(inp),
+            Sliding::Implicit => self.law::<true>(inp),
+        }
+    }
+}
+
+impl Sosmc {
+    /// The reaching term R of surface `i` (0…3 for s1…s4) at `s`, the law's
+    /// u carrying +R (its ṡ is −R): explicit ε·sat(s/Φ) + n·s, or the
+    /// implicit [`implicit_reach`] at the control period `h`.
+    #[inline(always)]
+    fn reach<const IMPLICIT: bool>(&self, i: usize, s: f64, h: f64) -> f64 {
+        let g = &self.gains;
+        if IMPLICIT {
+            implicit_reach(g.eps[i], g.n[i], g.boundary_layer, h, s)
+        } else {
+            g.eps[i] * self.sat(s) + g.n[i] * s
+        }
+    }
+
+    /// `base + R` for the fully actuated surfaces, summed as the explicit law
+    /// always was, (base + ε·sat(s/Φ)) + n·s, so that its bits stay.
+    #[inline(always)]
+    fn plus_reach<const IMPLICIT: bool>(&self, base: f64, i: usize, s: f64, h: f64) -> f64 {
+        let g = &self.gains;
+        if IMPLICIT {
+            base + self.reach::<true>(i, s, h)
+        } else {
+            base + g.eps[i] * self.sat(s) + g.n[i] * s
+        }
+    }
+
+    /// The law, with the reaching law explicit or implicit.
+    #[inline(always)]
+    fn law<const IMPLICIT: bool>(&self, inp: &ControlInput) -> ControlOutput {
+        let h = inp.dt;
         let (x, t, r) = (inp.x, inp.trig, inp.r);
         let d = &self.model;
         let g = &self.gains;
@@ -282,9 +324,12 @@ impl Controller for Sosmc {
         // 1/cc is ready early (from the angles alone), in parallel with the
         // bracket N, so u1 = (m·N)·(1/cc) waits for one multiplication after N.
         let rcc = 1.0 / (t.cphi * t.ctheta).max(COS_GUARD);
-        let n1 = d.p.g + r.acc[2] + g.cz * dez - d.a11 * x[idx::DZ]
-            + g.eps[0] * self.sat(s1)
-            + g.n[0] * s1;
+        let n1 = self.plus_reach::<IMPLICIT>(
+            d.p.g + r.acc[2] + g.cz * dez - d.a11 * x[idx::DZ],
+            0,
+            s1,
+            h,
+        );
         let u1 = n1 * (d.p.m * rcc);
 
         // ψ.
@@ -292,9 +337,12 @@ impl Controller for Sosmc {
         let depsi = r.vel[3] - dpsi;
         let s2 = g.cpsi * epsi + depsi;
         let u4 = d.p.jz
-            * (r.acc[3] + g.cpsi * depsi - d.a7 * dphi * dtheta - d.a8 * dpsi
-                + g.eps[1] * self.sat(s2)
-                + g.n[1] * s2);
+            * self.plus_reach::<IMPLICIT>(
+                r.acc[3] + g.cpsi * depsi - d.a7 * dphi * dtheta - d.a8 * dpsi,
+                1,
+                s2,
+                h,
+            );
 
         // x–θ and y–φ.
         // c1…c8 as [`Self::coefficients`] gives them (c3 = c7 = 1 and c4, c8
@@ -334,11 +382,11 @@ impl Controller for Sosmc {
         let s3 = igx * (k1 * dex + k0 * ex) - (c3 * dtheta + c4 * x[idx::THETA]);
         let rest3 = igx * (k1 * eax + k0 * dex_rate) / c3
             - (c4 * dtheta / c3 + d.a4 * dphi * dpsi + d.a5 * dphi + d.a6 * dtheta);
-        let u3 = d.jy_l * (rest3 + (g.eps[2] * self.sat(s3) + g.n[2] * s3) / c3);
+        let u3 = d.jy_l * (rest3 + self.reach::<IMPLICIT>(2, s3, h) / c3);
         let s4 = igy * (k5 * dey + k4 * ey) - (c7 * dphi + c8 * x[idx::PHI]);
         let rest4 = igy * (k5 * eay + k4 * dey_rate) / c7
             - (c8 * dphi / c7 + d.a1 * dtheta * dpsi + d.a2 * dtheta + d.a3 * dphi);
-        let u2 = d.jx_l * (rest4 + (g.eps[3] * self.sat(s4) + g.n[3] * s4) / c7);
+        let u2 = d.jx_l * (rest4 + self.reach::<IMPLICIT>(3, s4, h) / c7);
 
         ControlOutput {
             u: [u1, u2, u3, u4],
