@@ -113,8 +113,8 @@ pub struct LoopArgs {
 /// The pole design of one run.
 #[derive(Debug, Args)]
 pub struct DesignArgs {
-    /// The feedback law: sosmc (the paper's) or pid (the cascaded PID baseline).
-    /// Sets controller.kind. `firmware` (`run` only): the scenario's law as the
+    /// The feedback law: sosmc (the paper's), pid (the cascaded PID baseline) or
+    /// super-twisting (on the SOSMC's surfaces). Sets controller.kind. `firmware` (`run` only): the scenario's law as the
     /// firmware runs it (sosmc-fw in f32, through its C ABI).
     #[arg(long, value_name = "KIND", value_parser = crate::firmware::ControllerChoice::parse)]
     pub controller: Option<crate::firmware::ControllerChoice>,

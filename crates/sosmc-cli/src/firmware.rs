@@ -21,9 +21,9 @@ impl ControllerChoice {
         if s == "firmware" {
             return Ok(Self::Firmware);
         }
-        ControllerKind::from_name(s)
-            .map(Self::Lab)
-            .map_err(|_| format!("unknown controller kind `{s}` (one of: sosmc, pid, firmware)"))
+        ControllerKind::from_name(s).map(Self::Lab).map_err(|_| {
+            format!("unknown controller kind `{s}` (one of: sosmc, pid, super-twisting, firmware)")
+        })
     }
 }
 

@@ -10,8 +10,8 @@ use crate::overrides;
 use crate::report::{shape_text, speed_text};
 use crate::table::{Table, num, pole};
 use serde_json::json;
+use sosmc::ChannelDesign;
 use sosmc::margins::{ChannelMargins, Margins};
-use sosmc::{ChannelDesign, ControllerKind};
 
 fn gain_text(m: &ChannelMargins) -> String {
     let up = m.gain_up.map_or_else(|| "∞".to_string(), num);
@@ -29,7 +29,7 @@ pub fn margins(a: &PolesArgs) -> Result<Status, BadInput> {
         .ok_or_else(|| BadInput::new("reference.waypoints: needs at least one waypoint"))?;
     let pose = [last.x, last.y, last.z, a.psi.unwrap_or(last.psi)];
     let m = sosmc::margins::margins(&sc, pose).map_err(|e| BadInput::new(e.to_string()))?;
-    let sosmc = sc.controller.kind == ControllerKind::Sosmc;
+    let sosmc = sc.controller.kind.has_surfaces();
     let x = ChannelDesign::of(&sc.controller.placement.x_theta);
     if a.json {
         let (omega0, shape) = crate::report::speed_shape_json(&x.cubic);

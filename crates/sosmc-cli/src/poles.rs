@@ -11,7 +11,7 @@ use crate::report::CHANNELS;
 use crate::table::{Table, num, pole, polynomial};
 use serde_json::{Value, json};
 use sosmc::control::placement::zeta_wn;
-use sosmc::{ChannelDesign, Complex, ControllerKind, realised_poles};
+use sosmc::{ChannelDesign, Complex, realised_poles};
 
 /// Finite differences leave imaginary parts of ~1e-13 on real poles: show those as real.
 fn cleaned(p: &Complex) -> Complex {
@@ -49,7 +49,7 @@ pub fn poles(a: &PolesArgs) -> Result<Status, BadInput> {
         .ok_or_else(|| BadInput::new("reference.waypoints: needs at least one waypoint"))?;
     let pose = [last.x, last.y, last.z, a.psi.unwrap_or(last.psi)];
     let r = realised_poles(&sc, pose).map_err(|e| BadInput::new(e.to_string()))?;
-    let sosmc = sc.controller.kind == ControllerKind::Sosmc;
+    let sosmc = sc.controller.kind.has_surfaces();
     let designs = [
         ChannelDesign::of(&sc.controller.placement.x_theta),
         ChannelDesign::of(&sc.controller.placement.y_design()),

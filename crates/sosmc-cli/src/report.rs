@@ -111,7 +111,7 @@ const NOT_FLOWN: &str = "— (PID)";
 pub fn rows(r: &SimResult, kind: ControllerKind) -> Vec<Row> {
     let m = &r.metrics;
     let mut v = vec![text("outcome", "outcome", outcome_short(&r.outcome))];
-    let sosmc = kind == ControllerKind::Sosmc;
+    let sosmc = kind.has_surfaces();
     for (i, d) in r.design.iter().enumerate() {
         v.push(text(
             &format!("design.{}", CHANNEL_KEYS[i]),
@@ -216,9 +216,9 @@ pub fn json(sc: &Scenario, r: &SimResult, label: Option<&str>) -> Value {
     o
 }
 
-/// Warning lines for SOSMC designs that are not Hurwitz (allowed, but unstable).
+/// Warning lines for designs on the sliding surfaces (SOSMC, super-twisting) that are not Hurwitz (allowed, but unstable).
 pub fn stability_warnings(r: &SimResult, kind: ControllerKind) -> Vec<String> {
-    if kind != ControllerKind::Sosmc {
+    if !kind.has_surfaces() {
         // The PID baseline has no sliding surface: the design does not fly.
         return Vec::new();
     }

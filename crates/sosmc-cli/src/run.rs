@@ -71,6 +71,7 @@ pub fn scenario_line(sc: &Scenario) -> String {
                 sc.controller.gains.boundary_layer
             ),
             ControllerKind::Pid => "cascaded PID baseline".to_string(),
+            ControllerKind::SuperTwisting => "super-twisting on the SOSMC's surfaces".to_string(),
         }
     );
     if let Some(l) = sosmc::actuation::Loop::new(sc) {

@@ -140,10 +140,32 @@ fn the_firmware_is_for_run_only() {
     let o = sosmc(&["run", "--controller", "firmware", "--scenario", &stage]);
     assert_eq!(o.code, Some(2), "{}", o.all());
     assert!(o.stderr.contains("control_update"), "{}", o.stderr);
+    // Laws the firmware does not have are refused by field, not flown as another.
+    for (flags, field) in [
+        (vec!["--sliding", "implicit"], "controller.gains.sliding"),
+        (vec!["--controller", "super-twisting"], "controller.kind"),
+    ] {
+        let file = common::scenario_file(
+            &format!("fw-lacks-{}", field.replace('.', "-")),
+            &if field == "controller.kind" {
+                r#"{"controller": {"kind": "super-twisting"}}"#.to_string()
+            } else {
+                r#"{"controller": {"gains": {"sliding": "implicit"}}}"#.to_string()
+            },
+        );
+        let o = sosmc(&["run", "--controller", "firmware", "--scenario", &file]);
+        assert_eq!(o.code, Some(2), "{flags:?}: {}", o.all());
+        assert!(o.stderr.contains(field), "{flags:?}: {}", o.stderr);
+        let mut export = vec!["export", "--format", "c"];
+        export.extend(flags.iter().copied());
+        let o = sosmc(&export);
+        assert_ne!(o.code, Some(0), "{flags:?}: {}", o.all());
+        assert!(o.stderr.contains(field), "{flags:?}: {}", o.stderr);
+    }
     let bad = sosmc(&["run", "--controller", "fpga"]);
     assert_eq!(bad.code, Some(2));
     assert!(
-        bad.stderr.contains("sosmc, pid, firmware"),
+        bad.stderr.contains("sosmc, pid, super-twisting, firmware"),
         "{}",
         bad.stderr
     );

@@ -11,6 +11,12 @@ use sosmc_fw::{Config, Cubic, Design, Gains, Law, Limits, Model, PidGains, Real}
 /// so every caller that flies or exports asks this first.
 pub fn firmware_lacks(sc: &Scenario) -> Option<String> {
     let c = &sc.controller;
+    if c.kind == ControllerKind::SuperTwisting {
+        return Some(
+            "controller.kind: the firmware has the SOSMC and the PID; \"super-twisting\" is the lab's"
+                .to_string(),
+        );
+    }
     if c.kind == ControllerKind::Sosmc && c.gains.sliding == Sliding::Implicit {
         return Some(
             "controller.gains.sliding: the firmware has the explicit reaching law only; \"implicit\" is the lab's"
@@ -38,7 +44,9 @@ pub fn fw_config<F: Real>(sc: &Scenario) -> Config<F> {
     let p = &c.pid;
     Config {
         law: match c.kind {
-            ControllerKind::Sosmc => Law::Sosmc,
+            // The super-twisting has no firmware law: [`firmware_lacks`] refuses
+            // it before any caller flies or writes this configuration.
+            ControllerKind::Sosmc | ControllerKind::SuperTwisting => Law::Sosmc,
             ControllerKind::Pid => Law::Pid,
         },
         model: Model {

@@ -63,6 +63,11 @@ fn core_command(sc: &Scenario, x: &[f64; 12], r: &RefSample) -> [f64; 4] {
     match c.kind {
         ControllerKind::Sosmc => Sosmc::new(&c.model, c.gains, c.placement).compute(&inp).u,
         ControllerKind::Pid => Pid::new(&c.model, c.pid).compute(&inp).u,
+        ControllerKind::SuperTwisting => {
+            sosmc::SuperTwisting::new(&c.model, c.gains, c.placement, c.super_twisting)
+                .compute(&inp)
+                .u
+        }
     }
 }
 
@@ -77,6 +82,9 @@ pub fn generate(
     extremes: usize,
     seed: u64,
 ) -> Result<String, String> {
+    if let Some(why) = crate::firmware_lacks(sc) {
+        return Err(why);
+    }
     let run = sosmc::run(sc).map_err(|e| e.to_string())?;
     if run.samples.is_empty() {
         return Err("the scenario's run recorded no samples".into());

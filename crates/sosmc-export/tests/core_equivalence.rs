@@ -118,6 +118,7 @@ fn core(
             let i = p.internal();
             (o.u, o.s, [i[0], i[1], i[2]])
         }
+        ControllerKind::SuperTwisting => unreachable!("the firmware has no super-twisting law"),
     }
 }
 

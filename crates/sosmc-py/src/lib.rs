@@ -235,7 +235,7 @@ fn realised_poles(py: Python<'_>, text: Option<&str>, pose: Option<[f64; 4]>) ->
     let r = py
         .detach(|| sosmc::realised_poles(&sc, pose))
         .map_err(|e| value_error(e.to_string()))?;
-    let designed = (sc.controller.kind == ControllerKind::Sosmc).then(|| {
+    let designed = sc.controller.kind.has_surfaces().then(|| {
         serde_json::json!({
             "x_theta": sosmc::ChannelDesign::of(&sc.controller.placement.x_theta).poles,
             "y_phi": sosmc::ChannelDesign::of(&sc.controller.placement.y_design()).poles,

@@ -51,6 +51,7 @@ pub use control::pid::{Pid, PidGains};
 pub use control::placement::{Cubic, Design, Preset};
 pub use control::sliding::Sliding;
 pub use control::sosmc::{Gains, Placement, Schedule, Sosmc};
+pub use control::super_twisting::{SuperTwisting, SuperTwistingGains};
 pub use control::{ControlInput, ControlOutput, Controller};
 pub use linearize::{RealisedPoles, realised_poles, realised_poles_of};
 pub use metrics::{Axes, Metrics};

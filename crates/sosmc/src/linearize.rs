@@ -48,6 +48,22 @@ pub fn realised_poles(sc: &Scenario, pose: [f64; 4]) -> Result<RealisedPoles, Sc
             linearise(sc, &mut ctl, pose, switching)
         }
         ControllerKind::Pid => linearise(sc, &mut Pid::new(&c.model, c.pid), pose, true),
+        ControllerKind::SuperTwisting => Err(no_linearisation()),
+    }
+}
+
+/// Why the super-twisting loop has no realised poles: its reaching term
+/// k1·|s|^½·sign(s) has an infinite slope at s = 0 and its v̇ = −k2·sign(s)
+/// a jump, so the Jacobian at hover (where s = 0) does not exist; its surfaces
+/// are reached in finite time, not at a rate a pole gives. The sliding
+/// dynamics on s = 0 are the designed polynomials, as for the SOSMC.
+pub fn no_linearisation() -> ScenarioError {
+    ScenarioError::Invalid {
+        field: "controller.kind".into(),
+        problem: "the super-twisting loop has no linearisation at hover: |s|^½ has an infinite \
+                  slope and sign(s) a jump at s = 0 (its surfaces are reached in finite time, not \
+                  at poles; on them the dynamics are the designed polynomials)"
+            .into(),
     }
 }
 

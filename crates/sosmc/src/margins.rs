@@ -142,6 +142,7 @@ pub fn split_loop(sc: &Scenario, pose: [f64; 4]) -> Result<SplitLoop, ScenarioEr
             split(sc, &mut Sosmc::new(&c.model, gains, c.placement), pose)
         }
         ControllerKind::Pid => split(sc, &mut Pid::new(&c.model, c.pid), pose),
+        ControllerKind::SuperTwisting => Err(crate::linearize::no_linearisation()),
     }
 }
 

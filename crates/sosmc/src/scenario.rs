@@ -6,6 +6,7 @@
 use crate::control::pid::PidGains;
 use crate::control::placement::{Design, Preset};
 use crate::control::sosmc::{Gains, Placement};
+use crate::control::super_twisting::SuperTwistingGains;
 use crate::disturbance::DisturbanceConfig;
 use crate::integrate::{Method, Rk45Tolerances};
 use crate::mixer::MixerConfig;
@@ -24,24 +25,41 @@ pub enum ControllerKind {
     Sosmc,
     /// The cascaded PID baseline (`pid`).
     Pid,
+    /// Super-twisting on the SOSMC's surfaces (`gains.cz`, `gains.cpsi`,
+    /// `placement`; its own `super_twisting` gains).
+    #[serde(rename = "super-twisting", alias = "super_twisting")]
+    SuperTwisting,
 }
 
 impl ControllerKind {
-    pub const ALL: [ControllerKind; 2] = [ControllerKind::Sosmc, ControllerKind::Pid];
+    pub const ALL: [ControllerKind; 3] = [
+        ControllerKind::Sosmc,
+        ControllerKind::Pid,
+        ControllerKind::SuperTwisting,
+    ];
 
     /// The scenario's (and the CLI's) name for it.
     pub fn name(self) -> &'static str {
         match self {
             ControllerKind::Sosmc => "sosmc",
             ControllerKind::Pid => "pid",
+            ControllerKind::SuperTwisting => "super-twisting",
         }
+    }
+
+    /// True for the laws on the SOSMC's placed surfaces (the designed
+    /// polynomials are theirs): `sosmc` and `super-twisting`.
+    pub fn has_surfaces(self) -> bool {
+        self != ControllerKind::Pid
     }
 
     pub fn from_name(s: &str) -> Result<Self, String> {
         Self::ALL
             .into_iter()
             .find(|k| k.name() == s)
-            .ok_or_else(|| format!("unknown controller kind `{s}` (one of: sosmc, pid)"))
+            .ok_or_else(|| {
+                format!("unknown controller kind `{s}` (one of: sosmc, pid, super-twisting)")
+            })
     }
 }
 
@@ -67,6 +85,9 @@ pub struct ControllerConfig {
     pub kind: ControllerKind,
     /// Gains of the cascaded PID (used when `kind` is `pid`).
     pub pid: PidGains,
+    /// Gains of the super-twisting law (used when `kind` is `super-twisting`,
+    /// on the surfaces `gains.cz`, `gains.cpsi` and `placement` define).
+    pub super_twisting: SuperTwistingGains,
     /// The controller's model. Equal to the plant by default; change it to study
     /// robustness to a mass or inertia error.
     pub model: QuadParams,
@@ -484,6 +505,9 @@ impl Scenario {
             let field = format!("controller.pid.{name}");
             finite(&field, v)?;
             non_negative(&field, v)?;
+        }
+        for (name, v) in self.controller.super_twisting.named() {
+            positive(&format!("controller.super_twisting.{name}"), v)?;
         }
         let pid = &self.controller.pid;
         if !(pid.max_tilt > 0.0 && pid.max_tilt < 1.4) {

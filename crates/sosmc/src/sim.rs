@@ -12,6 +12,7 @@ use crate::complex::Complex;
 use crate::control::pid::Pid;
 use crate::control::placement::{Cubic, settling_estimate, zeta_wn};
 use crate::control::sosmc::{COS_GUARD, Sosmc};
+use crate::control::super_twisting::SuperTwisting;
 use crate::control::{ControlInput, Controller};
 use crate::integrate::{Method, rk4_stage_step, rk4_step, rk45_interval};
 use crate::metrics::{Accumulator, Metrics};
@@ -221,6 +222,11 @@ pub fn run_with(sc: &Scenario, opts: RunOptions) -> Result<SimResult, ScenarioEr
             simulate(sc, &mut Sosmc::new(&c.model, c.gains, c.placement), opts)
         }
         ControllerKind::Pid => simulate(sc, &mut Pid::new(&c.model, c.pid), opts),
+        ControllerKind::SuperTwisting => simulate(
+            sc,
+            &mut SuperTwisting::new(&c.model, c.gains, c.placement, c.super_twisting),
+            opts,
+        ),
     })
 }
 
@@ -592,6 +598,12 @@ mod tests {
                 opts,
             ),
             ControllerKind::Pid => with(sc, &mut Pid::new(&c.model, c.pid), avx, opts),
+            ControllerKind::SuperTwisting => with(
+                sc,
+                &mut SuperTwisting::new(&c.model, c.gains, c.placement, c.super_twisting),
+                avx,
+                opts,
+            ),
         }
     }
 

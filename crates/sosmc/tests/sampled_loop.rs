@@ -106,6 +106,7 @@ fn a_period_of_k_steps_is_the_output_held_k_steps() {
         (4u64, ControllerKind::Sosmc),
         (10, ControllerKind::Sosmc),
         (5, ControllerKind::Pid),
+        (4, ControllerKind::SuperTwisting),
     ] {
         let mut sc = paper(12.0);
         sc.controller.kind = kind;
@@ -123,6 +124,20 @@ fn a_period_of_k_steps_is_the_output_held_k_steps() {
             ControllerKind::Pid => {
                 let mut h = HoldFor {
                     inner: Pid::new(&c.model, c.pid),
+                    every: k,
+                    calls: 0,
+                    held: ControlOutput::default(),
+                };
+                run_with_controller(&sc, &mut h, CHECK)
+            }
+            ControllerKind::SuperTwisting => {
+                let mut h = HoldFor {
+                    inner: sosmc::SuperTwisting::new(
+                        &c.model,
+                        c.gains,
+                        c.placement,
+                        c.super_twisting,
+                    ),
                     every: k,
                     calls: 0,
                     held: ControlOutput::default(),

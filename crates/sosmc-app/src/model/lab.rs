@@ -99,6 +99,7 @@ pub fn shared_part(sc: &Scenario) -> Scenario {
     let mut s = sc.clone();
     s.controller.kind = Default::default();
     s.controller.pid = Default::default();
+    s.controller.super_twisting = Default::default();
     s.controller.gains = Default::default();
     s.controller.placement = Default::default();
     s
@@ -110,6 +111,7 @@ pub fn with_shared(target: &Scenario, from: &Scenario) -> Scenario {
     let mut s = from.clone();
     s.controller.kind = target.controller.kind;
     s.controller.pid = target.controller.pid;
+    s.controller.super_twisting = target.controller.super_twisting;
     s.controller.gains = target.controller.gains;
     s.controller.placement = target.controller.placement;
     s
@@ -120,6 +122,7 @@ pub fn kind_label(kind: ControllerKind) -> &'static str {
     match kind {
         ControllerKind::Sosmc => "SOSMC",
         ControllerKind::Pid => "PID",
+        ControllerKind::SuperTwisting => "super-twisting",
     }
 }
 

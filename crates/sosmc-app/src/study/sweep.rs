@@ -226,7 +226,7 @@ impl SweepSettings {
 /// Whether a grid or a search of B's x–θ design over `a` and one over `b`
 /// fly the same context: the scenarios equal but for what every cell sets
 /// itself (the x–θ design, y–φ linked, the SOSMC as controller), what an
-/// SOSMC cell does not use (the PID's gains) and the trajectory's decimation
+/// SOSMC cell does not use (the PID's and the super-twisting's gains) and the trajectory's decimation
 /// (no metric reads it). Picking a cell or applying an optimum changes only
 /// those, so it does not make the grid shown stale; a new gain, Φ,
 /// reference or plant does. It compares in place (it runs every frame, and
@@ -253,6 +253,7 @@ pub fn same_context(a: &Scenario, b: &Scenario) -> bool {
     let sosmc::scenario::ControllerConfig {
         kind: _,
         pid: _,
+        super_twisting: _,
         model,
         gains,
         placement,

@@ -11,5 +11,6 @@ mod pid;
 mod reference_editor;
 mod reproduce;
 mod study;
+mod super_twisting;
 mod sweep;
 mod ui;

@@ -518,7 +518,8 @@ def montecarlo(
     plants drawn within ±``spread`` % of nominal (mass, inertias, drag).
 
     The variants are each of ``presets`` (the SOSMC with those poles), then each
-    of ``controllers`` (``"sosmc"``, ``"pid"``, with the scenario's own design),
+    of ``controllers`` (``"sosmc"``, ``"pid"``, ``"super-twisting"``, with the scenario's
+    own design),
     or the scenario as it is. ``seed`` is the master seed; ``wind`` the radius
     (N) of a constant horizontal wind drawn per plant; ``vary_noise`` gives each
     plant its own noise seed. ``shard=(i, n)`` runs only the i-th (1-based) of n

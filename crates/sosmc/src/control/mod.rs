@@ -13,6 +13,7 @@ pub mod placement;
 pub mod shape;
 pub mod sliding;
 pub mod sosmc;
+pub mod super_twisting;
 
 use crate::reference::RefSample;
 use crate::state::{Inputs, State, Trig};

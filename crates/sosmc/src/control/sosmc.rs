@@ -276,42 +276,69 @@ impl Controller for Sosmc {
     #[inline(always)]
     fn compute(&mut self, inp: &ControlInput) -> ControlOutput {
         match self.gains.sliding {
-            Sliding::Explicit => self.law::<false>(inp),
-            Sliding::Implicit => self.law::<true>(inp),
+            Sliding::Explicit => self.law(inp, &Explicit(self)),
+            Sliding::Implicit => self.law(
+                inp,
+                &Implicit {
+                    gains: &self.gains,
+                    h: inp.dt,
+                },
+            ),
         }
     }
 }
 
+/// The reaching term R of each surface: every law built on the SOSMC's
+/// surfaces is `u = (terms that cancel the model) + R` (u1 carrying
+/// m·R/(cφcθ), u4 Jz·R, u3 (Jy/l)·R/c3, u2 (Jx/l)·R/c7), its ṡ = −R.
+pub trait Reaching {
+    /// R of surface `i` (0…3 for s1…s4) at `s`.
+    fn term(&self, i: usize, s: f64) -> f64;
+    /// `base + R` for the fully actuated surfaces (u1, u4).
+    #[inline(always)]
+    fn plus(&self, base: f64, i: usize, s: f64) -> f64 {
+        base + self.term(i, s)
+    }
+}
+
+/// The paper's explicit term ε·sat(s/Φ) + n·s at the sample.
+struct Explicit<'a>(&'a Sosmc);
+
+impl Reaching for Explicit<'_> {
+    #[inline(always)]
+    fn term(&self, i: usize, s: f64) -> f64 {
+        let g = &self.0.gains;
+        g.eps[i] * self.0.sat(s) + g.n[i] * s
+    }
+    /// Summed as the explicit law always was, (base + ε·sat(s/Φ)) + n·s, so
+    /// that its bits stay.
+    #[inline(always)]
+    fn plus(&self, base: f64, i: usize, s: f64) -> f64 {
+        let g = &self.0.gains;
+        base + g.eps[i] * self.0.sat(s) + g.n[i] * s
+    }
+}
+
+/// The implicit term ([`implicit_reach`]) at the control period `h`.
+struct Implicit<'a> {
+    gains: &'a Gains,
+    h: f64,
+}
+
+impl Reaching for Implicit<'_> {
+    #[inline(always)]
+    fn term(&self, i: usize, s: f64) -> f64 {
+        let g = self.gains;
+        implicit_reach(g.eps[i], g.n[i], g.boundary_layer, self.h, s)
+    }
+}
+
 impl Sosmc {
-    /// The reaching term R of surface `i` (0…3 for s1…s4) at `s`, the law's
-    /// u carrying +R (its ṡ is −R): explicit ε·sat(s/Φ) + n·s, or the
-    /// implicit [`implicit_reach`] at the control period `h`.
+    /// The law on the SOSMC's surfaces with the reaching term `reach`: the
+    /// paper's (explicit or implicit), or another law's on the same surfaces
+    /// (the super-twisting's).
     #[inline(always)]
-    fn reach<const IMPLICIT: bool>(&self, i: usize, s: f64, h: f64) -> f64 {
-        let g = &self.gains;
-        if IMPLICIT {
-            implicit_reach(g.eps[i], g.n[i], g.boundary_layer, h, s)
-        } else {
-            g.eps[i] * self.sat(s) + g.n[i] * s
-        }
-    }
-
-    /// `base + R` for the fully actuated surfaces, summed as the explicit law
-    /// always was, (base + ε·sat(s/Φ)) + n·s, so that its bits stay.
-    #[inline(always)]
-    fn plus_reach<const IMPLICIT: bool>(&self, base: f64, i: usize, s: f64, h: f64) -> f64 {
-        let g = &self.gains;
-        if IMPLICIT {
-            base + self.reach::<true>(i, s, h)
-        } else {
-            base + g.eps[i] * self.sat(s) + g.n[i] * s
-        }
-    }
-
-    /// The law, with the reaching law explicit or implicit.
-    #[inline(always)]
-    fn law<const IMPLICIT: bool>(&self, inp: &ControlInput) -> ControlOutput {
-        let h = inp.dt;
+    pub fn law<R: Reaching>(&self, inp: &ControlInput, reach: &R) -> ControlOutput {
         let (x, t, r) = (inp.x, inp.trig, inp.r);
         let d = &self.model;
         let g = &self.gains;
@@ -324,12 +351,7 @@ impl Sosmc {
         // 1/cc is ready early (from the angles alone), in parallel with the
         // bracket N, so u1 = (m·N)·(1/cc) waits for one multiplication after N.
         let rcc = 1.0 / (t.cphi * t.ctheta).max(COS_GUARD);
-        let n1 = self.plus_reach::<IMPLICIT>(
-            d.p.g + r.acc[2] + g.cz * dez - d.a11 * x[idx::DZ],
-            0,
-            s1,
-            h,
-        );
+        let n1 = reach.plus(d.p.g + r.acc[2] + g.cz * dez - d.a11 * x[idx::DZ], 0, s1);
         let u1 = n1 * (d.p.m * rcc);
 
         // ψ.
@@ -337,11 +359,10 @@ impl Sosmc {
         let depsi = r.vel[3] - dpsi;
         let s2 = g.cpsi * epsi + depsi;
         let u4 = d.p.jz
-            * self.plus_reach::<IMPLICIT>(
+            * reach.plus(
                 r.acc[3] + g.cpsi * depsi - d.a7 * dphi * dtheta - d.a8 * dpsi,
                 1,
                 s2,
-                h,
             );
 
         // x–θ and y–φ.
@@ -382,11 +403,11 @@ impl Sosmc {
         let s3 = igx * (k1 * dex + k0 * ex) - (c3 * dtheta + c4 * x[idx::THETA]);
         let rest3 = igx * (k1 * eax + k0 * dex_rate) / c3
             - (c4 * dtheta / c3 + d.a4 * dphi * dpsi + d.a5 * dphi + d.a6 * dtheta);
-        let u3 = d.jy_l * (rest3 + self.reach::<IMPLICIT>(2, s3, h) / c3);
+        let u3 = d.jy_l * (rest3 + reach.term(2, s3) / c3);
         let s4 = igy * (k5 * dey + k4 * ey) - (c7 * dphi + c8 * x[idx::PHI]);
         let rest4 = igy * (k5 * eay + k4 * dey_rate) / c7
             - (c8 * dphi / c7 + d.a1 * dtheta * dpsi + d.a2 * dtheta + d.a3 * dphi);
-        let u2 = d.jx_l * (rest4 + self.reach::<IMPLICIT>(3, s4, h) / c7);
+        let u2 = d.jx_l * (rest4 + reach.term(3, s4) / c7);
 
         ControlOutput {
             u: [u1, u2, u3, u4],

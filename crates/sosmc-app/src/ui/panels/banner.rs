@@ -39,7 +39,7 @@ pub fn banner_ui(ui: &mut Ui, lab: &Lab) -> bool {
                         ui.label(RichText::new(text).color(side_color(side)));
                     });
                     // A designed polynomial is the SOSMC's: a PID side has none.
-                    let sosmc = lab.kind(side) == sosmc::ControllerKind::Sosmc;
+                    let sosmc = lab.kind(side).has_surfaces();
                     let r = lab.result(side);
                     if sosmc && r.is_some_and(|r| !r.design_stable()) {
                         ui.label("Its designed polynomial is unstable: move the poles into the left half-plane.");

@@ -40,6 +40,9 @@ fn side_row(ui: &mut Ui, lab: &Lab, side: Side, edits: &mut Vec<Edit>) {
                 .on_hover_text(match k {
                     ControllerKind::Sosmc => "the paper's second-order sliding-mode controller",
                     ControllerKind::Pid => "the cascaded PID baseline (position → tilt → attitude)",
+                    ControllerKind::SuperTwisting => {
+                        "super-twisting on the SOSMC's surfaces and poles: the literature's second-order sliding mode, continuous control"
+                    }
                 });
             if r.clicked() && (k != kind || firmware) {
                 edits.push(Edit::Kind(side, k));
@@ -56,7 +59,8 @@ fn side_row(ui: &mut Ui, lab: &Lab, side: Side, edits: &mut Vec<Edit>) {
             edits.push(Edit::FirmwareSosmc(side));
         }
         ui.add_space(6.0);
-        let sosmc = kind == ControllerKind::Sosmc;
+        // Presets place the surfaces' poles, which the super-twisting shares.
+        let sosmc = kind.has_surfaces();
         ui.add_enabled_ui(sosmc, |ui| {
             let label = ui.label(format!("preset {}", side.name()));
             let text = current.map_or("custom", |p| p.name());
@@ -91,6 +95,10 @@ fn side_row(ui: &mut Ui, lab: &Lab, side: Side, edits: &mut Vec<Edit>) {
         _ if firmware => firmware_note(lab, side),
         (ControllerKind::Sosmc, Some(p)) => p.description().to_string(),
         (ControllerKind::Sosmc, None) => String::new(),
+        (ControllerKind::SuperTwisting, _) => format!(
+            "{} flies super-twisting on the surfaces these poles place (ds/dt = −k1·|s|^(1/2)·sign s + v, dv/dt = −k2·sign s); its ε, n and Φ are the SOSMC's, kept for switching back",
+            side.name()
+        ),
         (_, _) => format!(
             "{} flies the {}: its SOSMC poles and gains are kept for switching back",
             side.name(),

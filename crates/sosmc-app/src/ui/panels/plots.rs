@@ -4,8 +4,8 @@ use super::{COLOR_REF, side_color, side_title};
 use crate::model::lab::{Lab, Side};
 use egui::{Id, Ui};
 use egui_plot::{AxisHints, Legend, Line, Plot, PlotPoints, VLine};
+use sosmc::Sample;
 use sosmc::state::idx;
-use sosmc::{ControllerKind, Sample};
 
 /// The groups of plots, one shown at a time.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -125,7 +125,7 @@ pub fn plots_ui(ui: &mut Ui, lab: &Lab, t_play: f64, tab: &mut PlotTab) -> egui:
     });
     if *tab == PlotTab::Surfaces {
         for side in Side::BOTH {
-            if lab.kind(side) != ControllerKind::Sosmc {
+            if !lab.kind(side).has_surfaces() {
                 ui.label(
                     egui::RichText::new(format!(
                         "{} has no sliding surfaces: only the SOSMC's are plotted",
@@ -174,8 +174,8 @@ pub fn plots_ui(ui: &mut Ui, lab: &Lab, t_play: f64, tab: &mut PlotTab) -> egui:
                             for side in Side::BOTH {
                                 // A law without sliding surfaces reports s = 0:
                                 // a flat line would read as a perfect surface.
-                                let no_surfaces = *tab == PlotTab::Surfaces
-                                    && lab.kind(side) != ControllerKind::Sosmc;
+                                let no_surfaces =
+                                    *tab == PlotTab::Surfaces && !lab.kind(side).has_surfaces();
                                 if no_surfaces {
                                     continue;
                                 }

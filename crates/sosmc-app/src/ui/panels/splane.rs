@@ -284,7 +284,9 @@ fn realised_lines(ui: &Ui, lab: &Lab) -> Vec<(std::sync::Arc<egui::Galley>, Stri
             TextStyle::Small,
         );
         let states = match lab.kind(side) {
-            ControllerKind::Sosmc => format!("its {} states", rp.poles.len()),
+            ControllerKind::Sosmc | ControllerKind::SuperTwisting => {
+                format!("its {} states", rp.poles.len())
+            }
             ControllerKind::Pid => format!(
                 "the plant's 12 states and the PID's {} integrals",
                 rp.poles.len().saturating_sub(12)

@@ -1,0 +1,55 @@
+//! The super-twisting law in the lab: the controller switch's third entry
+//! flies it on B's surfaces (B's poles kept), re-running B only, and the
+//! firmware's build stays the SOSMC's.
+
+use egui_kittest::Harness;
+use egui_kittest::kittest::{NodeT, Queryable};
+use sosmc::ControllerKind;
+use sosmc_app::{Side, SosmcApp};
+
+fn harness() -> Harness<'static, SosmcApp> {
+    let mut h = Harness::builder()
+        .with_size([1280.0, 800.0])
+        .build_eframe(|cc| SosmcApp::new(cc));
+    h.run();
+    h
+}
+
+#[test]
+fn the_switch_flies_b_with_super_twisting_on_its_surfaces() {
+    let mut h = harness();
+    let a_before = h
+        .state()
+        .lab
+        .result(Side::A)
+        .expect("a run")
+        .metrics
+        .clone();
+    let poles = h.state().lab.scenario(Side::B).controller.placement;
+    let version = h.state().lab.version;
+    h.get_by_label("controller B: super-twisting").click();
+    h.run();
+    let lab = &h.state().lab;
+    assert_eq!(lab.kind(Side::B), ControllerKind::SuperTwisting);
+    assert_eq!(lab.kind(Side::A), ControllerKind::Sosmc);
+    assert_eq!(lab.version, version + 1, "one run: B's");
+    assert_eq!(lab.result(Side::A).expect("a run").metrics, a_before);
+    assert_eq!(lab.scenario(Side::B).controller.placement, poles);
+    let b = lab.result(Side::B).expect("a run");
+    assert!(!b.outcome.is_diverged(), "{:?}", b.outcome);
+    // Its own run, on surfaces that it drives (s is not identically 0).
+    let direct = sosmc::run(lab.scenario(Side::B)).expect("a valid scenario");
+    assert_eq!(b.metrics, direct.metrics);
+    assert!(b.samples.iter().any(|s| s.s != [0.0; 4]));
+    assert_ne!(b.metrics.chattering.u2, a_before.chattering.u2);
+    // The presets still place its poles, and the row says what flies.
+    assert!(!h.get_by_label("preset B").accesskit_node().is_disabled());
+    assert!(
+        h.query_by_label_contains("B flies super-twisting")
+            .is_some()
+    );
+    // And back: the SOSMC again, the same run as before the switch.
+    h.get_by_label("controller B: SOSMC").click();
+    h.run();
+    assert_eq!(h.state().lab.kind(Side::B), ControllerKind::Sosmc);
+}
