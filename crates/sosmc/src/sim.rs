@@ -11,7 +11,8 @@ use crate::actuation::{Actuation, Ideal, Loop};
 use crate::complex::Complex;
 use crate::control::pid::Pid;
 use crate::control::placement::{Cubic, settling_estimate, zeta_wn};
-use crate::control::sosmc::{COS_GUARD, Sosmc};
+use crate::control::sliding::Sliding;
+use crate::control::sosmc::{COS_GUARD, ExplicitSosmc, Sosmc};
 use crate::control::super_twisting::SuperTwisting;
 use crate::control::{ControlInput, Controller};
 use crate::integrate::{Method, rk4_stage_step, rk4_step, rk45_interval};
@@ -219,7 +220,11 @@ pub fn run_with(sc: &Scenario, opts: RunOptions) -> Result<SimResult, ScenarioEr
     let c = &sc.controller;
     Ok(match c.kind {
         ControllerKind::Sosmc => {
-            simulate(sc, &mut Sosmc::new(&c.model, c.gains, c.placement), opts)
+            let law = Sosmc::new(&c.model, c.gains, c.placement);
+            match c.gains.sliding {
+                Sliding::Explicit => simulate(sc, &mut ExplicitSosmc(law), opts),
+                Sliding::Implicit => simulate(sc, &mut { law }, opts),
+            }
         }
         ControllerKind::Pid => simulate(sc, &mut Pid::new(&c.model, c.pid), opts),
         ControllerKind::SuperTwisting => simulate(

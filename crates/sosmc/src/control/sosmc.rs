@@ -288,6 +288,20 @@ impl Controller for Sosmc {
     }
 }
 
+/// The SOSMC with the explicit reaching law whatever its gains say: what the
+/// simulation flies for `sliding: "explicit"`, so that its loop holds one law
+/// and no per-step choice of form (measured: the choice inside
+/// [`Sosmc::compute`] costs the paper run ~10 instructions a step).
+#[derive(Clone, Debug)]
+pub struct ExplicitSosmc(pub Sosmc);
+
+impl Controller for ExplicitSosmc {
+    #[inline(always)]
+    fn compute(&mut self, inp: &ControlInput) -> ControlOutput {
+        self.0.law(inp, &Explicit(&self.0))
+    }
+}
+
 /// The reaching term R of each surface: every law built on the SOSMC's
 /// surfaces is `u = (terms that cancel the model) + R` (u1 carrying
 /// m·R/(cφcθ), u4 Jz·R, u3 (Jy/l)·R/c3, u2 (Jx/l)·R/c7), its ṡ = −R.
