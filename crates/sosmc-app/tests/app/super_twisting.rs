@@ -48,8 +48,16 @@ fn the_switch_flies_b_with_super_twisting_on_its_surfaces() {
         h.query_by_label_contains("B flies super-twisting")
             .is_some()
     );
+    // Its k1, k2 rows are there (for B only), beside the surfaces' editors.
+    assert!(h.query_by_label("super-twisting k1[2]").is_some());
+    assert!(h.query_by_label("super-twisting k2[3]").is_some());
+    assert!(
+        h.query_by_label_contains("super-twisting gains (B)")
+            .is_some()
+    );
     // And back: the SOSMC again, the same run as before the switch.
     h.get_by_label("controller B: SOSMC").click();
     h.run();
     assert_eq!(h.state().lab.kind(Side::B), ControllerKind::Sosmc);
+    assert!(h.query_by_label("super-twisting k1[2]").is_none());
 }

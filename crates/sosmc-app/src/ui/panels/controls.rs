@@ -4,6 +4,7 @@
 
 use super::pid::pid_ui;
 use super::poles::{Channel, channel_ui};
+use super::super_twisting::super_twisting_ui;
 use super::{gains::gains_ui, scenario::scenario_ui, side_color};
 use crate::model::firmware::SOSMC_FIRMWARE_LABEL;
 use crate::model::lab::{Lab, Side, kind_label};
@@ -158,6 +159,17 @@ pub fn controls_ui(ui: &mut Ui, lab: &Lab, editing: &mut Side) -> Vec<Edit> {
             });
     } else {
         changed |= sosmc_ui(ui, side, &mut draft);
+    }
+    if lab.kind(side) == ControllerKind::SuperTwisting {
+        // Its surfaces are the SOSMC's (poles, cz, cψ above); its reaching law is its own.
+        CollapsingHeader::new(
+            RichText::new(format!("super-twisting gains ({})", side.name())).strong(),
+        )
+        .id_salt("super_twisting_gains")
+        .default_open(true)
+        .show(ui, |ui| {
+            changed |= super_twisting_ui(ui, &mut draft.controller.super_twisting);
+        });
     }
     CollapsingHeader::new(RichText::new("Scenario (A and B)").strong())
         .id_salt("scenario")

@@ -12,6 +12,7 @@ pub mod poles;
 pub mod reference;
 pub mod scenario;
 pub mod splane;
+pub mod super_twisting;
 pub mod timeline;
 
 use crate::model::lab::{Lab, Side, kind_label};
