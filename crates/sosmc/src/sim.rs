@@ -11,7 +11,9 @@ use crate::actuation::{Actuation, Ideal, Loop};
 use crate::complex::Complex;
 use crate::control::pid::Pid;
 use crate::control::placement::{Cubic, settling_estimate, zeta_wn};
-use crate::control::sosmc::{COS_GUARD, Sosmc};
+use crate::control::sliding::Sliding;
+use crate::control::sosmc::{COS_GUARD, ExplicitSosmc, Sosmc};
+use crate::control::super_twisting::SuperTwisting;
 use crate::control::{ControlInput, Controller};
 use crate::integrate::{Method, rk4_stage_step, rk4_step, rk45_interval};
 use crate::metrics::{Accumulator, Metrics};
@@ -264,9 +266,18 @@ pub fn run_with(sc: &Scenario, opts: RunOptions) -> Result<SimResult, ScenarioEr
     let c = &sc.controller;
     Ok(match c.kind {
         ControllerKind::Sosmc => {
-            simulate(sc, &mut Sosmc::new(&c.model, c.gains, c.placement), opts)
+            let law = Sosmc::new(&c.model, c.gains, c.placement);
+            match c.gains.sliding {
+                Sliding::Explicit => simulate(sc, &mut ExplicitSosmc(law), opts),
+                Sliding::Implicit => simulate(sc, &mut { law }, opts),
+            }
         }
         ControllerKind::Pid => simulate(sc, &mut Pid::new(&c.model, c.pid), opts),
+        ControllerKind::SuperTwisting => simulate(
+            sc,
+            &mut SuperTwisting::new(&c.model, c.gains, c.placement, c.super_twisting),
+            opts,
+        ),
     })
 }
 
@@ -632,6 +643,12 @@ mod tests {
                 opts,
             ),
             ControllerKind::Pid => with(sc, &mut Pid::new(&c.model, c.pid), avx, opts),
+            ControllerKind::SuperTwisting => with(
+                sc,
+                &mut SuperTwisting::new(&c.model, c.gains, c.placement, c.super_twisting),
+                avx,
+                opts,
+            ),
         }
     }
 

@@ -12,5 +12,6 @@ mod pid;
 mod reference_editor;
 mod reproduce;
 mod study;
+mod super_twisting;
 mod sweep;
 mod ui;

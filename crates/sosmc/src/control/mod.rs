@@ -11,7 +11,9 @@ pub mod linear_step;
 pub mod pid;
 pub mod placement;
 pub mod shape;
+pub mod sliding;
 pub mod sosmc;
+pub mod super_twisting;
 
 use crate::reference::RefSample;
 use crate::state::{Inputs, State, Trig};

@@ -17,6 +17,7 @@
 //! ẍ, ÿ are the model's eq. 6 at the current state and the unguarded u1.
 
 use super::placement::{Cubic, Design, SURFACE_C3, channel_coefficients, channel_coefficients_inv};
+use super::sliding::{Sliding, implicit_reach};
 use super::{ControlInput, ControlOutput, Controller};
 use crate::params::{Derived, QuadParams};
 use crate::plant::horizontal_accel;
@@ -39,6 +40,9 @@ pub struct Gains {
     pub n: [f64; 4],
     /// Boundary layer Φ of sat(s/Φ); 0 gives the pure sign function.
     pub boundary_layer: f64,
+    /// How the reaching law is discretised at the control period (`explicit`,
+    /// the paper's, or `implicit`: see [`super::sliding`]).
+    pub sliding: Sliding,
 }
 
 impl Default for Gains {
@@ -49,6 +53,7 @@ impl Default for Gains {
             eps: [0.8, 0.8, 0.5, 0.5],
             n: [2.0, 2.0, 5.0, 5.0],
             boundary_layer: 0.05,
+            sliding: Sliding::Explicit,
         }
     }
 }
@@ -270,6 +275,84 @@ impl Sosmc {
 impl Controller for Sosmc {
     #[inline(always)]
     fn compute(&mut self, inp: &ControlInput) -> ControlOutput {
+        match self.gains.sliding {
+            Sliding::Explicit => self.law(inp, &Explicit(self)),
+            Sliding::Implicit => self.law(
+                inp,
+                &Implicit {
+                    gains: &self.gains,
+                    h: inp.dt,
+                },
+            ),
+        }
+    }
+}
+
+/// The SOSMC with the explicit reaching law whatever its gains say: what the
+/// simulation flies for `sliding: "explicit"`, so that its loop holds one law
+/// and no per-step choice of form (measured: the choice inside
+/// [`Sosmc::compute`] costs the paper run ~10 instructions a step).
+#[derive(Clone, Debug)]
+pub struct ExplicitSosmc(pub Sosmc);
+
+impl Controller for ExplicitSosmc {
+    #[inline(always)]
+    fn compute(&mut self, inp: &ControlInput) -> ControlOutput {
+        self.0.law(inp, &Explicit(&self.0))
+    }
+}
+
+/// The reaching term R of each surface: every law built on the SOSMC's
+/// surfaces is `u = (terms that cancel the model) + R` (u1 carrying
+/// m·R/(cφcθ), u4 Jz·R, u3 (Jy/l)·R/c3, u2 (Jx/l)·R/c7), its ṡ = −R.
+pub trait Reaching {
+    /// R of surface `i` (0…3 for s1…s4) at `s`.
+    fn term(&self, i: usize, s: f64) -> f64;
+    /// `base + R` for the fully actuated surfaces (u1, u4).
+    #[inline(always)]
+    fn plus(&self, base: f64, i: usize, s: f64) -> f64 {
+        base + self.term(i, s)
+    }
+}
+
+/// The paper's explicit term ε·sat(s/Φ) + n·s at the sample.
+struct Explicit<'a>(&'a Sosmc);
+
+impl Reaching for Explicit<'_> {
+    #[inline(always)]
+    fn term(&self, i: usize, s: f64) -> f64 {
+        let g = &self.0.gains;
+        g.eps[i] * self.0.sat(s) + g.n[i] * s
+    }
+    /// Summed as the explicit law always was, (base + ε·sat(s/Φ)) + n·s, so
+    /// that its bits stay.
+    #[inline(always)]
+    fn plus(&self, base: f64, i: usize, s: f64) -> f64 {
+        let g = &self.0.gains;
+        base + g.eps[i] * self.0.sat(s) + g.n[i] * s
+    }
+}
+
+/// The implicit term ([`implicit_reach`]) at the control period `h`.
+struct Implicit<'a> {
+    gains: &'a Gains,
+    h: f64,
+}
+
+impl Reaching for Implicit<'_> {
+    #[inline(always)]
+    fn term(&self, i: usize, s: f64) -> f64 {
+        let g = self.gains;
+        implicit_reach(g.eps[i], g.n[i], g.boundary_layer, self.h, s)
+    }
+}
+
+impl Sosmc {
+    /// The law on the SOSMC's surfaces with the reaching term `reach`: the
+    /// paper's (explicit or implicit), or another law's on the same surfaces
+    /// (the super-twisting's).
+    #[inline(always)]
+    pub fn law<R: Reaching>(&self, inp: &ControlInput, reach: &R) -> ControlOutput {
         let (x, t, r) = (inp.x, inp.trig, inp.r);
         let d = &self.model;
         let g = &self.gains;
@@ -282,9 +365,7 @@ impl Controller for Sosmc {
         // 1/cc is ready early (from the angles alone), in parallel with the
         // bracket N, so u1 = (m·N)·(1/cc) waits for one multiplication after N.
         let rcc = 1.0 / (t.cphi * t.ctheta).max(COS_GUARD);
-        let n1 = d.p.g + r.acc[2] + g.cz * dez - d.a11 * x[idx::DZ]
-            + g.eps[0] * self.sat(s1)
-            + g.n[0] * s1;
+        let n1 = reach.plus(d.p.g + r.acc[2] + g.cz * dez - d.a11 * x[idx::DZ], 0, s1);
         let u1 = n1 * (d.p.m * rcc);
 
         // ψ.
@@ -292,9 +373,11 @@ impl Controller for Sosmc {
         let depsi = r.vel[3] - dpsi;
         let s2 = g.cpsi * epsi + depsi;
         let u4 = d.p.jz
-            * (r.acc[3] + g.cpsi * depsi - d.a7 * dphi * dtheta - d.a8 * dpsi
-                + g.eps[1] * self.sat(s2)
-                + g.n[1] * s2);
+            * reach.plus(
+                r.acc[3] + g.cpsi * depsi - d.a7 * dphi * dtheta - d.a8 * dpsi,
+                1,
+                s2,
+            );
 
         // x–θ and y–φ.
         // c1…c8 as [`Self::coefficients`] gives them (c3 = c7 = 1 and c4, c8
@@ -334,11 +417,11 @@ impl Controller for Sosmc {
         let s3 = igx * (k1 * dex + k0 * ex) - (c3 * dtheta + c4 * x[idx::THETA]);
         let rest3 = igx * (k1 * eax + k0 * dex_rate) / c3
             - (c4 * dtheta / c3 + d.a4 * dphi * dpsi + d.a5 * dphi + d.a6 * dtheta);
-        let u3 = d.jy_l * (rest3 + (g.eps[2] * self.sat(s3) + g.n[2] * s3) / c3);
+        let u3 = d.jy_l * (rest3 + reach.term(2, s3) / c3);
         let s4 = igy * (k5 * dey + k4 * ey) - (c7 * dphi + c8 * x[idx::PHI]);
         let rest4 = igy * (k5 * eay + k4 * dey_rate) / c7
             - (c8 * dphi / c7 + d.a1 * dtheta * dpsi + d.a2 * dtheta + d.a3 * dphi);
-        let u2 = d.jx_l * (rest4 + (g.eps[3] * self.sat(s4) + g.n[3] * s4) / c7);
+        let u2 = d.jx_l * (rest4 + reach.term(3, s4) / c7);
 
         ControlOutput {
             u: [u1, u2, u3, u4],
