@@ -10,11 +10,12 @@ use pyo3::prelude::*;
 use sosmc::actuation::Loop;
 use sosmc::reference::RefSample;
 use sosmc::state::Trig;
-use sosmc::{ControlInput, Controller, ControllerKind, Pid, Scenario, Sosmc};
+use sosmc::{ControlInput, Controller, ControllerKind, Pid, Scenario, Sosmc, SuperTwisting};
 
 enum Kind {
     Sosmc(Box<Sosmc>),
     Pid(Box<Pid>),
+    SuperTwisting(Box<SuperTwisting>),
 }
 
 #[pyclass(module = "sosmc._sosmc", name = "Law")]
@@ -43,6 +44,12 @@ impl Law {
                 Kind::Sosmc(Box::new(Sosmc::new(&c.model, c.gains, c.placement)))
             }
             ControllerKind::Pid => Kind::Pid(Box::new(Pid::new(&c.model, c.pid))),
+            ControllerKind::SuperTwisting => Kind::SuperTwisting(Box::new(SuperTwisting::new(
+                &c.model,
+                c.gains,
+                c.placement,
+                c.super_twisting,
+            ))),
         };
         let period = Loop::new(&sc).map_or(1, |l| l.period);
         Ok(Self {
@@ -79,6 +86,7 @@ impl Law {
         let u = match &mut self.kind {
             Kind::Sosmc(c) => c.compute(&inp).u,
             Kind::Pid(c) => c.compute(&inp).u,
+            Kind::SuperTwisting(c) => c.compute(&inp).u,
         };
         Ok((u[0], u[1], u[2], u[3]))
     }
@@ -94,6 +102,7 @@ impl Law {
         match &mut self.kind {
             Kind::Sosmc(c) => c.reset(),
             Kind::Pid(c) => c.reset(),
+            Kind::SuperTwisting(c) => c.reset(),
         }
     }
 }

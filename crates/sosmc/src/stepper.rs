@@ -422,6 +422,15 @@ mod tests {
         pid.controller.kind = crate::ControllerKind::Pid;
         pid.mixer.motor = Some(crate::actuation::MotorConfig::lag(0.02));
         out.push(pid);
+        let mut stw = Scenario::default();
+        stw.duration = 4.0;
+        stw.controller.kind = crate::ControllerKind::SuperTwisting;
+        out.push(stw);
+        let mut implicit = Scenario::default();
+        implicit.duration = 4.0;
+        implicit.controller.gains.boundary_layer = 0.0;
+        implicit.controller.gains.sliding = crate::Sliding::Implicit;
+        out.push(implicit);
         // Diverges mid-run: the limits tighter than the path's first leg.
         let mut bad = Scenario::default();
         bad.duration = 10.0;
@@ -445,6 +454,15 @@ mod tests {
                     drive(sc, &mut Sosmc::new(&c.model, c.gains, c.placement))
                 }
                 crate::ControllerKind::Pid => drive(sc, &mut Pid::new(&c.model, c.pid)),
+                crate::ControllerKind::SuperTwisting => drive(
+                    sc,
+                    &mut crate::SuperTwisting::new(
+                        &c.model,
+                        c.gains,
+                        c.placement,
+                        c.super_twisting,
+                    ),
+                ),
             };
             assert_eq!(Some(h), run.checksum, "case {i}: checksum");
             match (&run.outcome, &status) {
