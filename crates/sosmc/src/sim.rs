@@ -347,7 +347,7 @@ fn simulate_avx2<C: Controller, A: Actuation>(
 
 /// The loop for the baseline target, for the test that compares it with
 /// [`simulate_avx2`].
-#[cfg(test)]
+#[cfg(all(test, target_arch = "x86_64"))]
 fn simulate_baseline<C: Controller, A: Actuation>(
     sc: &Scenario,
     ctl: &mut C,
