@@ -27,6 +27,8 @@
 //! ```
 
 pub mod boundary;
+pub mod conditions;
+pub mod conditions_md;
 pub mod fair;
 mod fair_md;
 pub mod fmt;

@@ -54,7 +54,7 @@ pub(crate) fn row_of<'a>(rows: &'a [MetricRow], key: &str) -> Option<&'a MetricR
     rows.iter().find(|r| r.key == key)
 }
 
-fn scores_of(name: &str, rows: &[MetricRow], completed: bool) -> Scores {
+pub(crate) fn scores_of(name: &str, rows: &[MetricRow], completed: bool) -> Scores {
     Scores {
         name: name.to_string(),
         values: rows
@@ -1091,6 +1091,7 @@ pub fn blocks(s: &Study) -> (Vec<Block>, Vec<Figure>, Vec<Verdict>) {
         model_section("Metrics")
     )));
     b.push(Block::Md(crate::fair_md::speed_md(s)));
+    b.push(Block::Md(crate::conditions_md::conditions_md(s, &vs)));
     b.push(Block::Md(poles_md(s)));
     b.push(Block::Md(options_md(s)));
     b.push(Block::Md(optimiser_md(s)));

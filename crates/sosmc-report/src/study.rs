@@ -194,6 +194,8 @@ pub struct Study {
     pub robustness: Robustness,
     /// Every preset at the reference's speed, the margins, the pure sign.
     pub fair: crate::fair::Fair,
+    /// Every preset through each realistic-loop condition.
+    pub conditions: Vec<crate::conditions::ConditionRuns>,
 }
 
 /// The pose the poles are linearised at: hover on the last waypoint, as `sosmc poles` does.
@@ -255,6 +257,7 @@ pub struct Pending {
     pid: Summary,
     optimised: Optimised,
     fair: crate::fair::Fair,
+    conditions: Vec<crate::conditions::ConditionRuns>,
     study: MonteCarlo,
     robust_nominal: Vec<Row>,
     boundary: Vec<crate::boundary::Boundary>,
@@ -284,6 +287,7 @@ impl Pending {
                 boundary: self.boundary,
             },
             fair: self.fair,
+            conditions: self.conditions,
         }
     }
 }
@@ -383,6 +387,11 @@ pub fn gather_until_robustness(
         "every preset at the reference's speed, the margins, the pure sign",
     );
     let fair = crate::fair::gather(&base, runner)?;
+    progress(
+        0.17,
+        "every preset through a realistic loop (rate, delay, motors, implicit)",
+    );
+    let conditions = crate::conditions::gather(&base, runner)?;
 
     progress(0.2, "the optimiser (Nelder–Mead from the presets)");
     let mut problem = Problem::new(base.clone());
@@ -454,6 +463,7 @@ pub fn gather_until_robustness(
         pid: pid_summary,
         optimised,
         fair,
+        conditions,
         study,
         robust_nominal,
         boundary,

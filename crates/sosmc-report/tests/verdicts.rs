@@ -218,3 +218,41 @@ fn the_stability_boundary_is_inside_and_outside_where_the_report_says() {
     let r = f.robust.iter().find(|x| x.name == REFERENCE).expect("ref");
     assert_eq!(r.values["boundary.spread"], b.inside);
 }
+
+/// "Where the claims stop holding": the ideal condition's verdicts are the
+/// report's own, and a condition's runs are the core's runs of that loop.
+#[test]
+fn the_conditions_are_the_loops_they_name_and_the_ideal_one_is_the_nominal() {
+    use sosmc_report::conditions_md::{CLAIMS, verdicts as condition_verdicts};
+    let s = small_study();
+    let vs = verdicts(&findings(&s));
+    let judged = condition_verdicts(&s, &vs);
+    let (name, ideal) = &judged[0];
+    assert!(name.starts_with("ideal"), "{name}");
+    for (claim, h) in CLAIMS.iter().zip(ideal) {
+        let own = vs.iter().find(|v| v.claim == *claim).expect("a verdict");
+        assert_eq!(own.holds, *h, "{claim:?}");
+    }
+    // 250 Hz: s33's RMSE x is the core's run with a 4 ms control period.
+    let c = s
+        .conditions
+        .iter()
+        .find(|c| c.name == "250 Hz")
+        .expect("250 Hz");
+    let mut sc =
+        sosmc_report::study::with_design(&sosmc::Scenario::default(), sosmc::Preset::S33.design());
+    sc.mixer.control_period = Some(0.004);
+    let flown = sosmc::run(&sc).expect("flies");
+    let row = c.runs.iter().find(|r| r.name == "s33").expect("s33");
+    let rmse = row
+        .rows
+        .iter()
+        .find(|m| m.key == "rmse.x")
+        .and_then(|m| m.score())
+        .expect("rmse.x");
+    assert_eq!(rmse, flown.metrics.rmse.x);
+    assert_ne!(rmse, s.preset("s33").expect("s33").result.metrics.rmse.x);
+    let md = from_study(&s).markdown;
+    assert!(md.contains("## Where the claims stop holding"));
+    assert!(md.contains("| 250 Hz, delay 2 periods |"));
+}
