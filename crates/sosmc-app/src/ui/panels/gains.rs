@@ -3,7 +3,7 @@
 
 use super::field::NumRow;
 use egui::Ui;
-use sosmc::Gains;
+use sosmc::{Gains, Sliding};
 
 /// The axis of each reaching law, in the order of `Gains::eps` and `Gains::n`.
 const AXIS: [&str; 4] = ["z", "ψ", "x–θ", "y–φ"];
@@ -11,6 +11,23 @@ const AXIS: [&str; 4] = ["z", "ψ", "x–θ", "y–φ"];
 /// Editor for one controller's gains. Returns true when something changed.
 pub fn gains_ui(ui: &mut Ui, g: &mut Gains) -> bool {
     let mut changed = false;
+    let mut implicit = g.sliding == Sliding::Implicit;
+    if ui
+        .checkbox(&mut implicit, "implicit reaching law")
+        .on_hover_text(
+            "discretise ṡ = −ε·sign(s) − n·s implicitly: the set-valued sign solved at each \
+             sample, so s reaches 0 in finite samples without the explicit law's flip at every \
+             step (docs/model.md); off: the paper's explicit law",
+        )
+        .changed()
+    {
+        g.sliding = if implicit {
+            Sliding::Implicit
+        } else {
+            Sliding::Explicit
+        };
+        changed = true;
+    }
     changed |= ui
         .add(
             NumRow::new("Φ boundary layer", &mut g.boundary_layer)

@@ -5,6 +5,7 @@ pub mod banner;
 pub mod controls;
 pub mod field;
 pub mod gains;
+pub mod loop_ui;
 pub mod margins;
 pub mod metrics;
 pub mod pid;

@@ -1,6 +1,7 @@
 //! Controls of the experiment A and B share: reference, noise, drag, wind and
-//! gust, rotor saturation, the controllers' model error against the plant, and
-//! the integrator with when the control is evaluated within a step.
+//! gust, rotor saturation, the controllers' model error against the plant, the
+//! loop (control rate, delay, motors: [`super::loop_ui`]), and the integrator
+//! with when the control is evaluated within a step.
 
 use super::field::NumRow;
 use super::warn_color;
@@ -43,6 +44,8 @@ pub fn scenario_ui(ui: &mut Ui, sc: &mut Scenario) -> bool {
     ui.label(RichText::new("Wind and gust (world frame)").strong());
     changed |= wind_ui(ui, &mut sc.disturbance);
     changed |= gust_ui(ui, &mut sc.disturbance.gust);
+    ui.label(RichText::new("Loop (rate, delay, motors)").strong());
+    changed |= super::loop_ui::loop_ui(ui, sc);
     ui.label(RichText::new("Integration").strong());
     changed |= integration_ui(ui, sc);
     changed

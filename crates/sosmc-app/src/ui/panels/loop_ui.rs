@@ -1,0 +1,126 @@
+//! The Loop section: how far the lab's loop is from the paper's ideal one.
+//! The control rate (the law sampled every k integration steps, its output
+//! held in between), a computation delay, and motors with a first-order lag
+//! on rotor speed (`mixer.control_period`, `mixer.delay`, `mixer.motor`,
+//! shared by A and B). Everything off is the paper's loop, bit for bit.
+//!
+//! As the integration section does, a choice the core's validation refuses
+//! is not taken and its message stays under the section until one is: the
+//! rules (a whole number of steps, RK4 for motors, no per-stage control with
+//! a sampled loop) are stated once, in the core.
+
+use super::field::NumRow;
+use super::warn_color;
+use egui::{Id, RichText, Ui};
+use sosmc::Scenario;
+use sosmc::actuation::MotorConfig;
+
+/// Control every k integration steps, the choices offered.
+const EVERY: [u32; 7] = [1, 2, 4, 5, 8, 10, 20];
+
+fn refusal_id() -> Id {
+    Id::unique("sosmc_loop_refusal")
+}
+
+/// k of the scenario's control period (1: every step, the ideal loop).
+fn every_of(sc: &Scenario) -> u32 {
+    sc.mixer
+        .control_period
+        .map_or(1, |p| (p / sc.dt).round().max(1.0) as u32)
+}
+
+fn rate_label(k: u32, dt: f64) -> String {
+    let hz = 1.0 / (f64::from(k) * dt);
+    if k == 1 {
+        format!("{} Hz (every step)", sosmc::table::short(hz))
+    } else {
+        format!("{} Hz (every {k} steps)", sosmc::table::short(hz))
+    }
+}
+
+/// The section. Returns true when the scenario changed.
+pub fn loop_ui(ui: &mut Ui, sc: &mut Scenario) -> bool {
+    let mut cand = sc.clone();
+    let mut every = every_of(sc);
+    ui.horizontal(|ui| {
+        let label = ui.label("control rate");
+        egui::ComboBox::from_id_salt("control_rate")
+            .selected_text(rate_label(every, sc.dt))
+            .show_ui(ui, |ui| {
+                for k in EVERY {
+                    ui.selectable_value(&mut every, k, rate_label(k, sc.dt));
+                }
+            })
+            .response
+            .labelled_by(label.id)
+            .on_hover_text(
+                "the law sampled every k integration steps, its output held (zero-order \
+                 hold) in between; every step is the paper's loop",
+            );
+    });
+    if every != every_of(sc) {
+        cand.mixer.control_period = (every > 1).then(|| f64::from(every) * sc.dt);
+    }
+    let mut delay_ms = sc.mixer.delay * 1e3;
+    if ui
+        .add(
+            NumRow::new("computation delay", &mut delay_ms)
+                .label("delay")
+                .range(0.0..=20.0)
+                .accept(0.0..=1e6)
+                .digits(3)
+                .tip("ms from the sample to the output's use (0: none)"),
+        )
+        .changed()
+    {
+        cand.mixer.delay = delay_ms * 1e-3;
+    }
+    let mut motors = sc.mixer.motor.is_some();
+    ui.checkbox(&mut motors, "motors with a lag").on_hover_text(
+        "first-order lag on rotor speed: the mixer's ω² is what each motor is asked for, \
+             thrust and torques follow the speed it delivers (RK4 only)",
+    );
+    if motors != sc.mixer.motor.is_some() {
+        cand.mixer.motor = motors.then(|| MotorConfig::lag(0.02));
+    }
+    if let (true, Some(m)) = (motors, sc.mixer.motor) {
+        let mut tau_ms = m.tau * 1e3;
+        if ui
+            .add(
+                NumRow::new("motor τ", &mut tau_ms)
+                    .label("τ")
+                    .range(1.0..=100.0)
+                    .accept(1e-3..=1e6)
+                    .tip("ms, the time constant of the rotor-speed lag"),
+            )
+            .changed()
+        {
+            cand.mixer.motor = Some(MotorConfig {
+                tau: tau_ms * 1e-3,
+                ..m
+            });
+        }
+    }
+    let id = refusal_id();
+    let mut changed = false;
+    if cand.mixer != sc.mixer {
+        match cand.validate() {
+            Ok(()) => {
+                *sc = cand;
+                changed = true;
+                ui.data_mut(|d| d.remove::<String>(id));
+            }
+            Err(e) => ui.data_mut(|d| {
+                d.insert_temp(id, e.to_string());
+            }),
+        }
+    }
+    if let Some(e) = ui.data(|d| d.get_temp::<String>(id)) {
+        ui.label(
+            RichText::new(format!("refused: {e}"))
+                .small()
+                .color(warn_color(ui)),
+        );
+    }
+    changed
+}

@@ -1,0 +1,75 @@
+//! The Loop section, driven by label: a control rate, motors and the
+//! implicit reaching law change both sides' scenario as the core's fields
+//! say, and a combination the core refuses (motors with RK45) changes
+//! nothing and says why.
+
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+use sosmc::integrate::Method;
+use sosmc_app::{Side, SosmcApp};
+
+fn harness() -> Harness<'static, SosmcApp> {
+    let mut h = Harness::builder()
+        .with_size([1280.0, 1600.0])
+        .build_eframe(|cc| SosmcApp::new(cc));
+    h.run();
+    h
+}
+
+#[test]
+fn the_loop_section_samples_the_law_adds_motors_and_refuses_what_the_core_refuses() {
+    let mut h = harness();
+    let rmse =
+        |h: &Harness<'_, SosmcApp>| h.state().lab.result(Side::A).expect("a run").metrics.rmse.x;
+    let ideal = rmse(&h);
+    h.get_by_label("control rate").click();
+    h.run();
+    h.get_by_label("250 Hz (every 4 steps)").click();
+    h.run();
+    for side in [Side::A, Side::B] {
+        let m = &h.state().lab.scenario(side).mixer;
+        assert_eq!(m.control_period, Some(0.004), "{side:?}");
+    }
+    let sampled = rmse(&h);
+    assert_ne!(sampled, ideal, "a new run");
+    let mut sc = h.state().lab.scenario(Side::A).clone();
+    let want = sosmc::run(&sc).expect("flies").metrics.rmse.x;
+    assert_eq!(sampled, want, "the core's run of that loop");
+    h.get_by_label("motors with a lag").click();
+    h.run();
+    let m = h.state().lab.scenario(Side::B).mixer.motor.expect("motors");
+    assert_eq!(m.tau, 0.02);
+    // Back to every step and no motors: the paper's run again, bit for bit.
+    h.get_by_label("motors with a lag").click();
+    h.run();
+    h.get_by_label("control rate").click();
+    h.run();
+    h.get_by_label("1000 Hz (every step)").click();
+    h.run();
+    assert_eq!(h.state().lab.scenario(Side::A), &sosmc::Scenario::default());
+    assert_eq!(rmse(&h), ideal);
+    // RK45 then motors: the core refuses motors with RK45; nothing changes.
+    sc = h.state().lab.scenario(Side::A).clone();
+    sc.integrator = Method::Rk45;
+    h.state_mut().apply_edit(sosmc_app::app::action::Edit::Set(
+        Side::A,
+        Box::new(sc.clone()),
+    ));
+    h.run();
+    h.get_by_label("motors with a lag").click();
+    h.run();
+    assert!(h.state().lab.scenario(Side::A).mixer.motor.is_none());
+    assert!(h.query_by_label_contains("refused: mixer.motor").is_some());
+}
+
+#[test]
+fn the_implicit_reaching_law_is_a_gains_switch() {
+    let mut h = harness();
+    let side = h.state().editing;
+    h.get_by_label("implicit reaching law").click();
+    h.run();
+    assert_eq!(
+        h.state().lab.scenario(side).controller.gains.sliding,
+        sosmc::Sliding::Implicit
+    );
+}
