@@ -381,6 +381,21 @@ pub struct OptimizeArgs {
     /// each of them priced too (--cost, --weights, --max-evals apply).
     #[arg(long, value_name = "W", value_parser = positive, allow_negative_numbers = true)]
     pub omega0: Option<f64>,
+    /// Instead of a cost: the fastest speed ω0 of every prototype and preset shape within
+    /// the bounds (--max-tilt, --realisable), by bisection over ω0 in 0.25…8 rad/s.
+    #[arg(long, conflicts_with = "omega0")]
+    pub fastest: bool,
+    /// With --fastest: the largest peak |φ|, |θ| allowed, rad.
+    #[arg(
+        long,
+        value_name = "RAD",
+        default_value_t = 0.1,
+        allow_negative_numbers = true
+    )]
+    pub max_tilt: f64,
+    /// With --fastest: no step may ask a rotor for ω² < 0.
+    #[arg(long)]
+    pub realisable: bool,
 }
 
 #[derive(Debug, Args)]

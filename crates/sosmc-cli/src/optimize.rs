@@ -34,6 +34,9 @@ pub fn run(a: &OptimizeArgs) -> Result<u8, BadInput> {
     if let Some(w) = a.omega0 {
         return shape_at(a, p.base.clone(), p.cost.clone(), w);
     }
+    if a.fastest {
+        return fastest_of(a, p.base.clone());
+    }
     crate::study::install_ctrl_c();
     let progress = sosmc_batch::Progress::new();
     let runner = sosmc_batch::runner(a.threads, &progress);
@@ -222,6 +225,77 @@ fn shape_at(
             crate::table::num(c.a2),
             crate::table::num(c.a1),
             sosmc::table::number(c.cost),
+        ]);
+    }
+    out.push_str(&t.render());
+    emit(&out);
+    Ok(0)
+}
+
+/// `--fastest`: the fastest speed of every prototype and preset shape within
+/// the tilt (and, with --realisable, rotor) bounds.
+fn fastest_of(a: &OptimizeArgs, base: sosmc::Scenario) -> Result<u8, BadInput> {
+    use sosmc::control::shape::ShapeName;
+    use sosmc::fastest::{Bounds, Range, fastest};
+    crate::study::install_ctrl_c();
+    let progress = sosmc_batch::Progress::new();
+    let runner = sosmc_batch::runner(a.threads, &progress);
+    let b = Bounds {
+        max_tilt: a.max_tilt,
+        realisable: a.realisable,
+    };
+    let r = Range::default();
+    let shapes: Vec<(String, [f64; 2])> = ShapeName::all()
+        .into_iter()
+        .map(|n| (n.name().to_string(), n.coefficients()))
+        .collect();
+    let found = fastest(&base, &shapes, &b, &r, &runner).map_err(BadInput::new)?;
+    if a.json {
+        let v = serde_json::json!({
+            "question": "fastest design within the bounds",
+            "max_tilt": b.max_tilt,
+            "realisable": b.realisable,
+            "range": [r.lo, r.hi],
+            "steps": r.steps,
+            "shapes": found,
+        });
+        emit(&(serde_json::to_string_pretty(&v).unwrap_or_default() + "\n"));
+        return Ok(0);
+    }
+    let mut out = format!(
+        "the fastest speed ω0 of each shape with peak |φ|, |θ| ≤ {} rad{} (bisection over {}…{} rad/s, {} steps)\n\n",
+        crate::table::num(b.max_tilt),
+        if b.realisable {
+            " and no step needing ω² < 0"
+        } else {
+            ""
+        },
+        crate::table::num(r.lo),
+        crate::table::num(r.hi),
+        r.steps
+    );
+    let mut t = Table::with_header([
+        "shape",
+        "a2",
+        "a1",
+        "fastest ω0 inside",
+        "RMSE x, y there (m)",
+        "first outside",
+        "what broke there",
+    ]);
+    for f in &found {
+        t.row([
+            f.name.clone(),
+            crate::table::num(f.a2),
+            crate::table::num(f.a1),
+            f.omega0
+                .map_or("none (not even the slowest)".into(), crate::table::num),
+            f.rmse.map_or("-".into(), |[x, y]| {
+                format!("{}, {}", sosmc::table::number(x), sosmc::table::number(y))
+            }),
+            f.outside
+                .map_or("(inside up to the fastest)".into(), crate::table::num),
+            f.why.clone(),
         ]);
     }
     out.push_str(&t.render());

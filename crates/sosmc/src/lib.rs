@@ -24,6 +24,7 @@ pub mod cost;
 pub mod csv;
 pub mod disturbance;
 pub mod eigen;
+pub mod fastest;
 pub mod integrate;
 pub mod linearize;
 pub mod margins;

@@ -1,0 +1,243 @@
+//! The fastest design of a shape within the actuator and tilt bounds: what
+//! a user flying the paper's law wants to know of "optimum", as the other
+//! half of [`crate::shape_search`] (the best shape at a fixed speed).
+//!
+//! For a shape μ³ + a2μ² + a1μ + 1 the design at speed ω0 is
+//! λ³ + a2ω0 λ² + a1ω0² λ + ω0³; a faster design tracks closer but tilts
+//! more and asks the rotors for more. For each shape the largest ω0 in
+//! [lo, hi] at which the flight stays within the bounds is found by
+//! bisection (flights of one step are batched through the caller's runner,
+//! so the core stays free of threads). Hard constraints, not penalties: a
+//! speed is inside when the run flies the whole duration, its peak |φ| and
+//! |θ| are at most `max_tilt`, and (with `realisable`) no step asks a rotor
+//! for ω² < 0 (`unrealisable_steps` = 0).
+
+use crate::batch::{Cell, Row, Spec, Status, Variant, metric_keys};
+use crate::control::shape::custom;
+use crate::scenario::Scenario;
+
+/// The bounds a speed must meet.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Bounds {
+    /// Largest peak |φ|, |θ|, rad.
+    pub max_tilt: f64,
+    /// Refuse any step that needs ω² < 0.
+    pub realisable: bool,
+}
+
+impl Default for Bounds {
+    fn default() -> Self {
+        Self {
+            max_tilt: 0.1,
+            realisable: false,
+        }
+    }
+}
+
+/// The search's range and resolution.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Range {
+    pub lo: f64,
+    pub hi: f64,
+    /// Bisection steps after the two ends are tried.
+    pub steps: usize,
+}
+
+impl Default for Range {
+    fn default() -> Self {
+        Self {
+            lo: 0.25,
+            hi: 8.0,
+            steps: 8,
+        }
+    }
+}
+
+/// One shape's answer.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct Fastest {
+    pub name: String,
+    pub a2: f64,
+    pub a1: f64,
+    /// The largest speed found inside the bounds (None: not even `lo`).
+    pub omega0: Option<f64>,
+    /// The smallest speed found outside (None: inside up to `hi`).
+    pub outside: Option<f64>,
+    /// What broke the bounds at `outside` (or at `lo`).
+    pub why: String,
+    /// RMSE x, y at `omega0` (the flight inside), m: how well the fastest
+    /// design within the bounds tracks, the shapes compared at equal tilt.
+    pub rmse: Option<[f64; 2]>,
+}
+
+fn rmse_of(row: &Row) -> Option<[f64; 2]> {
+    let keys = metric_keys();
+    let get = |k: &str| {
+        let c = keys.iter().position(|x| x == k)?;
+        match row.metrics.get(c) {
+            Some(Cell::Value(v)) => Some(*v),
+            _ => None,
+        }
+    };
+    Some([get("rmse.x")?, get("rmse.y")?])
+}
+
+/// Why `row` breaks `b` (None: inside).
+pub fn breach(row: &Row, b: &Bounds) -> Option<String> {
+    if row.status != Status::Ok {
+        return Some(format!("{}: {}", row.status.name(), row.reason));
+    }
+    let keys = metric_keys();
+    let get = |k: &str| {
+        keys.iter()
+            .position(|x| x == k)
+            .and_then(|c| match row.metrics.get(c) {
+                Some(Cell::Value(v)) => Some(*v),
+                _ => None,
+            })
+    };
+    for k in ["peak_tilt.phi", "peak_tilt.theta"] {
+        match get(k) {
+            Some(v) if v <= b.max_tilt => {}
+            Some(v) => {
+                return Some(format!(
+                    "{k} {} rad above {} rad",
+                    crate::table::number(v),
+                    crate::table::number(b.max_tilt)
+                ));
+            }
+            None => return Some(format!("{k} not measured")),
+        }
+    }
+    if b.realisable {
+        match get("unrealisable_steps") {
+            Some(0.0) => {}
+            Some(n) => return Some(format!("{n} steps need ω² < 0")),
+            None => return Some("unrealisable_steps not measured".into()),
+        }
+    }
+    None
+}
+
+/// Refuses bounds and ranges that cannot be searched: (setting, problem).
+pub fn validate(b: &Bounds, r: &Range) -> Result<(), (&'static str, String)> {
+    if !(b.max_tilt.is_finite() && b.max_tilt > 0.0) {
+        return Err((
+            "max-tilt",
+            format!("must be a finite angle > 0 rad, got {}", b.max_tilt),
+        ));
+    }
+    if !(r.lo.is_finite() && r.hi.is_finite() && 0.0 < r.lo && r.lo < r.hi) {
+        return Err((
+            "range",
+            format!("needs 0 < lo < hi, finite, got lo {} and hi {}", r.lo, r.hi),
+        ));
+    }
+    if r.steps > 40 {
+        return Err((
+            "steps",
+            format!("at most 40 bisection steps, got {}", r.steps),
+        ));
+    }
+    Ok(())
+}
+
+/// The fastest speed of each named shape (a2, a1) on `base` (y–φ linked).
+pub fn fastest(
+    base: &Scenario,
+    shapes: &[(String, [f64; 2])],
+    b: &Bounds,
+    r: &Range,
+    runner: &dyn Fn(&Spec) -> Vec<Row>,
+) -> Result<Vec<Fastest>, String> {
+    validate(b, r).map_err(|(k, m)| format!("--{k}: {m}"))?;
+    let fly = |sc_of: &[(usize, f64)]| -> Result<Vec<Row>, String> {
+        let mut variants = Vec::new();
+        for (i, w) in sc_of {
+            let (name, [a2, a1]) = &shapes[*i];
+            let mut sc = base.clone();
+            sc.controller.placement.x_theta =
+                custom(*a2, *a1, *w).map_err(|e| format!("{name}: {e}"))?;
+            sc.controller.placement.y_phi = None;
+            sc.record_every = u32::MAX;
+            variants.push(Variant {
+                name: name.clone(),
+                scenario: sc,
+            });
+        }
+        let spec = Spec::List(variants);
+        let rows = runner(&spec);
+        if rows.len() != spec.len() {
+            return Err(format!(
+                "the search's batch returned {} of {} runs",
+                rows.len(),
+                spec.len()
+            ));
+        }
+        Ok(rows)
+    };
+    let mut out: Vec<Fastest> = shapes
+        .iter()
+        .map(|(name, [a2, a1])| Fastest {
+            name: name.clone(),
+            a2: *a2,
+            a1: *a1,
+            omega0: None,
+            outside: None,
+            why: String::new(),
+            rmse: None,
+        })
+        .collect();
+    // Both ends first.
+    let ends: Vec<(usize, f64)> = (0..shapes.len())
+        .flat_map(|i| [(i, r.lo), (i, r.hi)])
+        .collect();
+    let rows = fly(&ends)?;
+    let mut open = Vec::new();
+    for (i, f) in out.iter_mut().enumerate() {
+        let (lo, hi) = (&rows[2 * i], &rows[2 * i + 1]);
+        match (breach(lo, b), breach(hi, b)) {
+            (Some(why), _) => {
+                f.outside = Some(r.lo);
+                f.why = why;
+            }
+            (None, None) => {
+                f.omega0 = Some(r.hi);
+                f.rmse = rmse_of(hi);
+            }
+            (None, Some(why)) => {
+                f.omega0 = Some(r.lo);
+                f.rmse = rmse_of(lo);
+                f.outside = Some(r.hi);
+                f.why = why;
+                open.push(i);
+            }
+        }
+    }
+    for _ in 0..r.steps {
+        let probes: Vec<(usize, f64)> = open
+            .iter()
+            .filter_map(|i| {
+                let f = &out[*i];
+                Some((*i, 0.5 * (f.omega0? + f.outside?)))
+            })
+            .collect();
+        if probes.is_empty() {
+            break;
+        }
+        let rows = fly(&probes)?;
+        for ((i, w), row) in probes.iter().zip(&rows) {
+            match breach(row, b) {
+                None => {
+                    out[*i].omega0 = Some(*w);
+                    out[*i].rmse = rmse_of(row);
+                }
+                Some(why) => {
+                    out[*i].outside = Some(*w);
+                    out[*i].why = why;
+                }
+            }
+        }
+    }
+    Ok(out)
+}

@@ -1,0 +1,102 @@
+//! The fastest design of a shape within the bounds: inside at the speed it
+//! reports and outside at the one above (both flown again here), a tighter
+//! tilt bound gives a slower design, and bad bounds are refused by name.
+
+use sosmc::Scenario;
+use sosmc::batch::{Spec, Variant, run_one, run_serial};
+use sosmc::control::shape::custom;
+use sosmc::fastest::{Bounds, Range, breach, fastest};
+
+fn short() -> Scenario {
+    let mut sc = Scenario::default();
+    sc.duration = 15.0;
+    sc
+}
+
+fn flown(a2: f64, a1: f64, w: f64) -> sosmc::batch::Row {
+    let mut sc = short();
+    sc.controller.placement.x_theta = custom(a2, a1, w).expect("Hurwitz");
+    sc.controller.placement.y_phi = None;
+    run_one(
+        &Spec::List(vec![Variant {
+            name: "one".into(),
+            scenario: sc,
+        }]),
+        0,
+    )
+    .expect("a row")
+}
+
+#[test]
+fn the_fastest_speed_is_inside_and_the_next_one_outside() {
+    let runner = |s: &Spec| run_serial(s, 0..s.len());
+    let shapes = vec![
+        ("binomial".to_string(), [3.0, 3.0]),
+        ("butterworth".to_string(), [2.0, 2.0]),
+    ];
+    let b = Bounds {
+        max_tilt: 0.06,
+        realisable: false,
+    };
+    let r = Range {
+        lo: 0.5,
+        hi: 6.0,
+        steps: 6,
+    };
+    let found = fastest(&short(), &shapes, &b, &r, &runner).expect("searched");
+    for f in &found {
+        let w = f.omega0.expect("some speed is inside");
+        let out = f.outside.expect("6 rad/s tilts past 0.06 rad");
+        assert!(
+            w < out && out - w <= (r.hi - r.lo) / 2f64.powi(r.steps as i32) + 1e-12,
+            "{f:?}"
+        );
+        assert_eq!(breach(&flown(f.a2, f.a1, w), &b), None, "{f:?}");
+        assert!(breach(&flown(f.a2, f.a1, out), &b).is_some(), "{f:?}");
+        assert!(f.why.contains("peak_tilt"), "{}", f.why);
+    }
+    // A tighter bound: no faster.
+    let tight = Bounds {
+        max_tilt: 0.03,
+        ..b
+    };
+    let slower = fastest(&short(), &shapes[..1], &tight, &r, &runner).expect("searched");
+    assert!(slower[0].omega0.unwrap_or(0.0) < found[0].omega0.unwrap_or(0.0));
+}
+
+#[test]
+fn bounds_that_cannot_be_searched_are_refused_by_name() {
+    let runner = |s: &Spec| run_serial(s, 0..s.len());
+    let shapes = vec![("binomial".to_string(), [3.0, 3.0])];
+    for (b, r, needle) in [
+        (
+            Bounds {
+                max_tilt: 0.0,
+                realisable: false,
+            },
+            Range::default(),
+            "--max-tilt",
+        ),
+        (
+            Bounds::default(),
+            Range {
+                lo: 2.0,
+                hi: 1.0,
+                steps: 3,
+            },
+            "--range",
+        ),
+        (
+            Bounds::default(),
+            Range {
+                lo: 0.5,
+                hi: 1.0,
+                steps: 99,
+            },
+            "--steps",
+        ),
+    ] {
+        let e = fastest(&short(), &shapes, &b, &r, &runner).unwrap_err();
+        assert!(e.starts_with(needle), "{e}");
+    }
+}
