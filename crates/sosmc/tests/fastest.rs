@@ -48,7 +48,7 @@ fn the_fastest_speed_is_inside_and_the_next_one_outside() {
         let w = f.omega0.expect("some speed is inside");
         let out = f.outside.expect("6 rad/s tilts past 0.06 rad");
         assert!(
-            w < out && out - w <= (r.hi - r.lo) / 2f64.powi(r.steps as i32) + 1e-12,
+            w < out && out - w <= (r.hi - r.lo) / (1u64 << r.steps) as f64 + 1e-12,
             "{f:?}"
         );
         assert_eq!(breach(&flown(f.a2, f.a1, w), &b), None, "{f:?}");
