@@ -132,6 +132,7 @@ fn the_report_holds_every_presets_metrics_as_compare_prints_them() {
         "Better flight stability",
         "Robustness",
         "Chattering removed by the saturation function",
+        "An optimum characteristic equation",
     ] {
         assert!(md.contains(&format!("### {claim}: **")), "{claim}");
     }

@@ -32,6 +32,7 @@ pub mod conditions_md;
 pub mod fair;
 mod fair_md;
 pub mod fmt;
+pub mod optimum;
 pub mod render;
 pub mod sensitivity;
 pub mod study;

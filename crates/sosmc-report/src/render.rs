@@ -160,6 +160,35 @@ pub fn findings(s: &Study) -> Findings {
             }
         })
         .collect();
+    let fastest = s
+        .optimum
+        .fastest
+        .iter()
+        .map(|x| {
+            let [rx, ry] = x.rmse.unwrap_or([f64::INFINITY; 2]);
+            let mut values = std::collections::BTreeMap::new();
+            values.insert("rmse.x".to_string(), rx);
+            values.insert("rmse.y".to_string(), ry);
+            if let Some(w) = x.omega0 {
+                values.insert("omega0".to_string(), w);
+            }
+            Scores {
+                name: x.name.clone(),
+                values,
+            }
+        })
+        .collect();
+    let found = &s.optimum.at_speed;
+    let priced = |name: &str, cost: f64| Scores {
+        name: name.to_string(),
+        values: [("cost".to_string(), cost)].into_iter().collect(),
+    };
+    let at_speed = found
+        .candidates
+        .iter()
+        .map(|c| priced(&c.name, c.cost))
+        .chain(std::iter::once(priced("optimum", found.best.cost)))
+        .collect();
     Findings {
         nominal,
         options,
@@ -168,6 +197,8 @@ pub fn findings(s: &Study) -> Findings {
         equal_speed,
         omega0: s.fair.omega0,
         pure_sign,
+        fastest,
+        at_speed,
     }
 }
 

@@ -196,6 +196,8 @@ pub struct Study {
     pub fair: crate::fair::Fair,
     /// Every preset through each realistic-loop condition.
     pub conditions: Vec<crate::conditions::ConditionRuns>,
+    /// The two questions of "optimum".
+    pub optimum: crate::optimum::OptimumRuns,
 }
 
 /// The pose the poles are linearised at: hover on the last waypoint, as `sosmc poles` does.
@@ -258,6 +260,7 @@ pub struct Pending {
     optimised: Optimised,
     fair: crate::fair::Fair,
     conditions: Vec<crate::conditions::ConditionRuns>,
+    optimum: crate::optimum::OptimumRuns,
     study: MonteCarlo,
     robust_nominal: Vec<Row>,
     boundary: Vec<crate::boundary::Boundary>,
@@ -288,6 +291,7 @@ impl Pending {
             },
             fair: self.fair,
             conditions: self.conditions,
+            optimum: self.optimum,
         }
     }
 }
@@ -392,6 +396,11 @@ pub fn gather_until_robustness(
         "every preset through a realistic loop (rate, delay, motors, implicit)",
     );
     let conditions = crate::conditions::gather(&base, runner)?;
+    progress(
+        0.19,
+        "the optimum shape at ω0 = 2 and every shape's fastest speed within the tilt bound",
+    );
+    let optimum = crate::optimum::gather(&base, runner)?;
 
     progress(0.2, "the optimiser (Nelder–Mead from the presets)");
     let mut problem = Problem::new(base.clone());
@@ -464,6 +473,7 @@ pub fn gather_until_robustness(
         optimised,
         fair,
         conditions,
+        optimum,
         study,
         robust_nominal,
         boundary,

@@ -51,6 +51,12 @@ pub struct Findings {
     pub omega0: f64,
     /// Every preset with the pure sign (Φ = 0), for the chattering claim.
     pub pure_sign: Vec<Scores>,
+    /// Every shape at its fastest speed within the tilt bound: `rmse.x`,
+    /// `rmse.y` there (+∞ when no speed is inside), and `omega0`.
+    pub fastest: Vec<Scores>,
+    /// Every shape at ω0 = [`Findings::omega0`] priced by the optimum
+    /// search's cost (`cost`), and the search's best as `optimum`.
+    pub at_speed: Vec<Scores>,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -62,10 +68,11 @@ pub enum Claim {
     Stability,
     Robustness,
     Chattering,
+    Optimum,
 }
 
 impl Claim {
-    pub const ALL: [Claim; 7] = [
+    pub const ALL: [Claim; 8] = [
         Claim::StepResponse,
         Claim::SteadyState,
         Claim::Oscillation,
@@ -73,6 +80,7 @@ impl Claim {
         Claim::Stability,
         Claim::Robustness,
         Claim::Chattering,
+        Claim::Optimum,
     ];
 
     /// Whether the claim is judged again with every design at the
@@ -87,6 +95,7 @@ impl Claim {
             Claim::StepResponse => "a better step response",
             Claim::Stability => "better flight stability",
             Claim::Chattering => "chattering removed by the saturation function",
+            Claim::Optimum => "an optimum characteristic equation",
             Claim::SteadyState => "smaller steady-state error",
             Claim::Oscillation => "less oscillation",
             Claim::Tracking => "more precise tracking",
@@ -105,6 +114,9 @@ impl Claim {
             }
             Claim::Chattering => {
                 "\"chattering effects on the torque inputs are eliminated by using saturation function\" (§4)"
+            }
+            Claim::Optimum => {
+                "\"Boundaries of the equation are determined based on the reference study and optimum characteristic equation for the controller find out as follows\" (§3)"
             }
             Claim::SteadyState => {
                 "\"Proposed optimum characteristic equation has small steady state errors when compared to the reference characteristic equation result\" (§4)"
@@ -137,6 +149,7 @@ impl Claim {
                 "margin.phase.y",
             ],
             Claim::Chattering => &["chattering.u2", "chattering.u3"],
+            Claim::Optimum => &["rmse.x", "rmse.y"],
             Claim::SteadyState => &["steady_state_error.x", "steady_state_error.y"],
             Claim::Oscillation => &[
                 "off_axis_excursion.x",
@@ -436,16 +449,20 @@ pub fn verdict(f: &Findings, claim: Claim) -> Verdict {
             keys.truncate(2);
         }
     }
-    let designs = if claim == Claim::Chattering {
-        compare_with_pure_sign(f, &keys)
-    } else {
-        compare(set, &keys)
+    let designs = match claim {
+        Claim::Chattering => compare_with_pure_sign(f, &keys),
+        Claim::Optimum => compare(&f.fastest, &keys),
+        _ => compare(set, &keys),
     };
     let h = holds(&designs);
-    let equal_speed = (claim.at_equal_speed() && !f.equal_speed.is_empty()).then(|| {
-        let d = compare(&f.equal_speed, &keys);
-        (holds(&d), d)
-    });
+    let equal_speed = if claim == Claim::Optimum {
+        optimum_at_speed(f)
+    } else {
+        (claim.at_equal_speed() && !f.equal_speed.is_empty()).then(|| {
+            let d = compare(&f.equal_speed, &keys);
+            (holds(&d), d)
+        })
+    };
     if claim == Claim::Oscillation {
         let rise = compare(set, &["rise.y@10"]);
         if !rise.is_empty() {
@@ -471,7 +488,7 @@ pub fn verdict(f: &Findings, claim: Claim) -> Verdict {
     // The option sets have no margins and no pure-sign twins.
     let under_options = if matches!(
         claim,
-        Claim::Robustness | Claim::Stability | Claim::Chattering
+        Claim::Robustness | Claim::Stability | Claim::Chattering | Claim::Optimum
     ) {
         Vec::new()
     } else {
@@ -492,7 +509,11 @@ pub fn verdict(f: &Findings, claim: Claim) -> Verdict {
             b.outcome.text()
         ));
     }
-    notes.extend(claim_notes(f, claim, equal_speed.as_ref().map(|(h, _)| *h)));
+    let equal_note = equal_speed
+        .as_ref()
+        .filter(|_| claim != Claim::Optimum)
+        .map(|(h, _)| *h);
+    notes.extend(claim_notes(f, claim, equal_note));
     notes.push(
         "The reference is (λ + 2)³, the lab's reading of the reference study [20]: the paper does not \
          print that study's polynomial (docs/model.md, \"What the paper does not state\")."
@@ -539,6 +560,31 @@ pub fn verdict(f: &Findings, claim: Claim) -> Verdict {
     }
 }
 
+/// "Optimum" at the reference's speed: each paper reading's shape against
+/// the best shape the search found at that speed, on the search's cost. The
+/// best costs no more than any candidate, so a reading at most *equals* it:
+/// the claim holds for a reading that is level with it.
+fn optimum_at_speed(f: &Findings) -> Option<(Holds, Vec<DesignResult>)> {
+    let best = find(&f.at_speed, "optimum")?;
+    let d: Vec<DesignResult> = PAPER
+        .iter()
+        .filter_map(|n| find(&f.at_speed, n))
+        .map(|s| compare_pair(s, best, "the optimum shape at this speed", &["cost"]))
+        .collect();
+    if d.is_empty() {
+        return None;
+    }
+    let level = d.iter().filter(|x| x.outcome == Outcome::Level).count();
+    let h = if level == d.len() {
+        Holds::Yes
+    } else if level > 0 {
+        Holds::Some
+    } else {
+        Holds::No
+    };
+    Some((h, d))
+}
+
 /// What a claim's metrics are, and what the equal-speed verdict adds.
 fn claim_notes(f: &Findings, claim: Claim, equal: Option<Holds>) -> Vec<String> {
     let mut notes = Vec::new();
@@ -558,6 +604,30 @@ fn claim_notes(f: &Findings, claim: Claim, equal: Option<Holds>) -> Vec<String> 
              half plane; every preset is, so the margins are what can tell them apart."
                 .into(),
         ),
+        Claim::Optimum => {
+            let at = |n: &str, k: &str| find(&f.fastest, n).and_then(|s| s.values.get(k)).copied();
+            let parts: Vec<String> = std::iter::once(REFERENCE)
+                .chain(PAPER)
+                .map(|n| {
+                    format!(
+                        "`{n}` ω0 = {}",
+                        at(n, "omega0").map_or("none".into(), crate::fmt::short)
+                    )
+                })
+                .collect();
+            notes.push(format!(
+                "\"Optimum\" asks two questions, each answered here. What a user flying the law wants: \
+                 the fastest design of each shape whose flight keeps peak |φ|, |θ| within {} rad (a hard \
+                 bound, found by bisection over ω0), judged on how well it tracks there, so the shapes \
+                 are compared at an equal tilt budget ({}); that is the verdict above. What the title \
+                 claims, asked so that speed cannot win it: the best shape at the reference's speed \
+                 (Nelder–Mead over the Hurwitz shapes from every prototype and preset, priced by {}); \
+                 a reading holds if it is level with that optimum, which is the verdict at equal speed.",
+                crate::fmt::short(crate::optimum::MAX_TILT),
+                parts.join(", "),
+                crate::optimum::COST
+            ));
+        }
         Claim::Chattering => notes.push(
             "Each design flown with the boundary layer Φ = 0.05 (the saturation function) against the same \
              design with Φ = 0 (the pure sign), on the chattering Σ|Δu| of the commanded torques u2, u3: \

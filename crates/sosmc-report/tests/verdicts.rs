@@ -256,3 +256,65 @@ fn the_conditions_are_the_loops_they_name_and_the_ideal_one_is_the_nominal() {
     assert!(md.contains("## Where the claims stop holding"));
     assert!(md.contains("| 250 Hz, delay 2 periods |"));
 }
+
+/// "Optimum": judged at an equal tilt budget on each shape's fastest flight
+/// (recomputed here with the core's search), and at the reference's speed
+/// against the best shape found; each moves with its own numbers.
+#[test]
+fn the_optimum_verdict_reads_both_questions() {
+    let s = small_study();
+    let f = findings(&s);
+    let v = verdict(&f, Claim::Optimum);
+    // The fastest s33 within the tilt bound, found again here.
+    let runner = |spec: &sosmc::batch::Spec| sosmc::batch::run_serial(spec, 0..spec.len());
+    let mut base = sosmc::Scenario::default();
+    base.record_every = u32::MAX;
+    let shape = sosmc::control::shape::ShapeName::Preset(sosmc::Preset::S33).coefficients();
+    let again = sosmc::fastest::fastest(
+        &base,
+        &[("s33".into(), shape)],
+        &sosmc::fastest::Bounds {
+            max_tilt: sosmc_report::optimum::MAX_TILT,
+            realisable: false,
+        },
+        &sosmc::fastest::Range::default(),
+        &runner,
+    )
+    .expect("searched");
+    let s33 = f.fastest.iter().find(|x| x.name == "s33").expect("s33");
+    assert_eq!(Some(s33.values["omega0"]), again[0].omega0);
+    assert_eq!(Some(s33.values["rmse.x"]), again[0].rmse.map(|r| r[0]));
+    // Worse tracking for the reference at its fastest: the claim holds.
+    let mut g = f.clone();
+    let r = g
+        .fastest
+        .iter_mut()
+        .find(|x| x.name == REFERENCE)
+        .expect("ref");
+    r.values.insert("rmse.x".into(), 1.0);
+    r.values.insert("rmse.y".into(), 1.0);
+    assert_eq!(verdict(&g, Claim::Optimum).holds, Holds::Yes);
+    assert_ne!(
+        v.holds,
+        Holds::Yes,
+        "on this plant the binomial tracks best at its fastest"
+    );
+    // At the reference's speed the search's best costs no more than any shape;
+    // a reading priced at the optimum's cost is the optimum.
+    let best = f
+        .at_speed
+        .iter()
+        .find(|x| x.name == "optimum")
+        .expect("optimum")
+        .values["cost"];
+    assert!(f.at_speed.iter().all(|x| x.values["cost"] >= best));
+    let mut g = f.clone();
+    let e = g
+        .at_speed
+        .iter_mut()
+        .find(|x| x.name == "eq19")
+        .expect("eq19");
+    e.values.insert("cost".into(), best);
+    let (h, _) = verdict(&g, Claim::Optimum).equal_speed.expect("at speed");
+    assert_eq!(h, Holds::Some);
+}
