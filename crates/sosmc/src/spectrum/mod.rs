@@ -1,7 +1,7 @@
 //! Chattering, measured: from a finished run's recorded samples (never inside
 //! the simulation loop, which stays as fast as it was), the chattering index
 //! per input ([`variation`]), the Welch spectra of u2, u3 (commanded and
-//! applied) and of the sliding variables s1 … s4 ([`welch`]), each spectrum's
+//! applied) and of the sliding variables s1 … s4 ([`mod@welch`]), each spectrum's
 //! dominant line above a floor frequency ([`peak`]) and its power above the
 //! motors' bandwidth.
 //!
