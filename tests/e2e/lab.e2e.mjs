@@ -714,11 +714,15 @@ async function main() {
         for (const p of presetNames) {
             if (!html.includes(`>${p}<`)) fail(`the report does not name the preset ${p}`);
         }
-        if (r.outcome.claims.length !== 4) fail(`claims ${JSON.stringify(r.outcome.claims)}`);
+        if (r.outcome.claims.length !== 8) fail(`claims ${JSON.stringify(r.outcome.claims)}`);
         for (const c of r.outcome.claims) {
-            const [title, holds] = c.split(": ");
-            const stated = `${title[0].toUpperCase()}${title.slice(1)}: <strong>${holds}</strong>`;
+            // `claim: holds`, or `claim: holds (at equal speed: holds)`.
+            const i = c.indexOf(": ");
+            const title = c.slice(0, i);
+            const m = c.slice(i + 2).match(/^(.*?)(?: \(at equal speed: (.*)\))?$/);
+            const stated = `${title[0].toUpperCase()}${title.slice(1)}: <strong>${m[1]}</strong>`;
             if (!html.includes(stated)) fail(`the report does not state "${stated}"`);
+            if (m[2] !== undefined && !html.includes(`the claim ${m[2]}.`)) fail(`the report does not state "${c}"`);
         }
         const svgs = html.split("<svg ").length - 1;
         if (svgs !== r.outcome.figures || svgs < 21) fail(`${svgs} figures inline, ${r.outcome.figures} built`);
