@@ -90,7 +90,7 @@ pub fn higher_is_better(key: &str) -> bool {
 }
 
 fn margins_of(sc: &Scenario) -> Result<Margins, String> {
-    sosmc::margins::margins(sc, hover_pose(sc)).map_err(|e| e.to_string())
+    sosmc::margins::tilt_margins(sc, hover_pose(sc)).map_err(|e| e.to_string())
 }
 
 /// Flies the fair comparison on `base` through `runner`.

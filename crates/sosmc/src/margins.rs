@@ -204,8 +204,22 @@ pub fn margins(sc: &Scenario, pose: [f64; 4]) -> Result<Margins, ScenarioError> 
     margins_of(&l)
 }
 
+/// The margins of the two tilt channels alone (`y-phi`, `x-theta`), the
+/// ones the pole placement designs: half the frequency sweeps of
+/// [`margins`], for the report and the lab's panel.
+pub fn tilt_margins(sc: &Scenario, pose: [f64; 4]) -> Result<Margins, ScenarioError> {
+    let l = split_loop(sc, pose)?;
+    margins_on(&l, &[1, 2])
+}
+
 /// The margins of a split loop.
 pub fn margins_of(l: &SplitLoop) -> Result<Margins, ScenarioError> {
+    margins_on(l, &[0, 1, 2, 3])
+}
+
+/// The margins of a split loop on the channels `chans` (indices into
+/// [`CHANNELS`]).
+pub fn margins_on(l: &SplitLoop, chans: &[usize]) -> Result<Margins, ScenarioError> {
     let none = || ScenarioError::Invalid {
         field: "controller".into(),
         problem: "the linearised loop has no finite eigenvalues".into(),
@@ -217,7 +231,7 @@ pub fn margins_of(l: &SplitLoop) -> Result<Margins, ScenarioError> {
         return Ok(Margins::Unstable { rightmost: *p });
     }
     Ok(Margins::Stable {
-        channels: (0..4).map(|c| channel(l, c)).collect(),
+        channels: chans.iter().map(|c| channel(l, *c)).collect(),
     })
 }
 

@@ -164,3 +164,24 @@ fn an_unstable_design_has_no_margins() {
         "{m:?}"
     );
 }
+
+/// The tilt channels alone are the same numbers as in the whole set.
+#[test]
+fn the_tilt_margins_are_the_whole_sets_tilt_channels() {
+    let (sc, pose) = paper(Preset::S33);
+    let all = sosmc::margins::margins(&sc, pose).expect("margins");
+    let tilt = sosmc::margins::tilt_margins(&sc, pose).expect("margins");
+    let (Margins::Stable { channels: all }, Margins::Stable { channels: tilt }) = (all, tilt)
+    else {
+        panic!("s33 is stable");
+    };
+    assert_eq!(tilt.len(), 2);
+    for c in &tilt {
+        assert!(
+            c.channel == "x-theta" || c.channel == "y-phi",
+            "{}",
+            c.channel
+        );
+        assert_eq!(Some(c), all.iter().find(|a| a.channel == c.channel));
+    }
+}

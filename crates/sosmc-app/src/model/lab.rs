@@ -191,15 +191,15 @@ impl Lab {
         self.runs[side.index()].as_ref()
     }
 
-    /// `side`'s stability margins (`sosmc::margins`, the loop broken at each
-    /// actuator input, linearised at hover on the last waypoint as the
+    /// `side`'s stability margins of the tilt channels (`sosmc::margins`, the
+    /// loop broken at each actuator input, linearised at hover on the last waypoint as the
     /// realised poles are), computed once per run; None without a run.
     pub fn margins(&self, side: Side) -> Option<&Result<sosmc::margins::Margins, String>> {
         let run = self.run(side)?;
         Some(run.margins.get_or_init(|| {
             let sc = self.scenario(side);
             let pose = sc.reference.waypoints.last().map_or([0.0; 4], |w| w.pose());
-            sosmc::margins::margins(sc, pose).map_err(|e| e.to_string())
+            sosmc::margins::tilt_margins(sc, pose).map_err(|e| e.to_string())
         }))
     }
 
