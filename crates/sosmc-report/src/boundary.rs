@@ -11,7 +11,8 @@
 //! noise: the boundary is about the plant error alone.
 
 use crate::study::with_design;
-use sosmc::batch::{Cell, Row, Spec, Status, Variant, metric_keys};
+use sosmc::batch::{Row, Spec, Status, Variant};
+use sosmc::fastest::rmse_of;
 use sosmc::montecarlo::{MAX_SPREAD_PCT, MonteCarlo};
 use sosmc::{Design, Scenario};
 
@@ -40,21 +41,13 @@ pub struct Boundary {
     pub why: String,
 }
 
-fn rmse(row: &Row, cols: [usize; 2]) -> Option<[f64; 2]> {
-    let v = |c: usize| match row.metrics.get(c) {
-        Some(Cell::Value(v)) => Some(*v),
-        _ => None,
-    };
-    Some([v(cols[0])?, v(cols[1])?])
-}
-
 /// Why the runs of one spread break the spec (None: they meet it).
-fn breach(rows: &[Row], nominal: [f64; 2], cols: [usize; 2]) -> Option<String> {
+fn breach(rows: &[Row], nominal: [f64; 2]) -> Option<String> {
     for r in rows {
         if r.status != Status::Ok {
             return Some(format!("a plant {}: {}", r.status.name(), r.reason));
         }
-        let Some([x, y]) = rmse(r, cols) else {
+        let Some([x, y]) = rmse_of(r) else {
             return Some("a plant's RMSE is not a number".into());
         };
         for (axis, v, n) in [("x", x, nominal[0]), ("y", y, nominal[1])] {
@@ -77,13 +70,6 @@ pub fn gather(
     designs: &[(String, Design)],
     runner: &dyn Fn(&Spec) -> Vec<Row>,
 ) -> Result<Vec<Boundary>, String> {
-    let keys = metric_keys();
-    let col = |k: &str| {
-        keys.iter()
-            .position(|x| x == k)
-            .ok_or_else(|| format!("no metric {k}"))
-    };
-    let cols = [col("rmse.x")?, col("rmse.y")?];
     let mut quiet = base.clone();
     quiet.noise = Default::default();
     quiet.record_every = u32::MAX;
@@ -104,7 +90,7 @@ pub fn gather(
     let mut out: Vec<Boundary> = Vec::new();
     let mut nominal = Vec::new();
     for ((name, _), r) in designs.iter().zip(&nominal_rows) {
-        let n = rmse(r, cols)
+        let n = rmse_of(r)
             .filter(|_| r.status == Status::Ok)
             .ok_or_else(|| format!("{name}: the nominal run did not fly"))?;
         nominal.push(n);
@@ -167,7 +153,7 @@ pub fn gather(
             if mine.is_empty() {
                 continue;
             }
-            match breach(&mine, nominal[i], cols) {
+            match breach(&mine, nominal[i]) {
                 None => b.inside = probe[i],
                 Some(why) => {
                     b.outside = Some(probe[i]);

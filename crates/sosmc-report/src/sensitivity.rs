@@ -10,7 +10,7 @@
 //! percentile of |Δ| over the runs that flew (`p95d.<key>`), beside the
 //! share that diverged.
 
-use sosmc::batch::{Cell, Row, Status, metric_keys, quantile};
+use sosmc::batch::{Cell, Row, Status, groups, metric_keys, quantile};
 
 /// The metrics whose sensitivity the report states.
 pub const KEYS: [&str; 5] = [
@@ -53,13 +53,7 @@ pub fn of(rows: &[Row], nominal: &[Row]) -> Vec<GroupSensitivity> {
         .iter()
         .filter_map(|k| Some((*k, all.iter().position(|a| a == k)?)))
         .collect();
-    let mut groups: Vec<&str> = Vec::new();
-    for r in rows {
-        if !groups.contains(&r.group.as_str()) {
-            groups.push(&r.group);
-        }
-    }
-    groups
+    groups(rows)
         .into_iter()
         .filter_map(|g| {
             let nom = nominal

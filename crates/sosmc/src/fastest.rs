@@ -12,7 +12,7 @@
 //! |θ| are at most `max_tilt`, and (with `realisable`) no step asks a rotor
 //! for ω² < 0 (`unrealisable_steps` = 0).
 
-use crate::batch::{Cell, Row, Spec, Status, Variant, metric_keys};
+use crate::batch::{Row, Spec, Status, Variant};
 use crate::control::shape::custom;
 use crate::scenario::Scenario;
 
@@ -70,16 +70,9 @@ pub struct Fastest {
     pub rmse: Option<[f64; 2]>,
 }
 
-fn rmse_of(row: &Row) -> Option<[f64; 2]> {
-    let keys = metric_keys();
-    let get = |k: &str| {
-        let c = keys.iter().position(|x| x == k)?;
-        match row.metrics.get(c) {
-            Some(Cell::Value(v)) => Some(*v),
-            _ => None,
-        }
-    };
-    Some([get("rmse.x")?, get("rmse.y")?])
+/// RMSE x, y of a row that has them, m.
+pub fn rmse_of(row: &Row) -> Option<[f64; 2]> {
+    Some([row.value("rmse.x")?, row.value("rmse.y")?])
 }
 
 /// Why `row` breaks `b` (None: inside).
@@ -87,15 +80,7 @@ pub fn breach(row: &Row, b: &Bounds) -> Option<String> {
     if row.status != Status::Ok {
         return Some(format!("{}: {}", row.status.name(), row.reason));
     }
-    let keys = metric_keys();
-    let get = |k: &str| {
-        keys.iter()
-            .position(|x| x == k)
-            .and_then(|c| match row.metrics.get(c) {
-                Some(Cell::Value(v)) => Some(*v),
-                _ => None,
-            })
-    };
+    let get = |k: &str| row.value(k);
     for k in ["peak_tilt.phi", "peak_tilt.theta"] {
         match get(k) {
             Some(v) if v <= b.max_tilt => {}

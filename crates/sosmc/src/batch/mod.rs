@@ -16,7 +16,7 @@ mod summary;
 
 pub use output::{Format, Header, Merged, Part, PartFile, merge, merge_files, sidecar_name};
 pub use shard::Shard;
-pub use summary::{GroupSummary, Stat, quantile, summarise};
+pub use summary::{GroupSummary, Stat, groups, quantile, summarise};
 
 use crate::montecarlo::MonteCarlo;
 use crate::scenario::{Scenario, ScenarioError};
@@ -296,6 +296,14 @@ impl Row {
             .iter()
             .position(|r| r.key == key)?;
         self.metrics.get(i).copied()
+    }
+
+    /// The metric `key` as a number: None when it is absent or never reached.
+    pub fn value(&self, key: &str) -> Option<f64> {
+        match self.metric(key)? {
+            Cell::Value(v) => Some(v),
+            _ => None,
+        }
     }
 }
 

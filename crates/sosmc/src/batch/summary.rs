@@ -72,16 +72,21 @@ fn cell(v: Option<f64>) -> Cell {
     }
 }
 
+/// The rows' group names, in order of first appearance.
+pub fn groups(rows: &[Row]) -> Vec<&str> {
+    let mut out: Vec<&str> = Vec::new();
+    for r in rows {
+        if !out.contains(&r.group.as_str()) {
+            out.push(&r.group);
+        }
+    }
+    out
+}
+
 /// Summaries per group, groups in order of first appearance, metrics in the
 /// order of `keys`. Depends only on the rows' values and order.
 pub fn summarise(rows: &[Row], keys: &[String]) -> Vec<GroupSummary> {
-    let mut groups: Vec<&str> = Vec::new();
-    for r in rows {
-        if !groups.contains(&r.group.as_str()) {
-            groups.push(&r.group);
-        }
-    }
-    groups
+    groups(rows)
         .into_iter()
         .map(|g| {
             let mine: Vec<&Row> = rows.iter().filter(|r| r.group == g).collect();

@@ -10,8 +10,7 @@
 //! a sampled loop) are stated once, in the core.
 
 use super::field::NumRow;
-use super::warn_color;
-use egui::{Id, RichText, Ui};
+use egui::{Id, Ui};
 use sosmc::Scenario;
 use sosmc::actuation::MotorConfig;
 
@@ -101,26 +100,5 @@ pub fn loop_ui(ui: &mut Ui, sc: &mut Scenario) -> bool {
             });
         }
     }
-    let id = refusal_id();
-    let mut changed = false;
-    if cand.mixer != sc.mixer {
-        match cand.validate() {
-            Ok(()) => {
-                *sc = cand;
-                changed = true;
-                ui.data_mut(|d| d.remove::<String>(id));
-            }
-            Err(e) => ui.data_mut(|d| {
-                d.insert_temp(id, e.to_string());
-            }),
-        }
-    }
-    if let Some(e) = ui.data(|d| d.get_temp::<String>(id)) {
-        ui.label(
-            RichText::new(format!("refused: {e}"))
-                .small()
-                .color(warn_color(ui)),
-        );
-    }
-    changed
+    super::scenario::take_if_valid(ui, refusal_id(), sc, cand)
 }

@@ -96,12 +96,18 @@ fn integration_ui(ui: &mut Ui, sc: &mut Scenario) -> bool {
     } else {
         ControlUpdate::Held
     };
-    let id = integration_refusal_id();
+    let mut candidate = sc.clone();
+    candidate.integrator = integrator;
+    candidate.control_update = update;
+    take_if_valid(ui, integration_refusal_id(), sc, candidate)
+}
+
+/// Takes `candidate` into `sc` when it differs and the core's validation
+/// accepts it (true: `sc` changed); a refusal keeps `sc` and its message
+/// stays (under memory key `id`) below the section until a choice is taken.
+pub fn take_if_valid(ui: &mut Ui, id: Id, sc: &mut Scenario, candidate: Scenario) -> bool {
     let mut changed = false;
-    if (integrator, update) != (sc.integrator, sc.control_update) {
-        let mut candidate = sc.clone();
-        candidate.integrator = integrator;
-        candidate.control_update = update;
+    if candidate != *sc {
         match candidate.validate() {
             Ok(()) => {
                 *sc = candidate;
