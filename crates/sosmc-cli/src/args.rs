@@ -108,6 +108,18 @@ pub struct LoopArgs {
     /// Largest rotor acceleration |dω/dt|, rad/s² (> 0). Sets mixer.motor.slew (needs a motor).
     #[arg(long, value_name = "R", value_parser = positive, allow_negative_numbers = true)]
     pub motor_slew: Option<f64>,
+    /// What the law sees: `ideal` (the true state) or `kalman` (IMU and
+    /// position fixes through the Mahony attitude filter and the Kalman
+    /// filter, the file's `sensors` section or its defaults). Sets `sensors`.
+    #[arg(long, value_name = "KIND", value_parser = estimator)]
+    pub estimator: Option<Estimator>,
+}
+
+/// The `--estimator` choice.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Estimator {
+    Ideal,
+    Kalman,
 }
 
 /// The pole design of one run.
@@ -503,6 +515,14 @@ fn form(s: &str) -> Result<sosmc::optimize::Form, String> {
 
 fn shard(s: &str) -> Result<Shard, String> {
     Shard::parse(s)
+}
+
+fn estimator(s: &str) -> Result<Estimator, String> {
+    match s {
+        "ideal" => Ok(Estimator::Ideal),
+        "kalman" => Ok(Estimator::Kalman),
+        _ => Err(format!("unknown estimator `{s}` (ideal, kalman)")),
+    }
 }
 
 fn sliding(s: &str) -> Result<sosmc::Sliding, String> {

@@ -20,8 +20,9 @@
 //! | `--delay`   | `mixer.delay`                                     |
 //! | `--motor-tau` | `mixer.motor.tau` (a lag without limits if the file has no motor) |
 //! | `--motor-omega-min`, `--motor-omega-max`, `--motor-slew` | `mixer.motor.omega_min`, `.omega_max`, `.slew` |
+//! | `--estimator` | `sensors` (`ideal`: none; `kalman`: the file's, or the defaults) |
 
-use crate::args::{DesignArgs, LoopArgs, ScenarioArgs};
+use crate::args::{DesignArgs, Estimator, LoopArgs, ScenarioArgs};
 use crate::exit::BadInput;
 use sosmc::{Design, Scenario};
 
@@ -115,6 +116,13 @@ pub fn apply_loop(mut sc: Scenario, a: &LoopArgs) -> Result<Scenario, BadInput> 
         if let Some(v) = a.motor_slew {
             m.slew = Some(v);
         }
+    }
+    match a.estimator {
+        Some(Estimator::Ideal) => sc.sensors = None,
+        Some(Estimator::Kalman) => {
+            sc.sensors.get_or_insert_with(Default::default);
+        }
+        None => {}
     }
     Ok(sc)
 }

@@ -212,6 +212,12 @@ pub fn json(sc: &Scenario, r: &SimResult, label: Option<&str>) -> Value {
         if let Some(c) = r.checksum {
             map.insert("checksum".into(), Value::from(checksum_hex(c)));
         }
+        if let Some(e) = &r.estimation {
+            map.insert(
+                "estimation".into(),
+                serde_json::to_value(e).unwrap_or_default(),
+            );
+        }
     }
     o
 }

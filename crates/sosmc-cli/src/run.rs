@@ -104,6 +104,16 @@ pub fn scenario_line(sc: &Scenario) -> String {
             }
         ));
     }
+    if let Some(se) = &sc.sensors {
+        line.push_str(&format!(
+            "sensors: IMU {} Hz, position fixes {} Hz {} s late (σ {} m, yaw {} rad); the law sees the Mahony + Kalman estimate\n",
+            se.imu.rate,
+            se.position.rate,
+            se.position.latency,
+            se.position.sigma_position,
+            se.position.sigma_yaw
+        ));
+    }
     line
 }
 
@@ -192,6 +202,16 @@ pub fn summary(sc: &Scenario, r: &SimResult) -> String {
             t.row(std::iter::once(num(w.t)).chain(w.error.to_array().map(num)));
         }
         out.push_str(&t.render());
+    }
+    if let Some(e) = &r.estimation {
+        out.push_str(&format!(
+            "\nestimation error (RMS over every step): position {} m, velocity {} m/s, tilt {} rad (worst {}), yaw {} rad\n",
+            num(e.rmse_position),
+            num(e.rmse_velocity),
+            num(e.rmse_tilt),
+            num(e.max_tilt),
+            num(e.rmse_yaw)
+        ));
     }
     out
 }

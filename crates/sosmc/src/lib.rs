@@ -41,6 +41,7 @@ pub mod plant;
 pub mod record;
 pub mod reference;
 pub mod scenario;
+pub mod sensing;
 pub mod shape_search;
 pub mod sim;
 pub mod spectrum;

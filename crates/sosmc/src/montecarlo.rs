@@ -176,6 +176,10 @@ impl MonteCarlo {
         sc.disturbance.wind_force[1] += draw.wind[1];
         if self.vary_noise {
             sc.noise.seed = u64::from(draw.noise_seed);
+            // The sensors' noises and walks draw from the same seed.
+            if let Some(se) = sc.sensors.as_mut() {
+                se.seed = u64::from(draw.noise_seed);
+            }
         }
         let p = &sc.plant;
         let mut params = vec![d as f64, p.m, p.jx, p.jy, p.jz];

@@ -50,15 +50,23 @@ pub fn analysed(
 ) -> (SimResult, ChatteringSpectrum) {
     let chatter = crate::spectrum::analyse(every, &r, &SpectrumOptions::default());
     r.samples = decimated(&r, sc.record_every);
+    // The estimates are stored beside the samples, one for one.
+    let completed = r.outcome == Outcome::Completed;
+    r.estimated = thinned(&r.estimated, completed, sc.record_every);
     (r, chatter)
 }
 
 /// The samples of `r` (recorded at every step) that `record_every = every` keeps.
 pub fn decimated(r: &SimResult, every: u32) -> Vec<Sample> {
+    thinned(&r.samples, r.outcome == Outcome::Completed, every)
+}
+
+/// The items of a per-step record that `record_every = every` keeps: every
+/// `every`-th, and the last one when the run completed.
+fn thinned<T: Copy>(items: &[T], completed: bool, every: u32) -> Vec<T> {
     let every = every.max(1) as usize;
-    let last = r.samples.len().saturating_sub(1);
-    let completed = r.outcome == Outcome::Completed;
-    r.samples
+    let last = items.len().saturating_sub(1);
+    items
         .iter()
         .enumerate()
         .filter(|(i, _)| i % every == 0 || (completed && *i == last))

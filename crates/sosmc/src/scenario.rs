@@ -13,6 +13,7 @@ use crate::mixer::MixerConfig;
 use crate::noise::NoiseConfig;
 use crate::params::QuadParams;
 use crate::reference::ReferenceConfig;
+use crate::sensing::SensorsConfig;
 use crate::state::{N_STATES, STATE_NAMES, State};
 use serde::{Deserialize, Serialize};
 
@@ -135,6 +136,10 @@ pub struct Scenario {
     pub reference: ReferenceConfig,
     pub disturbance: DisturbanceConfig,
     pub noise: NoiseConfig,
+    /// What the vehicle measures and how the controller's estimate is made
+    /// ([`crate::sensing`]); absent, the controller sees the true state.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sensors: Option<SensorsConfig>,
     pub mixer: MixerConfig,
     pub limits: Limits,
 }
@@ -156,6 +161,7 @@ impl Default for Scenario {
             reference: ReferenceConfig::default(),
             disturbance: DisturbanceConfig::default(),
             noise: NoiseConfig::default(),
+            sensors: None,
             mixer: MixerConfig::default(),
             limits: Limits::default(),
         }
@@ -250,7 +256,7 @@ fn check_path(p: &crate::path::Path) -> Result<(), ScenarioError> {
     Ok(())
 }
 
-fn finite(field: &str, v: f64) -> Result<(), ScenarioError> {
+pub(crate) fn finite(field: &str, v: f64) -> Result<(), ScenarioError> {
     if v.is_finite() {
         Ok(())
     } else {
@@ -261,7 +267,7 @@ fn finite(field: &str, v: f64) -> Result<(), ScenarioError> {
     }
 }
 
-fn positive(field: &str, v: f64) -> Result<(), ScenarioError> {
+pub(crate) fn positive(field: &str, v: f64) -> Result<(), ScenarioError> {
     finite(field, v)?;
     if v > 0.0 {
         Ok(())
@@ -270,7 +276,7 @@ fn positive(field: &str, v: f64) -> Result<(), ScenarioError> {
     }
 }
 
-fn non_negative(field: &str, v: f64) -> Result<(), ScenarioError> {
+pub(crate) fn non_negative(field: &str, v: f64) -> Result<(), ScenarioError> {
     finite(field, v)?;
     if v >= 0.0 {
         Ok(())
@@ -279,7 +285,7 @@ fn non_negative(field: &str, v: f64) -> Result<(), ScenarioError> {
     }
 }
 
-fn all_finite(field: &str, vs: &[f64]) -> Result<(), ScenarioError> {
+pub(crate) fn all_finite(field: &str, vs: &[f64]) -> Result<(), ScenarioError> {
     for (i, v) in vs.iter().enumerate() {
         finite(&format!("{field}[{i}]"), *v)?;
     }
@@ -580,6 +586,7 @@ impl Scenario {
         non_negative("noise.sigma_velocity", n.sigma_velocity)?;
         positive("mixer.omega_sq_max", self.mixer.omega_sq_max)?;
         crate::actuation::validate(self)?;
+        crate::sensing::validate(self)?;
         positive("limits.max_translation", self.limits.max_translation)?;
         positive("limits.max_rate", self.limits.max_rate)?;
         Ok(())

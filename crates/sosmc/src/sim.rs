@@ -109,6 +109,13 @@ pub struct SimResult {
     pub steps: u64,
     /// FNV-1a hash of the bits of every state at every step, if asked for.
     pub checksum: Option<u64>,
+    /// With sensors ([`crate::sensing`]): the controller's estimate at each
+    /// stored sample (same length as `samples`); empty when it saw the true state.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub estimated: Vec<State>,
+    /// With sensors: how far the estimate was from the truth.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub estimation: Option<crate::sensing::EstimationError>,
 }
 
 impl SimResult {
@@ -400,6 +407,8 @@ fn simulate_body<C: Controller, A: Actuation>(
     let mut outcome = Outcome::Completed;
     let mut k_end = 0;
     let mut prev: Option<([f64; 3], Trig)> = None;
+    let mut sensing = crate::sensing::Estimator::new(sc);
+    let mut estimated = Vec::new();
     for k in 0..=n {
         // t_k = k·dt. Through i64: the same value for every k below 2⁶³, and
         // one conversion instruction where u64 → f64 takes several on x86-64.
@@ -434,14 +443,22 @@ fn simulate_body<C: Controller, A: Actuation>(
         let sampled = act.samples_at(k);
         // The noise drawn at the step's start (when the law samples); a
         // per-stage evaluation sees the same measurement error on the stage's state.
-        let noise = (noisy & sampled).then(|| {
-            let xm = corrupt(&mut rng, &x, &sigma);
+        // With sensors, the estimate (advanced every step, at the sensors'
+        // own rates) is what the law samples.
+        let offset = |xm: State| {
             let mut d = [0.0; crate::state::N_STATES];
             for i in 0..d.len() {
                 d[i] = xm[i] - x[i];
             }
             (xm, d)
-        });
+        };
+        let noise = match sensing.as_mut() {
+            Some(est) => {
+                let xm = est.step(k, &x);
+                sampled.then(|| offset(xm))
+            }
+            None => (noisy & sampled).then(|| offset(corrupt(&mut rng, &x, &sigma))),
+        };
         let out = match &noise {
             _ if !sampled => act.held(),
             Some((xm, _)) => ctl.compute(&ControlInput {
@@ -482,6 +499,9 @@ fn simulate_body<C: Controller, A: Actuation>(
                 r: r.pos,
                 omega_sq: mixed.omega_sq,
             });
+            if let Some(est) = &sensing {
+                estimated.push(*est.estimate());
+            }
         }
         until_record -= 1;
         if last {
@@ -541,6 +561,8 @@ fn simulate_body<C: Controller, A: Actuation>(
         samples,
         steps: k_end.saturating_sub(1),
         checksum,
+        estimated,
+        estimation: sensing.as_ref().map(|e| e.finish()),
     }
 }
 

@@ -111,6 +111,14 @@ impl Stepper {
                     .into(),
             });
         }
+        if sc.sensors.is_some() {
+            return Err(ScenarioError::Invalid {
+                field: "sensors".into(),
+                problem: "a law driven from outside is handed the true state (with `noise`, if any); \
+                          the sensors and their estimator run only in the lab's own loop: remove sensors"
+                    .into(),
+            });
+        }
         let x0 = sc.initial;
         let start = [x0[idx::X], x0[idx::Y], x0[idx::Z], x0[idx::PSI]];
         let steps = sc.steps();
