@@ -247,6 +247,7 @@ pub fn same_context(a: &Scenario, b: &Scenario) -> bool {
         reference,
         disturbance,
         noise,
+        sensors,
         mixer,
         limits,
     } = a;
@@ -282,6 +283,7 @@ pub fn same_context(a: &Scenario, b: &Scenario) -> bool {
         && *reference == b.reference
         && *disturbance == b.disturbance
         && *noise == b.noise
+        && *sensors == b.sensors
         && *mixer == b.mixer
         && *limits == b.limits
 }

@@ -137,13 +137,16 @@ impl Estimator {
         }
         let n = self.history.len() as u64;
         let psi_prev = self.estimate[idx::PSI];
-        let e = self.attitude.q.to_euler();
-        let psi = unwrap_near(e[2], psi_prev);
-        self.history[(k % n) as usize] = [self.axes[0][0], self.axes[1][0], self.axes[2][0], psi];
+        let mut e = self.attitude.q.to_euler();
+        e[2] = unwrap_near(e[2], psi_prev);
+        self.history[(k % n) as usize] = [self.axes[0][0], self.axes[1][0], self.axes[2][0], e[2]];
         if let Some(fix) = self.sensor.step(k, x) {
             self.apply_fix(k, fix.taken, &fix.pose);
+            // The fix turned the heading: the angles again.
+            e = self.attitude.q.to_euler();
+            e[2] = unwrap_near(e[2], psi_prev);
         }
-        self.estimate = self.assemble(psi_prev);
+        self.estimate = self.assemble(e);
         self.accumulate(x);
         self.estimate
     }
@@ -177,9 +180,9 @@ impl Estimator {
         }
     }
 
-    fn assemble(&self, psi_prev: f64) -> State {
-        let e = self.attitude.q.to_euler();
-        let psi = unwrap_near(e[2], psi_prev);
+    /// The 12 states of the estimate, given the attitude's (φ̂, θ̂, ψ̂).
+    fn assemble(&self, e: [f64; 3]) -> State {
+        let psi = e[2];
         let rates = euler_rates(e[0], e[1], &self.rate);
         let mut s = [0.0; N_STATES];
         s[idx::PHI] = e[0];

@@ -2,7 +2,9 @@
 //! The control rate (the law sampled every k integration steps, its output
 //! held in between), a computation delay, and motors with a first-order lag
 //! on rotor speed (`mixer.control_period`, `mixer.delay`, `mixer.motor`,
-//! shared by A and B). Everything off is the paper's loop, bit for bit.
+//! shared by A and B). Below them, the sensors and the estimator
+//! (`sensors`): the law on the estimate of an IMU and late position fixes
+//! instead of the true state. Everything off is the paper's loop, bit for bit.
 //!
 //! As the integration section does, a choice the core's validation refuses
 //! is not taken and its message stays under the section until one is: the
@@ -13,6 +15,7 @@ use super::field::NumRow;
 use egui::{Id, Ui};
 use sosmc::Scenario;
 use sosmc::actuation::MotorConfig;
+use sosmc::sensing::{ImuConfig, SensorsConfig};
 
 /// Control every k integration steps, the choices offered.
 const EVERY: [u32; 7] = [1, 2, 4, 5, 8, 10, 20];
@@ -100,5 +103,93 @@ pub fn loop_ui(ui: &mut Ui, sc: &mut Scenario) -> bool {
             });
         }
     }
+    sensors_ui(ui, sc, &mut cand);
     super::scenario::take_if_valid(ui, refusal_id(), sc, cand)
+}
+
+/// Position-fix rates offered, Hz.
+const FIX_RATES: [f64; 5] = [20.0, 50.0, 100.0, 200.0, 500.0];
+
+/// The sensors' rows: the law on the estimate of an IMU and late position
+/// fixes (`sensors`), or on the true state.
+fn sensors_ui(ui: &mut Ui, sc: &Scenario, cand: &mut Scenario) {
+    let mut on = sc.sensors.is_some();
+    ui.checkbox(&mut on, "sensors and estimator").on_hover_text(
+        "the law sees an estimate, not the true state: a 1 kHz IMU (gyro and \
+         accelerometer noise and bias walk) and late position and yaw fixes, through a \
+         Mahony attitude filter and a Kalman filter of position, velocity and \
+         accelerometer bias; dashed lines in the plots are the estimate",
+    );
+    if on != sc.sensors.is_some() {
+        cand.sensors = on.then(SensorsConfig::default);
+    }
+    let Some(cur) = sc.sensors.filter(|_| on) else {
+        return;
+    };
+    let mut next = cur;
+    ui.horizontal(|ui| {
+        let label = ui.label("fixes");
+        egui::ComboBox::from_id_salt("fix_rate")
+            .selected_text(format!("{} Hz", sosmc::table::short(cur.position.rate)))
+            .show_ui(ui, |ui| {
+                for hz in FIX_RATES {
+                    ui.selectable_value(
+                        &mut next.position.rate,
+                        hz,
+                        format!("{} Hz", sosmc::table::short(hz)),
+                    );
+                }
+            })
+            .response
+            .labelled_by(label.id)
+            .on_hover_text("position and yaw fixes per second (motion capture, GNSS-like)");
+    });
+    let mut latency_ms = cur.position.latency * 1e3;
+    if ui
+        .add(
+            NumRow::new("fix latency", &mut latency_ms)
+                .label("latency")
+                .range(0.0..=100.0)
+                .accept(0.0..=1e3)
+                .digits(3)
+                .tip("ms from taking a fix to its arrival at the estimator"),
+        )
+        .changed()
+    {
+        next.position.latency = latency_ms * 1e-3;
+    }
+    let mut sigma_mm = cur.position.sigma_position * 1e3;
+    if ui
+        .add(
+            NumRow::new("fix σ", &mut sigma_mm)
+                .label("σ fix")
+                .range(0.0..=50.0)
+                .accept(0.0..=1e6)
+                .digits(3)
+                .tip("mm, the noise of each position coordinate of a fix"),
+        )
+        .changed()
+    {
+        next.position.sigma_position = sigma_mm * 1e-3;
+    }
+    // The IMU's noise as a multiple of the defaults (a BMI088's datasheet densities).
+    let base = ImuConfig::default();
+    let mut scale = cur.imu.gyro_noise / base.gyro_noise;
+    if ui
+        .add(
+            NumRow::new("IMU noise", &mut scale)
+                .label("IMU ×")
+                .range(0.0..=100.0)
+                .accept(0.0..=1e6)
+                .digits(3)
+                .tip("gyro and accelerometer noise densities, × the BMI088's (vibration raises them)"),
+        )
+        .changed()
+    {
+        next.imu.gyro_noise = base.gyro_noise * scale;
+        next.imu.accel_noise = base.accel_noise * scale;
+    }
+    if next != cur {
+        cand.sensors = Some(next);
+    }
 }

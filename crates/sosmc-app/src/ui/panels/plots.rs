@@ -45,6 +45,9 @@ struct Quantity {
     title: &'static str,
     get: fn(&Sample) -> f64,
     reference: Option<fn(&Sample) -> f64>,
+    /// The state it plots, if it is one: its estimate is drawn too when the
+    /// run flew on sensors.
+    state: Option<usize>,
 }
 
 const fn q(title: &'static str, get: fn(&Sample) -> f64) -> Quantity {
@@ -52,6 +55,17 @@ const fn q(title: &'static str, get: fn(&Sample) -> f64) -> Quantity {
         title,
         get,
         reference: None,
+        state: None,
+    }
+}
+
+/// A state's plot: its sample reader and the index of its estimate.
+const fn st(title: &'static str, get: fn(&Sample) -> f64, i: usize) -> Quantity {
+    Quantity {
+        title,
+        get,
+        reference: None,
+        state: Some(i),
     }
 }
 
@@ -62,34 +76,38 @@ fn quantities(tab: PlotTab) -> Vec<Quantity> {
                 title: "x (m)",
                 get: |s| s.x[idx::X],
                 reference: Some(|s| s.r[0]),
+                state: Some(idx::X),
             },
             Quantity {
                 title: "y (m)",
                 get: |s| s.x[idx::Y],
                 reference: Some(|s| s.r[1]),
+                state: Some(idx::Y),
             },
             Quantity {
                 title: "z (m)",
                 get: |s| s.x[idx::Z],
                 reference: Some(|s| s.r[2]),
+                state: Some(idx::Z),
             },
             Quantity {
                 title: "ψ (rad)",
                 get: |s| s.x[idx::PSI],
                 reference: Some(|s| s.r[3]),
+                state: Some(idx::PSI),
             },
         ],
         PlotTab::Attitude => vec![
-            q("φ (rad)", |s| s.x[idx::PHI]),
-            q("θ (rad)", |s| s.x[idx::THETA]),
+            st("φ (rad)", |s| s.x[idx::PHI], idx::PHI),
+            st("θ (rad)", |s| s.x[idx::THETA], idx::THETA),
         ],
         PlotTab::Velocity => vec![
-            q("ẋ (m/s)", |s| s.x[idx::DX]),
-            q("ẏ (m/s)", |s| s.x[idx::DY]),
-            q("ż (m/s)", |s| s.x[idx::DZ]),
-            q("φ̇ (rad/s)", |s| s.x[idx::DPHI]),
-            q("θ̇ (rad/s)", |s| s.x[idx::DTHETA]),
-            q("ψ̇ (rad/s)", |s| s.x[idx::DPSI]),
+            st("ẋ (m/s)", |s| s.x[idx::DX], idx::DX),
+            st("ẏ (m/s)", |s| s.x[idx::DY], idx::DY),
+            st("ż (m/s)", |s| s.x[idx::DZ], idx::DZ),
+            st("φ̇ (rad/s)", |s| s.x[idx::DPHI], idx::DPHI),
+            st("θ̇ (rad/s)", |s| s.x[idx::DTHETA], idx::DTHETA),
+            st("ψ̇ (rad/s)", |s| s.x[idx::DPSI], idx::DPSI),
         ],
         PlotTab::Inputs => vec![
             q("u1 (N)", |s| s.u[0]),
@@ -114,6 +132,11 @@ fn quantities(tab: PlotTab) -> Vec<Quantity> {
 
 fn series(samples: &[Sample], f: fn(&Sample) -> f64) -> PlotPoints<'static> {
     PlotPoints::new(samples.iter().map(|s| [s.t, f(s)]).collect())
+}
+
+/// State `i` as the law saw it (the estimate stored beside each sample).
+fn estimate_series(samples: &[Sample], est: &[sosmc::State], i: usize) -> PlotPoints<'static> {
+    PlotPoints::new(samples.iter().zip(est).map(|(s, e)| [s.t, e[i]]).collect())
 }
 
 /// The tab bar and the plots of the chosen tab, filling the available space.
@@ -188,6 +211,18 @@ pub fn plots_ui(ui: &mut Ui, lab: &Lab, t_play: f64, tab: &mut PlotTab) -> egui:
                                         .color(side_color(side))
                                         .width(1.4),
                                     );
+                                    if let (Some(i), false) = (qu.state, r.estimated.is_empty()) {
+                                        pui.line(
+                                            // One legend entry for both sides' estimates.
+                                            Line::new(
+                                                "estimate (dashed)",
+                                                estimate_series(&r.samples, &r.estimated, i),
+                                            )
+                                            .color(side_color(side).gamma_multiply(0.6))
+                                            .style(egui_plot::LineStyle::dashed_dense())
+                                            .width(1.0),
+                                        );
+                                    }
                                 }
                             }
                             pui.vline(VLine::new("", t_play).color(COLOR_REF).width(1.0));

@@ -44,7 +44,7 @@ pub fn scenario_ui(ui: &mut Ui, sc: &mut Scenario) -> bool {
     ui.label(RichText::new("Wind and gust (world frame)").strong());
     changed |= wind_ui(ui, &mut sc.disturbance);
     changed |= gust_ui(ui, &mut sc.disturbance.gust);
-    ui.label(RichText::new("Loop (rate, delay, motors)").strong());
+    ui.label(RichText::new("Loop (rate, delay, motors, sensors)").strong());
     changed |= super::loop_ui::loop_ui(ui, sc);
     ui.label(RichText::new("Integration").strong());
     changed |= integration_ui(ui, sc);
