@@ -206,3 +206,44 @@ fn the_chattering_spectrum_sits_in_the_metrics() {
         assert!(c["spectra"][key]["power_above_bandwidth"].is_f64(), "{key}");
     }
 }
+
+/// `--estimator kalman` flies on the estimate and reports its errors;
+/// `--estimator ideal` removes a file's sensors; a bad sensor field is named.
+#[test]
+fn the_estimator_flag_sets_the_sensors() {
+    let ideal = json(&sosmc(&["run", "--json", "--checksum"]));
+    assert!(ideal.get("estimation").is_none());
+    let out = sosmc(&["run", "--json", "--checksum", "--estimator", "kalman"]);
+    assert_eq!(out.code, Some(0), "{}", out.all());
+    let v = json(&out);
+    let pos = v["estimation"]["rmse_position"].as_f64().expect("a number");
+    assert!(pos > 0.0 && pos < 5e-3, "{pos}");
+    assert_ne!(v["checksum"], ideal["checksum"]);
+    let text = sosmc(&["run", "--estimator", "kalman"]);
+    assert!(
+        text.stdout.contains("sensors: IMU 1000 Hz"),
+        "{}",
+        text.all()
+    );
+    assert!(text.stdout.contains("estimation error"), "{}", text.all());
+    let path = scenario_file(
+        "sensors_latency",
+        r#"{"sensors": {"position": {"latency": 0.02}}}"#,
+    );
+    let back = json(&sosmc(&[
+        "run",
+        "--json",
+        "--checksum",
+        "--scenario",
+        &path,
+        "--estimator",
+        "ideal",
+    ]));
+    assert_eq!(back["checksum"], ideal["checksum"]);
+    let bad = scenario_file("sensors_bad_rate", r#"{"sensors": {"imu": {"rate": 300}}}"#);
+    let out = sosmc(&["run", "--scenario", &bad]);
+    assert_eq!(out.code, Some(2), "{}", out.all());
+    assert!(out.stderr.contains("sensors.imu.rate"), "{}", out.all());
+    let out = sosmc(&["run", "--estimator", "ekf"]);
+    assert_eq!(out.code, Some(2), "{}", out.all());
+}
