@@ -1,6 +1,7 @@
 //! Where the claims stop holding: the paper's scenario flown by every preset
 //! through a realistic loop (a slower control rate, a computation delay,
-//! motors with a lag, the reaching law discretised implicitly) and each
+//! motors with a lag, the reaching law discretised implicitly, the law on an
+//! estimate of simulated sensors) and each
 //! nominal claim judged again under each condition by the same rule.
 //!
 //! The ideal loop (the paper's: the control at the 1 kHz integration rate,
@@ -13,6 +14,7 @@
 use crate::study::{Summary, with_design};
 use sosmc::actuation::MotorConfig;
 use sosmc::batch::{Row, Spec, Variant};
+use sosmc::sensing::SensorsConfig;
 use sosmc::{Preset, Scenario, Sliding};
 
 /// A condition: its name, and what it sets on a scenario.
@@ -97,6 +99,21 @@ pub fn conditions() -> Vec<Condition> {
                 sc.mixer.delay = 0.004;
                 sc.mixer.motor = Some(MotorConfig::lag(0.02));
                 sc.controller.gains.sliding = Sliding::Implicit;
+            },
+        },
+        Condition {
+            name: "sensors and estimator",
+            what: "sensors = defaults: the law on the Mahony + Kalman estimate of a 1 kHz IMU and 100 Hz fixes 10 ms late",
+            apply: |sc| sc.sensors = Some(SensorsConfig::default()),
+        },
+        Condition {
+            name: "sensors, 250 Hz, τ = 20 ms, delay 1 period",
+            what: "the estimate through the realistic loop",
+            apply: |sc| {
+                sc.sensors = Some(SensorsConfig::default());
+                rate(sc, 250.0);
+                sc.mixer.delay = 0.004;
+                sc.mixer.motor = Some(MotorConfig::lag(0.02));
             },
         },
         Condition {
