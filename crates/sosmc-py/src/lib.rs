@@ -221,6 +221,10 @@ fn result_dict<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("n", r.samples.len())?;
+    // With sensors, the law's estimate beside each sample (empty without).
+    let estimated: Vec<Vec<f64>> = r.estimated.iter().map(|e| e.to_vec()).collect();
+    d.set_item("estimated", estimated)?;
+    d.set_item("estimation", to_json(&r.estimation))?;
     let owner = Py::new(
         py,
         Trajectory {

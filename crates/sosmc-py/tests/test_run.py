@@ -167,3 +167,18 @@ def test_example_script_draws_or_says_why_not(tmp_path):
         assert "matplotlib is not installed" in p.stdout and not out.exists()
     else:
         assert out.exists() and out.stat().st_size > 10_000
+
+
+def test_a_run_on_sensors_returns_the_estimate_and_its_errors(cli):
+    want = json.loads(run_cli(cli, "run", "--json", "--checksum", "--estimator", "kalman"))
+    sc = sosmc.paper()
+    sc["sensors"] = {}
+    r = sosmc.run(sc, checksum=True)
+    assert r.checksum == want["checksum"]
+    assert r.estimation == want["estimation"]
+    assert r.estimated is not None and r.estimated.shape == (len(r), 12)
+    # The estimate follows the state: within centimetres in position.
+    err = np.abs(r.estimated[:, 6] - r.states[:, 6])
+    assert err.max() < 0.05 and err.mean() > 0.0
+    plain = sosmc.run()
+    assert plain.estimated is None and plain.estimation is None

@@ -172,6 +172,11 @@ class Result:
     ..., "step": ..., "reason": ...}``; ``diverged`` says which; ``design`` the
     two channels' designed polynomials; ``steps``; ``checksum`` (16 hex digits,
     with ``run(..., checksum=True)``, as ``sosmc run --json --checksum``).
+
+    With a ``sensors`` section in the scenario the law flew on an estimate:
+    ``estimated`` (n, 12) is it at each sample (columns ``state_names``) and
+    ``estimation`` its RMS errors (``rmse_position``, ``rmse_velocity``,
+    ``rmse_tilt``, ``rmse_yaw``, ``max_tilt``); both are None without.
     """
 
     state_names: List[str] = CSV_COLUMNS[1:13]
@@ -196,7 +201,10 @@ class Result:
         self.u_applied: np.ndarray = views["u_applied"]
         self.steps: int = int(raw["steps"])
         self.checksum: Optional[str] = raw["checksum"]
+        est = raw.get("estimated") or []
+        self.estimated: Optional[np.ndarray] = np.array(est, dtype=np.float64).reshape(-1, 12) if est else None
         self._json = {k: raw[k] for k in ("metrics", "outcome", "design")}
+        self._estimation = raw.get("estimation", "null")
         self._parsed: Dict[str, Any] = {}
 
     def _get(self, key: str) -> Any:
@@ -219,6 +227,11 @@ class Result:
     def design(self) -> List[Dict[str, Any]]:
         """The x–θ and y–φ designs: cubic, poles, Hurwitz, ζ, ωn, settling estimate."""
         return self._get("design")
+
+    @property
+    def estimation(self) -> Optional[Dict[str, float]]:
+        """The estimate's RMS errors when the law flew on sensors, else None."""
+        return json.loads(self._estimation)
 
     @property
     def diverged(self) -> bool:
