@@ -22,6 +22,7 @@ use crate::noise::{Pcg32, corrupt};
 use crate::plant::Wrench;
 use crate::reference::Track;
 use crate::scenario::{ControlUpdate, ControllerKind, Scenario, ScenarioError};
+use crate::sensing::{Estimator, Measure, TrueState};
 use crate::state::{Inputs, State, Trig, idx};
 use serde::{Deserialize, Serialize};
 
@@ -318,59 +319,68 @@ pub fn run_with_controller<C: Controller>(
 /// loop compiles to what it was before the sampled loop existed; a scenario
 /// with a control period, delay or motor model runs [`Loop`]
 /// ([`crate::actuation`]).
+///
+/// Likewise the law sees the true state through [`TrueState`], whose answers
+/// are constants, unless the scenario has sensors ([`Estimator`]).
 fn simulate<C: Controller>(sc: &Scenario, ctl: &mut C, opts: RunOptions) -> SimResult {
-    match Loop::new(sc) {
-        None => simulate_on(sc, ctl, opts, Ideal),
-        Some(l) => simulate_on(sc, ctl, opts, l),
+    match (Loop::new(sc), Estimator::new(sc)) {
+        (None, None) => simulate_on(sc, ctl, opts, Ideal, TrueState),
+        (Some(l), None) => simulate_on(sc, ctl, opts, l, TrueState),
+        (None, Some(e)) => simulate_on(sc, ctl, opts, Ideal, e),
+        (Some(l), Some(e)) => simulate_on(sc, ctl, opts, l, e),
     }
 }
 
 #[inline(always)]
-fn simulate_on<C: Controller, A: Actuation>(
+fn simulate_on<C: Controller, A: Actuation, M: Measure>(
     sc: &Scenario,
     ctl: &mut C,
     opts: RunOptions,
     act: A,
+    sense: M,
 ) -> SimResult {
     #[cfg(target_arch = "x86_64")]
     if std::is_x86_feature_detected!("avx2") {
         // SAFETY: `simulate_avx2` needs AVX2, which the CPU was just seen to have.
-        return unsafe { simulate_avx2(sc, ctl, opts, act) };
+        return unsafe { simulate_avx2(sc, ctl, opts, act, sense) };
     }
-    simulate_body(sc, ctl, opts, act)
+    simulate_body(sc, ctl, opts, act, sense)
 }
 
 /// [`simulate_body`] compiled with AVX2 enabled (see [`simulate`]).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn simulate_avx2<C: Controller, A: Actuation>(
+fn simulate_avx2<C: Controller, A: Actuation, M: Measure>(
     sc: &Scenario,
     ctl: &mut C,
     opts: RunOptions,
     act: A,
+    sense: M,
 ) -> SimResult {
-    simulate_body(sc, ctl, opts, act)
+    simulate_body(sc, ctl, opts, act, sense)
 }
 
 /// The loop for the baseline target, for the test that compares it with
 /// [`simulate_avx2`].
 #[cfg(all(test, target_arch = "x86_64"))]
-fn simulate_baseline<C: Controller, A: Actuation>(
+fn simulate_baseline<C: Controller, A: Actuation, M: Measure>(
     sc: &Scenario,
     ctl: &mut C,
     opts: RunOptions,
     act: A,
+    sense: M,
 ) -> SimResult {
-    simulate_body(sc, ctl, opts, act)
+    simulate_body(sc, ctl, opts, act, sense)
 }
 
 /// The simulation loop, inlined into each of its compiled forms.
 #[inline(always)]
-fn simulate_body<C: Controller, A: Actuation>(
+fn simulate_body<C: Controller, A: Actuation, M: Measure>(
     sc: &Scenario,
     ctl: &mut C,
     opts: RunOptions,
     mut act: A,
+    mut sensing: M,
 ) -> SimResult {
     let plant = sc.plant.derived();
     let pl = sc.controller.placement;
@@ -407,7 +417,6 @@ fn simulate_body<C: Controller, A: Actuation>(
     let mut outcome = Outcome::Completed;
     let mut k_end = 0;
     let mut prev: Option<([f64; 3], Trig)> = None;
-    let mut sensing = crate::sensing::Estimator::new(sc);
     let mut estimated = Vec::new();
     for k in 0..=n {
         // t_k = k·dt. Through i64: the same value for every k below 2⁶³, and
@@ -452,11 +461,8 @@ fn simulate_body<C: Controller, A: Actuation>(
             }
             (xm, d)
         };
-        let noise = match sensing.as_mut() {
-            Some(est) => {
-                let xm = est.step(k, &x);
-                sampled.then(|| offset(xm))
-            }
+        let noise = match sensing.step(k, &x) {
+            Some(xm) => sampled.then(|| offset(xm)),
             None => (noisy & sampled).then(|| offset(corrupt(&mut rng, &x, &sigma))),
         };
         let out = match &noise {
@@ -499,8 +505,8 @@ fn simulate_body<C: Controller, A: Actuation>(
                 r: r.pos,
                 omega_sq: mixed.omega_sq,
             });
-            if let Some(est) = &sensing {
-                estimated.push(*est.estimate());
+            if let Some(e) = sensing.estimate() {
+                estimated.push(*e);
             }
         }
         until_record -= 1;
@@ -562,7 +568,7 @@ fn simulate_body<C: Controller, A: Actuation>(
         steps: k_end.saturating_sub(1),
         checksum,
         estimated,
-        estimation: sensing.as_ref().map(|e| e.finish()),
+        estimation: sensing.finish(),
     }
 }
 
@@ -650,10 +656,10 @@ mod tests {
         fn with<C: Controller>(sc: &Scenario, ctl: &mut C, avx: bool, o: RunOptions) -> SimResult {
             match (Loop::new(sc), avx) {
                 // SAFETY (all four `unsafe`): AVX2 was detected by the caller.
-                (None, true) => unsafe { simulate_avx2(sc, ctl, o, Ideal) },
-                (None, false) => simulate_baseline(sc, ctl, o, Ideal),
-                (Some(l), true) => unsafe { simulate_avx2(sc, ctl, o, l) },
-                (Some(l), false) => simulate_baseline(sc, ctl, o, l),
+                (None, true) => unsafe { simulate_avx2(sc, ctl, o, Ideal, TrueState) },
+                (None, false) => simulate_baseline(sc, ctl, o, Ideal, TrueState),
+                (Some(l), true) => unsafe { simulate_avx2(sc, ctl, o, l, TrueState) },
+                (Some(l), false) => simulate_baseline(sc, ctl, o, l, TrueState),
             }
         }
         let c = &sc.controller;

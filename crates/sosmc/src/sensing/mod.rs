@@ -53,6 +53,50 @@ pub struct EstimationError {
     pub max_tilt: f64,
 }
 
+/// What the simulation loop asks of the path from the state to the law.
+/// [`TrueState`] answers with constants, so its loop is the one before
+/// sensors existed.
+pub(crate) trait Measure {
+    /// The estimate at step `k` of the true state `x`, or `None` when the
+    /// law sees `x` itself.
+    fn step(&mut self, k: u64, x: &State) -> Option<State>;
+    /// The estimate of the last step, if there is one.
+    fn estimate(&self) -> Option<&State>;
+    /// The run's estimation errors, if there was an estimate.
+    fn finish(&self) -> Option<EstimationError>;
+}
+
+/// The paper's measurement: the law sees the true state.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct TrueState;
+
+impl Measure for TrueState {
+    #[inline(always)]
+    fn step(&mut self, _k: u64, _x: &State) -> Option<State> {
+        None
+    }
+    #[inline(always)]
+    fn estimate(&self) -> Option<&State> {
+        None
+    }
+    #[inline(always)]
+    fn finish(&self) -> Option<EstimationError> {
+        None
+    }
+}
+
+impl Measure for Estimator {
+    fn step(&mut self, k: u64, x: &State) -> Option<State> {
+        Some(Estimator::step(self, k, x))
+    }
+    fn estimate(&self) -> Option<&State> {
+        Some(&self.estimate)
+    }
+    fn finish(&self) -> Option<EstimationError> {
+        Some(Estimator::finish(self))
+    }
+}
+
 /// The sensors and the estimator over one run.
 #[derive(Clone, Debug)]
 pub struct Estimator {
