@@ -253,6 +253,10 @@ pub struct MonteCarloArgs {
     /// Give each plant its own measurement-noise seed (when the scenario has noise on).
     #[arg(long)]
     pub vary_noise: bool,
+    /// Each rotor's lag τ drawn uniformly within ± PCT % of the scenario's (0..=90;
+    /// needs a motor lag: --motor-tau or mixer.motor). Adds columns tau1..tau4.
+    #[arg(long, value_name = "PCT", default_value_t = 0.0, value_parser = spread, allow_negative_numbers = true)]
+    pub motor_tau_spread: f64,
     #[command(flatten)]
     pub out: BatchOutArgs,
 }

@@ -56,13 +56,14 @@ pub fn montecarlo(a: &MonteCarloArgs) -> Result<u8, BadInput> {
     let mut mc = MonteCarlo::new(a.runs, a.spread, a.seed, variants(a, &base)?);
     mc.wind = a.wind;
     mc.vary_noise = a.vary_noise;
+    mc.motor_tau_pct = a.motor_tau_spread;
     mc.validate()
         .map_err(|(flag, msg)| BadInput::new(format!("--{flag}: {msg}")))?;
     let out = Outputs::from(&a.out);
     out.check()?;
     let names: Vec<&str> = mc.variants.iter().map(|v| v.name.as_str()).collect();
     let title = format!(
-        "Monte Carlo: {} plants within ±{} % (mass, inertias, drag){}{}, seed {}, flown by {}",
+        "Monte Carlo: {} plants within ±{} % (mass, inertias, drag){}{}{}, seed {}, flown by {}",
         mc.draws,
         sosmc::scenario::readable(mc.spread_pct),
         if mc.wind > 0.0 {
@@ -74,6 +75,14 @@ pub fn montecarlo(a: &MonteCarloArgs) -> Result<u8, BadInput> {
             ", noise seed per plant"
         } else {
             ""
+        },
+        if mc.motor_tau_pct > 0.0 {
+            format!(
+                ", motor τ within ±{} % per rotor",
+                sosmc::scenario::readable(mc.motor_tau_pct)
+            )
+        } else {
+            String::new()
         },
         mc.seed,
         names.join(", ")

@@ -18,7 +18,7 @@
 //! | `--every`   | `record_every`                                    |
 //! | `--control-rate` | `mixer.control_period` = 1/HZ                |
 //! | `--delay`   | `mixer.delay`                                     |
-//! | `--motor-tau` | `mixer.motor.tau` (a lag without limits if the file has no motor) |
+//! | `--motor-tau` | `mixer.motor.tau`, the same for all four rotors (a lag without limits if the file has no motor) |
 //! | `--motor-omega-min`, `--motor-omega-max`, `--motor-slew` | `mixer.motor.omega_min`, `.omega_max`, `.slew` |
 
 use crate::args::{DesignArgs, LoopArgs, ScenarioArgs};
@@ -91,7 +91,10 @@ pub fn apply_loop(mut sc: Scenario, a: &LoopArgs) -> Result<Scenario, BadInput> 
     }
     if let Some(tau) = a.motor_tau {
         sc.mixer.motor = Some(match sc.mixer.motor {
-            Some(m) => MotorConfig { tau, ..m },
+            Some(m) => MotorConfig {
+                tau: tau.into(),
+                ..m
+            },
             None => MotorConfig::lag(tau),
         });
     }
@@ -339,7 +342,10 @@ mod tests {
         assert_eq!(sc.mixer.control_period, Some(0.004));
         assert_eq!(sc.mixer.delay, 0.002);
         let m = sc.mixer.motor.expect("a motor");
-        assert_eq!((m.tau, m.slew, m.omega_max), (0.02, Some(400.0), None));
+        assert_eq!(
+            (m.tau, m.slew, m.omega_max),
+            (0.02.into(), Some(400.0), None)
+        );
         let e = with(LoopArgs {
             control_rate: Some(300.0),
             ..Default::default()

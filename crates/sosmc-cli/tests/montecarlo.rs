@@ -412,3 +412,49 @@ fn ctrl_c_stops_cleanly_keeping_the_finished_runs() {
     assert!(runs.windows(2).all(|w| w[0] < w[1]), "out of order");
     assert_eq!(runs[0], 0);
 }
+
+/// `--motor-tau-spread` draws each rotor's τ (columns tau1..tau4 within the
+/// spread), leaves a study without it as it was, and needs motors.
+#[test]
+fn the_motor_tau_spread_draws_each_rotors_lag() {
+    let sc = short("mc-tau");
+    let plain = scratch("mc-tau-plain.csv");
+    let drawn = scratch("mc-tau-drawn.csv");
+    let base = ["--motor-tau", "0.03", "--csv"];
+    let o = mc(
+        &sc,
+        &[&base[..], &[plain.to_str().expect("utf-8")]].concat(),
+    );
+    assert_eq!(o.code, Some(0), "{}", o.all());
+    let o = mc(
+        &sc,
+        &[
+            &base[..],
+            &[drawn.to_str().expect("utf-8"), "--motor-tau-spread", "40"],
+        ]
+        .concat(),
+    );
+    assert_eq!(o.code, Some(0), "{}", o.all());
+    let (plain, drawn) = (read(&plain), read(&drawn));
+    let header: Vec<&str> = drawn.lines().next().expect("header").split(',').collect();
+    let at = header.iter().position(|c| *c == "tau1").expect("tau1");
+    assert_eq!(header[at..at + 4], ["tau1", "tau2", "tau3", "tau4"]);
+    assert!(!plain.lines().next().expect("header").contains("tau1"));
+    for line in drawn.lines().skip(1) {
+        let cells: Vec<&str> = line.split(',').collect();
+        for c in &cells[at..at + 4] {
+            let t: f64 = c.parse().expect("a number");
+            assert!((0.018..=0.042).contains(&t), "{t} in {line}");
+        }
+        // The plant's columns before them are the study's without the draw.
+        let run = cells[0];
+        let twin = plain
+            .lines()
+            .find(|l| l.split(',').next() == Some(run))
+            .expect("same run");
+        assert_eq!(twin.split(',').take(at).collect::<Vec<_>>(), cells[..at]);
+    }
+    let o = mc(&sc, &["--motor-tau-spread", "10"]);
+    assert_eq!(o.code, Some(2), "{}", o.all());
+    assert!(o.all().contains("--motor-tau-spread"), "{}", o.all());
+}

@@ -13,6 +13,12 @@
 //! numbers come from PCG32 stream d of the master seed alone, so any run can
 //! be recomputed on its own (a shard, a worker, a click in the lab) and a
 //! different spread or wind leaves the other draws' random numbers as they were.
+//!
+//! With a motor-τ spread s_τ > 0 each rotor's lag τ_i is scaled too, by its
+//! own factor uniform in [1 − s_τ, 1 + s_τ]. Those four numbers are drawn
+//! after all the others of the draw, so a study without it (s_τ = 0, the
+//! default) draws and flies exactly what it did before the option existed,
+//! and its rows carry no τ columns ([`MonteCarlo::param_columns`]).
 
 use crate::batch::{Job, Variant};
 use crate::noise::Pcg32;
@@ -43,6 +49,13 @@ pub const PARAM_COLUMNS: [&str; 14] = [
     "noise_seed",
 ];
 
+/// The columns a motor-τ spread adds after [`PARAM_COLUMNS`]: each rotor's drawn τ, s.
+pub const TAU_COLUMNS: [&str; 4] = ["tau1", "tau2", "tau3", "tau4"];
+
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
+}
+
 /// A Monte Carlo study.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct MonteCarlo {
@@ -59,6 +72,10 @@ pub struct MonteCarlo {
     pub vary_noise: bool,
     /// What flies each draw, in the order of their rows.
     pub variants: Vec<Variant>,
+    /// ± % of each rotor's lag τ_i, drawn per rotor (0: the scenarios' own τ;
+    /// left out of the JSON then, so a study's fingerprint is as before).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub motor_tau_pct: f64,
 }
 
 /// One draw's plant changes.
@@ -70,6 +87,8 @@ pub struct Draw {
     pub wind: [f64; 2],
     /// The noise seed drawn for it.
     pub noise_seed: u32,
+    /// Factors on the rotors' τ_1…τ_4 (all 1 without a motor-τ spread).
+    pub tau_factors: [f64; 4],
 }
 
 impl MonteCarlo {
@@ -82,7 +101,23 @@ impl MonteCarlo {
             wind: 0.0,
             vary_noise: false,
             variants,
+            motor_tau_pct: 0.0,
         }
+    }
+
+    /// The per-run parameter columns: [`PARAM_COLUMNS`], then [`TAU_COLUMNS`]
+    /// when τ is drawn.
+    pub fn param_columns(&self) -> Vec<String> {
+        let tau: &[&str] = if self.motor_tau_pct > 0.0 {
+            &TAU_COLUMNS
+        } else {
+            &[]
+        };
+        PARAM_COLUMNS
+            .iter()
+            .chain(tau)
+            .map(|s| s.to_string())
+            .collect()
     }
 
     /// Refuses a study that cannot run, naming the setting: (setting, problem).
@@ -101,6 +136,30 @@ impl MonteCarlo {
         }
         if !(self.wind.is_finite() && self.wind >= 0.0) {
             return Err(("wind", "must be a force of 0 N or more".into()));
+        }
+        let tau = self.motor_tau_pct;
+        if !(tau.is_finite() && (0.0..=MAX_SPREAD_PCT).contains(&tau)) {
+            return Err((
+                "motor-tau-spread",
+                format!(
+                    "{} is outside 0..={MAX_SPREAD_PCT} %",
+                    crate::scenario::readable(tau)
+                ),
+            ));
+        }
+        if tau > 0.0
+            && let Some(v) = self
+                .variants
+                .iter()
+                .find(|v| v.scenario.mixer.motor.is_none())
+        {
+            return Err((
+                "motor-tau-spread",
+                format!(
+                    "`{}` has instant rotors (no mixer.motor): there is no τ to spread; give it a motor lag (--motor-tau)",
+                    v.name
+                ),
+            ));
         }
         if self.variants.is_empty() {
             return Err(("variants", "there is nothing to fly".into()));
@@ -133,7 +192,8 @@ impl MonteCarlo {
     }
 
     /// Draw `d`'s random numbers, always drawn in the same order (factors,
-    /// wind radius and angle, noise seed) whatever is used.
+    /// wind radius and angle, noise seed, then the four τ factors) whatever
+    /// is used.
     pub fn draw(&self, d: usize) -> Draw {
         let mut rng = Pcg32::new(self.seed, d as u64);
         let s = self.spread_pct / 100.0;
@@ -146,6 +206,11 @@ impl MonteCarlo {
         let r = self.wind * libm::sqrt(rng.next_f64());
         let (sa, ca) = libm::sincos(2.0 * core::f64::consts::PI * rng.next_f64());
         let noise_seed = rng.next_u32();
+        let st = self.motor_tau_pct / 100.0;
+        let mut tau_factors = [1.0; 4];
+        for f in &mut tau_factors {
+            *f = 1.0 + st * (2.0 * rng.next_f64() - 1.0);
+        }
         Draw {
             factors,
             wind: if self.wind > 0.0 {
@@ -154,6 +219,7 @@ impl MonteCarlo {
                 [0.0; 2]
             },
             noise_seed,
+            tau_factors,
         }
     }
 
@@ -177,6 +243,11 @@ impl MonteCarlo {
         if self.vary_noise {
             sc.noise.seed = u64::from(draw.noise_seed);
         }
+        if self.motor_tau_pct > 0.0
+            && let Some(m) = sc.mixer.motor.as_mut()
+        {
+            m.tau = m.tau.scaled(&draw.tau_factors);
+        }
         let p = &sc.plant;
         let mut params = vec![d as f64, p.m, p.jx, p.jy, p.jz];
         params.extend(p.drag);
@@ -185,6 +256,10 @@ impl MonteCarlo {
             sc.disturbance.wind_force[1],
             sc.noise.seed as f64,
         ]);
+        if self.motor_tau_pct > 0.0 {
+            let tau = sc.mixer.motor.map_or([f64::NAN; 4], |m| m.tau.0);
+            params.extend(tau);
+        }
         Job {
             index,
             group: v.name.clone(),

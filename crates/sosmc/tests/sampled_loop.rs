@@ -377,7 +377,7 @@ fn random_loops_never_panic() {
         if u(0.0, 1.0) < 0.7 {
             let lo = u(-1.0, 2.0);
             sc.mixer.motor = Some(MotorConfig {
-                tau: u(-0.005, 0.1),
+                tau: u(-0.005, 0.1).into(),
                 omega_min: (u(0.0, 1.0) < 0.3).then_some(lo),
                 omega_max: (u(0.0, 1.0) < 0.3).then(|| u(0.5, 3.0)),
                 slew: (u(0.0, 1.0) < 0.3).then(|| u(-10.0, 500.0)),

@@ -38,7 +38,7 @@ fn the_loop_section_samples_the_law_adds_motors_and_refuses_what_the_core_refuse
     h.get_by_label("motors with a lag").click();
     h.run();
     let m = h.state().lab.scenario(Side::B).mixer.motor.expect("motors");
-    assert_eq!(m.tau, 0.02);
+    assert_eq!(m.tau, sosmc::actuation::Tau::uniform(0.02));
     // Back to every step and no motors: the paper's run again, bit for bit.
     h.get_by_label("motors with a lag").click();
     h.run();

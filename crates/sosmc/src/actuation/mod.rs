@@ -18,10 +18,12 @@
 //! (the PID's integrators) advances them by N·dt per sample.
 
 pub mod motor;
+pub mod tau;
 pub mod timing;
 mod validate;
 
-pub use motor::{MotorConfig, Rotors, StepDecay};
+pub use motor::{Lag, MotorConfig, Rotors, StepDecay};
+pub use tau::Tau;
 pub use validate::validate;
 
 use crate::control::ControlOutput;
@@ -92,8 +94,8 @@ pub struct Loop {
     held: ControlOutput,
     line: DelayLine,
     rotors: Option<Rotors>,
-    /// The lag's exponentials over one step (unused without motors).
-    decay: StepDecay,
+    /// Each rotor's lag exponentials over one step (unused without motors).
+    decay: [StepDecay; 4],
     saturate: Option<f64>,
     b: f64,
     k: f64,
@@ -117,7 +119,7 @@ impl Loop {
             held: ControlOutput::default(),
             line: DelayLine::new(delay),
             rotors: m.motor.map(Rotors::new),
-            decay: StepDecay::new(m.motor.map_or(1.0, |mo| mo.tau), sc.dt),
+            decay: StepDecay::per_rotor(&m.motor.map_or(Tau::uniform(1.0), |mo| mo.tau), sc.dt),
             saturate: m.saturate.then_some(m.omega_sq_max),
             b: sc.plant.b,
             k: sc.plant.k,

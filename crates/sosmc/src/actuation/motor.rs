@@ -22,11 +22,13 @@
 //!
 //! Being exact, this is stable for any τ > 0 however small against the step,
 //! so τ → 0 approaches the instant rotors. The rotor speeds are part of the
-//! simulated state, carried from step to step. The plant's RK4 sees the mean
-//! of the delivered ω²(t) over each half of the step ([`MotorConfig::mean_sq`],
+//! simulated state, carried from step to step. Each rotor has its own τ
+//! ([`Tau`]: one number for all four, or four). The plant's RK4 sees the mean
+//! of the delivered ω²(t) over each half of the step ([`Lag::mean_sq`],
 //! `super::Loop::step`), so the impulse of the thrust over the step is exact
 //! however fast the lag.
 
+use super::tau::Tau;
 use serde::{Deserialize, Serialize};
 
 /// The rotors' dynamics and limits (`mixer.motor` in a scenario; absent for
@@ -34,8 +36,9 @@ use serde::{Deserialize, Serialize};
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct MotorConfig {
-    /// Time constant τ of the rotor-speed lag, s (> 0).
-    pub tau: f64,
+    /// Time constants τ of the rotor-speed lag, s (> 0): one for all rotors
+    /// or one per rotor.
+    pub tau: Tau,
     /// Lowest rotor speed, rad/s (≥ 0; a demand below it, ω² < 0 included, gets it).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub omega_min: Option<f64>,
@@ -51,7 +54,7 @@ impl MotorConfig {
     /// A lag of τ seconds without limits.
     pub fn lag(tau: f64) -> Self {
         Self {
-            tau,
+            tau: Tau::uniform(tau),
             omega_min: None,
             omega_max: None,
             slew: None,
@@ -73,7 +76,27 @@ impl MotorConfig {
         }
     }
 
-    /// ω(t) of one rotor from ω₀ at t = 0 towards a held `target` (module doc).
+    /// Rotor `i`'s lag: its τ and the common slew limit.
+    #[inline]
+    pub fn rotor(&self, i: usize) -> Lag {
+        Lag {
+            tau: self.tau.get(i),
+            slew: self.slew,
+        }
+    }
+}
+
+/// One rotor's lag: ω̇ = clamp((ω_d − ω)/τ, −r, r) (module doc).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Lag {
+    /// Time constant, s.
+    pub tau: f64,
+    /// Largest |ω̇|, rad/s² (`None`: unlimited).
+    pub slew: Option<f64>,
+}
+
+impl Lag {
+    /// ω(t) of the rotor from ω₀ at t = 0 towards a held `target` (module doc).
     #[inline]
     pub fn speed_at(&self, w0: f64, target: f64, t: f64) -> f64 {
         let tau = self.tau;
@@ -135,6 +158,8 @@ impl MotorConfig {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Rotors {
     pub cfg: MotorConfig,
+    /// Each rotor's lag (from `cfg`).
+    lags: [Lag; 4],
     /// ω at the current step's start, rad/s.
     pub omega: [f64; 4],
     /// The held target speeds over the current step, rad/s.
@@ -150,6 +175,7 @@ impl Rotors {
     pub fn new(cfg: MotorConfig) -> Self {
         Self {
             cfg,
+            lags: std::array::from_fn(|i| cfg.rotor(i)),
             omega: [0.0; 4],
             target: [0.0; 4],
             started: false,
@@ -169,34 +195,35 @@ impl Rotors {
     /// Delivered ω² at `t` seconds into the step.
     pub fn omega_sq_at(&self, t: f64) -> [f64; 4] {
         std::array::from_fn(|i| {
-            let w = self.cfg.speed_at(self.omega[i], self.target[i], t);
+            let w = self.lags[i].speed_at(self.omega[i], self.target[i], t);
             w * w
         })
     }
 
     /// Mean delivered ω² over [a, b] seconds into the step.
     pub fn mean_omega_sq(&self, a: f64, b: f64) -> [f64; 4] {
-        std::array::from_fn(|i| self.cfg.mean_sq(self.omega[i], self.target[i], a, b))
+        std::array::from_fn(|i| self.lags[i].mean_sq(self.omega[i], self.target[i], a, b))
     }
 
     /// The mean delivered ω² over each half of a step of `h` seconds:
     /// [`Rotors::mean_omega_sq`] over [0, h/2] and [h/2, h], from `decay`'s
-    /// constants when it is of this `h` and there is no slew limit.
-    pub fn half_step_means(&self, h: f64, decay: &StepDecay) -> [[f64; 4]; 2] {
-        if self.cfg.slew.is_some() || decay.h != h {
+    /// constants (rotor i's in `decay[i]`) when they are of this `h` and there
+    /// is no slew limit.
+    pub fn half_step_means(&self, h: f64, decay: &[StepDecay; 4]) -> [[f64; 4]; 2] {
+        if self.cfg.slew.is_some() || decay[0].h != h {
             return [
                 self.mean_omega_sq(0.0, 0.5 * h),
                 self.mean_omega_sq(0.5 * h, h),
             ];
         }
         let mut out = [[0.0; 4]; 2];
-        for i in 0..4 {
+        for (i, dc) in decay.iter().enumerate() {
             let (wd, g) = (self.target[i], self.target[i] - self.omega[i]);
-            let lin = 2.0 * wd * g * decay.tau;
-            let quad = g * g * 0.5 * decay.tau;
-            // (E(b) − E(a))/(h/2) less ω_d², E of `MotorConfig::mean_sq`.
-            out[0][i] = wd * wd + (lin * decay.d1 - quad * decay.d1_sq) * decay.inv_half;
-            out[1][i] = wd * wd + (lin * decay.d2 - quad * decay.d2_sq) * decay.inv_half;
+            let lin = 2.0 * wd * g * dc.tau;
+            let quad = g * g * 0.5 * dc.tau;
+            // (E(b) − E(a))/(h/2) less ω_d², E of `Lag::mean_sq`.
+            out[0][i] = wd * wd + (lin * dc.d1 - quad * dc.d1_sq) * dc.inv_half;
+            out[1][i] = wd * wd + (lin * dc.d2 - quad * dc.d2_sq) * dc.inv_half;
         }
         out
     }
@@ -204,18 +231,18 @@ impl Rotors {
     /// Moves the rotors to the end of a step of `h` seconds.
     pub fn advance(&mut self, h: f64) {
         for i in 0..4 {
-            self.omega[i] = self.cfg.speed_at(self.omega[i], self.target[i], h);
+            self.omega[i] = self.lags[i].speed_at(self.omega[i], self.target[i], h);
         }
     }
 
     /// [`Rotors::advance`] with `decay`'s constants when they apply (as in
     /// [`Rotors::half_step_means`]): ω(h) = ω_d − Δ·e^{−h/τ}, e^{−h/τ} = 1 + d1_sq.
-    pub fn advance_step(&mut self, h: f64, decay: &StepDecay) {
-        if self.cfg.slew.is_some() || decay.h != h {
+    pub fn advance_step(&mut self, h: f64, decay: &[StepDecay; 4]) {
+        if self.cfg.slew.is_some() || decay[0].h != h {
             return self.advance(h);
         }
-        let e = 1.0 + decay.d1_sq;
-        for i in 0..4 {
+        for (i, dc) in decay.iter().enumerate() {
+            let e = 1.0 + dc.d1_sq;
             self.omega[i] = self.target[i] - (self.target[i] - self.omega[i]) * e;
         }
     }
@@ -237,6 +264,11 @@ pub struct StepDecay {
 }
 
 impl StepDecay {
+    /// The four rotors' constants, rotor i's from τ_i.
+    pub fn per_rotor(tau: &Tau, h: f64) -> [Self; 4] {
+        std::array::from_fn(|i| Self::new(tau.get(i), h))
+    }
+
     pub fn new(tau: f64, h: f64) -> Self {
         let m = libm::expm1(-0.5 * h / tau);
         let q = 1.0 + m;
@@ -272,9 +304,9 @@ mod tests {
             let mut w = w0;
             let h = 1e-6;
             for k in 1..=100_000 {
-                w += h * ((wd - w) / cfg.tau).clamp(-500.0, 500.0);
+                w += h * ((wd - w) / cfg.tau.get(0)).clamp(-500.0, 500.0);
                 if k % 10_000 == 0 {
-                    let exact = cfg.speed_at(w0, wd, k as f64 * h);
+                    let exact = cfg.rotor(0).speed_at(w0, wd, k as f64 * h);
                     assert!(
                         (exact - w).abs() < 2e-3,
                         "{w0}→{wd} at step {k}: {exact} vs {w}"
@@ -331,12 +363,12 @@ mod tests {
                     let h = (b - a) / m as f64;
                     let sum: f64 = (0..m)
                         .map(|i| {
-                            let w = cfg.speed_at(w0, wd, a + (i as f64 + 0.5) * h);
+                            let w = cfg.rotor(0).speed_at(w0, wd, a + (i as f64 + 0.5) * h);
                             w * w
                         })
                         .sum();
                     let want = sum / m as f64;
-                    let got = cfg.mean_sq(w0, wd, a, b);
+                    let got = cfg.rotor(0).mean_sq(w0, wd, a, b);
                     assert!(
                         (got - want).abs() < 1e-6 * (1.0 + want),
                         "{slew:?} {w0}→{wd} over [{a}, {b}]: {got} vs {want}"
@@ -351,7 +383,7 @@ mod tests {
     fn the_precomputed_half_step_means_agree_with_the_closed_form() {
         for tau in [1e-5, 1e-3, 0.02, 5.0] {
             let h = 1e-3;
-            let decay = StepDecay::new(tau, h);
+            let decay = StepDecay::per_rotor(&Tau::uniform(tau), h);
             let mut r = Rotors::new(MotorConfig::lag(tau));
             r.demand(&[1.0, 4.0, 9.0, 0.25]);
             r.demand(&[9.0, 1.0, 2.0, 0.0]);
@@ -393,6 +425,6 @@ mod tests {
         assert_eq!(cfg.target(16.0), 3.0);
         assert_eq!(cfg.target(4.0), 2.0);
         assert!(cfg.target(f64::NAN).is_nan(), "a NaN demand stays NaN");
-        assert_eq!(cfg.speed_at(2.0, 2.0, 0.3), 2.0);
+        assert_eq!(cfg.rotor(0).speed_at(2.0, 2.0, 0.3), 2.0);
     }
 }

@@ -74,14 +74,23 @@ pub fn validate(sc: &Scenario) -> Result<(), ScenarioError> {
         ));
     }
     if let Some(mo) = &m.motor {
-        if !(mo.tau.is_finite() && mo.tau > 0.0) {
-            return Err(invalid(
-                "mixer.motor.tau",
-                format!(
-                    "must be a time constant > 0 s, got {} (remove `motor` for instant rotors)",
-                    readable(mo.tau)
-                ),
-            ));
+        // A per-rotor τ names the rotor: `mixer.motor.tau[i]`.
+        let uniform = mo.tau.common().is_some();
+        for (i, tau) in mo.tau.0.iter().enumerate() {
+            if !(tau.is_finite() && *tau > 0.0) {
+                let field = if uniform {
+                    "mixer.motor.tau".to_string()
+                } else {
+                    format!("mixer.motor.tau[{i}]")
+                };
+                return Err(invalid(
+                    &field,
+                    format!(
+                        "must be a time constant > 0 s, got {} (remove `motor` for instant rotors)",
+                        readable(*tau)
+                    ),
+                ));
+            }
         }
         for (name, v) in [
             ("omega_min", mo.omega_min),
@@ -225,6 +234,34 @@ mod tests {
             "mixer.motor",
             "RK4",
         );
+    }
+
+    #[test]
+    fn a_per_rotor_tau_reads_and_its_bad_entry_is_named() {
+        let sc = Scenario::from_json(r#"{"mixer": {"motor": {"tau": [0.02, 0.03, 0.02, 0.03]}}}"#)
+            .expect("valid");
+        assert_eq!(
+            sc.mixer.motor.map(|m| m.tau),
+            Some(crate::actuation::Tau([0.02, 0.03, 0.02, 0.03]))
+        );
+        let e = Scenario::from_json(r#"{"mixer": {"motor": {"tau": [0.02, -0.03, 0.02, 0.03]}}}"#)
+            .expect_err("negative")
+            .to_string();
+        assert!(
+            e.starts_with("mixer.motor.tau[1]: ") && e.contains("> 0"),
+            "{e}"
+        );
+        let e = Scenario::from_json(r#"{"mixer": {"motor": {"tau": [0.02, 0.03]}}}"#)
+            .expect_err("two")
+            .to_string();
+        assert!(
+            e.starts_with("mixer.motor.tau") && e.contains("4 time constants"),
+            "{e}"
+        );
+        let e = Scenario::from_json(r#"{"mixer": {"motor": {"tau": 0.02, "taus": 1}}}"#)
+            .expect_err("unknown field")
+            .to_string();
+        assert!(e.contains("taus"), "{e}");
     }
 
     #[test]

@@ -91,10 +91,7 @@ impl Spec {
     pub fn param_columns(&self) -> Vec<String> {
         match self {
             Spec::List(_) | Spec::Patches { .. } => Vec::new(),
-            Spec::MonteCarlo(_) => crate::montecarlo::PARAM_COLUMNS
-                .iter()
-                .map(|s| s.to_string())
-                .collect(),
+            Spec::MonteCarlo(mc) => mc.param_columns(),
             Spec::Sweep(_) => crate::sweep::PARAM_COLUMNS
                 .iter()
                 .map(|s| s.to_string())

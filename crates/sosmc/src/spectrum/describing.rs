@@ -15,7 +15,7 @@
 //!
 //! (T the control period, whose zero-order hold Z is the sampled law's first
 //! harmonic; D the delay; τ the rotor lag, linearised: δω² lags δω²_d as δω
-//! lags δω_d). With M(jω) = jωI − A0 − a·B·K the signal v sees
+//! lags δω_d; with a τ per rotor, their mean ¼·Σ τ_i). With M(jω) = jωI − A0 − a·B·K the signal v sees
 //!
 //! ```text
 //! s = −P(jω)·v,   P(jω) = −a(jω)·(g·C)·M(jω)⁻¹·b_i
@@ -222,7 +222,8 @@ pub fn channel(sc: &Scenario, pose: [f64; 4], ch: usize) -> Result<Channel, Scen
         input,
         t,
         d,
-        tau: m.motor.map_or(0.0, |mo| mo.tau),
+        // Unequal rotors: the mean lag (the channel mixes all four).
+        tau: m.motor.map_or(0.0, |mo| mo.tau.mean()),
     })
 }
 

@@ -19,7 +19,7 @@
 //! record is shorter than M; no spectrum under [`MIN_SEGMENT`] samples.
 //!
 //! **Bandwidth.** The motors' 1/(2πτ) when the scenario has a rotor lag τ
-//! (`mixer.motor.tau`); otherwise [`DEFAULT_BANDWIDTH_HZ`], the bandwidth of
+//! (`mixer.motor.tau`; the slowest rotor's when they differ); otherwise [`DEFAULT_BANDWIDTH_HZ`], the bandwidth of
 //! a τ = 20 ms motor (typical of a small quadrotor, and one of the lags the
 //! studies fly).
 //!
@@ -215,7 +215,10 @@ pub fn analyse(sc: &Scenario, r: &SimResult, opts: &SpectrumOptions) -> Chatteri
     let ctl = controls(r);
     let (bandwidth, from) = match (opts.bandwidth_hz, sc.mixer.motor) {
         (Some(b), _) => (b, "given"),
-        (None, Some(m)) => (1.0 / (2.0 * core::f64::consts::PI * m.tau), "motor"),
+        (None, Some(m)) => (
+            1.0 / (2.0 * core::f64::consts::PI * m.tau.slowest()),
+            "motor",
+        ),
         (None, None) => (DEFAULT_BANDWIDTH_HZ, "default"),
     };
     let floor = opts.floor_hz.unwrap_or(DEFAULT_FLOOR_HZ);

@@ -83,7 +83,14 @@ pub fn loop_ui(ui: &mut Ui, sc: &mut Scenario) -> bool {
         cand.mixer.motor = motors.then(|| MotorConfig::lag(0.02));
     }
     if let (true, Some(m)) = (motors, sc.mixer.motor) {
-        let mut tau_ms = m.tau * 1e3;
+        // A τ per rotor shows as its mean; an edit sets all four.
+        let mut tau_ms = m.tau.common().unwrap_or_else(|| m.tau.mean()) * 1e3;
+        if m.tau.common().is_none() {
+            ui.label(format!(
+                "per rotor τ = {} s (the row edits all four)",
+                m.tau
+            ));
+        }
         if ui
             .add(
                 NumRow::new("motor τ", &mut tau_ms)
@@ -95,7 +102,7 @@ pub fn loop_ui(ui: &mut Ui, sc: &mut Scenario) -> bool {
             .changed()
         {
             cand.mixer.motor = Some(MotorConfig {
-                tau: tau_ms * 1e-3,
+                tau: (tau_ms * 1e-3).into(),
                 ..m
             });
         }
