@@ -299,12 +299,15 @@ pub struct SweepArgs {
     #[command(flatten)]
     pub scenario: ScenarioArgs,
     /// The x axis: NAME=FROM:TO:COUNT (COUNT 1..=200; either direction), e.g. real=0.5:-3:8.
-    /// NAME is a pole parameter (real, re, im, zeta, wn) or a speed-and-shape one (omega0,
-    /// a2, a1 of λ³ + a2ω0 λ² + a1ω0² λ + ω0³); the axes and holds are of one family.
+    /// NAME is a pole parameter (real, re, im, zeta, wn), a speed-and-shape one (omega0,
+    /// a2, a1 of λ³ + a2ω0 λ² + a1ω0² λ + ω0³) or a loop one around the scenario's own
+    /// design (control_rate Hz, delay s, motor_tau s: as --control-rate, --delay,
+    /// --motor-tau); the axes and holds are of one family.
     #[arg(long, value_name = "NAME=FROM:TO:COUNT", value_parser = axis, allow_hyphen_values = true)]
     pub x: sosmc::sweep::Axis,
     /// The y axis, as --x, e.g. re=-2.2:-4.2:5. Without it, a line along x: one cell at the
-    /// base design's value of the family's next free parameter (im, zeta, …; a2, a1, omega0),
+    /// base design's value of the family's next free parameter (im, zeta, …; a2, a1, omega0;
+    /// delay, control_rate),
     /// e.g. `--preset s33 --x omega0=1:3:9` flies s33's shape at nine speeds.
     #[arg(long, value_name = "NAME=FROM:TO:COUNT", value_parser = axis, allow_hyphen_values = true)]
     pub y: Option<sosmc::sweep::Axis>,

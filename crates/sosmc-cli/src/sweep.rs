@@ -1,5 +1,6 @@
 //! `sosmc sweep`: one full run per cell of a grid over two parameters of the
-//! x–θ polynomial; a CSV row per cell, and the grid of one metric on the terminal.
+//! x–θ polynomial, or of the loop (control rate, delay, motor τ); a CSV row
+//! per cell, and the grid of one metric on the terminal.
 
 use crate::args::SweepArgs;
 use crate::exit::{BadInput, emit};
@@ -112,10 +113,11 @@ fn title(sw: &Sweep) -> String {
             .map(|(p, v)| format!("{p} = {v} (base)")),
     );
     format!(
-        "sweep of the x–θ {} (y–φ linked): {} × {}{}",
+        "sweep of the {}: {} × {}{}",
         match sw.family() {
-            sosmc::sweep::Family::Poles => "poles",
-            sosmc::sweep::Family::Shape => "speed and shape",
+            sosmc::sweep::Family::Poles => "x–θ poles (y–φ linked)",
+            sosmc::sweep::Family::Shape => "x–θ speed and shape (y–φ linked)",
+            sosmc::sweep::Family::Loop => "loop around the scenario's own design",
         },
         axis(&sw.x),
         axis(&sw.y),
@@ -156,6 +158,18 @@ pub fn grid(part: &Part, sw: &Sweep, m: &Measure) -> String {
     let mut s = format!("{}:\n{}", m.name(), t.render());
     if let Some((v, r)) = best {
         let p = &r.params;
+        if sw.family() == sosmc::sweep::Family::Loop {
+            let n = sosmc::sweep::PARAM_COLUMNS.len();
+            s.push_str(&format!(
+                "best: {} = {} at control_rate = {} Hz, delay = {} s, motor_tau = {} s\n",
+                m.name(),
+                sosmc::table::number(v),
+                p[n],
+                p[n + 1],
+                p[n + 2]
+            ));
+            return s;
+        }
         s.push_str(&format!(
             "best: {} = {} at real = {}, pair {} ± {}j (zeta {}, wn {}); omega0 {}, shape a2 {}, a1 {}\n",
             m.name(),

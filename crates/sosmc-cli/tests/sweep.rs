@@ -215,3 +215,68 @@ fn one_shape_over_speed_needs_no_y_axis_and_the_families_do_not_mix() {
     assert_eq!(bad.code, Some(2), "{}", bad.all());
     assert!(bad.stderr.contains("different families"), "{}", bad.stderr);
 }
+
+/// `--x delay=… --y control_rate=…`: one grid of the loop, each cell the run
+/// `sosmc run --delay D --control-rate HZ` gives; a rate that is no whole
+/// number of steps is refused by its axis.
+#[test]
+fn a_loop_grid_is_the_runs_with_those_flags() {
+    let sc = short("sweep-loop");
+    let o = sosmc(&[
+        "sweep",
+        "--scenario",
+        &sc,
+        "--motor-tau",
+        "0.02",
+        "--x",
+        "delay=0:0.004:2",
+        "--y",
+        "control_rate=1000:250:2",
+        "--json",
+    ]);
+    assert_eq!(o.code, Some(0), "{}", o.all());
+    let v = json(&o);
+    let rows = v["rows"].as_array().expect("rows");
+    assert_eq!(rows.len(), 4);
+    let keys = v["batch"]["metrics"].as_array().expect("metric keys");
+    let col = keys.iter().position(|k| k == "rmse.x").expect("rmse.x");
+    for r in rows {
+        let p = r["params"].as_array().expect("params");
+        let (rate, delay, tau) = (p[10].as_f64(), p[11].as_f64(), p[12].as_f64());
+        assert_eq!(tau, Some(0.02));
+        let (rate, delay) = (rate.expect("rate"), delay.expect("delay"));
+        let one = sosmc(&[
+            "run",
+            "--scenario",
+            &sc,
+            "--motor-tau",
+            "0.02",
+            "--delay",
+            &delay.to_string(),
+            "--control-rate",
+            &rate.to_string(),
+            "--json",
+        ]);
+        assert_eq!(one.code, Some(0), "{}", one.all());
+        assert_eq!(
+            r["metrics"][col],
+            json(&one)["metrics"]["rmse"]["x"],
+            "rate {rate} delay {delay}"
+        );
+    }
+    let o = sosmc(&[
+        "sweep",
+        "--scenario",
+        &sc,
+        "--x",
+        "delay=0:0.004:2",
+        "--y",
+        "control_rate=1000:300:2",
+    ]);
+    assert_eq!(o.code, Some(2), "{}", o.all());
+    assert!(
+        o.all().contains("--y: control_rate = 300") && o.all().contains("whole number of steps"),
+        "{}",
+        o.all()
+    );
+}

@@ -54,7 +54,7 @@ fn the_pair_parameters_agree() {
         ([(Param::Im, c.im), (Param::Wn, c.wn)], "im, wn"),
     ] {
         let (_, c2) = Coords::design(-0.5, given).expect("a pair");
-        for p in Param::ALL {
+        for p in Param::DESIGN {
             assert!(
                 (c2.get(p) - c.get(p)).abs() < 1e-12,
                 "{given:?}: {p} {} vs {}",

@@ -6,7 +6,9 @@
 //! designs), flown as a `Spec::Sweep` by the same [`Runner`] as the
 //! Robustness study, so its rows are the CLI's `sosmc sweep` rows. What is
 //! held defaults to B's current design ([`Coords::of`]), so the grid passes
-//! through B's own poles. Everything the user sets is checked by the core
+//! through B's own poles. A loop sweep (control rate, delay, motor τ) flies
+//! B's own design in every cell, its holds defaulting to B's loop
+//! ([`Sweep::base_value`]); a click gives B the cell's loop. Everything the user sets is checked by the core
 //! ([`Sweep::validate`], [`Cost::with_weights`]) before a run starts: a
 //! refusal shows the core's message and runs nothing.
 
@@ -14,7 +16,7 @@ use super::runner::Runner;
 use crate::model::lab::{Lab, Side};
 use sosmc::batch::{Cell, Row, Spec, Status, metric_keys};
 use sosmc::cost::Cost;
-use sosmc::sweep::{Axis, Coords, Param, Sweep};
+use sosmc::sweep::{Axis, Family, Param, Sweep, loop_axes};
 use sosmc::{ControllerKind, Scenario};
 use std::sync::Arc;
 
@@ -192,12 +194,8 @@ impl Default for SweepSettings {
 impl SweepSettings {
     /// The hold's value now (B's own when the user set none).
     pub fn hold_value(&self, b: &Scenario) -> Option<(Param, f64)> {
-        self.hold.map(|(p, v)| {
-            (
-                p,
-                v.unwrap_or_else(|| Coords::of(&b.controller.placement.x_theta).get(p)),
-            )
-        })
+        self.hold
+            .map(|(p, v)| (p, v.unwrap_or_else(|| Sweep::base_value(b, p))))
     }
 
     /// The core's sweep of these settings over B's scenario `b`, or the core's
@@ -284,6 +282,46 @@ pub fn same_context(a: &Scenario, b: &Scenario) -> bool {
         && *noise == b.noise
         && *mixer == b.mixer
         && *limits == b.limits
+}
+
+/// [`same_context`] for a loop sweep: B may differ from the base in the
+/// loop fields the sweep sets (a picked cell's), not in anything else; B's
+/// design must be the base's, which every cell flies.
+pub fn same_loop_context(sw: &Sweep, b: &Scenario) -> bool {
+    use sosmc::actuation::MotorConfig;
+    let mut a = sw.base.clone();
+    // The base with B's swept fields copied over (not through their values,
+    // which 1/(1/T) need not give back to the bit): equal to B unless B
+    // differs elsewhere.
+    for p in sw
+        .hold
+        .iter()
+        .map(|(p, _)| *p)
+        .chain([sw.x.param, sw.y.param])
+    {
+        let (am, bm) = (&mut a.mixer, &b.mixer);
+        match p {
+            Param::ControlRate => am.control_period = bm.control_period,
+            Param::Delay => am.delay = bm.delay,
+            Param::MotorTau => match (&mut am.motor, bm.motor) {
+                (Some(m), Some(o)) => m.tau = o.tau,
+                // The axis gave motors to a base without: a bare lag.
+                (None, Some(o))
+                    if o == MotorConfig {
+                        tau: o.tau,
+                        ..MotorConfig::lag(1.0)
+                    } =>
+                {
+                    am.motor = Some(o)
+                }
+                _ => {}
+            },
+            _ => {}
+        }
+    }
+    a.controller.placement.x_theta == b.controller.placement.x_theta
+        && a.controller.placement.y_phi == b.controller.placement.y_phi
+        && same_context(&a, b)
 }
 
 /// B's x–θ design.
@@ -473,7 +511,11 @@ impl SweepStudy {
             return false;
         };
         let b = lab.scenario(Side::B);
-        if !same_context(&r.sweep.base, b) {
+        let context = match r.sweep.family() {
+            Family::Loop => same_loop_context(&r.sweep, b),
+            _ => same_context(&r.sweep.base, b),
+        };
+        if !context {
             return true;
         }
         let mut now = r.sweep.clone();
@@ -483,8 +525,8 @@ impl SweepStudy {
         }
         // A hold at B's value (the settings' `None`) follows B's design.
         match (self.settings.hold, r.sweep.hold.first()) {
-            (Some((p, None)), Some(&(q, v))) if p == q => {
-                Coords::of(&b.controller.placement.x_theta).get(p) != v
+            (Some((p, None)), Some(&(q, v))) if p == q && p.family() != Family::Loop => {
+                Sweep::base_value(b, p) != v
             }
             _ => false,
         }
@@ -504,13 +546,25 @@ impl SweepStudy {
             .ok_or_else(|| format!("cell {k} ({}, {}) names no pole pair", cell.ix, cell.iy))
     }
 
-    /// Sets B's x–θ poles to cell k's design (y–φ linked), which re-runs B.
+    /// Sets B's x–θ poles to cell k's design (y–φ linked), or for a loop
+    /// sweep B's loop to the cell's (its holds and axis values), which re-runs B.
     pub fn pick(&mut self, lab: &mut Lab, k: usize) -> Result<(), String> {
         let d = self.check_pick(k)?;
-        lab.set(
-            Side::B,
-            crate::model::lab::with_design(lab.scenario(Side::B), d),
-        )?;
+        let sw = &self.ran.as_ref().ok_or("no sweep has run yet")?.sweep;
+        let next = if sw.family() == Family::Loop {
+            let c = sw.cell(k);
+            let mut sc = lab.scenario(Side::B).clone();
+            for (p, v) in sw.hold.iter().copied().chain([
+                (sw.x.param, sw.x.value(c.ix)),
+                (sw.y.param, sw.y.value(c.iy)),
+            ]) {
+                loop_axes::set(&mut sc, p, v);
+            }
+            sc
+        } else {
+            crate::model::lab::with_design(lab.scenario(Side::B), d)
+        };
+        lab.set(Side::B, next)?;
         self.picked = Some(k);
         Ok(())
     }

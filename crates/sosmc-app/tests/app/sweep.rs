@@ -455,3 +455,49 @@ fn a_grid_holding_bs_own_value_is_stale_once_bs_design_moves() {
     );
     assert_eq!(study(&h)["sweep"]["stale"], json!(false));
 }
+
+/// A loop grid (delay × control rate) around B's own design: the core's
+/// batch of the same sweep, and a pick gives B the cell's loop (not its
+/// poles) without making the grid stale.
+#[test]
+fn a_loop_sweep_flies_bs_design_and_a_pick_gives_b_the_cells_loop() {
+    let mut h = harness();
+    let b = short(&mut h);
+    let (x, y) = ("delay=0:0.004:2", "control_rate=1000:250:2");
+    let reply = set(
+        &mut h,
+        json!({"study": {"tab": "sweep", "sweep": {"x": x, "y": y, "hold": null, "metric": "rmse.x", "run": true}}}),
+    );
+    assert_eq!(reply["study"]["cells"], json!(4));
+    let s = run_to_end(&mut h, "sweep");
+    assert_eq!(s["cells"], json!(["ok", "ok", "ok", "ok"]), "{s}");
+    let mut base = b.clone();
+    base.controller.kind = sosmc::ControllerKind::Sosmc;
+    let spec = Spec::Sweep(Box::new(Sweep {
+        base,
+        x: Axis::parse(x).expect("axis"),
+        y: Axis::parse(y).expect("axis"),
+        hold: vec![],
+    }));
+    assert_eq!(h.state().sweep.runner.rows(), &run_serial(&spec, 0..4)[..]);
+    let design = b.controller.placement;
+    set(&mut h, json!({"study": {"sweep_pick": 3}}));
+    let now = h.state().lab.scenario(Side::B).clone();
+    assert_eq!(now.mixer.delay, 0.004);
+    assert_eq!(now.mixer.control_period, Some(1.0 / 250.0));
+    assert_eq!(now.controller.placement, design, "the poles stay B's");
+    assert!(
+        !h.state().sweep.stale(&h.state().lab),
+        "a pick is not a change of context"
+    );
+    let row = h.state().sweep.row(3).cloned().expect("row");
+    let col = sosmc::batch::metric_keys()
+        .iter()
+        .position(|k| k == "rmse.x")
+        .expect("key");
+    let rmse = h.state().lab.result(Side::B).expect("run").metrics.rmse.x;
+    assert_eq!(row.metrics[col], sosmc::batch::Cell::Value(rmse));
+    // A change of B elsewhere does make it stale.
+    set(&mut h, json!({"both": {"duration": 3}}));
+    assert!(h.state().sweep.stale(&h.state().lab));
+}

@@ -92,10 +92,7 @@ impl Spec {
         match self {
             Spec::List(_) | Spec::Patches { .. } => Vec::new(),
             Spec::MonteCarlo(mc) => mc.param_columns(),
-            Spec::Sweep(_) => crate::sweep::PARAM_COLUMNS
-                .iter()
-                .map(|s| s.to_string())
-                .collect(),
+            Spec::Sweep(sw) => sw.param_columns(),
         }
     }
 

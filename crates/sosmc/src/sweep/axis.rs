@@ -1,4 +1,4 @@
-//! A sweep's axes: which design parameter, and its evenly spaced values.
+//! A sweep's axes: which design or loop parameter, and its evenly spaced values.
 
 use serde::{Deserialize, Serialize};
 use std::fmt;
@@ -25,20 +25,43 @@ pub enum Param {
     A2,
     /// The normalised shape's a1 = p1/ω0² (shape family).
     A1,
+    /// The law's sampling rate, Hz: `mixer.control_period` = 1/rate (loop family).
+    ControlRate,
+    /// The computation delay, s: `mixer.delay` (loop family).
+    Delay,
+    /// The rotors' lag τ, s, the same for all four: `mixer.motor.tau` (loop family).
+    MotorTau,
 }
 
 /// Which way a sweep writes its designs: as poles (`real` and two of the
 /// pair's `re`, `im`, `zeta`, `wn`) or as speed and shape (`omega0`, `a2`,
-/// `a1`, λ³ + a2ω0 λ² + a1ω0² λ + ω0³). A sweep's axes and holds are all of
-/// one family.
+/// `a1`, λ³ + a2ω0 λ² + a1ω0² λ + ω0³), or the loop around the base's own
+/// design (`control_rate`, `delay`, `motor_tau`). A sweep's axes and holds
+/// are all of one family.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Family {
     Poles,
     Shape,
+    Loop,
 }
 
 impl Param {
-    pub const ALL: [Param; 8] = [
+    pub const ALL: [Param; 11] = [
+        Param::Real,
+        Param::Re,
+        Param::Im,
+        Param::Zeta,
+        Param::Wn,
+        Param::Omega0,
+        Param::A2,
+        Param::A1,
+        Param::ControlRate,
+        Param::Delay,
+        Param::MotorTau,
+    ];
+
+    /// The parameters of the x–θ polynomial (the poles and shape families).
+    pub const DESIGN: [Param; 8] = [
         Param::Real,
         Param::Re,
         Param::Im,
@@ -53,6 +76,7 @@ impl Param {
     pub fn family(self) -> Family {
         match self {
             Param::Omega0 | Param::A2 | Param::A1 => Family::Shape,
+            Param::ControlRate | Param::Delay | Param::MotorTau => Family::Loop,
             _ => Family::Poles,
         }
     }
@@ -67,6 +91,9 @@ impl Param {
             Param::Omega0 => "omega0",
             Param::A2 => "a2",
             Param::A1 => "a1",
+            Param::ControlRate => "control_rate",
+            Param::Delay => "delay",
+            Param::MotorTau => "motor_tau",
         }
     }
 
@@ -75,7 +102,10 @@ impl Param {
             .into_iter()
             .find(|p| p.name() == s)
             .ok_or_else(|| {
-                format!("unknown axis `{s}` (one of: real, re, im, zeta, wn, omega0, a2, a1)")
+                format!(
+                    "unknown axis `{s}` (one of: real, re, im, zeta, wn, omega0, a2, a1, \
+                     control_rate, delay, motor_tau)"
+                )
             })
     }
 }

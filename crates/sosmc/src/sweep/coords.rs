@@ -44,6 +44,8 @@ impl Coords {
             Param::Omega0 => self.omega0,
             Param::A2 => self.a2,
             Param::A1 => self.a1,
+            // Not of the polynomial: `super::loop_axes::value` of a scenario.
+            Param::ControlRate | Param::Delay | Param::MotorTau => f64::NAN,
         }
     }
 

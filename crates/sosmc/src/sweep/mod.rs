@@ -20,6 +20,12 @@
 //! in its own form: at its own ω0 it is the base bit for bit). A sweep's axes
 //! and holds are all of one family ([`Family`]).
 //!
+//! Or a sweep is over the loop around the base's own design and controller:
+//! its control rate (`control_rate`, Hz), computation delay (`delay`, s) and
+//! rotor lag (`motor_tau`, s), each setting the field its CLI flag sets
+//! ([`loop_axes`]), so "RMSE over delay × rate" is one grid. Its rows add the
+//! columns [`LOOP_COLUMNS`] (the cell's rate, delay and τ) after the design's.
+//!
 //! Run k is cell (ix, iy) = (k mod nx, k / nx): rows of constant y.
 
 use crate::batch::Job;
@@ -36,8 +42,12 @@ pub const PARAM_COLUMNS: [&str; 10] = [
     "ix", "iy", "real", "re", "im", "zeta", "wn", "omega0", "a2", "a1",
 ];
 
+/// The columns a loop sweep's rows add after [`PARAM_COLUMNS`].
+pub const LOOP_COLUMNS: [&str; 3] = ["control_rate", "delay", "motor_tau"];
+
 mod axis;
 mod coords;
+pub mod loop_axes;
 
 pub use axis::{Axis, Family, Param};
 pub use coords::{Coords, pair_poles};
@@ -109,7 +119,64 @@ impl Sweep {
         self.base
             .validate()
             .map_err(|e| ("scenario", e.to_string()))?;
+        if family == Family::Loop {
+            self.validate_loop_values()?;
+        }
         Ok(())
+    }
+
+    /// Each loop value on its own, set on the base with the holds: a rate
+    /// that is no whole number of steps, a negative delay or τ, is refused
+    /// here by the axis that gives it, not left to fail cell by cell.
+    fn validate_loop_values(&self) -> Result<(), (&'static str, String)> {
+        let mut held = self.base.clone();
+        for (p, v) in &self.hold {
+            loop_axes::set(&mut held, *p, *v);
+        }
+        held.validate()
+            .map_err(|e| ("hold", format!("{}: {e}", self.hold_text())))?;
+        for (name, a) in [("x", &self.x), ("y", &self.y)] {
+            for v in a.values() {
+                let mut sc = held.clone();
+                loop_axes::set(&mut sc, a.param, v);
+                sc.validate()
+                    .map_err(|e| (name, format!("{} = {v}: {e}", a.param)))?;
+            }
+        }
+        Ok(())
+    }
+
+    fn hold_text(&self) -> String {
+        let h: Vec<String> = self
+            .hold
+            .iter()
+            .map(|(p, v)| format!("{p} = {v}"))
+            .collect();
+        h.join(", ")
+    }
+
+    /// The per-run parameter columns: [`PARAM_COLUMNS`], then [`LOOP_COLUMNS`]
+    /// for a loop sweep.
+    pub fn param_columns(&self) -> Vec<String> {
+        let extra: &[&str] = if self.family() == Family::Loop {
+            &LOOP_COLUMNS
+        } else {
+            &[]
+        };
+        PARAM_COLUMNS
+            .iter()
+            .chain(extra)
+            .map(|s| s.to_string())
+            .collect()
+    }
+
+    /// The base's value of `p`: its design's coordinate, or its loop's
+    /// ([`loop_axes::value`]).
+    pub fn base_value(base: &Scenario, p: Param) -> f64 {
+        match p.family() {
+            Family::Loop => loop_axes::value(base, p),
+            _ => Coords::of(&base.controller.placement.x_theta).get(p),
+        }
     }
 
     /// The family of the sweep's parameters (its x axis's).
@@ -119,11 +186,13 @@ impl Sweep {
 
     /// A one-cell y axis at the base design's value of the first parameter of
     /// `x`'s family that neither `x` nor `hold` gives (im, zeta, re, wn, real;
-    /// a2, a1, omega0): a one-dimensional sweep along `x`.
+    /// a2, a1, omega0; delay, control_rate, motor_tau): a one-dimensional
+    /// sweep along `x`.
     pub fn one_cell_y(base: &Scenario, x: &Axis, hold: &[(Param, f64)]) -> Axis {
         let order = match x.param.family() {
             Family::Poles => [Param::Im, Param::Zeta, Param::Re, Param::Wn, Param::Real].as_slice(),
             Family::Shape => [Param::A2, Param::A1, Param::Omega0].as_slice(),
+            Family::Loop => [Param::Delay, Param::ControlRate, Param::MotorTau].as_slice(),
         };
         let taken = |p: Param| p == x.param || hold.iter().any(|(q, _)| *q == p);
         let param = order
@@ -131,7 +200,7 @@ impl Sweep {
             .copied()
             .find(|p| !taken(*p))
             .unwrap_or(order[0]);
-        let v = Coords::of(&base.controller.placement.x_theta).get(param);
+        let v = Self::base_value(base, param);
         Axis {
             param,
             from: v,
@@ -151,10 +220,14 @@ impl Sweep {
     /// no axis or hold gives it, then `im`, `zeta`, `re`, `wn` (in that order)
     /// until two pair parameters are known.
     /// In the shape family: whichever of `omega0`, `a2`, `a1` is not given.
+    /// None in the loop family (its cells fly the base's design as it is).
     pub fn from_base(&self) -> Vec<(Param, f64)> {
         let base = Coords::of(&self.base.controller.placement.x_theta);
         let given = self.given();
         let has = |p: Param, g: &[(Param, f64)]| g.iter().any(|(q, _)| *q == p);
+        if self.family() == Family::Loop {
+            return Vec::new();
+        }
         if self.family() == Family::Shape {
             return [Param::Omega0, Param::A2, Param::A1]
                 .into_iter()
@@ -190,6 +263,15 @@ impl Sweep {
     /// Cell (ix, iy) of run `index`, and its design (None when its numbers name no pair).
     pub fn cell(&self, index: usize) -> Cell {
         let (ix, iy) = (index % self.x.count, index / self.x.count);
+        if self.family() == Family::Loop {
+            let d = self.base.controller.placement.x_theta;
+            return Cell {
+                ix,
+                iy,
+                design: Some(d),
+                coords: Coords::of(&d),
+            };
+        }
         let mut known = vec![
             (self.x.param, self.x.value(ix)),
             (self.y.param, self.y.value(iy)),
@@ -264,10 +346,22 @@ impl Sweep {
         }
     }
 
+    /// Cell (ix, iy)'s scenario of a loop sweep: the base with the holds and
+    /// the two axes' values set ([`loop_axes::set`]).
+    pub fn loop_scenario(&self, ix: usize, iy: usize) -> Scenario {
+        let mut sc = self.base.clone();
+        for (p, v) in &self.hold {
+            loop_axes::set(&mut sc, *p, *v);
+        }
+        loop_axes::set(&mut sc, self.x.param, self.x.value(ix));
+        loop_axes::set(&mut sc, self.y.param, self.y.value(iy));
+        sc
+    }
+
     /// Run `index` of the sweep.
     pub fn job(&self, index: usize) -> Job {
         let c = self.cell(index);
-        let params = vec![
+        let mut params = vec![
             c.ix as f64,
             c.iy as f64,
             c.coords.real,
@@ -279,6 +373,19 @@ impl Sweep {
             c.coords.a2,
             c.coords.a1,
         ];
+        if self.family() == Family::Loop {
+            let sc = self.loop_scenario(c.ix, c.iy);
+            params.extend(
+                [Param::ControlRate, Param::Delay, Param::MotorTau]
+                    .map(|p| loop_axes::value(&sc, p)),
+            );
+            return Job {
+                index,
+                group: "sweep".into(),
+                params,
+                scenario: Ok(sc),
+            };
+        }
         let scenario = match c.design {
             Some(d) => {
                 let mut sc = self.base.clone();
@@ -299,6 +406,7 @@ impl Sweep {
                     match self.family() {
                         Family::Poles => "no pole pair",
                         Family::Shape => "no Hurwitz design (a2 > 0, a1 > 0, a2·a1 > 1, ω0 > 0)",
+                        Family::Loop => "no design",
                     }
                 ),
             }),

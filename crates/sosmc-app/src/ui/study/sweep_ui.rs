@@ -11,13 +11,13 @@ use crate::app::action::SweepAction;
 use crate::model::lab::{Lab, Side};
 use crate::study::optimise::Optimiser;
 use crate::study::stats::{cell_text, metric_label};
-use crate::study::sweep::{CellState, METRICS, Measure, SweepStudy, b_design};
+use crate::study::sweep::{CellState, METRICS, Measure, SweepStudy};
 use crate::ui::panels::{COLOR_B, fmt_num, warn_color};
 use egui::{Color32, RichText, ScrollArea, Stroke, Ui};
 use egui_plot::{Heatmap, MarkerShape, Plot, PlotBounds, PlotPoint, Points, Text};
 use sosmc::Preset;
 use sosmc::batch::{Status, metric_keys};
-use sosmc::sweep::{Axis, Coords, MAX_COUNT, Param, Sweep};
+use sosmc::sweep::{Axis, Coords, Family, MAX_COUNT, Param, Sweep};
 
 /// Colours of the states that have no value (the legend's order).
 const PENDING: Color32 = Color32::from_rgba_premultiplied(40, 40, 40, 40);
@@ -147,6 +147,9 @@ fn param_label(p: Param) -> &'static str {
         Param::Omega0 => "speed ω0",
         Param::A2 => "shape's a2",
         Param::A1 => "shape's a1",
+        Param::ControlRate => "control rate, Hz",
+        Param::Delay => "computation delay, s",
+        Param::MotorTau => "motor τ, s",
     }
 }
 
@@ -171,8 +174,9 @@ pub fn sweep_ui(
             ui.label(
                 RichText::new(
                     "B's x–θ polynomial (r)(λ² + 2ζωn λ + ωn²) over a grid of two of its \
-                 parameters (y–φ linked), one full run of B's scenario per cell. \
-                 Click a cell to give B its poles.",
+                 parameters (y–φ linked), or B's loop (control rate, delay, motor τ) \
+                 around its own design, one full run of B's scenario per cell. \
+                 Click a cell to give B its poles (or its loop).",
                 )
                 .weak(),
             );
@@ -263,7 +267,7 @@ fn settings_ui(ui: &mut Ui, study: &mut SweepStudy, lab: &Lab) {
             s.hold = pick.map(|p| (p, None));
         }
         if let Some((p, v)) = &mut s.hold {
-            let b = Coords::of(&b_design(lab)).get(*p);
+            let b = Sweep::base_value(lab.scenario(Side::B), *p);
             let mut value = v.unwrap_or(b);
             let l = ui.label("at");
             if ui
@@ -490,7 +494,11 @@ fn heatmap_ui(
                     .anchor(anchor),
                 );
             }
-            let b = at(&Coords::of(&b_design(lab)));
+            let bs = lab.scenario(Side::B);
+            let b = [
+                Sweep::base_value(bs, sw.x.param),
+                Sweep::base_value(bs, sw.y.param),
+            ];
             if inside(&b) {
                 pui.points(
                     Points::new("B now", vec![b])
@@ -501,8 +509,13 @@ fn heatmap_ui(
                 );
             }
             if let Some((k, _)) = study.summary.best {
+                let c = sw.cell(k);
+                let pt = match sw.family() {
+                    Family::Loop => [sw.x.value(c.ix), sw.y.value(c.iy)],
+                    _ => at(&c.coords),
+                };
                 pui.points(
-                    Points::new("best cell", vec![at(&sw.cell(k).coords)])
+                    Points::new("best cell", vec![pt])
                         .shape(MarkerShape::Asterisk)
                         .radius(8.0)
                         .color(Color32::from_rgb(255, 60, 60)),
