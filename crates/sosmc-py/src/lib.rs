@@ -667,6 +667,8 @@ struct MonteCarloOptions {
     vary_noise: bool,
     phi: Option<f64>,
     dt: Option<f64>,
+    /// ± % of each rotor's τ (`--motor-tau-spread`).
+    motor_tau_spread: f64,
 }
 
 /// A Monte Carlo study built as `sosmc montecarlo` builds it: the base
@@ -686,6 +688,7 @@ fn montecarlo_spec(options: MonteCarloOptions) -> PyResult<PySpec> {
         vary_noise,
         phi,
         dt,
+        motor_tau_spread,
     } = options;
     let scenario = scenario.as_deref();
     let base = apply_common(scenario_of(scenario)?, phi, dt);
@@ -726,8 +729,12 @@ fn montecarlo_spec(options: MonteCarloOptions) -> PyResult<PySpec> {
     let mut mc = MonteCarlo::new(runs, spread, seed, variants);
     mc.wind = wind;
     mc.vary_noise = vary_noise;
-    mc.validate()
-        .map_err(|(setting, msg)| value_error(format!("{setting}: {msg}")))?;
+    mc.motor_tau_pct = motor_tau_spread;
+    mc.validate().map_err(|(setting, msg)| {
+        // Name the keyword, not the CLI's flag.
+        let setting = if setting == "motor-tau-spread" { "motor_tau_spread" } else { setting };
+        value_error(format!("{setting}: {msg}"))
+    })?;
     Ok(PySpec {
         spec: Spec::MonteCarlo(mc),
     })

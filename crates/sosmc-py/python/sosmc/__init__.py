@@ -25,7 +25,7 @@ from typing import Any, Callable, Dict, Iterable, List, Mapping, Optional, Seque
 
 import numpy as np
 
-from . import _sosmc
+from . import _loop, _sosmc
 from ._sosmc import Part, Spec
 from .vecenv import Law, VecEnv
 
@@ -259,7 +259,16 @@ class Result:
         return f"<sosmc.Result {len(self)} samples, {self.steps} steps, {how}>"
 
 
-def run(scenario: ScenarioLike = None, *, checksum: bool = False, controller: Any = None) -> Result:
+def run(
+    scenario: ScenarioLike = None,
+    *,
+    checksum: bool = False,
+    controller: Any = None,
+    control_rate: Optional[float] = None,
+    delay: Optional[float] = None,
+    motor_tau: Optional[float] = None,
+    sliding: Optional[str] = None,
+) -> Result:
     """Flies one scenario (a dict, JSON text or a path; None: the paper's).
 
     ``checksum=True`` also hashes every state at every step (FNV-1a), the
@@ -278,15 +287,31 @@ def run(scenario: ScenarioLike = None, *, checksum: bool = False, controller: An
     called first. The GIL is held (the law is Python). No ``update`` →
     TypeError; a result that is not 4 numbers → TypeError or ValueError; an
     exception in ``update`` (Ctrl-C's KeyboardInterrupt too) stops the run and
-    is raised.
+    is raised. ``controller`` may instead name a kind (``"sosmc"``, ``"pid"``,
+    ``"super-twisting"``): ``controller.kind``, as ``--controller``.
+
+    The loop's keywords set the scenario's fields as the CLI's flags do:
+    ``control_rate`` (Hz, ``mixer.control_period`` = 1/rate), ``delay`` (s,
+    ``mixer.delay``), ``motor_tau`` (s, ``mixer.motor.tau``, a lag without
+    limits if the scenario has no motor) and ``sliding`` (``"explicit"`` or
+    ``"implicit"``, ``controller.gains.sliding``). A bad value raises
+    ValueError naming the keyword.
     """
+    kind = None
+    if isinstance(controller, str):
+        kind, controller = _loop.kind_name(controller), None
+    loop = dict(control_rate=control_rate, delay=delay, motor_tau=motor_tau, sliding=sliding, kind=kind)
+
+    def text_of(pretty: bool) -> Optional[str]:
+        return _loop.apply(_text(scenario, pretty=pretty), **loop)
+
     if controller is None:
-        return Result(_pretty_on_error(lambda pretty: _sosmc.run(_text(scenario, pretty=pretty), checksum)))
+        return Result(_pretty_on_error(lambda pretty: _sosmc.run(text_of(pretty), checksum)))
     # The scenario is read first, so that a law's own ValueError is not taken
     # for the scenario's (and the run is not flown twice).
-    text = _text(scenario)
+    text = text_of(False)
     if text is not None:
-        _pretty_on_error(lambda pretty: _sosmc.normalise(_text(scenario, pretty=pretty)))
+        _pretty_on_error(lambda pretty: _sosmc.normalise(text_of(pretty)))
     return Result(_sosmc.run(text, checksum, controller))
 
 
@@ -500,6 +525,11 @@ def montecarlo_spec(
     scenario: ScenarioLike = None,
     phi: Optional[float] = None,
     dt: Optional[float] = None,
+    control_rate: Optional[float] = None,
+    delay: Optional[float] = None,
+    motor_tau: Optional[float] = None,
+    sliding: Optional[str] = None,
+    motor_tau_spread: float = 0.0,
 ) -> Spec:
     """The Monte Carlo study ``montecarlo()`` runs, built and validated but not run
     (for ``sosmc.dask`` or a runner of your own: ``spec.run(shard=(i, n))``)."""
@@ -519,8 +549,12 @@ def montecarlo_spec(
         vary_noise=bool(vary_noise),
         phi=_opt_float(phi, "phi"),
         dt=_opt_float(dt, "dt"),
+        motor_tau_spread=float(motor_tau_spread),
     )
-    return _pretty_on_error(lambda pretty: _sosmc.montecarlo_spec(dict(options, scenario=_text(scenario, pretty=pretty))))
+    loop = dict(dt=options["dt"], control_rate=control_rate, delay=delay, motor_tau=motor_tau, sliding=sliding)
+    return _pretty_on_error(
+        lambda pretty: _sosmc.montecarlo_spec(dict(options, scenario=_loop.apply(_text(scenario, pretty=pretty), **loop)))
+    )
 
 
 def montecarlo(
@@ -536,6 +570,11 @@ def montecarlo(
     dt: Optional[float] = None,
     shard: Optional[Tuple[int, int]] = None,
     threads: int = 0,
+    control_rate: Optional[float] = None,
+    delay: Optional[float] = None,
+    motor_tau: Optional[float] = None,
+    sliding: Optional[str] = None,
+    motor_tau_spread: float = 0.0,
 ) -> Study:
     """``sosmc montecarlo`` from Python: each variant flown on the same ``runs``
     plants drawn within ±``spread`` % of nominal (mass, inertias, drag).
@@ -547,8 +586,14 @@ def montecarlo(
     (N) of a constant horizontal wind drawn per plant; ``vary_noise`` gives each
     plant its own noise seed. ``shard=(i, n)`` runs only the i-th (1-based) of n
     interleaved slices (``--shard I/N``); ``threads`` = 0 uses every core.
+    ``control_rate``, ``delay``, ``motor_tau`` and ``sliding`` set the loop as
+    in ``run()``; ``motor_tau_spread`` (%, ``--motor-tau-spread``) draws each
+    rotor's τ within ± that of the scenario's (it needs a motor lag).
     """
-    spec = montecarlo_spec(runs, spread, seed, presets, controllers, wind, vary_noise, scenario, phi, dt)
+    spec = montecarlo_spec(
+        runs, spread, seed, presets, controllers, wind, vary_noise, scenario, phi, dt,
+        control_rate, delay, motor_tau, sliding, motor_tau_spread,
+    )
     return Study(spec.run(_shard(shard), int(threads)))
 
 
@@ -591,10 +636,15 @@ def sweep_spec(
     scenario: ScenarioLike = None,
     phi: Optional[float] = None,
     dt: Optional[float] = None,
+    control_rate: Optional[float] = None,
+    delay: Optional[float] = None,
+    motor_tau: Optional[float] = None,
+    sliding: Optional[str] = None,
 ) -> Spec:
     """The sweep ``sweep()`` runs, built and validated but not run."""
+    loop = dict(dt=_opt_float(dt, "dt"), control_rate=control_rate, delay=delay, motor_tau=motor_tau, sliding=sliding)
     return _pretty_on_error(lambda pretty: _sosmc.sweep_spec(
-        _text(scenario, pretty=pretty),
+        _loop.apply(_text(scenario, pretty=pretty), **loop),
         _axis(x, "x"),
         _axis(y, "y"),
         _holds(hold),
@@ -614,19 +664,25 @@ def sweep(
     dt: Optional[float] = None,
     shard: Optional[Tuple[int, int]] = None,
     threads: int = 0,
+    control_rate: Optional[float] = None,
+    delay: Optional[float] = None,
+    motor_tau: Optional[float] = None,
+    sliding: Optional[str] = None,
 ) -> Study:
     """``sosmc sweep`` from Python: one full run per cell of a grid over two
-    parameters of the x–θ polynomial (y–φ linked).
+    parameters of the x–θ polynomial (y–φ linked), or of the loop.
 
     ``x`` and ``y`` are axes ``"NAME=FROM:TO:COUNT"`` (or (name, from, to,
-    count)), NAME one of real, re, im, zeta, wn (the poles) or omega0, a2, a1
-    (speed and shape, λ³ + a2ω0 λ² + a1ω0² λ + ω0³; one family per sweep);
+    count)), NAME one of real, re, im, zeta, wn (the poles), omega0, a2, a1
+    (speed and shape, λ³ + a2ω0 λ² + a1ω0² λ + ω0³) or control_rate, delay,
+    motor_tau (the loop around the scenario's own design; one family per sweep);
     ``hold`` fixes others
     (``{"im": 2.2}`` or ``["im=2.2"]``); what neither gives comes from the base
     design (``preset``, or the scenario's), its im first. Run k is cell
-    (k mod nx, k // nx); ``Study.grid(metric)`` gives the grid.
+    (k mod nx, k // nx); ``Study.grid(metric)`` gives the grid. ``control_rate``,
+    ``delay``, ``motor_tau`` and ``sliding`` set the base's loop as in ``run()``.
     """
-    spec = sweep_spec(x, y, hold, preset, scenario, phi, dt)
+    spec = sweep_spec(x, y, hold, preset, scenario, phi, dt, control_rate, delay, motor_tau, sliding)
     return Study(spec.run(_shard(shard), int(threads)))
 
 
@@ -731,6 +787,10 @@ def optimize(
     phi: Optional[float] = None,
     dt: Optional[float] = None,
     threads: int = 0,
+    control_rate: Optional[float] = None,
+    delay: Optional[float] = None,
+    motor_tau: Optional[float] = None,
+    sliding: Optional[str] = None,
 ) -> Dict[str, Any]:
     """``sosmc optimize`` from Python: the x–θ poles (y–φ linked) that minimise a cost.
 
@@ -747,7 +807,8 @@ def optimize(
     ``limits``: the region's limits it sits on), ``region``, ``presets``
     (each one's ``cost`` and ``inside_region``), ``evals``, ``runs``,
     ``seconds`` and the search ``path``. A bad argument raises ValueError
-    naming it; Ctrl-C stops the search (KeyboardInterrupt).
+    naming it; Ctrl-C stops the search (KeyboardInterrupt). ``control_rate``,
+    ``delay``, ``motor_tau`` and ``sliding`` set the loop as in ``run()``.
     """
     w = None
     if weights is not None:
@@ -772,6 +833,9 @@ def optimize(
         dt=_opt_float(dt, "dt"),
         threads=int(threads),
     )
+    loop = dict(dt=options["dt"], control_rate=control_rate, delay=delay, motor_tau=motor_tau, sliding=sliding)
     return json.loads(
-        _pretty_on_error(lambda pretty: _sosmc.optimize_json(dict(options, scenario=_text(scenario, pretty=pretty))))
+        _pretty_on_error(
+            lambda pretty: _sosmc.optimize_json(dict(options, scenario=_loop.apply(_text(scenario, pretty=pretty), **loop)))
+        )
     )

@@ -107,6 +107,7 @@ class MonteCarloOptions(TypedDict):
     vary_noise: bool
     phi: Optional[float]
     dt: Optional[float]
+    motor_tau_spread: float
 
 def montecarlo_spec(options: MonteCarloOptions) -> Spec: ...
 def sweep_spec(

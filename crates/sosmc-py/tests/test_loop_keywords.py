@@ -1,0 +1,82 @@
+"""The loop's keywords (control_rate, delay, motor_tau, sliding, a controller
+kind by name): each flies what the CLI's flag flies, changes the result, and a
+bad value raises ValueError naming the keyword."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+import sosmc
+from conftest import run_cli
+
+SHORT = {"duration": 4.0}
+
+
+def _checksum(**kw):
+    return sosmc.run(SHORT, checksum=True, **kw).checksum
+
+
+@pytest.mark.parametrize(
+    "kw, flags",
+    [
+        ({"control_rate": 250}, ["--control-rate", "250"]),
+        ({"delay": 0.004}, ["--delay", "0.004"]),
+        ({"motor_tau": 0.03}, ["--motor-tau", "0.03"]),
+        ({"sliding": "implicit", "control_rate": 250}, ["--sliding", "implicit", "--control-rate", "250"]),
+        ({"controller": "super-twisting"}, ["--controller", "super-twisting"]),
+    ],
+)
+def test_each_keyword_is_its_flag_and_changes_the_run(cli, tmp_path, kw, flags):
+    path = tmp_path / "short.json"
+    path.write_text(json.dumps(SHORT))
+    want = json.loads(run_cli(cli, "run", "--scenario", str(path), "--json", "--checksum", *flags))["checksum"]
+    got = _checksum(**kw)
+    assert got == want
+    assert got != _checksum()
+
+
+def test_a_keyword_keeps_the_motors_limits():
+    sc = dict(SHORT, mixer={"motor": {"tau": 0.01, "slew": 400.0}})
+    want = dict(SHORT, mixer={"motor": {"tau": 0.03, "slew": 400.0}})
+    assert sosmc.run(sc, checksum=True, motor_tau=0.03).checksum == sosmc.run(want, checksum=True).checksum
+
+
+def test_no_keyword_leaves_the_paper_run():
+    assert sosmc.run(None, checksum=True).checksum == "05b3ecacbecadd85"
+
+
+@pytest.mark.parametrize(
+    "kw, words",
+    [
+        ({"control_rate": 0}, "control_rate: must be a rate > 0 Hz"),
+        ({"control_rate": "fast"}, "control_rate: must be a rate > 0 Hz"),
+        ({"control_rate": 300}, "control_rate=300: mixer.control_period"),
+        ({"delay": -0.001}, "delay: must be a delay >= 0 s"),
+        ({"delay": 100.0}, "delay=100.0: mixer.delay"),
+        ({"motor_tau": float("nan")}, "motor_tau: must be a time constant > 0 s"),
+        ({"sliding": "sideways"}, "sliding: must be one of explicit, implicit"),
+        ({"controller": "lqr"}, "controller: unknown kind 'lqr'"),
+    ],
+)
+def test_a_bad_value_raises_naming_the_keyword(kw, words):
+    with pytest.raises(ValueError) as e:
+        sosmc.run(SHORT, **kw)
+    assert words in str(e.value)
+
+
+def test_the_studies_take_the_keywords():
+    plain = sosmc.sweep("delay=0:0.004:2", "control_rate=1000:250:2", scenario=SHORT)
+    lagged = sosmc.sweep("delay=0:0.004:2", "control_rate=1000:250:2", scenario=SHORT, motor_tau=0.03)
+    assert plain.params[-3:] == ["control_rate", "delay", "motor_tau"]
+    assert list(lagged.columns()["motor_tau"]) == [0.03] * 4
+    assert not (plain.grid("rmse.x") == lagged.grid("rmse.x")).any()
+    mc = sosmc.montecarlo(runs=2, scenario=SHORT, motor_tau=0.03, motor_tau_spread=30)
+    assert mc.params[-4:] == ["tau1", "tau2", "tau3", "tau4"]
+    taus = mc.columns()["tau1"]
+    assert all(0.021 <= t <= 0.039 for t in taus) and taus[0] != 0.03
+    with pytest.raises(ValueError, match="motor_tau_spread: .*no mixer.motor"):
+        sosmc.montecarlo(runs=2, scenario=SHORT, motor_tau_spread=30)
+    with pytest.raises(ValueError, match="delay: must be a delay >= 0 s"):
+        sosmc.montecarlo(runs=2, scenario=SHORT, delay=-1)
