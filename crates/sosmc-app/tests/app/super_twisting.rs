@@ -61,3 +61,48 @@ fn the_switch_flies_b_with_super_twisting_on_its_surfaces() {
     assert_eq!(h.state().lab.kind(Side::B), ControllerKind::Sosmc);
     assert!(h.query_by_label("super-twisting k1[2]").is_none());
 }
+
+/// A super-twisting side's editor shows its own reaching law's k1, k2 and its
+/// surfaces' cz, cψ, not the SOSMC's ε, n, Φ (which do nothing for it); an
+/// edit of k1 re-runs that side with it, a refused value changes nothing.
+#[test]
+fn the_super_twisting_editor_shows_its_own_gains_and_edits_rerun() {
+    use egui::{Key, Modifiers};
+    let mut h = harness();
+    h.get_by_label("controller B: super-twisting").click();
+    h.run();
+    assert_eq!(h.state().editing, Side::B, "the editor edits B");
+    for gone in ["ε1 value", "n1 value", "Φ boundary layer value"] {
+        assert!(h.query_by_label(gone).is_none(), "{gone} is shown");
+    }
+    assert!(h.query_by_label_contains("Surfaces (B)").is_some());
+    assert!(h.query_by_label("cz value").is_some() && h.query_by_label("cψ value").is_some());
+    let type_into = |h: &mut Harness<'_, SosmcApp>, field: &str, text: &str| {
+        let name = format!("super-twisting {field} value");
+        h.get_by_label(&name).focus();
+        h.run();
+        h.key_press_modifiers(Modifiers::COMMAND, Key::A);
+        h.get_by_label(&name).type_text(text);
+        h.run();
+        h.key_press(Key::Enter);
+        h.run();
+    };
+    let version = h.state().lab.version;
+    type_into(&mut h, "k1[2]", "3.5");
+    let lab = &h.state().lab;
+    assert_eq!(lab.scenario(Side::B).controller.super_twisting.k1[2], 3.5);
+    assert!(lab.version > version, "B re-ran");
+    let direct = sosmc::run(lab.scenario(Side::B)).expect("a valid scenario");
+    assert_eq!(lab.result(Side::B).expect("a run").metrics, direct.metrics);
+    // Zero is outside the core's k > 0: refused, the gain stays.
+    let version = h.state().lab.version;
+    type_into(&mut h, "k2[0]", "0");
+    let lab = &h.state().lab;
+    assert!(lab.scenario(Side::B).controller.super_twisting.k2[0] > 0.0);
+    assert_eq!(lab.version, version, "no run for a refused value");
+    // Back to the SOSMC: its gains are there again.
+    h.get_by_label("controller B: SOSMC").click();
+    h.run();
+    assert!(h.query_by_label("ε1 value").is_some());
+    assert!(h.query_by_label_contains("Surfaces (B)").is_none());
+}

@@ -2,10 +2,11 @@
 //! or PID) and preset, the edited controller's poles and gains (or its PID
 //! gains), and the shared scenario.
 
+use super::gains::{gains_ui, surface_gains_ui};
 use super::pid::pid_ui;
 use super::poles::{Channel, channel_ui};
 use super::super_twisting::super_twisting_ui;
-use super::{gains::gains_ui, scenario::scenario_ui, side_color};
+use super::{scenario::scenario_ui, side_color};
 use crate::model::firmware::SOSMC_FIRMWARE_LABEL;
 use crate::model::lab::{Lab, Side, kind_label};
 use egui::{CollapsingHeader, RichText, Ui};
@@ -97,7 +98,7 @@ fn side_row(ui: &mut Ui, lab: &Lab, side: Side, edits: &mut Vec<Edit>) {
         (ControllerKind::Sosmc, Some(p)) => p.description().to_string(),
         (ControllerKind::Sosmc, None) => String::new(),
         (ControllerKind::SuperTwisting, _) => format!(
-            "{} flies super-twisting on the surfaces these poles place (ds/dt = −k1·|s|^(1/2)·sign s + v, dv/dt = −k2·sign s); its ε, n and Φ are the SOSMC's, kept for switching back",
+            "{} flies super-twisting on the surfaces these poles place (ds/dt = −k1·|s|^(1/2)·sign s + v, dv/dt = −k2·sign s); the SOSMC's ε, n and Φ are hidden, kept for switching back",
             side.name()
         ),
         (_, _) => format!(
@@ -158,10 +159,11 @@ pub fn controls_ui(ui: &mut Ui, lab: &Lab, editing: &mut Side) -> Vec<Edit> {
                 changed |= pid_ui(ui, &mut draft.controller.pid);
             });
     } else {
-        changed |= sosmc_ui(ui, side, &mut draft);
+        changed |= sosmc_ui(ui, side, lab.kind(side), &mut draft);
     }
     if lab.kind(side) == ControllerKind::SuperTwisting {
-        // Its surfaces are the SOSMC's (poles, cz, cψ above); its reaching law is its own.
+        // Its surfaces are the SOSMC's (poles, cz, cψ above); its reaching law is
+        // its own, shown instead of the SOSMC's ε, n, Φ.
         CollapsingHeader::new(
             RichText::new(format!("super-twisting gains ({})", side.name())).strong(),
         )
@@ -184,8 +186,10 @@ pub fn controls_ui(ui: &mut Ui, lab: &Lab, editing: &mut Side) -> Vec<Edit> {
 }
 
 /// The SOSMC's own settings of the edited side: poles (with the placement
-/// options) and the reaching-law gains. Returns true when something changed.
-fn sosmc_ui(ui: &mut Ui, side: Side, draft: &mut Scenario) -> bool {
+/// options) and the reaching-law gains; for a super-twisting side, which
+/// shares the surfaces only, the surfaces' cz and cψ instead of the gains.
+/// Returns true when something changed.
+fn sosmc_ui(ui: &mut Ui, side: Side, kind: ControllerKind, draft: &mut Scenario) -> bool {
     let mut changed = false;
     CollapsingHeader::new(RichText::new(format!("Poles ({})", side.name())).strong())
         .id_salt("poles")
@@ -212,6 +216,15 @@ fn sosmc_ui(ui: &mut Ui, side: Side, draft: &mut Scenario) -> bool {
                     .changed();
             });
         });
+    if kind == ControllerKind::SuperTwisting {
+        CollapsingHeader::new(RichText::new(format!("Surfaces ({})", side.name())).strong())
+            .id_salt("surface_gains")
+            .default_open(true)
+            .show(ui, |ui| {
+                changed |= surface_gains_ui(ui, &mut draft.controller.gains);
+            });
+        return changed;
+    }
     CollapsingHeader::new(RichText::new(format!("Gains ({})", side.name())).strong())
         .id_salt("gains")
         .default_open(true)

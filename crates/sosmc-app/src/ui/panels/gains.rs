@@ -1,5 +1,6 @@
 //! Gains of the four reaching laws ṡ = −ε·sat(s/Φ) − n·s and of the fully
-//! actuated surfaces s1 = cz·e_z + ė_z, s2 = cψ·e_ψ + ė_ψ (paper Table 1).
+//! actuated surfaces s1 = cz·e_z + ė_z, s2 = cψ·e_ψ + ė_ψ (paper Table 1);
+//! the surfaces' alone for a super-twisting side.
 
 use super::field::NumRow;
 use egui::Ui;
@@ -7,6 +8,31 @@ use sosmc::{Gains, Sliding};
 
 /// The axis of each reaching law, in the order of `Gains::eps` and `Gains::n`.
 const AXIS: [&str; 4] = ["z", "ψ", "x–θ", "y–φ"];
+
+/// The fully actuated surfaces' gains cz, cψ alone: what a super-twisting
+/// side uses of [`Gains`] (its reaching law has gains of its own, and the
+/// SOSMC's ε, n, Φ and discretisation do nothing for it). Returns true when
+/// something changed.
+pub fn surface_gains_ui(ui: &mut Ui, g: &mut Gains) -> bool {
+    let mut changed = false;
+    changed |= ui
+        .add(
+            NumRow::new("cz", &mut g.cz)
+                .range(0.0..=5.0)
+                .accept(0.0..=100.0)
+                .tip("s1 = cz·e_z + ė_z"),
+        )
+        .changed();
+    changed |= ui
+        .add(
+            NumRow::new("cψ", &mut g.cpsi)
+                .range(0.0..=5.0)
+                .accept(0.0..=100.0)
+                .tip("s2 = cψ·e_ψ + ė_ψ"),
+        )
+        .changed();
+    changed
+}
 
 /// Editor for one controller's gains. Returns true when something changed.
 pub fn gains_ui(ui: &mut Ui, g: &mut Gains) -> bool {
@@ -38,22 +64,7 @@ pub fn gains_ui(ui: &mut Ui, g: &mut Gains) -> bool {
                 .record("phi"),
         )
         .changed();
-    changed |= ui
-        .add(
-            NumRow::new("cz", &mut g.cz)
-                .range(0.0..=5.0)
-                .accept(0.0..=100.0)
-                .tip("s1 = cz·e_z + ė_z"),
-        )
-        .changed();
-    changed |= ui
-        .add(
-            NumRow::new("cψ", &mut g.cpsi)
-                .range(0.0..=5.0)
-                .accept(0.0..=100.0)
-                .tip("s2 = cψ·e_ψ + ė_ψ"),
-        )
-        .changed();
+    changed |= surface_gains_ui(ui, g);
     for (i, (axis, eps)) in AXIS.iter().zip(&mut g.eps).enumerate() {
         let (name, tip) = (
             format!("ε{}", i + 1),
