@@ -732,7 +732,11 @@ fn montecarlo_spec(options: MonteCarloOptions) -> PyResult<PySpec> {
     mc.motor_tau_pct = motor_tau_spread;
     mc.validate().map_err(|(setting, msg)| {
         // Name the keyword, not the CLI's flag.
-        let setting = if setting == "motor-tau-spread" { "motor_tau_spread" } else { setting };
+        let setting = if setting == "motor-tau-spread" {
+            "motor_tau_spread"
+        } else {
+            setting
+        };
         value_error(format!("{setting}: {msg}"))
     })?;
     Ok(PySpec {
