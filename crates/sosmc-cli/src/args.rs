@@ -96,6 +96,11 @@ pub struct LoopArgs {
     /// rounded up to whole steps. Sets mixer.delay.
     #[arg(long, value_name = "S", value_parser = non_negative, allow_negative_numbers = true)]
     pub delay: Option<f64>,
+    /// Release jitter of the law's samples, s (≥ 0, shorter than the control
+    /// period): each sample late by up to S, uniformly, on the step grid.
+    /// Sets mixer.jitter (seed: mixer.jitter_seed in the file).
+    #[arg(long, value_name = "S", value_parser = non_negative, allow_negative_numbers = true)]
+    pub jitter: Option<f64>,
     /// First-order lag of the rotor speeds, time constant in s (> 0). Sets mixer.motor.tau.
     #[arg(long, value_name = "S", value_parser = positive, allow_negative_numbers = true)]
     pub motor_tau: Option<f64>,

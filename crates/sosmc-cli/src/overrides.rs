@@ -18,6 +18,7 @@
 //! | `--every`   | `record_every`                                    |
 //! | `--control-rate` | `mixer.control_period` = 1/HZ                |
 //! | `--delay`   | `mixer.delay`                                     |
+//! | `--jitter`  | `mixer.jitter`                                    |
 //! | `--motor-tau` | `mixer.motor.tau` (a lag without limits if the file has no motor) |
 //! | `--motor-omega-min`, `--motor-omega-max`, `--motor-slew` | `mixer.motor.omega_min`, `.omega_max`, `.slew` |
 //! | `--estimator` | `sensors` (`ideal`: none; `kalman`: the file's, or the defaults) |
@@ -89,6 +90,9 @@ pub fn apply_loop(mut sc: Scenario, a: &LoopArgs) -> Result<Scenario, BadInput> 
     }
     if let Some(d) = a.delay {
         sc.mixer.delay = d;
+    }
+    if let Some(j) = a.jitter {
+        sc.mixer.jitter = j;
     }
     if let Some(tau) = a.motor_tau {
         sc.mixer.motor = Some(match sc.mixer.motor {

@@ -36,6 +36,18 @@ pub struct MixerConfig {
     /// The rotors' speed lag and limits (none: instant rotors).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub motor: Option<MotorConfig>,
+    /// Release jitter of the law's samples, s (≥ 0, shorter than
+    /// `control_period`): sample j runs at the step nearest to j·T + δ_j,
+    /// δ_j uniform in [0, jitter) ([`crate::actuation::timing`]).
+    #[serde(skip_serializing_if = "is_zero")]
+    pub jitter: f64,
+    /// Seed of the jitter's draws.
+    #[serde(skip_serializing_if = "is_zero_u64")]
+    pub jitter_seed: u64,
+}
+
+fn is_zero_u64(v: &u64) -> bool {
+    *v == 0
 }
 
 fn is_zero(v: &f64) -> bool {
@@ -50,6 +62,8 @@ impl Default for MixerConfig {
             control_period: None,
             delay: 0.0,
             motor: None,
+            jitter: 0.0,
+            jitter_seed: 0,
         }
     }
 }

@@ -119,6 +119,13 @@ impl Stepper {
                     .into(),
             });
         }
+        if sc.mixer.jitter != 0.0 {
+            return Err(ScenarioError::Invalid {
+                field: "mixer.jitter".into(),
+                problem: "a law driven from outside samples when it is stepped: its jitter is the caller's; set mixer.jitter to 0"
+                    .into(),
+            });
+        }
         let x0 = sc.initial;
         let start = [x0[idx::X], x0[idx::Y], x0[idx::Z], x0[idx::PSI]];
         let steps = sc.steps();

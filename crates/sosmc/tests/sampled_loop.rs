@@ -404,3 +404,89 @@ fn random_loops_never_panic() {
     }
     assert!(refused > 5 && flown > 5, "{refused} refused, {flown} flown");
 }
+
+/// Records the times the simulation asks its law for a fresh output.
+struct Recorder<C> {
+    inner: C,
+    times: Vec<f64>,
+}
+
+impl<C: Controller> Controller for Recorder<C> {
+    fn compute(&mut self, inp: &ControlInput) -> ControlOutput {
+        self.times.push(inp.t);
+        self.inner.compute(inp)
+    }
+    fn reset(&mut self) {
+        self.inner.reset();
+        self.times.clear();
+    }
+}
+
+/// With jitter J the sample j runs within [j·T, j·T + J] on the step grid,
+/// one per period, late by amounts spread over that window; the seed repeats
+/// them, another seed does not; without jitter the samples are j·T exactly.
+#[test]
+fn jittered_samples_run_late_within_their_window_and_repeat_by_seed() {
+    let mut sc = paper(5.0);
+    sc.mixer.control_period = Some(0.01);
+    sc.mixer.jitter = 0.006;
+    sc.mixer.jitter_seed = 9;
+    let times = |sc: &Scenario| {
+        let mut rec = Recorder {
+            inner: sosmc_of(sc),
+            times: Vec::new(),
+        };
+        run_with_controller(sc, &mut rec, CHECK).expect("valid");
+        rec.times
+    };
+    let t = times(&sc);
+    assert_eq!(t.len(), 500, "one sample per 10 ms period over 5 s");
+    let mut lates = Vec::new();
+    for (j, ti) in t.iter().enumerate() {
+        let late = ti - j as f64 * 0.01;
+        assert!((-1e-9..=0.006 + 1e-9).contains(&late), "sample {j} at {ti}");
+        lates.push((late / 1e-3).round() as i64);
+    }
+    assert_eq!(lates[0], 0, "the first sample is at t = 0");
+    // Every whole-step lateness 0…6 ms occurs (0 and 6 at half the others' rate).
+    for ms in 0..=6 {
+        assert!(lates.contains(&ms), "no sample {ms} ms late");
+    }
+    assert_eq!(times(&sc), t);
+    sc.mixer.jitter_seed = 10;
+    assert_ne!(times(&sc), t);
+    sc.mixer.jitter = 0.0;
+    let plain = times(&sc);
+    assert!(
+        plain
+            .iter()
+            .enumerate()
+            .all(|(j, ti)| (ti - j as f64 * 0.01).abs() < 1e-12)
+    );
+}
+
+#[test]
+fn jitter_needs_a_period_longer_than_itself() {
+    let mut sc = paper(1.0);
+    sc.mixer.jitter = 0.002;
+    let e = sc.validate().expect_err("no period").to_string();
+    assert!(
+        e.starts_with("mixer.jitter:") && e.contains("control_period"),
+        "{e}"
+    );
+    sc.mixer.control_period = Some(0.002);
+    let e = sc.validate().expect_err("not shorter").to_string();
+    assert!(
+        e.starts_with("mixer.jitter:") && e.contains("not shorter"),
+        "{e}"
+    );
+    sc.mixer.jitter = -0.001;
+    assert!(
+        sc.validate()
+            .expect_err("negative")
+            .to_string()
+            .starts_with("mixer.jitter:")
+    );
+    sc.mixer.jitter = 0.001;
+    assert!(sc.validate().is_ok());
+}

@@ -31,11 +31,11 @@ use crate::params::Derived;
 use crate::plant::Wrench;
 use crate::scenario::Scenario;
 use crate::state::State;
-use timing::{DelayLine, delay_steps, whole_steps};
+use timing::{DelayLine, Jitter, delay_steps, whole_steps};
 
 /// True when the scenario asks for anything beyond the ideal loop.
 pub fn is_active(m: &MixerConfig) -> bool {
-    m.control_period.is_some() || m.delay != 0.0 || m.motor.is_some()
+    m.control_period.is_some() || m.delay != 0.0 || m.motor.is_some() || m.jitter != 0.0
 }
 
 /// What the simulation loop asks of the path from the law to the plant.
@@ -97,6 +97,8 @@ pub struct Loop {
     saturate: Option<f64>,
     b: f64,
     k: f64,
+    /// With jitter: the release times' draws and the step of the next sample.
+    jitter: Option<Jitter>,
 }
 
 impl Loop {
@@ -121,6 +123,7 @@ impl Loop {
             saturate: m.saturate.then_some(m.omega_sq_max),
             b: sc.plant.b,
             k: sc.plant.k,
+            jitter: (m.jitter > 0.0).then(|| Jitter::new(m.jitter / sc.dt, period, m.jitter_seed)),
         })
     }
 }
@@ -128,7 +131,10 @@ impl Loop {
 impl Actuation for Loop {
     #[inline]
     fn samples_at(&self, k: u64) -> bool {
-        k.is_multiple_of(self.period)
+        match &self.jitter {
+            None => k.is_multiple_of(self.period),
+            Some(j) => k == j.next,
+        }
     }
     #[inline]
     fn control_dt(&self, dt: f64) -> f64 {
@@ -141,6 +147,9 @@ impl Actuation for Loop {
         if sampled {
             self.held = *out;
             self.line.push(k, out.u);
+            if let Some(j) = self.jitter.as_mut() {
+                j.advance();
+            }
         }
         let mut mixed = mixer.mix(&self.line.at(k));
         if let Some(r) = self.rotors.as_mut() {

@@ -11,6 +11,12 @@
 //!   number of steps acts late by less than one step. Until the first output
 //!   arrives the plant gets that first output, as if the vehicle had rested
 //!   at its initial state under the same law before t = 0.
+//! - **Jitter.** With `mixer.jitter` J > 0 the sample j ≥ 1 runs at step
+//!   k_j = j·N + min(⌊δ_j/dt + ½⌋, N − 1), δ_j uniform in [0, J) (J < T): a
+//!   task released late by up to J, never early, never past the next
+//!   period, on the step grid (a jitter below dt/2 rounds to none: take a
+//!   finer dt to resolve it). The first sample is at k = 0. The law is still
+//!   told the nominal period, as a fixed-rate firmware assumes.
 
 use crate::state::Inputs;
 use std::collections::VecDeque;
@@ -29,6 +35,39 @@ pub fn whole_steps(t: f64, dt: f64) -> Option<u64> {
 pub fn delay_steps(delay: f64, dt: f64) -> u64 {
     let r = delay / dt;
     libm::ceil(r - GRID_TOL * r.max(1.0)).max(0.0) as u64
+}
+
+/// The release times of a jittered law (module doc).
+#[derive(Clone, Debug)]
+pub struct Jitter {
+    /// J/dt, the largest lateness in steps (not rounded).
+    max_steps: f64,
+    period: u64,
+    /// Index of the next sample, and its step.
+    j: u64,
+    pub next: u64,
+    rng: crate::noise::Pcg32,
+}
+
+impl Jitter {
+    pub fn new(max_steps: f64, period: u64, seed: u64) -> Self {
+        Self {
+            max_steps,
+            period,
+            j: 0,
+            next: 0,
+            rng: crate::noise::Pcg32::new(seed, 3),
+        }
+    }
+
+    /// The sample at `next` ran: draw the one after it.
+    pub fn advance(&mut self) {
+        self.j += 1;
+        // next_f64 is in (0, 1]; 1 − it is in [0, 1), so δ < J.
+        let delta = (1.0 - self.rng.next_f64()) * self.max_steps;
+        let late = (libm::floor(delta + 0.5) as u64).min(self.period - 1);
+        self.next = self.j * self.period + late;
+    }
 }
 
 /// Outputs on their way to the actuators: each sample's u with the step at

@@ -122,6 +122,32 @@ pub fn validate(sc: &Scenario) -> Result<(), ScenarioError> {
             ));
         }
     }
+    let j = m.jitter;
+    if j != 0.0 {
+        let field = "mixer.jitter";
+        if !(j.is_finite() && j > 0.0) {
+            return Err(invalid(
+                field,
+                format!("must be a number of seconds >= 0, got {}", readable(j)),
+            ));
+        }
+        let Some(p) = m.control_period else {
+            return Err(invalid(
+                field,
+                "jitters the law's samples: give mixer.control_period too".into(),
+            ));
+        };
+        if j >= p {
+            return Err(invalid(
+                field,
+                format!(
+                    "{} s is not shorter than the control period ({} s)",
+                    readable(j),
+                    readable(p)
+                ),
+            ));
+        }
+    }
     if super::is_active(m) && sc.control_update == ControlUpdate::Stage {
         return Err(invalid(
             "control_update",

@@ -62,6 +62,30 @@ pub fn loop_ui(ui: &mut Ui, sc: &mut Scenario) -> bool {
     });
     if every != every_of(sc) {
         cand.mixer.control_period = (every > 1).then(|| f64::from(every) * sc.dt);
+        // A jitter as long as the new period would be refused: it goes.
+        if cand.mixer.jitter >= f64::from(every) * sc.dt {
+            cand.mixer.jitter = 0.0;
+        }
+    }
+    if every > 1 {
+        let mut jitter_ms = sc.mixer.jitter * 1e3;
+        let period_ms = f64::from(every) * sc.dt * 1e3;
+        if ui
+            .add(
+                NumRow::new("sample jitter", &mut jitter_ms)
+                    .label("jitter")
+                    .range(0.0..=period_ms)
+                    .accept(0.0..=1e6)
+                    .digits(3)
+                    .tip("ms, each sample released late by up to this, uniformly (on the step grid; 0: none)"),
+            )
+            .changed()
+        {
+            cand.mixer.jitter = jitter_ms * 1e-3;
+        }
+    } else if sc.mixer.jitter != 0.0 {
+        // Back to every step: a jitter has no period to live in.
+        cand.mixer.jitter = 0.0;
     }
     let mut delay_ms = sc.mixer.delay * 1e3;
     if ui
