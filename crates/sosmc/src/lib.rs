@@ -27,6 +27,7 @@ pub mod eigen;
 pub mod fastest;
 pub mod integrate;
 pub mod linearize;
+pub mod lockstep;
 pub mod margins;
 pub mod metrics;
 pub mod mixer;

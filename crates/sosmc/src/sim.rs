@@ -132,13 +132,13 @@ pub struct RunOptions {
 /// sin(a+δ) = sin a·cos δ + cos a·sin δ carries them on for up to 15 steps; on
 /// the paper run the values so chained stay within 1.3e-15 (6·2⁻⁵²) of fresh ones
 /// (measured; the unit test checks one rotation to 4·2⁻⁵²).
-const TRIG_REFRESH: u64 = 16;
+pub(crate) const TRIG_REFRESH: u64 = 16;
 
-const FNV_OFFSET: u64 = 0xcbf2_9ce4_8422_2325;
+pub(crate) const FNV_OFFSET: u64 = 0xcbf2_9ce4_8422_2325;
 const FNV_PRIME: u64 = 0x0000_0100_0000_01b3;
 
 #[inline]
-fn fnv_state(mut h: u64, x: &State) -> u64 {
+pub(crate) fn fnv_state(mut h: u64, x: &State) -> u64 {
     for v in x {
         for b in v.to_bits().to_le_bytes() {
             h ^= u64::from(b);

@@ -74,7 +74,7 @@ impl Trig {
 /// terms (δ⁷/5040 ≈ 2.5e-23 and δ⁶/720 ≈ 9e-20 at |δ| = 2e-3) are far below one
 /// ulp of sin δ and of cos δ. Plain IEEE arithmetic, so identical on every target.
 #[inline(always)]
-fn sincos_small(d: f64) -> (f64, f64) {
+pub(crate) fn sincos_small(d: f64) -> (f64, f64) {
     const S3: f64 = -1.0 / 6.0;
     const S5: f64 = 1.0 / 120.0;
     const C2: f64 = -0.5;
@@ -91,7 +91,7 @@ fn sincos_small(d: f64) -> (f64, f64) {
 /// result at most by one ulp, and rarely. Half the operations: the RK4 stages
 /// and the step starts rotate twelve angles per step, most by less than 1e-4 rad.
 #[inline(always)]
-fn sincos_tiny(d: f64) -> (f64, f64) {
+pub(crate) fn sincos_tiny(d: f64) -> (f64, f64) {
     const S3: f64 = -1.0 / 6.0;
     const C2: f64 = -0.5;
     let d2 = d * d;

@@ -122,7 +122,7 @@ pub fn sat(s: f64, phi: f64) -> f64 {
 /// NaN as −: −COS_GUARD). Written as max(|c|, guard) with the sign chosen after,
 /// which the compiler turns into a select instead of a branch.
 #[inline]
-fn guard_cos(c: f64) -> f64 {
+pub(crate) fn guard_cos(c: f64) -> f64 {
     let m = c.abs().max(COS_GUARD);
     if c >= 0.0 { m } else { -m }
 }
@@ -163,20 +163,20 @@ pub fn yaw_frame_rates(dpsi: f64, e_b: [f64; 2], v_b: [f64; 2], a_b: [f64; 2]) -
 /// The SOSMC with its own model of the quadrotor.
 #[derive(Clone, Debug)]
 pub struct Sosmc {
-    model: Derived,
-    gains: Gains,
-    placement: Placement,
+    pub(crate) model: Derived,
+    pub(crate) gains: Gains,
+    pub(crate) placement: Placement,
     cubic_x: Cubic,
     cubic_y: Cubic,
     /// 1/Φ (0 when Φ = 0): sat(s/Φ) is evaluated as clamp(s·(1/Φ)), a
     /// multiplication instead of a division on each step's critical path.
-    inv_bl: f64,
+    pub(crate) inv_bl: f64,
     /// Each channel's coefficients at 1/g = 1, [k1, k0, c3, c4] (x–θ) and
     /// [k5, k4, c7, c8] (y–φ): fixed for a run, so made once here rather than
     /// at every step (the same operations, so the same bits). c3 and c7 are
     /// read from [`SURFACE_C3`], the constant, so that dividing by them folds away.
-    unit_x: [f64; 4],
-    unit_y: [f64; 4],
+    pub(crate) unit_x: [f64; 4],
+    pub(crate) unit_y: [f64; 4],
 }
 
 impl Sosmc {

@@ -1,0 +1,166 @@
+//! The lockstep driver: up to [`LANES`] runs advance one step at a time side
+//! by side, the law, the mixer and the plant on all lanes at once, each
+//! run's scalar side ([`Lane`]) on its own. A run that ends (its last step,
+//! or divergence) leaves its lane, which takes the next run of the queue; once
+//! the queue is empty, ended lanes idle (they keep computing on their last
+//! values, and nothing reads them) until every run is done.
+
+use super::lane::Lane;
+use super::lanes::{F4, LANES, M4, State4, lane, set_lane};
+use super::mixer::Mixer4;
+use super::plant::{Derived4, Wrench4, rk4_step};
+use super::sosmc::{Ref4, Sosmc4};
+use super::trig::{Trig4, fresh_trig};
+use crate::control::ControlOutput;
+use crate::control::sosmc::Sosmc;
+use crate::mixer::Mixed;
+use crate::scenario::Scenario;
+use crate::sim::{RunOptions, SimResult};
+use crate::state::idx;
+
+/// Everything the lanes compute with: the runs' parameters and states.
+#[derive(Default)]
+struct Vectors {
+    plant: Derived4,
+    law: Sosmc4,
+    mixer: Mixer4,
+    dt: F4,
+    x: State4,
+    prev_ang: [F4; 3],
+    prev_trig: Trig4,
+    w: Wrench4,
+}
+
+impl Vectors {
+    /// Lane `j` takes the run `sc` from its initial state.
+    fn load(&mut self, j: usize, sc: &Scenario) {
+        self.plant.set_lane(j, &sc.plant.derived());
+        let c = &sc.controller;
+        self.law
+            .set_lane(j, &Sosmc::new(&c.model, c.gains, c.placement));
+        self.mixer.set_lane(j, &sc.mixer, sc.plant.b, sc.plant.k);
+        self.dt.0[j] = sc.dt;
+        set_lane(&mut self.x, j, &sc.initial);
+    }
+}
+
+/// Runs every scenario of `runs` (each validated and qualifying, see
+/// [`super::qualifies`]) in lockstep on `lanes` lanes (1 to [`LANES`]);
+/// results in the order of `runs`.
+pub fn run_group(runs: &[&Scenario], lanes: usize, opts: RunOptions) -> Vec<SimResult> {
+    #[cfg(target_arch = "x86_64")]
+    if std::is_x86_feature_detected!("avx2") {
+        // SAFETY: `run_group_avx2` needs AVX2, which the CPU was just seen to have.
+        return unsafe { run_group_avx2(runs, lanes, opts) };
+    }
+    run_group_body(runs, lanes, opts)
+}
+
+/// [`run_group_body`] compiled with AVX2 enabled: four f64 lanes in one
+/// register (the scalar loop's reason for the same, in [`crate::sim`]).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn run_group_avx2(runs: &[&Scenario], lanes: usize, opts: RunOptions) -> Vec<SimResult> {
+    run_group_body(runs, lanes, opts)
+}
+
+#[inline(always)]
+fn run_group_body(runs: &[&Scenario], lanes: usize, opts: RunOptions) -> Vec<SimResult> {
+    let width = lanes.clamp(1, LANES);
+    let mut results: Vec<Option<SimResult>> = (0..runs.len()).map(|_| None).collect();
+    let mut queue = runs.iter().enumerate();
+    let mut slots: [Option<Lane>; LANES] = std::array::from_fn(|_| None);
+    let mut v = Vectors::default();
+    let mut starts: [Option<super::lane::Start>; LANES] = std::array::from_fn(|_| None);
+    loop {
+        for j in 0..width {
+            if slots[j].is_none()
+                && let Some((i, sc)) = queue.next()
+            {
+                v.load(j, sc);
+                slots[j] = Some(Lane::new(i, sc, opts));
+            }
+        }
+        let active = M4::from_fn(|j| slots[j].is_some());
+        if !active.any() {
+            break;
+        }
+        // The step start's sin/cos: rotated on from the last step's, fresh
+        // (libm) where the run's own loop takes fresh ones.
+        let x = v.x;
+        let ang = [x[idx::PHI], x[idx::THETA], x[idx::PSI]];
+        let fresh = M4::from_fn(|j| slots[j].as_ref().is_none_or(Lane::fresh_trig));
+        let inc = [
+            ang[0] - v.prev_ang[0],
+            ang[1] - v.prev_ang[1],
+            ang[2] - v.prev_ang[2],
+        ];
+        let mut trig = v.prev_trig.shifted_from(&inc, fresh, || ang);
+        let mut xin = x;
+        let mut tin = trig;
+        let mut r = Ref4::default();
+        for j in 0..LANES {
+            let Some(run) = slots[j].as_mut() else {
+                continue;
+            };
+            let xj = lane(&x, j);
+            if run.fresh_trig() {
+                let t = fresh_trig(&[xj[idx::PHI], xj[idx::THETA], xj[idx::PSI]]);
+                trig.set_lane(j, &t);
+                tin.set_lane(j, &t);
+            }
+            match run.start(&xj, &trig.lane(j)) {
+                Some(s) => {
+                    r.set_lane(j, &s.r);
+                    if let Some((xm, tm)) = &s.measured {
+                        set_lane(&mut xin, j, xm);
+                        tin.set_lane(j, tm);
+                    }
+                    starts[j] = Some(s);
+                }
+                None => {
+                    if let Some(run) = slots[j].take() {
+                        let i = run.slot;
+                        results[i] = Some(run.finish());
+                    }
+                }
+            }
+        }
+        let out = v.law.compute(&xin, &tin, &r);
+        let mixed = v.mixer.mix(&out.u);
+        for j in 0..LANES {
+            let Some(run) = slots[j].as_mut() else {
+                continue;
+            };
+            let Some(s) = starts[j].take() else {
+                continue;
+            };
+            let xj = lane(&x, j);
+            let u = lane(&out.u, j);
+            let m = Mixed {
+                omega_sq: lane(&mixed.omega_sq, j),
+                realisable: mixed.realisable.0[j],
+                u: lane(&mixed.u, j),
+            };
+            let whole = || ControlOutput {
+                u,
+                s: lane(&out.s, j),
+                c: lane(&out.c, j),
+            };
+            match run.end(&xj, &s.r, whole, &m, &u) {
+                Some(w) => v.w.set_lane(j, &w),
+                None => {
+                    if let Some(run) = slots[j].take() {
+                        let i = run.slot;
+                        results[i] = Some(run.finish());
+                    }
+                }
+            }
+        }
+        let idle = M4::from_fn(|j| slots[j].is_none());
+        v.prev_ang = ang;
+        v.prev_trig = trig;
+        v.x = rk4_step(&v.plant, &x, &trig, &mixed.u, &v.w, v.dt, idle);
+    }
+    results.into_iter().flatten().collect()
+}

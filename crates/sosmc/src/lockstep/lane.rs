@@ -1,0 +1,215 @@
+//! One run's scalar side in a lockstep group: everything of
+//! [`crate::sim`]'s loop that is not the law, the mixer or the plant: the
+//! step counter and clock, the divergence checks, the checksum, the
+//! reference's segments, the measurement noise, the metrics
+//! ([`Accumulator`], per run and per step, as in the scalar loop), the
+//! recorded samples and the disturbance.
+//!
+//! The order of the calls is the scalar loop's, so that every number a run
+//! reports is computed from the same values by the same code.
+
+use crate::control::ControlOutput;
+use crate::metrics::Accumulator;
+use crate::mixer::Mixed;
+use crate::noise::{Pcg32, corrupt};
+use crate::plant::Wrench;
+use crate::reference::{RefSample, Track};
+use crate::scenario::Scenario;
+use crate::sim::{
+    ChannelDesign, FNV_OFFSET, Outcome, RunOptions, Sample, SimResult, TRIG_REFRESH, divergence,
+    fnv_state,
+};
+use crate::state::{State, Trig, idx};
+
+/// What a step's start gives the law: the reference, and (with noise) the
+/// measured state and its sin/cos.
+pub struct Start {
+    pub r: RefSample,
+    pub measured: Option<(State, Trig)>,
+}
+
+/// One run in a lane.
+pub struct Lane<'a> {
+    /// The run's position in the caller's list.
+    pub slot: usize,
+    sc: &'a Scenario,
+    pub k: u64,
+    n: u64,
+    track: Track,
+    acc: Accumulator,
+    noisy: bool,
+    sigma: State,
+    rng: Pcg32,
+    disturbed: bool,
+    every: u64,
+    samples: Vec<Sample>,
+    checksum: Option<u64>,
+    hint: usize,
+    seg: Option<usize>,
+    next_switch: u64,
+    target: [f64; 4],
+    held: Option<RefSample>,
+    until_record: u64,
+    outcome: Outcome,
+    k_end: u64,
+}
+
+impl<'a> Lane<'a> {
+    /// The run's scalar state before its first step (as `simulate_body` sets it up).
+    pub fn new(slot: usize, sc: &'a Scenario, opts: RunOptions) -> Self {
+        let dt = sc.dt;
+        let n = sc.steps();
+        let x0 = sc.initial;
+        let start = [x0[idx::X], x0[idx::Y], x0[idx::Z], x0[idx::PSI]];
+        let track = Track::new(&sc.reference, dt, start, n as f64 * dt);
+        let acc = Accumulator::new(
+            &track,
+            dt,
+            start,
+            n,
+            sc.mixer.saturate || crate::actuation::is_active(&sc.mixer),
+        );
+        let every = u64::from(sc.record_every);
+        let target = track.target(None);
+        Self {
+            slot,
+            sc,
+            k: 0,
+            n,
+            acc,
+            noisy: sc.noise.is_active(),
+            sigma: sc.noise.sigmas(),
+            rng: Pcg32::new(sc.noise.seed, 0),
+            disturbed: !sc.disturbance.is_zero(),
+            every,
+            samples: Vec::with_capacity((n / every + 2) as usize),
+            checksum: opts.checksum.then_some(FNV_OFFSET),
+            hint: 0,
+            seg: None,
+            next_switch: 0,
+            target,
+            held: None,
+            until_record: 0,
+            outcome: Outcome::Completed,
+            k_end: 0,
+            track,
+        }
+    }
+
+    /// True when this step's sin/cos are fresh libm values, not rotated on.
+    #[inline(always)]
+    pub fn fresh_trig(&self) -> bool {
+        self.k.is_multiple_of(TRIG_REFRESH)
+    }
+
+    /// t_k = k·dt, through i64 as in the scalar loop.
+    #[inline(always)]
+    fn t(&self) -> f64 {
+        (self.k as i64) as f64 * self.sc.dt
+    }
+
+    /// The step's start with the state `x` and its sin/cos: `None` when the
+    /// run stops here (it diverged; the reason is kept).
+    #[inline(always)]
+    pub fn start(&mut self, x: &State, trig: &Trig) -> Option<Start> {
+        let k = self.k;
+        if let Some(reason) = divergence(x, trig, self.sc) {
+            self.outcome = Outcome::Diverged {
+                t: self.t(),
+                step: k,
+                reason,
+            };
+            return None;
+        }
+        if let Some(h) = self.checksum.as_mut() {
+            *h = fnv_state(*h, x);
+        }
+        if k >= self.next_switch {
+            self.seg = self.track.segment_at(k, self.hint);
+            if let Some(s) = self.seg {
+                self.hint = s;
+            }
+            self.next_switch = self.track.next_switch_after(k);
+            self.target = self.track.target(self.seg);
+            self.held = self
+                .track
+                .is_constant_in(self.seg)
+                .then(|| self.track.sample(k, self.seg));
+        }
+        let r = match self.held {
+            Some(r) => r,
+            None => self.track.sample(k, self.seg),
+        };
+        let measured = self.noisy.then(|| {
+            let xm = corrupt(&mut self.rng, x, &self.sigma);
+            (xm, Trig::of(&xm))
+        });
+        Some(Start { r, measured })
+    }
+
+    /// The step's end, given the law's output and the mixer's: the metrics,
+    /// the sample, and the disturbance over the step; `None` when this was
+    /// the run's last step.
+    #[inline(always)]
+    pub fn end(
+        &mut self,
+        x: &State,
+        r: &RefSample,
+        out: impl FnOnce() -> ControlOutput,
+        mixed: &Mixed,
+        u: &[f64; 4],
+    ) -> Option<Wrench> {
+        let k = self.k;
+        let last = k == self.n;
+        self.acc.record(
+            k,
+            x,
+            &r.pos,
+            self.seg,
+            &self.target,
+            (!last).then_some((u, &mixed.u, mixed.realisable)),
+        );
+        self.k_end = k + 1;
+        if self.until_record == 0 || last {
+            self.until_record = self.every;
+            let o = out();
+            self.samples.push(Sample {
+                t: self.t(),
+                x: *x,
+                u: o.u,
+                u_applied: mixed.u,
+                s: o.s,
+                c: o.c,
+                r: r.pos,
+                omega_sq: mixed.omega_sq,
+            });
+        }
+        self.until_record -= 1;
+        if last {
+            return None;
+        }
+        let w = if self.disturbed {
+            self.sc.disturbance.at(self.t())
+        } else {
+            Wrench::default()
+        };
+        self.k += 1;
+        Some(w)
+    }
+
+    /// The run's result, as `simulate_body` returns it.
+    pub fn finish(self) -> SimResult {
+        let pl = self.sc.controller.placement;
+        SimResult {
+            outcome: self.outcome,
+            metrics: self.acc.finish(self.k_end),
+            design: [
+                ChannelDesign::of(&pl.x_theta),
+                ChannelDesign::of(&pl.y_design()),
+            ],
+            samples: self.samples,
+            steps: self.k_end.saturating_sub(1),
+            checksum: self.checksum,
+        }
+    }
+}

@@ -1,0 +1,212 @@
+//! Four f64 lanes, one run each: the structure-of-arrays value the lockstep
+//! step computes with.
+//!
+//! Every operation is the scalar IEEE operation applied to each lane on its
+//! own, in the order the expression is written: `a * b + c` is, per lane j,
+//! `a[j] * b[j] + c[j]`, rounded after the product and after the sum, exactly
+//! as the scalar loop rounds it (Rust never fuses a multiply and an add and
+//! never reassociates). The compiler packs the four lanes into one SIMD
+//! instruction where it can (one AVX register, two SSE2 or wasm `simd128`
+//! ones); whatever it emits, each lane's bits are the scalar expression's.
+//! Functions with branches or special cases (`max`, `clamp`, the guards) go
+//! through [`F4::map`] with the scalar function itself, so they cannot drift
+//! from it.
+
+use std::ops::{Add, Div, Mul, Neg, Sub};
+
+/// Lanes in a lockstep group.
+pub const LANES: usize = 4;
+
+/// One f64 per lane.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[repr(C, align(32))]
+pub struct F4(pub [f64; LANES]);
+
+/// One flag per lane.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct M4(pub [bool; LANES]);
+
+impl F4 {
+    /// The same value in every lane.
+    #[inline(always)]
+    pub fn splat(v: f64) -> Self {
+        Self([v; LANES])
+    }
+
+    /// Lane j is `f(j)`.
+    #[inline(always)]
+    pub fn from_fn(f: impl FnMut(usize) -> f64) -> Self {
+        Self(std::array::from_fn(f))
+    }
+
+    /// The scalar `f` on each lane.
+    #[inline(always)]
+    pub fn map(self, f: impl Fn(f64) -> f64) -> Self {
+        Self(self.0.map(f))
+    }
+
+    /// The scalar `f` on each pair of lanes.
+    #[inline(always)]
+    pub fn zip(self, o: Self, f: impl Fn(f64, f64) -> f64) -> Self {
+        Self::from_fn(|j| f(self.0[j], o.0[j]))
+    }
+
+    /// |x| per lane.
+    #[inline(always)]
+    pub fn abs(self) -> Self {
+        self.map(f64::abs)
+    }
+
+    /// `f64::max` per lane (NaN loses to a number, as in the scalar code).
+    #[inline(always)]
+    pub fn max(self, o: Self) -> Self {
+        self.zip(o, f64::max)
+    }
+
+    /// Per lane: `self[j] <= o[j]` (false for NaN).
+    #[inline(always)]
+    pub fn le(self, o: Self) -> M4 {
+        M4(std::array::from_fn(|j| self.0[j] <= o.0[j]))
+    }
+
+    /// Per lane: `self[j] > o[j]` (false for NaN).
+    #[inline(always)]
+    pub fn gt(self, o: Self) -> M4 {
+        M4(std::array::from_fn(|j| self.0[j] > o.0[j]))
+    }
+
+    /// Per lane: `self[j] >= o[j]` (false for NaN).
+    #[inline(always)]
+    pub fn ge(self, o: Self) -> M4 {
+        M4(std::array::from_fn(|j| self.0[j] >= o.0[j]))
+    }
+}
+
+impl M4 {
+    #[inline(always)]
+    pub fn splat(b: bool) -> Self {
+        Self([b; LANES])
+    }
+
+    /// Lane j is `f(j)`.
+    #[inline(always)]
+    pub fn from_fn(f: impl FnMut(usize) -> bool) -> Self {
+        Self(std::array::from_fn(f))
+    }
+
+    #[inline(always)]
+    pub fn and(self, o: Self) -> Self {
+        Self(std::array::from_fn(|j| self.0[j] & o.0[j]))
+    }
+
+    #[inline(always)]
+    pub fn or(self, o: Self) -> Self {
+        Self(std::array::from_fn(|j| self.0[j] | o.0[j]))
+    }
+
+    #[inline(always)]
+    pub fn not(self) -> Self {
+        Self(self.0.map(|b| !b))
+    }
+
+    /// True when every lane is set (not short-circuited: one branch for four).
+    #[inline(always)]
+    pub fn all(self) -> bool {
+        self.0.iter().fold(true, |a, &b| a & b)
+    }
+
+    /// True when some lane is set.
+    #[inline(always)]
+    pub fn any(self) -> bool {
+        self.0.iter().fold(false, |a, &b| a | b)
+    }
+
+    /// Per lane: `yes[j]` where set, else `no[j]` (a choice, no arithmetic:
+    /// each lane keeps the bits of the branch its scalar run takes).
+    #[inline(always)]
+    pub fn select(self, yes: F4, no: F4) -> F4 {
+        F4::from_fn(|j| if self.0[j] { yes.0[j] } else { no.0[j] })
+    }
+}
+
+macro_rules! lane_op {
+    ($tr:ident, $f:ident, $op:tt) => {
+        impl $tr for F4 {
+            type Output = F4;
+            #[inline(always)]
+            fn $f(self, o: F4) -> F4 {
+                F4::from_fn(|j| self.0[j] $op o.0[j])
+            }
+        }
+        impl $tr<f64> for F4 {
+            type Output = F4;
+            #[inline(always)]
+            fn $f(self, o: f64) -> F4 {
+                F4::from_fn(|j| self.0[j] $op o)
+            }
+        }
+        impl $tr<F4> for f64 {
+            type Output = F4;
+            #[inline(always)]
+            fn $f(self, o: F4) -> F4 {
+                F4::from_fn(|j| self $op o.0[j])
+            }
+        }
+    };
+}
+
+lane_op!(Add, add, +);
+lane_op!(Sub, sub, -);
+lane_op!(Mul, mul, *);
+lane_op!(Div, div, /);
+
+impl Neg for F4 {
+    type Output = F4;
+    #[inline(always)]
+    fn neg(self) -> F4 {
+        self.map(|v| -v)
+    }
+}
+
+/// A 12-state vector, one run per lane (index with [`crate::state::idx`]).
+pub type State4 = [F4; crate::state::N_STATES];
+
+/// Lane `j` of a lane vector, as the scalar loop's value.
+#[inline(always)]
+pub fn lane<const N: usize>(v: &[F4; N], j: usize) -> [f64; N] {
+    std::array::from_fn(|i| v[i].0[j])
+}
+
+/// Writes a scalar vector into lane `j`.
+#[inline(always)]
+pub fn set_lane<const N: usize>(v: &mut [F4; N], j: usize, s: &[f64; N]) {
+    for i in 0..N {
+        v[i].0[j] = s[i];
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    /// Each lane is its own scalar expression, rounding and NaN rules included.
+    #[test]
+    fn lanes_are_scalar_expressions() {
+        let a = F4([1.0, -0.0, f64::NAN, 3.0e300]);
+        let b = F4([3.0, 2.0, 1.0, 1.0e10]);
+        let c = F4([0.1, f64::INFINITY, 0.0, -1.0]);
+        let v = a * b + c / b - 2.0 * a;
+        for j in 0..LANES {
+            let s = a.0[j] * b.0[j] + c.0[j] / b.0[j] - 2.0 * a.0[j];
+            assert_eq!(v.0[j].to_bits(), s.to_bits(), "lane {j}");
+        }
+        let m = a.max(F4::splat(0.5));
+        assert_eq!(m.0, [1.0, 0.5, 0.5, 3.0e300]);
+        let pick = a.gt(F4::splat(0.0)).select(b, c);
+        assert_eq!(pick.0[0], 3.0);
+        assert_eq!(pick.0[1], f64::INFINITY);
+        assert_eq!(pick.0[2], 0.0, "NaN > 0 is false");
+    }
+}

@@ -1,0 +1,91 @@
+//! Lockstep batches: several runs of a batch advance side by side, the law,
+//! the mixer and the plant's RK4 step computed for four runs at once in a
+//! structure-of-arrays step ([`lanes::F4`], which the compiler packs into SIMD
+//! registers), while each run keeps its own scalar bookkeeping: divergence
+//! checks, metrics, noise, reference, samples ([`lane`]).
+//!
+//! **Every run's result is bit for bit its scalar run's** ([`crate::sim::run_with`]):
+//! the same `SimResult`, the same checksum of every state at every step.
+//! How: each lane's arithmetic is the scalar loop's IEEE operations in the
+//! same order (Rust neither fuses a multiply and an add nor reassociates, so
+//! packing four lanes into one instruction changes no bit); where the scalar
+//! code branches on a run's settings or state, each lane keeps the side its
+//! own run takes ([`lanes::M4::select`]); the transcendentals are the scalar
+//! libm calls per lane, where the scalar loop makes them (fresh sin/cos every
+//! 16 steps and where an angle's increment is not small; the noise's draws),
+//! the rotation in between being arithmetic ([`trig`]). The test
+//! `lockstep_lanes_equal_scalar_runs` holds every lane to its scalar run over
+//! random scenarios, diverging ones and ones of different lengths included.
+//!
+//! What it covers: the ideal loop (no control period, delay or motors), RK4
+//! with the control held over the step (the default `control_update`), the
+//! SOSMC with the explicit reaching law (the default). Any other scenario
+//! runs through [`crate::sim`] as before ([`qualifies`]).
+
+pub mod group;
+pub mod lane;
+pub mod lanes;
+pub mod mixer;
+pub mod plant;
+pub mod sosmc;
+pub mod trig;
+
+#[cfg(all(test, not(target_arch = "wasm32")))]
+mod tests;
+
+use crate::control::sliding::Sliding;
+use crate::integrate::Method;
+use crate::scenario::{ControlUpdate, ControllerKind, Scenario, ScenarioError};
+use crate::sim::{RunOptions, SimResult};
+pub use lanes::LANES;
+
+/// Lanes a batch uses unless told otherwise.
+pub const DEFAULT_LANES: usize = LANES;
+
+/// True when the lockstep step covers this scenario: the ideal loop, RK4 with
+/// the control held over the step, the SOSMC with explicit sliding.
+pub fn qualifies(sc: &Scenario) -> bool {
+    sc.integrator == Method::Rk4
+        && sc.control_update == ControlUpdate::Held
+        && !crate::actuation::is_active(&sc.mixer)
+        && sc.controller.kind == ControllerKind::Sosmc
+        && sc.controller.gains.sliding == Sliding::Explicit
+}
+
+/// Runs every scenario as [`crate::sim::run_with`] would, the qualifying ones
+/// in lockstep on `lanes` lanes (1: all of them one at a time, the scalar
+/// path; more than [`LANES`] counts as [`LANES`]); results in the order given.
+pub fn run_all(
+    scenarios: &[&Scenario],
+    lanes: usize,
+    opts: RunOptions,
+) -> Vec<Result<SimResult, ScenarioError>> {
+    let mut out: Vec<Option<Result<SimResult, ScenarioError>>> =
+        (0..scenarios.len()).map(|_| None).collect();
+    let mut group = Vec::new();
+    let mut at = Vec::new();
+    for (i, sc) in scenarios.iter().enumerate() {
+        match sc.validate() {
+            Err(e) => out[i] = Some(Err(e)),
+            Ok(()) if lanes > 1 && qualifies(sc) => {
+                group.push(*sc);
+                at.push(i);
+            }
+            Ok(()) => out[i] = Some(crate::sim::run_with(sc, opts)),
+        }
+    }
+    for (i, r) in at.into_iter().zip(group::run_group(&group, lanes, opts)) {
+        out[i] = Some(Ok(r));
+    }
+    out.into_iter()
+        .map(|r| {
+            // Every run is filled above: the group returns one result per run.
+            r.unwrap_or_else(|| {
+                Err(ScenarioError::Invalid {
+                    field: "batch".into(),
+                    problem: "a run of the lockstep group gave no result".into(),
+                })
+            })
+        })
+        .collect()
+}

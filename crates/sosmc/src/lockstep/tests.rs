@@ -1,0 +1,177 @@
+//! Every lane of a lockstep group gives its scalar run's result, bit for bit.
+
+use super::*;
+use crate::disturbance::Gust;
+use crate::noise::Pcg32;
+use crate::state::idx;
+use crate::{Design, Preset, Schedule};
+
+/// A qualifying scenario off the paper's in many directions at once, from
+/// `rng`: presets or poles anywhere (some unstable, some too aggressive),
+/// Φ = 0 or not, the gains, dt and the duration (so lanes end at different
+/// steps), mass and inertia ±30 %, the model's mass off the plant's, noise with
+/// its own seed (sometimes huge), wind and a gust, the mixer's clamp, the yaw
+/// frame, drag-aware placement, the hover schedule, a tilted, spinning start.
+fn random_scenario(rng: &mut Pcg32) -> Scenario {
+    let mut u = |a: f64, b: f64| a + (b - a) * rng.next_f64();
+    let mut sc = Scenario::default();
+    sc.duration = u(0.3, 4.0);
+    sc.dt = [1e-3, 5e-4, 2e-3][(u(0.0, 3.0) as usize).min(2)];
+    sc.record_every = 1 + u(0.0, 40.0) as u32;
+    let pl = &mut sc.controller.placement;
+    pl.x_theta = if u(0.0, 1.0) < 0.4 {
+        Preset::ALL[(u(0.0, 5.0) as usize).min(4)].design()
+    } else {
+        Design::RealAndPair {
+            real: u(-12.0, 0.5),
+            re: u(-12.0, 0.5),
+            im: u(0.01, 6.0),
+        }
+    };
+    if u(0.0, 1.0) < 0.2 {
+        pl.y_phi = Some(Design::RealAndPair {
+            real: u(-6.0, -0.5),
+            re: u(-6.0, -0.5),
+            im: u(0.01, 3.0),
+        });
+    }
+    pl.yaw_frame = u(0.0, 1.0) < 0.25;
+    pl.drag_aware = u(0.0, 1.0) < 0.25;
+    if u(0.0, 1.0) < 0.25 {
+        pl.schedule = Schedule::Hover;
+    }
+    let g = &mut sc.controller.gains;
+    g.boundary_layer = if u(0.0, 1.0) < 0.2 { 0.0 } else { u(1e-3, 0.3) };
+    g.cz = u(0.5, 3.0);
+    g.cpsi = u(0.5, 3.0);
+    for i in 0..4 {
+        g.eps[i] *= u(0.5, 2.0);
+        g.n[i] *= u(0.5, 2.0);
+    }
+    let p = &mut sc.plant;
+    p.m *= u(0.7, 1.3);
+    p.jx *= u(0.7, 1.3);
+    p.jy *= u(0.7, 1.3);
+    p.jz *= u(0.7, 1.3);
+    sc.controller.model.m *= u(0.8, 1.25);
+    if u(0.0, 1.0) < 0.4 {
+        sc.noise.seed = u(0.0, 1e6) as u64;
+        let big = if u(0.0, 1.0) < 0.2 { 50.0 } else { 1.0 };
+        sc.noise.sigma_angle = big * u(0.0, 0.01);
+        sc.noise.sigma_rate = big * u(0.0, 0.02);
+        sc.noise.sigma_position = u(0.0, 0.01);
+        sc.noise.sigma_velocity = u(0.0, 0.01);
+    }
+    if u(0.0, 1.0) < 0.3 {
+        sc.disturbance.wind_force = [u(-1.0, 1.0), u(-1.0, 1.0), u(-0.5, 0.5)];
+        sc.disturbance.wind_torque = [u(-0.01, 0.01), 0.0, u(-0.01, 0.01)];
+    }
+    if u(0.0, 1.0) < 0.2 {
+        sc.disturbance.gust = Some(Gust {
+            start: u(0.0, 1.0),
+            duration: u(0.05, 0.5),
+            force: [u(-3.0, 3.0), 0.0, u(-2.0, 2.0)],
+            torque: [0.0, u(-0.05, 0.05), 0.0],
+        });
+    }
+    if u(0.0, 1.0) < 0.3 {
+        sc.mixer.saturate = true;
+        sc.mixer.omega_sq_max = u(0.55, 2.0);
+    }
+    sc.initial[idx::PHI] = u(-0.6, 0.6);
+    sc.initial[idx::DTHETA] = u(-3.0, 3.0);
+    sc.initial[idx::DPSI] = u(-1.0, 1.0);
+    sc
+}
+
+/// Debug prints every f64 so that it reads back to the same bits (NaN too).
+fn bits(r: &Result<SimResult, ScenarioError>) -> String {
+    format!("{r:?}")
+}
+
+/// 60 random qualifying scenarios, interleaved with a few the lockstep path
+/// does not cover (RK45, per-stage control, the PID, a sampled loop) and one
+/// refused: on 4, 3 and 2 lanes every result is the scalar run's (outcome,
+/// metrics, samples, the checksum of every state at every step), in order.
+#[test]
+fn lockstep_lanes_equal_scalar_runs() {
+    let opts = RunOptions { checksum: true };
+    let mut rng = Pcg32::new(2026, 0);
+    let mut scs: Vec<Scenario> = (0..60).map(|_| random_scenario(&mut rng)).collect();
+    let mut odd = Scenario::default();
+    odd.duration = 1.0;
+    let mut rk45 = odd.clone();
+    rk45.integrator = Method::Rk45;
+    let mut stage = odd.clone();
+    stage.control_update = ControlUpdate::Stage;
+    let mut pid = odd.clone();
+    pid.controller.kind = ControllerKind::Pid;
+    let mut sampled = odd.clone();
+    sampled.mixer.control_period = Some(0.004);
+    let mut implicit = odd.clone();
+    implicit.controller.gains.sliding = Sliding::Implicit;
+    let mut bad = odd.clone();
+    bad.dt = -1.0;
+    for (at, sc) in [rk45, stage, pid, sampled, implicit, bad]
+        .into_iter()
+        .enumerate()
+    {
+        scs.insert(7 * at + 3, sc);
+    }
+    let refs: Vec<&Scenario> = scs.iter().collect();
+    let scalar: Vec<_> = scs
+        .iter()
+        .map(|sc| crate::sim::run_with(sc, opts))
+        .collect();
+    let diverged = scalar
+        .iter()
+        .filter(|r| r.as_ref().is_ok_and(|r| r.outcome.is_diverged()))
+        .count();
+    assert!(
+        diverged >= 5 && diverged < 40,
+        "{diverged} of {} diverged: widen the cases",
+        scs.len()
+    );
+    let lengths: std::collections::BTreeSet<u64> = scalar
+        .iter()
+        .filter_map(|r| r.as_ref().ok().map(|r| r.steps))
+        .collect();
+    assert!(lengths.len() > 30, "runs of many lengths");
+    assert!(scalar.iter().any(|r| r.is_err()), "one refused");
+    for lanes in [4, 3, 2] {
+        let lock = run_all(&refs, lanes, opts);
+        assert_eq!(lock.len(), scalar.len());
+        for (i, (a, b)) in lock.iter().zip(&scalar).enumerate() {
+            assert_eq!(bits(a), bits(b), "{lanes} lanes, case {i}: {:?}", scs[i]);
+        }
+    }
+}
+
+/// The lockstep path is taken: the qualifying scenarios are most of them,
+/// and the ones it does not cover are named.
+#[test]
+fn what_qualifies() {
+    let sc = Scenario::default();
+    assert!(qualifies(&sc));
+    let mut other = sc.clone();
+    other.integrator = Method::Rk45;
+    assert!(!qualifies(&other));
+    let mut other = sc.clone();
+    other.mixer.delay = 0.002;
+    assert!(!qualifies(&other));
+    let mut other = sc.clone();
+    other.controller.kind = ControllerKind::SuperTwisting;
+    assert!(!qualifies(&other));
+}
+
+/// The paper run in a lane of a full group keeps the paper's checksum.
+#[test]
+fn the_paper_run_in_a_lane_keeps_its_checksum() {
+    let paper = Scenario::default();
+    let mut short = Scenario::default();
+    short.duration = 3.0;
+    let runs = [&short, &paper, &short, &short, &short];
+    let r = run_all(&runs, 4, RunOptions { checksum: true });
+    let paper_result = r[1].as_ref().expect("valid");
+    assert_eq!(paper_result.checksum, Some(0x05b3_ecac_beca_dd85));
+}
