@@ -1,4 +1,5 @@
-//! The thread pool of a batch: [`sosmc::batch::run_one`] on every core.
+//! The thread pool of a batch: [`sosmc::batch::run_serial_lanes`] on every
+//! core, on chunks of the indices (each a lockstep group's runs, or one run).
 //!
 //! The core has no threads (it builds for wasm32 as it is); this crate adds
 //! them natively. Rows come back in the order of the indices given, and each
@@ -6,7 +7,7 @@
 //! one thread or many (tested).
 
 use rayon::prelude::*;
-use sosmc::batch::{Row, Spec, run_one, run_serial};
+use sosmc::batch::{Row, Spec, run_serial, run_serial_lanes};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 /// Shared between a running batch and whoever watches it (a progress bar, a
@@ -45,29 +46,53 @@ pub struct Outcome {
     pub cancelled: bool,
 }
 
-/// Runs `indices` of `spec` on `threads` threads (0: one per core). Indices
-/// past the end of the batch are skipped.
+/// Runs `indices` of `spec` on `threads` threads (0: one per core), in
+/// lockstep groups of [`sosmc::lockstep::DEFAULT_LANES`] where the runs
+/// qualify. Indices past the end of the batch are skipped.
 pub fn run(spec: &Spec, indices: &[usize], threads: usize, progress: &Progress) -> Outcome {
+    run_lanes(
+        spec,
+        indices,
+        threads,
+        sosmc::lockstep::DEFAULT_LANES,
+        progress,
+    )
+}
+
+/// Runs per task of the pool on `lanes` lanes: one run on one lane (a slow or
+/// early diverging run does not leave a core idle at the end); with lockstep,
+/// a few groups' worth, so that a lane whose run ends takes the next.
+pub fn chunk_len(lanes: usize) -> usize {
+    if lanes <= 1 { 1 } else { 4 * lanes }
+}
+
+/// [`run`] on `lanes` lanes (1: every run one at a time, the scalar path;
+/// the same rows on any number of lanes, bit for bit).
+pub fn run_lanes(
+    spec: &Spec,
+    indices: &[usize],
+    threads: usize,
+    lanes: usize,
+    progress: &Progress,
+) -> Outcome {
     let work = || {
         indices
-            .par_iter()
-            // One run is ~ms; let rayon split finely so a slow (or early
-            // diverging) run does not leave a core idle at the end.
+            .par_chunks(chunk_len(lanes))
             .with_max_len(1)
-            .map(|&i| {
+            .map(|chunk| {
                 if progress.is_cancelled() {
-                    return None;
+                    return Vec::new();
                 }
-                let row = run_one(spec, i);
-                progress.done.fetch_add(1, Ordering::Relaxed);
-                row
+                let rows = run_serial_lanes(spec, chunk.iter().copied(), lanes);
+                progress.done.fetch_add(rows.len(), Ordering::Relaxed);
+                rows
             })
-            .collect::<Vec<Option<Row>>>()
+            .collect::<Vec<Vec<Row>>>()
     };
     let rows = match rayon::ThreadPoolBuilder::new().num_threads(threads).build() {
         Ok(pool) => pool.install(work),
         // No pool could be made (no threads on this platform): run here.
-        Err(_) => indices.iter().map(|&i| run_one(spec, i)).collect(),
+        Err(_) => vec![run_serial_lanes(spec, indices.iter().copied(), lanes)],
     };
     let want = indices.iter().filter(|&&i| i < spec.len()).count();
     let rows: Vec<Row> = rows.into_iter().flatten().collect();

@@ -93,3 +93,21 @@ fn a_cancelled_batch_keeps_what_it_finished() {
         }
     });
 }
+
+/// One lane (every run on its own) and four (lockstep groups) give the same
+/// rows, on one thread and on two.
+#[test]
+fn lanes_change_no_row() {
+    let s = spec(9);
+    let all: Vec<usize> = (0..s.len()).collect();
+    let scalar = sosmc_batch::run_lanes(&s, &all, 1, 1, &Progress::new());
+    for (threads, lanes) in [(1, 4), (2, 4), (2, 2)] {
+        let out = sosmc_batch::run_lanes(&s, &all, threads, lanes, &Progress::new());
+        assert_eq!(
+            format!("{:?}", out.rows),
+            format!("{:?}", scalar.rows),
+            "{threads} threads, {lanes} lanes"
+        );
+    }
+    assert_eq!(scalar.rows.len(), 18);
+}

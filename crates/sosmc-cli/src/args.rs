@@ -225,6 +225,11 @@ pub struct BenchArgs {
     /// Threads of --throughput's all-core batches (0: one per core).
     #[arg(long, value_name = "N", default_value_t = 0, requires = "throughput")]
     pub threads: usize,
+    /// Lanes of --throughput's lockstep batches (1..=4), each timed beside the scalar
+    /// batch (one lane); 1: the scalar batches only.
+    #[arg(long, value_name = "L", default_value_t = 4, requires = "throughput",
+          value_parser = clap::value_parser!(u8).range(1..=4))]
+    pub lanes: u8,
 }
 
 #[derive(Debug, Args)]

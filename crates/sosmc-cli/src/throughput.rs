@@ -6,7 +6,14 @@
 //!
 //! - `paper`: `--runs` copies of the scenario (by default the paper's run);
 //! - `montecarlo`: a Monte Carlo mix of the same size, `reference` and `s33`
-//!   on plants within ±20 % (seed 1), where some runs may diverge and stop early.
+//!   on plants within ±20 % (seed 1), where some runs may diverge and stop early;
+//! - `sweep`: a pole sweep of about as many cells (the real pole and the pair's
+//!   real part from −0.5 to −4, the pair's imaginary part 1), some diverging.
+//!
+//! Each batch is timed on one lane (every run on its own, the scalar path) and,
+//! with `--lanes L` > 1 (4 by default), in lockstep groups of L runs
+//! ([`sosmc::lockstep`]), one right after the other, so that the two figures
+//! see the same machine.
 //!
 //! A run's quad-steps are the steps it integrated: every step of a run that
 //! flew the whole duration, the steps up to its divergence otherwise
@@ -19,6 +26,7 @@ use crate::exit::{BadInput, Status, emit};
 use crate::overrides;
 use serde_json::{Value, json};
 use sosmc::batch::{Row, Spec, Status as RowStatus, Variant};
+use sosmc::sweep::{Axis, Param, Sweep};
 use sosmc::{MonteCarlo, Preset, Scenario};
 use std::time::Instant;
 
@@ -30,6 +38,8 @@ const MIX_SPREAD: f64 = 20.0;
 pub struct Measure {
     pub workload: &'static str,
     pub threads: usize,
+    /// 1: the scalar path; more: lockstep groups of that many runs.
+    pub lanes: usize,
     pub runs: usize,
     pub quad_steps: u64,
     pub wall_s: f64,
@@ -50,6 +60,7 @@ impl Measure {
         json!({
             "workload": self.workload,
             "threads": self.threads,
+            "lanes": self.lanes,
             "runs": self.runs,
             "quad_steps": self.quad_steps,
             "wall_s": self.wall_s,
@@ -80,12 +91,32 @@ fn mix(base: &Scenario, runs: usize) -> MonteCarlo {
     MonteCarlo::new(runs.div_ceil(2), MIX_SPREAD, 1, variants)
 }
 
-/// Runs every index of `spec` on `threads` threads and counts its quad-steps.
-fn measure(workload: &'static str, spec: &Spec, threads: usize) -> Measure {
+/// The sweep of about `runs` cells: n × m cells over the real pole and the
+/// pair's real part, n = ⌈√runs⌉, m = ⌈runs/n⌉, the pair's imaginary part at 1.
+fn grid(base: &Scenario, runs: usize) -> Sweep {
+    let n = (runs as f64).sqrt().ceil().max(1.0) as usize;
+    let m = runs.div_ceil(n).max(1);
+    let axis = |param, count| Axis {
+        param,
+        from: -0.5,
+        to: -4.0,
+        count,
+    };
+    Sweep {
+        base: base.clone(),
+        x: axis(Param::Real, n),
+        y: axis(Param::Re, m),
+        hold: vec![(Param::Im, 1.0)],
+    }
+}
+
+/// Runs every index of `spec` on `threads` threads and `lanes` lanes and
+/// counts its quad-steps.
+fn measure(workload: &'static str, spec: &Spec, threads: usize, lanes: usize) -> Measure {
     let indices: Vec<usize> = (0..spec.len()).collect();
     let progress = sosmc_batch::Progress::new();
     let t0 = Instant::now();
-    let out = sosmc_batch::run(spec, &indices, threads, &progress);
+    let out = sosmc_batch::run_lanes(spec, &indices, threads, lanes, &progress);
     let wall_s = t0.elapsed().as_secs_f64();
     let quad_steps = out
         .rows
@@ -98,6 +129,7 @@ fn measure(workload: &'static str, spec: &Spec, threads: usize) -> Measure {
     Measure {
         workload,
         threads,
+        lanes,
         runs: out.rows.len(),
         quad_steps,
         wall_s,
@@ -125,13 +157,25 @@ pub fn throughput(a: &BenchArgs) -> Result<Status, BadInput> {
     mc.validate()
         .map_err(|(flag, msg)| BadInput::new(format!("the Monte Carlo mix's {flag}: {msg}")))?;
     let mc = Spec::MonteCarlo(mc);
+    let sw = grid(&sc, runs);
+    sw.validate()
+        .map_err(|(flag, msg)| BadInput::new(format!("the sweep's {flag}: {msg}")))?;
+    let sw = Spec::Sweep(Box::new(sw));
+    let lanes: Vec<usize> = match usize::from(a.lanes) {
+        1 => vec![1],
+        l => vec![1, l],
+    };
     // Untimed: caches, page faults, the pool's threads.
-    measure("warm-up", &copies(2 * all), all);
+    for &l in &lanes {
+        measure("warm-up", &copies(2 * all * l), all, l);
+    }
     let mut results = Vec::new();
-    for (name, spec) in [("paper", &paper), ("montecarlo", &mc)] {
-        results.push(measure(name, spec, 1));
-        if all > 1 {
-            results.push(measure(name, spec, all));
+    for (name, spec) in [("paper", &paper), ("montecarlo", &mc), ("sweep", &sw)] {
+        let threads = if all > 1 { vec![1, all] } else { vec![1] };
+        for t in threads {
+            for &l in &lanes {
+                results.push(measure(name, spec, t, l));
+            }
         }
     }
     if a.json {
@@ -140,6 +184,7 @@ pub fn throughput(a: &BenchArgs) -> Result<Status, BadInput> {
             "unit": "quad-steps per second (one vehicle advanced one step)",
             "dt": sc.dt,
             "mix": {"presets": ["reference", "s33"], "spread_pct": MIX_SPREAD, "seed": 1},
+            "sweep": {"x": "real", "y": "re", "from": -0.5, "to": -4.0, "im": 1.0},
             "build": if cfg!(debug_assertions) { "debug" } else { "release" },
             "measures": results.iter().map(Measure::json).collect::<Vec<_>>(),
         });
@@ -150,18 +195,26 @@ pub fn throughput(a: &BenchArgs) -> Result<Status, BadInput> {
             out.push_str("note: this is a debug build of the CLI; time a --release build\n");
         }
         out.push_str(&format!(
-            "quad-steps per second (one vehicle, one step of {} s); montecarlo: reference and s33, ±{MIX_SPREAD} %, seed 1\n",
+            "quad-steps per second (one vehicle, one step of {} s); montecarlo: reference and s33, ±{MIX_SPREAD} %, seed 1; sweep: real × re over −0.5…−4, im 1; lanes 1: scalar\n",
             sosmc::scenario::readable(sc.dt)
         ));
         out.push_str(&format!(
-            "{:<11} {:>7} {:>6} {:>12} {:>9} {:>14} {:>14}\n",
-            "workload", "threads", "runs", "quad-steps", "wall s", "per s", "per s per core"
+            "{:<11} {:>7} {:>5} {:>6} {:>12} {:>9} {:>14} {:>14}\n",
+            "workload",
+            "threads",
+            "lanes",
+            "runs",
+            "quad-steps",
+            "wall s",
+            "per s",
+            "per s per core"
         ));
         for m in &results {
             out.push_str(&format!(
-                "{:<11} {:>7} {:>6} {:>12} {:>9.3} {:>14.4e} {:>14.4e}\n",
+                "{:<11} {:>7} {:>5} {:>6} {:>12} {:>9.3} {:>14.4e} {:>14.4e}\n",
                 m.workload,
                 m.threads,
+                m.lanes,
                 m.runs,
                 m.quad_steps,
                 m.wall_s,
@@ -204,6 +257,7 @@ mod tests {
         let m = Measure {
             workload: "paper",
             threads: 2,
+            lanes: 1,
             runs: 4,
             quad_steps: 200_000,
             wall_s: 0.5,

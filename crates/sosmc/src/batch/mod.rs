@@ -327,7 +327,30 @@ pub fn run_one(spec: &Spec, index: usize) -> Option<Row> {
 
 /// Simulates one job and reduces it to its row.
 pub fn run_job(job: Job) -> Row {
-    let invalid = |reason: String| Row {
+    match prepared(&job) {
+        Ok(sc) => {
+            let r = crate::sim::run(&sc);
+            row_of(job, &sc, r)
+        }
+        Err(row) => row,
+    }
+}
+
+/// The job's scenario as a batch flies it (no trajectory kept), or its
+/// `invalid` row.
+fn prepared(job: &Job) -> Result<Scenario, Row> {
+    match &job.scenario {
+        Ok(sc) => {
+            let mut sc = sc.clone();
+            sc.record_every = u32::MAX;
+            Ok(sc)
+        }
+        Err(e) => Err(invalid_row(job, e.to_string())),
+    }
+}
+
+fn invalid_row(job: &Job, reason: String) -> Row {
+    Row {
         run: job.index,
         group: job.group.clone(),
         params: job.params.clone(),
@@ -335,15 +358,14 @@ pub fn run_job(job: Job) -> Row {
         stopped_at: None,
         reason,
         metrics: vec![Cell::Absent; crate::table::catalogue().len()],
-    };
-    let mut sc = match &job.scenario {
-        Ok(sc) => sc.clone(),
-        Err(e) => return invalid(e.to_string()),
-    };
-    sc.record_every = u32::MAX;
-    let r = match crate::sim::run(&sc) {
+    }
+}
+
+/// The row of a job flown as `sc` with result `r`.
+fn row_of(job: Job, sc: &Scenario, r: Result<crate::sim::SimResult, ScenarioError>) -> Row {
+    let r = match r {
         Ok(r) => r,
-        Err(e) => return invalid(e.to_string()),
+        Err(e) => return invalid_row(&job, e.to_string()),
     };
     let unstable =
         sc.controller.kind == crate::scenario::ControllerKind::Sosmc && !r.design_stable();
@@ -366,11 +388,41 @@ pub fn run_job(job: Job) -> Row {
     }
 }
 
-/// Runs the given indices one after another, in the order given (the
-/// single-threaded reference every parallel runner must agree with).
-pub fn run_serial(spec: &Spec, indices: impl IntoIterator<Item = usize>) -> Vec<Row> {
-    indices
-        .into_iter()
-        .filter_map(|i| run_one(spec, i))
+/// Simulates the jobs and reduces each to its row, in the order given: the
+/// runs the lockstep step covers advance `lanes` at a time
+/// ([`crate::lockstep`]; the same rows, bit for bit), the others one by one;
+/// `lanes` = 1 flies every run one at a time.
+pub fn run_jobs(jobs: Vec<Job>, lanes: usize) -> Vec<Row> {
+    let prepared: Vec<Result<Scenario, Row>> = jobs.iter().map(prepared).collect();
+    let flown: Vec<&Scenario> = prepared.iter().filter_map(|p| p.as_ref().ok()).collect();
+    let mut results =
+        crate::lockstep::run_all(&flown, lanes, crate::sim::RunOptions::default()).into_iter();
+    jobs.into_iter()
+        .zip(prepared)
+        .map(|(job, p)| match p {
+            Ok(sc) => match results.next() {
+                Some(r) => row_of(job, &sc, r),
+                None => invalid_row(&job, "the run gave no result".into()),
+            },
+            Err(row) => row,
+        })
         .collect()
+}
+
+/// Runs the given indices on this thread, in the order given (the
+/// single-threaded reference every parallel runner must agree with), in
+/// lockstep groups of [`crate::lockstep::DEFAULT_LANES`] where the runs
+/// qualify (the same rows as one at a time: [`run_serial_lanes`] with 1).
+pub fn run_serial(spec: &Spec, indices: impl IntoIterator<Item = usize>) -> Vec<Row> {
+    run_serial_lanes(spec, indices, crate::lockstep::DEFAULT_LANES)
+}
+
+/// [`run_serial`] on `lanes` lanes (1: every run one at a time, the scalar path).
+pub fn run_serial_lanes(
+    spec: &Spec,
+    indices: impl IntoIterator<Item = usize>,
+    lanes: usize,
+) -> Vec<Row> {
+    let jobs = indices.into_iter().filter_map(|i| spec.job(i)).collect();
+    run_jobs(jobs, lanes)
 }

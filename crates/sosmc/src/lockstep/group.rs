@@ -29,6 +29,7 @@ struct Vectors {
     prev_ang: [F4; 3],
     prev_trig: Trig4,
     w: Wrench4,
+    r: Ref4,
 }
 
 impl Vectors {
@@ -41,6 +42,7 @@ impl Vectors {
         self.mixer.set_lane(j, &sc.mixer, sc.plant.b, sc.plant.k);
         self.dt.0[j] = sc.dt;
         set_lane(&mut self.x, j, &sc.initial);
+        self.w.set_lane(j, &crate::plant::Wrench::default());
     }
 }
 
@@ -64,6 +66,15 @@ fn run_group_avx2(runs: &[&Scenario], lanes: usize, opts: RunOptions) -> Vec<Sim
     run_group_body(runs, lanes, opts)
 }
 
+/// The run in `slot` has ended: its result goes to its place.
+#[cold]
+fn retire(slot: &mut Option<Lane>, results: &mut [Option<SimResult>]) {
+    if let Some(run) = slot.take() {
+        let i = run.slot;
+        results[i] = Some(run.finish());
+    }
+}
+
 #[inline(always)]
 fn run_group_body(runs: &[&Scenario], lanes: usize, opts: RunOptions) -> Vec<SimResult> {
     let width = lanes.clamp(1, LANES);
@@ -71,7 +82,6 @@ fn run_group_body(runs: &[&Scenario], lanes: usize, opts: RunOptions) -> Vec<Sim
     let mut queue = runs.iter().enumerate();
     let mut slots: [Option<Lane>; LANES] = std::array::from_fn(|_| None);
     let mut v = Vectors::default();
-    let mut starts: [Option<super::lane::Start>; LANES] = std::array::from_fn(|_| None);
     loop {
         for j in 0..width {
             if slots[j].is_none()
@@ -88,6 +98,8 @@ fn run_group_body(runs: &[&Scenario], lanes: usize, opts: RunOptions) -> Vec<Sim
         // The step start's sin/cos: rotated on from the last step's, fresh
         // (libm) where the run's own loop takes fresh ones.
         let x = v.x;
+        // A run that ended this step is out of `slots` before the law runs, so
+        // the second pass below sees only the runs that started it.
         let ang = [x[idx::PHI], x[idx::THETA], x[idx::PSI]];
         let fresh = M4::from_fn(|j| slots[j].as_ref().is_none_or(Lane::fresh_trig));
         let inc = [
@@ -98,7 +110,6 @@ fn run_group_body(runs: &[&Scenario], lanes: usize, opts: RunOptions) -> Vec<Sim
         let mut trig = v.prev_trig.shifted_from(&inc, fresh, || ang);
         let mut xin = x;
         let mut tin = trig;
-        let mut r = Ref4::default();
         for j in 0..LANES {
             let Some(run) = slots[j].as_mut() else {
                 continue;
@@ -109,30 +120,14 @@ fn run_group_body(runs: &[&Scenario], lanes: usize, opts: RunOptions) -> Vec<Sim
                 trig.set_lane(j, &t);
                 tin.set_lane(j, &t);
             }
-            match run.start(&xj, &trig.lane(j)) {
-                Some(s) => {
-                    r.set_lane(j, &s.r);
-                    if let Some((xm, tm)) = &s.measured {
-                        set_lane(&mut xin, j, xm);
-                        tin.set_lane(j, tm);
-                    }
-                    starts[j] = Some(s);
-                }
-                None => {
-                    if let Some(run) = slots[j].take() {
-                        let i = run.slot;
-                        results[i] = Some(run.finish());
-                    }
-                }
+            if !run.start(j, &xj, &trig.lane(j), &mut v.r, &mut xin, &mut tin) {
+                retire(&mut slots[j], &mut results);
             }
         }
-        let out = v.law.compute(&xin, &tin, &r);
+        let out = v.law.compute(&xin, &tin, &v.r);
         let mixed = v.mixer.mix(&out.u);
         for j in 0..LANES {
             let Some(run) = slots[j].as_mut() else {
-                continue;
-            };
-            let Some(s) = starts[j].take() else {
                 continue;
             };
             let xj = lane(&x, j);
@@ -147,14 +142,8 @@ fn run_group_body(runs: &[&Scenario], lanes: usize, opts: RunOptions) -> Vec<Sim
                 s: lane(&out.s, j),
                 c: lane(&out.c, j),
             };
-            match run.end(&xj, &s.r, whole, &m, &u) {
-                Some(w) => v.w.set_lane(j, &w),
-                None => {
-                    if let Some(run) = slots[j].take() {
-                        let i = run.slot;
-                        results[i] = Some(run.finish());
-                    }
-                }
+            if !run.end(j, &xj, whole, &m, &u, &mut v.w) {
+                retire(&mut slots[j], &mut results);
             }
         }
         let idle = M4::from_fn(|j| slots[j].is_none());

@@ -8,11 +8,14 @@
 //! The order of the calls is the scalar loop's, so that every number a run
 //! reports is computed from the same values by the same code.
 
+use super::lanes::{State4, set_lane};
+use super::plant::Wrench4;
+use super::sosmc::Ref4;
+use super::trig::Trig4;
 use crate::control::ControlOutput;
 use crate::metrics::Accumulator;
 use crate::mixer::Mixed;
 use crate::noise::{Pcg32, corrupt};
-use crate::plant::Wrench;
 use crate::reference::{RefSample, Track};
 use crate::scenario::Scenario;
 use crate::sim::{
@@ -20,13 +23,6 @@ use crate::sim::{
     fnv_state,
 };
 use crate::state::{State, Trig, idx};
-
-/// What a step's start gives the law: the reference, and (with noise) the
-/// measured state and its sin/cos.
-pub struct Start {
-    pub r: RefSample,
-    pub measured: Option<(State, Trig)>,
-}
 
 /// One run in a lane.
 pub struct Lane<'a> {
@@ -49,6 +45,8 @@ pub struct Lane<'a> {
     next_switch: u64,
     target: [f64; 4],
     held: Option<RefSample>,
+    /// This step's reference sample.
+    r: RefSample,
     until_record: u64,
     outcome: Outcome,
     k_end: u64,
@@ -89,6 +87,7 @@ impl<'a> Lane<'a> {
             next_switch: 0,
             target,
             held: None,
+            r: RefSample::default(),
             until_record: 0,
             outcome: Outcome::Completed,
             k_end: 0,
@@ -108,10 +107,21 @@ impl<'a> Lane<'a> {
         (self.k as i64) as f64 * self.sc.dt
     }
 
-    /// The step's start with the state `x` and its sin/cos: `None` when the
-    /// run stops here (it diverged; the reason is kept).
+    /// The step's start in lane `j` with the state `x` and its sin/cos: the
+    /// reference into `r4` (only when it changes: a held setpoint is written
+    /// once per segment), and with noise the measured state and its sin/cos
+    /// into `xin`, `tin`. False when the run stops here (it diverged; the
+    /// reason is kept).
     #[inline(always)]
-    pub fn start(&mut self, x: &State, trig: &Trig) -> Option<Start> {
+    pub fn start(
+        &mut self,
+        j: usize,
+        x: &State,
+        trig: &Trig,
+        r4: &mut Ref4,
+        xin: &mut State4,
+        tin: &mut Trig4,
+    ) -> bool {
         let k = self.k;
         if let Some(reason) = divergence(x, trig, self.sc) {
             self.outcome = Outcome::Diverged {
@@ -119,11 +129,12 @@ impl<'a> Lane<'a> {
                 step: k,
                 reason,
             };
-            return None;
+            return false;
         }
         if let Some(h) = self.checksum.as_mut() {
             *h = fnv_state(*h, x);
         }
+        let mut fresh = false;
         if k >= self.next_switch {
             self.seg = self.track.segment_at(k, self.hint);
             if let Some(s) = self.seg {
@@ -135,31 +146,42 @@ impl<'a> Lane<'a> {
                 .track
                 .is_constant_in(self.seg)
                 .then(|| self.track.sample(k, self.seg));
+            fresh = true;
         }
-        let r = match self.held {
-            Some(r) => r,
-            None => self.track.sample(k, self.seg),
-        };
-        let measured = self.noisy.then(|| {
+        match self.held {
+            Some(r) if fresh => {
+                self.r = r;
+                r4.set_lane(j, &r);
+            }
+            Some(_) => {}
+            None => {
+                self.r = self.track.sample(k, self.seg);
+                r4.set_lane(j, &self.r);
+            }
+        }
+        if self.noisy {
             let xm = corrupt(&mut self.rng, x, &self.sigma);
-            (xm, Trig::of(&xm))
-        });
-        Some(Start { r, measured })
+            set_lane(xin, j, &xm);
+            tin.set_lane(j, &Trig::of(&xm));
+        }
+        true
     }
 
     /// The step's end, given the law's output and the mixer's: the metrics,
-    /// the sample, and the disturbance over the step; `None` when this was
-    /// the run's last step.
+    /// the sample, and the disturbance over the step into `w4`; false when
+    /// this was the run's last step.
     #[inline(always)]
     pub fn end(
         &mut self,
+        j: usize,
         x: &State,
-        r: &RefSample,
         out: impl FnOnce() -> ControlOutput,
         mixed: &Mixed,
         u: &[f64; 4],
-    ) -> Option<Wrench> {
+        w4: &mut Wrench4,
+    ) -> bool {
         let k = self.k;
+        let r = &self.r;
         let last = k == self.n;
         self.acc.record(
             k,
@@ -186,15 +208,15 @@ impl<'a> Lane<'a> {
         }
         self.until_record -= 1;
         if last {
-            return None;
+            return false;
         }
-        let w = if self.disturbed {
-            self.sc.disturbance.at(self.t())
-        } else {
-            Wrench::default()
-        };
+        // Without a disturbance the lane's wrench stays the zero it was
+        // loaded with (the scalar loop's `Wrench::default()`).
+        if self.disturbed {
+            w4.set_lane(j, &self.sc.disturbance.at(self.t()));
+        }
         self.k += 1;
-        Some(w)
+        true
     }
 
     /// The run's result, as `simulate_body` returns it.

@@ -156,6 +156,18 @@ fn linear(d: &Derived4, drive: &Drive4, vel: &[F4; 3], t: &Trig4) -> [F4; 3] {
     ]
 }
 
+/// A stage's sin/cos: the step start's rotated by the increment s·rate (the
+/// angles ang0 + s·rate made only for a lane that needs fresh values). Its own
+/// always-inlined function: as a closure it was called out of line, and
+/// without the caller's AVX2.
+#[inline(always)]
+fn stage_trig(trig: &Trig4, ang0: &[F4; 3], s: F4, rate: &[F4; 3], idle: M4) -> Trig4 {
+    let inc = [s * rate[0], s * rate[1], s * rate[2]];
+    trig.shifted_from(&inc, idle, || {
+        [ang0[0] + inc[0], ang0[1] + inc[1], ang0[2] + inc[2]]
+    })
+}
+
 /// One RK4 step of eq. 6 per lane with held `u` and `w`, as
 /// [`crate::integrate::rk4_step`]: x⁺ = x + h/6 (k1 + 2k2 + 2k3 + k4), `trig`
 /// the step start's sin/cos. `idle` lanes compute but never take libm's
@@ -175,12 +187,7 @@ pub fn rk4_step(
     let pos0 = [x[idx::X], x[idx::Y], x[idx::Z]];
     let vel0 = [x[idx::DX], x[idx::DY], x[idx::DZ]];
     let add = |a: &[F4; 3], s: F4, k: &[F4; 3]| [a[0] + s * k[0], a[1] + s * k[1], a[2] + s * k[2]];
-    let ang_at = |s: F4, rate: &[F4; 3]| {
-        let inc = [s * rate[0], s * rate[1], s * rate[2]];
-        trig.shifted_from(&inc, idle, || {
-            [ang0[0] + inc[0], ang0[1] + inc[1], ang0[2] + inc[2]]
-        })
-    };
+    let ang_at = |s: F4, rate: &[F4; 3]| stage_trig(trig, &ang0, s, rate, idle);
 
     let dr = Drive4::new(d, u, w);
     let (aa1, la1) = accelerations(d, &dr, &rate0, &vel0, trig);
