@@ -16,7 +16,7 @@ use crate::control::sosmc::Sosmc;
 use crate::mixer::Mixed;
 use crate::scenario::Scenario;
 use crate::sim::{RunOptions, SimResult};
-use crate::state::idx;
+use crate::state::{State, idx};
 
 /// Everything the lanes compute with: the runs' parameters and states.
 #[derive(Default)]
@@ -110,17 +110,18 @@ fn run_group_body(runs: &[&Scenario], lanes: usize, opts: RunOptions) -> Vec<Sim
         let mut trig = v.prev_trig.shifted_from(&inc, fresh, || ang);
         let mut xin = x;
         let mut tin = trig;
+        let xs: [State; LANES] = std::array::from_fn(|j| lane(&x, j));
         for j in 0..LANES {
             let Some(run) = slots[j].as_mut() else {
                 continue;
             };
-            let xj = lane(&x, j);
+            let xj = &xs[j];
             if run.fresh_trig() {
                 let t = fresh_trig(&[xj[idx::PHI], xj[idx::THETA], xj[idx::PSI]]);
                 trig.set_lane(j, &t);
                 tin.set_lane(j, &t);
             }
-            if !run.start(j, &xj, &trig.lane(j), &mut v.r, &mut xin, &mut tin) {
+            if !run.start(j, xj, &trig.lane(j), &mut v.r, &mut xin, &mut tin) {
                 retire(&mut slots[j], &mut results);
             }
         }
@@ -130,7 +131,6 @@ fn run_group_body(runs: &[&Scenario], lanes: usize, opts: RunOptions) -> Vec<Sim
             let Some(run) = slots[j].as_mut() else {
                 continue;
             };
-            let xj = lane(&x, j);
             let u = lane(&out.u, j);
             let m = Mixed {
                 omega_sq: lane(&mixed.omega_sq, j),
@@ -142,7 +142,7 @@ fn run_group_body(runs: &[&Scenario], lanes: usize, opts: RunOptions) -> Vec<Sim
                 s: lane(&out.s, j),
                 c: lane(&out.c, j),
             };
-            if !run.end(j, &xj, whole, &m, &u, &mut v.w) {
+            if !run.end(j, &xs[j], whole, &m, &u, &mut v.w) {
                 retire(&mut slots[j], &mut results);
             }
         }

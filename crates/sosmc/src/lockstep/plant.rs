@@ -158,8 +158,8 @@ fn linear(d: &Derived4, drive: &Drive4, vel: &[F4; 3], t: &Trig4) -> [F4; 3] {
 
 /// A stage's sin/cos: the step start's rotated by the increment s·rate (the
 /// angles ang0 + s·rate made only for a lane that needs fresh values). Its own
-/// always-inlined function: as a closure it was called out of line, and
-/// without the caller's AVX2.
+/// always-inlined function, called directly: through a closure it was
+/// called out of line, and without the caller's AVX2.
 #[inline(always)]
 fn stage_trig(trig: &Trig4, ang0: &[F4; 3], s: F4, rate: &[F4; 3], idle: M4) -> Trig4 {
     let inc = [s * rate[0], s * rate[1], s * rate[2]];
@@ -187,20 +187,19 @@ pub fn rk4_step(
     let pos0 = [x[idx::X], x[idx::Y], x[idx::Z]];
     let vel0 = [x[idx::DX], x[idx::DY], x[idx::DZ]];
     let add = |a: &[F4; 3], s: F4, k: &[F4; 3]| [a[0] + s * k[0], a[1] + s * k[1], a[2] + s * k[2]];
-    let ang_at = |s: F4, rate: &[F4; 3]| stage_trig(trig, &ang0, s, rate, idle);
 
     let dr = Drive4::new(d, u, w);
     let (aa1, la1) = accelerations(d, &dr, &rate0, &vel0, trig);
     let hh = 0.5 * h;
-    let trig2 = ang_at(hh, &rate0);
+    let trig2 = stage_trig(trig, &ang0, hh, &rate0, idle);
     let rate2 = add(&rate0, hh, &aa1);
     let vel2 = add(&vel0, hh, &la1);
     let (aa2, la2) = accelerations_staged(d, &dr, &rate2, &vel2, &trig2);
-    let trig3 = ang_at(hh, &rate2);
+    let trig3 = stage_trig(trig, &ang0, hh, &rate2, idle);
     let rate3 = add(&rate0, hh, &aa2);
     let vel3 = add(&vel0, hh, &la2);
     let (aa3, la3) = accelerations_staged(d, &dr, &rate3, &vel3, &trig3);
-    let trig4 = ang_at(h, &rate3);
+    let trig4 = stage_trig(trig, &ang0, h, &rate3, idle);
     let rate4 = add(&rate0, h, &aa3);
     let vel4 = add(&vel0, h, &la3);
     let (aa4, la4) = accelerations_staged(d, &dr, &rate4, &vel4, &trig4);

@@ -68,7 +68,8 @@ pub struct Sosmc4 {
     cpsi: F4,
     eps: [F4; 4],
     n: [F4; 4],
-    bl: F4,
+    /// Φ > 0 (else sat is the sign function), and 1/Φ.
+    layer: M4,
     inv_bl: F4,
     /// The guarded schedule's floor 0.1·m·g and the hover thrust m·g, made
     /// by the scalar law's operations once per run instead of every step.
@@ -111,7 +112,7 @@ impl Sosmc4 {
             put(&mut self.unit_x[i], law.unit_x[i]);
             put(&mut self.unit_y[i], law.unit_y[i]);
         }
-        put(&mut self.bl, g.boundary_layer);
+        self.layer.0[j] = g.boundary_layer > 0.0;
         put(&mut self.inv_bl, law.inv_bl);
         put(&mut self.floor, THRUST_GUARD * d.p.m * d.p.g);
         put(&mut self.mg, d.p.m * d.p.g);
@@ -120,16 +121,15 @@ impl Sosmc4 {
     }
 
     /// sat(s/Φ) per lane as the scalar law's: clamp(s·(1/Φ), −1, 1) for Φ > 0,
-    /// sign(s) (0 at 0) for Φ = 0.
+    /// sign(s) (0 at 0) for Φ = 0. Both are branch-free per lane; the sign is
+    /// made only when some lane has Φ = 0.
     #[inline(always)]
     fn sat(&self, s: F4) -> F4 {
-        F4::from_fn(|j| {
-            if self.bl.0[j] > 0.0 {
-                (s.0[j] * self.inv_bl.0[j]).clamp(-1.0, 1.0)
-            } else {
-                sat(s.0[j], 0.0)
-            }
-        })
+        let layer = F4::from_fn(|j| (s.0[j] * self.inv_bl.0[j]).clamp(-1.0, 1.0));
+        if self.layer.all() {
+            return layer;
+        }
+        self.layer.select(layer, s.map(|v| sat(v, 0.0)))
     }
 
     /// ε·sat(s/Φ) + n·s of surface `i`.
