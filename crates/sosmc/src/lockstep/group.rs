@@ -12,7 +12,7 @@ use super::plant::{Derived4, Wrench4, rk4_step};
 use super::sosmc::{Ref4, Sosmc4};
 use super::trig::{Trig4, fresh_trig};
 use crate::control::ControlOutput;
-use crate::control::sosmc::Sosmc;
+use crate::control::sosmc::{COS_GUARD, Sosmc};
 use crate::mixer::Mixed;
 use crate::scenario::Scenario;
 use crate::sim::{RunOptions, SimResult};
@@ -30,6 +30,10 @@ struct Vectors {
     prev_trig: Trig4,
     w: Wrench4,
     r: Ref4,
+    /// The divergence checks' bounds on |position|, |velocity| and |rate|,
+    /// capped at f64::MAX as in [`crate::sim`]'s filter.
+    max_translation: F4,
+    max_rate: F4,
 }
 
 impl Vectors {
@@ -43,6 +47,26 @@ impl Vectors {
         self.dt.0[j] = sc.dt;
         set_lane(&mut self.x, j, &sc.initial);
         self.w.set_lane(j, &crate::plant::Wrench::default());
+        self.max_translation.0[j] = sc.limits.max_translation.min(f64::MAX);
+        self.max_rate.0[j] = sc.limits.max_rate.min(f64::MAX);
+    }
+
+    /// Per lane, the filter of [`crate::sim`]'s divergence checks: every
+    /// state finite and within its bound, and cos φ·cos θ above the guard.
+    /// A lane that fails it takes the scalar checks, which name the reason.
+    #[inline(always)]
+    fn within(&self, x: &State4, trig: &Trig4) -> M4 {
+        let mut ok = M4::splat(true);
+        for (i, v) in x.iter().enumerate() {
+            let bound = match i {
+                idx::X | idx::DX | idx::Y | idx::DY | idx::Z | idx::DZ => self.max_translation,
+                idx::DPHI | idx::DTHETA | idx::DPSI => self.max_rate,
+                _ => F4::splat(f64::MAX),
+            };
+            ok = ok.and(v.abs().le(bound));
+        }
+        let cc = trig.cphi * trig.ctheta;
+        ok.and(cc.ge(F4::splat(COS_GUARD)))
     }
 }
 
@@ -111,6 +135,7 @@ fn run_group_body(runs: &[&Scenario], lanes: usize, opts: RunOptions) -> Vec<Sim
         let mut xin = x;
         let mut tin = trig;
         let xs: [State; LANES] = std::array::from_fn(|j| lane(&x, j));
+        let within = v.within(&x, &trig);
         for j in 0..LANES {
             let Some(run) = slots[j].as_mut() else {
                 continue;
@@ -121,7 +146,8 @@ fn run_group_body(runs: &[&Scenario], lanes: usize, opts: RunOptions) -> Vec<Sim
                 trig.set_lane(j, &t);
                 tin.set_lane(j, &t);
             }
-            if !run.start(j, xj, &trig.lane(j), &mut v.r, &mut xin, &mut tin) {
+            let ok = within.get(j);
+            if !run.start(j, xj, &trig.lane(j), ok, &mut v.r, &mut xin, &mut tin) {
                 retire(&mut slots[j], &mut results);
             }
         }
@@ -134,7 +160,7 @@ fn run_group_body(runs: &[&Scenario], lanes: usize, opts: RunOptions) -> Vec<Sim
             let u = lane(&out.u, j);
             let m = Mixed {
                 omega_sq: lane(&mixed.omega_sq, j),
-                realisable: mixed.realisable.0[j],
+                realisable: mixed.realisable.get(j),
                 u: lane(&mixed.u, j),
             };
             let whole = || ControlOutput {

@@ -107,7 +107,8 @@ impl<'a> Lane<'a> {
         (self.k as i64) as f64 * self.sc.dt
     }
 
-    /// The step's start in lane `j` with the state `x` and its sin/cos: the
+    /// The step's start in lane `j` with the state `x` and its sin/cos
+    /// (`within`: the lanes' filter of the divergence checks passed): the
     /// reference into `r4` (only when it changes: a held setpoint is written
     /// once per segment), and with noise the measured state and its sin/cos
     /// into `xin`, `tin`. False when the run stops here (it diverged; the
@@ -118,12 +119,13 @@ impl<'a> Lane<'a> {
         j: usize,
         x: &State,
         trig: &Trig,
+        within: bool,
         r4: &mut Ref4,
         xin: &mut State4,
         tin: &mut Trig4,
     ) -> bool {
         let k = self.k;
-        if let Some(reason) = divergence(x, trig, self.sc) {
+        if !within && let Some(reason) = divergence(x, trig, self.sc) {
             self.outcome = Outcome::Diverged {
                 t: self.t(),
                 step: k,

@@ -22,9 +22,11 @@ pub const LANES: usize = 4;
 #[repr(C, align(32))]
 pub struct F4(pub [f64; LANES]);
 
-/// One flag per lane.
+/// One flag per lane, as a SIMD mask: all ones (set) or all zeros, so that
+/// a comparison, a combination of flags and a choice by them each stay one
+/// vector instruction (flags as `bool`s cost packing and unpacking).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct M4(pub [bool; LANES]);
+pub struct M4(pub [u64; LANES]);
 
 impl F4 {
     /// The same value in every lane.
@@ -66,32 +68,47 @@ impl F4 {
     /// Per lane: `self[j] <= o[j]` (false for NaN).
     #[inline(always)]
     pub fn le(self, o: Self) -> M4 {
-        M4(std::array::from_fn(|j| self.0[j] <= o.0[j]))
+        M4::from_fn(|j| self.0[j] <= o.0[j])
     }
 
     /// Per lane: `self[j] > o[j]` (false for NaN).
     #[inline(always)]
     pub fn gt(self, o: Self) -> M4 {
-        M4(std::array::from_fn(|j| self.0[j] > o.0[j]))
+        M4::from_fn(|j| self.0[j] > o.0[j])
     }
 
     /// Per lane: `self[j] >= o[j]` (false for NaN).
     #[inline(always)]
     pub fn ge(self, o: Self) -> M4 {
-        M4(std::array::from_fn(|j| self.0[j] >= o.0[j]))
+        M4::from_fn(|j| self.0[j] >= o.0[j])
     }
 }
+
+/// All ones: a set lane of [`M4`].
+const SET: u64 = u64::MAX;
 
 impl M4 {
     #[inline(always)]
     pub fn splat(b: bool) -> Self {
-        Self([b; LANES])
+        Self([if b { SET } else { 0 }; LANES])
     }
 
-    /// Lane j is `f(j)`.
+    /// Lane j is set when `f(j)`.
     #[inline(always)]
-    pub fn from_fn(f: impl FnMut(usize) -> bool) -> Self {
-        Self(std::array::from_fn(f))
+    pub fn from_fn(mut f: impl FnMut(usize) -> bool) -> Self {
+        Self(std::array::from_fn(|j| if f(j) { SET } else { 0 }))
+    }
+
+    /// Lane `j`'s flag.
+    #[inline(always)]
+    pub fn get(self, j: usize) -> bool {
+        self.0[j] != 0
+    }
+
+    /// Sets lane `j`'s flag.
+    #[inline(always)]
+    pub fn set(&mut self, j: usize, b: bool) {
+        self.0[j] = if b { SET } else { 0 };
     }
 
     #[inline(always)]
@@ -109,23 +126,26 @@ impl M4 {
         Self(self.0.map(|b| !b))
     }
 
-    /// True when every lane is set (not short-circuited: one branch for four).
+    /// True when every lane is set.
     #[inline(always)]
     pub fn all(self) -> bool {
-        self.0.iter().fold(true, |a, &b| a & b)
+        self.0.iter().fold(SET, |a, &b| a & b) != 0
     }
 
     /// True when some lane is set.
     #[inline(always)]
     pub fn any(self) -> bool {
-        self.0.iter().fold(false, |a, &b| a | b)
+        self.0.iter().fold(0, |a, &b| a | b) != 0
     }
 
-    /// Per lane: `yes[j]` where set, else `no[j]` (a choice, no arithmetic:
-    /// each lane keeps the bits of the branch its scalar run takes).
+    /// Per lane: `yes[j]` where set, else `no[j]`, by the bits (a choice, no
+    /// arithmetic: each lane keeps the bits of the branch its scalar run takes).
     #[inline(always)]
     pub fn select(self, yes: F4, no: F4) -> F4 {
-        F4::from_fn(|j| if self.0[j] { yes.0[j] } else { no.0[j] })
+        F4::from_fn(|j| {
+            let m = self.0[j];
+            f64::from_bits((yes.0[j].to_bits() & m) | (no.0[j].to_bits() & !m))
+        })
     }
 }
 

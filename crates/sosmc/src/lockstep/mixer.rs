@@ -31,7 +31,7 @@ impl Mixer4 {
         self.k.0[j] = k;
         self.ib.0[j] = 1.0 / b;
         self.ik.0[j] = 1.0 / k;
-        self.saturate.0[j] = cfg.saturate;
+        self.saturate.set(j, cfg.saturate);
         // A lane that does not saturate never reads its bound: +∞ keeps its
         // (discarded) clamp well defined whatever the file says.
         self.omega_sq_max.0[j] = if cfg.saturate {

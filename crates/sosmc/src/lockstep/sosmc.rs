@@ -112,12 +112,12 @@ impl Sosmc4 {
             put(&mut self.unit_x[i], law.unit_x[i]);
             put(&mut self.unit_y[i], law.unit_y[i]);
         }
-        self.layer.0[j] = g.boundary_layer > 0.0;
+        self.layer.set(j, g.boundary_layer > 0.0);
         put(&mut self.inv_bl, law.inv_bl);
         put(&mut self.floor, THRUST_GUARD * d.p.m * d.p.g);
         put(&mut self.mg, d.p.m * d.p.g);
-        self.yaw.0[j] = law.placement.yaw_frame;
-        self.hover.0[j] = law.placement.schedule == Schedule::Hover;
+        self.yaw.set(j, law.placement.yaw_frame);
+        self.hover.set(j, law.placement.schedule == Schedule::Hover);
     }
 
     /// sat(s/Φ) per lane as the scalar law's: clamp(s·(1/Φ), −1, 1) for Φ > 0,

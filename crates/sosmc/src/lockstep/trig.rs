@@ -112,7 +112,7 @@ impl Trig4 {
         let fresh = big.and(skip.not());
         if fresh.any() {
             let a = angles();
-            for j in (0..LANES).filter(|&j| fresh.0[j]) {
+            for j in (0..LANES).filter(|&j| fresh.get(j)) {
                 out.set_lane(j, &fresh_trig(&[a[0].0[j], a[1].0[j], a[2].0[j]]));
             }
         }
