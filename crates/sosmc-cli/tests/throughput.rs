@@ -15,30 +15,33 @@ fn quad_steps_per_second_are_the_batches_steps_over_their_wall_time() {
         "4",
         "--threads",
         "2",
+        "--lanes",
+        "4",
         "--json",
     ]);
     let process_s = t0.elapsed().as_secs_f64();
     assert_eq!(out.code, Some(0), "{}", out.all());
     let v = json(&out);
     let ms = v["measures"].as_array().expect("measures");
-    let got: Vec<(&str, u64)> = ms
+    let got: Vec<(&str, u64, u64)> = ms
         .iter()
         .map(|m| {
             (
                 m["workload"].as_str().expect("workload"),
                 m["threads"].as_u64().expect("threads"),
+                m["lanes"].as_u64().expect("lanes"),
             )
         })
         .collect();
-    assert_eq!(
-        got,
-        [
-            ("paper", 1),
-            ("paper", 2),
-            ("montecarlo", 1),
-            ("montecarlo", 2)
-        ]
-    );
+    let mut want = Vec::new();
+    for w in ["paper", "montecarlo", "sweep"] {
+        for t in [1, 2] {
+            for l in [1, 4] {
+                want.push((w, t, l));
+            }
+        }
+    }
+    assert_eq!(got, want);
     let mut timed = 0.0;
     for m in ms {
         let steps = m["quad_steps"].as_u64().expect("quad_steps") as f64;
@@ -52,6 +55,7 @@ fn quad_steps_per_second_are_the_batches_steps_over_their_wall_time() {
             (per_core - per_s / threads).abs() <= 1e-12 * per_core,
             "{m}"
         );
+        // The sweep's grid is 2 × 2 cells for 4 runs.
         assert_eq!(m["runs"], 4, "{m}");
         timed += wall;
     }
@@ -61,7 +65,8 @@ fn quad_steps_per_second_are_the_batches_steps_over_their_wall_time() {
         "{timed} s timed in a process of {process_s} s"
     );
     // The paper's four copies fly every one of their 50,000 steps.
-    for m in &ms[..2] {
+    let of = |w: &'static str| ms.iter().filter(move |m| m["workload"] == w);
+    for m in of("paper") {
         assert_eq!(m["quad_steps"], 200_000, "{m}");
     }
 
@@ -91,8 +96,38 @@ fn quad_steps_per_second_are_the_batches_steps_over_their_wall_time() {
             None => 50_000,
         })
         .sum();
-    for m in &ms[2..] {
+    for m in of("montecarlo") {
         assert_eq!(m["quad_steps"].as_u64(), Some(want), "{m}");
+    }
+    // Scalar and lockstep batches integrate the same steps.
+    let sweep: Vec<_> = of("sweep").map(|m| m["quad_steps"].clone()).collect();
+    assert!(sweep.windows(2).all(|w| w[0] == w[1]), "{sweep:?}");
+}
+
+#[test]
+fn one_lane_times_the_scalar_batches_only_and_bad_lanes_are_refused() {
+    let out = sosmc(&[
+        "bench",
+        "--throughput",
+        "--runs",
+        "1",
+        "--threads",
+        "1",
+        "--lanes",
+        "1",
+        "--dt",
+        "0.01",
+        "--json",
+    ]);
+    assert_eq!(out.code, Some(0), "{}", out.all());
+    let v = json(&out);
+    let ms = v["measures"].as_array().expect("measures");
+    assert_eq!(ms.len(), 3, "{v}");
+    assert!(ms.iter().all(|m| m["lanes"] == 1), "{v}");
+    for bad in ["0", "5", "x"] {
+        let out = sosmc(&["bench", "--throughput", "--lanes", bad]);
+        assert_eq!(out.code, Some(2), "--lanes {bad}: {}", out.all());
+        assert!(out.stderr.contains("--lanes"), "{}", out.stderr);
     }
 }
 
