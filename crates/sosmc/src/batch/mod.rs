@@ -332,20 +332,20 @@ pub fn run_job(job: Job) -> Row {
             let r = crate::sim::run(&sc);
             row_of(job, &sc, r)
         }
-        Err(row) => row,
+        Err(reason) => invalid_row(&job, reason),
     }
 }
 
-/// The job's scenario as a batch flies it (no trajectory kept), or its
-/// `invalid` row.
-fn prepared(job: &Job) -> Result<Scenario, Row> {
+/// The job's scenario as a batch flies it (no trajectory kept), or why it
+/// is refused.
+fn prepared(job: &Job) -> Result<Scenario, String> {
     match &job.scenario {
         Ok(sc) => {
             let mut sc = sc.clone();
             sc.record_every = u32::MAX;
             Ok(sc)
         }
-        Err(e) => Err(invalid_row(job, e.to_string())),
+        Err(e) => Err(e.to_string()),
     }
 }
 
@@ -393,7 +393,7 @@ fn row_of(job: Job, sc: &Scenario, r: Result<crate::sim::SimResult, ScenarioErro
 /// ([`crate::lockstep`]; the same rows, bit for bit), the others one by one;
 /// `lanes` = 1 flies every run one at a time.
 pub fn run_jobs(jobs: Vec<Job>, lanes: usize) -> Vec<Row> {
-    let prepared: Vec<Result<Scenario, Row>> = jobs.iter().map(prepared).collect();
+    let prepared: Vec<Result<Scenario, String>> = jobs.iter().map(prepared).collect();
     let flown: Vec<&Scenario> = prepared.iter().filter_map(|p| p.as_ref().ok()).collect();
     let mut results =
         crate::lockstep::run_all(&flown, lanes, crate::sim::RunOptions::default()).into_iter();
@@ -404,7 +404,7 @@ pub fn run_jobs(jobs: Vec<Job>, lanes: usize) -> Vec<Row> {
                 Some(r) => row_of(job, &sc, r),
                 None => invalid_row(&job, "the run gave no result".into()),
             },
-            Err(row) => row,
+            Err(reason) => invalid_row(&job, reason),
         })
         .collect()
 }

@@ -5,11 +5,11 @@
 //! the queue is empty, ended lanes idle (they keep computing on their last
 //! values, and nothing reads them) until every run is done.
 
-use super::lane::Lane;
+use super::lane::{Lane, LawInputs};
 use super::lanes::{F4, LANES, M4, State4, lane, set_lane};
 use super::mixer::Mixer4;
 use super::plant::{Derived4, Wrench4, rk4_step};
-use super::sosmc::{Ref4, Sosmc4};
+use super::sosmc::Sosmc4;
 use super::trig::{Trig4, fresh_trig};
 use crate::control::ControlOutput;
 use crate::control::sosmc::{COS_GUARD, Sosmc};
@@ -29,7 +29,7 @@ struct Vectors {
     prev_ang: [F4; 3],
     prev_trig: Trig4,
     w: Wrench4,
-    r: Ref4,
+    law_in: LawInputs,
     /// The divergence checks' bounds on |position|, |velocity| and |rate|,
     /// capped at f64::MAX as in [`crate::sim`]'s filter.
     max_translation: F4,
@@ -132,8 +132,8 @@ fn run_group_body(runs: &[&Scenario], lanes: usize, opts: RunOptions) -> Vec<Sim
             ang[2] - v.prev_ang[2],
         ];
         let mut trig = v.prev_trig.shifted_from(&inc, fresh, || ang);
-        let mut xin = x;
-        let mut tin = trig;
+        v.law_in.x = x;
+        v.law_in.t = trig;
         let xs: [State; LANES] = std::array::from_fn(|j| lane(&x, j));
         let within = v.within(&x, &trig);
         for j in 0..LANES {
@@ -144,14 +144,14 @@ fn run_group_body(runs: &[&Scenario], lanes: usize, opts: RunOptions) -> Vec<Sim
             if run.fresh_trig() {
                 let t = fresh_trig(&[xj[idx::PHI], xj[idx::THETA], xj[idx::PSI]]);
                 trig.set_lane(j, &t);
-                tin.set_lane(j, &t);
+                v.law_in.t.set_lane(j, &t);
             }
             let ok = within.get(j);
-            if !run.start(j, xj, &trig.lane(j), ok, &mut v.r, &mut xin, &mut tin) {
+            if !run.start(j, xj, &trig.lane(j), ok, &mut v.law_in) {
                 retire(&mut slots[j], &mut results);
             }
         }
-        let out = v.law.compute(&xin, &tin, &v.r);
+        let out = v.law.compute(&v.law_in.x, &v.law_in.t, &v.law_in.r);
         let mixed = v.mixer.mix(&out.u);
         for j in 0..LANES {
             let Some(run) = slots[j].as_mut() else {

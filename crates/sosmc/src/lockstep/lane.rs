@@ -24,6 +24,15 @@ use crate::sim::{
 };
 use crate::state::{State, Trig, idx};
 
+/// What the law sees in every lane: the measured states, their sin/cos
+/// and the references.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct LawInputs {
+    pub x: State4,
+    pub t: Trig4,
+    pub r: Ref4,
+}
+
 /// One run in a lane.
 pub struct Lane<'a> {
     /// The run's position in the caller's list.
@@ -109,10 +118,10 @@ impl<'a> Lane<'a> {
 
     /// The step's start in lane `j` with the state `x` and its sin/cos
     /// (`within`: the lanes' filter of the divergence checks passed): the
-    /// reference into `r4` (only when it changes: a held setpoint is written
-    /// once per segment), and with noise the measured state and its sin/cos
-    /// into `xin`, `tin`. False when the run stops here (it diverged; the
-    /// reason is kept).
+    /// reference into `law.r` (only when it changes: a held setpoint is
+    /// written once per segment), and with noise the measured state and its
+    /// sin/cos into `law.x`, `law.t`. False when the run stops here (it
+    /// diverged; the reason is kept).
     #[inline(always)]
     pub fn start(
         &mut self,
@@ -120,9 +129,7 @@ impl<'a> Lane<'a> {
         x: &State,
         trig: &Trig,
         within: bool,
-        r4: &mut Ref4,
-        xin: &mut State4,
-        tin: &mut Trig4,
+        law: &mut LawInputs,
     ) -> bool {
         let k = self.k;
         if !within && let Some(reason) = divergence(x, trig, self.sc) {
@@ -153,18 +160,18 @@ impl<'a> Lane<'a> {
         match self.held {
             Some(r) if fresh => {
                 self.r = r;
-                r4.set_lane(j, &r);
+                law.r.set_lane(j, &r);
             }
             Some(_) => {}
             None => {
                 self.r = self.track.sample(k, self.seg);
-                r4.set_lane(j, &self.r);
+                law.r.set_lane(j, &self.r);
             }
         }
         if self.noisy {
             let xm = corrupt(&mut self.rng, x, &self.sigma);
-            set_lane(xin, j, &xm);
-            tin.set_lane(j, &Trig::of(&xm));
+            set_lane(&mut law.x, j, &xm);
+            law.t.set_lane(j, &Trig::of(&xm));
         }
         true
     }

@@ -12,7 +12,7 @@
 //! through [`F4::map`] with the scalar function itself, so they cannot drift
 //! from it.
 
-use std::ops::{Add, Div, Mul, Neg, Sub};
+use std::ops::{Add, Div, Mul, Neg, Not, Sub};
 
 /// Lanes in a lockstep group.
 pub const LANES: usize = 4;
@@ -121,11 +121,6 @@ impl M4 {
         Self(std::array::from_fn(|j| self.0[j] | o.0[j]))
     }
 
-    #[inline(always)]
-    pub fn not(self) -> Self {
-        Self(self.0.map(|b| !b))
-    }
-
     /// True when every lane is set.
     #[inline(always)]
     pub fn all(self) -> bool {
@@ -179,6 +174,14 @@ lane_op!(Add, add, +);
 lane_op!(Sub, sub, -);
 lane_op!(Mul, mul, *);
 lane_op!(Div, div, /);
+
+impl Not for M4 {
+    type Output = M4;
+    #[inline(always)]
+    fn not(self) -> M4 {
+        M4(self.0.map(|b| !b))
+    }
+}
 
 impl Neg for F4 {
     type Output = F4;

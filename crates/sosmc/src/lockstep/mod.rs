@@ -39,8 +39,14 @@ use crate::scenario::{ControlUpdate, ControllerKind, Scenario, ScenarioError};
 use crate::sim::{RunOptions, SimResult};
 pub use lanes::LANES;
 
-/// Lanes a batch uses unless told otherwise.
+/// Lanes a batch uses unless told otherwise: [`LANES`] natively, where the
+/// lockstep step was measured faster (README, "Speed"); 1 on wasm32, where it
+/// has not been measured yet (the same rows either way).
+#[cfg(not(target_arch = "wasm32"))]
 pub const DEFAULT_LANES: usize = LANES;
+/// Lanes a batch uses unless told otherwise (see the native definition).
+#[cfg(target_arch = "wasm32")]
+pub const DEFAULT_LANES: usize = 1;
 
 /// True when the lockstep step covers this scenario: the ideal loop, RK4 with
 /// the control held over the step, the SOSMC with explicit sliding.

@@ -128,7 +128,7 @@ fn lockstep_lanes_equal_scalar_runs() {
         .filter(|r| r.as_ref().is_ok_and(|r| r.outcome.is_diverged()))
         .count();
     assert!(
-        diverged >= 5 && diverged < 40,
+        (5..40).contains(&diverged),
         "{diverged} of {} diverged: widen the cases",
         scs.len()
     );

@@ -109,7 +109,7 @@ impl Trig4 {
                 cpsi: m.select(out.cpsi, s.cpsi),
             };
         }
-        let fresh = big.and(skip.not());
+        let fresh = big.and(!skip);
         if fresh.any() {
             let a = angles();
             for j in (0..LANES).filter(|&j| fresh.get(j)) {
