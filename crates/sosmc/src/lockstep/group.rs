@@ -135,17 +135,21 @@ fn run_group_body(runs: &[&Scenario], lanes: usize, opts: RunOptions) -> Vec<Sim
         v.law_in.x = x;
         v.law_in.t = trig;
         let xs: [State; LANES] = std::array::from_fn(|j| lane(&x, j));
+        for j in 0..LANES {
+            if slots[j].as_ref().is_some_and(Lane::fresh_trig) {
+                let xj = &xs[j];
+                let t = fresh_trig(&[xj[idx::PHI], xj[idx::THETA], xj[idx::PSI]]);
+                trig.set_lane(j, &t);
+                v.law_in.t.set_lane(j, &t);
+            }
+        }
+        // After the fresh values: the filter sees each lane's own sin/cos.
         let within = v.within(&x, &trig);
         for j in 0..LANES {
             let Some(run) = slots[j].as_mut() else {
                 continue;
             };
             let xj = &xs[j];
-            if run.fresh_trig() {
-                let t = fresh_trig(&[xj[idx::PHI], xj[idx::THETA], xj[idx::PSI]]);
-                trig.set_lane(j, &t);
-                v.law_in.t.set_lane(j, &t);
-            }
             let ok = within.get(j);
             if !run.start(j, xj, &trig.lane(j), ok, &mut v.law_in) {
                 retire(&mut slots[j], &mut results);

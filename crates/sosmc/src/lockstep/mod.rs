@@ -70,10 +70,12 @@ pub fn run_all(
         (0..scenarios.len()).map(|_| None).collect();
     let mut group = Vec::new();
     let mut at = Vec::new();
+    // A lone qualifying run would fly on one lane of four: it flies alone.
+    let lockstep = lanes > 1 && scenarios.iter().filter(|sc| qualifies(sc)).count() > 1;
     for (i, sc) in scenarios.iter().enumerate() {
         match sc.validate() {
             Err(e) => out[i] = Some(Err(e)),
-            Ok(()) if lanes > 1 && qualifies(sc) => {
+            Ok(()) if lockstep && qualifies(sc) => {
                 group.push(*sc);
                 at.push(i);
             }

@@ -151,7 +151,7 @@ impl Sosmc4 {
         let gpsi = t.cpsi.map(guard_cos);
         let fx = self.yaw.select(gphi, gphi * gpsi);
         let fy = self.yaw.select(F4::splat(1.0), gpsi);
-        let fast = !self.hover.and(u1.ge(self.floor));
+        let fast = (!self.hover).and(u1.ge(self.floor));
         let igx = 1.0 / (n * (fx * rcc));
         let igy = -1.0 / (n * (fy * rcc));
         if fast.all() {
