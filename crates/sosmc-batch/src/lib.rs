@@ -59,18 +59,14 @@ pub fn run(spec: &Spec, indices: &[usize], threads: usize, progress: &Progress) 
     )
 }
 
-/// Runs per task of the pool for `runs` runs on `threads` threads and
-/// `lanes` lanes: one run on one lane (a slow or early diverging run does not
-/// leave a core idle at the end); with lockstep, at least four groups' worth
-/// and about a quarter of a thread's share, so that a lane whose run ends
-/// takes the next and few lanes idle at a task's end, while the tasks stay
-/// small enough to balance the threads.
-pub fn chunk_len(runs: usize, threads: usize, lanes: usize) -> usize {
-    if lanes <= 1 {
-        1
-    } else {
-        (4 * lanes).max(runs / (4 * threads.max(1)))
-    }
+/// Runs per task of the pool on `lanes` lanes: one run on one lane (a slow
+/// or early diverging run does not leave a core idle at the end); with
+/// lockstep, four groups' worth, so that a lane whose run ends takes the
+/// next, while a cancel still stops the batch within a few runs' time (a task
+/// checks it before it starts; tasks of a quarter of a thread's share made a
+/// 100,000-run batch take minutes to stop, and measured no faster).
+pub fn chunk_len(lanes: usize) -> usize {
+    if lanes <= 1 { 1 } else { 4 * lanes }
 }
 
 /// [`run`] on `lanes` lanes (1: every run one at a time, the scalar path;
@@ -82,13 +78,9 @@ pub fn run_lanes(
     lanes: usize,
     progress: &Progress,
 ) -> Outcome {
-    let pool_threads = match threads {
-        0 => default_threads(),
-        n => n,
-    };
     let work = || {
         indices
-            .par_chunks(chunk_len(indices.len(), pool_threads, lanes))
+            .par_chunks(chunk_len(lanes))
             .with_max_len(1)
             .map(|chunk| {
                 if progress.is_cancelled() {
