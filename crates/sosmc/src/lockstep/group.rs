@@ -1,0 +1,185 @@
+//! The lockstep driver: up to [`LANES`] runs advance one step at a time side
+//! by side, the law, the mixer and the plant on all lanes at once, each
+//! run's scalar side ([`Lane`]) on its own. A run that ends (its last step,
+//! or divergence) leaves its lane, which takes the next run of the queue; once
+//! the queue is empty, ended lanes idle (they keep computing on their last
+//! values, and nothing reads them) until every run is done.
+
+use super::lane::{Lane, LawInputs};
+use super::lanes::{F4, LANES, M4, State4, lane, set_lane};
+use super::mixer::Mixer4;
+use super::plant::{Derived4, Wrench4, rk4_step};
+use super::sosmc::Sosmc4;
+use super::trig::{Trig4, fresh_trig};
+use crate::control::ControlOutput;
+use crate::control::sosmc::{COS_GUARD, Sosmc};
+use crate::mixer::Mixed;
+use crate::scenario::Scenario;
+use crate::sim::{RunOptions, SimResult};
+use crate::state::{State, idx};
+
+/// Everything the lanes compute with: the runs' parameters and states.
+#[derive(Default)]
+struct Vectors {
+    plant: Derived4,
+    law: Sosmc4,
+    mixer: Mixer4,
+    dt: F4,
+    x: State4,
+    prev_ang: [F4; 3],
+    prev_trig: Trig4,
+    w: Wrench4,
+    law_in: LawInputs,
+    /// The divergence checks' bounds on |position|, |velocity| and |rate|,
+    /// capped at f64::MAX as in [`crate::sim`]'s filter.
+    max_translation: F4,
+    max_rate: F4,
+}
+
+impl Vectors {
+    /// Lane `j` takes the run `sc` from its initial state.
+    fn load(&mut self, j: usize, sc: &Scenario) {
+        self.plant.set_lane(j, &sc.plant.derived());
+        let c = &sc.controller;
+        self.law
+            .set_lane(j, &Sosmc::new(&c.model, c.gains, c.placement));
+        self.mixer.set_lane(j, &sc.mixer, sc.plant.b, sc.plant.k);
+        self.dt.0[j] = sc.dt;
+        set_lane(&mut self.x, j, &sc.initial);
+        self.w.set_lane(j, &crate::plant::Wrench::default());
+        self.max_translation.0[j] = sc.limits.max_translation.min(f64::MAX);
+        self.max_rate.0[j] = sc.limits.max_rate.min(f64::MAX);
+    }
+
+    /// Per lane, the filter of [`crate::sim`]'s divergence checks: every
+    /// state finite and within its bound, and cos φ·cos θ above the guard.
+    /// A lane that fails it takes the scalar checks, which name the reason.
+    #[inline(always)]
+    fn within(&self, x: &State4, trig: &Trig4) -> M4 {
+        let mut ok = M4::splat(true);
+        for (i, v) in x.iter().enumerate() {
+            let bound = match i {
+                idx::X | idx::DX | idx::Y | idx::DY | idx::Z | idx::DZ => self.max_translation,
+                idx::DPHI | idx::DTHETA | idx::DPSI => self.max_rate,
+                _ => F4::splat(f64::MAX),
+            };
+            ok = ok.and(v.abs().le(bound));
+        }
+        let cc = trig.cphi * trig.ctheta;
+        ok.and(cc.ge(F4::splat(COS_GUARD)))
+    }
+}
+
+/// Runs every scenario of `runs` (each validated and qualifying, see
+/// [`super::qualifies`]) in lockstep on `lanes` lanes (1 to [`LANES`]);
+/// results in the order of `runs`.
+pub fn run_group(runs: &[&Scenario], lanes: usize, opts: RunOptions) -> Vec<SimResult> {
+    #[cfg(target_arch = "x86_64")]
+    if std::is_x86_feature_detected!("avx2") {
+        // SAFETY: `run_group_avx2` needs AVX2, which the CPU was just seen to have.
+        return unsafe { run_group_avx2(runs, lanes, opts) };
+    }
+    run_group_body(runs, lanes, opts)
+}
+
+/// [`run_group_body`] compiled with AVX2 enabled: four f64 lanes in one
+/// register (the scalar loop's reason for the same, in [`crate::sim`]).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn run_group_avx2(runs: &[&Scenario], lanes: usize, opts: RunOptions) -> Vec<SimResult> {
+    run_group_body(runs, lanes, opts)
+}
+
+/// The run in `slot` has ended: its result goes to its place.
+#[cold]
+fn retire(slot: &mut Option<Lane>, results: &mut [Option<SimResult>]) {
+    if let Some(run) = slot.take() {
+        let i = run.slot;
+        results[i] = Some(run.finish());
+    }
+}
+
+#[inline(always)]
+fn run_group_body(runs: &[&Scenario], lanes: usize, opts: RunOptions) -> Vec<SimResult> {
+    let width = lanes.clamp(1, LANES);
+    let mut results: Vec<Option<SimResult>> = (0..runs.len()).map(|_| None).collect();
+    let mut queue = runs.iter().enumerate();
+    let mut slots: [Option<Lane>; LANES] = std::array::from_fn(|_| None);
+    let mut v = Vectors::default();
+    loop {
+        for j in 0..width {
+            if slots[j].is_none()
+                && let Some((i, sc)) = queue.next()
+            {
+                v.load(j, sc);
+                slots[j] = Some(Lane::new(i, sc, opts));
+            }
+        }
+        let active = M4::from_fn(|j| slots[j].is_some());
+        if !active.any() {
+            break;
+        }
+        // The step start's sin/cos: rotated on from the last step's, fresh
+        // (libm) where the run's own loop takes fresh ones.
+        let x = v.x;
+        // A run that ended this step is out of `slots` before the law runs, so
+        // the second pass below sees only the runs that started it.
+        let ang = [x[idx::PHI], x[idx::THETA], x[idx::PSI]];
+        let fresh = M4::from_fn(|j| slots[j].as_ref().is_none_or(Lane::fresh_trig));
+        let inc = [
+            ang[0] - v.prev_ang[0],
+            ang[1] - v.prev_ang[1],
+            ang[2] - v.prev_ang[2],
+        ];
+        let mut trig = v.prev_trig.shifted_from(&inc, fresh, || ang);
+        v.law_in.x = x;
+        v.law_in.t = trig;
+        let xs: [State; LANES] = std::array::from_fn(|j| lane(&x, j));
+        for j in 0..LANES {
+            if slots[j].as_ref().is_some_and(Lane::fresh_trig) {
+                let xj = &xs[j];
+                let t = fresh_trig(&[xj[idx::PHI], xj[idx::THETA], xj[idx::PSI]]);
+                trig.set_lane(j, &t);
+                v.law_in.t.set_lane(j, &t);
+            }
+        }
+        // After the fresh values: the filter sees each lane's own sin/cos.
+        let within = v.within(&x, &trig);
+        for j in 0..LANES {
+            let Some(run) = slots[j].as_mut() else {
+                continue;
+            };
+            let xj = &xs[j];
+            let ok = within.get(j);
+            if !run.start(j, xj, &trig.lane(j), ok, &mut v.law_in) {
+                retire(&mut slots[j], &mut results);
+            }
+        }
+        let out = v.law.compute(&v.law_in.x, &v.law_in.t, &v.law_in.r);
+        let mixed = v.mixer.mix(&out.u);
+        for j in 0..LANES {
+            let Some(run) = slots[j].as_mut() else {
+                continue;
+            };
+            let u = lane(&out.u, j);
+            let m = Mixed {
+                omega_sq: lane(&mixed.omega_sq, j),
+                realisable: mixed.realisable.get(j),
+                u: lane(&mixed.u, j),
+            };
+            let whole = || ControlOutput {
+                u,
+                s: lane(&out.s, j),
+                c: lane(&out.c, j),
+            };
+            if !run.end(j, &xs[j], whole, &m, &u, &mut v.w) {
+                retire(&mut slots[j], &mut results);
+            }
+        }
+        let idle = M4::from_fn(|j| slots[j].is_none());
+        v.prev_ang = ang;
+        v.prev_trig = trig;
+        v.x = rk4_step(&v.plant, &x, &trig, &mixed.u, &v.w, v.dt, idle);
+    }
+    results.into_iter().flatten().collect()
+}
