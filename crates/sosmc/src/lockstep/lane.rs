@@ -241,6 +241,9 @@ impl<'a> Lane<'a> {
             samples: self.samples,
             steps: self.k_end.saturating_sub(1),
             checksum: self.checksum,
+            // Lockstep runs see the true state (`qualifies`): no estimate.
+            estimated: Vec::new(),
+            estimation: None,
         }
     }
 }

@@ -49,11 +49,13 @@ pub const DEFAULT_LANES: usize = LANES;
 pub const DEFAULT_LANES: usize = 1;
 
 /// True when the lockstep step covers this scenario: the ideal loop, RK4 with
-/// the control held over the step, the SOSMC with explicit sliding.
+/// the control held over the step, the SOSMC with explicit sliding, the law
+/// on the true state (no sensors).
 pub fn qualifies(sc: &Scenario) -> bool {
     sc.integrator == Method::Rk4
         && sc.control_update == ControlUpdate::Held
         && !crate::actuation::is_active(&sc.mixer)
+        && sc.sensors.is_none()
         && sc.controller.kind == ControllerKind::Sosmc
         && sc.controller.gains.sliding == Sliding::Explicit
 }

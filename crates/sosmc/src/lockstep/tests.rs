@@ -90,7 +90,8 @@ fn bits(r: &Result<SimResult, ScenarioError>) -> String {
 }
 
 /// 60 random qualifying scenarios, interleaved with a few the lockstep path
-/// does not cover (RK45, per-stage control, the PID, a sampled loop) and one
+/// does not cover (RK45, per-stage control, the PID, a sampled loop, implicit
+/// sliding, sensors, a jittered loop) and one
 /// refused: on 4, 3 and 2 lanes every result is the scalar run's (outcome,
 /// metrics, samples, the checksum of every state at every step), in order.
 #[test]
@@ -110,9 +111,13 @@ fn lockstep_lanes_equal_scalar_runs() {
     sampled.mixer.control_period = Some(0.004);
     let mut implicit = odd.clone();
     implicit.controller.gains.sliding = Sliding::Implicit;
+    let mut sensed = odd.clone();
+    sensed.sensors = Some(crate::sensing::SensorsConfig::default());
+    let mut jittered = sampled.clone();
+    jittered.mixer.jitter = 0.002;
     let mut bad = odd.clone();
     bad.dt = -1.0;
-    for (at, sc) in [rk45, stage, pid, sampled, implicit, bad]
+    for (at, sc) in [rk45, stage, pid, sampled, implicit, sensed, jittered, bad]
         .into_iter()
         .enumerate()
     {
