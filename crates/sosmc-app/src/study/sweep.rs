@@ -5,7 +5,7 @@
 //! The grid itself is the core's [`Sweep`] (its axes, holds and the cells'
 //! designs), flown as a `Spec::Sweep` by the same [`Runner`] as the
 //! Robustness study, so its rows are the CLI's `sosmc sweep` rows. What is
-//! held defaults to B's current design ([`Coords::of`]), so the grid passes
+//! held defaults to B's current design ([`sosmc::sweep::Coords::of`]), so the grid passes
 //! through B's own poles. A loop sweep (control rate, delay, motor τ) flies
 //! B's own design in every cell, its holds defaulting to B's loop
 //! ([`Sweep::base_value`]); a click gives B the cell's loop. Everything the user sets is checked by the core
@@ -160,7 +160,7 @@ pub struct SweepSettings {
     pub x: Axis,
     pub y: Axis,
     /// What is held beyond the axes: a parameter and its value (None: B's
-    /// current value, [`Coords::of`] of B's x–θ design). No hold: the core
+    /// current value, [`sosmc::sweep::Coords::of`] of B's x–θ design). No hold: the core
     /// takes what is left from the base design.
     pub hold: Option<(Param, Option<f64>)>,
     pub measure: Measure,
