@@ -324,7 +324,8 @@ pub struct SweepArgs {
     /// NAME is a pole parameter (real, re, im, zeta, wn), a speed-and-shape one (omega0,
     /// a2, a1 of λ³ + a2ω0 λ² + a1ω0² λ + ω0³) or a loop one around the scenario's own
     /// design (control_rate Hz, delay s, motor_tau s: as --control-rate, --delay,
-    /// --motor-tau); the axes and holds are of one family.
+    /// --motor-tau; fix_latency s and imu_noise × the defaults, of the sensors);
+    /// the axes and holds are of one family.
     #[arg(long, value_name = "NAME=FROM:TO:COUNT", value_parser = axis, allow_hyphen_values = true)]
     pub x: sosmc::sweep::Axis,
     /// The y axis, as --x, e.g. re=-2.2:-4.2:5. Without it, a line along x: one cell at the

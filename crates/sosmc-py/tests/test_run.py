@@ -182,3 +182,8 @@ def test_a_run_on_sensors_returns_the_estimate_and_its_errors(cli):
     assert err.max() < 0.05 and err.mean() > 0.0
     plain = sosmc.run()
     assert plain.estimated is None and plain.estimation is None
+    # The keyword is --estimator: the same run, and "ideal" removes the section.
+    assert sosmc.run(estimator="kalman", checksum=True).checksum == want["checksum"]
+    assert sosmc.run(sc, estimator="ideal", checksum=True).checksum == sosmc.run(checksum=True).checksum
+    with pytest.raises(ValueError, match="estimator"):
+        sosmc.run(estimator="ekf")

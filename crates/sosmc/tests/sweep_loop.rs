@@ -1,4 +1,5 @@
-//! The loop's sweep axes (`control_rate`, `delay`, `motor_tau`): each cell is
+//! The loop's sweep axes (`control_rate`, `delay`, `motor_tau`, and the
+//! sensors' `fix_latency`, `imu_noise`): each cell is
 //! the single run with the field its axis names set, a line along one of them
 //! flies the base elsewhere, values a scenario refuses are refused by axis.
 
@@ -166,4 +167,49 @@ fn values_the_scenario_refuses_are_refused_by_axis() {
 fn a_pole_sweep_keeps_its_columns() {
     let sw = sweep(short(), "real=-0.5:-1:2", None, &[]);
     assert_eq!(Spec::Sweep(Box::new(sw)).param_columns(), PARAM_COLUMNS);
+}
+
+/// The sensor axes: a cell is the run with the default sensors (a base has
+/// none) and the axis's field set; the row carries both values.
+#[test]
+fn the_sensor_axes_set_latency_and_imu_noise() {
+    use sosmc::sensing::{ImuConfig, SensorsConfig};
+    let sw = sweep(
+        short(),
+        "fix_latency=0:0.02:2",
+        Some("imu_noise=1:10:2"),
+        &[],
+    );
+    let spec = Spec::Sweep(Box::new(sw));
+    assert_eq!(spec.len(), 4);
+    let base = ImuConfig::default();
+    for k in 0..spec.len() {
+        let (ix, iy) = (k % 2, k / 2);
+        let mut s = SensorsConfig::default();
+        s.position.latency = [0.0, 0.02][ix];
+        s.imu.gyro_noise = [1.0, 10.0][iy] * base.gyro_noise;
+        s.imu.accel_noise = [1.0, 10.0][iy] * base.accel_noise;
+        let mut own = short();
+        own.sensors = Some(s);
+        let job = spec.job(k).expect("job");
+        assert_eq!(job.scenario.as_ref().expect("valid"), &own, "cell {k}");
+        let (row, want) = (batch::run_one(&spec, k).expect("row"), single(own));
+        assert_eq!(row.status, Status::Ok, "cell {k}: {}", row.reason);
+        assert_eq!(row.metrics, want.metrics, "cell {k}");
+        let loop_params = &row.params[PARAM_COLUMNS.len()..];
+        assert_eq!(loop_params[3], [0.0, 0.02][ix], "cell {k} latency");
+        assert!(
+            (loop_params[4] - [1.0, 10.0][iy]).abs() < 1e-12,
+            "cell {k} noise"
+        );
+    }
+    // A latency the sensors refuse is refused by its axis.
+    let bad = Sweep {
+        base: short(),
+        x: axis("fix_latency=0:2:2"),
+        y: axis("imu_noise=1:1:1"),
+        hold: vec![],
+    };
+    let e = format!("{:?}", bad.validate().expect_err("2 s of latency"));
+    assert!(e.contains("latency"), "{e}");
 }

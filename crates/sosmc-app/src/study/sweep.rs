@@ -318,6 +318,20 @@ pub fn same_loop_context(sw: &Sweep, b: &Scenario) -> bool {
                 }
                 _ => {}
             },
+            // The sensor axes: B's sensors, when the base's (or the default
+            // sensors an axis gives a base without) differ from them only there.
+            Param::FixLatency | Param::ImuNoise => {
+                if let Some(bs) = b.sensors {
+                    let mut s = a.sensors.unwrap_or_default();
+                    if p == Param::FixLatency {
+                        s.position.latency = bs.position.latency;
+                    } else {
+                        s.imu.gyro_noise = bs.imu.gyro_noise;
+                        s.imu.accel_noise = bs.imu.accel_noise;
+                    }
+                    a.sensors = Some(s);
+                }
+            }
             _ => {}
         }
     }

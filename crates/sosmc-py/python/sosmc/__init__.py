@@ -281,6 +281,7 @@ def run(
     delay: Optional[float] = None,
     motor_tau: Optional[float] = None,
     sliding: Optional[str] = None,
+    estimator: Optional[str] = None,
 ) -> Result:
     """Flies one scenario (a dict, JSON text or a path; None: the paper's).
 
@@ -307,13 +308,18 @@ def run(
     ``control_rate`` (Hz, ``mixer.control_period`` = 1/rate), ``delay`` (s,
     ``mixer.delay``), ``motor_tau`` (s, ``mixer.motor.tau``, a lag without
     limits if the scenario has no motor) and ``sliding`` (``"explicit"`` or
-    ``"implicit"``, ``controller.gains.sliding``). A bad value raises
-    ValueError naming the keyword.
+    ``"implicit"``, ``controller.gains.sliding``). ``estimator``
+    (``"ideal"``: the law on the true state, no ``sensors``; ``"kalman"``: on
+    the estimate of the scenario's ``sensors``, or their defaults) is
+    ``--estimator``; the result then has ``estimated`` and ``estimation``.
+    A bad value raises ValueError naming the keyword.
     """
     kind = None
     if isinstance(controller, str):
         kind, controller = _loop.kind_name(controller), None
-    loop = dict(control_rate=control_rate, delay=delay, motor_tau=motor_tau, sliding=sliding, kind=kind)
+    loop = dict(
+        control_rate=control_rate, delay=delay, motor_tau=motor_tau, sliding=sliding, estimator=estimator, kind=kind
+    )
 
     def text_of(pretty: bool) -> Optional[str]:
         return _loop.apply(_text(scenario, pretty=pretty), **loop)
@@ -688,7 +694,8 @@ def sweep(
     ``x`` and ``y`` are axes ``"NAME=FROM:TO:COUNT"`` (or (name, from, to,
     count)), NAME one of real, re, im, zeta, wn (the poles), omega0, a2, a1
     (speed and shape, λ³ + a2ω0 λ² + a1ω0² λ + ω0³) or control_rate, delay,
-    motor_tau (the loop around the scenario's own design; one family per sweep);
+    motor_tau, fix_latency, imu_noise (the loop and sensors around the
+    scenario's own design; one family per sweep);
     ``hold`` fixes others
     (``{"im": 2.2}`` or ``["im=2.2"]``); what neither gives comes from the base
     design (``preset``, or the scenario's), its im first. Run k is cell

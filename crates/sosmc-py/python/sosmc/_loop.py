@@ -7,6 +7,7 @@
     delay = D          ->  mixer.delay = D
     motor_tau = tau    ->  mixer.motor.tau = tau (a lag without limits if none)
     sliding = form     ->  controller.gains.sliding
+    estimator = name   ->  sensors ("ideal": none; "kalman": the scenario's, or the defaults)
     kind               ->  controller.kind
 
 Without any of them the scenario's text goes to the core untouched (the same
@@ -25,6 +26,7 @@ from typing import Any, Callable, Dict, Optional
 from . import _sosmc
 
 SLIDING = ("explicit", "implicit")
+ESTIMATORS = ("ideal", "kalman")
 KINDS = ("sosmc", "pid", "super-twisting")
 
 # The core's field of each keyword, to name the keyword in its refusal.
@@ -33,6 +35,7 @@ _FIELDS = (
     ("mixer.delay", "delay"),
     ("mixer.motor", "motor_tau"),
     ("controller.gains.sliding", "sliding"),
+    ("sensors", "estimator"),
     ("controller.kind", "controller"),
 )
 
@@ -64,6 +67,7 @@ def apply(
     delay: Any = None,
     motor_tau: Any = None,
     sliding: Any = None,
+    estimator: Any = None,
     kind: Optional[str] = None,
 ) -> Optional[str]:
     """The scenario text (None: the paper's) with the given keywords set."""
@@ -74,6 +78,7 @@ def apply(
             ("delay", delay),
             ("motor_tau", motor_tau),
             ("sliding", sliding),
+            ("estimator", estimator),
             ("controller", kind),
         )
         if v is not None
@@ -86,6 +91,8 @@ def apply(
     tau = None if motor_tau is None else _number(motor_tau, "motor_tau", lambda x: x > 0, "a time constant > 0 s")
     if sliding is not None and sliding not in SLIDING:
         raise ValueError(f"sliding: must be one of {', '.join(SLIDING)}, got {sliding!r}")
+    if estimator is not None and estimator not in ESTIMATORS:
+        raise ValueError(f"estimator: must be one of {', '.join(ESTIMATORS)}, got {estimator!r}")
     if kind is not None:
         kind_name(kind)
     sc = json.loads(_sosmc.normalise(_sosmc.paper_json() if text is None else text))
@@ -102,6 +109,10 @@ def apply(
         mixer["motor"] = motor
     if sliding is not None:
         sc["controller"]["gains"]["sliding"] = sliding
+    if estimator == "ideal":
+        sc.pop("sensors", None)
+    elif estimator == "kalman" and sc.get("sensors") is None:
+        sc["sensors"] = {}
     if kind is not None:
         sc["controller"]["kind"] = kind
     out = json.dumps(sc)

@@ -31,6 +31,12 @@ pub enum Param {
     Delay,
     /// The rotors' lag τ, s, the same for all four: `mixer.motor.tau` (loop family).
     MotorTau,
+    /// The position fixes' latency, s: `sensors.position.latency` (loop family;
+    /// the default sensors if the base has none).
+    FixLatency,
+    /// The IMU's noise densities as a multiple of the defaults (gyro and
+    /// accelerometer together): `sensors.imu.gyro_noise`, `.accel_noise` (loop family).
+    ImuNoise,
 }
 
 /// Which way a sweep writes its designs: as poles (`real` and two of the
@@ -46,7 +52,7 @@ pub enum Family {
 }
 
 impl Param {
-    pub const ALL: [Param; 11] = [
+    pub const ALL: [Param; 13] = [
         Param::Real,
         Param::Re,
         Param::Im,
@@ -58,6 +64,8 @@ impl Param {
         Param::ControlRate,
         Param::Delay,
         Param::MotorTau,
+        Param::FixLatency,
+        Param::ImuNoise,
     ];
 
     /// The parameters of the x–θ polynomial (the poles and shape families).
@@ -76,7 +84,11 @@ impl Param {
     pub fn family(self) -> Family {
         match self {
             Param::Omega0 | Param::A2 | Param::A1 => Family::Shape,
-            Param::ControlRate | Param::Delay | Param::MotorTau => Family::Loop,
+            Param::ControlRate
+            | Param::Delay
+            | Param::MotorTau
+            | Param::FixLatency
+            | Param::ImuNoise => Family::Loop,
             _ => Family::Poles,
         }
     }
@@ -94,6 +106,8 @@ impl Param {
             Param::ControlRate => "control_rate",
             Param::Delay => "delay",
             Param::MotorTau => "motor_tau",
+            Param::FixLatency => "fix_latency",
+            Param::ImuNoise => "imu_noise",
         }
     }
 
@@ -104,7 +118,7 @@ impl Param {
             .ok_or_else(|| {
                 format!(
                     "unknown axis `{s}` (one of: real, re, im, zeta, wn, omega0, a2, a1, \
-                     control_rate, delay, motor_tau)"
+                     control_rate, delay, motor_tau, fix_latency, imu_noise)"
                 )
             })
     }

@@ -45,7 +45,11 @@ impl Coords {
             Param::A2 => self.a2,
             Param::A1 => self.a1,
             // Not of the polynomial: `super::loop_axes::value` of a scenario.
-            Param::ControlRate | Param::Delay | Param::MotorTau => f64::NAN,
+            Param::ControlRate
+            | Param::Delay
+            | Param::MotorTau
+            | Param::FixLatency
+            | Param::ImuNoise => f64::NAN,
         }
     }
 

@@ -7,7 +7,13 @@
 //! delay = D (s):          mixer.delay = D
 //! motor_tau = τ (s):      mixer.motor.tau = τ for all four rotors
 //!                         (a lag without limits if the base has no motor)
+//! fix_latency = L (s):    sensors.position.latency = L
+//! imu_noise = m (×):      sensors.imu.gyro_noise, .accel_noise = m × the defaults
+//!                         (both: the default sensors if the base has none)
 //! ```
+//!
+//! A base without sensors has no value of the last two (NaN): every cell of
+//! such an axis flies the estimator, none the true state.
 //!
 //! A base without motors has τ = 0 (instant rotors, the limit of the lag as
 //! τ → 0), so an axis from 0 starts at the base's own rotors. A value equal
@@ -17,6 +23,7 @@
 use super::Param;
 use crate::actuation::MotorConfig;
 use crate::scenario::Scenario;
+use crate::sensing::{ImuConfig, SensorsConfig};
 
 /// The base's value of loop parameter `p`: its rate 1/T (1/dt without a
 /// control period), its delay, its motors' τ (the mean of unequal ones; 0
@@ -29,6 +36,10 @@ pub fn value(sc: &Scenario, p: Param) -> f64 {
         Param::MotorTau => m
             .motor
             .map_or(0.0, |mo| mo.tau.common().unwrap_or_else(|| mo.tau.mean())),
+        Param::FixLatency => sc.sensors.map_or(f64::NAN, |s| s.position.latency),
+        Param::ImuNoise => sc.sensors.map_or(f64::NAN, |s| {
+            s.imu.gyro_noise / ImuConfig::default().gyro_noise
+        }),
         _ => f64::NAN,
     }
 }
@@ -51,6 +62,18 @@ pub fn set(sc: &mut Scenario, p: Param, v: f64) {
                 },
                 None => MotorConfig::lag(v),
             })
+        }
+        Param::FixLatency => {
+            sc.sensors
+                .get_or_insert_with(SensorsConfig::default)
+                .position
+                .latency = v;
+        }
+        Param::ImuNoise => {
+            let base = ImuConfig::default();
+            let imu = &mut sc.sensors.get_or_insert_with(SensorsConfig::default).imu;
+            imu.gyro_noise = v * base.gyro_noise;
+            imu.accel_noise = v * base.accel_noise;
         }
         _ => {}
     }

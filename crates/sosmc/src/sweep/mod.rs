@@ -43,7 +43,13 @@ pub const PARAM_COLUMNS: [&str; 10] = [
 ];
 
 /// The columns a loop sweep's rows add after [`PARAM_COLUMNS`].
-pub const LOOP_COLUMNS: [&str; 3] = ["control_rate", "delay", "motor_tau"];
+pub const LOOP_COLUMNS: [&str; 5] = [
+    "control_rate",
+    "delay",
+    "motor_tau",
+    "fix_latency",
+    "imu_noise",
+];
 
 mod axis;
 mod coords;
@@ -192,7 +198,14 @@ impl Sweep {
         let order = match x.param.family() {
             Family::Poles => [Param::Im, Param::Zeta, Param::Re, Param::Wn, Param::Real].as_slice(),
             Family::Shape => [Param::A2, Param::A1, Param::Omega0].as_slice(),
-            Family::Loop => [Param::Delay, Param::ControlRate, Param::MotorTau].as_slice(),
+            Family::Loop => [
+                Param::Delay,
+                Param::ControlRate,
+                Param::MotorTau,
+                Param::FixLatency,
+                Param::ImuNoise,
+            ]
+            .as_slice(),
         };
         let taken = |p: Param| p == x.param || hold.iter().any(|(q, _)| *q == p);
         let param = order
@@ -376,8 +389,14 @@ impl Sweep {
         if self.family() == Family::Loop {
             let sc = self.loop_scenario(c.ix, c.iy);
             params.extend(
-                [Param::ControlRate, Param::Delay, Param::MotorTau]
-                    .map(|p| loop_axes::value(&sc, p)),
+                [
+                    Param::ControlRate,
+                    Param::Delay,
+                    Param::MotorTau,
+                    Param::FixLatency,
+                    Param::ImuNoise,
+                ]
+                .map(|p| loop_axes::value(&sc, p)),
             );
             return Job {
                 index,

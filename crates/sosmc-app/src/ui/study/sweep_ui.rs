@@ -150,6 +150,8 @@ fn param_label(p: Param) -> &'static str {
         Param::ControlRate => "control rate, Hz",
         Param::Delay => "computation delay, s",
         Param::MotorTau => "motor τ, s",
+        Param::FixLatency => "fix latency, s",
+        Param::ImuNoise => "IMU noise, × BMI088",
     }
 }
 
