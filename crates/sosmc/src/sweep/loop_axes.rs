@@ -44,6 +44,16 @@ pub fn value(sc: &Scenario, p: Param) -> f64 {
     }
 }
 
+/// A row's column of loop parameter `p`: its [`value`], with 0 for the
+/// sensors' parameters of a scenario without sensors (the true state: no
+/// latency, no noise), so that rows stay comparable numbers.
+pub fn column(sc: &Scenario, p: Param) -> f64 {
+    match p {
+        Param::FixLatency | Param::ImuNoise if sc.sensors.is_none() => 0.0,
+        _ => value(sc, p),
+    }
+}
+
 /// Sets loop parameter `p` of `sc` to `v` (module doc); nothing when `v` is
 /// the scenario's own value or `p` is a design parameter.
 pub fn set(sc: &mut Scenario, p: Param, v: f64) {

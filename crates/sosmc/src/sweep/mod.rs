@@ -396,7 +396,7 @@ impl Sweep {
                     Param::FixLatency,
                     Param::ImuNoise,
                 ]
-                .map(|p| loop_axes::value(&sc, p)),
+                .map(|p| loop_axes::column(&sc, p)),
             );
             return Job {
                 index,
