@@ -69,7 +69,7 @@ def test_a_bad_value_raises_naming_the_keyword(kw, words):
 def test_the_studies_take_the_keywords():
     plain = sosmc.sweep("delay=0:0.004:2", "control_rate=1000:250:2", scenario=SHORT)
     lagged = sosmc.sweep("delay=0:0.004:2", "control_rate=1000:250:2", scenario=SHORT, motor_tau=0.03)
-    assert plain.params[-3:] == ["control_rate", "delay", "motor_tau"]
+    assert plain.params[-5:] == ["control_rate", "delay", "motor_tau", "fix_latency", "imu_noise"]
     assert list(lagged.columns()["motor_tau"]) == [0.03] * 4
     assert not (plain.grid("rmse.x") == lagged.grid("rmse.x")).any()
     mc = sosmc.montecarlo(runs=2, scenario=SHORT, motor_tau=0.03, motor_tau_spread=30)
