@@ -279,6 +279,15 @@ pub struct MonteCarloArgs {
     /// needs a motor lag: --motor-tau or mixer.motor). Adds columns tau1..tau4.
     #[arg(long, value_name = "PCT", default_value_t = 0.0, value_parser = spread, allow_negative_numbers = true)]
     pub motor_tau_spread: f64,
+    /// Add to each plant's computation delay one drawn uniformly in [0, S) s
+    /// (0..=1; rounded up to whole steps by the loop). Adds a column delay.
+    #[arg(long, value_name = "S", default_value_t = 0.0, value_parser = non_negative, allow_negative_numbers = true)]
+    pub delay_spread: f64,
+    /// Scale the sensors' noises (IMU densities, fixes' σ) of each plant by one
+    /// factor within ± PCT % (0..=90; needs sensors: --estimator kalman or a
+    /// sensors section). Adds a column sensor_noise.
+    #[arg(long, value_name = "PCT", default_value_t = 0.0, value_parser = spread, allow_negative_numbers = true)]
+    pub sensor_noise_spread: f64,
     #[command(flatten)]
     pub out: BatchOutArgs,
 }

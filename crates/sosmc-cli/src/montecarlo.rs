@@ -57,6 +57,8 @@ pub fn montecarlo(a: &MonteCarloArgs) -> Result<u8, BadInput> {
     mc.wind = a.wind;
     mc.vary_noise = a.vary_noise;
     mc.motor_tau_pct = a.motor_tau_spread;
+    mc.delay_spread = a.delay_spread;
+    mc.sensor_noise_pct = a.sensor_noise_spread;
     mc.validate()
         .map_err(|(flag, msg)| BadInput::new(format!("--{flag}: {msg}")))?;
     let out = Outputs::from(&a.out);
@@ -80,6 +82,20 @@ pub fn montecarlo(a: &MonteCarloArgs) -> Result<u8, BadInput> {
             format!(
                 ", motor τ within ±{} % per rotor",
                 sosmc::scenario::readable(mc.motor_tau_pct)
+            )
+        } else {
+            String::new()
+        } + &if mc.delay_spread > 0.0 {
+            format!(
+                ", delay + up to {} s",
+                sosmc::scenario::readable(mc.delay_spread)
+            )
+        } else {
+            String::new()
+        } + &if mc.sensor_noise_pct > 0.0 {
+            format!(
+                ", sensor noise within ±{} %",
+                sosmc::scenario::readable(mc.sensor_noise_pct)
             )
         } else {
             String::new()

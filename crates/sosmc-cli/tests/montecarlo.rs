@@ -458,3 +458,41 @@ fn the_motor_tau_spread_draws_each_rotors_lag() {
     assert_eq!(o.code, Some(2), "{}", o.all());
     assert!(o.all().contains("--motor-tau-spread"), "{}", o.all());
 }
+
+/// `--delay-spread` and `--sensor-noise-spread` add their columns, each
+/// within its range; the noise spread needs sensors.
+#[test]
+fn the_delay_and_sensor_noise_spreads_add_their_columns() {
+    let sc = short("mc-loop-spreads");
+    let out = scratch("mc-loop-spreads.csv");
+    let o = mc(
+        &sc,
+        &[
+            "--estimator",
+            "kalman",
+            "--delay-spread",
+            "0.01",
+            "--sensor-noise-spread",
+            "30",
+            "--csv",
+            out.to_str().expect("utf-8"),
+        ],
+    );
+    assert_eq!(o.code, Some(0), "{}", o.all());
+    let text = read(&out);
+    let header: Vec<&str> = text.lines().next().expect("header").split(',').collect();
+    let at = header.iter().position(|c| *c == "delay").expect("delay");
+    assert_eq!(header[at + 1], "sensor_noise");
+    for line in text.lines().skip(1) {
+        let cells: Vec<&str> = line.split(',').collect();
+        let d: f64 = cells[at].parse().expect("a number");
+        let f: f64 = cells[at + 1].parse().expect("a number");
+        assert!(
+            (0.0..0.01).contains(&d) && (0.7..=1.3).contains(&f),
+            "{line}"
+        );
+    }
+    let o = mc(&sc, &["--sensor-noise-spread", "10"]);
+    assert_eq!(o.code, Some(2), "{}", o.all());
+    assert!(o.all().contains("--sensor-noise-spread"), "{}", o.all());
+}

@@ -673,6 +673,10 @@ struct MonteCarloOptions {
     dt: Option<f64>,
     /// ± % of each rotor's τ (`--motor-tau-spread`).
     motor_tau_spread: f64,
+    /// Largest extra delay drawn, s (`--delay-spread`).
+    delay_spread: f64,
+    /// ± % of the sensors' noises (`--sensor-noise-spread`).
+    sensor_noise_spread: f64,
 }
 
 /// A Monte Carlo study built as `sosmc montecarlo` builds it: the base
@@ -693,6 +697,8 @@ fn montecarlo_spec(options: MonteCarloOptions) -> PyResult<PySpec> {
         phi,
         dt,
         motor_tau_spread,
+        delay_spread,
+        sensor_noise_spread,
     } = options;
     let scenario = scenario.as_deref();
     let base = apply_common(scenario_of(scenario)?, phi, dt);
@@ -734,12 +740,15 @@ fn montecarlo_spec(options: MonteCarloOptions) -> PyResult<PySpec> {
     mc.wind = wind;
     mc.vary_noise = vary_noise;
     mc.motor_tau_pct = motor_tau_spread;
+    mc.delay_spread = delay_spread;
+    mc.sensor_noise_pct = sensor_noise_spread;
     mc.validate().map_err(|(setting, msg)| {
         // Name the keyword, not the CLI's flag.
-        let setting = if setting == "motor-tau-spread" {
-            "motor_tau_spread"
-        } else {
-            setting
+        let setting = match setting {
+            "motor-tau-spread" => "motor_tau_spread",
+            "delay-spread" => "delay_spread",
+            "sensor-noise-spread" => "sensor_noise_spread",
+            other => other,
         };
         value_error(format!("{setting}: {msg}"))
     })?;

@@ -80,3 +80,14 @@ def test_the_studies_take_the_keywords():
         sosmc.montecarlo(runs=2, scenario=SHORT, motor_tau_spread=30)
     with pytest.raises(ValueError, match="delay: must be a delay >= 0 s"):
         sosmc.montecarlo(runs=2, scenario=SHORT, delay=-1)
+
+
+def test_the_monte_carlo_spreads_of_delay_and_sensor_noise():
+    sc = dict(SHORT, sensors={})
+    mc = sosmc.montecarlo(runs=3, scenario=sc, delay_spread=0.01, sensor_noise_spread=30)
+    assert mc.params[-2:] == ["delay", "sensor_noise"]
+    cols = mc.columns()
+    assert all(0.0 <= d < 0.01 for d in cols["delay"])
+    assert all(0.7 <= f <= 1.3 for f in cols["sensor_noise"])
+    with pytest.raises(ValueError, match="sensor_noise_spread: .*no sensors"):
+        sosmc.montecarlo(runs=2, scenario=SHORT, sensor_noise_spread=30)

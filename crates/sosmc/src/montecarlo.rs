@@ -52,6 +52,12 @@ pub const PARAM_COLUMNS: [&str; 14] = [
 /// The columns a motor-τ spread adds after [`PARAM_COLUMNS`]: each rotor's drawn τ, s.
 pub const TAU_COLUMNS: [&str; 4] = ["tau1", "tau2", "tau3", "tau4"];
 
+/// The column a delay spread adds: the draw's delay, s.
+pub const DELAY_COLUMN: &str = "delay";
+
+/// The column a sensor-noise spread adds: the draw's factor on the sensors' noises.
+pub const SENSOR_NOISE_COLUMN: &str = "sensor_noise";
+
 fn is_zero(v: &f64) -> bool {
     *v == 0.0
 }
@@ -76,6 +82,14 @@ pub struct MonteCarlo {
     /// left out of the JSON then, so a study's fingerprint is as before).
     #[serde(default, skip_serializing_if = "is_zero")]
     pub motor_tau_pct: f64,
+    /// Largest extra computation delay drawn, s: each draw adds one uniform in
+    /// [0, D) to the scenario's `mixer.delay` (0: none; left out of the JSON).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub delay_spread: f64,
+    /// ± % of the sensors' noises (the IMU's densities and the fixes' σ, one
+    /// factor per draw; needs `sensors`; 0: none, left out of the JSON).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub sensor_noise_pct: f64,
 }
 
 /// One draw's plant changes.
@@ -89,6 +103,10 @@ pub struct Draw {
     pub noise_seed: u32,
     /// Factors on the rotors' τ_1…τ_4 (all 1 without a motor-τ spread).
     pub tau_factors: [f64; 4],
+    /// The delay added, s (0 without a delay spread).
+    pub extra_delay: f64,
+    /// The factor on the sensors' noises (1 without a sensor-noise spread).
+    pub sensor_noise: f64,
 }
 
 impl MonteCarlo {
@@ -102,6 +120,8 @@ impl MonteCarlo {
             vary_noise: false,
             variants,
             motor_tau_pct: 0.0,
+            delay_spread: 0.0,
+            sensor_noise_pct: 0.0,
         }
     }
 
@@ -113,9 +133,21 @@ impl MonteCarlo {
         } else {
             &[]
         };
+        let delay: &[&str] = if self.delay_spread > 0.0 {
+            &[DELAY_COLUMN]
+        } else {
+            &[]
+        };
+        let noise: &[&str] = if self.sensor_noise_pct > 0.0 {
+            &[SENSOR_NOISE_COLUMN]
+        } else {
+            &[]
+        };
         PARAM_COLUMNS
             .iter()
             .chain(tau)
+            .chain(delay)
+            .chain(noise)
             .map(|s| s.to_string())
             .collect()
     }
@@ -161,6 +193,34 @@ impl MonteCarlo {
                 ),
             ));
         }
+        let d = self.delay_spread;
+        if !(d.is_finite() && (0.0..=1.0).contains(&d)) {
+            return Err((
+                "delay-spread",
+                format!("{} s is outside 0..=1 s", crate::scenario::readable(d)),
+            ));
+        }
+        let sn = self.sensor_noise_pct;
+        if !(sn.is_finite() && (0.0..=MAX_SPREAD_PCT).contains(&sn)) {
+            return Err((
+                "sensor-noise-spread",
+                format!(
+                    "{} is outside 0..={MAX_SPREAD_PCT} %",
+                    crate::scenario::readable(sn)
+                ),
+            ));
+        }
+        if sn > 0.0
+            && let Some(v) = self.variants.iter().find(|v| v.scenario.sensors.is_none())
+        {
+            return Err((
+                "sensor-noise-spread",
+                format!(
+                    "`{}` has no sensors (the law sees the true state): there is no noise to spread; give it sensors (--estimator kalman)",
+                    v.name
+                ),
+            ));
+        }
         if self.variants.is_empty() {
             return Err(("variants", "there is nothing to fly".into()));
         }
@@ -192,7 +252,8 @@ impl MonteCarlo {
     }
 
     /// Draw `d`'s random numbers, always drawn in the same order (factors,
-    /// wind radius and angle, noise seed, then the four τ factors) whatever
+    /// wind radius and angle, noise seed, the four τ factors, the extra delay,
+    /// the sensor-noise factor) whatever
     /// is used.
     pub fn draw(&self, d: usize) -> Draw {
         let mut rng = Pcg32::new(self.seed, d as u64);
@@ -211,6 +272,9 @@ impl MonteCarlo {
         for f in &mut tau_factors {
             *f = 1.0 + st * (2.0 * rng.next_f64() - 1.0);
         }
+        // After every other number of the draw, so that they stay as before.
+        let extra_delay = self.delay_spread * (1.0 - rng.next_f64());
+        let sensor_noise = 1.0 + self.sensor_noise_pct / 100.0 * (2.0 * rng.next_f64() - 1.0);
         Draw {
             factors,
             wind: if self.wind > 0.0 {
@@ -220,6 +284,8 @@ impl MonteCarlo {
             },
             noise_seed,
             tau_factors,
+            extra_delay,
+            sensor_noise,
         }
     }
 
@@ -252,6 +318,18 @@ impl MonteCarlo {
         {
             m.tau = m.tau.scaled(&draw.tau_factors);
         }
+        if self.delay_spread > 0.0 {
+            sc.mixer.delay += draw.extra_delay;
+        }
+        if self.sensor_noise_pct > 0.0
+            && let Some(s) = sc.sensors.as_mut()
+        {
+            let f = draw.sensor_noise;
+            s.imu.gyro_noise *= f;
+            s.imu.accel_noise *= f;
+            s.position.sigma_position *= f;
+            s.position.sigma_yaw *= f;
+        }
         let p = &sc.plant;
         let mut params = vec![d as f64, p.m, p.jx, p.jy, p.jz];
         params.extend(p.drag);
@@ -263,6 +341,12 @@ impl MonteCarlo {
         if self.motor_tau_pct > 0.0 {
             let tau = sc.mixer.motor.map_or([f64::NAN; 4], |m| m.tau.0);
             params.extend(tau);
+        }
+        if self.delay_spread > 0.0 {
+            params.push(sc.mixer.delay);
+        }
+        if self.sensor_noise_pct > 0.0 {
+            params.push(draw.sensor_noise);
         }
         Job {
             index,

@@ -549,6 +549,8 @@ def montecarlo_spec(
     motor_tau: Optional[float] = None,
     sliding: Optional[str] = None,
     motor_tau_spread: float = 0.0,
+    delay_spread: float = 0.0,
+    sensor_noise_spread: float = 0.0,
 ) -> Spec:
     """The Monte Carlo study ``montecarlo()`` runs, built and validated but not run
     (for ``sosmc.dask`` or a runner of your own: ``spec.run(shard=(i, n))``)."""
@@ -569,6 +571,8 @@ def montecarlo_spec(
         phi=_opt_float(phi, "phi"),
         dt=_opt_float(dt, "dt"),
         motor_tau_spread=float(motor_tau_spread),
+        delay_spread=float(delay_spread),
+        sensor_noise_spread=float(sensor_noise_spread),
     )
     loop = dict(dt=options["dt"], control_rate=control_rate, delay=delay, motor_tau=motor_tau, sliding=sliding)
     return _pretty_on_error(
@@ -594,6 +598,8 @@ def montecarlo(
     motor_tau: Optional[float] = None,
     sliding: Optional[str] = None,
     motor_tau_spread: float = 0.0,
+    delay_spread: float = 0.0,
+    sensor_noise_spread: float = 0.0,
 ) -> Study:
     """``sosmc montecarlo`` from Python: each variant flown on the same ``runs``
     plants drawn within ±``spread`` % of nominal (mass, inertias, drag).
@@ -607,11 +613,15 @@ def montecarlo(
     interleaved slices (``--shard I/N``); ``threads`` = 0 uses every core.
     ``control_rate``, ``delay``, ``motor_tau`` and ``sliding`` set the loop as
     in ``run()``; ``motor_tau_spread`` (%, ``--motor-tau-spread``) draws each
-    rotor's τ within ± that of the scenario's (it needs a motor lag).
+    rotor's τ within ± that of the scenario's (it needs a motor lag);
+    ``delay_spread`` (s, ``--delay-spread``) adds to each plant's delay one
+    drawn in [0, that); ``sensor_noise_spread`` (%, ``--sensor-noise-spread``)
+    scales each plant's sensor noises by one factor within ± that (it needs
+    ``sensors``).
     """
     spec = montecarlo_spec(
         runs, spread, seed, presets, controllers, wind, vary_noise, scenario, phi, dt,
-        control_rate, delay, motor_tau, sliding, motor_tau_spread,
+        control_rate, delay, motor_tau, sliding, motor_tau_spread, delay_spread, sensor_noise_spread,
     )
     return Study(spec.run(_shard(shard), int(threads)))
 
