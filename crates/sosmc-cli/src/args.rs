@@ -288,6 +288,11 @@ pub struct MonteCarloArgs {
     /// sensors section). Adds a column sensor_noise.
     #[arg(long, value_name = "PCT", default_value_t = 0.0, value_parser = spread, allow_negative_numbers = true)]
     pub sensor_noise_spread: f64,
+    /// Draw each plant's control period within ± PCT % of the scenario's,
+    /// rounded to whole integration steps (0..=90; needs a sampled loop:
+    /// --control-rate or mixer.control_period). Adds a column control_period.
+    #[arg(long, value_name = "PCT", default_value_t = 0.0, value_parser = spread, allow_negative_numbers = true)]
+    pub control_rate_spread: f64,
     #[command(flatten)]
     pub out: BatchOutArgs,
 }

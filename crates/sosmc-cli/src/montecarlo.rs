@@ -59,6 +59,7 @@ pub fn montecarlo(a: &MonteCarloArgs) -> Result<u8, BadInput> {
     mc.motor_tau_pct = a.motor_tau_spread;
     mc.delay_spread = a.delay_spread;
     mc.sensor_noise_pct = a.sensor_noise_spread;
+    mc.control_period_pct = a.control_rate_spread;
     mc.validate()
         .map_err(|(flag, msg)| BadInput::new(format!("--{flag}: {msg}")))?;
     let out = Outputs::from(&a.out);
@@ -96,6 +97,13 @@ pub fn montecarlo(a: &MonteCarloArgs) -> Result<u8, BadInput> {
             format!(
                 ", sensor noise within ±{} %",
                 sosmc::scenario::readable(mc.sensor_noise_pct)
+            )
+        } else {
+            String::new()
+        } + &if mc.control_period_pct > 0.0 {
+            format!(
+                ", control period within ±{} % (whole steps)",
+                sosmc::scenario::readable(mc.control_period_pct)
             )
         } else {
             String::new()

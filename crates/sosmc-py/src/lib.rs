@@ -677,6 +677,8 @@ struct MonteCarloOptions {
     delay_spread: f64,
     /// ± % of the sensors' noises (`--sensor-noise-spread`).
     sensor_noise_spread: f64,
+    /// ± % of the control period (`--control-rate-spread`).
+    control_rate_spread: f64,
 }
 
 /// A Monte Carlo study built as `sosmc montecarlo` builds it: the base
@@ -699,6 +701,7 @@ fn montecarlo_spec(options: MonteCarloOptions) -> PyResult<PySpec> {
         motor_tau_spread,
         delay_spread,
         sensor_noise_spread,
+        control_rate_spread,
     } = options;
     let scenario = scenario.as_deref();
     let base = apply_common(scenario_of(scenario)?, phi, dt);
@@ -742,12 +745,14 @@ fn montecarlo_spec(options: MonteCarloOptions) -> PyResult<PySpec> {
     mc.motor_tau_pct = motor_tau_spread;
     mc.delay_spread = delay_spread;
     mc.sensor_noise_pct = sensor_noise_spread;
+    mc.control_period_pct = control_rate_spread;
     mc.validate().map_err(|(setting, msg)| {
         // Name the keyword, not the CLI's flag.
         let setting = match setting {
             "motor-tau-spread" => "motor_tau_spread",
             "delay-spread" => "delay_spread",
             "sensor-noise-spread" => "sensor_noise_spread",
+            "control-rate-spread" => "control_rate_spread",
             other => other,
         };
         value_error(format!("{setting}: {msg}"))

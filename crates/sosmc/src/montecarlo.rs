@@ -19,6 +19,18 @@
 //! after all the others of the draw, so a study without it (s_τ = 0, the
 //! default) draws and flies exactly what it did before the option existed,
 //! and its rows carry no τ columns ([`MonteCarlo::param_columns`]).
+//! The loop's other spreads (an extra delay, a factor on the sensors'
+//! noises, the control period) are drawn after those, in that order, for
+//! the same reason.
+//!
+//! The control period's spread models a fleet of flight controllers whose
+//! loops do not all run at the design rate (another board, another load):
+//! draw d's period is the scenario's k steps scaled by a factor uniform in
+//! [1 − s_T, 1 + s_T] and rounded to a whole number of steps,
+//! k_d = max(round(k·f), k_min), because the sampled loop holds its output
+//! over whole integration steps (`mixer.control_period`); k_min is 1, or
+//! the least whole period longer than the scenario's jitter, which must stay
+//! shorter than the period.
 
 use crate::batch::{Job, Variant};
 use crate::noise::Pcg32;
@@ -58,8 +70,21 @@ pub const DELAY_COLUMN: &str = "delay";
 /// The column a sensor-noise spread adds: the draw's factor on the sensors' noises.
 pub const SENSOR_NOISE_COLUMN: &str = "sensor_noise";
 
+/// The column a control-period spread adds: the draw's control period, s.
+pub const CONTROL_PERIOD_COLUMN: &str = "control_period";
+
 fn is_zero(v: &f64) -> bool {
     *v == 0.0
+}
+
+/// A draw's control period: the scenario's `t` (k whole steps of `dt`)
+/// scaled by `factor` and rounded to whole steps, at least one step and
+/// longer than the `jitter` (module doc).
+fn drawn_period(t: f64, dt: f64, jitter: f64, factor: f64) -> f64 {
+    let k = (t / dt).round();
+    let least = ((jitter / dt).floor() + 1.0).max(1.0);
+    let steps = (k * factor).round().max(least);
+    steps * dt
 }
 
 /// A Monte Carlo study.
@@ -90,6 +115,11 @@ pub struct MonteCarlo {
     /// factor per draw; needs `sensors`; 0: none, left out of the JSON).
     #[serde(default, skip_serializing_if = "is_zero")]
     pub sensor_noise_pct: f64,
+    /// ± % of the control period, rounded per draw to whole integration
+    /// steps (module doc; needs a sampled loop, `mixer.control_period`; 0:
+    /// none, left out of the JSON).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub control_period_pct: f64,
 }
 
 /// One draw's plant changes.
@@ -107,6 +137,9 @@ pub struct Draw {
     pub extra_delay: f64,
     /// The factor on the sensors' noises (1 without a sensor-noise spread).
     pub sensor_noise: f64,
+    /// The factor on the control period before rounding to whole steps (1
+    /// without a control-period spread).
+    pub period_factor: f64,
 }
 
 impl MonteCarlo {
@@ -122,6 +155,7 @@ impl MonteCarlo {
             motor_tau_pct: 0.0,
             delay_spread: 0.0,
             sensor_noise_pct: 0.0,
+            control_period_pct: 0.0,
         }
     }
 
@@ -143,11 +177,17 @@ impl MonteCarlo {
         } else {
             &[]
         };
+        let period: &[&str] = if self.control_period_pct > 0.0 {
+            &[CONTROL_PERIOD_COLUMN]
+        } else {
+            &[]
+        };
         PARAM_COLUMNS
             .iter()
             .chain(tau)
             .chain(delay)
             .chain(noise)
+            .chain(period)
             .map(|s| s.to_string())
             .collect()
     }
@@ -221,6 +261,30 @@ impl MonteCarlo {
                 ),
             ));
         }
+        let sp = self.control_period_pct;
+        if !(sp.is_finite() && (0.0..=MAX_SPREAD_PCT).contains(&sp)) {
+            return Err((
+                "control-rate-spread",
+                format!(
+                    "{} is outside 0..={MAX_SPREAD_PCT} %",
+                    crate::scenario::readable(sp)
+                ),
+            ));
+        }
+        if sp > 0.0
+            && let Some(v) = self
+                .variants
+                .iter()
+                .find(|v| v.scenario.mixer.control_period.is_none())
+        {
+            return Err((
+                "control-rate-spread",
+                format!(
+                    "`{}` runs its law every integration step (no mixer.control_period): there is no period to spread; give it a control rate (--control-rate)",
+                    v.name
+                ),
+            ));
+        }
         if self.variants.is_empty() {
             return Err(("variants", "there is nothing to fly".into()));
         }
@@ -275,6 +339,7 @@ impl MonteCarlo {
         // After every other number of the draw, so that they stay as before.
         let extra_delay = self.delay_spread * (1.0 - rng.next_f64());
         let sensor_noise = 1.0 + self.sensor_noise_pct / 100.0 * (2.0 * rng.next_f64() - 1.0);
+        let period_factor = 1.0 + self.control_period_pct / 100.0 * (2.0 * rng.next_f64() - 1.0);
         Draw {
             factors,
             wind: if self.wind > 0.0 {
@@ -286,6 +351,7 @@ impl MonteCarlo {
             tau_factors,
             extra_delay,
             sensor_noise,
+            period_factor,
         }
     }
 
@@ -330,6 +396,12 @@ impl MonteCarlo {
             s.position.sigma_position *= f;
             s.position.sigma_yaw *= f;
         }
+        if self.control_period_pct > 0.0
+            && let Some(t) = sc.mixer.control_period
+        {
+            sc.mixer.control_period =
+                Some(drawn_period(t, sc.dt, sc.mixer.jitter, draw.period_factor));
+        }
         let p = &sc.plant;
         let mut params = vec![d as f64, p.m, p.jx, p.jy, p.jz];
         params.extend(p.drag);
@@ -347,6 +419,9 @@ impl MonteCarlo {
         }
         if self.sensor_noise_pct > 0.0 {
             params.push(draw.sensor_noise);
+        }
+        if self.control_period_pct > 0.0 {
+            params.push(sc.mixer.control_period.unwrap_or(sc.dt));
         }
         Job {
             index,

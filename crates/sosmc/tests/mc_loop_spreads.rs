@@ -118,3 +118,89 @@ fn bad_spreads_are_refused_by_name() {
     assert_eq!(e.0, "sensor-noise-spread");
     assert!(e.1.contains("no sensors"), "{}", e.1);
 }
+
+/// The control period's spread: each plant's period is the scenario's k
+/// steps times its factor, rounded to whole steps, never below one step or
+/// down to the jitter; the other draws stay as they were.
+#[test]
+fn each_plant_gets_a_whole_step_control_period() {
+    use sosmc::montecarlo::CONTROL_PERIOD_COLUMN;
+    let mut plain = study(0.0, 0.0);
+    plain.variants[0].scenario.mixer.control_period = Some(0.004);
+    let mut mc = plain.clone();
+    mc.control_period_pct = 60.0;
+    mc.validate().expect("valid");
+    assert!(
+        !serde_json::to_string(&plain)
+            .expect("json")
+            .contains("control_period_pct")
+    );
+    let cols = Spec::MonteCarlo(mc.clone()).param_columns();
+    assert_eq!(cols[PARAM_COLUMNS.len()..], [CONTROL_PERIOD_COLUMN]);
+    let spec = Spec::MonteCarlo(mc.clone());
+    let mut steps = Vec::new();
+    for d in 0..mc.draws {
+        let (a, b) = (plain.draw(d), mc.draw(d));
+        assert_eq!(
+            (
+                a.factors,
+                a.wind,
+                a.noise_seed,
+                a.extra_delay,
+                a.sensor_noise
+            ),
+            (
+                b.factors,
+                b.wind,
+                b.noise_seed,
+                b.extra_delay,
+                b.sensor_noise
+            ),
+            "draw {d}"
+        );
+        assert_eq!(a.period_factor, 1.0);
+        assert!((0.4..=1.6).contains(&b.period_factor), "{b:?}");
+        let job = spec.job(d).expect("job");
+        let sc = job.scenario.expect("valid");
+        let t = sc.mixer.control_period.expect("sampled");
+        let k = t / sc.dt;
+        // Whole steps, the rounding of 4·f, at least one.
+        let want = (4.0 * b.period_factor).round().max(1.0);
+        assert_eq!(k.round(), want, "draw {d}: {t}");
+        assert!((k - k.round()).abs() < 1e-9, "draw {d}: {t}");
+        assert_eq!(job.params[PARAM_COLUMNS.len()], t);
+        sc.validate().expect("the drawn loop is valid");
+        steps.push(want as u32);
+    }
+    steps.sort_unstable();
+    steps.dedup();
+    assert!(steps.len() > 1, "the periods differ: {steps:?}");
+    // With a jitter of 2.5 ms the period stays above it: 3 steps at least.
+    let mut jittered = mc.clone();
+    jittered.variants[0].scenario.mixer.jitter = 0.0025;
+    jittered.validate().expect("valid");
+    let spec = Spec::MonteCarlo(jittered.clone());
+    for d in 0..jittered.draws {
+        let sc = spec.job(d).expect("job").scenario.expect("valid");
+        let t = sc.mixer.control_period.expect("sampled");
+        assert!(t > 0.0025 && t >= 0.003 - 1e-12, "draw {d}: {t}");
+        sc.validate().expect("valid with its jitter");
+    }
+    let rows = sosmc::batch::run_serial(&spec, 0..spec.len());
+    assert!(
+        rows.iter().all(|r| r.status == sosmc::batch::Status::Ok),
+        "{rows:?}"
+    );
+    // Refusals by name: too wide, and a law run every step.
+    let mut wide = mc.clone();
+    wide.control_period_pct = 95.0;
+    assert_eq!(
+        wide.validate().expect_err("too wide").0,
+        "control-rate-spread"
+    );
+    let mut every = mc;
+    every.variants[0].scenario.mixer.control_period = None;
+    let e = every.validate().expect_err("no period");
+    assert_eq!(e.0, "control-rate-spread");
+    assert!(e.1.contains("--control-rate"), "{}", e.1);
+}
