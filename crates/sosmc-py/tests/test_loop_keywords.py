@@ -91,3 +91,30 @@ def test_the_monte_carlo_spreads_of_delay_and_sensor_noise():
     assert all(0.7 <= f <= 1.3 for f in cols["sensor_noise"])
     with pytest.raises(ValueError, match="sensor_noise_spread: .*no sensors"):
         sosmc.montecarlo(runs=2, scenario=SHORT, sensor_noise_spread=30)
+
+
+def test_the_studies_take_the_estimator(cli, tmp_path):
+    path = tmp_path / "short.json"
+    path.write_text(json.dumps(SHORT))
+    mc = sosmc.montecarlo(runs=2, scenario=SHORT, estimator="kalman", sensor_noise_spread=30)
+    same = sosmc.montecarlo(runs=2, scenario=dict(SHORT, sensors={}), sensor_noise_spread=30)
+    assert mc.columns()["rmse.x"].tolist() == same.columns()["rmse.x"].tolist()
+    assert mc.columns()["rmse.x"].tolist() != sosmc.montecarlo(runs=2, scenario=SHORT).columns()["rmse.x"].tolist()
+    out = tmp_path / "mc.csv"
+    run_cli(cli, "montecarlo", "--runs", "2", "--scenario", str(path), "--estimator", "kalman",
+            "--sensor-noise-spread", "30", "--csv", str(out))
+    assert mc.to_csv() == out.read_text()
+    sw = sosmc.sweep("fix_latency=0:0.02:2", "imu_noise=1:2:2", scenario=SHORT, estimator="kalman")
+    assert sorted(set(sw.columns()["fix_latency"])) == [0.0, 0.02]
+    with pytest.raises(ValueError, match="estimator: must be one of ideal, kalman"):
+        sosmc.sweep("delay=0:0.004:2", "control_rate=1000:250:2", scenario=SHORT, estimator="ekf")
+
+
+
+def test_the_monte_carlo_spread_of_the_control_rate():
+    mc = sosmc.montecarlo(runs=4, scenario=SHORT, control_rate=250, control_rate_spread=60)
+    assert mc.params[-1] == "control_period"
+    periods = mc.columns()["control_period"]
+    assert all(abs(p / 0.001 - round(p / 0.001)) < 1e-9 and 0.001 <= p <= 0.0065 for p in periods)
+    with pytest.raises(ValueError, match="control_rate_spread: .*--control-rate"):
+        sosmc.montecarlo(runs=2, scenario=SHORT, control_rate_spread=30)

@@ -551,6 +551,8 @@ def montecarlo_spec(
     motor_tau_spread: float = 0.0,
     delay_spread: float = 0.0,
     sensor_noise_spread: float = 0.0,
+    estimator: Optional[str] = None,
+    control_rate_spread: float = 0.0,
 ) -> Spec:
     """The Monte Carlo study ``montecarlo()`` runs, built and validated but not run
     (for ``sosmc.dask`` or a runner of your own: ``spec.run(shard=(i, n))``)."""
@@ -573,8 +575,11 @@ def montecarlo_spec(
         motor_tau_spread=float(motor_tau_spread),
         delay_spread=float(delay_spread),
         sensor_noise_spread=float(sensor_noise_spread),
+        control_rate_spread=float(control_rate_spread),
     )
-    loop = dict(dt=options["dt"], control_rate=control_rate, delay=delay, motor_tau=motor_tau, sliding=sliding)
+    loop = dict(
+        dt=options["dt"], control_rate=control_rate, delay=delay, motor_tau=motor_tau, sliding=sliding, estimator=estimator
+    )
     return _pretty_on_error(
         lambda pretty: _sosmc.montecarlo_spec(dict(options, scenario=_loop.apply(_text(scenario, pretty=pretty), **loop)))
     )
@@ -600,6 +605,8 @@ def montecarlo(
     motor_tau_spread: float = 0.0,
     delay_spread: float = 0.0,
     sensor_noise_spread: float = 0.0,
+    estimator: Optional[str] = None,
+    control_rate_spread: float = 0.0,
 ) -> Study:
     """``sosmc montecarlo`` from Python: each variant flown on the same ``runs``
     plants drawn within ±``spread`` % of nominal (mass, inertias, drag).
@@ -611,17 +618,20 @@ def montecarlo(
     (N) of a constant horizontal wind drawn per plant; ``vary_noise`` gives each
     plant its own noise seed. ``shard=(i, n)`` runs only the i-th (1-based) of n
     interleaved slices (``--shard I/N``); ``threads`` = 0 uses every core.
-    ``control_rate``, ``delay``, ``motor_tau`` and ``sliding`` set the loop as
-    in ``run()``; ``motor_tau_spread`` (%, ``--motor-tau-spread``) draws each
+    ``control_rate``, ``delay``, ``motor_tau``, ``sliding`` and ``estimator``
+    set the loop as in ``run()``; ``motor_tau_spread`` (%, ``--motor-tau-spread``) draws each
     rotor's τ within ± that of the scenario's (it needs a motor lag);
     ``delay_spread`` (s, ``--delay-spread``) adds to each plant's delay one
     drawn in [0, that); ``sensor_noise_spread`` (%, ``--sensor-noise-spread``)
     scales each plant's sensor noises by one factor within ± that (it needs
-    ``sensors``).
+    ``sensors``); ``control_rate_spread`` (%, ``--control-rate-spread``) draws
+    each plant's control period within ± that, rounded to whole steps (it
+    needs a sampled loop, ``control_rate``).
     """
     spec = montecarlo_spec(
         runs, spread, seed, presets, controllers, wind, vary_noise, scenario, phi, dt,
         control_rate, delay, motor_tau, sliding, motor_tau_spread, delay_spread, sensor_noise_spread,
+        estimator, control_rate_spread,
     )
     return Study(spec.run(_shard(shard), int(threads)))
 
@@ -669,9 +679,13 @@ def sweep_spec(
     delay: Optional[float] = None,
     motor_tau: Optional[float] = None,
     sliding: Optional[str] = None,
+    estimator: Optional[str] = None,
 ) -> Spec:
     """The sweep ``sweep()`` runs, built and validated but not run."""
-    loop = dict(dt=_opt_float(dt, "dt"), control_rate=control_rate, delay=delay, motor_tau=motor_tau, sliding=sliding)
+    loop = dict(
+        dt=_opt_float(dt, "dt"), control_rate=control_rate, delay=delay, motor_tau=motor_tau, sliding=sliding,
+        estimator=estimator,
+    )
     return _pretty_on_error(lambda pretty: _sosmc.sweep_spec(
         _loop.apply(_text(scenario, pretty=pretty), **loop),
         _axis(x, "x"),
@@ -697,6 +711,7 @@ def sweep(
     delay: Optional[float] = None,
     motor_tau: Optional[float] = None,
     sliding: Optional[str] = None,
+    estimator: Optional[str] = None,
 ) -> Study:
     """``sosmc sweep`` from Python: one full run per cell of a grid over two
     parameters of the x–θ polynomial (y–φ linked), or of the loop.
@@ -710,9 +725,9 @@ def sweep(
     (``{"im": 2.2}`` or ``["im=2.2"]``); what neither gives comes from the base
     design (``preset``, or the scenario's), its im first. Run k is cell
     (k mod nx, k // nx); ``Study.grid(metric)`` gives the grid. ``control_rate``,
-    ``delay``, ``motor_tau`` and ``sliding`` set the base's loop as in ``run()``.
+    ``delay``, ``motor_tau``, ``sliding`` and ``estimator`` set the base's loop as in ``run()``.
     """
-    spec = sweep_spec(x, y, hold, preset, scenario, phi, dt, control_rate, delay, motor_tau, sliding)
+    spec = sweep_spec(x, y, hold, preset, scenario, phi, dt, control_rate, delay, motor_tau, sliding, estimator)
     return Study(spec.run(_shard(shard), int(threads)))
 
 
@@ -821,6 +836,7 @@ def optimize(
     delay: Optional[float] = None,
     motor_tau: Optional[float] = None,
     sliding: Optional[str] = None,
+    estimator: Optional[str] = None,
 ) -> Dict[str, Any]:
     """``sosmc optimize`` from Python: the x–θ poles (y–φ linked) that minimise a cost.
 
@@ -838,7 +854,7 @@ def optimize(
     (each one's ``cost`` and ``inside_region``), ``evals``, ``runs``,
     ``seconds`` and the search ``path``. A bad argument raises ValueError
     naming it; Ctrl-C stops the search (KeyboardInterrupt). ``control_rate``,
-    ``delay``, ``motor_tau`` and ``sliding`` set the loop as in ``run()``.
+    ``delay``, ``motor_tau``, ``sliding`` and ``estimator`` set the loop as in ``run()``.
     """
     w = None
     if weights is not None:
@@ -863,7 +879,9 @@ def optimize(
         dt=_opt_float(dt, "dt"),
         threads=int(threads),
     )
-    loop = dict(dt=options["dt"], control_rate=control_rate, delay=delay, motor_tau=motor_tau, sliding=sliding)
+    loop = dict(
+        dt=options["dt"], control_rate=control_rate, delay=delay, motor_tau=motor_tau, sliding=sliding, estimator=estimator
+    )
     return json.loads(
         _pretty_on_error(
             lambda pretty: _sosmc.optimize_json(dict(options, scenario=_loop.apply(_text(scenario, pretty=pretty), **loop)))
