@@ -69,6 +69,10 @@ pub struct Run {
     /// channel costs tens of milliseconds, several re-runs' worth, so a
     /// re-run does not pay for it unless the margins are on screen.
     pub margins: std::cell::OnceCell<Result<sosmc::margins::Margins, String>>,
+    /// The run's chattering spectrum and its predicted limit cycle, computed
+    /// the first time they are asked for ([`Lab::chattering`]): they need the
+    /// run flown again with every step recorded.
+    pub chattering: std::cell::OnceCell<Result<crate::model::chattering::Chatter, String>>,
 }
 
 /// The two scenarios and their runs.
@@ -203,6 +207,19 @@ impl Lab {
         }))
     }
 
+    /// `side`'s chattering, measured on its run flown with every step
+    /// recorded and predicted by the describing function
+    /// ([`crate::model::chattering`]), computed once per run; None without a run.
+    pub fn chattering(
+        &self,
+        side: Side,
+    ) -> Option<&Result<crate::model::chattering::Chatter, String>> {
+        let run = self.run(side)?;
+        Some(run.chattering.get_or_init(|| {
+            crate::model::chattering::analyse(self.scenario(side), self.firmware(side))
+        }))
+    }
+
     pub fn result(&self, side: Side) -> Option<&SimResult> {
         self.run(side).map(|r| &r.result)
     }
@@ -302,6 +319,7 @@ impl Lab {
                     realised,
                     firmware_status,
                     margins: std::cell::OnceCell::new(),
+                    chattering: std::cell::OnceCell::new(),
                 });
                 self.errors[side.index()] = None;
             }

@@ -73,3 +73,64 @@ fn the_implicit_reaching_law_is_a_gains_switch() {
         sosmc::Sliding::Implicit
     );
 }
+
+/// Replaces the text of the field `name` and presses Enter.
+fn type_into(h: &mut Harness<'_, SosmcApp>, name: &str, text: &str) {
+    use egui::{Key, Modifiers};
+    h.get_by_label(name).focus();
+    h.run();
+    h.key_press_modifiers(Modifiers::COMMAND, Key::A);
+    h.get_by_label(name).type_text(text);
+    h.run();
+    h.key_press(Key::Enter);
+    h.run();
+}
+
+#[test]
+fn the_motors_limits_are_rows_of_the_loop_and_a_range_upside_down_is_refused() {
+    let mut h = harness();
+    h.get_by_label("motors with a lag").click();
+    h.run();
+    h.get_by_label("rotor speed limits").click();
+    h.run();
+    let hover = sosmc::Scenario::default().plant.hover_omega_sq().sqrt();
+    let m = h.state().lab.scenario(Side::A).mixer.motor.expect("motors");
+    assert_eq!(m.omega_min, Some(0.0));
+    let top = m.omega_max.expect("a top speed");
+    assert!(
+        (top / (2.0 * hover) - 1.0).abs() < 5e-3,
+        "{top} against 2·{hover}"
+    );
+    // A top speed at hover binds: the run is the core's run of that loop.
+    type_into(&mut h, "rotor ω max value", "0.8");
+    let sc = h.state().lab.scenario(Side::B).clone();
+    assert_eq!(sc.mixer.motor.and_then(|m| m.omega_max), Some(0.8));
+    let want = sosmc::run(&sc).expect("flies").metrics.rmse.x;
+    let got = h.state().lab.result(Side::B).expect("a run").metrics.rmse.x;
+    assert_eq!(got, want);
+    // ω min above ω max: the core refuses it, nothing changes, and it says why.
+    type_into(&mut h, "rotor ω min value", "1.5");
+    assert_eq!(h.state().lab.scenario(Side::B), &sc);
+    assert!(
+        h.query_by_label_contains("refused: mixer.motor.omega_min")
+            .is_some()
+    );
+    h.get_by_label("rotor slew limit").click();
+    h.run();
+    let r = h
+        .state()
+        .lab
+        .scenario(Side::A)
+        .mixer
+        .motor
+        .and_then(|m| m.slew);
+    assert!(
+        r.is_some_and(|r| (r / (10.0 * hover) - 1.0).abs() < 5e-3),
+        "{r:?}"
+    );
+    h.get_by_label("rotor speed limits").click();
+    h.run();
+    let m = h.state().lab.scenario(Side::A).mixer.motor.expect("motors");
+    assert_eq!((m.omega_min, m.omega_max), (None, None));
+    assert_eq!(m.slew, r, "the slew limit stays");
+}

@@ -1,6 +1,7 @@
 //! The lab's native tests, in one binary (each file a module): one link of egui and wgpu
 //! instead of nine, which saves ~3 GB of debug binaries and minutes of linking in CI.
 
+mod chattering;
 mod combined_change;
 mod files_and_playback;
 mod firmware;

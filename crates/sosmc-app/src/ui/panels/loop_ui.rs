@@ -133,9 +133,105 @@ pub fn loop_ui(ui: &mut Ui, sc: &mut Scenario) -> bool {
                 ..m
             });
         }
+        let limited = limits_ui(ui, sc, m);
+        if limited != m {
+            // Taken with the τ row's edit, if both changed in one frame.
+            let tau = cand.mixer.motor.map_or(m.tau, |c| c.tau);
+            cand.mixer.motor = Some(MotorConfig { tau, ..limited });
+        }
     }
     sensors_ui(ui, sc, &mut cand);
     super::scenario::take_if_valid(ui, refusal_id(), sc, cand)
+}
+
+/// The motors' limits: a speed range [ω_min, ω_max] (a demand outside it
+/// asks for the nearer end, ω² < 0 included) and a slew limit |ω̇| ≤ r
+/// (`mixer.motor.omega_min`, `omega_max`, `slew`). Each is off by default;
+/// switched on it starts from the scenario's hover speed
+/// ω_h = √(m·g/(4b)) of the plant: the range [0, 2·ω_h] (four times the
+/// hover thrust) and r = 10·ω_h per second (rest to hover in 0.1 s), so the
+/// first look at a limit is one that binds in manoeuvres and not at hover.
+/// Returns the motor with the rows' values; the core's validation
+/// (min ≤ max, r > 0) decides whether the scenario takes it.
+fn limits_ui(ui: &mut Ui, sc: &Scenario, m: MotorConfig) -> MotorConfig {
+    let hover = sc.plant.hover_omega_sq().max(0.0).sqrt();
+    let mut next = m;
+    let mut speed = m.omega_min.is_some() || m.omega_max.is_some();
+    ui.checkbox(&mut speed, "rotor speed limits").on_hover_text(
+        "the speed a motor is asked for stays in [ω min, ω max]: a demand outside it \
+         (ω² < 0 included) gets the nearer end",
+    );
+    if speed != (m.omega_min.is_some() || m.omega_max.is_some()) {
+        next.omega_min = speed.then_some(0.0);
+        next.omega_max = speed.then_some(round3(2.0 * hover));
+    }
+    if speed && (m.omega_min.is_some() || m.omega_max.is_some()) {
+        let top = 5.0 * hover;
+        let mut lo = m.omega_min.unwrap_or(0.0);
+        if ui
+            .add(
+                NumRow::new("rotor ω min", &mut lo)
+                    .label("ω min")
+                    .range(0.0..=top)
+                    .accept(0.0..=1e9)
+                    .digits(4)
+                    .tip("rad/s, the lowest speed a motor is asked for"),
+            )
+            .changed()
+        {
+            next.omega_min = Some(lo);
+        }
+        let mut hi = m.omega_max.unwrap_or(top);
+        let tip_max = format!(
+            "rad/s, the highest speed a motor is asked for (hover: {})",
+            sosmc::table::short(hover)
+        );
+        if ui
+            .add(
+                NumRow::new("rotor ω max", &mut hi)
+                    .label("ω max")
+                    .range(0.0..=top)
+                    .accept(0.0..=1e9)
+                    .digits(4)
+                    .tip(&tip_max),
+            )
+            .changed()
+        {
+            next.omega_max = Some(hi);
+        }
+    }
+    let mut slew = m.slew.is_some();
+    ui.checkbox(&mut slew, "rotor slew limit")
+        .on_hover_text("the rotor's acceleration is at most r: ω̇ = clamp((ω_d − ω)/τ, −r, r)");
+    if slew != m.slew.is_some() {
+        next.slew = slew.then_some(round3(10.0 * hover));
+    }
+    if let (true, Some(r)) = (slew, m.slew) {
+        let mut r = r;
+        if ui
+            .add(
+                NumRow::new("rotor slew", &mut r)
+                    .label("slew r")
+                    .range(0.01..=100.0 * hover.max(0.01))
+                    .accept(1e-9..=1e12)
+                    .digits(4)
+                    .tip("rad/s², the largest |dω/dt| of a rotor"),
+            )
+            .changed()
+        {
+            next.slew = Some(r);
+        }
+    }
+    next
+}
+
+/// `x` to three significant digits, so a default shows as typed.
+fn round3(x: f64) -> f64 {
+    if x == 0.0 || !x.is_finite() {
+        return x;
+    }
+    let scale = 10f64.powi(2 - x.abs().log10().floor() as i32);
+    (x * scale).round() / scale
 }
 
 /// Position-fix rates offered, Hz.

@@ -2,6 +2,7 @@
 //! edit drafts and return them, the app decides what to re-run.
 
 pub mod banner;
+pub mod chattering;
 pub mod controls;
 pub mod field;
 pub mod gains;

@@ -17,16 +17,18 @@ pub enum PlotTab {
     Inputs,
     Surfaces,
     Rotors,
+    Chattering,
 }
 
 impl PlotTab {
-    pub const ALL: [PlotTab; 6] = [
+    pub const ALL: [PlotTab; 7] = [
         PlotTab::Position,
         PlotTab::Attitude,
         PlotTab::Velocity,
         PlotTab::Inputs,
         PlotTab::Surfaces,
         PlotTab::Rotors,
+        PlotTab::Chattering,
     ];
     pub fn name(self) -> &'static str {
         match self {
@@ -36,6 +38,7 @@ impl PlotTab {
             PlotTab::Inputs => "u1…u4",
             PlotTab::Surfaces => "s1…s4",
             PlotTab::Rotors => "rotor ω²",
+            PlotTab::Chattering => "chattering",
         }
     }
 }
@@ -127,6 +130,8 @@ fn quantities(tab: PlotTab) -> Vec<Quantity> {
             q("ω3²", |s| s.omega_sq[2]),
             q("ω4²", |s| s.omega_sq[3]),
         ],
+        // Spectra, not time plots: drawn by `chattering_ui`.
+        PlotTab::Chattering => Vec::new(),
     }
 }
 
@@ -146,6 +151,9 @@ pub fn plots_ui(ui: &mut Ui, lab: &Lab, t_play: f64, tab: &mut PlotTab) -> egui:
             ui.selectable_value(tab, t, t.name());
         }
     });
+    if *tab == PlotTab::Chattering {
+        return super::chattering::chattering_ui(ui, lab);
+    }
     if *tab == PlotTab::Surfaces {
         for side in Side::BOTH {
             if !lab.kind(side).has_surfaces() {
