@@ -27,6 +27,7 @@
 //! ```
 
 pub mod boundary;
+pub mod chattering;
 pub mod conditions;
 pub mod conditions_md;
 pub mod fair;

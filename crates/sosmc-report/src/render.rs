@@ -1123,6 +1123,7 @@ pub fn blocks(s: &Study) -> (Vec<Block>, Vec<Figure>, Vec<Verdict>) {
     )));
     b.push(Block::Md(crate::fair_md::speed_md(s)));
     b.push(Block::Md(crate::conditions_md::conditions_md(s, &vs)));
+    b.push(Block::Md(crate::chattering::chattering_md(&s.chattering)));
     b.push(Block::Md(poles_md(s)));
     b.push(Block::Md(options_md(s)));
     b.push(Block::Md(optimiser_md(s)));

@@ -198,6 +198,8 @@ pub struct Study {
     pub conditions: Vec<crate::conditions::ConditionRuns>,
     /// The two questions of "optimum".
     pub optimum: crate::optimum::OptimumRuns,
+    /// The chattering's lines beside the describing function's cycles.
+    pub chattering: Vec<crate::chattering::ChatterRun>,
 }
 
 /// The pose the poles are linearised at: hover on the last waypoint, as `sosmc poles` does.
@@ -261,6 +263,7 @@ pub struct Pending {
     fair: crate::fair::Fair,
     conditions: Vec<crate::conditions::ConditionRuns>,
     optimum: crate::optimum::OptimumRuns,
+    chattering: Vec<crate::chattering::ChatterRun>,
     study: MonteCarlo,
     robust_nominal: Vec<Row>,
     boundary: Vec<crate::boundary::Boundary>,
@@ -292,6 +295,7 @@ impl Pending {
             fair: self.fair,
             conditions: self.conditions,
             optimum: self.optimum,
+            chattering: self.chattering,
         }
     }
 }
@@ -401,6 +405,11 @@ pub fn gather_until_robustness(
         "the optimum shape at ω0 = 2 and every shape's fastest speed within the tilt bound",
     );
     let optimum = crate::optimum::gather(&base, runner)?;
+    progress(
+        0.195,
+        "the chattering's lines against the describing function's cycles",
+    );
+    let chattering = crate::chattering::gather(&base);
 
     progress(0.2, "the optimiser (Nelder–Mead from the presets)");
     let mut problem = Problem::new(base.clone());
@@ -474,6 +483,7 @@ pub fn gather_until_robustness(
         fair,
         conditions,
         optimum,
+        chattering,
         study,
         robust_nominal,
         boundary,
