@@ -183,7 +183,7 @@ fn each_plant_gets_a_whole_step_control_period() {
     for d in 0..jittered.draws {
         let sc = spec.job(d).expect("job").scenario.expect("valid");
         let t = sc.mixer.control_period.expect("sampled");
-        assert!(t > 0.0025 && t >= 0.003 - 1e-12, "draw {d}: {t}");
+        assert!(t >= 0.003 - 1e-12, "draw {d}: {t}");
         sc.validate().expect("valid with its jitter");
     }
     let rows = sosmc::batch::run_serial(&spec, 0..spec.len());
