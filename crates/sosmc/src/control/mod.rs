@@ -8,6 +8,7 @@
 //! linearises any controller's closed loop, its own states included.
 
 pub mod linear_step;
+pub mod offset;
 pub mod pid;
 pub mod placement;
 pub mod shape;
