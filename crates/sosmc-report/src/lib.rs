@@ -33,6 +33,8 @@ pub mod fair;
 mod fair_md;
 pub mod fmt;
 pub mod optimum;
+pub mod readings;
+pub mod readings_md;
 pub mod render;
 pub mod sensitivity;
 pub mod study;

@@ -199,6 +199,7 @@ pub fn findings(s: &Study) -> Findings {
         pure_sign,
         fastest,
         at_speed,
+        readings: crate::readings_md::readings(s),
     }
 }
 
@@ -698,6 +699,34 @@ fn verdict_md(v: &Verdict) -> String {
             let _ = writeln!(out, "  - {}", crate::verdict::design_line(d));
         }
     }
+    for a in &v.also {
+        let _ = writeln!(
+            out,
+            "- **{}**: the claim {}{}. {}.",
+            capitalise(&a.label),
+            a.holds.text(),
+            a.equal_speed
+                .as_ref()
+                .map_or(String::new(), |(h, _)| format!(
+                    " (at equal speed, ω0 = 2: the claim {})",
+                    h.text()
+                )),
+            a.what
+        );
+        for d in &a.designs {
+            let _ = writeln!(out, "  - {}", crate::verdict::design_line(d));
+        }
+        if let Some((_, designs)) = &a.equal_speed {
+            for d in designs {
+                let _ = writeln!(out, "  - at ω0 = 2: {}", crate::verdict::design_line(d));
+            }
+        }
+    }
+    let _ = writeln!(
+        out,
+        "- **Condition** of the verdict above: {}.",
+        v.condition
+    );
     if !v.under_options.is_empty() {
         let parts: Vec<String> = v
             .under_options
@@ -1085,17 +1114,34 @@ pub fn blocks(s: &Study) -> (Vec<Block>, Vec<Figure>, Vec<Verdict>) {
         env!("CARGO_PKG_VERSION")
     );
     head.push_str(
-        "| claim | at each design's own speed | at equal speed (ω0 = 2) |\n|---|---|---|\n",
+        "| claim | at each design's own speed | at equal speed (ω0 = 2) | further readings (own speed / equal speed) |\n|---|---|---|---|\n",
     );
     for v in &vs {
+        let also: Vec<String> = v
+            .also
+            .iter()
+            .map(|a| {
+                format!(
+                    "{}: {} / {}",
+                    a.label,
+                    a.holds.text(),
+                    a.equal_speed.as_ref().map_or("-", |(h, _)| h.text())
+                )
+            })
+            .collect();
         let _ = writeln!(
             head,
-            "| {} | {} | {} |",
+            "| {} | {} | {} | {} |",
             v.claim.title(),
             v.holds.text(),
             v.equal_speed
                 .as_ref()
-                .map_or("(flown at its own speed only)", |(h, _)| h.text())
+                .map_or("(flown at its own speed only)", |(h, _)| h.text()),
+            if also.is_empty() {
+                "-".to_string()
+            } else {
+                also.join("; ")
+            }
         );
     }
     head.push('\n');
@@ -1122,6 +1168,7 @@ pub fn blocks(s: &Study) -> (Vec<Block>, Vec<Figure>, Vec<Verdict>) {
         model_section("Metrics")
     )));
     b.push(Block::Md(crate::fair_md::speed_md(s)));
+    b.push(Block::Md(crate::readings_md::offset_md(s)));
     b.push(Block::Md(crate::conditions_md::conditions_md(s, &vs)));
     b.push(Block::Md(poles_md(s)));
     b.push(Block::Md(options_md(s)));

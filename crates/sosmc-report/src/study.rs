@@ -198,6 +198,8 @@ pub struct Study {
     pub conditions: Vec<crate::conditions::ConditionRuns>,
     /// The two questions of "optimum".
     pub optimum: crate::optimum::OptimumRuns,
+    /// The runs of the claims' further readings (the static offset, …).
+    pub readings: crate::readings::Readings,
 }
 
 /// The pose the poles are linearised at: hover on the last waypoint, as `sosmc poles` does.
@@ -261,6 +263,7 @@ pub struct Pending {
     fair: crate::fair::Fair,
     conditions: Vec<crate::conditions::ConditionRuns>,
     optimum: crate::optimum::OptimumRuns,
+    readings: crate::readings::Readings,
     study: MonteCarlo,
     robust_nominal: Vec<Row>,
     boundary: Vec<crate::boundary::Boundary>,
@@ -292,6 +295,7 @@ impl Pending {
             fair: self.fair,
             conditions: self.conditions,
             optimum: self.optimum,
+            readings: self.readings,
         }
     }
 }
@@ -397,6 +401,11 @@ pub fn gather_until_robustness(
     );
     let conditions = crate::conditions::gather(&base, runner)?;
     progress(
+        0.18,
+        "the static offset under a constant force (every preset holding the last waypoint)",
+    );
+    let readings = crate::readings::gather(&base, runner)?;
+    progress(
         0.19,
         "the optimum shape at ω0 = 2 and every shape's fastest speed within the tilt bound",
     );
@@ -474,6 +483,7 @@ pub fn gather_until_robustness(
         fair,
         conditions,
         optimum,
+        readings,
         study,
         robust_nominal,
         boundary,

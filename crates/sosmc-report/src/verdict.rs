@@ -57,6 +57,64 @@ pub struct Findings {
     /// Every shape at ω0 = [`Findings::omega0`] priced by the optimum
     /// search's cost (`cost`), and the search's best as `optimum`.
     pub at_speed: Vec<Scores>,
+    /// Further readings of a claim: the same rule on other metrics or in
+    /// another condition (the static offset, the linear loop's step, …).
+    pub readings: Vec<(Claim, Reading)>,
+}
+
+/// One further reading of a claim, judged by the same rule: its scores at
+/// each design's own speed and at the reference's.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Reading {
+    /// A few words for the verdicts' table (`static offset`).
+    pub label: String,
+    /// Its metrics and condition, in full.
+    pub what: String,
+    /// The keys it is judged on.
+    pub keys: Vec<String>,
+    pub own: Vec<Scores>,
+    /// The same at the reference's speed (empty when not flown there).
+    pub equal: Vec<Scores>,
+    /// Set each design against its own score here instead of the reference
+    /// (the chattering claim's pure-sign runs in the same condition).
+    pub against: Option<(String, Vec<Scores>)>,
+}
+
+/// A reading's verdict.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Also {
+    pub label: String,
+    pub what: String,
+    pub holds: Holds,
+    pub designs: Vec<DesignResult>,
+    pub equal_speed: Option<(Holds, Vec<DesignResult>)>,
+}
+
+impl Reading {
+    /// The reading's verdict by the rule of this module.
+    pub fn judge(&self) -> Also {
+        let keys: Vec<&str> = self.keys.iter().map(String::as_str).collect();
+        let run = |set: &[Scores]| match &self.against {
+            Some((words, other)) => std::iter::once(REFERENCE)
+                .chain(PAPER)
+                .filter_map(|n| Some((find(set, n)?, find(other, n)?)))
+                .map(|(d, r)| compare_pair(d, r, words, &keys))
+                .collect::<Vec<_>>(),
+            None => compare(set, &keys),
+        };
+        let designs = run(&self.own);
+        let equal_speed = (!self.equal.is_empty()).then(|| {
+            let d = run(&self.equal);
+            (holds(&d), d)
+        });
+        Also {
+            label: self.label.clone(),
+            what: self.what.clone(),
+            holds: holds(&designs),
+            designs,
+            equal_speed,
+        }
+    }
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -88,6 +146,24 @@ impl Claim {
     /// flown at each design's own speed only).
     pub fn at_equal_speed(self) -> bool {
         !matches!(self, Claim::Robustness | Claim::Chattering)
+    }
+
+    /// The condition the claim's own verdict is judged in.
+    pub fn condition(self) -> &'static str {
+        match self {
+            Claim::Stability => {
+                "the whole loop linearised at hover on the last waypoint, the paper's plant (drag K = 1); a constant force and measurement noise do not enter a linearisation"
+            }
+            Claim::Robustness => {
+                "the Monte Carlo set: the paper's scenario on perturbed plants with wind and measurement noise (the Robustness section)"
+            }
+            Claim::Optimum => {
+                "the paper's scenario (drag K = 1, no disturbance, no noise), ideal loop"
+            }
+            _ => {
+                "the paper's scenario as the lab reads it: drag K = 1 (Table 3), no disturbance, no noise, the ideal loop (control at 1 kHz, no delay, instant rotors)"
+            }
+        }
     }
 
     pub fn title(self) -> &'static str {
@@ -256,6 +332,10 @@ pub struct Verdict {
     pub equal_speed: Option<(Holds, Vec<DesignResult>)>,
     /// What the verdict rests on, in words, with the numbers.
     pub notes: Vec<String>,
+    /// Where the verdict above holds: its condition, in words.
+    pub condition: &'static str,
+    /// The claim's further readings ([`Findings::readings`]), each judged.
+    pub also: Vec<Also>,
 }
 
 impl Verdict {
@@ -550,6 +630,12 @@ pub fn verdict(f: &Findings, claim: Claim) -> Verdict {
                 .into(),
         );
     }
+    let also = f
+        .readings
+        .iter()
+        .filter(|(c, _)| *c == claim)
+        .map(|(_, r)| r.judge())
+        .collect();
     Verdict {
         claim,
         holds: h,
@@ -557,6 +643,8 @@ pub fn verdict(f: &Findings, claim: Claim) -> Verdict {
         under_options,
         equal_speed,
         notes,
+        condition: claim.condition(),
+        also,
     }
 }
 

@@ -318,3 +318,121 @@ fn the_optimum_verdict_reads_both_questions() {
     let (h, _) = verdict(&g, Claim::Optimum).equal_speed.expect("at speed");
     assert_eq!(h, Holds::Some);
 }
+
+/// The static offset under a constant force: each reading's score is the
+/// core's hold of that design (flown here again), within 1 % of the derived
+/// offset, and the steady-state verdict's reading moves with its numbers.
+#[test]
+fn the_static_offset_is_the_flown_hold_and_the_derived_one() {
+    use sosmc::control::offset::{layer_slopes, static_offset};
+    use sosmc_report::readings::{FORCE, offset_scenario};
+    use sosmc_report::readings_md::OFFSET_KEYS;
+    let s = small_study();
+    let f = findings(&s);
+    let v = verdict(&f, Claim::SteadyState);
+    let also = v
+        .also
+        .iter()
+        .find(|a| a.label.starts_with("static offset"))
+        .expect("the offset's reading");
+    assert!(
+        also.what.contains("0.1 N force along world x"),
+        "{}",
+        also.what
+    );
+    let (_, reading) = f
+        .readings
+        .iter()
+        .find(|(c, r)| *c == Claim::SteadyState && r.label == also.label)
+        .expect("reading");
+    let base = sosmc::Scenario::default();
+    for (set, retime) in [(&reading.own, false), (&reading.equal, true)] {
+        for p in [
+            sosmc::Preset::Reference,
+            sosmc::Preset::S33,
+            sosmc::Preset::Eq19,
+        ] {
+            let d = if retime {
+                sosmc::control::shape::retime(&p.design(), 2.0).expect("re-timed")
+            } else {
+                p.design()
+            };
+            let sc = offset_scenario(&base, d);
+            let r = sosmc::run(&sc).expect("flies");
+            let got = set.iter().find(|x| x.name == p.name()).expect("a design");
+            assert_eq!(got.values[OFFSET_KEYS[0]], r.metrics.steady_state_error.x);
+            assert_eq!(got.values[OFFSET_KEYS[1]], r.metrics.steady_state_error.y);
+            let want = static_offset(&d.cubic(), FORCE, sc.plant.m, 0.5, layer_slopes(&sc));
+            for (k, w) in OFFSET_KEYS.iter().zip(want) {
+                let g = got.values[*k];
+                assert!(
+                    (g - w.abs()).abs() < 0.01 * w.abs(),
+                    "{p:?} {k}: {g} against {w}"
+                );
+            }
+        }
+    }
+    // The derived offsets give the same verdict as the flown ones (the
+    // formula, not the flight's details, decides it): p2/p0 and p1/(k·p0).
+    let derived = |retime: bool| -> Vec<sosmc_report::verdict::Scores> {
+        sosmc::Preset::ALL
+            .iter()
+            .map(|p| {
+                let d = if retime {
+                    sosmc::control::shape::retime(&p.design(), 2.0).expect("re-timed")
+                } else {
+                    p.design()
+                };
+                let sc = offset_scenario(&base, d);
+                let w = static_offset(&d.cubic(), FORCE, sc.plant.m, 0.5, layer_slopes(&sc));
+                sosmc_report::verdict::Scores {
+                    name: p.name().into(),
+                    values: OFFSET_KEYS
+                        .iter()
+                        .zip(w)
+                        .map(|(k, v)| (k.to_string(), v.abs()))
+                        .collect(),
+                }
+            })
+            .collect()
+    };
+    let outcomes = |d: &[sosmc_report::verdict::DesignResult]| -> Vec<_> {
+        d.iter().map(|x| (x.name.clone(), x.outcome)).collect()
+    };
+    let eq = also.equal_speed.as_ref().expect("at equal speed");
+    assert_eq!(
+        outcomes(&also.designs),
+        outcomes(&sosmc_report::verdict::compare(
+            &derived(false),
+            &OFFSET_KEYS
+        ))
+    );
+    assert_eq!(
+        outcomes(&eq.1),
+        outcomes(&sosmc_report::verdict::compare(
+            &derived(true),
+            &OFFSET_KEYS
+        ))
+    );
+    // At its own speed the reference (p2/p0 = 6/8) rests closest.
+    assert_eq!(also.holds, Holds::No);
+    // The reading moves with its numbers: the reference resting far out makes it hold.
+    let mut g = f.clone();
+    for (c, r) in &mut g.readings {
+        if *c == Claim::SteadyState {
+            let x = r.own.iter_mut().find(|x| x.name == REFERENCE).expect("ref");
+            for k in OFFSET_KEYS {
+                x.values.insert(k.into(), 1.0);
+            }
+        }
+    }
+    let moved = verdict(&g, Claim::SteadyState);
+    assert_eq!(moved.also[0].holds, Holds::Yes);
+    assert_eq!(
+        moved.holds, v.holds,
+        "the headline verdict reads its own numbers"
+    );
+    let md = from_study(&s).markdown;
+    assert!(md.contains("## Static offset under a constant force"));
+    assert!(md.contains("- **Condition** of the verdict above: the paper's scenario"));
+}
