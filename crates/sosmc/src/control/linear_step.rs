@@ -122,6 +122,90 @@ pub fn step_integrals(c: &Cubic, loop_: Loop) -> Option<StepIntegrals> {
     })
 }
 
+/// The overshoot and settling of a unit step of the linear loop: what the
+/// paper's "its step response is better" can mean of the characteristic
+/// equation itself, before any flight.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StepShape {
+    /// How far the output passes the step, % of the step (0 when it never does).
+    pub overshoot_pct: f64,
+    /// The time after which |e| stays within 5 % of the step, s.
+    pub settling_5pct: f64,
+    /// The same within 2 %.
+    pub settling_2pct: f64,
+}
+
+/// Steps of RK4 per time unit 1/ω0 for [`step_shape`]: the band crossings
+/// are interpolated linearly between steps, so 2000 per unit puts them within
+/// ~1e-6 of a time unit.
+const SHAPE_STEPS_PER_UNIT: f64 = 2000.0;
+
+/// Overshoot and 5 %, 2 % settling of the unit step of `loop_` with
+/// polynomial `c` (None when `c` is not Hurwitz). The error e = 1 − y is
+/// integrated as in [`step_integrals`] (the same free response from (1, 0, 0)
+/// or (1, 0, −p1)) until the slowest mode has decayed by e^−40; the output
+/// passes the step where e < 0, and a band's settling time is the last
+/// crossing of |e| = band, placed by linear interpolation within its step.
+pub fn step_shape(c: &Cubic, loop_: Loop) -> Option<StepShape> {
+    if !c.is_hurwitz() {
+        return None;
+    }
+    let sigma = c
+        .roots()
+        .iter()
+        .map(|r| -r.re)
+        .fold(f64::INFINITY, f64::min);
+    let w0 = libm::cbrt(c.p0);
+    let h = 1.0 / (SHAPE_STEPS_PER_UNIT * w0);
+    let n = ((DECAYS / sigma) / h).ceil();
+    if !(n.is_finite() && sigma > 0.0) {
+        return None;
+    }
+    let n = (n as usize).min(MAX_STEPS);
+    let (p2, p1, p0) = (c.p2, c.p1, c.p0);
+    let f = |y: &[f64; 3]| -> [f64; 3] { [y[1], y[2], -p2 * y[2] - p1 * y[1] - p0 * y[0]] };
+    let add = |y: &[f64; 3], k: &[f64; 3], s: f64| -> [f64; 3] {
+        std::array::from_fn(|i| y[i] + s * k[i])
+    };
+    let mut y = [
+        1.0,
+        0.0,
+        match loop_ {
+            Loop::Held => 0.0,
+            Loop::FedForward => -p1,
+        },
+    ];
+    let bands = [0.05, 0.02];
+    // The last time |e| was above each band (0 if it starts inside: it never is, e(0) = 1).
+    let mut last_out = [0.0f64; 2];
+    let mut peak = 0.0f64;
+    for i in 0..n {
+        let t = i as f64 * h;
+        let e0 = y[0].abs();
+        let k1 = f(&y);
+        let k2 = f(&add(&y, &k1, 0.5 * h));
+        let k3 = f(&add(&y, &k2, 0.5 * h));
+        let k4 = f(&add(&y, &k3, h));
+        for j in 0..3 {
+            y[j] += h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
+        }
+        peak = peak.max(-y[0]);
+        let e1 = y[0].abs();
+        for (b, band) in bands.iter().enumerate() {
+            if e0 > *band && e1 <= *band {
+                last_out[b] = t + h * (e0 - band) / (e0 - e1);
+            } else if e1 > *band {
+                last_out[b] = t + h;
+            }
+        }
+    }
+    Some(StepShape {
+        overshoot_pct: 100.0 * peak,
+        settling_5pct: last_out[0],
+        settling_2pct: last_out[1],
+    })
+}
+
 /// The criterion an optimal shape minimises.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Criterion {
@@ -259,6 +343,92 @@ mod tests {
             "iae {} vs {}",
             s.iae,
             2.0 * g
+        );
+    }
+
+    /// Overshoot and settling against an independent computation: the
+    /// output of T(s) in controllable canonical form (z‴ = u − p2 z̈ − p1 ż −
+    /// p0 z, y = p0 z + [p1 ż]), integrated by the midpoint rule at a step 20×
+    /// finer, its extremes and band exits read sample by sample.
+    #[test]
+    fn step_shape_matches_a_fine_simulation_of_the_transfer_function() {
+        let shapes = [
+            Cubic {
+                p2: 6.0,
+                p1: 12.0,
+                p0: 8.0,
+            },
+            Cubic {
+                p2: 5.0,
+                p1: 12.0,
+                p0: 5.0,
+            },
+            Cubic {
+                p2: 4.9,
+                p1: 11.88,
+                p0: 4.84,
+            },
+            Cubic {
+                p2: 4.9,
+                p1: 7.04,
+                p0: 2.42,
+            },
+            Cubic {
+                p2: 2.0,
+                p1: 2.0,
+                p0: 1.0,
+            },
+        ];
+        for c in shapes {
+            for loop_ in [Loop::Held, Loop::FedForward] {
+                let got = step_shape(&c, loop_).expect("Hurwitz");
+                let h = 1e-5;
+                let mut z = [0.0f64; 3];
+                let out = |z: &[f64; 3]| match loop_ {
+                    Loop::Held => c.p0 * z[0],
+                    Loop::FedForward => c.p0 * z[0] + c.p1 * z[1],
+                };
+                let d = |z: &[f64; 3]| [z[1], z[2], 1.0 - c.p2 * z[2] - c.p1 * z[1] - c.p0 * z[0]];
+                let (mut peak, mut s5, mut s2) = (0.0f64, 0.0, 0.0);
+                let mut t = 0.0;
+                while t < 60.0 {
+                    let k1 = d(&z);
+                    let mid = std::array::from_fn(|i| z[i] + 0.5 * h * k1[i]);
+                    let k2 = d(&mid);
+                    for i in 0..3 {
+                        z[i] += h * k2[i];
+                    }
+                    t += h;
+                    let y = out(&z);
+                    peak = peak.max(y - 1.0);
+                    if (1.0 - y).abs() > 0.05 {
+                        s5 = t;
+                    }
+                    if (1.0 - y).abs() > 0.02 {
+                        s2 = t;
+                    }
+                }
+                let what = format!("{c:?} {loop_:?}: {got:?} against {peak}, {s5}, {s2}");
+                assert!((got.overshoot_pct - 100.0 * peak).abs() < 1e-4, "{what}");
+                assert!((got.settling_5pct - s5).abs() < 1e-4, "{what}");
+                assert!((got.settling_2pct - s2).abs() < 1e-4, "{what}");
+            }
+        }
+        // The held (λ+2)³ never overshoots; the zero of T(s) makes it overshoot.
+        let r = Cubic {
+            p2: 6.0,
+            p1: 12.0,
+            p0: 8.0,
+        };
+        assert_eq!(
+            step_shape(&r, Loop::Held).expect("Hurwitz").overshoot_pct,
+            0.0
+        );
+        assert!(
+            step_shape(&r, Loop::FedForward)
+                .expect("Hurwitz")
+                .overshoot_pct
+                > 10.0
         );
     }
 
