@@ -8,9 +8,20 @@
 //! the torques). The error it rests at is [`sosmc::control::offset`]'s
 //! derived offset, e = −(F/m)(p2 cψ² + p1/k)/p0 in x at yaw ψ (and a part in
 //! y at ψ ≠ 0); the verdict reads the flight's, the mean |e| of the last 1 s.
+//!
+//! **The step response** (the step-response claim): the paper says its
+//! equation's step response is better, a statement about the linear loop
+//! before any flight. The on-surface loop's unit step,
+//! T(s) = (p1 s + p0)/(s³ + p2 s² + p1 s + p0), is read for its overshoot and
+//! 5 % settling ([`sosmc::control::linear_step::step_shape`]; the held
+//! step p0/den, what a waypoint without its derivative flies on the surface,
+//! beside it), and the flight is flown again without drag (K1…K6 = 0 in the
+//! plant and the controller's model), where the designed poles are the
+//! realised ones, beside the paper's K = 1.
 
 use crate::study::{Summary, with_design};
 use sosmc::batch::{Row, Spec, Variant};
+use sosmc::control::linear_step::{Loop, StepShape, step_shape};
 use sosmc::control::offset::{hold, layer_slopes, static_offset};
 use sosmc::control::shape;
 use sosmc::{Preset, Scenario};
@@ -32,9 +43,28 @@ pub struct Offset {
     pub run: Summary,
 }
 
+/// One design's linear loop: the step of T(s) with its zero, and the held step.
+#[derive(Clone, Debug)]
+pub struct LinearStep {
+    pub name: String,
+    pub design: sosmc::Design,
+    /// T(s) = (p1 s + p0)/den ([`Loop::FedForward`]).
+    pub zero: Option<StepShape>,
+    /// p0/den ([`Loop::Held`]).
+    pub held: Option<StepShape>,
+}
+
 /// Every further reading's runs.
 #[derive(Clone, Debug)]
 pub struct Readings {
+    /// The linear loop's step, every preset at its own speed.
+    pub linear_own: Vec<LinearStep>,
+    /// The same re-timed to the reference's ω0.
+    pub linear_equal: Vec<LinearStep>,
+    /// The paper's scenario without drag, every preset at its own speed.
+    pub no_drag_own: Vec<Summary>,
+    /// The same re-timed to the reference's ω0.
+    pub no_drag_equal: Vec<Summary>,
     /// The static offset, every preset at its own speed, in [`Preset::ALL`]'s order.
     pub offset_own: Vec<Offset>,
     /// The same re-timed to the reference's ω0.
@@ -46,6 +76,26 @@ pub fn offset_scenario(base: &Scenario, d: sosmc::Design) -> Scenario {
     let mut sc = hold(&with_design(base, d), FORCE, HOLD);
     sc.record_every = u32::MAX;
     sc
+}
+
+/// `base` flying `d` without drag: K1…K6 = 0 in the plant and in the
+/// controller's model (the runs of [`Readings::no_drag_own`]).
+pub fn no_drag_scenario(base: &Scenario, d: sosmc::Design) -> Scenario {
+    let mut sc = with_design(base, d);
+    sc.plant.drag = [0.0; 6];
+    sc.controller.model.drag = [0.0; 6];
+    sc.record_every = u32::MAX;
+    sc
+}
+
+fn linear(name: &str, d: sosmc::Design) -> LinearStep {
+    let c = d.cubic();
+    LinearStep {
+        name: name.to_string(),
+        design: d,
+        zero: step_shape(&c, Loop::FedForward),
+        held: step_shape(&c, Loop::Held),
+    }
 }
 
 fn predicted(sc: &Scenario, d: &sosmc::Design) -> [f64; 2] {
@@ -64,8 +114,16 @@ pub fn gather(base: &Scenario, runner: &dyn Fn(&Spec) -> Vec<Row>) -> Result<Rea
         let re = shape::retime(&p.design(), omega0).map_err(|e| format!("{}: {e}", p.name()))?;
         designs.push((p.name(), re));
     }
+    let n = Preset::ALL.len();
     let mut variants = Vec::new();
     let mut pred = Vec::new();
+    for (i, (name, d)) in designs.iter().enumerate() {
+        let tag = if i < n { "own" } else { "equal" };
+        variants.push(Variant {
+            name: format!("no-drag/{tag}/{name}"),
+            scenario: no_drag_scenario(base, *d),
+        });
+    }
     for (i, (name, d)) in designs.iter().enumerate() {
         let sc = offset_scenario(base, *d);
         sc.validate()
@@ -90,9 +148,22 @@ pub fn gather(base: &Scenario, runner: &dyn Fn(&Spec) -> Vec<Row>) -> Result<Rea
             spec.len()
         ));
     }
+    let named = |rows: &[Row]| -> Vec<Summary> {
+        rows.iter()
+            .zip(&designs)
+            .map(|(r, (name, _))| Summary {
+                name: name.to_string(),
+                ..Summary::of(r)
+            })
+            .collect()
+    };
+    let mut no_drag = named(&rows[..2 * n]);
+    let no_drag_equal = no_drag.split_off(n);
+    let mut lin: Vec<LinearStep> = designs.iter().map(|(name, d)| linear(name, *d)).collect();
+    let linear_equal = lin.split_off(n);
     let mut offsets: Vec<Offset> = designs
         .iter()
-        .zip(&rows)
+        .zip(&rows[2 * n..])
         .zip(pred)
         .map(|(((name, d), r), predicted)| Offset {
             name: name.to_string(),
@@ -104,8 +175,12 @@ pub fn gather(base: &Scenario, runner: &dyn Fn(&Spec) -> Vec<Row>) -> Result<Rea
             },
         })
         .collect();
-    let offset_equal = offsets.split_off(Preset::ALL.len());
+    let offset_equal = offsets.split_off(n);
     Ok(Readings {
+        linear_own: lin,
+        linear_equal,
+        no_drag_own: no_drag,
+        no_drag_equal,
         offset_own: offsets,
         offset_equal,
     })

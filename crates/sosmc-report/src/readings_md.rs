@@ -2,7 +2,7 @@
 //! ([`crate::verdict::Reading`]), and their sections of the report.
 
 use crate::fmt::{cell, num, short};
-use crate::readings::{FORCE, HOLD, Offset};
+use crate::readings::{FORCE, HOLD, LinearStep, Offset};
 use crate::render::{row_of, scores_of};
 use crate::study::Study;
 use crate::verdict::{Claim, Reading, Scores};
@@ -31,6 +31,30 @@ pub fn offset_scores(o: &Offset) -> Scores {
     }
 }
 
+/// The keys of the linear loop's reading.
+pub const LINEAR_KEYS: [&str; 2] = ["linear.overshoot_pct", "linear.settling_5pct"];
+
+/// A linear step's scores: the overshoot (%) and 5 % settling (s) of
+/// T(s) = (p1 s + p0)/den; +∞ for a polynomial that is not Hurwitz.
+pub fn linear_scores(l: &LinearStep) -> Scores {
+    let (o, t) = l.zero.map_or((f64::INFINITY, f64::INFINITY), |z| {
+        (z.overshoot_pct, z.settling_5pct)
+    });
+    Scores {
+        name: l.name.clone(),
+        values: [
+            (LINEAR_KEYS[0].to_string(), o),
+            (LINEAR_KEYS[1].to_string(), t),
+        ]
+        .into_iter()
+        .collect(),
+    }
+}
+
+fn summary_scores(r: &crate::study::Summary) -> Scores {
+    scores_of(&r.name, &r.rows, r.completed())
+}
+
 /// The hold, in words (the reading's condition).
 pub fn offset_condition(s: &Study) -> String {
     let w = s.base.reference.waypoints.last();
@@ -54,7 +78,42 @@ pub fn offset_condition(s: &Study) -> String {
 /// Every further reading of the claims, from the study's runs.
 pub fn readings(s: &Study) -> Vec<(Claim, Reading)> {
     let r = &s.readings;
-    vec![(
+    let step_keys: Vec<String> = Claim::StepResponse
+        .keys()
+        .iter()
+        .map(|k| k.to_string())
+        .collect();
+    vec![
+        (
+            Claim::StepResponse,
+            Reading {
+                label: "the linear loop's step".into(),
+                what: "The step response of the characteristic equation itself: the unit step of the linear \
+                       on-surface loop T(s) = (p1 s + p0)/(s³ + p2 s² + p1 s + p0), its overshoot (%) and \
+                       the time to stay within 5 % (`linear.overshoot_pct`, `linear.settling_5pct`), no \
+                       flight, no drag, no reaching phase (section \"Step response: the linear loop and the flight\")"
+                    .into(),
+                keys: LINEAR_KEYS.iter().map(|k| k.to_string()).collect(),
+                own: r.linear_own.iter().map(linear_scores).collect(),
+                equal: r.linear_equal.iter().map(linear_scores).collect(),
+                against: None,
+            },
+        ),
+        (
+            Claim::StepResponse,
+            Reading {
+                label: "the flight without drag".into(),
+                what: "The flight's steps as above, on the paper's scenario with the drag taken out (K1…K6 = 0 \
+                       in the plant and in the controller's model), where the designed poles are the \
+                       realised ones"
+                    .into(),
+                keys: step_keys,
+                own: r.no_drag_own.iter().map(summary_scores).collect(),
+                equal: r.no_drag_equal.iter().map(summary_scores).collect(),
+                against: None,
+            },
+        ),
+        (
         Claim::SteadyState,
         Reading {
             label: "static offset under a constant force".into(),
@@ -68,7 +127,8 @@ pub fn readings(s: &Study) -> Vec<(Claim, Reading)> {
             equal: r.offset_equal.iter().map(offset_scores).collect(),
             against: None,
         },
-    )]
+        ),
+    ]
 }
 
 fn offset_rows(out: &mut String, set: &[Offset], label: &str) {
@@ -137,6 +197,87 @@ pub fn offset_md(s: &Study) -> String {
     offset_rows(
         &mut out,
         &s.readings.offset_equal,
+        &format!("at ω0 = {}", short(s.fair.omega0)),
+    );
+    out
+}
+
+fn flight_cells(out: &mut String, r: Option<&crate::study::Summary>) {
+    let Some(r) = r else {
+        out.push_str(" - | - |");
+        return;
+    };
+    if r.status != Status::Ok {
+        let _ = write!(out, " {} | |", r.status.name());
+        return;
+    }
+    let get = |k: &str| row_of(&r.rows, k).map_or(String::from("-"), |m| m.shown());
+    let _ = write!(
+        out,
+        " {}, {} | {}, {} |",
+        get("overshoot_pct.x"),
+        get("overshoot_pct.y"),
+        get("settling_5pct.x"),
+        get("settling_5pct.y")
+    );
+}
+
+fn step_rows(
+    out: &mut String,
+    lin: &[LinearStep],
+    no_drag: &[crate::study::Summary],
+    drag: &[crate::study::Summary],
+    label: &str,
+) {
+    let shown = |v: Option<sosmc::control::linear_step::StepShape>| {
+        v.map_or("not Hurwitz | |".to_string(), |z| {
+            format!("{} | {}", num(z.overshoot_pct), num(z.settling_5pct))
+        })
+    };
+    for l in lin {
+        let _ = write!(
+            out,
+            "| {} {label} | {} | {} | {} |",
+            l.name,
+            num(shape::omega0(&l.design.cubic())),
+            shown(l.zero),
+            shown(l.held)
+        );
+        flight_cells(out, no_drag.iter().find(|r| r.name == l.name));
+        flight_cells(out, drag.iter().find(|r| r.name == l.name));
+        out.push('\n');
+    }
+}
+
+/// The section "Step response: the linear loop and the flight".
+pub fn step_md(s: &Study) -> String {
+    let r = &s.readings;
+    let mut out = String::from(
+        "## Step response: the linear loop and the flight\n\nThe paper argues from the characteristic \
+         equation's step response. On the surface and for small angles the x–θ channel is the linear loop \
+         T(s) = (p1 s + p0)/(s³ + p2 s² + p1 s + p0) from the reference to x; its zero at −p0/p1 is what \
+         makes a step overshoot. A held waypoint whose derivative the controller is not given flies the \
+         surface as p0/den instead (no zero), after a reaching phase the linear loop does not have. Both \
+         are read here (`sosmc::control::linear_step::step_shape`, a test checks it against a fine \
+         simulation of T(s)), beside the flight's own steps without drag (K1…K6 = 0, plant and model) and \
+         with the paper's K = 1. Overshoot in % of the step; settling: the time to enter and stay within \
+         5 % (the flight's capped at the step's length, 10 s). The verdict on the step response reads \
+         T(s) and the two flights, each by the same rule.\n\n\
+         | design | ω0 | T(s) overshoot (%) | T(s) 5 % settling (s) | held p0/den overshoot (%) | held 5 % settling (s) | \
+         flight without drag: overshoot x, y (%) | 5 % settling x, y (s) | flight with K = 1: overshoot x, y (%) | 5 % settling x, y (s) |\n\
+         |---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n",
+    );
+    let own: Vec<crate::study::Summary> = s
+        .presets
+        .iter()
+        .map(crate::render::nominal_summary)
+        .collect();
+    step_rows(&mut out, &r.linear_own, &r.no_drag_own, &own, "(own speed)");
+    step_rows(
+        &mut out,
+        &r.linear_equal,
+        &r.no_drag_equal,
+        &s.fair.equal_speed,
         &format!("at ω0 = {}", short(s.fair.omega0)),
     );
     out

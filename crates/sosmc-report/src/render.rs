@@ -1168,6 +1168,7 @@ pub fn blocks(s: &Study) -> (Vec<Block>, Vec<Figure>, Vec<Verdict>) {
         model_section("Metrics")
     )));
     b.push(Block::Md(crate::fair_md::speed_md(s)));
+    b.push(Block::Md(crate::readings_md::step_md(s)));
     b.push(Block::Md(crate::readings_md::offset_md(s)));
     b.push(Block::Md(crate::conditions_md::conditions_md(s, &vs)));
     b.push(Block::Md(poles_md(s)));

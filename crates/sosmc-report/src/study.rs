@@ -402,7 +402,7 @@ pub fn gather_until_robustness(
     let conditions = crate::conditions::gather(&base, runner)?;
     progress(
         0.18,
-        "the static offset under a constant force (every preset holding the last waypoint)",
+        "every preset without drag, and holding the last waypoint under a constant force",
     );
     let readings = crate::readings::gather(&base, runner)?;
     progress(

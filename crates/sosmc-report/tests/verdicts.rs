@@ -436,3 +436,112 @@ fn the_static_offset_is_the_flown_hold_and_the_derived_one() {
     assert!(md.contains("## Static offset under a constant force"));
     assert!(md.contains("- **Condition** of the verdict above: the paper's scenario"));
 }
+
+/// The step response's further readings: the linear loop's overshoot and
+/// settling are those of T(s) simulated here on its own (controllable
+/// canonical form, midpoint rule), the flight without drag is the core's run
+/// of that plant, and each reading moves with its numbers.
+#[test]
+fn the_linear_loops_step_and_the_flight_without_drag_are_recomputed() {
+    use sosmc_report::readings::no_drag_scenario;
+    use sosmc_report::readings_md::LINEAR_KEYS;
+    let s = small_study();
+    let f = findings(&s);
+    let v = verdict(&f, Claim::StepResponse);
+    let reading = |label: &str| {
+        f.readings
+            .iter()
+            .find(|(c, r)| *c == Claim::StepResponse && r.label == label)
+            .map(|(_, r)| r.clone())
+            .expect("a reading")
+    };
+    let lin = reading("the linear loop's step");
+    // T(s) = (p1 s + p0)/den by the midpoint rule at h = 1e-4: overshoot and 5 % exit.
+    let simulate = |c: sosmc::Cubic| -> (f64, f64) {
+        let h = 1e-4;
+        let mut z = [0.0f64; 3];
+        let d = |z: &[f64; 3]| [z[1], z[2], 1.0 - c.p2 * z[2] - c.p1 * z[1] - c.p0 * z[0]];
+        let (mut peak, mut settle, mut t) = (0.0f64, 0.0, 0.0);
+        while t < 40.0 {
+            let k1 = d(&z);
+            let mid: [f64; 3] = std::array::from_fn(|i| z[i] + 0.5 * h * k1[i]);
+            let k2 = d(&mid);
+            for i in 0..3 {
+                z[i] += h * k2[i];
+            }
+            t += h;
+            let y = c.p0 * z[0] + c.p1 * z[1];
+            peak = peak.max(100.0 * (y - 1.0));
+            if (1.0 - y).abs() > 0.05 {
+                settle = t;
+            }
+        }
+        (peak, settle)
+    };
+    for (set, retime) in [(&lin.own, false), (&lin.equal, true)] {
+        for p in sosmc::Preset::ALL {
+            let d = if retime {
+                sosmc::control::shape::retime(&p.design(), 2.0).expect("re-timed")
+            } else {
+                p.design()
+            };
+            let (peak, settle) = simulate(d.cubic());
+            let got = set.iter().find(|x| x.name == p.name()).expect("design");
+            assert!(
+                (got.values[LINEAR_KEYS[0]] - peak).abs() < 1e-2,
+                "{p:?}: {:?} against {peak}",
+                got.values
+            );
+            assert!(
+                (got.values[LINEAR_KEYS[1]] - settle).abs() < 1e-3,
+                "{p:?}: {:?} against {settle}",
+                got.values
+            );
+        }
+    }
+    // The flight without drag: s33 re-timed, flown here.
+    let nd = reading("the flight without drag");
+    let re = sosmc::control::shape::retime(&sosmc::Preset::S33.design(), 2.0).expect("re-timed");
+    let r = sosmc::run(&no_drag_scenario(&sosmc::Scenario::default(), re)).expect("flies");
+    let s33 = nd.equal.iter().find(|x| x.name == "s33").expect("s33");
+    assert_eq!(s33.values["overshoot_pct.x"], r.metrics.overshoot_pct.x);
+    assert_ne!(
+        s33.values["settling_5pct.x"],
+        f.equal_speed
+            .iter()
+            .find(|x| x.name == "s33")
+            .expect("s33")
+            .values["settling_5pct.x"],
+        "drag changes the flight"
+    );
+    // The verdict states both, and the linear one moves with its numbers:
+    // at ω0 = 2 s33's T(s) overshoots less and settles sooner than (λ + 2)³'s.
+    let also = v
+        .also
+        .iter()
+        .find(|a| a.label == lin.label)
+        .expect("judged");
+    let eq = also.equal_speed.as_ref().expect("equal");
+    assert_eq!(
+        eq.1.iter().find(|d| d.name == "s33").map(|d| d.outcome),
+        Some(sosmc_report::verdict::Outcome::Beats)
+    );
+    let mut g = f.clone();
+    for (c, r) in &mut g.readings {
+        if *c == Claim::StepResponse && r.label == lin.label {
+            let x = r.own.iter_mut().find(|x| x.name == REFERENCE).expect("ref");
+            x.values.insert(LINEAR_KEYS[1].into(), 100.0);
+        }
+    }
+    let moved = verdict(&g, Claim::StepResponse);
+    assert_eq!(
+        moved
+            .also
+            .iter()
+            .find(|a| a.label == lin.label)
+            .map(|a| a.holds),
+        Some(Holds::Yes)
+    );
+    assert_ne!(also.holds, Holds::Yes);
+    assert!(v.also.iter().any(|a| a.label == nd.label));
+}
