@@ -18,6 +18,16 @@
 //! beside it), and the flight is flown again without drag (K1…K6 = 0 in the
 //! plant and the controller's model), where the designed poles are the
 //! realised ones, beside the paper's K = 1.
+//!
+//! **§4's condition** (every claim read from the flight, and chattering):
+//! the paper's §4 flies its comparison with "disturbance, air drag
+//! coefficients" and "added noises", without magnitudes. The lab's reading:
+//! drag K = 1 (Table 3, as always), the constant force [`FORCE`] along world
+//! x, and the robustness set's measurement noise
+//! ([`crate::study::Options::noise_config`]: σ = 0.002 rad, 0.01 rad/s,
+//! 5 mm, 0.01 m/s, seed 7), every preset at its own speed and at the
+//! reference's, and with the pure sign in the same condition for the
+//! chattering claim.
 
 use crate::study::{Summary, with_design};
 use sosmc::batch::{Row, Spec, Variant};
@@ -61,6 +71,12 @@ pub struct Readings {
     pub linear_own: Vec<LinearStep>,
     /// The same re-timed to the reference's ω0.
     pub linear_equal: Vec<LinearStep>,
+    /// §4's condition, every preset at its own speed.
+    pub section4_own: Vec<Summary>,
+    /// The same re-timed to the reference's ω0.
+    pub section4_equal: Vec<Summary>,
+    /// §4's condition with the pure sign (Φ = 0), every preset at its own speed.
+    pub section4_pure_sign: Vec<Summary>,
     /// The paper's scenario without drag, every preset at its own speed.
     pub no_drag_own: Vec<Summary>,
     /// The same re-timed to the reference's ω0.
@@ -86,6 +102,33 @@ pub fn no_drag_scenario(base: &Scenario, d: sosmc::Design) -> Scenario {
     sc.controller.model.drag = [0.0; 6];
     sc.record_every = u32::MAX;
     sc
+}
+
+/// `base` flying `d` in §4's condition (drag as `base` has it: K = 1; the
+/// force [`FORCE`] along world x; the robustness set's noise).
+pub fn section4_scenario(base: &Scenario, d: sosmc::Design) -> Scenario {
+    let mut sc = with_design(base, d);
+    sc.disturbance.wind_force[0] += FORCE[0];
+    sc.disturbance.wind_force[1] += FORCE[1];
+    sc.noise = crate::study::Options::noise_config();
+    sc.record_every = u32::MAX;
+    sc
+}
+
+/// §4's condition in words.
+pub fn section4_text() -> String {
+    let n = crate::study::Options::noise_config();
+    format!(
+        "§4's condition as the lab reads it (the paper gives no magnitudes): the paper's scenario with drag \
+         K = 1, a constant {} N force along world x on the plant and measurement noise σ = {} rad, {} rad/s, \
+         {} m, {} m/s (seed {})",
+        crate::fmt::short(FORCE[0]),
+        crate::fmt::short(n.sigma_angle),
+        crate::fmt::short(n.sigma_rate),
+        crate::fmt::short(n.sigma_position),
+        crate::fmt::short(n.sigma_velocity),
+        n.seed
+    )
 }
 
 fn linear(name: &str, d: sosmc::Design) -> LinearStep {
@@ -125,6 +168,21 @@ pub fn gather(base: &Scenario, runner: &dyn Fn(&Spec) -> Vec<Row>) -> Result<Rea
         });
     }
     for (i, (name, d)) in designs.iter().enumerate() {
+        let tag = if i < n { "own" } else { "equal" };
+        variants.push(Variant {
+            name: format!("section4/{tag}/{name}"),
+            scenario: section4_scenario(base, *d),
+        });
+    }
+    for (name, d) in designs.iter().take(n) {
+        let mut sc = section4_scenario(base, *d);
+        sc.controller.gains.boundary_layer = 0.0;
+        variants.push(Variant {
+            name: format!("section4/pure-sign/{name}"),
+            scenario: sc,
+        });
+    }
+    for (i, (name, d)) in designs.iter().enumerate() {
         let sc = offset_scenario(base, *d);
         sc.validate()
             .map_err(|e| format!("static offset of {name}: {e}"))?;
@@ -159,11 +217,14 @@ pub fn gather(base: &Scenario, runner: &dyn Fn(&Spec) -> Vec<Row>) -> Result<Rea
     };
     let mut no_drag = named(&rows[..2 * n]);
     let no_drag_equal = no_drag.split_off(n);
+    let mut section4 = named(&rows[2 * n..4 * n]);
+    let section4_equal = section4.split_off(n);
+    let section4_pure_sign = named(&rows[4 * n..5 * n]);
     let mut lin: Vec<LinearStep> = designs.iter().map(|(name, d)| linear(name, *d)).collect();
     let linear_equal = lin.split_off(n);
     let mut offsets: Vec<Offset> = designs
         .iter()
-        .zip(&rows[2 * n..])
+        .zip(&rows[5 * n..])
         .zip(pred)
         .map(|(((name, d), r), predicted)| Offset {
             name: name.to_string(),
@@ -179,6 +240,9 @@ pub fn gather(base: &Scenario, runner: &dyn Fn(&Spec) -> Vec<Row>) -> Result<Rea
     Ok(Readings {
         linear_own: lin,
         linear_equal,
+        section4_own: section4,
+        section4_equal,
+        section4_pure_sign,
         no_drag_own: no_drag,
         no_drag_equal,
         offset_own: offsets,

@@ -83,7 +83,7 @@ pub fn readings(s: &Study) -> Vec<(Claim, Reading)> {
         .iter()
         .map(|k| k.to_string())
         .collect();
-    vec![
+    let mut out = vec![
         (
             Claim::StepResponse,
             Reading {
@@ -128,7 +128,77 @@ pub fn readings(s: &Study) -> Vec<(Claim, Reading)> {
             against: None,
         },
         ),
-    ]
+    ];
+    let s4 = |r: &crate::study::Summary| summary_scores(r);
+    let what = format!(
+        "The same metrics in {} (section \"§4's condition\")",
+        crate::readings::section4_text()
+    );
+    for claim in [
+        Claim::StepResponse,
+        Claim::SteadyState,
+        Claim::Oscillation,
+        Claim::Tracking,
+    ] {
+        out.push((
+            claim,
+            Reading {
+                label: SECTION4_LABEL.into(),
+                what: what.clone(),
+                keys: Vec::new(),
+                own: r.section4_own.iter().map(s4).collect(),
+                equal: r.section4_equal.iter().map(s4).collect(),
+                against: None,
+            },
+        ));
+    }
+    out.push((
+        Claim::Chattering,
+        Reading {
+            label: SECTION4_LABEL.into(),
+            what: format!(
+                "Each design with Φ = 0.05 against the same design with the pure sign, both in {} \
+                 (section \"§4's condition\")",
+                crate::readings::section4_text()
+            ),
+            keys: Vec::new(),
+            own: r.section4_own.iter().map(s4).collect(),
+            equal: Vec::new(),
+            against: Some((
+                "its pure-sign run in §4's condition".into(),
+                r.section4_pure_sign.iter().map(s4).collect(),
+            )),
+        },
+    ));
+    out
+}
+
+/// The label of the readings in §4's condition.
+pub const SECTION4_LABEL: &str = "in §4's condition (drag, force, noise)";
+
+/// The section "§4's condition": a few metrics of every run in it.
+pub fn section4_md(s: &Study) -> String {
+    let r = &s.readings;
+    let mut out = format!(
+        "## §4's condition\n\n{}. Every preset at its own speed, re-timed to ω0 = {}, and with the pure \
+         sign (Φ = 0) for the chattering claim; each verdict above states the claim in this condition \
+         too, by the same rule.\n\n",
+        crate::render::capitalise(&crate::readings::section4_text()),
+        short(s.fair.omega0)
+    );
+    let mut runs: Vec<crate::study::Summary> = Vec::new();
+    for (set, tag) in [
+        (&r.section4_own, "own speed"),
+        (&r.section4_equal, "ω0 = 2"),
+        (&r.section4_pure_sign, "pure sign"),
+    ] {
+        runs.extend(set.iter().map(|x| crate::study::Summary {
+            name: format!("{} ({tag})", x.name),
+            ..x.clone()
+        }));
+    }
+    out.push_str(&crate::render::key_table(&runs.iter().collect::<Vec<_>>()));
+    out
 }
 
 fn offset_rows(out: &mut String, set: &[Offset], label: &str) {

@@ -373,7 +373,7 @@ pub fn readme_table(flown: &[&Flown]) -> String {
 }
 
 /// A few metrics of batch runs, one row per run.
-fn key_table(runs: &[&Summary]) -> String {
+pub(crate) fn key_table(runs: &[&Summary]) -> String {
     let mut out = String::from("| run |");
     for (_, h) in KEY_METRICS {
         let _ = write!(out, " {} |", cell(h));
@@ -746,7 +746,7 @@ fn verdict_md(v: &Verdict) -> String {
     out
 }
 
-fn capitalise(s: &str) -> String {
+pub(crate) fn capitalise(s: &str) -> String {
     let mut c = s.chars();
     c.next()
         .map(|f| f.to_uppercase().collect::<String>() + c.as_str())
@@ -1170,6 +1170,7 @@ pub fn blocks(s: &Study) -> (Vec<Block>, Vec<Figure>, Vec<Verdict>) {
     b.push(Block::Md(crate::fair_md::speed_md(s)));
     b.push(Block::Md(crate::readings_md::step_md(s)));
     b.push(Block::Md(crate::readings_md::offset_md(s)));
+    b.push(Block::Md(crate::readings_md::section4_md(s)));
     b.push(Block::Md(crate::conditions_md::conditions_md(s, &vs)));
     b.push(Block::Md(poles_md(s)));
     b.push(Block::Md(options_md(s)));

@@ -402,7 +402,7 @@ pub fn gather_until_robustness(
     let conditions = crate::conditions::gather(&base, runner)?;
     progress(
         0.18,
-        "every preset without drag, and holding the last waypoint under a constant force",
+        "every preset without drag, in §4's condition, and holding the last waypoint under a constant force",
     );
     let readings = crate::readings::gather(&base, runner)?;
     progress(

@@ -70,7 +70,8 @@ pub struct Reading {
     pub label: String,
     /// Its metrics and condition, in full.
     pub what: String,
-    /// The keys it is judged on.
+    /// The keys it is judged on (empty: the keys the claim's own verdict
+    /// used, e.g. the oscillation claim without its level crossings).
     pub keys: Vec<String>,
     pub own: Vec<Scores>,
     /// The same at the reference's speed (empty when not flown there).
@@ -91,9 +92,14 @@ pub struct Also {
 }
 
 impl Reading {
-    /// The reading's verdict by the rule of this module.
-    pub fn judge(&self) -> Also {
-        let keys: Vec<&str> = self.keys.iter().map(String::as_str).collect();
+    /// The reading's verdict by the rule of this module; `claim_keys` are
+    /// those of the claim's own verdict (for a reading with no keys of its own).
+    pub fn judge(&self, claim_keys: &[&str]) -> Also {
+        let keys: Vec<&str> = if self.keys.is_empty() {
+            claim_keys.to_vec()
+        } else {
+            self.keys.iter().map(String::as_str).collect()
+        };
         let run = |set: &[Scores]| match &self.against {
             Some((words, other)) => std::iter::once(REFERENCE)
                 .chain(PAPER)
@@ -634,7 +640,7 @@ pub fn verdict(f: &Findings, claim: Claim) -> Verdict {
         .readings
         .iter()
         .filter(|(c, _)| *c == claim)
-        .map(|(_, r)| r.judge())
+        .map(|(_, r)| r.judge(&keys))
         .collect();
     Verdict {
         claim,

@@ -545,3 +545,88 @@ fn the_linear_loops_step_and_the_flight_without_drag_are_recomputed() {
     assert_ne!(also.holds, Holds::Yes);
     assert!(v.also.iter().any(|a| a.label == nd.label));
 }
+
+/// §4's condition: its runs are the core's runs of the paper's scenario with
+/// drag, the constant force and the noise; every claim read from the flight,
+/// and chattering, states its verdict there, and that verdict moves with
+/// the condition's numbers alone.
+#[test]
+fn every_flight_claim_is_judged_in_section_4s_condition_too() {
+    use sosmc_report::readings::{FORCE, section4_scenario};
+    use sosmc_report::readings_md::SECTION4_LABEL;
+    let s = small_study();
+    let f = findings(&s);
+    // s33 at ω0 = 2 in §4's condition, flown here from its parts.
+    let re = sosmc::control::shape::retime(&sosmc::Preset::S33.design(), 2.0).expect("re-timed");
+    let sc = section4_scenario(&sosmc::Scenario::default(), re);
+    assert_eq!(sc.disturbance.wind_force, [FORCE[0], FORCE[1], 0.0]);
+    assert!(sc.noise.sigma_position > 0.0 && sc.plant.drag == [1.0; 6]);
+    let r = sosmc::run(&sc).expect("flies");
+    for claim in [
+        Claim::StepResponse,
+        Claim::SteadyState,
+        Claim::Oscillation,
+        Claim::Tracking,
+        Claim::Chattering,
+    ] {
+        let v = verdict(&f, claim);
+        let a = v
+            .also
+            .iter()
+            .find(|a| a.label == SECTION4_LABEL)
+            .unwrap_or_else(|| panic!("{claim:?} in §4"));
+        assert!(
+            a.what.contains("0.1 N force") && a.what.contains("noise"),
+            "{}",
+            a.what
+        );
+        let (_, reading) = f
+            .readings
+            .iter()
+            .find(|(c, x)| *c == claim && x.label == SECTION4_LABEL)
+            .expect("reading");
+        if claim != Claim::Chattering {
+            let s33 = reading.equal.iter().find(|x| x.name == "s33").expect("s33");
+            assert_eq!(s33.values["rmse.x"], r.metrics.rmse.x);
+            // The judged keys are the claim's own verdict's.
+            let used: Vec<&str> = v.designs[0].keys.iter().map(|k| k.key.as_str()).collect();
+            let here: Vec<&str> = a.designs[0].keys.iter().map(|k| k.key.as_str()).collect();
+            assert_eq!(used, here, "{claim:?}");
+        }
+    }
+    // Tracking: the reference's §4 RMSE made the worst flips that reading alone.
+    let base = verdict(&f, Claim::Tracking);
+    let mut g = f.clone();
+    for (c, x) in &mut g.readings {
+        if *c == Claim::Tracking && x.label == SECTION4_LABEL {
+            let r = x.own.iter_mut().find(|x| x.name == REFERENCE).expect("ref");
+            r.values.insert("rmse.x".into(), 10.0);
+            r.values.insert("rmse.y".into(), 10.0);
+        }
+    }
+    let v = verdict(&g, Claim::Tracking);
+    let a = v
+        .also
+        .iter()
+        .find(|a| a.label == SECTION4_LABEL)
+        .expect("§4");
+    assert_eq!(a.holds, Holds::Yes);
+    assert_eq!(v.holds, base.holds);
+    let b = base
+        .also
+        .iter()
+        .find(|a| a.label == SECTION4_LABEL)
+        .expect("§4");
+    assert_eq!(b.holds, Holds::No, "the reference tracks best in §4 too");
+    // Chattering in §4: each design against its own pure-sign run there.
+    let c = verdict(&f, Claim::Chattering);
+    let a = c
+        .also
+        .iter()
+        .find(|a| a.label == SECTION4_LABEL)
+        .expect("§4");
+    assert!(a.designs.iter().all(|d| d.against.contains("pure-sign")));
+    assert_eq!(a.designs.len(), 5, "the reference too");
+    let md = from_study(&s).markdown;
+    assert!(md.contains("## §4's condition"));
+}
