@@ -94,6 +94,98 @@ fn preset_json(name: &str) -> PyResult<String> {
     serde_json::to_string(&p.design()).map_err(|e| value_error(e.to_string()))
 }
 
+/// The known shapes: (name, description), the prototypes first, then each
+/// preset's own (`sosmc::control::shape::ShapeName::all`).
+#[pyfunction]
+fn shape_names() -> Vec<(&'static str, &'static str)> {
+    sosmc::control::shape::ShapeName::all()
+        .into_iter()
+        .map(|n| (n.name(), n.description()))
+        .collect()
+}
+
+/// A design as JSON (the form of `controller.placement.x_theta`) from a
+/// preset (its own, or re-timed to `omega0` keeping its shape) or a shape
+/// (`shape_json`: a name as a JSON string, or `{"a2": .., "a1": ..}`) at
+/// `omega0`; a preset's name as the shape needs no omega0 (its own speed).
+/// Refusals name the keyword: `omega0` ≤ 0 or not finite, an unknown shape,
+/// a shape that is not Hurwitz, both or neither of `preset` and `shape`.
+#[pyfunction]
+#[pyo3(signature = (preset=None, shape_json=None, omega0=None))]
+fn design_json(
+    preset: Option<&str>,
+    shape_json: Option<&str>,
+    omega0: Option<f64>,
+) -> PyResult<String> {
+    use sosmc::control::shape::{self, Shape, ShapeName};
+    let kw = |k: &str, e: String| value_error(format!("{k}: {e}"));
+    let d = match (preset, shape_json) {
+        (Some(_), Some(_)) => {
+            return Err(value_error(
+                "preset and shape: give one (a preset re-timed keeps its own shape)",
+            ));
+        }
+        (None, None) => return Err(value_error("shape: give a shape or a preset")),
+        (Some(p), None) => {
+            let p = Preset::from_name(p.trim()).map_err(|e| kw("preset", e))?;
+            match omega0 {
+                Some(w) => shape::retime(&p.design(), w).map_err(|e| kw("omega0", e))?,
+                None => p.design(),
+            }
+        }
+        (None, Some(text)) => {
+            let s: Shape = serde_json::from_str(text).map_err(|e| kw("shape", e.to_string()))?;
+            let w = match (omega0, s) {
+                (Some(w), _) => w,
+                (None, Shape::Named(ShapeName::Preset(p))) => shape::omega0(&p.design().cubic()),
+                (None, _) => {
+                    return Err(value_error(
+                        "omega0: needed with a prototype or custom shape (a preset's shape alone flies at its own speed)",
+                    ));
+                }
+            };
+            if !(w.is_finite() && w > 0.0) {
+                return Err(value_error(format!(
+                    "omega0: must be a finite number > 0, got {w}"
+                )));
+            }
+            s.at(w).map_err(|e| kw("shape", e))?
+        }
+    };
+    serde_json::to_string(&d).map_err(|e| value_error(e.to_string()))
+}
+
+/// The speed and shape of a design given as JSON (any form the scenario
+/// reads, a preset's name as a JSON string too): `{"omega0", "a2", "a1",
+/// "names", "coefficients": {"p2", "p1", "p0"}}`. A design that is not
+/// Hurwitz has no speed: refused, naming `design`.
+#[pyfunction]
+fn speed_and_shape_json(design: &str) -> PyResult<String> {
+    use sosmc::control::shape;
+    let d: sosmc::Design = match serde_json::from_str::<String>(design) {
+        Ok(name) => Preset::from_name(name.trim())
+            .map_err(|e| value_error(format!("design: {e}")))?
+            .design(),
+        Err(_) => serde_json::from_str(design).map_err(|e| value_error(format!("design: {e}")))?,
+    };
+    let c = d.cubic();
+    if !c.is_hurwitz() {
+        return Err(value_error(format!(
+            "design: (p2 {}, p1 {}, p0 {}) is not Hurwitz, so it has no speed or shape",
+            c.p2, c.p1, c.p0
+        )));
+    }
+    let [a2, a1] = shape::shape_of(&c);
+    Ok(serde_json::json!({
+        "omega0": shape::omega0(&c),
+        "a2": a2,
+        "a1": a1,
+        "names": shape::names_of(&c),
+        "coefficients": {"p2": c.p2, "p1": c.p1, "p0": c.p0},
+    })
+    .to_string())
+}
+
 /// The CSV header's column names (`sosmc::csv::columns()`), in order.
 #[pyfunction]
 fn csv_columns() -> Vec<String> {
@@ -996,6 +1088,9 @@ fn _sosmc(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(preset_names, m)?)?;
     m.add_function(wrap_pyfunction!(preset_json, m)?)?;
     m.add_function(wrap_pyfunction!(csv_columns, m)?)?;
+    m.add_function(wrap_pyfunction!(shape_names, m)?)?;
+    m.add_function(wrap_pyfunction!(design_json, m)?)?;
+    m.add_function(wrap_pyfunction!(speed_and_shape_json, m)?)?;
     m.add_function(wrap_pyfunction!(metric_keys, m)?)?;
     m.add_function(wrap_pyfunction!(run, m)?)?;
     m.add_function(wrap_pyfunction!(realised_poles, m)?)?;

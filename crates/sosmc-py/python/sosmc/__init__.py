@@ -54,6 +54,7 @@ __all__ = [
     "Study",
     "batch",
     "batch_spec",
+    "design",
     "load",
     "montecarlo",
     "montecarlo_spec",
@@ -64,6 +65,8 @@ __all__ = [
     "presets",
     "realised_poles",
     "run",
+    "shapes",
+    "speed_and_shape",
     "sweep",
     "sweep_spec",
     "VecEnv",
@@ -154,6 +157,58 @@ def preset(name: str) -> Dict[str, Any]:
 def presets() -> List[str]:
     """The preset names: reference, table1, s33, eq19, eq19-complex."""
     return list(_sosmc.preset_names())
+
+
+def shapes() -> Dict[str, str]:
+    """The shapes a design can be given by, name → what it is: the prototypes
+    (binomial, butterworth, bessel, itae, and this loop's own itae-opt,
+    iae-opt, itae-opt-ff), then each preset's own shape."""
+    return dict(_sosmc.shape_names())
+
+
+def design(
+    shape: Union[str, Mapping[str, float], None] = None,
+    omega0: Optional[float] = None,
+    *,
+    preset: Optional[str] = None,
+) -> Dict[str, Any]:
+    """A design from its speed and shape, the form of
+    ``scenario["controller"]["placement"]["x_theta"]`` (as ``preset()`` gives).
+
+    ``design(shape="itae-opt", omega0=2)`` is a prototype at ω0 = 2 rad/s
+    (λ³ + a2·ω0 λ² + a1·ω0² λ + ω0³); ``design(shape={"a2": 2.5, "a1": 3},
+    omega0=2)`` a shape of your own; ``design(preset="s33", omega0=2)`` (or
+    ``shape="s33"``) re-times a preset keeping its shape and form, and with no
+    ``omega0`` gives the preset's own design, bit for bit. ``sosmc run
+    --shape NAME --omega0 W`` and ``--preset NAME --omega0 W`` fly the same.
+
+    Raises ValueError naming the keyword: ``omega0`` not a finite number > 0
+    (or missing for a prototype), an unknown ``shape`` (the message lists
+    them), a shape that is not Hurwitz (a2 > 0, a1 > 0, a2·a1 > 1), an unknown
+    ``preset``, or both ``shape`` and ``preset``.
+    """
+    if omega0 is not None:
+        if isinstance(omega0, bool) or not isinstance(omega0, (int, float)):
+            raise TypeError(f"omega0: a number, got {type(omega0).__name__}")
+        omega0 = float(omega0)
+    if shape is not None and not isinstance(shape, (str, Mapping)):
+        raise TypeError(f"shape: a name or {{'a2': .., 'a1': ..}}, got {type(shape).__name__}")
+    shape_json = None if shape is None else json.dumps(shape if isinstance(shape, str) else dict(shape))
+    return json.loads(_sosmc.design_json(preset, shape_json, omega0))
+
+
+def speed_and_shape(design: Union[str, Mapping[str, Any]]) -> Dict[str, Any]:
+    """The speed ω0 = p0^(1/3) and normalised shape μ³ + a2μ² + a1μ + 1 of a
+    design (a design dict in any form the scenario reads, ``{"shape": ..,
+    "omega0": ..}`` included, or a preset's name):
+    ``{"omega0", "a2", "a1", "names", "coefficients": {"p2", "p1", "p0"}}``,
+    ``names`` the known shapes it matches (e.g. ``["binomial", "reference"]``
+    for ``"reference"``), as ``sosmc presets`` shows them. A design that is
+    not Hurwitz has no speed: ValueError naming ``design``."""
+    if not isinstance(design, (str, Mapping)):
+        raise TypeError(f"design: a preset name or a design dict, got {type(design).__name__}")
+    text = json.dumps(design if isinstance(design, str) else dict(design))
+    return json.loads(_sosmc.speed_and_shape_json(text))
 
 
 class Result:
