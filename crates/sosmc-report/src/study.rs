@@ -200,6 +200,8 @@ pub struct Study {
     pub optimum: crate::optimum::OptimumRuns,
     /// The chattering's lines beside the describing function's cycles.
     pub chattering: Vec<crate::chattering::ChatterRun>,
+    /// The runs of the claims' further readings (the static offset, …).
+    pub readings: crate::readings::Readings,
 }
 
 /// The pose the poles are linearised at: hover on the last waypoint, as `sosmc poles` does.
@@ -264,6 +266,7 @@ pub struct Pending {
     conditions: Vec<crate::conditions::ConditionRuns>,
     optimum: crate::optimum::OptimumRuns,
     chattering: Vec<crate::chattering::ChatterRun>,
+    readings: crate::readings::Readings,
     study: MonteCarlo,
     robust_nominal: Vec<Row>,
     boundary: Vec<crate::boundary::Boundary>,
@@ -296,6 +299,7 @@ impl Pending {
             conditions: self.conditions,
             optimum: self.optimum,
             chattering: self.chattering,
+            readings: self.readings,
         }
     }
 }
@@ -401,6 +405,11 @@ pub fn gather_until_robustness(
     );
     let conditions = crate::conditions::gather(&base, runner)?;
     progress(
+        0.18,
+        "every preset without drag, in §4's condition, and holding the last waypoint under a constant force",
+    );
+    let readings = crate::readings::gather(&base, runner)?;
+    progress(
         0.19,
         "the optimum shape at ω0 = 2 and every shape's fastest speed within the tilt bound",
     );
@@ -484,6 +493,7 @@ pub fn gather_until_robustness(
         conditions,
         optimum,
         chattering,
+        readings,
         study,
         robust_nominal,
         boundary,

@@ -318,3 +318,315 @@ fn the_optimum_verdict_reads_both_questions() {
     let (h, _) = verdict(&g, Claim::Optimum).equal_speed.expect("at speed");
     assert_eq!(h, Holds::Some);
 }
+
+/// The static offset under a constant force: each reading's score is the
+/// core's hold of that design (flown here again), within 1 % of the derived
+/// offset, and the steady-state verdict's reading moves with its numbers.
+#[test]
+fn the_static_offset_is_the_flown_hold_and_the_derived_one() {
+    use sosmc::control::offset::{layer_slopes, static_offset};
+    use sosmc_report::readings::{FORCE, offset_scenario};
+    use sosmc_report::readings_md::OFFSET_KEYS;
+    let s = small_study();
+    let f = findings(&s);
+    let v = verdict(&f, Claim::SteadyState);
+    let also = v
+        .also
+        .iter()
+        .find(|a| a.label.starts_with("static offset"))
+        .expect("the offset's reading");
+    assert!(
+        also.what.contains("0.1 N force along world x"),
+        "{}",
+        also.what
+    );
+    let (_, reading) = f
+        .readings
+        .iter()
+        .find(|(c, r)| *c == Claim::SteadyState && r.label == also.label)
+        .expect("reading");
+    let base = sosmc::Scenario::default();
+    for (set, retime) in [(&reading.own, false), (&reading.equal, true)] {
+        for p in [
+            sosmc::Preset::Reference,
+            sosmc::Preset::S33,
+            sosmc::Preset::Eq19,
+        ] {
+            let d = if retime {
+                sosmc::control::shape::retime(&p.design(), 2.0).expect("re-timed")
+            } else {
+                p.design()
+            };
+            let sc = offset_scenario(&base, d);
+            let r = sosmc::run(&sc).expect("flies");
+            let got = set.iter().find(|x| x.name == p.name()).expect("a design");
+            assert_eq!(got.values[OFFSET_KEYS[0]], r.metrics.steady_state_error.x);
+            assert_eq!(got.values[OFFSET_KEYS[1]], r.metrics.steady_state_error.y);
+            let want = static_offset(&d.cubic(), FORCE, sc.plant.m, 0.5, layer_slopes(&sc));
+            for (k, w) in OFFSET_KEYS.iter().zip(want) {
+                let g = got.values[*k];
+                assert!(
+                    (g - w.abs()).abs() < 0.01 * w.abs(),
+                    "{p:?} {k}: {g} against {w}"
+                );
+            }
+        }
+    }
+    // The derived offsets give the same verdict as the flown ones (the
+    // formula, not the flight's details, decides it): p2/p0 and p1/(k·p0).
+    let derived = |retime: bool| -> Vec<sosmc_report::verdict::Scores> {
+        sosmc::Preset::ALL
+            .iter()
+            .map(|p| {
+                let d = if retime {
+                    sosmc::control::shape::retime(&p.design(), 2.0).expect("re-timed")
+                } else {
+                    p.design()
+                };
+                let sc = offset_scenario(&base, d);
+                let w = static_offset(&d.cubic(), FORCE, sc.plant.m, 0.5, layer_slopes(&sc));
+                sosmc_report::verdict::Scores {
+                    name: p.name().into(),
+                    values: OFFSET_KEYS
+                        .iter()
+                        .zip(w)
+                        .map(|(k, v)| (k.to_string(), v.abs()))
+                        .collect(),
+                }
+            })
+            .collect()
+    };
+    let outcomes = |d: &[sosmc_report::verdict::DesignResult]| -> Vec<_> {
+        d.iter().map(|x| (x.name.clone(), x.outcome)).collect()
+    };
+    let eq = also.equal_speed.as_ref().expect("at equal speed");
+    assert_eq!(
+        outcomes(&also.designs),
+        outcomes(&sosmc_report::verdict::compare(
+            &derived(false),
+            &OFFSET_KEYS
+        ))
+    );
+    assert_eq!(
+        outcomes(&eq.1),
+        outcomes(&sosmc_report::verdict::compare(
+            &derived(true),
+            &OFFSET_KEYS
+        ))
+    );
+    // At its own speed the reference (p2/p0 = 6/8) rests closest.
+    assert_eq!(also.holds, Holds::No);
+    // The reading moves with its numbers: the reference resting far out makes it hold.
+    let mut g = f.clone();
+    for (c, r) in &mut g.readings {
+        if *c == Claim::SteadyState {
+            let x = r.own.iter_mut().find(|x| x.name == REFERENCE).expect("ref");
+            for k in OFFSET_KEYS {
+                x.values.insert(k.into(), 1.0);
+            }
+        }
+    }
+    let moved = verdict(&g, Claim::SteadyState);
+    assert_eq!(moved.also[0].holds, Holds::Yes);
+    assert_eq!(
+        moved.holds, v.holds,
+        "the headline verdict reads its own numbers"
+    );
+    let md = from_study(&s).markdown;
+    assert!(md.contains("## Static offset under a constant force"));
+    assert!(md.contains("- **Condition** of the verdict above: the paper's scenario"));
+}
+
+/// The step response's further readings: the linear loop's overshoot and
+/// settling are those of T(s) simulated here on its own (controllable
+/// canonical form, midpoint rule), the flight without drag is the core's run
+/// of that plant, and each reading moves with its numbers.
+#[test]
+fn the_linear_loops_step_and_the_flight_without_drag_are_recomputed() {
+    use sosmc_report::readings::no_drag_scenario;
+    use sosmc_report::readings_md::LINEAR_KEYS;
+    let s = small_study();
+    let f = findings(&s);
+    let v = verdict(&f, Claim::StepResponse);
+    let reading = |label: &str| {
+        f.readings
+            .iter()
+            .find(|(c, r)| *c == Claim::StepResponse && r.label == label)
+            .map(|(_, r)| r.clone())
+            .expect("a reading")
+    };
+    let lin = reading("the linear loop's step");
+    // T(s) = (p1 s + p0)/den by the midpoint rule at h = 1e-4: overshoot and 5 % exit.
+    let simulate = |c: sosmc::Cubic| -> (f64, f64) {
+        let h = 1e-4;
+        let mut z = [0.0f64; 3];
+        let d = |z: &[f64; 3]| [z[1], z[2], 1.0 - c.p2 * z[2] - c.p1 * z[1] - c.p0 * z[0]];
+        let (mut peak, mut settle, mut t) = (0.0f64, 0.0, 0.0);
+        while t < 40.0 {
+            let k1 = d(&z);
+            let mid: [f64; 3] = std::array::from_fn(|i| z[i] + 0.5 * h * k1[i]);
+            let k2 = d(&mid);
+            for i in 0..3 {
+                z[i] += h * k2[i];
+            }
+            t += h;
+            let y = c.p0 * z[0] + c.p1 * z[1];
+            peak = peak.max(100.0 * (y - 1.0));
+            if (1.0 - y).abs() > 0.05 {
+                settle = t;
+            }
+        }
+        (peak, settle)
+    };
+    for (set, retime) in [(&lin.own, false), (&lin.equal, true)] {
+        for p in sosmc::Preset::ALL {
+            let d = if retime {
+                sosmc::control::shape::retime(&p.design(), 2.0).expect("re-timed")
+            } else {
+                p.design()
+            };
+            let (peak, settle) = simulate(d.cubic());
+            let got = set.iter().find(|x| x.name == p.name()).expect("design");
+            assert!(
+                (got.values[LINEAR_KEYS[0]] - peak).abs() < 1e-2,
+                "{p:?}: {:?} against {peak}",
+                got.values
+            );
+            assert!(
+                (got.values[LINEAR_KEYS[1]] - settle).abs() < 1e-3,
+                "{p:?}: {:?} against {settle}",
+                got.values
+            );
+        }
+    }
+    // The flight without drag: s33 re-timed, flown here.
+    let nd = reading("the flight without drag");
+    let re = sosmc::control::shape::retime(&sosmc::Preset::S33.design(), 2.0).expect("re-timed");
+    let r = sosmc::run(&no_drag_scenario(&sosmc::Scenario::default(), re)).expect("flies");
+    let s33 = nd.equal.iter().find(|x| x.name == "s33").expect("s33");
+    assert_eq!(s33.values["overshoot_pct.x"], r.metrics.overshoot_pct.x);
+    assert_ne!(
+        s33.values["settling_5pct.x"],
+        f.equal_speed
+            .iter()
+            .find(|x| x.name == "s33")
+            .expect("s33")
+            .values["settling_5pct.x"],
+        "drag changes the flight"
+    );
+    // The verdict states both, and the linear one moves with its numbers:
+    // at ω0 = 2 s33's T(s) overshoots less and settles sooner than (λ + 2)³'s.
+    let also = v
+        .also
+        .iter()
+        .find(|a| a.label == lin.label)
+        .expect("judged");
+    let eq = also.equal_speed.as_ref().expect("equal");
+    assert_eq!(
+        eq.1.iter().find(|d| d.name == "s33").map(|d| d.outcome),
+        Some(sosmc_report::verdict::Outcome::Beats)
+    );
+    let mut g = f.clone();
+    for (c, r) in &mut g.readings {
+        if *c == Claim::StepResponse && r.label == lin.label {
+            let x = r.own.iter_mut().find(|x| x.name == REFERENCE).expect("ref");
+            x.values.insert(LINEAR_KEYS[1].into(), 100.0);
+        }
+    }
+    let moved = verdict(&g, Claim::StepResponse);
+    assert_eq!(
+        moved
+            .also
+            .iter()
+            .find(|a| a.label == lin.label)
+            .map(|a| a.holds),
+        Some(Holds::Yes)
+    );
+    assert_ne!(also.holds, Holds::Yes);
+    assert!(v.also.iter().any(|a| a.label == nd.label));
+}
+
+/// §4's condition: its runs are the core's runs of the paper's scenario with
+/// drag, the constant force and the noise; every claim read from the flight,
+/// and chattering, states its verdict there, and that verdict moves with
+/// the condition's numbers alone.
+#[test]
+fn every_flight_claim_is_judged_in_section_4s_condition_too() {
+    use sosmc_report::readings::{FORCE, section4_scenario};
+    use sosmc_report::readings_md::SECTION4_LABEL;
+    let s = small_study();
+    let f = findings(&s);
+    // s33 at ω0 = 2 in §4's condition, flown here from its parts.
+    let re = sosmc::control::shape::retime(&sosmc::Preset::S33.design(), 2.0).expect("re-timed");
+    let sc = section4_scenario(&sosmc::Scenario::default(), re);
+    assert_eq!(sc.disturbance.wind_force, [FORCE[0], FORCE[1], 0.0]);
+    assert!(sc.noise.sigma_position > 0.0 && sc.plant.drag == [1.0; 6]);
+    let r = sosmc::run(&sc).expect("flies");
+    for claim in [
+        Claim::StepResponse,
+        Claim::SteadyState,
+        Claim::Oscillation,
+        Claim::Tracking,
+        Claim::Chattering,
+    ] {
+        let v = verdict(&f, claim);
+        let a = v
+            .also
+            .iter()
+            .find(|a| a.label == SECTION4_LABEL)
+            .unwrap_or_else(|| panic!("{claim:?} in §4"));
+        assert!(
+            a.what.contains("0.1 N force") && a.what.contains("noise"),
+            "{}",
+            a.what
+        );
+        let (_, reading) = f
+            .readings
+            .iter()
+            .find(|(c, x)| *c == claim && x.label == SECTION4_LABEL)
+            .expect("reading");
+        if claim != Claim::Chattering {
+            let s33 = reading.equal.iter().find(|x| x.name == "s33").expect("s33");
+            assert_eq!(s33.values["rmse.x"], r.metrics.rmse.x);
+            // The judged keys are the claim's own verdict's.
+            let used: Vec<&str> = v.designs[0].keys.iter().map(|k| k.key.as_str()).collect();
+            let here: Vec<&str> = a.designs[0].keys.iter().map(|k| k.key.as_str()).collect();
+            assert_eq!(used, here, "{claim:?}");
+        }
+    }
+    // Tracking: the reference's §4 RMSE made the worst flips that reading alone.
+    let base = verdict(&f, Claim::Tracking);
+    let mut g = f.clone();
+    for (c, x) in &mut g.readings {
+        if *c == Claim::Tracking && x.label == SECTION4_LABEL {
+            let r = x.own.iter_mut().find(|x| x.name == REFERENCE).expect("ref");
+            r.values.insert("rmse.x".into(), 10.0);
+            r.values.insert("rmse.y".into(), 10.0);
+        }
+    }
+    let v = verdict(&g, Claim::Tracking);
+    let a = v
+        .also
+        .iter()
+        .find(|a| a.label == SECTION4_LABEL)
+        .expect("§4");
+    assert_eq!(a.holds, Holds::Yes);
+    assert_eq!(v.holds, base.holds);
+    let b = base
+        .also
+        .iter()
+        .find(|a| a.label == SECTION4_LABEL)
+        .expect("§4");
+    assert_eq!(b.holds, Holds::No, "the reference tracks best in §4 too");
+    // Chattering in §4: each design against its own pure-sign run there.
+    let c = verdict(&f, Claim::Chattering);
+    let a = c
+        .also
+        .iter()
+        .find(|a| a.label == SECTION4_LABEL)
+        .expect("§4");
+    assert!(a.designs.iter().all(|d| d.against.contains("pure-sign")));
+    assert_eq!(a.designs.len(), 5, "the reference too");
+    let md = from_study(&s).markdown;
+    assert!(md.contains("## §4's condition"));
+}
