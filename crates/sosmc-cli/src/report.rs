@@ -71,21 +71,7 @@ pub fn speed_text(c: &sosmc::Cubic) -> String {
 /// The normalised shape μ³ + a2 μ² + a1 μ + 1 (μ = λ/ω0), with the names of
 /// the known shapes it matches in brackets.
 pub fn shape_text(c: &sosmc::Cubic) -> String {
-    let w = sosmc::control::shape::omega0(c);
-    if !w.is_finite() {
-        return "-".into();
-    }
-    let [a2, a1] = sosmc::control::shape::shape_of(c);
-    let mut t = format!(
-        "μ³ + {}μ² + {}μ + 1",
-        crate::table::num(a2),
-        crate::table::num(a1)
-    );
-    let names = sosmc::control::shape::names_of(c);
-    if !names.is_empty() {
-        t.push_str(&format!(" ({})", names.join(" = ")));
-    }
-    t
+    sosmc::control::shape::shape_text(c, crate::table::num, "").unwrap_or_else(|| "-".into())
 }
 
 /// The design's speed and shape as JSON: `omega0` and `shape` {a2, a1, names}

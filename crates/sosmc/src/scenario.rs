@@ -189,7 +189,9 @@ pub enum ScenarioError {
     Invalid { field: String, problem: String },
 }
 
-fn invalid(field: impl Into<String>, problem: impl Into<String>) -> ScenarioError {
+/// The refusal of `field`'s value, naming the field: every section's
+/// validation (the loop's, the sensors') words its refusals this one way.
+pub(crate) fn invalid(field: impl Into<String>, problem: impl Into<String>) -> ScenarioError {
     ScenarioError::Invalid {
         field: field.into(),
         problem: problem.into(),

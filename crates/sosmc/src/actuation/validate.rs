@@ -3,14 +3,7 @@
 
 use super::timing::{GRID_TOL, whole_steps};
 use crate::integrate::Method;
-use crate::scenario::{ControlUpdate, Scenario, ScenarioError, readable};
-
-fn invalid(field: &str, problem: String) -> ScenarioError {
-    ScenarioError::Invalid {
-        field: field.into(),
-        problem,
-    }
-}
+use crate::scenario::{ControlUpdate, Scenario, ScenarioError, invalid, readable};
 
 /// Validates the loop's fields of a scenario whose `dt` and `duration` are valid.
 pub fn validate(sc: &Scenario) -> Result<(), ScenarioError> {
@@ -101,7 +94,7 @@ pub fn validate(sc: &Scenario) -> Result<(), ScenarioError> {
                 && !(v.is_finite() && v >= 0.0)
             {
                 return Err(invalid(
-                    &format!("mixer.motor.{name}"),
+                    format!("mixer.motor.{name}"),
                     format!("must be a finite number >= 0, got {}", readable(v)),
                 ));
             }
@@ -109,7 +102,7 @@ pub fn validate(sc: &Scenario) -> Result<(), ScenarioError> {
         if mo.slew == Some(0.0) {
             return Err(invalid(
                 "mixer.motor.slew",
-                "must be > 0 (a rotor that cannot change speed follows no demand)".into(),
+                "must be > 0 (a rotor that cannot change speed follows no demand)",
             ));
         }
         if let (Some(lo), Some(hi)) = (mo.omega_min, mo.omega_max)
@@ -127,7 +120,7 @@ pub fn validate(sc: &Scenario) -> Result<(), ScenarioError> {
         if sc.integrator == Method::Rk45 {
             return Err(invalid(
                 "mixer.motor",
-                "rotor dynamics are integrated with RK4 only: set integrator to \"rk4\"".into(),
+                "rotor dynamics are integrated with RK4 only: set integrator to \"rk4\"",
             ));
         }
     }
@@ -143,7 +136,7 @@ pub fn validate(sc: &Scenario) -> Result<(), ScenarioError> {
         let Some(p) = m.control_period else {
             return Err(invalid(
                 field,
-                "jitters the law's samples: give mixer.control_period too".into(),
+                "jitters the law's samples: give mixer.control_period too",
             ));
         };
         if j >= p {
@@ -160,7 +153,7 @@ pub fn validate(sc: &Scenario) -> Result<(), ScenarioError> {
     if super::is_active(m) && sc.control_update == ControlUpdate::Stage {
         return Err(invalid(
             "control_update",
-            "\"stage\" evaluates the law inside each step; with a control period, delay or motor model the law is sampled: use \"held\"".into(),
+            "\"stage\" evaluates the law inside each step; with a control period, delay or motor model the law is sampled: use \"held\"",
         ));
     }
     Ok(())

@@ -186,6 +186,25 @@ pub fn names_of(c: &Cubic) -> Vec<&'static str> {
         .collect()
 }
 
+/// The shape of `c` as text, μ³ + a2μ² + a1μ + 1 (a2 = p2/ω0, a1 = p1/ω0²),
+/// the coefficients written by `num` with `gap` between each and its power of
+/// μ, then the names of the known shapes it matches in brackets
+/// ("(binomial = reference)"). None when p0 ≤ 0: ω0 = p0^(1/3), and with it
+/// the shape, does not exist. The command line and the lab both print it, each
+/// with its own number format.
+pub fn shape_text(c: &Cubic, num: impl Fn(f64) -> String, gap: &str) -> Option<String> {
+    if !omega0(c).is_finite() {
+        return None;
+    }
+    let [a2, a1] = shape_of(c);
+    let mut t = format!("μ³ + {}{gap}μ² + {}{gap}μ + 1", num(a2), num(a1));
+    let names = names_of(c);
+    if !names.is_empty() {
+        t.push_str(&format!(" ({})", names.join(" = ")));
+    }
+    Some(t)
+}
+
 fn check_omega0(w: f64) -> Result<(), String> {
     if w.is_finite() && w > 0.0 {
         Ok(())
@@ -320,6 +339,34 @@ mod tests {
     use super::*;
     #[cfg(target_arch = "wasm32")]
     use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    #[test]
+    fn the_shape_text_names_the_shape_and_refuses_a_cubic_without_speed() {
+        let reference = Preset::Reference.design().cubic();
+        let num = |v: f64| format!("{v}");
+        assert_eq!(
+            shape_text(&reference, num, "").as_deref(),
+            Some("μ³ + 3μ² + 3μ + 1 (binomial = reference)")
+        );
+        assert_eq!(
+            shape_text(&reference, num, " ").as_deref(),
+            Some("μ³ + 3 μ² + 3 μ + 1 (binomial = reference)")
+        );
+        let unnamed = Cubic {
+            p2: 2.0,
+            p1: 1.0,
+            p0: 1.0,
+        };
+        assert_eq!(
+            shape_text(&unnamed, num, "").as_deref(),
+            Some("μ³ + 2μ² + 1μ + 1")
+        );
+        let no_speed = Cubic {
+            p0: 0.0,
+            ..reference
+        };
+        assert_eq!(shape_text(&no_speed, num, ""), None);
+    }
 
     #[test]
     fn retiming_a_preset_to_its_own_speed_changes_nothing_bit_for_bit() {

@@ -255,11 +255,6 @@ impl Estimator {
         self.steps += 1;
     }
 
-    /// The estimate of the last step.
-    pub fn estimate(&self) -> &State {
-        &self.estimate
-    }
-
     /// The run's estimation errors.
     pub fn finish(&self) -> EstimationError {
         let n = self.steps.max(1) as f64;

@@ -1,14 +1,9 @@
 //! Refusals for the `sensors` section, each naming its field.
 
 use crate::actuation::timing::whole_steps;
-use crate::scenario::{Scenario, ScenarioError, all_finite, non_negative, positive, readable};
-
-fn invalid(field: &str, problem: String) -> ScenarioError {
-    ScenarioError::Invalid {
-        field: field.into(),
-        problem,
-    }
-}
+use crate::scenario::{
+    Scenario, ScenarioError, all_finite, invalid, non_negative, positive, readable,
+};
 
 /// Longest accepted fix latency, s: the history it needs is one entry per step.
 pub const MAX_LATENCY: f64 = 1.0;
@@ -40,7 +35,7 @@ pub fn validate(sc: &Scenario) -> Result<(), ScenarioError> {
     if sc.noise.is_active() {
         return Err(invalid(
             "noise",
-            "with a sensors section the sensors' own noises apply: set noise's sigmas to 0, or remove sensors".into(),
+            "with a sensors section the sensors' own noises apply: set noise's sigmas to 0, or remove sensors",
         ));
     }
     let i = &s.imu;

@@ -96,23 +96,11 @@ pub fn move_pole(d: Design, i: usize, re: f64, im: f64) -> Design {
 /// named when it is a prototype's or a preset's (`sosmc::control::shape`).
 /// Held steps reward speed; the shape is what a comparison at equal ω0 judges.
 pub fn speed_shape_text(c: &sosmc::Cubic) -> String {
-    use sosmc::control::shape::{names_of, omega0, shape_of};
-    let w = omega0(c);
-    if !w.is_finite() {
-        return "ω0: none (p0 ≤ 0)".into();
+    use sosmc::control::shape::{omega0, shape_text};
+    match shape_text(c, |v| fmt_num(v, 3), " ") {
+        Some(shape) => format!("ω0 {} rad/s · shape {shape}", fmt_num(omega0(c), 3)),
+        None => "ω0: none (p0 ≤ 0)".into(),
     }
-    let [a2, a1] = shape_of(c);
-    let mut t = format!(
-        "ω0 {} rad/s · shape μ³ + {} μ² + {} μ + 1",
-        fmt_num(w, 3),
-        fmt_num(a2, 3),
-        fmt_num(a1, 3)
-    );
-    let names = names_of(c);
-    if !names.is_empty() {
-        t.push_str(&format!(" ({})", names.join(" = ")));
-    }
-    t
 }
 
 /// The live figures of a design: polynomial, speed and shape, Hurwitz, ζ and
