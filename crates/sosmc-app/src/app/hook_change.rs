@@ -15,11 +15,11 @@
 //! May import: the app, the lab, the studies and their hook commands.
 
 use crate::app::SosmcApp;
-use crate::app::action::StudyAction;
 use crate::model::lab::{Side, propose_in, with_design};
 use crate::study::hook::Command;
 use crate::study::reproduce::Prepared;
 use crate::study::{CentreTab, Robustness};
+use crate::ui::action::StudyAction;
 use serde_json::{Value, json};
 use sosmc::Scenario;
 

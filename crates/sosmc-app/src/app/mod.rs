@@ -6,7 +6,9 @@
 //! between frames through the same methods ([`SosmcApp::apply_change`],
 //! [`SosmcApp::import_text`]).
 
-pub mod action;
+/// The actions the app applies, defined beside the UI that returns them
+/// ([`crate::ui::action`]), so that the UI never imports the app.
+pub use crate::ui::action;
 mod hook_change;
 
 use crate::model::files::FileAction;
@@ -16,6 +18,7 @@ use crate::study::optimise::Optimiser;
 use crate::study::reproduce::Reproduce;
 use crate::study::sweep::SweepStudy;
 use crate::study::{CentreTab, Robustness, Study};
+use crate::ui::action::{Action, Edit, ReportAction, StudyAction, SweepAction};
 use crate::ui::panels::banner::{self, UnreadLink};
 use crate::ui::panels::controls::controls_ui;
 use crate::ui::panels::plots::{PlotTab, plots_ui};
@@ -25,7 +28,6 @@ use crate::ui::study::robustness::{robustness_ui, viewing_banner_ui};
 use crate::ui::study::sweep_ui::sweep_ui;
 use crate::view3d::View3d;
 use crate::view3d::scene::SceneCache;
-use action::{Action, Edit, ReportAction, StudyAction, SweepAction};
 use egui::{Align, Layout, RichText, ScrollArea, Ui};
 use serde_json::{Value, json};
 use sosmc::Scenario;

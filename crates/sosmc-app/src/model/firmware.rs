@@ -10,7 +10,7 @@
 //!
 //! May import: the core and `sosmc-export` (pure Rust, no C ABI).
 
-use crate::model::lab::Side;
+use crate::model::side::Side;
 use sosmc::{RunOptions, Scenario, SimResult};
 pub use sosmc_export::Format;
 

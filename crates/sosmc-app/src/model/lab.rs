@@ -12,44 +12,9 @@
 //! [`crate::model::firmware`]): a choice of the lab, not of the scenario, so a
 //! scenario file stays the core's (the link carries it beside the scenarios).
 
+pub use super::side::Side;
 use sosmc::{ControllerKind, Preset, Scenario, SimResult};
 use web_time::Instant;
-
-/// Which controller.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Side {
-    A,
-    B,
-}
-
-impl Side {
-    pub const BOTH: [Side; 2] = [Side::A, Side::B];
-    pub fn index(self) -> usize {
-        match self {
-            Side::A => 0,
-            Side::B => 1,
-        }
-    }
-    pub fn other(self) -> Side {
-        match self {
-            Side::A => Side::B,
-            Side::B => Side::A,
-        }
-    }
-    pub fn name(self) -> &'static str {
-        match self {
-            Side::A => "A",
-            Side::B => "B",
-        }
-    }
-    /// Lower-case key used in JSON (`"a"`, `"b"`).
-    pub fn key(self) -> &'static str {
-        match self {
-            Side::A => "a",
-            Side::B => "b",
-        }
-    }
-}
 
 /// One controller's latest run.
 #[derive(Clone, Debug)]

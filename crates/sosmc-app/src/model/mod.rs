@@ -1,4 +1,4 @@
-//! The lab's model: controllers A and B on one plant and their runs
+//! The lab's model: controllers A and B ([`side`]) on one plant and their runs
 //! ([`lab`]), changes to them as JSON merge patches ([`patch`]), the whole
 //! experiment in the URL hash ([`hash`]), the trajectory CSV ([`csv`]), the
 //! playback clock ([`playback`]), what a file action is for ([`files`]), and a
@@ -14,3 +14,4 @@ pub mod hash;
 pub mod lab;
 pub mod patch;
 pub mod playback;
+pub mod side;

@@ -4,8 +4,11 @@
 //! layout. Nothing else changes the lab's state, except the browser hook's
 //! commands, which take the same steps between frames.
 //!
-//! May import: the lab's vocabulary (sides, tabs, file actions) and the
-//! core's types; no UI and no app state.
+//! It lives in `ui/`, beside the parts that return it: the app imports the
+//! UI, the UI never the app.
+//!
+//! May import: the lab's vocabulary (sides, tabs, file actions, the reference
+//! editor's CSV request) and the core's types; no widgets and no app state.
 
 use crate::model::files::FileAction;
 use crate::model::lab::Side;

@@ -5,6 +5,7 @@ mod combined_change;
 mod files_and_playback;
 mod firmware;
 mod hook_and_link;
+mod imports;
 mod loop_panel;
 mod margins;
 mod mutation;

@@ -6,13 +6,13 @@ use super::gains::{gains_ui, surface_gains_ui};
 use super::pid::pid_ui;
 use super::poles::{Channel, channel_ui};
 use super::super_twisting::super_twisting_ui;
-use super::{scenario::scenario_ui, side_color};
+use super::{shared::shared_ui, side_color};
 use crate::model::firmware::SOSMC_FIRMWARE_LABEL;
 use crate::model::lab::{Lab, Side, kind_label};
 use egui::{CollapsingHeader, RichText, Ui};
 use sosmc::{ControllerKind, Preset, Scenario};
 
-pub use crate::app::action::Edit;
+pub use crate::ui::action::Edit;
 
 /// The accessible name of the switch that makes `side` fly `kind`
 /// ("controller B: PID"): the visible text ("PID") is the same on both rows.
@@ -177,7 +177,7 @@ pub fn controls_ui(ui: &mut Ui, lab: &Lab, editing: &mut Side) -> Vec<Edit> {
         .id_salt("scenario")
         .default_open(true)
         .show(ui, |ui| {
-            changed |= scenario_ui(ui, &mut draft);
+            changed |= shared_ui(ui, &mut draft);
         });
     if changed && &draft != lab.scenario(side) {
         edits.push(Edit::Set(side, Box::new(draft)));

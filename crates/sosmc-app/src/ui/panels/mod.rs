@@ -13,6 +13,7 @@ pub mod plots;
 pub mod poles;
 pub mod reference;
 pub mod scenario;
+pub mod shared;
 pub mod splane;
 pub mod super_twisting;
 pub mod timeline;

@@ -1,7 +1,9 @@
-//! Controls of the experiment A and B share: reference, noise, drag, wind and
-//! gust, rotor saturation, the controllers' model error against the plant, the
-//! loop (control rate, delay, motors: [`super::loop_ui`]), and the integrator
-//! with when the control is evaluated within a step.
+//! The sections of the experiment A and B share: noise, drag, wind and gust,
+//! rotor saturation, the controllers' model error against the plant, and the
+//! integrator with when the control is evaluated within a step; and
+//! [`take_if_valid`], how every section takes an edit. [`super::shared`] puts
+//! them in order with the reference and the loop ([`super::loop_ui`]), which
+//! takes its edits here too: this file imports neither.
 
 use super::field::NumRow;
 use super::warn_color;
@@ -30,27 +32,6 @@ pub fn model_error(sc: &Scenario) -> (f64, f64) {
     (m.m / p.m - 1.0, m.jx / p.jx - 1.0)
 }
 
-/// Editor of the shared part of `sc`, section by section. Returns true when
-/// something changed.
-pub fn scenario_ui(ui: &mut Ui, sc: &mut Scenario) -> bool {
-    let mut changed = false;
-    ui.label(RichText::new("Reference").strong());
-    changed |= super::reference::reference_ui(ui, &mut sc.reference, sc.duration);
-    ui.label(RichText::new("Measurement noise σ").strong());
-    changed |= noise_ui(ui, &mut sc.noise);
-    ui.label(RichText::new("Plant").strong());
-    changed |= plant_ui(ui, sc);
-    changed |= saturation_ui(ui, &mut sc.mixer);
-    ui.label(RichText::new("Wind and gust (world frame)").strong());
-    changed |= wind_ui(ui, &mut sc.disturbance);
-    changed |= gust_ui(ui, &mut sc.disturbance.gust);
-    ui.label(RichText::new("Loop (rate, delay, motors, sensors)").strong());
-    changed |= super::loop_ui::loop_ui(ui, sc);
-    ui.label(RichText::new("Integration").strong());
-    changed |= integration_ui(ui, sc);
-    changed
-}
-
 /// The integrator's name in the lab.
 pub fn method_label(m: Method) -> &'static str {
     match m {
@@ -71,7 +52,7 @@ fn integration_refusal_id() -> Id {
 /// validation is the rule: a choice it refuses is not taken, and its message
 /// stays under the section until a choice here is taken, so the rule is
 /// stated once, in the core, and the lab cannot drift from it.
-fn integration_ui(ui: &mut Ui, sc: &mut Scenario) -> bool {
+pub(super) fn integration_ui(ui: &mut Ui, sc: &mut Scenario) -> bool {
     let mut integrator = sc.integrator;
     ui.horizontal(|ui| {
         let label = ui.label("integrator");
@@ -130,7 +111,7 @@ pub fn take_if_valid(ui: &mut Ui, id: Id, sc: &mut Scenario, candidate: Scenario
 }
 
 /// The standard deviations of the measurement noise, and its seed.
-fn noise_ui(ui: &mut Ui, n: &mut NoiseConfig) -> bool {
+pub(super) fn noise_ui(ui: &mut Ui, n: &mut NoiseConfig) -> bool {
     let mut changed = false;
     #[rustfmt::skip] // a table: one row per line, columns aligned
     let rows = [
@@ -161,7 +142,7 @@ fn noise_ui(ui: &mut Ui, n: &mut NoiseConfig) -> bool {
 
 /// The plant's drag (rotational and translational, each the same on its three
 /// axes) and the controller's model error against the plant.
-fn plant_ui(ui: &mut Ui, sc: &mut Scenario) -> bool {
+pub(super) fn plant_ui(ui: &mut Ui, sc: &mut Scenario) -> bool {
     let (mut em, mut ej) = model_error(sc);
     let (mut k_rot, mut k_tr) = (sc.plant.drag[0], sc.plant.drag[3]);
     #[rustfmt::skip]
@@ -204,7 +185,7 @@ fn plant_ui(ui: &mut Ui, sc: &mut Scenario) -> bool {
 }
 
 /// Whether the mixer clips ω² to [0, ω²max], and ω²max.
-fn saturation_ui(ui: &mut Ui, m: &mut MixerConfig) -> bool {
+pub(super) fn saturation_ui(ui: &mut Ui, m: &mut MixerConfig) -> bool {
     let mut changed = ui
         .checkbox(&mut m.saturate, "rotor saturation 0 ≤ ω² ≤ ω²max")
         .changed();
@@ -223,7 +204,7 @@ fn saturation_ui(ui: &mut Ui, m: &mut MixerConfig) -> bool {
 }
 
 /// The constant wind force on x and y.
-fn wind_ui(ui: &mut Ui, d: &mut DisturbanceConfig) -> bool {
+pub(super) fn wind_ui(ui: &mut Ui, d: &mut DisturbanceConfig) -> bool {
     let mut changed = false;
     let [wx, wy, _] = &mut d.wind_force;
     for (name, value) in [("wind x", wx), ("wind y", wy)] {
@@ -237,7 +218,7 @@ fn wind_ui(ui: &mut Ui, d: &mut DisturbanceConfig) -> bool {
 }
 
 /// A gust on or off (on: 2 N along x for 1 s from t = 15 s), and its timing and force.
-fn gust_ui(ui: &mut Ui, gust: &mut Option<Gust>) -> bool {
+pub(super) fn gust_ui(ui: &mut Ui, gust: &mut Option<Gust>) -> bool {
     let mut on = gust.is_some();
     let mut changed = ui.checkbox(&mut on, "gust").changed();
     if changed {

@@ -4,13 +4,14 @@
 //! is drawn on the s-plane (right panel) and on the heatmap.
 
 use super::weights_ui::weights_ui;
-use crate::app::action::SweepAction;
 use crate::model::lab::{Lab, Side};
-use crate::study::optimise::{MAX_EVALS, MAX_ROBUST, Optimiser};
+use crate::study::optimise::{MAX_EVALS, MAX_ROBUST, OptSettings, Optimiser};
+use crate::ui::action::SweepAction;
 use crate::ui::panels::{fmt_num, good_color, warn_color};
 use egui::{RichText, Ui};
 use egui_plot::{Line, Plot, Points};
 use sosmc::Design;
+use sosmc::optimize::Eval;
 
 /// `-0.5, -2.2 ± 2.2j`.
 pub fn poles_text(d: &Design) -> String {

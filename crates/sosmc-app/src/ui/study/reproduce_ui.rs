@@ -3,11 +3,11 @@
 //! for a folder with something in it, a typed folder when no dialog opens,
 //! and where the report went with the verdicts.
 
-use crate::study::reproduce::{Outcome, Reproduce};
-use crate::study::runner::fraction_bar;
+use super::progress::fraction_bar;
+use crate::study::reproduce::{Built, Outcome, Reproduce};
 use egui::{Color32, RichText, Ui};
 
-use crate::app::action::ReportAction as Action;
+use crate::ui::action::ReportAction as Action;
 
 /// The menu bar's button.
 pub fn button(ui: &mut Ui, r: &Reproduce) -> Option<Action> {

@@ -2,7 +2,7 @@
 //! their distributions side by side, and every run one click from the 3D view.
 //!
 //! The panel only reads the study and returns [`Action`]s (the app's
-//! [`crate::app::action::StudyAction`]); the app applies
+//! [`crate::ui::action::StudyAction`]); the app applies
 //! them (a run, a cancel, loading a run into the lab), the same path the
 //! browser hook takes.
 
@@ -15,7 +15,7 @@ use egui_plot::{BoxElem, BoxPlot, BoxSpread, MarkerShape, Plot, PlotPoint, PlotP
 use sosmc::batch::{Cell, Status, metric_keys};
 use sosmc::montecarlo::PARAM_COLUMNS;
 
-use crate::app::action::StudyAction as Action;
+use crate::ui::action::StudyAction as Action;
 
 /// The parameter columns offered as the per-run view's x axis (not the draw
 /// number or the noise seed), with their labels.
@@ -148,7 +148,7 @@ fn progress_ui(ui: &mut Ui, study: &Robustness, lab: &Lab, actions: &mut Vec<Act
         } else {
             format!("{done} / {total} runs · {rate:.0} runs/s · {elapsed:.1} s · {backend}")
         };
-        crate::study::runner::progress_bar(ui, &study.runner, text, "study_progress");
+        super::progress::progress_bar(ui, &study.runner, text, "study_progress");
     });
     if let Some(note) = study.runner.note() {
         ui.label(RichText::new(note).weak());

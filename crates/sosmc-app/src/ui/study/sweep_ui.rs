@@ -7,11 +7,11 @@
 //! path the browser hook takes.
 
 use super::weights_ui::weights_ui;
-use crate::app::action::SweepAction;
 use crate::model::lab::{Lab, Side};
 use crate::study::optimise::Optimiser;
 use crate::study::stats::{cell_text, metric_label};
 use crate::study::sweep::{CellState, METRICS, Measure, SweepStudy};
+use crate::ui::action::SweepAction;
 use crate::ui::panels::{COLOR_B, fmt_num, warn_color};
 use egui::{Color32, RichText, ScrollArea, Stroke, Ui};
 use egui_plot::{Heatmap, MarkerShape, Plot, PlotBounds, PlotPoint, Points, Text};
@@ -353,7 +353,7 @@ fn progress_ui(
         } else {
             format!("{done} / {total} cells · {elapsed:.2} s · {backend}")
         };
-        crate::study::runner::progress_bar(ui, &study.runner, text, "sweep_progress");
+        super::progress::progress_bar(ui, &study.runner, text, "sweep_progress");
     });
     if let Some(why) = refusal {
         ui.label(
