@@ -10,7 +10,8 @@
 //!   which the app drains in its logic step (nothing reaches into the app
 //!   or a panel from a callback);
 //! - background work in the browser: `workers` (the batch web-worker pool,
-//!   the scripts the single workers share) and `warmup` (the simulation's
+//!   and `SingleWorker`, the one-job worker the optimiser and the report run
+//!   on, with its messages and errors handled once) and `warmup` (the simulation's
 //!   code warmed up after the first frames); natively the studies use
 //!   threads (`sosmc-batch`).
 //!

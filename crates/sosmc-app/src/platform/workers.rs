@@ -265,6 +265,112 @@ pub(crate) fn spawn(name: &str) -> Result<web_sys::Worker, String> {
     web_sys::Worker::new_with_options(WORKER_SCRIPT, &opts).map_err(|e| js_text(&e))
 }
 
+/// One message from a [`SingleWorker`]: its fields.
+pub(crate) struct Message(JsValue);
+
+impl Message {
+    /// The field `key` (`undefined` when absent).
+    pub(crate) fn get(&self, key: &str) -> JsValue {
+        js_sys::Reflect::get(&self.0, &key.into()).unwrap_or(JsValue::UNDEFINED)
+    }
+}
+
+/// Posts an object of `fields` to `worker`; the error says which worker (`what`).
+fn post_fields(
+    worker: &web_sys::Worker,
+    what: &str,
+    fields: &[(&str, JsValue)],
+) -> Result<(), String> {
+    let msg = js_sys::Object::new();
+    fields
+        .iter()
+        .try_for_each(|(k, v)| js_sys::Reflect::set(&msg, &(*k).into(), v).map(|_| ()))
+        .and_then(|()| worker.post_message(&msg))
+        .map_err(|e| format!("could not reach {what}: {}", js_text(&e)))
+}
+
+/// One web worker doing one job, the optimiser's search or the report's
+/// build: every message but an `{type: "error"}` goes to the job's handler as
+/// it arrives; an error message, a script that fails, or the handler's `Err`
+/// is kept as the job's error. Dropping it terminates the worker.
+pub(crate) struct SingleWorker {
+    worker: web_sys::Worker,
+    /// "the optimiser's web worker": how the errors name it.
+    what: &'static str,
+    error: Rc<RefCell<Option<String>>>,
+    _handlers: (MessageHandler, ErrorHandler),
+}
+
+impl SingleWorker {
+    /// Starts a worker named `name` (what the browser's tools show) and posts
+    /// it `first`, the fields of its first message. `on_message(type, message)`
+    /// sees each message after that. Err when no worker can start or the first
+    /// message cannot reach it (the caller then works on the page).
+    pub(crate) fn start(
+        name: &str,
+        what: &'static str,
+        first: &[(&str, JsValue)],
+        mut on_message: impl FnMut(Option<&str>, &Message) -> Result<(), String> + 'static,
+    ) -> Result<SingleWorker, String> {
+        let worker = spawn(name).map_err(|e| format!("could not start {what}: {e}"))?;
+        let error = Rc::new(RefCell::new(None));
+        let on_message = {
+            let error = error.clone();
+            Closure::<dyn FnMut(_)>::new(move |ev: web_sys::MessageEvent| {
+                let m = Message(ev.data());
+                let kind = m.get("type").as_string();
+                let r = match kind.as_deref() {
+                    Some("error") => Err(m.get("message").as_string().unwrap_or_default()),
+                    k => on_message(k, &m),
+                };
+                if let Err(e) = r {
+                    *error.borrow_mut() = Some(e);
+                }
+            })
+        };
+        let on_error = {
+            let error = error.clone();
+            Closure::<dyn FnMut(_)>::new(move |ev: web_sys::Event| {
+                *error.borrow_mut() = Some(error_text(&ev));
+            })
+        };
+        worker.set_onmessage(Some(on_message.as_ref().unchecked_ref()));
+        worker.set_onerror(Some(on_error.as_ref().unchecked_ref()));
+        // From here on, a failure drops it: handlers off, worker terminated.
+        let w = SingleWorker {
+            worker,
+            what,
+            error,
+            _handlers: (on_message, on_error),
+        };
+        w.post(first)?;
+        Ok(w)
+    }
+
+    /// Posts an object of `fields` to the worker.
+    pub(crate) fn post(&self, fields: &[(&str, JsValue)]) -> Result<(), String> {
+        post_fields(&self.worker, self.what, fields)
+    }
+
+    /// Why the worker failed, if it did.
+    pub(crate) fn error(&self) -> Option<String> {
+        self.error.borrow().clone()
+    }
+
+    /// Terminates the worker at once (the work under way is lost).
+    pub(crate) fn terminate(&self) {
+        self.worker.terminate();
+    }
+}
+
+impl Drop for SingleWorker {
+    fn drop(&mut self) {
+        self.worker.set_onmessage(None);
+        self.worker.set_onerror(None);
+        self.worker.terminate();
+    }
+}
+
 /// What a worker's `error` event says, marked handled (the page's console
 /// does not log it again). An uncaught exception in the worker is an
 /// ErrorEvent with its message; a script that failed to load is a plain Event.
