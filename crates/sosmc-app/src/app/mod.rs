@@ -450,54 +450,13 @@ impl SosmcApp {
     /// button and the timing line. It reads the app and returns actions.
     fn menu_ui(&self, ui: &mut Ui, actions: &mut Vec<Action>) {
         egui::MenuBar::new().ui(ui, |ui| {
-            ui.menu_button("File", |ui| {
-                let mut act = None;
-                for side in Side::BOTH {
-                    if ui.button(FileAction::Import(side).title() + "…").clicked() {
-                        act = Some(Action::File(FileAction::Import(side)));
-                    }
-                }
-                ui.separator();
-                for side in Side::BOTH {
-                    if ui.button(FileAction::ExportScenario(side).title() + "…").clicked() {
-                        act = Some(Action::File(FileAction::ExportScenario(side)));
-                    }
-                }
-                for side in Side::BOTH {
-                    if ui.button(FileAction::ExportCsv(side).title() + "…").clicked() {
-                        act = Some(Action::File(FileAction::ExportCsv(side)));
-                    }
-                }
-                ui.separator();
-                ui.menu_button("Export for firmware", |ui| {
-                    for side in Side::BOTH {
-                        for f in crate::model::firmware::FORMATS {
-                            let a = FileAction::ExportFirmware(side, f);
-                            let r = ui.button(a.title() + "…").on_hover_text(
-                                "the gains and parameters a sosmc-fw firmware needs, as `sosmc export` writes them",
-                            );
-                            if r.clicked() {
-                                act = Some(Action::File(a));
-                            }
-                        }
-                    }
-                });
-                #[cfg(target_arch = "wasm32")]
-                {
-                    ui.separator();
-                    if ui.button("Copy link to this experiment").clicked() {
-                        act = Some(Action::CopyLink);
-                    }
-                }
-                ui.separator();
-                if ui.button("Reset to the paper's comparison").clicked() {
-                    act = Some(Action::ResetLab);
-                }
-                if let Some(a) = act {
+            let file = ui.menu_button("File", |ui| {
+                if let Some(a) = file_menu_ui(ui) {
                     ui.close();
                     actions.push(a);
                 }
             });
+            crate::ui::widgets::record(ui, "menu_file", file.response.rect);
             let theme = if self.dark { "light theme" } else { "dark theme" };
             if ui.button(theme).on_hover_text("switch theme").clicked() {
                 actions.push(Action::ToggleTheme);
@@ -816,6 +775,69 @@ impl SosmcApp {
         });
         ui.separator();
     }
+}
+
+/// The File menu's items: imports, exports, the firmware's formats, in the
+/// browser the link, and the reset. Returns the one clicked.
+fn file_menu_ui(ui: &mut Ui) -> Option<Action> {
+    let mut act = None;
+    for side in Side::BOTH {
+        act = act.or(file_item(ui, FileAction::Import(side)));
+    }
+    ui.separator();
+    for side in Side::BOTH {
+        act = act.or(file_item(ui, FileAction::ExportScenario(side)));
+    }
+    for side in Side::BOTH {
+        act = act.or(file_item(ui, FileAction::ExportCsv(side)));
+    }
+    ui.separator();
+    ui.menu_button("Export for firmware", |ui| {
+        for side in Side::BOTH {
+            for f in crate::model::firmware::FORMATS {
+                let a = FileAction::ExportFirmware(side, f);
+                let r = ui.button(a.title() + "…").on_hover_text(
+                    "the gains and parameters a sosmc-fw firmware needs, as `sosmc export` writes them",
+                );
+                if r.clicked() {
+                    act = Some(Action::File(a));
+                }
+            }
+        }
+    });
+    #[cfg(target_arch = "wasm32")]
+    {
+        ui.separator();
+        let r = ui.button("Copy link to this experiment");
+        crate::ui::widgets::record(ui, "file_copy_link", r.rect);
+        if r.clicked() {
+            act = Some(Action::CopyLink);
+        }
+    }
+    ui.separator();
+    if ui.button("Reset to the paper's comparison").clicked() {
+        act = Some(Action::ResetLab);
+    }
+    act
+}
+
+/// One import or export of the File menu, recorded for the browser tests
+/// (`file_import_a`, `file_export_b`, `file_csv_a`, …).
+fn file_item(ui: &mut Ui, a: FileAction) -> Option<Action> {
+    let r = ui.button(a.title() + "…");
+    let name = match a {
+        FileAction::Import(Side::A) => Some("file_import_a"),
+        FileAction::Import(Side::B) => Some("file_import_b"),
+        FileAction::ExportScenario(Side::A) => Some("file_export_a"),
+        FileAction::ExportScenario(Side::B) => Some("file_export_b"),
+        FileAction::ExportCsv(Side::A) => Some("file_csv_a"),
+        FileAction::ExportCsv(Side::B) => Some("file_csv_b"),
+        FileAction::ExportFirmware(..) => None,
+    };
+    if let Some(name) = name {
+        crate::ui::widgets::record(ui, name, r.rect);
+    }
+    r.clicked().then_some(Action::File(a))
 }
 
 impl eframe::App for SosmcApp {

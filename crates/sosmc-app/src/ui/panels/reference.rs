@@ -197,7 +197,11 @@ pub fn reference_ui(ui: &mut Ui, r: &mut ReferenceConfig, duration: f64) -> bool
     ui.horizontal(|ui| {
         ui.label("kind");
         for k in Kind::ALL {
-            if ui.selectable_label(kind == k, k.name()).clicked() && k != kind {
+            let label = ui.selectable_label(kind == k, k.name());
+            if k == Kind::Csv {
+                crate::ui::widgets::record(ui, "reference_kind_csv", label.rect);
+            }
+            if label.clicked() && k != kind {
                 let before = r.clone();
                 switch_kind(r, &mut st, k);
                 changed |= *r != before;
@@ -472,6 +476,7 @@ fn csv_ui(ui: &mut Ui, r: &mut ReferenceConfig, st: &mut EditorState) {
         let import = ui
             .button("import CSV…")
             .on_hover_text("columns t,x,y,z,psi (optional vx,vy,vz,dpsi and ax,ay,az,ddpsi)");
+        crate::ui::widgets::record(ui, "reference_import_csv", import.rect);
         if import.clicked() {
             ask(ui, CsvRequest::Pick);
         }

@@ -84,7 +84,7 @@ pub fn splane_ui(
     search: Option<&[sosmc::optimize::Eval]>,
 ) -> bool {
     let grab_id = Id::unique("sosmc_splane_grab");
-    let grabbed: Option<(Channel, usize)> = ui.data(|d| d.get_temp(grab_id)).flatten();
+    let grabbed: Option<Pole> = ui.data(|d| d.get_temp(grab_id)).flatten();
     // Only a SOSMC's designed poles exist to be dragged.
     let edit_channels = if lab.kind(editing) == ControllerKind::Sosmc {
         channels(draft)
@@ -117,86 +117,9 @@ pub fn splane_ui(
             if let Some(path) = search {
                 search_ui(pui, path);
             }
-            for side in Side::BOTH {
-                if lab.kind(side) != ControllerKind::Sosmc {
-                    continue;
-                }
-                let pl = if side == editing {
-                    *draft
-                } else {
-                    lab.scenario(side).controller.placement
-                };
-                for (ch, d) in channels(&pl) {
-                    let pts: Vec<[f64; 2]> = d.poles().iter().map(|p| [p.re, p.im]).collect();
-                    let shape = match ch {
-                        Channel::XTheta => MarkerShape::Circle,
-                        Channel::YPhi => MarkerShape::Square,
-                    };
-                    pui.points(
-                        Points::new(format!("{} {}", side.name(), ch.title()), pts)
-                            .shape(shape)
-                            .radius(if side == editing { 6.0 } else { 4.5 })
-                            .filled(side == editing)
-                            .color(side_color(side)),
-                    );
-                }
-            }
-            // Realised poles of the linearised loop (slow ones; the surface
-            // poles near −(ε/Φ + n) are listed under the plot instead).
-            for side in Side::BOTH {
-                if let Some(rp) = lab.run(side).and_then(|r| r.realised.as_ref()) {
-                    let pts: Vec<[f64; 2]> = rp
-                        .poles
-                        .iter()
-                        .filter(|p| p.re > REALISED_SHOWN)
-                        .map(|p| [p.re, p.im])
-                        .collect();
-                    let (name, color) = if rp.at_equilibrium {
-                        (
-                            format!("{} realised", side_title(lab, side)),
-                            side_color(side),
-                        )
-                    } else {
-                        (
-                            format!("{} realised (not an equilibrium)", side_title(lab, side)),
-                            side_color(side).gamma_multiply(0.35),
-                        )
-                    };
-                    pui.points(
-                        Points::new(name, pts)
-                            .shape(MarkerShape::Cross)
-                            .radius(5.0)
-                            .color(color),
-                    );
-                }
-            }
-            let r = pui.response().clone();
-            let mut grab = grabbed;
-            if r.drag_started()
-                && let Some(pos) = r.interact_pointer_pos()
-            {
-                grab = None;
-                let mut best = GRAB;
-                for (ch, d) in &edit_channels {
-                    for (i, p) in d.poles().iter().enumerate() {
-                        let s = pui.screen_from_plot(PlotPoint::new(p.re, p.im));
-                        let dist = s.distance(pos);
-                        if dist < best {
-                            best = dist;
-                            grab = Some((*ch, i));
-                        }
-                    }
-                }
-            }
-            let moved = if r.dragged() {
-                grab.zip(pui.pointer_coordinate())
-            } else {
-                None
-            };
-            if r.drag_stopped() {
-                grab = None;
-            }
-            (grab, moved)
+            designed_marks(pui, lab, editing, draft);
+            realised_marks(pui, lab);
+            drag(pui, grabbed, &edit_channels)
         });
     let (grab, moved) = out.inner;
     for (galley, hover) in lines {
@@ -204,19 +127,124 @@ pub fn splane_ui(
     }
     ui.data_mut(|d| d.insert_temp(grab_id, grab));
     crate::ui::widgets::record(ui, "splane", out.response.rect);
-    if let Some(((ch, i), p)) = moved {
-        let target = match ch {
-            Channel::XTheta => &mut draft.x_theta,
-            Channel::YPhi => match draft.y_phi.as_mut() {
-                Some(y) => y,
-                None => return false,
-            },
-        };
-        let new = move_pole(*target, i, p.x, p.y);
-        if new != *target {
-            *target = new;
-            return true;
+    moved.is_some_and(|(at, p)| move_to(draft, at, p))
+}
+
+/// Each SOSMC side's designed poles per channel (the edited side's from
+/// `draft`, larger and filled).
+fn designed_marks(pui: &mut egui_plot::PlotUi<'_>, lab: &Lab, editing: Side, draft: &Placement) {
+    for side in Side::BOTH {
+        if lab.kind(side) != ControllerKind::Sosmc {
+            continue;
         }
+        let pl = if side == editing {
+            *draft
+        } else {
+            lab.scenario(side).controller.placement
+        };
+        for (ch, d) in channels(&pl) {
+            let pts: Vec<[f64; 2]> = d.poles().iter().map(|p| [p.re, p.im]).collect();
+            let shape = match ch {
+                Channel::XTheta => MarkerShape::Circle,
+                Channel::YPhi => MarkerShape::Square,
+            };
+            pui.points(
+                Points::new(format!("{} {}", side.name(), ch.title()), pts)
+                    .shape(shape)
+                    .radius(if side == editing { 6.0 } else { 4.5 })
+                    .filled(side == editing)
+                    .color(side_color(side)),
+            );
+        }
+    }
+}
+
+/// Realised poles of the linearised loop (slow ones; the surface poles near
+/// −(ε/Φ + n) are listed under the plot instead), faded away from an
+/// equilibrium.
+fn realised_marks(pui: &mut egui_plot::PlotUi<'_>, lab: &Lab) {
+    for side in Side::BOTH {
+        if let Some(rp) = lab.run(side).and_then(|r| r.realised.as_ref()) {
+            let pts: Vec<[f64; 2]> = rp
+                .poles
+                .iter()
+                .filter(|p| p.re > REALISED_SHOWN)
+                .map(|p| [p.re, p.im])
+                .collect();
+            let (name, color) = if rp.at_equilibrium {
+                (
+                    format!("{} realised", side_title(lab, side)),
+                    side_color(side),
+                )
+            } else {
+                (
+                    format!("{} realised (not an equilibrium)", side_title(lab, side)),
+                    side_color(side).gamma_multiply(0.35),
+                )
+            };
+            pui.points(
+                Points::new(name, pts)
+                    .shape(MarkerShape::Cross)
+                    .radius(5.0)
+                    .color(color),
+            );
+        }
+    }
+}
+
+/// A designed pole: its channel and index.
+type Pole = (Channel, usize);
+
+/// The pole grabbed within [`GRAB`] points when a drag starts, kept while it
+/// lasts: returns the grab to remember and, while dragging, where the pointer is.
+fn drag(
+    pui: &mut egui_plot::PlotUi<'_>,
+    grabbed: Option<Pole>,
+    edit_channels: &[(Channel, Design)],
+) -> (Option<Pole>, Option<(Pole, PlotPoint)>) {
+    let r = pui.response().clone();
+    let mut grab = grabbed;
+    if r.drag_started()
+        && let Some(pos) = r.interact_pointer_pos()
+    {
+        grab = None;
+        let mut best = GRAB;
+        for (ch, d) in edit_channels {
+            for (i, p) in d.poles().iter().enumerate() {
+                let s = pui.screen_from_plot(PlotPoint::new(p.re, p.im));
+                let dist = s.distance(pos);
+                if dist < best {
+                    best = dist;
+                    grab = Some((*ch, i));
+                }
+            }
+        }
+    }
+    let moved = if r.dragged() {
+        grab.zip(pui.pointer_coordinate())
+    } else {
+        None
+    };
+    if r.drag_stopped() {
+        grab = None;
+    }
+    (grab, moved)
+}
+
+/// Moves pole `i` of channel `ch` in `draft` to `p` (a pair as a conjugate
+/// pair). Returns true when the design changed.
+fn move_to(draft: &mut Placement, (ch, i): Pole, p: PlotPoint) -> bool {
+    let target = match ch {
+        Channel::XTheta => &mut draft.x_theta,
+        Channel::YPhi => match draft.y_phi.as_mut() {
+            Some(y) => y,
+            None => return false,
+        },
+    };
+    let new = move_pole(*target, i, p.x, p.y);
+    if new != *target {
+        *target = new;
+        return true;
     }
     false
 }

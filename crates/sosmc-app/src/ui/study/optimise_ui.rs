@@ -29,6 +29,9 @@ pub fn poles_text(d: &Design) -> String {
         .join(", ")
 }
 
+/// The Optimise section: what it does, its settings, its buttons and
+/// progress, then what the search found. Returns nothing: what is asked for
+/// goes into `actions`.
 pub fn optimise_ui(ui: &mut Ui, opt: &mut Optimiser, lab: &Lab, actions: &mut Vec<SweepAction>) {
     ui.label(RichText::new("Optimise B's poles").strong());
     ui.label(
@@ -40,8 +43,18 @@ pub fn optimise_ui(ui: &mut Ui, opt: &mut Optimiser, lab: &Lab, actions: &mut Ve
         )
         .weak(),
     );
-    let s = &mut opt.settings;
-    weights_ui(ui, &mut s.weights, "opt_weights");
+    weights_ui(ui, &mut opt.settings.weights, "opt_weights");
+    settings_ui(ui, &mut opt.settings);
+    let refusal = opt.settings.problem(lab.scenario(Side::B)).err();
+    controls_ui(ui, opt, refusal.is_none(), actions);
+    notes_ui(ui, opt, lab, refusal.as_deref());
+    if let Some(best) = opt.best().copied() {
+        best_ui(ui, opt, lab, best);
+    }
+}
+
+/// The budget, the robust set and the region's limits.
+fn settings_ui(ui: &mut Ui, s: &mut OptSettings) {
     egui::Grid::new("opt_settings")
         .num_columns(4)
         .spacing([6.0, 4.0])
@@ -94,11 +107,14 @@ pub fn optimise_ui(ui: &mut Ui, opt: &mut Optimiser, lab: &Lab, actions: &mut Ve
             );
             ui.end_row();
         });
-    let refusal = opt.settings.problem(lab.scenario(Side::B)).err();
+}
+
+/// Optimise, Stop, Apply to B and the evaluations' progress bar.
+fn controls_ui(ui: &mut Ui, opt: &Optimiser, can_run: bool, actions: &mut Vec<SweepAction>) {
     let running = opt.running();
     ui.horizontal(|ui| {
         let r = ui.add_enabled(
-            refusal.is_none(),
+            can_run,
             egui::Button::new(RichText::new("Optimise").strong()),
         );
         crate::ui::widgets::record(ui, "opt_run", r.rect);
@@ -138,7 +154,11 @@ pub fn optimise_ui(ui: &mut Ui, opt: &mut Optimiser, lab: &Lab, actions: &mut Ve
                 .desired_width(ui.available_width().max(120.0)),
         );
     });
-    if let Some(why) = &refusal {
+}
+
+/// Why it cannot run, whether B changed since, and the runner's note.
+fn notes_ui(ui: &mut Ui, opt: &Optimiser, lab: &Lab, refusal: Option<&str>) {
+    if let Some(why) = refusal {
         ui.label(
             RichText::new(format!("Refused: {why}"))
                 .strong()
@@ -156,40 +176,43 @@ pub fn optimise_ui(ui: &mut Ui, opt: &mut Optimiser, lab: &Lab, actions: &mut Ve
     if let Some(note) = &opt.note {
         ui.label(RichText::new(note).weak());
     }
-    if let Some(best) = opt.best().copied() {
-        let done = opt.found.is_some();
-        ui.label(
-            RichText::new(format!(
-                "{} cost {} at {}",
-                if done { "best:" } else { "best so far:" },
-                sosmc::table::number(best.cost),
-                poles_text(&best.design)
-            ))
-            .strong(),
-        );
-        if let Some(p) = &opt.problem {
-            for l in p.limits_at(&best.design) {
-                ui.label(
-                    RichText::new(format!(
-                        "on a limit: {}; the region, not the cost alone, sets this design",
-                        limit_text(l, p)
-                    ))
-                    .color(warn_color(ui)),
-                );
-            }
+}
+
+/// The best design so far, the limits it sits on, whether B flies it, the
+/// cost per evaluation and each preset against it.
+fn best_ui(ui: &mut Ui, opt: &Optimiser, lab: &Lab, best: Eval) {
+    let done = opt.found.is_some();
+    ui.label(
+        RichText::new(format!(
+            "{} cost {} at {}",
+            if done { "best:" } else { "best so far:" },
+            sosmc::table::number(best.cost),
+            poles_text(&best.design)
+        ))
+        .strong(),
+    );
+    if let Some(p) = &opt.problem {
+        for l in p.limits_at(&best.design) {
+            ui.label(
+                RichText::new(format!(
+                    "on a limit: {}; the region, not the cost alone, sets this design",
+                    limit_text(l, p)
+                ))
+                .color(warn_color(ui)),
+            );
         }
-        if let Some(f) = &opt.found {
-            let how = if f.stopped { "stopped" } else { "finished" };
-            let state = if opt.is_applied(lab) {
-                RichText::new(format!("{how}: B flies this design")).color(good_color(ui))
-            } else {
-                RichText::new(format!("{how}: Apply to B to fly it")).weak()
-            };
-            ui.label(state);
-        }
-        cost_plot(ui, opt);
-        presets_ui(ui, opt, best.cost);
     }
+    if let Some(f) = &opt.found {
+        let how = if f.stopped { "stopped" } else { "finished" };
+        let state = if opt.is_applied(lab) {
+            RichText::new(format!("{how}: B flies this design")).color(good_color(ui))
+        } else {
+            RichText::new(format!("{how}: Apply to B to fly it")).weak()
+        };
+        ui.label(state);
+    }
+    cost_plot(ui, opt);
+    presets_ui(ui, opt, best.cost);
 }
 
 /// A region limit in the lab's words, with its value.

@@ -52,6 +52,8 @@ pub fn window(ctx: &egui::Context, r: &mut Reproduce) -> Vec<Action> {
     actions
 }
 
+/// The window's text, then what the build's state asks for: its progress,
+/// the overwrite question, a typed folder, or its outcome.
 fn body(ui: &mut Ui, r: &mut Reproduce, actions: &mut Vec<Action>) {
     ui.set_max_width(460.0);
     let what = if cfg!(target_arch = "wasm32") {
@@ -74,100 +76,87 @@ fn body(ui: &mut Ui, r: &mut Reproduce, actions: &mut Vec<Action>) {
         ui.label(RichText::new(note).color(ui.visuals().warn_fg_color));
     }
     if r.running() {
-        let text = format!("{:.0} % · {}", 100.0 * r.fraction, r.stage);
-        fraction_bar(ui, r.fraction as f32, text, "reproduce_progress");
-        ui.label(
-            RichText::new(format!(
-                "{} runs flown · {:.1} s · on {}",
-                r.runs,
-                r.elapsed(),
-                r.backend().label()
-            ))
-            .weak(),
-        );
-        let c = ui.button("Cancel");
-        crate::ui::widgets::record(ui, "reproduce_cancel", c.rect);
-        if c.clicked() {
-            actions.push(Action::Cancel);
+        running_ui(ui, r, actions);
+    } else if let Some(dir) = r.confirm.clone() {
+        confirm_ui(ui, r, dir, actions);
+    } else if let Some(path) = r.typed.take() {
+        typed_ui(ui, r, path, actions);
+    } else {
+        outcome_ui(ui, r, actions);
+    }
+}
+
+/// The stage on the progress bar, the runs flown, Cancel.
+fn running_ui(ui: &mut Ui, r: &Reproduce, actions: &mut Vec<Action>) {
+    let text = format!("{:.0} % · {}", 100.0 * r.fraction, r.stage);
+    fraction_bar(ui, r.fraction as f32, text, "reproduce_progress");
+    ui.label(
+        RichText::new(format!(
+            "{} runs flown · {:.1} s · on {}",
+            r.runs,
+            r.elapsed(),
+            r.backend().label()
+        ))
+        .weak(),
+    );
+    let c = ui.button("Cancel");
+    crate::ui::widgets::record(ui, "reproduce_cancel", c.rect);
+    if c.clicked() {
+        actions.push(Action::Cancel);
+    }
+}
+
+/// A folder with something in it: replace its contents, choose another, or cancel.
+fn confirm_ui(ui: &mut Ui, r: &mut Reproduce, dir: std::path::PathBuf, actions: &mut Vec<Action>) {
+    ui.label(
+        RichText::new(format!(
+            "{} is not empty. Replace its contents with the report?",
+            dir.display()
+        ))
+        .color(ui.visuals().warn_fg_color),
+    );
+    ui.horizontal(|ui| {
+        if ui.button("Replace its contents").clicked() {
+            actions.push(Action::StartIn(dir.clone(), true));
         }
-        return;
-    }
-    if let Some(dir) = r.confirm.clone() {
-        ui.label(
-            RichText::new(format!(
-                "{} is not empty. Replace its contents with the report?",
-                dir.display()
-            ))
-            .color(ui.visuals().warn_fg_color),
-        );
-        ui.horizontal(|ui| {
-            if ui.button("Replace its contents").clicked() {
-                actions.push(Action::StartIn(dir.clone(), true));
-            }
-            if ui.button("Choose another folder…").clicked() {
-                r.confirm = None;
-                actions.push(Action::Start);
-            }
-            if ui.button("Cancel").clicked() {
-                r.confirm = None;
-            }
-        });
-        return;
-    }
-    if let Some(mut path) = r.typed.take() {
-        ui.label("No folder dialog could open (or it was cancelled): type a folder.");
-        let resp = ui.add(egui::TextEdit::singleline(&mut path).desired_width(420.0));
-        let enter = resp.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
-        let mut keep = true;
-        ui.horizontal(|ui| {
-            if ui.button("Build the report there").clicked() || enter {
-                actions.push(Action::StartIn(
-                    std::path::PathBuf::from(path.trim()),
-                    false,
-                ));
-                keep = false;
-            }
-            if ui.button("Cancel").clicked() {
-                keep = false;
-            }
-        });
-        if keep {
-            r.typed = Some(path);
+        if ui.button("Choose another folder…").clicked() {
+            r.confirm = None;
+            actions.push(Action::Start);
         }
-        return;
+        if ui.button("Cancel").clicked() {
+            r.confirm = None;
+        }
+    });
+}
+
+/// No folder dialog opened: the folder typed by hand (kept in `r` until used or cancelled).
+fn typed_ui(ui: &mut Ui, r: &mut Reproduce, mut path: String, actions: &mut Vec<Action>) {
+    ui.label("No folder dialog could open (or it was cancelled): type a folder.");
+    let resp = ui.add(egui::TextEdit::singleline(&mut path).desired_width(420.0));
+    let enter = resp.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
+    let mut keep = true;
+    ui.horizontal(|ui| {
+        if ui.button("Build the report there").clicked() || enter {
+            actions.push(Action::StartIn(
+                std::path::PathBuf::from(path.trim()),
+                false,
+            ));
+            keep = false;
+        }
+        if ui.button("Cancel").clicked() {
+            keep = false;
+        }
+    });
+    if keep {
+        r.typed = Some(path);
     }
+}
+
+/// Where the last build went with the claims' verdicts, or why there is none.
+fn outcome_ui(ui: &mut Ui, r: &Reproduce, actions: &mut Vec<Action>) {
     match &r.outcome {
         Some(Outcome::Built(b)) => {
-            let done = if cfg!(target_arch = "wasm32") {
-                format!(
-                    "Built in {:.1} s and offered as a download: {} ({:.1} MB, {} figures inline).",
-                    b.seconds,
-                    b.place,
-                    b.html_bytes as f64 / 1e6,
-                    b.figures
-                )
-            } else {
-                format!(
-                    "Built in {:.1} s and written to {}: report.html, report.md and {} figures.",
-                    b.seconds, b.place, b.figures
-                )
-            };
-            ui.label(RichText::new(done).strong());
-            ui.label(RichText::new("The paper's claims:").strong());
-            for c in &b.claims {
-                ui.label(format!("• {c}"));
-            }
-            ui.horizontal(|ui| {
-                if cfg!(target_arch = "wasm32")
-                    && r.has_html()
-                    && ui.button("Download again").clicked()
-                {
-                    actions.push(Action::DownloadAgain);
-                }
-                if ui.button("Build again…").clicked() {
-                    actions.push(Action::Start);
-                }
-            });
+            built_ui(ui, r, b, actions);
         }
         Some(Outcome::Failed(e)) => {
             ui.label(
@@ -181,6 +170,37 @@ fn body(ui: &mut Ui, r: &mut Reproduce, actions: &mut Vec<Action>) {
         }
         None => start_button(ui, actions),
     }
+}
+
+/// A built report: where it went, the claims, download or build again.
+fn built_ui(ui: &mut Ui, r: &Reproduce, b: &Built, actions: &mut Vec<Action>) {
+    let done = if cfg!(target_arch = "wasm32") {
+        format!(
+            "Built in {:.1} s and offered as a download: {} ({:.1} MB, {} figures inline).",
+            b.seconds,
+            b.place,
+            b.html_bytes as f64 / 1e6,
+            b.figures
+        )
+    } else {
+        format!(
+            "Built in {:.1} s and written to {}: report.html, report.md and {} figures.",
+            b.seconds, b.place, b.figures
+        )
+    };
+    ui.label(RichText::new(done).strong());
+    ui.label(RichText::new("The paper's claims:").strong());
+    for c in &b.claims {
+        ui.label(format!("• {c}"));
+    }
+    ui.horizontal(|ui| {
+        if cfg!(target_arch = "wasm32") && r.has_html() && ui.button("Download again").clicked() {
+            actions.push(Action::DownloadAgain);
+        }
+        if ui.button("Build again…").clicked() {
+            actions.push(Action::Start);
+        }
+    });
 }
 
 fn start_button(ui: &mut Ui, actions: &mut Vec<Action>) {

@@ -414,6 +414,55 @@ fn counts_ui(ui: &mut Ui, study: &SweepStudy) {
     }
 }
 
+/// The heatmap's extent in plot coordinates (the cells' outer edges) and the
+/// two parameters it is drawn over.
+struct Extent {
+    x0: f64,
+    y0: f64,
+    x1: f64,
+    y1: f64,
+    px: Param,
+    py: Param,
+}
+
+impl Extent {
+    fn of(sw: &Sweep) -> Extent {
+        let (x0, dx) = extent(&sw.x);
+        let (y0, dy) = extent(&sw.y);
+        Extent {
+            x0,
+            y0,
+            x1: x0 + dx * sw.x.count as f64,
+            y1: y0 + dy * sw.y.count as f64,
+            px: sw.x.param,
+            py: sw.y.param,
+        }
+    }
+
+    /// Where a design's coordinates fall on the plot.
+    fn at(&self, c: &Coords) -> [f64; 2] {
+        [c.get(self.px), c.get(self.py)]
+    }
+
+    fn inside(&self, p: &[f64; 2]) -> bool {
+        p[0] >= self.x0 && p[0] <= self.x1 && p[1] >= self.y0 && p[1] <= self.y1
+    }
+}
+
+/// The cells' codes row by row from the bottom, as the heatmap takes them.
+fn cell_codes(study: &SweepStudy, sw: &Sweep, scale: &Scale) -> Vec<f64> {
+    let (nx, ny) = (sw.x.count, sw.y.count);
+    let mut values = Vec::with_capacity(nx * ny);
+    for r in 0..ny {
+        let iy = along(&sw.y, r);
+        for c in 0..nx {
+            let ix = along(&sw.x, c);
+            values.push(code(study.cells[iy * nx + ix], scale));
+        }
+    }
+    values
+}
+
 /// The grid as a heatmap, with the presets, B's design, the best cell and
 /// the optimiser's path over it; hover for a cell's numbers, click to pick.
 fn heatmap_ui(
@@ -427,24 +476,14 @@ fn heatmap_ui(
         return;
     };
     let sw = &ran.sweep;
-    let (nx, ny) = (sw.x.count, sw.y.count);
-    if study.cells.len() != nx * ny {
+    let nx = sw.x.count;
+    if study.cells.len() != nx * sw.y.count {
         return;
     }
     let scale = Scale::of(study.summary.range);
-    let mut values = Vec::with_capacity(nx * ny);
-    for r in 0..ny {
-        let iy = along(&sw.y, r);
-        for c in 0..nx {
-            let ix = along(&sw.x, c);
-            values.push(code(study.cells[iy * nx + ix], &scale));
-        }
-    }
-    let (x0, dx) = extent(&sw.x);
-    let (y0, dy) = extent(&sw.y);
-    let (x1, y1) = (x0 + dx * nx as f64, y0 + dy * ny as f64);
-    let at = |c: &Coords| [c.get(sw.x.param), c.get(sw.y.param)];
-    let inside = |p: &[f64; 2]| p[0] >= x0 && p[0] <= x1 && p[1] >= y0 && p[1] <= y1;
+    let values = cell_codes(study, sw, &scale);
+    let e = Extent::of(sw);
+    let (dx, dy) = (extent(&sw.x).1, extent(&sw.y).1);
     let text_color = ui.visuals().strong_text_color();
     let h = (ui.available_width() * 0.62).clamp(220.0, 420.0);
     let out = Plot::new("sweep_heatmap")
@@ -459,94 +498,19 @@ fn heatmap_ui(
         .x_axis_label(param_label(sw.x.param))
         .y_axis_label(param_label(sw.y.param))
         .show(ui, |pui| {
-            pui.set_plot_bounds(PlotBounds::from_min_max([x0, y0], [x1, y1]));
+            pui.set_plot_bounds(PlotBounds::from_min_max([e.x0, e.y0], [e.x1, e.y1]));
             pui.add(
                 Heatmap::new(values, nx)
                     .custom_mapping(Box::new(colour_of_code))
                     .show_labels(false)
-                    .at(PlotPoint::new(x0, y0))
+                    .at(PlotPoint::new(e.x0, e.y0))
                     .tile_size(dx as f32, dy as f32)
                     .name("grid"),
             );
-            for p in Preset::ALL {
-                let pt = at(&Coords::of(&p.design()));
-                if !inside(&pt) {
-                    continue;
-                }
-                pui.points(
-                    Points::new(p.name(), vec![pt])
-                        .shape(MarkerShape::Diamond)
-                        .radius(5.0)
-                        .filled(true)
-                        .color(Color32::WHITE),
-                );
-                // Names near the right edge go left of their mark, so they stay in the plot.
-                let right = pt[0] > x0 + 0.7 * (x1 - x0);
-                let (name, anchor) = if right {
-                    (format!("{}  ", p.name()), egui::Align2::RIGHT_CENTER)
-                } else {
-                    (format!("  {}", p.name()), egui::Align2::LEFT_CENTER)
-                };
-                pui.text(
-                    Text::new(
-                        p.name(),
-                        PlotPoint::new(pt[0], pt[1]),
-                        RichText::new(name).small().color(Color32::WHITE),
-                    )
-                    .anchor(anchor),
-                );
-            }
-            let bs = lab.scenario(Side::B);
-            let b = [
-                Sweep::base_value(bs, sw.x.param),
-                Sweep::base_value(bs, sw.y.param),
-            ];
-            if inside(&b) {
-                pui.points(
-                    Points::new("B now", vec![b])
-                        .shape(MarkerShape::Circle)
-                        .radius(6.0)
-                        .filled(false)
-                        .color(COLOR_B),
-                );
-            }
-            if let Some((k, _)) = study.summary.best {
-                let c = sw.cell(k);
-                let pt = match sw.family() {
-                    Family::Loop => [sw.x.value(c.ix), sw.y.value(c.iy)],
-                    _ => at(&c.coords),
-                };
-                pui.points(
-                    Points::new("best cell", vec![pt])
-                        .shape(MarkerShape::Asterisk)
-                        .radius(8.0)
-                        .color(Color32::from_rgb(255, 60, 60)),
-                );
-            }
-            if !opt.path.is_empty() {
-                // Points, not a line: the search jumps in and out of the grid,
-                // and a line's long clipped segments read as shapes.
-                let pts: Vec<[f64; 2]> = opt
-                    .path
-                    .iter()
-                    .filter(|e| e.start.is_some())
-                    .map(|e| at(&Coords::of(&e.design)))
-                    .filter(|p| inside(p))
-                    .collect();
-                pui.points(
-                    Points::new("optimiser path", pts)
-                        .radius(2.0)
-                        .color(text_color),
-                );
-                if let Some(best) = opt.best() {
-                    pui.points(
-                        Points::new("optimiser best", vec![at(&Coords::of(&best.design))])
-                            .shape(MarkerShape::Square)
-                            .radius(5.0)
-                            .color(Color32::from_rgb(255, 60, 60)),
-                    );
-                }
-            }
+            preset_marks(pui, &e);
+            b_mark(pui, &e, lab);
+            best_cell_mark(pui, &e, study, sw);
+            optimiser_marks(pui, &e, opt, text_color);
             pui.pointer_coordinate()
         });
     crate::ui::widgets::record(ui, "sweep_heatmap", out.response.rect);
@@ -564,6 +528,95 @@ fn heatmap_ui(
             .on_hover_ui_at_pointer(|ui| cell_tooltip(ui, study, k));
     }
     colour_bar_ui(ui, &scale, &ran.measure, study.summary.range.is_some());
+}
+
+/// Each preset inside the grid: a white diamond and its name.
+fn preset_marks(pui: &mut egui_plot::PlotUi<'_>, e: &Extent) {
+    for p in Preset::ALL {
+        let pt = e.at(&Coords::of(&p.design()));
+        if !e.inside(&pt) {
+            continue;
+        }
+        pui.points(
+            Points::new(p.name(), vec![pt])
+                .shape(MarkerShape::Diamond)
+                .radius(5.0)
+                .filled(true)
+                .color(Color32::WHITE),
+        );
+        // Names near the right edge go left of their mark, so they stay in the plot.
+        let right = pt[0] > e.x0 + 0.7 * (e.x1 - e.x0);
+        let (name, anchor) = if right {
+            (format!("{}  ", p.name()), egui::Align2::RIGHT_CENTER)
+        } else {
+            (format!("  {}", p.name()), egui::Align2::LEFT_CENTER)
+        };
+        pui.text(
+            Text::new(
+                p.name(),
+                PlotPoint::new(pt[0], pt[1]),
+                RichText::new(name).small().color(Color32::WHITE),
+            )
+            .anchor(anchor),
+        );
+    }
+}
+
+/// B's design now, a ring in B's colour, when it is inside the grid.
+fn b_mark(pui: &mut egui_plot::PlotUi<'_>, e: &Extent, lab: &Lab) {
+    let bs = lab.scenario(Side::B);
+    let b = [Sweep::base_value(bs, e.px), Sweep::base_value(bs, e.py)];
+    if e.inside(&b) {
+        pui.points(
+            Points::new("B now", vec![b])
+                .shape(MarkerShape::Circle)
+                .radius(6.0)
+                .filled(false)
+                .color(COLOR_B),
+        );
+    }
+}
+
+/// The best cell so far, a red asterisk.
+fn best_cell_mark(pui: &mut egui_plot::PlotUi<'_>, e: &Extent, study: &SweepStudy, sw: &Sweep) {
+    if let Some((k, _)) = study.summary.best {
+        let c = sw.cell(k);
+        let pt = match sw.family() {
+            Family::Loop => [sw.x.value(c.ix), sw.y.value(c.iy)],
+            _ => e.at(&c.coords),
+        };
+        pui.points(
+            Points::new("best cell", vec![pt])
+                .shape(MarkerShape::Asterisk)
+                .radius(8.0)
+                .color(Color32::from_rgb(255, 60, 60)),
+        );
+    }
+}
+
+/// The optimiser's evaluations inside the grid and its best, a red square.
+fn optimiser_marks(pui: &mut egui_plot::PlotUi<'_>, e: &Extent, opt: &Optimiser, color: Color32) {
+    if opt.path.is_empty() {
+        return;
+    }
+    // Points, not a line: the search jumps in and out of the grid,
+    // and a line's long clipped segments read as shapes.
+    let pts: Vec<[f64; 2]> = opt
+        .path
+        .iter()
+        .filter(|ev| ev.start.is_some())
+        .map(|ev| e.at(&Coords::of(&ev.design)))
+        .filter(|p| e.inside(p))
+        .collect();
+    pui.points(Points::new("optimiser path", pts).radius(2.0).color(color));
+    if let Some(best) = opt.best() {
+        pui.points(
+            Points::new("optimiser best", vec![e.at(&Coords::of(&best.design))])
+                .shape(MarkerShape::Square)
+                .radius(5.0)
+                .color(Color32::from_rgb(255, 60, 60)),
+        );
+    }
 }
 
 /// Diagonal hatching over the cells that were not flown because they are
