@@ -1,9 +1,10 @@
-// What the three browser tests (lab, serve, workers) share: the paths, the
-// Chromium flags this machine needs, the check runner with its tally, and the
-// project's static server (web/serve.py) on a free port.
+// What the browser tests (lab, files, serve, workers) share: the paths, the
+// Chromium flags this machine needs, the check runner with its tally, the
+// project's static server (web/serve.py) on a free port, and talking to the
+// app through its test hook `window.sosmcLab`.
 
 import { spawn } from "node:child_process";
-import { existsSync } from "node:fs";
+import { existsSync, mkdirSync, rmSync, writeFileSync } from "node:fs";
 import path from "node:path";
 import { fileURLToPath } from "node:url";
 
@@ -93,7 +94,118 @@ export function overallGuard(ms, cleanup) {
     return guard;
 }
 
+/** What a test starts and must end however it fails: a browser (or persistent
+ * context), the static server, temporary folders. */
+export function started() {
+    return { browser: null, server: null, dirs: [] };
+}
+
+/** Ends everything in `s` (see `started`), each once. */
+export async function endAll(s) {
+    if (s.browser) {
+        await s.browser.close().catch(() => {});
+        s.browser = null;
+    }
+    if (s.server) {
+        stopServer(s.server);
+        s.server = null;
+    }
+    for (const d of s.dirs.splice(0)) rmSync(d, { recursive: true, force: true });
+}
+
+/** Runs `main`, then always `cleanup`; writes target/e2e/`file` (the tally, the checks and
+ * figures) and prints `label: N passed, N failed`; the exit code is 1 on any failure. */
+export async function runChecks(label, file, { tally, report }, main, cleanup) {
+    try {
+        await main();
+    } catch (err) {
+        if (!(err instanceof CheckFailed) && !report.checks.some((c) => !c.ok)) {
+            tally.failed += 1;
+            console.log(`FAIL harness: ${err?.stack ?? err}`);
+        }
+    } finally {
+        await cleanup();
+        mkdirSync(outDir, { recursive: true });
+        writeFileSync(path.join(outDir, file), JSON.stringify({ ...tally, ...report }, null, 2));
+        if (Object.keys(report.figures).length) console.log(`figures: ${JSON.stringify(report.figures)}`);
+        console.log(`${label}: ${tally.passed} passed, ${tally.failed} failed`);
+        process.exitCode = tally.failed > 0 ? 1 : 0;
+    }
+}
+
 /** The first of `files` (paths inside dist/) that is missing, or null. */
 export function missingFromDist(files) {
     return files.find((f) => !existsSync(path.join(dist, f))) ?? null;
+}
+
+// --- talking to the app --------------------------------------------------------
+
+/** How long a page may take to publish its hook and draw its first frame. */
+export const hookTimeoutMs = Number(process.env.SOSMC_E2E_HOOK_TIMEOUT_MS ?? 20000);
+
+export async function state(page) {
+    const raw = await page.evaluate(() => window.sosmcLab.state());
+    try {
+        return JSON.parse(raw);
+    } catch (err) {
+        fail(`state() did not return JSON (${err.message}): ${String(raw).slice(0, 200)}`);
+    }
+}
+
+export async function setParams(page, patch) {
+    const raw = await page.evaluate((p) => window.sosmcLab.set(p), JSON.stringify(patch));
+    try {
+        return JSON.parse(raw);
+    } catch (err) {
+        fail(`set() did not return JSON (${err.message}): ${String(raw).slice(0, 200)}`);
+    }
+}
+
+/** Polls state() until `pred(state)` holds; returns that state. */
+export async function waitState(page, what, pred, timeoutMs = 10000) {
+    const t0 = Date.now();
+    let last = null;
+    while (Date.now() - t0 < timeoutMs) {
+        last = await state(page);
+        if (pred(last)) return last;
+        // egui repaints on input: a mouse move in a corner nudges it.
+        await page.mouse.move(2 + (Date.now() % 5), 2);
+        await page.waitForTimeout(50);
+    }
+    fail(`timed out after ${timeoutMs} ms waiting for ${what}; last state: ${JSON.stringify(brief(last))}`);
+}
+
+/** A state without its bulky parts (parameters, widgets), for failure messages. */
+export function brief(s) {
+    if (!s) return s;
+    const { params, widgets, ...rest } = s;
+    return rest;
+}
+
+/** Navigates and waits for the hook's first drawn frame; returns ms since navigation start. */
+export async function openLab(page, url) {
+    await page.goto(url, { waitUntil: "load" });
+    const deadline = Date.now() + hookTimeoutMs;
+    while (Date.now() < deadline) {
+        const probe = await page.evaluate(() => {
+            const panic = document.getElementById("panic_message");
+            const panicText = panic && panic.textContent.trim();
+            if (panicText) return { panic: panicText };
+            if (!window.sosmcLab || typeof window.sosmcLab.state !== "function") return { hook: false };
+            const s = JSON.parse(window.sosmcLab.state());
+            return { hook: true, ready: s.ready && s.frames > 0, t: performance.now() };
+        });
+        if (probe.panic) fail(`the page shows an error: ${probe.panic}`);
+        if (probe.ready) {
+            // Sharper than this poll: wait for the first frame on the page's own clock.
+            return probe.t;
+        }
+        await page.waitForTimeout(probe.hook ? 10 : 50);
+    }
+    const hook = await page.evaluate(() => typeof window.sosmcLab);
+    if (hook === "undefined") {
+        fail(`window.sosmcLab is missing ${hookTimeoutMs} ms after load: the app does not export ` +
+            "its test hook (is crates/sosmc-app still a placeholder, or did init() fail?)");
+    }
+    fail(`state() never reported ready with frames > 0 within ${hookTimeoutMs} ms`);
 }

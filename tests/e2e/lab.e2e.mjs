@@ -25,14 +25,13 @@ import { mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync, existsSync
 import { tmpdir } from "node:os";
 import path from "node:path";
 import { chromium } from "playwright-core";
-import { root, dist, outDir, chromiumPath, viewport, launchArgs, fail, CheckFailed, checker, overallGuard, missingFromDist, stopServer, startServer } from "./harness.mjs";
+import { root, dist, outDir, chromiumPath, viewport, launchArgs, fail, CheckFailed, checker, overallGuard, missingFromDist, stopServer, startServer, state, setParams, waitState, brief, openLab } from "./harness.mjs";
 
 /** Hard limit on a re-simulation inside the browser: one 60 Hz frame. */
 const simBudgetMs = Number(process.env.SOSMC_E2E_SIM_BUDGET_MS ?? 16.7);
 /** The goal the front end aims for (reported, not enforced). */
 const simGoalMs = 10;
 const firstFrameGoalMs = 2000;
-const hookTimeoutMs = Number(process.env.SOSMC_E2E_HOOK_TIMEOUT_MS ?? 20000);
 /** Whole-run guard so a stuck browser can never hang CI. */
 const overallTimeoutMs = Number(process.env.SOSMC_E2E_TIMEOUT_MS ?? 420000);
 /** The issue's limit on the whole report in the browser ("Reproduce the paper"). */
@@ -75,38 +74,6 @@ async function cleanup() {
 
 // --- talking to the app -------------------------------------------------------
 
-async function state(page) {
-    const raw = await page.evaluate(() => window.sosmcLab.state());
-    try {
-        return JSON.parse(raw);
-    } catch (err) {
-        fail(`state() did not return JSON (${err.message}): ${String(raw).slice(0, 200)}`);
-    }
-}
-
-async function setParams(page, patch) {
-    const raw = await page.evaluate((p) => window.sosmcLab.set(p), JSON.stringify(patch));
-    try {
-        return JSON.parse(raw);
-    } catch (err) {
-        fail(`set() did not return JSON (${err.message}): ${String(raw).slice(0, 200)}`);
-    }
-}
-
-/** Polls state() until `pred(state)` holds; returns that state. */
-async function waitState(page, what, pred, timeoutMs = 10000) {
-    const t0 = Date.now();
-    let last = null;
-    while (Date.now() - t0 < timeoutMs) {
-        last = await state(page);
-        if (pred(last)) return last;
-        // egui repaints on input: a mouse move in a corner nudges it.
-        await page.mouse.move(2 + (Date.now() % 5), 2);
-        await page.waitForTimeout(50);
-    }
-    fail(`timed out after ${timeoutMs} ms waiting for ${what}; last state: ${JSON.stringify(brief(last))}`);
-}
-
 /** As waitState, but without the mouse nudges: for a page that asks for its own frames. */
 async function waitQuiet(page, what, pred, timeoutMs) {
     const t0 = Date.now();
@@ -119,12 +86,6 @@ async function waitQuiet(page, what, pred, timeoutMs) {
     fail(`timed out after ${timeoutMs} ms waiting for ${what}; last state: ${JSON.stringify(brief(last))}`);
 }
 
-function brief(s) {
-    if (!s) return s;
-    const { params, widgets, ...rest } = s;
-    return rest;
-}
-
 /** A browser timer reading (coarsened to 0.1 ms by the browser) as text. */
 function ms1(v) {
     return typeof v === "number" ? v.toFixed(1) : String(v);
@@ -132,34 +93,6 @@ function ms1(v) {
 
 function metricsKey(m) {
     return JSON.stringify(m);
-}
-
-/** Navigates and waits for the hook's first drawn frame; returns ms since navigation start. */
-async function openLab(page, url) {
-    await page.goto(url, { waitUntil: "load" });
-    const deadline = Date.now() + hookTimeoutMs;
-    while (Date.now() < deadline) {
-        const probe = await page.evaluate(() => {
-            const panic = document.getElementById("panic_message");
-            const panicText = panic && panic.textContent.trim();
-            if (panicText) return { panic: panicText };
-            if (!window.sosmcLab || typeof window.sosmcLab.state !== "function") return { hook: false };
-            const s = JSON.parse(window.sosmcLab.state());
-            return { hook: true, ready: s.ready && s.frames > 0, t: performance.now() };
-        });
-        if (probe.panic) fail(`the page shows an error: ${probe.panic}`);
-        if (probe.ready) {
-            // Sharper than this poll: wait for the first frame on the page's own clock.
-            return probe.t;
-        }
-        await page.waitForTimeout(probe.hook ? 10 : 50);
-    }
-    const hook = await page.evaluate(() => typeof window.sosmcLab);
-    if (hook === "undefined") {
-        fail(`window.sosmcLab is missing ${hookTimeoutMs} ms after load: the app does not export ` +
-            "its test hook (is crates/sosmc-app still a placeholder, or did init() fail?)");
-    }
-    fail(`state() never reported ready with frames > 0 within ${hookTimeoutMs} ms`);
 }
 
 /** Standard deviation of the luminance of a PNG, decoded by the browser itself. */

@@ -301,6 +301,9 @@ impl SosmcApp {
                 "problems": u.problems,
             })),
             "hash": crate::model::hash::encode(lab),
+            // The status line's message (an import's outcome, "Link copied."):
+            // what the user was told, for the browser tests to read.
+            "notice": self.notice.as_ref().map(|(text, error)| json!({"text": text, "error": error})),
             "version": lab.version,
             "study": crate::study::hook::state(&self.study, &self.sweep, &self.optimiser, &self.reproduce, self.centre_tab, lab),
         })
