@@ -396,29 +396,7 @@ fn table_ui(ui: &mut Ui, study: &Robustness, lab: &Lab) {
 fn per_run_ui(ui: &mut Ui, study: &mut Robustness, lab: &Lab, actions: &mut Vec<Action>) {
     ui.label(RichText::new("Runs").strong());
     let keys = metric_keys();
-    ui.horizontal(|ui| {
-        // The visible labels name the pickers (tests and screen readers find them by it).
-        let label = ui.label("metric");
-        egui::ComboBox::from_id_salt("study_metric")
-            .selected_text(metric_label(&study.metric))
-            .show_ui(ui, |ui| {
-                for k in &keys {
-                    ui.selectable_value(&mut study.metric, k.clone(), metric_label(k));
-                }
-            })
-            .response
-            .labelled_by(label.id);
-        let label = ui.label("against");
-        egui::ComboBox::from_id_salt("study_param")
-            .selected_text(param_label(study.param))
-            .show_ui(ui, |ui| {
-                for (c, l) in PARAM_CHOICES {
-                    ui.selectable_value(&mut study.param, c, l);
-                }
-            })
-            .response
-            .labelled_by(label.id);
-    });
+    pickers_ui(ui, study, &keys);
     ui.label(
         RichText::new("Click a point or a run's 'view' to load it into the 3D view and plots.")
             .weak(),
@@ -426,20 +404,8 @@ fn per_run_ui(ui: &mut Ui, study: &mut Robustness, lab: &Lab, actions: &mut Vec<
     let Some(col) = keys.iter().position(|k| *k == study.metric) else {
         return;
     };
-    let rows = study.runner.rows();
+    let pts = scatter_points(study, col);
     let param = study.param;
-    // (run, x, y) of the runs that flew, per side.
-    let pts: [Vec<(usize, f64, f64)>; 2] = GROUPS.map(|g| {
-        rows.iter()
-            .filter(|r| r.group == g && r.status == Status::Ok)
-            .filter_map(|r| match (r.params.get(param), r.metrics.get(col)) {
-                (Some(x), Some(Cell::Value(y))) if x.is_finite() && y.is_finite() => {
-                    Some((r.run, *x, *y))
-                }
-                _ => None,
-            })
-            .collect()
-    });
     let viewing = study.viewing_run();
     let names = [law_title(lab, Side::A), law_title(lab, Side::B)];
     let resp = Plot::new("study_scatter")
@@ -479,22 +445,74 @@ fn per_run_ui(ui: &mut Ui, study: &mut Robustness, lab: &Lab, actions: &mut Vec<
     crate::ui::widgets::record(ui, "study_scatter", resp.response.rect);
     if resp.response.clicked()
         && let Some(pos) = resp.response.interact_pointer_pos()
+        && let Some(run) = nearest_run(&pts, &resp.transform, pos)
     {
-        let nearest = pts
-            .iter()
-            .flatten()
-            .map(|(run, x, y)| {
-                let s = resp.transform.position_from_point(&PlotPoint::new(*x, *y));
-                (*run, s.distance(pos))
-            })
-            .min_by(|a, b| a.1.total_cmp(&b.1));
-        if let Some((run, d)) = nearest
-            && d <= PICK_RADIUS
-        {
-            actions.push(Action::Load(run));
-        }
+        actions.push(Action::Load(run));
     }
     runs_list_ui(ui, study, col, actions);
+}
+
+/// The metric and the parameter the scatter plots against each other.
+fn pickers_ui(ui: &mut Ui, study: &mut Robustness, keys: &[String]) {
+    ui.horizontal(|ui| {
+        // The visible labels name the pickers (tests and screen readers find them by it).
+        let label = ui.label("metric");
+        egui::ComboBox::from_id_salt("study_metric")
+            .selected_text(metric_label(&study.metric))
+            .show_ui(ui, |ui| {
+                for k in keys {
+                    ui.selectable_value(&mut study.metric, k.clone(), metric_label(k));
+                }
+            })
+            .response
+            .labelled_by(label.id);
+        let label = ui.label("against");
+        egui::ComboBox::from_id_salt("study_param")
+            .selected_text(param_label(study.param))
+            .show_ui(ui, |ui| {
+                for (c, l) in PARAM_CHOICES {
+                    ui.selectable_value(&mut study.param, c, l);
+                }
+            })
+            .response
+            .labelled_by(label.id);
+    });
+}
+
+/// (run, parameter, metric `col`) of the runs that flew, per side.
+type ScatterPoints = [Vec<(usize, f64, f64)>; 2];
+
+fn scatter_points(study: &Robustness, col: usize) -> ScatterPoints {
+    let rows = study.runner.rows();
+    let param = study.param;
+    GROUPS.map(|g| {
+        rows.iter()
+            .filter(|r| r.group == g && r.status == Status::Ok)
+            .filter_map(|r| match (r.params.get(param), r.metrics.get(col)) {
+                (Some(x), Some(Cell::Value(y))) if x.is_finite() && y.is_finite() => {
+                    Some((r.run, *x, *y))
+                }
+                _ => None,
+            })
+            .collect()
+    })
+}
+
+/// The run whose point is nearest the click at `pos`, within [`PICK_RADIUS`].
+fn nearest_run(
+    pts: &ScatterPoints,
+    t: &egui_plot::PlotTransform,
+    pos: egui::Pos2,
+) -> Option<usize> {
+    let (run, d) = pts
+        .iter()
+        .flatten()
+        .map(|(run, x, y)| {
+            let s = t.position_from_point(&PlotPoint::new(*x, *y));
+            (*run, s.distance(pos))
+        })
+        .min_by(|a, b| a.1.total_cmp(&b.1))?;
+    (d <= PICK_RADIUS).then_some(run)
 }
 
 /// Runs per page of the per-run list.
