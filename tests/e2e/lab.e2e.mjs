@@ -25,7 +25,7 @@ import { mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync, existsSync
 import { tmpdir } from "node:os";
 import path from "node:path";
 import { chromium } from "playwright-core";
-import { root, dist, outDir, chromiumPath, viewport, launchArgs, fail, CheckFailed, checker, overallGuard, missingFromDist, stopServer, startServer, state, setParams, waitState, brief, openLab } from "./harness.mjs";
+import { root, dist, outDir, chromiumPath, viewport, launchArgs, fail, checker, overallGuard, missingFromDist, stopServer, startServer, state, setParams, waitState, brief, openLab, runChecks } from "./harness.mjs";
 
 /** Hard limit on a re-simulation inside the browser: one 60 Hz frame. */
 const simBudgetMs = Number(process.env.SOSMC_E2E_SIM_BUDGET_MS ?? 16.7);
@@ -729,18 +729,4 @@ async function main() {
     });
 }
 
-try {
-    await main();
-} catch (err) {
-    if (!(err instanceof CheckFailed) && !report.checks.some((c) => !c.ok)) {
-        tally.failed += 1;
-        console.log(`FAIL harness: ${err?.stack ?? err}`);
-    }
-} finally {
-    await cleanup();
-    mkdirSync(outDir, { recursive: true });
-    writeFileSync(path.join(outDir, "report.json"), JSON.stringify({ ...tally, ...report }, null, 2));
-    if (Object.keys(report.figures).length) console.log(`figures: ${JSON.stringify(report.figures)}`);
-    console.log(`e2e: ${tally.passed} passed, ${tally.failed} failed`);
-    process.exitCode = tally.failed > 0 ? 1 : 0;
-}
+await runChecks("e2e", "report.json", { tally, report }, main, cleanup);

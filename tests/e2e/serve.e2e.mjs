@@ -30,7 +30,7 @@ import http from "node:http";
 import path from "node:path";
 import zlib from "node:zlib";
 import { chromium } from "playwright-core";
-import { dist, outDir, chromiumPath, viewport, launchArgs, fail, CheckFailed, checker, overallGuard, missingFromDist, stopServer, startServer as startLocalServer } from "./harness.mjs";
+import { dist, outDir, chromiumPath, viewport, launchArgs, fail, checker, overallGuard, missingFromDist, stopServer, startServer as startLocalServer, runChecks } from "./harness.mjs";
 
 const loads = Number(process.env.SOSMC_E2E_LOADS ?? 3);
 const simChanges = Number(process.env.SOSMC_E2E_SIM_CHANGES ?? 12);
@@ -405,18 +405,4 @@ function accepted(header) {
         .map(([coding]) => coding.toLowerCase());
 }
 
-try {
-    await main();
-} catch (err) {
-    if (!(err instanceof CheckFailed) && !report.checks.some((c) => !c.ok)) {
-        tally.failed += 1;
-        console.log(`FAIL harness: ${err?.stack ?? err}`);
-    }
-} finally {
-    await cleanup();
-    mkdirSync(outDir, { recursive: true });
-    writeFileSync(path.join(outDir, "serve-report.json"), JSON.stringify({ ...tally, ...report }, null, 2));
-    if (Object.keys(report.figures).length) console.log(`figures: ${JSON.stringify(report.figures)}`);
-    console.log(`serve-e2e: ${tally.passed} passed, ${tally.failed} failed`);
-    process.exitCode = tally.failed > 0 ? 1 : 0;
-}
+await runChecks("serve-e2e", "serve-report.json", { tally, report }, main, cleanup);
