@@ -6,7 +6,9 @@
 //! between frames through the same methods ([`SosmcApp::apply_change`],
 //! [`SosmcApp::import_text`]).
 
-pub mod action;
+/// The actions the app applies, defined beside the UI that returns them
+/// ([`crate::ui::action`]), so that the UI never imports the app.
+pub use crate::ui::action;
 mod hook_change;
 
 use crate::model::files::FileAction;
@@ -16,6 +18,7 @@ use crate::study::optimise::Optimiser;
 use crate::study::reproduce::Reproduce;
 use crate::study::sweep::SweepStudy;
 use crate::study::{CentreTab, Robustness, Study};
+use crate::ui::action::{Action, Edit, ReportAction, StudyAction, SweepAction};
 use crate::ui::panels::banner::{self, UnreadLink};
 use crate::ui::panels::controls::controls_ui;
 use crate::ui::panels::plots::{PlotTab, plots_ui};
@@ -25,7 +28,6 @@ use crate::ui::study::robustness::{robustness_ui, viewing_banner_ui};
 use crate::ui::study::sweep_ui::sweep_ui;
 use crate::view3d::View3d;
 use crate::view3d::scene::SceneCache;
-use action::{Action, Edit, ReportAction, StudyAction, SweepAction};
 use egui::{Align, Layout, RichText, ScrollArea, Ui};
 use serde_json::{Value, json};
 use sosmc::Scenario;
@@ -299,6 +301,9 @@ impl SosmcApp {
                 "problems": u.problems,
             })),
             "hash": crate::model::hash::encode(lab),
+            // The status line's message (an import's outcome, "Link copied."):
+            // what the user was told, for the browser tests to read.
+            "notice": self.notice.as_ref().map(|(text, error)| json!({"text": text, "error": error})),
             "version": lab.version,
             "study": crate::study::hook::state(&self.study, &self.sweep, &self.optimiser, &self.reproduce, self.centre_tab, lab),
         })
@@ -448,54 +453,13 @@ impl SosmcApp {
     /// button and the timing line. It reads the app and returns actions.
     fn menu_ui(&self, ui: &mut Ui, actions: &mut Vec<Action>) {
         egui::MenuBar::new().ui(ui, |ui| {
-            ui.menu_button("File", |ui| {
-                let mut act = None;
-                for side in Side::BOTH {
-                    if ui.button(FileAction::Import(side).title() + "…").clicked() {
-                        act = Some(Action::File(FileAction::Import(side)));
-                    }
-                }
-                ui.separator();
-                for side in Side::BOTH {
-                    if ui.button(FileAction::ExportScenario(side).title() + "…").clicked() {
-                        act = Some(Action::File(FileAction::ExportScenario(side)));
-                    }
-                }
-                for side in Side::BOTH {
-                    if ui.button(FileAction::ExportCsv(side).title() + "…").clicked() {
-                        act = Some(Action::File(FileAction::ExportCsv(side)));
-                    }
-                }
-                ui.separator();
-                ui.menu_button("Export for firmware", |ui| {
-                    for side in Side::BOTH {
-                        for f in crate::model::firmware::FORMATS {
-                            let a = FileAction::ExportFirmware(side, f);
-                            let r = ui.button(a.title() + "…").on_hover_text(
-                                "the gains and parameters a sosmc-fw firmware needs, as `sosmc export` writes them",
-                            );
-                            if r.clicked() {
-                                act = Some(Action::File(a));
-                            }
-                        }
-                    }
-                });
-                #[cfg(target_arch = "wasm32")]
-                {
-                    ui.separator();
-                    if ui.button("Copy link to this experiment").clicked() {
-                        act = Some(Action::CopyLink);
-                    }
-                }
-                ui.separator();
-                if ui.button("Reset to the paper's comparison").clicked() {
-                    act = Some(Action::ResetLab);
-                }
-                if let Some(a) = act {
+            let file = ui.menu_button("File", |ui| {
+                if let Some(a) = file_menu_ui(ui) {
                     ui.close();
                     actions.push(a);
                 }
             });
+            crate::ui::widgets::record(ui, "menu_file", file.response.rect);
             let theme = if self.dark { "light theme" } else { "dark theme" };
             if ui.button(theme).on_hover_text("switch theme").clicked() {
                 actions.push(Action::ToggleTheme);
@@ -814,6 +778,69 @@ impl SosmcApp {
         });
         ui.separator();
     }
+}
+
+/// The File menu's items: imports, exports, the firmware's formats, in the
+/// browser the link, and the reset. Returns the one clicked.
+fn file_menu_ui(ui: &mut Ui) -> Option<Action> {
+    let mut act = None;
+    for side in Side::BOTH {
+        act = act.or(file_item(ui, FileAction::Import(side)));
+    }
+    ui.separator();
+    for side in Side::BOTH {
+        act = act.or(file_item(ui, FileAction::ExportScenario(side)));
+    }
+    for side in Side::BOTH {
+        act = act.or(file_item(ui, FileAction::ExportCsv(side)));
+    }
+    ui.separator();
+    ui.menu_button("Export for firmware", |ui| {
+        for side in Side::BOTH {
+            for f in crate::model::firmware::FORMATS {
+                let a = FileAction::ExportFirmware(side, f);
+                let r = ui.button(a.title() + "…").on_hover_text(
+                    "the gains and parameters a sosmc-fw firmware needs, as `sosmc export` writes them",
+                );
+                if r.clicked() {
+                    act = Some(Action::File(a));
+                }
+            }
+        }
+    });
+    #[cfg(target_arch = "wasm32")]
+    {
+        ui.separator();
+        let r = ui.button("Copy link to this experiment");
+        crate::ui::widgets::record(ui, "file_copy_link", r.rect);
+        if r.clicked() {
+            act = Some(Action::CopyLink);
+        }
+    }
+    ui.separator();
+    if ui.button("Reset to the paper's comparison").clicked() {
+        act = Some(Action::ResetLab);
+    }
+    act
+}
+
+/// One import or export of the File menu, recorded for the browser tests
+/// (`file_import_a`, `file_export_b`, `file_csv_a`, …).
+fn file_item(ui: &mut Ui, a: FileAction) -> Option<Action> {
+    let r = ui.button(a.title() + "…");
+    let name = match a {
+        FileAction::Import(Side::A) => Some("file_import_a"),
+        FileAction::Import(Side::B) => Some("file_import_b"),
+        FileAction::ExportScenario(Side::A) => Some("file_export_a"),
+        FileAction::ExportScenario(Side::B) => Some("file_export_b"),
+        FileAction::ExportCsv(Side::A) => Some("file_csv_a"),
+        FileAction::ExportCsv(Side::B) => Some("file_csv_b"),
+        FileAction::ExportFirmware(..) => None,
+    };
+    if let Some(name) = name {
+        crate::ui::widgets::record(ui, name, r.rect);
+    }
+    r.clicked().then_some(Action::File(a))
 }
 
 impl eframe::App for SosmcApp {
