@@ -48,7 +48,8 @@ impl Axes {
 
 /// Axis names in the order of [`Axes::to_array`].
 pub const AXES: [&str; 4] = ["x", "y", "z", "psi"];
-const AXIS_STATE: [usize; 4] = [idx::X, idx::Y, idx::Z, idx::PSI];
+/// The state index of each axis: e = reference − x[AXIS_STATE[a]].
+pub(crate) const AXIS_STATE: [usize; 4] = [idx::X, idx::Y, idx::Z, idx::PSI];
 
 /// Optional number per axis (settling time may never come).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -190,6 +191,41 @@ struct Window {
     k1: u64,
     sum: [f64; 4],
     n: u64,
+}
+
+/// What [`Accumulator::record`] changes at a **quiet** step: one that is not
+/// the run's first or last, where the reference's segment was not looked up
+/// again (no switch), the steady-state window neither opens nor closes, and
+/// no oscillation lobe starts. At such a step, with e = r − x per axis, the
+/// update is only sums, maxima and choices (Σe², the lobes' and steps'
+/// peaks, IAE, ISE, ITAE, the bands' last exits, Σ|e| of the window, peak
+/// tilt, Σu², Σ|Δu|), so a lockstep group can make it for four runs at once
+/// ([`crate::lockstep::metrics`]) and hand the values back for the steps that
+/// are not quiet.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct Hot {
+    pub sq: [f64; 4],
+    pub n: u64,
+    pub osc: crate::oscillation::HotState,
+    pub yard: crate::yardstick::HotState,
+    pub step_target: [f64; 4],
+    pub step_dir: [f64; 4],
+    pub step_band: [f64; 4],
+    pub step_peak: [f64; 4],
+    /// The last step outside the 2 % band; `u64::MAX` while none.
+    pub step_last_outside: [u64; 4],
+    pub win_sum: [f64; 4],
+    pub win_n: u64,
+    pub peak_tilt: Tilt,
+    pub effort: [f64; 4],
+    pub effort_applied: [f64; 4],
+    /// The previous commanded u (set after the first step, the only one without).
+    pub prev_u: Inputs,
+    pub prev_ua: Inputs,
+    pub tv: [f64; 2],
+    pub tv_applied: [f64; 2],
+    pub clamps: bool,
+    pub unrealisable: u64,
 }
 
 /// Accumulates [`Metrics`] one step at a time.
@@ -372,6 +408,84 @@ impl Accumulator {
             if !realisable {
                 self.unrealisable += 1;
             }
+        }
+    }
+
+    /// The part of the state that [`Accumulator::record`] changes at a step
+    /// with no event (see [`Hot`]), for a caller that does those steps itself.
+    pub(crate) fn hot(&self) -> Hot {
+        let s = &self.steps;
+        let w = self.windows.get(self.win_cursor);
+        Hot {
+            sq: self.sq,
+            n: self.n,
+            osc: self.osc.hot(),
+            yard: self.yard.hot(),
+            step_target: s.target,
+            step_dir: s.dir,
+            step_band: s.band,
+            step_peak: s.peak,
+            step_last_outside: s.last_outside,
+            win_sum: w.map_or([0.0; 4], |w| w.sum),
+            win_n: w.map_or(0, |w| w.n),
+            peak_tilt: self.peak_tilt,
+            effort: self.effort,
+            effort_applied: self.effort_applied,
+            prev_u: self.prev_u.unwrap_or_default(),
+            prev_ua: self.prev_ua,
+            tv: self.tv,
+            tv_applied: self.tv_applied,
+            clamps: self.clamps,
+            unrealisable: self.unrealisable,
+        }
+    }
+
+    /// Puts back what [`Accumulator::hot`] took, after steps done elsewhere.
+    pub(crate) fn set_hot(&mut self, h: &Hot) {
+        self.sq = h.sq;
+        self.n = h.n;
+        self.osc.set_hot(&h.osc);
+        self.yard.set_hot(&h.yard);
+        let s = &mut self.steps;
+        s.target = h.step_target;
+        s.dir = h.step_dir;
+        s.band = h.step_band;
+        s.peak = h.step_peak;
+        s.last_outside = h.step_last_outside;
+        if let Some(w) = self.windows.get_mut(self.win_cursor) {
+            w.sum = h.win_sum;
+            w.n = h.win_n;
+        }
+        self.peak_tilt = h.peak_tilt;
+        self.effort = h.effort;
+        self.effort_applied = h.effort_applied;
+        if self.prev_u.is_some() {
+            self.prev_u = Some(h.prev_u);
+        }
+        self.prev_ua = h.prev_ua;
+        self.tv = h.tv;
+        self.tv_applied = h.tv_applied;
+        self.unrealisable = h.unrealisable;
+    }
+
+    /// The oscillation tracker's lobe starts for the errors `e`, after a quiet
+    /// step's update found some axis out of its band with a new sign.
+    pub(crate) fn new_lobes(&mut self, e: &[f64; 4]) {
+        self.osc.new_lobes(e);
+    }
+
+    /// The first step after `k` whose [`Accumulator::record`] is not a quiet
+    /// one (see [`Hot`]) as far as the steady-state windows go, and whether the
+    /// quiet steps before it add to the current window: the window at the
+    /// cursor adds from its `k0` up to (not including) its `k1`, after which the
+    /// cursor moves on.
+    pub(crate) fn window_plan(&self, k: u64) -> (u64, bool) {
+        match self.windows.get(self.win_cursor) {
+            None => (u64::MAX, false),
+            Some(w) if k + 1 < w.k0 => (w.k0, false),
+            Some(w) if k + 1 < w.k1 => (w.k1, true),
+            // The cursor moves at the next step: that step is not quiet.
+            Some(_) => (k + 1, false),
         }
     }
 

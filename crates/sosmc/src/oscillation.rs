@@ -79,16 +79,16 @@ pub struct Oscillation {
 /// array per quantity (x, y, z, ψ) so that the four axes update side by side
 /// without a branch; the rest of an axis's state is in [`AxisTrack`].
 #[derive(Clone, Copy, Debug)]
-struct Hot {
+pub(crate) struct Hot {
     /// max |e| over the open segment.
-    peak: [f64; 4],
+    pub peak: [f64; 4],
     /// Sign of the current lobe: 0 before the first (and on a closed axis).
-    sign: [f64; 4],
+    pub sign: [f64; 4],
     /// max |e| over the current lobe.
-    lobe_peak: [f64; 4],
+    pub lobe_peak: [f64; 4],
     /// The hysteresis band; +∞ on an axis with no open segment, so that it
     /// never starts a lobe and its lobe never grows.
-    band: [f64; 4],
+    pub band: [f64; 4],
 }
 
 impl Default for Hot {
@@ -122,6 +122,9 @@ pub struct Tracker {
     done: Vec<SegmentOscillation>,
 }
 
+/// The per-step state under the name [`crate::metrics::Hot`] uses.
+pub(crate) type HotState = Hot;
+
 /// Positions (m) are axes 0–2, ψ (rad) axis 3.
 fn same_kind(a: usize, b: usize) -> bool {
     (a == 3) == (b == 3)
@@ -130,6 +133,16 @@ fn same_kind(a: usize, b: usize) -> bool {
 impl Tracker {
     pub fn new() -> Self {
         Self::default()
+    }
+
+    /// The state [`Tracker::sample`] changes (see [`crate::metrics::Hot`]).
+    pub(crate) fn hot(&self) -> Hot {
+        self.hot
+    }
+
+    /// Puts back what [`Tracker::hot`] took.
+    pub(crate) fn set_hot(&mut self, h: &Hot) {
+        self.hot = *h;
     }
 
     /// The lobe of axis `a` ends: its peak over the previous lobe's is a decay ratio.
@@ -227,7 +240,7 @@ impl Tracker {
     /// axis, and a crossing unless it is the segment's first.
     #[cold]
     #[inline(never)]
-    fn new_lobes(&mut self, e: &[f64; 4]) {
+    pub(crate) fn new_lobes(&mut self, e: &[f64; 4]) {
         for a in 0..4 {
             let v = e[a];
             let m = v.abs();

@@ -90,6 +90,17 @@ pub struct Tracker {
     segments: Vec<SegmentYardstick>,
 }
 
+/// The state [`Tracker::sample`] changes (see [`crate::metrics::Hot`]).
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct HotState {
+    pub k_start: u64,
+    pub abs: [f64; 4],
+    pub sq: [f64; 4],
+    pub tabs: [f64; 4],
+    pub band: [f64; 4],
+    pub last_out: [Option<u64>; 4],
+}
+
 impl Default for Tracker {
     fn default() -> Self {
         Self::new()
@@ -108,6 +119,28 @@ impl Tracker {
             last_out: [None; 4],
             segments: Vec::new(),
         }
+    }
+
+    /// The per-step state (see [`crate::metrics::Hot`]).
+    pub(crate) fn hot(&self) -> HotState {
+        HotState {
+            k_start: self.k_start,
+            abs: self.abs,
+            sq: self.sq,
+            tabs: self.tabs,
+            band: self.band,
+            last_out: self.last_out,
+        }
+    }
+
+    /// Puts back what [`Tracker::hot`] took.
+    pub(crate) fn set_hot(&mut self, h: &HotState) {
+        self.k_start = h.k_start;
+        self.abs = h.abs;
+        self.sq = h.sq;
+        self.tabs = h.tabs;
+        self.band = h.band;
+        self.last_out = h.last_out;
     }
 
     fn close(&mut self, k_end: u64, dt: f64) {

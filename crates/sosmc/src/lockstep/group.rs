@@ -7,6 +7,7 @@
 
 use super::lane::{Lane, LawInputs};
 use super::lanes::{F4, LANES, M4, State4, lane, set_lane};
+use super::metrics::Acc4;
 use super::mixer::Mixer4;
 use super::plant::{Derived4, Wrench4, rk4_step};
 use super::sosmc::Sosmc4;
@@ -16,7 +17,7 @@ use crate::control::sosmc::{COS_GUARD, Sosmc};
 use crate::mixer::Mixed;
 use crate::scenario::Scenario;
 use crate::sim::{RunOptions, SimResult};
-use crate::state::{State, idx};
+use crate::state::idx;
 
 /// Everything the lanes compute with: the runs' parameters and states.
 #[derive(Default)]
@@ -34,6 +35,8 @@ struct Vectors {
     /// capped at f64::MAX as in [`crate::sim`]'s filter.
     max_translation: F4,
     max_rate: F4,
+    /// The runs' per-step metrics on quiet steps.
+    acc: Acc4,
 }
 
 impl Vectors {
@@ -92,10 +95,10 @@ fn run_group_avx2(runs: &[&Scenario], lanes: usize, opts: RunOptions) -> Vec<Sim
 
 /// The run in `slot` has ended: its result goes to its place.
 #[cold]
-fn retire(slot: &mut Option<Lane>, results: &mut [Option<SimResult>]) {
+fn retire(slot: &mut Option<Lane>, j: usize, acc: &Acc4, results: &mut [Option<SimResult>]) {
     if let Some(run) = slot.take() {
         let i = run.slot;
-        results[i] = Some(run.finish());
+        results[i] = Some(run.finish(j, acc));
     }
 }
 
@@ -134,11 +137,9 @@ fn run_group_body(runs: &[&Scenario], lanes: usize, opts: RunOptions) -> Vec<Sim
         let mut trig = v.prev_trig.shifted_from(&inc, fresh, || ang);
         v.law_in.x = x;
         v.law_in.t = trig;
-        let xs: [State; LANES] = std::array::from_fn(|j| lane(&x, j));
         for j in 0..LANES {
             if slots[j].as_ref().is_some_and(Lane::fresh_trig) {
-                let xj = &xs[j];
-                let t = fresh_trig(&[xj[idx::PHI], xj[idx::THETA], xj[idx::PSI]]);
+                let t = fresh_trig(&[x[idx::PHI].0[j], x[idx::THETA].0[j], x[idx::PSI].0[j]]);
                 trig.set_lane(j, &t);
                 v.law_in.t.set_lane(j, &t);
             }
@@ -149,31 +150,47 @@ fn run_group_body(runs: &[&Scenario], lanes: usize, opts: RunOptions) -> Vec<Sim
             let Some(run) = slots[j].as_mut() else {
                 continue;
             };
-            let xj = &xs[j];
             let ok = within.get(j);
-            if !run.start(j, xj, &trig.lane(j), ok, &mut v.law_in) {
-                retire(&mut slots[j], &mut results);
+            if !run.start(j, &x, &trig.lane(j), ok, &mut v.law_in) {
+                retire(&mut slots[j], j, &v.acc, &mut results);
             }
         }
         let out = v.law.compute(&v.law_in.x, &v.law_in.t, &v.law_in.r);
         let mixed = v.mixer.mix(&out.u);
+        // Before the runs' step counters move on: which lanes' metrics are a
+        // quiet step on the lanes, and each lane's step.
+        let quiet = M4::from_fn(|j| slots[j].as_ref().is_some_and(Lane::quiet));
+        let k = F4::from_fn(|j| slots[j].as_ref().map_or(0.0, |r| r.k as f64));
         for j in 0..LANES {
             let Some(run) = slots[j].as_mut() else {
                 continue;
             };
-            let u = lane(&out.u, j);
-            let m = Mixed {
+            let whole = || ControlOutput {
+                u: lane(&out.u, j),
+                s: lane(&out.s, j),
+                c: lane(&out.c, j),
+            };
+            let m = || Mixed {
                 omega_sq: lane(&mixed.omega_sq, j),
                 realisable: mixed.realisable.get(j),
                 u: lane(&mixed.u, j),
             };
-            let whole = || ControlOutput {
-                u,
-                s: lane(&out.s, j),
-                c: lane(&out.c, j),
+            if !run.end(j, &x, whole, m, &v.acc, &mut v.w) {
+                retire(&mut slots[j], j, &v.acc, &mut results);
+            }
+        }
+        let (e, lobes) = v
+            .acc
+            .record(k, &x, &v.law_in.r.pos, &out.u, &mixed.u, mixed.realisable);
+        for j in 0..LANES {
+            let Some(run) = slots[j].as_mut() else {
+                continue;
             };
-            if !run.end(j, &xs[j], whole, &m, &u, &mut v.w) {
-                retire(&mut slots[j], &mut results);
+            if !quiet.get(j) {
+                run.to_lanes(j, &mut v.acc);
+            } else if lobes.get(j) {
+                let ej = lane(&e, j);
+                run.new_lobes(j, &ej, &mut v.acc);
             }
         }
         let idle = M4::from_fn(|j| slots[j].is_none());

@@ -8,7 +8,8 @@
 //! The order of the calls is the scalar loop's, so that every number a run
 //! reports is computed from the same values by the same code.
 
-use super::lanes::{State4, set_lane};
+use super::lanes::{State4, lane, set_lane};
+use super::metrics::Acc4;
 use super::plant::Wrench4;
 use super::sosmc::Ref4;
 use super::trig::Trig4;
@@ -59,6 +60,14 @@ pub struct Lane<'a> {
     until_record: u64,
     outcome: Outcome,
     k_end: u64,
+    /// The first step from which `acc.record` is not a quiet step
+    /// ([`crate::metrics::Hot`]): steps before it are recorded on the lanes.
+    quiet_until: u64,
+    /// Whether the quiet steps add to the steady-state window.
+    in_window: bool,
+    /// True while the lanes ([`Acc4`]) hold this run's per-step metrics and
+    /// `acc`'s copy of them is stale.
+    on_lanes: bool,
 }
 
 impl<'a> Lane<'a> {
@@ -100,6 +109,9 @@ impl<'a> Lane<'a> {
             until_record: 0,
             outcome: Outcome::Completed,
             k_end: 0,
+            quiet_until: 0,
+            in_window: false,
+            on_lanes: false,
             track,
         }
     }
@@ -126,13 +138,13 @@ impl<'a> Lane<'a> {
     pub fn start(
         &mut self,
         j: usize,
-        x: &State,
+        x4: &State4,
         trig: &Trig,
         within: bool,
         law: &mut LawInputs,
     ) -> bool {
         let k = self.k;
-        if !within && let Some(reason) = divergence(x, trig, self.sc) {
+        if !within && let Some(reason) = divergence(&lane(x4, j), trig, self.sc) {
             self.outcome = Outcome::Diverged {
                 t: self.t(),
                 step: k,
@@ -141,7 +153,7 @@ impl<'a> Lane<'a> {
             return false;
         }
         if let Some(h) = self.checksum.as_mut() {
-            *h = fnv_state(*h, x);
+            *h = fnv_state(*h, &lane(x4, j));
         }
         let mut fresh = false;
         if k >= self.next_switch {
@@ -169,50 +181,70 @@ impl<'a> Lane<'a> {
             }
         }
         if self.noisy {
-            let xm = corrupt(&mut self.rng, x, &self.sigma);
+            let xm = corrupt(&mut self.rng, &lane(x4, j), &self.sigma);
             set_lane(&mut law.x, j, &xm);
             law.t.set_lane(j, &Trig::of(&xm));
         }
         true
     }
 
-    /// The step's end, given the law's output and the mixer's: the metrics,
-    /// the sample, and the disturbance over the step into `w4`; false when
-    /// this was the run's last step.
+    /// True when this step's metrics are a quiet step made on the lanes
+    /// ([`Acc4::record`]), not by `acc.record`.
+    #[inline(always)]
+    pub fn quiet(&self) -> bool {
+        self.k < self.quiet_until
+    }
+
+    /// The step's end, given the law's output and the mixer's: the metrics
+    /// (unless the step is quiet: then the lanes make them, see
+    /// [`Lane::quiet`]), the sample, and the disturbance over the step into
+    /// `w4`; false when this was the run's last step. After a step that was
+    /// not quiet, [`Lane::to_lanes`] must follow once the lanes' update is done.
     #[inline(always)]
     pub fn end(
         &mut self,
         j: usize,
-        x: &State,
+        x4: &State4,
         out: impl FnOnce() -> ControlOutput,
-        mixed: &Mixed,
-        u: &[f64; 4],
+        mixed: impl FnOnce() -> Mixed,
+        acc4: &Acc4,
         w4: &mut Wrench4,
     ) -> bool {
         let k = self.k;
-        let r = &self.r;
         let last = k == self.n;
-        self.acc.record(
-            k,
-            x,
-            &r.pos,
-            self.seg,
-            &self.target,
-            (!last).then_some((u, &mixed.u, mixed.realisable)),
-        );
+        let sample = self.until_record == 0 || last;
+        let quiet = self.quiet();
+        let (x, m, o) = if sample || !quiet {
+            (lane(x4, j), Some(mixed()), Some(out()))
+        } else {
+            ([0.0; crate::state::N_STATES], None, None)
+        };
+        if let (false, Some(m), Some(o)) = (quiet, &m, &o) {
+            self.from_lanes(j, acc4);
+            self.acc.record(
+                k,
+                &x,
+                &self.r.pos,
+                self.seg,
+                &self.target,
+                (!last).then_some((&o.u, &m.u, m.realisable)),
+            );
+            let (event, adding) = self.acc.window_plan(k);
+            self.quiet_until = event.min(self.next_switch).min(self.n);
+            self.in_window = adding;
+        }
         self.k_end = k + 1;
-        if self.until_record == 0 || last {
+        if let (true, Some(m), Some(o)) = (sample, m, o) {
             self.until_record = self.every;
-            let o = out();
             self.samples.push(Sample {
                 t: self.t(),
-                x: *x,
+                x,
                 u: o.u,
-                u_applied: mixed.u,
+                u_applied: m.u,
                 s: o.s,
                 c: o.c,
-                r: r.pos,
-                omega_sq: mixed.omega_sq,
+                r: self.r.pos,
+                omega_sq: m.omega_sq,
             });
         }
         self.until_record -= 1;
@@ -228,8 +260,38 @@ impl<'a> Lane<'a> {
         true
     }
 
-    /// The run's result, as `simulate_body` returns it.
-    pub fn finish(self) -> SimResult {
+    /// `acc` takes this run's per-step metrics back from lane `j`.
+    #[inline(always)]
+    fn from_lanes(&mut self, j: usize, acc4: &Acc4) {
+        if self.on_lanes {
+            self.acc.set_hot(&acc4.lane(j));
+            self.on_lanes = false;
+        }
+    }
+
+    /// Lane `j` takes this run's per-step metrics from `acc` (after a step
+    /// that was not quiet); a no-op while the lanes hold them.
+    #[inline(always)]
+    pub fn to_lanes(&mut self, j: usize, acc4: &mut Acc4) {
+        if !self.on_lanes {
+            acc4.set_lane(j, &self.acc.hot(), self.in_window);
+            self.on_lanes = true;
+        }
+    }
+
+    /// A quiet step on the lanes found lobes starting in this run (errors
+    /// `e`): the scalar tracker makes them, as its `sample` would have.
+    #[cold]
+    pub fn new_lobes(&mut self, j: usize, e: &[f64; 4], acc4: &mut Acc4) {
+        self.from_lanes(j, acc4);
+        self.acc.new_lobes(e);
+        self.to_lanes(j, acc4);
+    }
+
+    /// The run's result, as `simulate_body` returns it (lane `j` of `acc4`
+    /// holds its metrics if the lanes have them).
+    pub fn finish(mut self, j: usize, acc4: &Acc4) -> SimResult {
+        self.from_lanes(j, acc4);
         let pl = self.sc.controller.placement;
         SimResult {
             outcome: self.outcome,

@@ -25,6 +25,7 @@
 pub mod group;
 pub mod lane;
 pub mod lanes;
+pub mod metrics;
 pub mod mixer;
 pub mod plant;
 pub mod sosmc;

@@ -81,6 +81,32 @@ fn random_scenario(rng: &mut Pcg32) -> Scenario {
     sc.initial[idx::PHI] = u(-0.6, 0.6);
     sc.initial[idx::DTHETA] = u(-3.0, 3.0);
     sc.initial[idx::DPSI] = u(-1.0, 1.0);
+    // The paper's setpoints come at 10 s, 20 s, …: squeezed into the run, so
+    // that the metrics see switches (segments, steps, the steady-state
+    // windows, lobes) within its few seconds; sometimes a switch that moves
+    // nothing, a smooth shape, or a circling path instead.
+    let r = &mut sc.reference;
+    if u(0.0, 1.0) < 0.7 {
+        let squeeze = u(0.01, 0.12);
+        for w in &mut r.waypoints {
+            w.t *= squeeze;
+        }
+        if u(0.0, 1.0) < 0.3 {
+            let w1 = r.waypoints[1];
+            r.waypoints[2] = crate::reference::Waypoint {
+                t: r.waypoints[2].t,
+                ..w1
+            };
+        }
+        r.transition = u(0.02, 1.0);
+        r.shape = crate::reference::Shape::ALL[(u(0.0, 3.0) as usize).min(2)];
+    }
+    if u(0.0, 1.0) < 0.08 {
+        r.path = Some(crate::path::Path::Circle(crate::path::Orbit {
+            period: u(1.0, 6.0),
+            ..Default::default()
+        }));
+    }
     sc
 }
 
@@ -117,6 +143,14 @@ fn lockstep_lanes_equal_scalar_runs() {
     jittered.mixer.jitter = 0.002;
     let mut bad = odd.clone();
     bad.dt = -1.0;
+    // Whole paper runs (50 s, every switch, window and lobe), among them.
+    let paper = Scenario::default();
+    scs.insert(11, paper.clone());
+    scs.insert(30, paper.clone().with_preset(Preset::S33));
+    let mut clamped = paper;
+    clamped.mixer.saturate = true;
+    clamped.mixer.omega_sq_max = 0.6;
+    scs.insert(45, clamped);
     for (at, sc) in [rk45, stage, pid, sampled, implicit, sensed, jittered, bad]
         .into_iter()
         .enumerate()
@@ -142,6 +176,22 @@ fn lockstep_lanes_equal_scalar_runs() {
         .filter_map(|r| r.as_ref().ok().map(|r| r.steps))
         .collect();
     assert!(lengths.len() > 30, "runs of many lengths");
+    // The metrics' events happen within the runs, not only at their ends.
+    let metrics = || {
+        scalar
+            .iter()
+            .filter_map(|r| r.as_ref().ok().map(|r| &r.metrics))
+    };
+    let switched = metrics().filter(|m| m.yardstick_segments.len() > 8).count();
+    assert!(switched > 10, "{switched} runs with switches");
+    let windows = metrics()
+        .filter(|m| m.steady_state_per_switch.len() > 2)
+        .count();
+    assert!(windows > 10, "{windows} runs with several windows");
+    let crossed = metrics()
+        .filter(|m| m.oscillation.crossings.iter().flatten().sum::<u64>() > 0)
+        .count();
+    assert!(crossed > 5, "{crossed} runs with lobes after the first");
     assert!(scalar.iter().any(|r| r.is_err()), "one refused");
     for lanes in [4, 3, 2] {
         let lock = run_all(&refs, lanes, opts);
