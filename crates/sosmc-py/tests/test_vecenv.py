@@ -310,3 +310,40 @@ def test_vecenv_threads_give_the_same_bits():
     assert res[0][2][900] and res[1][2][900]
     with pytest.raises(ValueError, match="threads"):
         sosmc.VecEnv(2, threads=-1)
+
+
+def test_vecenv_gymnasium_spaces():
+    """With gymnasium: Boxes of the shapes and dtype the arrays have, and an
+    observation and a sampled action that they contain."""
+    gym = pytest.importorskip("gymnasium")
+    env = sosmc.VecEnv(3, short())
+    assert isinstance(env.single_observation_space, gym.spaces.Box)
+    assert env.single_observation_space.shape == (12,)
+    assert env.single_action_space.shape == (4,)
+    assert env.observation_space.shape == (3, 12) == env.observation_shape
+    assert env.action_space.shape == (3, 4) == env.action_shape
+    assert env.observation_space.dtype == np.float64 and env.action_space.dtype == np.float64
+    obs, _ = env.reset()
+    assert env.observation_space.contains(obs)
+    u = env.action_space.sample()
+    assert u.shape == (3, 4) and u.dtype == np.float64
+    obs, *_ = env.step(np.tile([1.0, 0, 0, 0], (3, 1)))
+    assert env.observation_space.contains(obs)
+    assert env.single_observation_space.contains(obs[0])
+
+
+def test_vecenv_spaces_without_gymnasium_say_so(monkeypatch):
+    """Without gymnasium VecEnv works, and its spaces raise AttributeError
+    naming the package (so hasattr is False)."""
+    import sys
+
+    for name in [m for m in sys.modules if m == "gymnasium" or m.startswith("gymnasium.")]:
+        monkeypatch.delitem(sys.modules, name)
+    monkeypatch.setitem(sys.modules, "gymnasium", None)
+    env = sosmc.VecEnv(2, short())
+    obs, _ = env.reset()
+    assert obs.shape == (2, 12)
+    for attr in ("single_observation_space", "single_action_space", "observation_space", "action_space"):
+        assert not hasattr(env, attr)
+        with pytest.raises(AttributeError, match="gymnasium"):
+            getattr(env, attr)

@@ -56,13 +56,25 @@ class VecEnv:
       (``statuses()`` gives the reason); ``truncated`` (n,) bool: it reached the
       scenario's end (t = duration).
 
+    - Spaces, when the ``gymnasium`` package is importable (optional:
+      ``pip install sosmc[gym]``): ``single_observation_space`` Box(−∞, ∞,
+      (12,), float64), ``single_action_space`` Box(−∞, ∞, (4,), float64), and
+      ``observation_space``/``action_space`` those batched to (n, 12) and
+      (n, 4) (``gymnasium.vector.utils.batch_space``). Without gymnasium these
+      four raise AttributeError saying so (``hasattr`` is False); the shapes
+      are always ``observation_shape`` and ``action_shape``.
+
     Where it differs from Gymnasium: no autoreset (Gymnasium's "disabled"
     mode): a stopped vehicle stays stopped, keeps its last observation and
     flags, and ignores its row of u, until ``reset()``, which restarts all of
-    them; ``step`` after every vehicle has stopped raises ValueError. No
-    ``observation_space``/``action_space`` objects (the shapes are
-    ``observation_shape`` and ``action_shape``). The arrays returned are fresh
-    each step and read-only (``.copy()`` gives one to change).
+    them; ``step`` after every vehicle has stopped raises ValueError. The
+    action space is unbounded: the plant takes any finite u (or ω²), and
+    limits, if any, are the scenario's mixer's (``mixer.saturate``), applied
+    inside the step rather than refused. It is not a subclass of
+    ``gymnasium.vector.VectorEnv`` (so that gymnasium stays optional); no
+    ``render``, no ``call``/``get_attr``/``set_attr``, no wrappers' ``unwrapped``.
+    The arrays returned are fresh each step and read-only (``.copy()`` gives
+    one to change).
 
     Bad input: u of another shape raises ValueError naming the shape expected;
     a numpy array of another dtype raises TypeError (anything else is
@@ -105,6 +117,51 @@ class VecEnv:
         self.control_dt: float = self._core.control_dt
         self.steps: int = self._core.steps
         self.t: float = 0.0
+
+    def _spaces(self, name: str) -> Any:
+        """The four Gymnasium spaces, made on first use; AttributeError naming
+        the missing package when gymnasium cannot be imported."""
+        spaces = self.__dict__.get("_gym_spaces")
+        if spaces is None:
+            try:
+                from gymnasium import spaces as gs
+                from gymnasium.vector.utils import batch_space
+            except ImportError:
+                raise AttributeError(
+                    f"VecEnv.{name} needs the gymnasium package, which is not installed "
+                    f"(pip install gymnasium, or sosmc[gym]); the shapes are "
+                    f"observation_shape {self.observation_shape} and action_shape {self.action_shape}"
+                ) from None
+            obs = gs.Box(-np.inf, np.inf, shape=(12,), dtype=np.float64)
+            act = gs.Box(-np.inf, np.inf, shape=(4,), dtype=np.float64)
+            spaces = {
+                "single_observation_space": obs,
+                "single_action_space": act,
+                "observation_space": batch_space(obs, self.num_envs),
+                "action_space": batch_space(act, self.num_envs),
+            }
+            self.__dict__["_gym_spaces"] = spaces
+        return spaces[name]
+
+    @property
+    def single_observation_space(self) -> Any:
+        """One vehicle's observation: gymnasium Box(−∞, ∞, (12,), float64)."""
+        return self._spaces("single_observation_space")
+
+    @property
+    def single_action_space(self) -> Any:
+        """One vehicle's u (or ω²): gymnasium Box(−∞, ∞, (4,), float64)."""
+        return self._spaces("single_action_space")
+
+    @property
+    def observation_space(self) -> Any:
+        """The batch's observations: gymnasium Box of shape (n, 12)."""
+        return self._spaces("observation_space")
+
+    @property
+    def action_space(self) -> Any:
+        """The batch's u: gymnasium Box of shape (n, 4)."""
+        return self._spaces("action_space")
 
     def _info(self, reference: bytes, t: float) -> Dict[str, Any]:
         self.t = t
