@@ -187,7 +187,7 @@ fn run_group_body(runs: &[&Scenario], lanes: usize, opts: RunOptions) -> Vec<Sim
                 continue;
             };
             if !quiet.get(j) {
-                run.to_lanes(j, &mut v.acc);
+                run.hand_to_lanes(j, &mut v.acc);
             } else if lobes.get(j) {
                 let ej = lane(&e, j);
                 run.new_lobes(j, &ej, &mut v.acc);

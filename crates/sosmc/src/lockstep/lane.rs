@@ -199,7 +199,7 @@ impl<'a> Lane<'a> {
     /// (unless the step is quiet: then the lanes make them, see
     /// [`Lane::quiet`]), the sample, and the disturbance over the step into
     /// `w4`; false when this was the run's last step. After a step that was
-    /// not quiet, [`Lane::to_lanes`] must follow once the lanes' update is done.
+    /// not quiet, [`Lane::hand_to_lanes`] must follow once the lanes' update is done.
     #[inline(always)]
     pub fn end(
         &mut self,
@@ -220,7 +220,7 @@ impl<'a> Lane<'a> {
             ([0.0; crate::state::N_STATES], None, None)
         };
         if let (false, Some(m), Some(o)) = (quiet, &m, &o) {
-            self.from_lanes(j, acc4);
+            self.take_from_lanes(j, acc4);
             self.acc.record(
                 k,
                 &x,
@@ -262,7 +262,7 @@ impl<'a> Lane<'a> {
 
     /// `acc` takes this run's per-step metrics back from lane `j`.
     #[inline(always)]
-    fn from_lanes(&mut self, j: usize, acc4: &Acc4) {
+    fn take_from_lanes(&mut self, j: usize, acc4: &Acc4) {
         if self.on_lanes {
             self.acc.set_hot(&acc4.lane(j));
             self.on_lanes = false;
@@ -272,7 +272,7 @@ impl<'a> Lane<'a> {
     /// Lane `j` takes this run's per-step metrics from `acc` (after a step
     /// that was not quiet); a no-op while the lanes hold them.
     #[inline(always)]
-    pub fn to_lanes(&mut self, j: usize, acc4: &mut Acc4) {
+    pub fn hand_to_lanes(&mut self, j: usize, acc4: &mut Acc4) {
         if !self.on_lanes {
             acc4.set_lane(j, &self.acc.hot(), self.in_window);
             self.on_lanes = true;
@@ -283,15 +283,15 @@ impl<'a> Lane<'a> {
     /// `e`): the scalar tracker makes them, as its `sample` would have.
     #[cold]
     pub fn new_lobes(&mut self, j: usize, e: &[f64; 4], acc4: &mut Acc4) {
-        self.from_lanes(j, acc4);
+        self.take_from_lanes(j, acc4);
         self.acc.new_lobes(e);
-        self.to_lanes(j, acc4);
+        self.hand_to_lanes(j, acc4);
     }
 
     /// The run's result, as `simulate_body` returns it (lane `j` of `acc4`
     /// holds its metrics if the lanes have them).
     pub fn finish(mut self, j: usize, acc4: &Acc4) -> SimResult {
-        self.from_lanes(j, acc4);
+        self.take_from_lanes(j, acc4);
         let pl = self.sc.controller.placement;
         SimResult {
             outcome: self.outcome,

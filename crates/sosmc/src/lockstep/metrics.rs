@@ -1,12 +1,12 @@
 //! The per-step metrics of a lockstep group on the lanes: the update
 //! [`crate::metrics::Accumulator::record`] makes at a quiet step (see
-//! [`Hot`]), for four runs at once.
+//! `metrics::Hot`), for four runs at once.
 //!
 //! Each run keeps its own [`crate::metrics::Accumulator`] for everything
 //! else (segments, steps, windows, lobes). At a step that is not quiet the
-//! run takes its values back from the lanes ([`Acc4::lane`]), the scalar
+//! run takes its values back from the lanes (`Acc4::lane`), the scalar
 //! `record` makes the step, and the lanes take the result
-//! ([`Acc4::set_lane`]); a lobe start found on the lanes goes through the
+//! (`Acc4::set_lane`); a lobe start found on the lanes goes through the
 //! scalar tracker the same way. In between, each lane makes the scalar
 //! update's operations on the same values in the same order (per axis a,
 //! with e = r_a − x_a and m = |e|):
