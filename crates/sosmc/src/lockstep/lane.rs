@@ -1,8 +1,9 @@
 //! One run's scalar side in a lockstep group: everything of
 //! [`crate::sim`]'s loop that is not the law, the mixer or the plant: the
 //! step counter and clock, the divergence checks, the checksum, the
-//! reference's segments, the measurement noise, the metrics
-//! ([`Accumulator`], per run and per step, as in the scalar loop), the
+//! reference's segments, the measurement noise, the metrics' steps that are
+//! not quiet ([`Accumulator`], as in the scalar loop; the quiet ones are made
+//! on the lanes, [`super::metrics`], and handed back and forth), the
 //! recorded samples and the disturbance.
 //!
 //! The order of the calls is the scalar loop's, so that every number a run

@@ -1,8 +1,9 @@
 //! Lockstep batches: several runs of a batch advance side by side, the law,
 //! the mixer and the plant's RK4 step computed for four runs at once in a
 //! structure-of-arrays step ([`lanes::F4`], which the compiler packs into SIMD
-//! registers), while each run keeps its own scalar bookkeeping: divergence
-//! checks, metrics, noise, reference, samples ([`lane`]).
+//! registers), with the per-step metrics of most steps ([`metrics`]), while
+//! each run keeps its own scalar bookkeeping: divergence checks, the metrics'
+//! rarer events, noise, reference, samples ([`lane`]).
 //!
 //! **Every run's result is bit for bit its scalar run's** ([`crate::sim::run_with`]):
 //! the same `SimResult`, the same checksum of every state at every step.
