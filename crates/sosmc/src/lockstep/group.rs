@@ -135,7 +135,12 @@ fn run_group_body(runs: &[&Scenario], lanes: usize, opts: RunOptions) -> Vec<Sim
             ang[2] - v.prev_ang[2],
         ];
         let mut trig = v.prev_trig.shifted_from(&inc, fresh, || ang);
-        v.law_in.x = x;
+        // The law's states: the true ones, unless some lane measures them
+        // with noise (then that lane's are written over by its `start`).
+        let noisy = slots.iter().flatten().any(Lane::noisy);
+        if noisy {
+            v.law_in.x = x;
+        }
         v.law_in.t = trig;
         for j in 0..LANES {
             if slots[j].as_ref().is_some_and(Lane::fresh_trig) {
@@ -155,7 +160,8 @@ fn run_group_body(runs: &[&Scenario], lanes: usize, opts: RunOptions) -> Vec<Sim
                 retire(&mut slots[j], j, &v.acc, &mut results);
             }
         }
-        let out = v.law.compute(&v.law_in.x, &v.law_in.t, &v.law_in.r);
+        let law_x = if noisy { &v.law_in.x } else { &x };
+        let out = v.law.compute(law_x, &v.law_in.t, &v.law_in.r);
         let mixed = v.mixer.mix(&out.u);
         // Before the runs' step counters move on: which lanes' metrics are a
         // quiet step on the lanes, and each lane's step.

@@ -117,6 +117,13 @@ impl<'a> Lane<'a> {
         }
     }
 
+    /// True when the law sees a noisy measurement of the state (written into
+    /// the law's inputs by [`Lane::start`]), not the state itself.
+    #[inline(always)]
+    pub fn noisy(&self) -> bool {
+        self.noisy
+    }
+
     /// True when this step's sin/cos are fresh libm values, not rotated on.
     #[inline(always)]
     pub fn fresh_trig(&self) -> bool {
