@@ -113,8 +113,10 @@ pub fn chattering_md(runs: &[ChatterRun]) -> String {
          (describing function); *all harmonics*: the relay's cycle with every odd harmonic kept. \
          The describing function assumes the linear part filters the harmonics out; where the \
          control rate is the integration rate and nothing lags, the pure sign flips at half the \
-         sample rate instead, above what the spectrum of the flight can show a cycle in. Σ|Δu3|/s is \
-         the chattering index (total variation per second).\n\n\
+         sample rate, the half-rate cycle the prediction names there (near 500 Hz). With the \
+         boundary layer no cycle is predicted (the loop's gain at the phase crossover is below \
+         1/slope), and the strongest line is the moves' own. Σ|Δu3|/s is the chattering index \
+         (total variation per second).\n\n\
          | loop | what it sets | design | Σ\\|Δu3\\|/s (N·m/s) | measured u3 Hz (amplitude) | predicted Hz (amplitude) | all harmonics Hz | predicted / measured |\n\
          |---|---|---|---|---|---|---|---|\n",
     );

@@ -8,6 +8,7 @@
 //! for a run ([`Lab::chattering`]), not on every re-run.
 
 use super::{side_color, side_title, warn_color};
+use crate::model::chattering::Chatter;
 use crate::model::lab::{Lab, Side};
 use egui::{RichText, Ui};
 use egui_plot::{Legend, Line, LineStyle, Plot, PlotPoints, VLine};
@@ -76,6 +77,31 @@ fn words(ui: &mut Ui, title: &str, c: &ChatteringSpectrum) {
     );
 }
 
+/// The highest frequency drawn, Hz: three times the highest line measured or
+/// predicted on either side (at least 20 Hz, at most the Nyquist frequency),
+/// so that a cycle at 16 Hz is not a sliver at the left of a 500 Hz axis
+/// while the half-rate flip of the pure sign at 1 kHz still shows. The plot
+/// zooms as every plot does.
+fn shown_up_to(got: &[(Side, String, &Chatter)]) -> f64 {
+    let mut hi: f64 = 0.0;
+    let mut nyquist: f64 = 0.0;
+    for (_, _, c) in got {
+        let s = &c.spectrum;
+        nyquist = nyquist.max(s.sample_rate / 2.0);
+        if let Some(sp) = &s.spectra {
+            for l in [sp.u2.dominant, sp.u3.dominant].into_iter().flatten() {
+                hi = hi.max(l.freq);
+            }
+        }
+        if let Some(p) = &s.predicted {
+            for cy in [p.x_theta.cycle, p.y_phi.cycle].into_iter().flatten() {
+                hi = hi.max(cy.freq);
+            }
+        }
+    }
+    (3.0 * hi).max(20.0).min(nyquist.max(20.0))
+}
+
 /// The tab: words, then the u2 and u3 spectra side by side.
 pub fn chattering_ui(ui: &mut Ui, lab: &Lab) -> egui::Response {
     ui.label(
@@ -107,6 +133,7 @@ pub fn chattering_ui(ui: &mut Ui, lab: &Lab) -> egui::Response {
             }
         }
     }
+    let top = shown_up_to(&got);
     let avail = ui.available_size();
     let gap = ui.spacing().item_spacing.x;
     let w = ((avail.x - gap) / 2.0).max(120.0);
@@ -131,6 +158,7 @@ pub fn chattering_ui(ui: &mut Ui, lab: &Lab) -> egui::Response {
                             .iter()
                             .enumerate()
                             .skip(1)
+                            .take_while(|(i, _)| p.freq(*i) <= top)
                             .filter(|(_, d)| **d > 0.0)
                             .map(|(i, d)| [p.freq(i), d.log10()])
                             .collect();

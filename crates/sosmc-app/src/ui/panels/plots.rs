@@ -146,7 +146,9 @@ fn estimate_series(samples: &[Sample], est: &[sosmc::State], i: usize) -> PlotPo
 
 /// The tab bar and the plots of the chosen tab, filling the available space.
 pub fn plots_ui(ui: &mut Ui, lab: &Lab, t_play: f64, tab: &mut PlotTab) -> egui::Response {
-    ui.horizontal(|ui| {
+    // Wrapped: a narrow centre panel puts the last tabs on a second row
+    // instead of pushing the plots out of view.
+    ui.horizontal_wrapped(|ui| {
         for t in PlotTab::ALL {
             ui.selectable_value(tab, t, t.name());
         }
