@@ -324,8 +324,13 @@ async function main() {
             if (r.status.error) fail(`worker error: ${r.status.error}`);
             if (r.status.done !== bigIdx.length) fail(`${r.status.done} of ${bigIdx.length} rows`);
             const iv = r.intervals.slice(1);
+            // The field's unit: quad-steps per second (one vehicle advanced one
+            // step), over the runs that flew the whole scenario (each duration/dt steps).
+            const stepsPerRun = Math.round(s0.params.a.duration / s0.params.a.dt);
+            const flown = JSON.parse(r.rows).filter((x) => x.row.status === "ok").length;
             const fig = {
                 s: Number((r.ms / 1000).toFixed(2)),
+                quad_steps_per_s: Number(((flown * stepsPerRun) / (r.ms / 1000)).toPrecision(3)),
                 ms_per_run_per_worker: Number(((r.ms * count) / bigIdx.length).toFixed(2)),
                 per_worker: r.status.per_worker,
                 frames: iv.length,
@@ -343,7 +348,7 @@ async function main() {
                 .map(([x, t], i) => ({ i, ms: Number(x.toFixed(1)), at_ms: Math.round(t) }))
                 .filter((f) => f.ms >= frameLimitMs).slice(0, 10);
             if (over > iv.length / 100) fail(`${over} of ${iv.length} frame intervals ≥ ${frameLimitMs} ms; ${JSON.stringify(fig)}`);
-            const note = `${fig.s} s (${fig.ms_per_run_per_worker} ms per run per worker, per worker ${JSON.stringify(fig.per_worker)}), ` +
+            const note = `${fig.s} s (${fig.quad_steps_per_s} quad-steps/s, ${fig.ms_per_run_per_worker} ms per run per worker, per worker ${JSON.stringify(fig.per_worker)}), ` +
                 `frame intervals median ${fig.frame_interval_ms.median} / p95 ${fig.frame_interval_ms.p95} / max ${fig.frame_interval_ms.max} ms over ${iv.length} frames, ` +
                 `${over} ≥ ${frameLimitMs} ms`;
             if (count === 2 && fig.s > goalS) fail(`${note}: over the ${goalS} s goal`);
