@@ -3,6 +3,7 @@
 //! say, and a combination the core refuses (motors with RK45) changes
 //! nothing and says why.
 
+use crate::support::type_into;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use sosmc::integrate::Method;
@@ -72,18 +73,6 @@ fn the_implicit_reaching_law_is_a_gains_switch() {
         h.state().lab.scenario(side).controller.gains.sliding,
         sosmc::Sliding::Implicit
     );
-}
-
-/// Replaces the text of the field `name` and presses Enter.
-fn type_into(h: &mut Harness<'_, SosmcApp>, name: &str, text: &str) {
-    use egui::{Key, Modifiers};
-    h.get_by_label(name).focus();
-    h.run();
-    h.key_press_modifiers(Modifiers::COMMAND, Key::A);
-    h.get_by_label(name).type_text(text);
-    h.run();
-    h.key_press(Key::Enter);
-    h.run();
 }
 
 #[test]

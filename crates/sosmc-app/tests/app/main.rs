@@ -16,5 +16,6 @@ mod reference_editor;
 mod reproduce;
 mod study;
 mod super_twisting;
+mod support;
 mod sweep;
 mod ui;

@@ -4,9 +4,9 @@
 //! away from an equilibrium, and the same change through the browser hook's
 //! path and a link.
 
+use crate::support::type_into;
 use base64::Engine;
 use base64::engine::general_purpose::URL_SAFE_NO_PAD;
-use egui::{Key, Modifiers};
 use egui_kittest::Harness;
 use egui_kittest::kittest::{NodeT, Queryable};
 use serde_json::json;
@@ -19,17 +19,6 @@ fn harness() -> Harness<'static, SosmcApp> {
         .build_eframe(|cc| SosmcApp::new(cc));
     h.run();
     h
-}
-
-/// Replaces the text of the field `name` and presses Enter.
-fn type_into(h: &mut Harness<'_, SosmcApp>, name: &str, text: &str) {
-    h.get_by_label(name).focus();
-    h.run();
-    h.key_press_modifiers(Modifiers::COMMAND, Key::A);
-    h.get_by_label(name).type_text(text);
-    h.run();
-    h.key_press(Key::Enter);
-    h.run();
 }
 
 /// How many accessible nodes have a label containing `text`.

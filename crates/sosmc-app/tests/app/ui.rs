@@ -1,7 +1,7 @@
 //! The lab's UI driven headlessly through egui_kittest, by accessible label,
 //! as a user would: sliders, typed values, the preset picker, the banner.
 
-use egui::{Key, Modifiers};
+use crate::support::type_into;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use sosmc::Preset;
@@ -17,17 +17,6 @@ fn harness() -> Harness<'static, SosmcApp> {
 
 fn rmse_x(h: &Harness<'_, SosmcApp>, side: Side) -> f64 {
     h.state().lab.result(side).expect("a run").metrics.rmse.x
-}
-
-/// Replaces the text of the field `name` and presses Enter.
-fn type_into(h: &mut Harness<'_, SosmcApp>, name: &str, text: &str) {
-    h.get_by_label(name).focus();
-    h.run();
-    h.key_press_modifiers(Modifiers::COMMAND, Key::A);
-    h.get_by_label(name).type_text(text);
-    h.run();
-    h.key_press(Key::Enter);
-    h.run();
 }
 
 #[test]
