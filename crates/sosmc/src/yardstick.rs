@@ -28,6 +28,9 @@ use crate::metrics::{AXES, Axes, AxesOpt, Metrics};
 use crate::table::{MetricRow, Reading};
 use serde::{Deserialize, Serialize};
 
+/// `last_out` while |e| has not left the band.
+const NEVER: u64 = u64::MAX;
+
 /// The settling band, as a fraction of the step.
 pub const BAND: f64 = 0.05;
 
@@ -85,8 +88,10 @@ pub struct Tracker {
     /// The 5 % band of the axis's step in this segment (+∞ when it did not step).
     band: [f64; 4],
     step: [f64; 4],
-    /// Last step at which |e| was outside the band, or None.
-    last_out: [Option<u64>; 4],
+    /// Last step at which |e| was outside the band, or [`NEVER`]: a plain
+    /// integer rather than an `Option`, so the per-step update is a select
+    /// over four lanes and compiles without branches.
+    last_out: [u64; 4],
     segments: Vec<SegmentYardstick>,
 }
 
@@ -116,7 +121,7 @@ impl Tracker {
             tabs: [0.0; 4],
             band: [f64::INFINITY; 4],
             step: [0.0; 4],
-            last_out: [None; 4],
+            last_out: [NEVER; 4],
             segments: Vec::new(),
         }
     }
@@ -129,7 +134,7 @@ impl Tracker {
             sq: self.sq,
             tabs: self.tabs,
             band: self.band,
-            last_out: self.last_out,
+            last_out: self.last_out.map(|k| (k != NEVER).then_some(k)),
         }
     }
 
@@ -140,7 +145,7 @@ impl Tracker {
         self.sq = h.sq;
         self.tabs = h.tabs;
         self.band = h.band;
-        self.last_out = h.last_out;
+        self.last_out = h.last_out.map(|k| k.unwrap_or(NEVER));
     }
 
     fn close(&mut self, k_end: u64, dt: f64) {
@@ -150,7 +155,8 @@ impl Tracker {
         let length = (k_end - self.k_start.min(k_end)) as f64 * dt;
         for a in 0..4 {
             let stepped = self.band[a].is_finite();
-            let (settling, capped) = match (stepped, self.last_out[a]) {
+            let last = (self.last_out[a] != NEVER).then_some(self.last_out[a]);
+            let (settling, capped) = match (stepped, last) {
                 (false, _) => (None, false),
                 (true, None) => (Some(0.0), false),
                 (true, Some(k)) if k + 1 >= k_end => (Some(length), true),
@@ -186,7 +192,7 @@ impl Tracker {
             self.abs[a] = 0.0;
             self.sq[a] = 0.0;
             self.tabs[a] = 0.0;
-            self.last_out[a] = None;
+            self.last_out[a] = NEVER;
         }
     }
 
@@ -195,16 +201,20 @@ impl Tracker {
     #[inline(always)]
     pub fn sample(&mut self, k: u64, e: &[f64; 4], interval: bool) {
         let n = (k - self.k_start.min(k)) as f64;
-        for a in 0..4 {
-            let m = e[a].abs();
-            if interval {
-                self.abs[a] += m;
+        let m = e.map(f64::abs);
+        if interval {
+            for a in 0..4 {
+                self.abs[a] += m[a];
                 self.sq[a] += e[a] * e[a];
-                self.tabs[a] += n * m;
+                self.tabs[a] += n * m[a];
             }
-            if m > self.band[a] {
-                self.last_out[a] = Some(k);
-            }
+        }
+        for a in 0..4 {
+            self.last_out[a] = if m[a] > self.band[a] {
+                k
+            } else {
+                self.last_out[a]
+            };
         }
     }
 
