@@ -43,6 +43,7 @@ pub fn gather(base: &Scenario, runner: &dyn Fn(&Spec) -> Vec<Row>) -> Result<Opt
         omega0,
         cost: Cost::parse(COST)?,
         max_evals: EVALS,
+        constraints: Default::default(),
     };
     let at_speed = optimum_shape(&s, runner)?;
     let shapes: Vec<(String, [f64; 2])> = ShapeName::all()
@@ -55,6 +56,7 @@ pub fn gather(base: &Scenario, runner: &dyn Fn(&Spec) -> Vec<Row>) -> Result<Opt
         &Bounds {
             max_tilt: MAX_TILT,
             realisable: false,
+            settled: false,
         },
         &Range::default(),
         runner,

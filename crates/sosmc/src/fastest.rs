@@ -9,10 +9,12 @@
 //! bisection (flights of one step are batched through the caller's runner,
 //! so the core stays free of threads). Hard constraints, not penalties: a
 //! speed is inside when the run flies the whole duration, its peak |φ| and
-//! |θ| are at most `max_tilt`, and (with `realisable`) no step asks a rotor
-//! for ω² < 0 (`unrealisable_steps` = 0).
+//! |θ| are at most `max_tilt`, (with `realisable`) no step asks a rotor
+//! for ω² < 0 (`unrealisable_steps` = 0), and (with `settled`) every x, y
+//! step settles to 2 % before the next. The same checks ([`Constraints`],
+//! [`breaches`]) are the shape search's hard constraints.
 
-use crate::batch::{Row, Spec, Status, Variant};
+use crate::batch::{Cell, Row, Spec, Status, Variant};
 use crate::control::shape::custom;
 use crate::scenario::Scenario;
 
@@ -23,6 +25,9 @@ pub struct Bounds {
     pub max_tilt: f64,
     /// Refuse any step that needs ω² < 0.
     pub realisable: bool,
+    /// Refuse a flight in which some x or y step never settles to 2 %
+    /// before the next one (`settling_time` never reached).
+    pub settled: bool,
 }
 
 impl Default for Bounds {
@@ -30,8 +35,172 @@ impl Default for Bounds {
         Self {
             max_tilt: 0.1,
             realisable: false,
+            settled: false,
         }
     }
+}
+
+impl Bounds {
+    /// The same bounds as [`Constraints`], the form the shape search shares.
+    pub fn constraints(&self) -> Constraints {
+        Constraints {
+            max_tilt: Some(self.max_tilt),
+            realisable: self.realisable,
+            settled: self.settled,
+        }
+    }
+}
+
+/// Hard constraints on a design's flight, shared by both questions of
+/// "optimum" ([`fastest`] and [`crate::shape_search`]): a design that breaks
+/// one is never the answer while one that meets them all was seen. Each is
+/// off unless given, so a search without them is the unconstrained one.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Constraints {
+    /// Largest peak |φ|, |θ|, rad.
+    pub max_tilt: Option<f64>,
+    /// No step may ask a rotor for ω² < 0 (`unrealisable_steps` = 0).
+    pub realisable: bool,
+    /// Every x and y step settles to 2 % before the next one.
+    pub settled: bool,
+}
+
+impl Constraints {
+    /// True when no constraint is asked for.
+    pub fn none(&self) -> bool {
+        self.max_tilt.is_none() && !self.realisable && !self.settled
+    }
+
+    /// Refuses a bound that cannot be met by any flight: (setting, problem).
+    pub fn validate(&self) -> Result<(), (&'static str, String)> {
+        match self.max_tilt {
+            Some(t) if !(t.is_finite() && t > 0.0) => Err((
+                "max-tilt",
+                format!("must be a finite angle > 0 rad, got {t}"),
+            )),
+            _ => Ok(()),
+        }
+    }
+
+    /// One line naming what is asked: `peak |φ|, |θ| ≤ 0.1 rad, no ω² < 0`.
+    pub fn text(&self) -> String {
+        let mut v = Vec::new();
+        if let Some(t) = self.max_tilt {
+            v.push(format!("peak |φ|, |θ| ≤ {} rad", crate::table::number(t)));
+        }
+        if self.realisable {
+            v.push("no step needing ω² < 0".into());
+        }
+        if self.settled {
+            v.push("every x, y step settled to 2 % within the step".into());
+        }
+        if v.is_empty() {
+            "none".into()
+        } else {
+            v.join(", ")
+        }
+    }
+}
+
+/// One broken constraint of one flight.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Breach {
+    /// `flown`, `max_tilt`, `realisable` or `settled`.
+    pub constraint: String,
+    /// How far past it, relative, so breaches of different kinds add up:
+    /// tilt (peak − bound)/bound, realisable the fraction of the steps that
+    /// need ω² < 0, settled the fraction of the stepped x, y axes that never
+    /// settled, +∞ for a flight that did not complete or was not measured.
+    pub by: f64,
+    /// For a reader: `peak_tilt.phi 0.12 rad above 0.1 rad`.
+    pub text: String,
+}
+
+/// Every constraint of `c` that `row` breaks, in the order flown, tilt
+/// (φ, θ), realisable, settled; `steps` is the flight's number of steps
+/// (duration/dt), the scale of [`Breach::by`] for `realisable`. A row that
+/// did not fly breaks `flown` only when some constraint is asked.
+pub fn breaches(row: &Row, c: &Constraints, steps: f64) -> Vec<Breach> {
+    let mut out = Vec::new();
+    if c.none() {
+        return out;
+    }
+    let mut push = |constraint: &str, by: f64, text: String| {
+        out.push(Breach {
+            constraint: constraint.into(),
+            by,
+            text,
+        })
+    };
+    if row.status != Status::Ok {
+        push(
+            "flown",
+            f64::INFINITY,
+            format!("{}: {}", row.status.name(), row.reason),
+        );
+        return out;
+    }
+    let get = |k: &str| row.value(k);
+    if let Some(bound) = c.max_tilt {
+        for k in ["peak_tilt.phi", "peak_tilt.theta"] {
+            match get(k) {
+                Some(v) if v <= bound => {}
+                Some(v) => push(
+                    "max_tilt",
+                    (v - bound) / bound,
+                    format!(
+                        "{k} {} rad above {} rad",
+                        crate::table::number(v),
+                        crate::table::number(bound)
+                    ),
+                ),
+                None => push("max_tilt", f64::INFINITY, format!("{k} not measured")),
+            }
+        }
+    }
+    if c.realisable {
+        match get("unrealisable_steps") {
+            Some(0.0) => {}
+            Some(n) => push(
+                "realisable",
+                if steps > 0.0 {
+                    n / steps
+                } else {
+                    f64::INFINITY
+                },
+                format!("{n} steps need ω² < 0"),
+            ),
+            None => push(
+                "realisable",
+                f64::INFINITY,
+                "unrealisable_steps not measured".into(),
+            ),
+        }
+    }
+    if c.settled {
+        let never: Vec<&str> = ["x", "y"]
+            .into_iter()
+            .filter(|a| row.metric(&format!("settling_time.{a}")) == Some(Cell::Never))
+            .collect();
+        if !never.is_empty() {
+            push(
+                "settled",
+                never.len() as f64 / 2.0,
+                format!(
+                    "a step on {} never settled to 2 % before the next",
+                    never.join(" and ")
+                ),
+            );
+        }
+    }
+    out
+}
+
+/// The total of the breaches' relative amounts: 0 for a feasible flight,
+/// the measure by which the least-violating design is chosen.
+pub fn violation(b: &[Breach]) -> f64 {
+    b.iter().map(|b| b.by).sum()
 }
 
 /// The search's range and resolution.
@@ -75,33 +244,12 @@ pub fn rmse_of(row: &Row) -> Option<[f64; 2]> {
     Some([row.value("rmse.x")?, row.value("rmse.y")?])
 }
 
-/// Why `row` breaks `b` (None: inside).
+/// Why `row` breaks `b` (None: inside): the first of [`breaches`].
 pub fn breach(row: &Row, b: &Bounds) -> Option<String> {
-    if row.status != Status::Ok {
-        return Some(format!("{}: {}", row.status.name(), row.reason));
-    }
-    let get = |k: &str| row.value(k);
-    for k in ["peak_tilt.phi", "peak_tilt.theta"] {
-        match get(k) {
-            Some(v) if v <= b.max_tilt => {}
-            Some(v) => {
-                return Some(format!(
-                    "{k} {} rad above {} rad",
-                    crate::table::number(v),
-                    crate::table::number(b.max_tilt)
-                ));
-            }
-            None => return Some(format!("{k} not measured")),
-        }
-    }
-    if b.realisable {
-        match get("unrealisable_steps") {
-            Some(0.0) => {}
-            Some(n) => return Some(format!("{n} steps need ω² < 0")),
-            None => return Some("unrealisable_steps not measured".into()),
-        }
-    }
-    None
+    breaches(row, &b.constraints(), 1.0)
+        .into_iter()
+        .next()
+        .map(|b| b.text)
 }
 
 /// Refuses bounds and ranges that cannot be searched: (setting, problem).

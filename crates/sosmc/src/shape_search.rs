@@ -13,10 +13,28 @@
 //! which covers exactly the Hurwitz shapes (a2 > 0, a1 > 0, a2·a1 > 1), so no
 //! candidate is unstable by construction. The caller passes the runner (as
 //! for [`crate::optimize`]), so the core stays free of threads.
+//!
+//! Hard constraints, not penalties ([`Constraints`]: peak tilt, no ω² < 0,
+//! every step settled): a design that breaks one is never the answer while
+//! one that meets them all was seen. Nelder–Mead only orders its points, so
+//! the search minimises the lexicographic order "feasible before infeasible,
+//! then cost (feasible) or total violation v (infeasible)", written as one
+//! number
+//!
+//! ```text
+//! f = cost            feasible (a cost never reached: 1e99)
+//! f = 1e100·(1 + v)   infeasible, v = Σ relative excess (fastest::violation)
+//! ```
+//!
+//! which no feasible cost reaches, so no weight trades a breach for cost.
+//! With no feasible design seen the answer is the least-violating one,
+//! flagged `infeasible` with its breaches. Without constraints f = cost and
+//! the search is the unconstrained one, bit for bit.
 
 use crate::batch::{Row, Spec, Variant};
 use crate::control::shape::{ShapeName, custom};
 use crate::cost::Cost;
+use crate::fastest::{Breach, Constraints, breaches, violation};
 use crate::scenario::Scenario;
 use argmin::core::{CostFunction, Error, Executor};
 use argmin::solver::neldermead::NelderMead;
@@ -30,6 +48,8 @@ pub struct ShapeSearch {
     pub cost: Cost,
     /// Flights in all, the candidates' included.
     pub max_evals: usize,
+    /// Hard constraints on every flight (none: the unconstrained search).
+    pub constraints: Constraints,
 }
 
 /// One priced shape.
@@ -40,6 +60,33 @@ pub struct Priced {
     pub a2: f64,
     pub a1: f64,
     pub cost: f64,
+    /// The constraints its flight breaks (empty: feasible).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub breaches: Vec<Breach>,
+}
+
+/// What no feasible cost reaches: the floor of an infeasible design's rank.
+const INFEASIBLE: f64 = 1e100;
+
+impl Priced {
+    /// True when the flight meets every constraint.
+    pub fn feasible(&self) -> bool {
+        self.breaches.is_empty()
+    }
+
+    /// The number the search minimises (the module's f); `constrained`:
+    /// some constraint is asked (without, f is the cost as it is, +∞ too).
+    fn rank(&self, constrained: bool) -> f64 {
+        if self.feasible() {
+            if constrained && self.cost == f64::INFINITY {
+                1e99
+            } else {
+                self.cost
+            }
+        } else {
+            INFEASIBLE * (1.0 + violation(&self.breaches))
+        }
+    }
 }
 
 /// The result: the best shape found, and every candidate at the same ω0.
@@ -49,6 +96,9 @@ pub struct ShapeFound {
     pub best: Priced,
     pub candidates: Vec<Priced>,
     pub evals: usize,
+    /// True when no design seen met the constraints: `best` is then the
+    /// least-violating one, its breaches say which and by how much.
+    pub infeasible: bool,
 }
 
 impl ShapeSearch {
@@ -68,29 +118,39 @@ struct Search<'a> {
 }
 
 impl Search<'_> {
-    fn price(&self, a2: f64, a1: f64) -> f64 {
-        let Ok(sc) = self.s.scenario(a2, a1) else {
-            return f64::INFINITY;
+    /// Flies (a2, a1); the priced design and its rank f.
+    fn price(&self, a2: f64, a1: f64) -> Priced {
+        let unflown = Priced {
+            name: "search".into(),
+            a2,
+            a1,
+            cost: f64::INFINITY,
+            breaches: Vec::new(),
         };
+        let Ok(sc) = self.s.scenario(a2, a1) else {
+            return unflown;
+        };
+        let steps = sc.duration / sc.dt;
         let spec = Spec::List(vec![Variant {
             name: "shape".into(),
             scenario: sc,
         }]);
         let rows = (self.runner)(&spec);
-        let c = rows
-            .first()
-            .map_or(f64::INFINITY, |r| self.s.cost.of_row(r));
+        let p = match rows.first() {
+            Some(r) => Priced {
+                cost: self.s.cost.of_row(r),
+                breaches: breaches(r, &self.s.constraints, steps),
+                ..unflown
+            },
+            None => unflown,
+        };
         let mut l = self.log.borrow_mut();
         l.0 += 1;
-        if c < l.1.cost {
-            l.1 = Priced {
-                name: "search".into(),
-                a2,
-                a1,
-                cost: c,
-            };
+        let c = !self.s.constraints.none();
+        if p.rank(c) < l.1.rank(c) {
+            l.1 = p.clone();
         }
-        c
+        p
     }
 }
 
@@ -133,12 +193,13 @@ impl CostFunction for Search<'_> {
             return Ok(f64::INFINITY);
         }
         let (a2, a1) = shape_of_u(&x.0);
-        Ok(self.price(a2, a1))
+        Ok(self.price(a2, a1).rank(!self.s.constraints.none()))
     }
 }
 
 /// Searches the optimum shape at `s.omega0`; refused when ω0 is not a
-/// finite number > 0 or the budget cannot price the candidates.
+/// finite number > 0, a constraint cannot be met by any flight, or the
+/// budget cannot price the candidates.
 pub fn optimum_shape(
     s: &ShapeSearch,
     runner: &dyn Fn(&Spec) -> Vec<Row>,
@@ -149,6 +210,9 @@ pub fn optimum_shape(
             s.omega0
         ));
     }
+    s.constraints
+        .validate()
+        .map_err(|(k, m)| format!("{k}: {m}"))?;
     let names = ShapeName::all();
     if s.max_evals < names.len() + 3 {
         return Err(format!(
@@ -163,6 +227,12 @@ pub fn optimum_shape(
         a2: f64::NAN,
         a1: f64::NAN,
         cost: f64::INFINITY,
+        // Ranked below every design flown, constrained or not.
+        breaches: vec![Breach {
+            constraint: "flown".into(),
+            by: f64::INFINITY,
+            text: "nothing flown".into(),
+        }],
     };
     let log = RefCell::new((0usize, nobody));
     let search = Search {
@@ -173,23 +243,21 @@ pub fn optimum_shape(
     let mut candidates = Vec::new();
     for n in names {
         let [a2, a1] = n.coefficients();
-        let cost = search.price(a2, a1);
         candidates.push(Priced {
             name: n.name().into(),
-            a2,
-            a1,
-            cost,
+            ..search.price(a2, a1)
         });
     }
+    let c = !s.constraints.none();
     let start = candidates
         .iter()
-        .min_by(|a, b| a.cost.total_cmp(&b.cost))
+        .min_by(|a, b| a.rank(c).total_cmp(&b.rank(c)))
         .cloned()
         .ok_or("no candidate shape")?;
     let mut u0 = u_of_shape(start.a2, start.a1);
     let mut step = 0.3;
     while log.borrow().0 + 3 < s.max_evals && step > 1e-3 {
-        let before = log.borrow().1.cost;
+        let before = log.borrow().1.rank(c);
         let simplex = vec![U(u0), U([u0[0] + step, u0[1]]), U([u0[0], u0[1] + step])];
         let solver = NelderMead::new(simplex)
             .with_sd_tolerance(1e-9)
@@ -204,21 +272,22 @@ pub fn optimum_shape(
             .timer(false)
             .run();
         let l = log.borrow();
-        if l.1.cost.is_finite() {
+        if l.1.rank(c).is_finite() {
             u0 = u_of_shape(l.1.a2, l.1.a1);
         }
         // Restart from the best with a smaller simplex while that still helps.
-        if l.1.cost >= before {
+        if l.1.rank(c) >= before {
             step *= 0.3;
         }
     }
     let (evals, mut best) = log.into_inner();
     // Where a candidate is the best found, name it.
-    if let Some(c) = candidates.iter().find(|c| c.cost <= best.cost) {
-        best = c.clone();
+    if let Some(named) = candidates.iter().find(|p| p.rank(c) <= best.rank(c)) {
+        best = named.clone();
     }
     Ok(ShapeFound {
         omega0: s.omega0,
+        infeasible: !best.feasible(),
         best,
         candidates,
         evals,
@@ -242,6 +311,7 @@ mod tests {
             omega0: 2.0,
             cost: Cost::parse("itae.x + itae.y").expect("valid"),
             max_evals: 40,
+            constraints: Constraints::default(),
         };
         let runner = |spec: &Spec| run_serial(spec, 0..spec.len());
         let found = optimum_shape(&s, &runner).expect("valid");
@@ -266,6 +336,111 @@ mod tests {
         assert!((m.itae.x + m.itae.y - found.best.cost).abs() < 1e-9 * found.best.cost);
     }
 
+    fn short() -> Scenario {
+        let mut base = Scenario::default();
+        base.duration = 20.0;
+        base.dt = 0.002;
+        base
+    }
+
+    fn search(constraints: Constraints) -> ShapeSearch {
+        ShapeSearch {
+            base: short(),
+            omega0: 2.0,
+            cost: Cost::parse("itae.x + itae.y").expect("valid"),
+            max_evals: 30,
+            constraints,
+        }
+    }
+
+    /// The larger peak tilt of shape (a2, a1) at ω0 = 2, and its cost,
+    /// flown here without the search.
+    fn flown(a2: f64, a1: f64) -> (f64, f64) {
+        let sc = search(Constraints::default())
+            .scenario(a2, a1)
+            .expect("Hurwitz");
+        let m = crate::run(&sc).expect("runs").metrics;
+        (m.peak_tilt.phi.max(m.peak_tilt.theta), m.itae.x + m.itae.y)
+    }
+
+    #[test]
+    fn a_constraint_no_design_meets_gives_the_least_violating_flagged_infeasible() {
+        let runner = |spec: &Spec| run_serial(spec, 0..spec.len());
+        let bound = 1e-6;
+        let s = search(Constraints {
+            max_tilt: Some(bound),
+            ..Constraints::default()
+        });
+        let found = optimum_shape(&s, &runner).expect("searched");
+        assert!(found.infeasible);
+        assert!(!found.best.feasible());
+        assert!(found.candidates.iter().all(|c| !c.feasible()));
+        assert_eq!(found.best.breaches[0].constraint, "max_tilt");
+        // By how much, as its own flight says.
+        let (tilt, cost) = flown(found.best.a2, found.best.a1);
+        assert!((found.best.cost - cost).abs() <= 1e-9 * cost);
+        let v = violation(&found.best.breaches);
+        let worst = found.best.breaches.iter().map(|b| b.by).fold(0.0, f64::max);
+        assert!(((tilt - bound) / bound - worst).abs() <= 1e-9 * worst);
+        // The least violating of every candidate at this speed.
+        for c in &found.candidates {
+            assert!(v <= violation(&c.breaches), "{} violates less", c.name);
+        }
+    }
+
+    #[test]
+    fn a_loose_constraint_gives_the_optimum_found_without_it() {
+        let runner = |spec: &Spec| run_serial(spec, 0..spec.len());
+        let free = optimum_shape(&search(Constraints::default()), &runner).expect("searched");
+        let loose = optimum_shape(
+            &search(Constraints {
+                max_tilt: Some(10.0),
+                realisable: false,
+                settled: false,
+            }),
+            &runner,
+        )
+        .expect("searched");
+        assert!(!loose.infeasible);
+        assert_eq!(free.best, loose.best);
+        assert_eq!(free.evals, loose.evals);
+    }
+
+    #[test]
+    fn a_binding_constraint_gives_a_feasible_optimum_no_worse_than_every_feasible_shape() {
+        let runner = |spec: &Spec| run_serial(spec, 0..spec.len());
+        let mut tilts: Vec<(f64, f64)> = ShapeName::all()
+            .into_iter()
+            .map(|n| {
+                let [a2, a1] = n.coefficients();
+                flown(a2, a1)
+            })
+            .collect();
+        tilts.sort_by(|a, b| a.0.total_cmp(&b.0));
+        // Between the shapes' tilts: some meet it, some do not.
+        let k = tilts.len() / 2;
+        let bound = 0.5 * (tilts[k - 1].0 + tilts[k].0);
+        let s = search(Constraints {
+            max_tilt: Some(bound),
+            ..Constraints::default()
+        });
+        let found = optimum_shape(&s, &runner).expect("searched");
+        assert!(!found.infeasible);
+        let (tilt, cost) = flown(found.best.a2, found.best.a1);
+        assert!(tilt <= bound, "the optimum tilts {tilt} > {bound}");
+        assert!((found.best.cost - cost).abs() <= 1e-9 * cost);
+        for (t, c) in tilts.iter().filter(|(t, _)| *t <= bound) {
+            assert!(
+                found.best.cost <= c * (1.0 + 1e-12),
+                "a feasible shape (tilt {t}) costs {c} < {}",
+                found.best.cost
+            );
+        }
+        // And the candidates outside the bound were flagged as such.
+        let outside = found.candidates.iter().filter(|c| !c.feasible()).count();
+        assert_eq!(outside, tilts.iter().filter(|(t, _)| *t > bound).count());
+    }
+
     #[test]
     fn bad_searches_are_refused() {
         let s = ShapeSearch {
@@ -273,6 +448,7 @@ mod tests {
             omega0: -1.0,
             cost: Cost::default(),
             max_evals: 100,
+            constraints: Constraints::default(),
         };
         let runner = |spec: &Spec| run_serial(spec, 0..spec.len());
         assert!(optimum_shape(&s, &runner).unwrap_err().contains("omega0"));

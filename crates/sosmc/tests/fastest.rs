@@ -37,6 +37,7 @@ fn the_fastest_speed_is_inside_and_the_next_one_outside() {
     let b = Bounds {
         max_tilt: 0.06,
         realisable: false,
+        settled: false,
     };
     let r = Range {
         lo: 0.5,
@@ -73,6 +74,7 @@ fn bounds_that_cannot_be_searched_are_refused_by_name() {
             Bounds {
                 max_tilt: 0.0,
                 realisable: false,
+                settled: false,
             },
             Range::default(),
             "--max-tilt",
