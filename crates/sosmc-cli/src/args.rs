@@ -429,17 +429,17 @@ pub struct OptimizeArgs {
     /// the bounds (--max-tilt, --realisable), by bisection over ω0 in 0.25…8 rad/s.
     #[arg(long, conflicts_with = "omega0")]
     pub fastest: bool,
-    /// With --fastest: the largest peak |φ|, |θ| allowed, rad.
-    #[arg(
-        long,
-        value_name = "RAD",
-        default_value_t = 0.1,
-        allow_negative_numbers = true
-    )]
-    pub max_tilt: f64,
-    /// With --fastest: no step may ask a rotor for ω² < 0.
+    /// With --fastest or --omega0, a hard constraint: the largest peak |φ|, |θ| allowed,
+    /// rad (--fastest's default 0.1; --omega0 has none unless given).
+    #[arg(long, value_name = "RAD", allow_negative_numbers = true)]
+    pub max_tilt: Option<f64>,
+    /// With --fastest or --omega0, a hard constraint: no step may ask a rotor for ω² < 0.
     #[arg(long)]
     pub realisable: bool,
+    /// With --fastest or --omega0, a hard constraint: every x and y step settles to 2 %
+    /// before the next.
+    #[arg(long)]
+    pub settled: bool,
 }
 
 #[derive(Debug, Args)]

@@ -177,11 +177,13 @@ fn shape_at(
     crate::study::install_ctrl_c();
     let progress = sosmc_batch::Progress::new();
     let runner = sosmc_batch::runner(a.threads, &progress);
+    let constraints = constraints_of(a)?;
     let s = ShapeSearch {
         base,
         omega0: w,
         cost: cost.clone(),
         max_evals: a.max_evals,
+        constraints,
     };
     let found = optimum_shape(&s, &runner).map_err(|e| BadInput::new(format!("--omega0: {e}")))?;
     let best_design = s
@@ -202,6 +204,8 @@ fn shape_at(
             "poles": best_design.poles().map(crate::table::pole),
             "candidates": found.candidates,
             "evals": found.evals,
+            "constraints": constraints,
+            "infeasible": found.infeasible,
         });
         emit(&(serde_json::to_string_pretty(&v).unwrap_or_default() + "\n"));
         return Ok(0);
@@ -218,18 +222,66 @@ fn shape_at(
         poles_text(&best_design),
         sosmc::table::number(found.best.cost)
     );
-    let mut t = Table::with_header(["shape at this ω0", "a2", "a1", "cost"]);
+    if !constraints.none() {
+        out.push_str(&format!(
+            "constraints: {}
+",
+            constraints.text()
+        ));
+        if found.infeasible {
+            out.push_str(&format!(
+                "INFEASIBLE: no design seen meets them; the best shown is the least violating: {}
+",
+                breach_text(&found.best.breaches)
+            ));
+        }
+        out.push('\n');
+    }
+    let mut header = vec!["shape at this ω0", "a2", "a1", "cost"];
+    if !constraints.none() {
+        header.push("constraints");
+    }
+    let mut t = Table::with_header(header);
     for c in &found.candidates {
-        t.row([
+        let mut row = vec![
             c.name.clone(),
             crate::table::num(c.a2),
             crate::table::num(c.a1),
             sosmc::table::number(c.cost),
-        ]);
+        ];
+        if !constraints.none() {
+            row.push(if c.feasible() {
+                "met".into()
+            } else {
+                breach_text(&c.breaches)
+            });
+        }
+        t.row(row);
     }
     out.push_str(&t.render());
     emit(&out);
     Ok(0)
+}
+
+/// The hard constraints `--max-tilt`, `--realisable`, `--settled` give
+/// (--omega0's: none unless asked), checked.
+fn constraints_of(a: &OptimizeArgs) -> Result<sosmc::fastest::Constraints, BadInput> {
+    let c = sosmc::fastest::Constraints {
+        max_tilt: a.max_tilt,
+        realisable: a.realisable,
+        settled: a.settled,
+    };
+    c.validate()
+        .map_err(|(k, m)| BadInput::new(format!("--{k}: {m}")))?;
+    Ok(c)
+}
+
+/// `peak_tilt.phi 0.12 rad above 0.1 rad; 3 steps need ω² < 0`.
+fn breach_text(b: &[sosmc::fastest::Breach]) -> String {
+    b.iter()
+        .map(|b| b.text.as_str())
+        .collect::<Vec<_>>()
+        .join("; ")
 }
 
 /// `--fastest`: the fastest speed of every prototype and preset shape within
@@ -240,9 +292,11 @@ fn fastest_of(a: &OptimizeArgs, base: sosmc::Scenario) -> Result<u8, BadInput> {
     crate::study::install_ctrl_c();
     let progress = sosmc_batch::Progress::new();
     let runner = sosmc_batch::runner(a.threads, &progress);
+    let c = constraints_of(a)?;
     let b = Bounds {
-        max_tilt: a.max_tilt,
-        realisable: a.realisable,
+        max_tilt: c.max_tilt.unwrap_or(Bounds::default().max_tilt),
+        realisable: c.realisable,
+        settled: c.settled,
     };
     let r = Range::default();
     let shapes: Vec<(String, [f64; 2])> = ShapeName::all()
@@ -250,11 +304,15 @@ fn fastest_of(a: &OptimizeArgs, base: sosmc::Scenario) -> Result<u8, BadInput> {
         .map(|n| (n.name().to_string(), n.coefficients()))
         .collect();
     let found = fastest(&base, &shapes, &b, &r, &runner).map_err(BadInput::new)?;
+    // Not even the slowest speed of any shape meets the bounds.
+    let infeasible = found.iter().all(|f| f.omega0.is_none());
     if a.json {
         let v = serde_json::json!({
             "question": "fastest design within the bounds",
             "max_tilt": b.max_tilt,
             "realisable": b.realisable,
+            "settled": b.settled,
+            "infeasible": infeasible,
             "range": [r.lo, r.hi],
             "steps": r.steps,
             "shapes": found,
@@ -263,13 +321,8 @@ fn fastest_of(a: &OptimizeArgs, base: sosmc::Scenario) -> Result<u8, BadInput> {
         return Ok(0);
     }
     let mut out = format!(
-        "the fastest speed ω0 of each shape with peak |φ|, |θ| ≤ {} rad{} (bisection over {}…{} rad/s, {} steps)\n\n",
-        crate::table::num(b.max_tilt),
-        if b.realisable {
-            " and no step needing ω² < 0"
-        } else {
-            ""
-        },
+        "the fastest speed ω0 of each shape with {} (bisection over {}…{} rad/s, {} steps)\n\n",
+        b.constraints().text(),
         crate::table::num(r.lo),
         crate::table::num(r.hi),
         r.steps
@@ -299,6 +352,13 @@ fn fastest_of(a: &OptimizeArgs, base: sosmc::Scenario) -> Result<u8, BadInput> {
         ]);
     }
     out.push_str(&t.render());
+    if infeasible {
+        out.push_str(&format!(
+            "\nINFEASIBLE: no shape meets the bounds even at the slowest speed, ω0 = {} rad/s \
+             (each row says what broke there)\n",
+            crate::table::num(r.lo)
+        ));
+    }
     emit(&out);
     Ok(0)
 }

@@ -105,3 +105,50 @@ fn bad_optimisations_exit_2_naming_the_flag() {
         assert!(o.stderr.contains(needle), "{args:?}: {}", o.stderr);
     }
 }
+
+#[test]
+fn a_constraint_no_shape_at_the_speed_meets_is_a_flagged_result_not_a_refusal() {
+    let sc = short("opt-infeasible");
+    let base = [
+        "optimize",
+        "--scenario",
+        &sc,
+        "--omega0",
+        "2",
+        "--max-evals",
+        "20",
+    ];
+    let mut args = base.to_vec();
+    args.extend(["--max-tilt", "1e-6", "--json"]);
+    let o = sosmc(&args);
+    assert_eq!(o.code, Some(0), "{}", o.all());
+    let v = json(&o);
+    assert_eq!(v["infeasible"], true, "{v}");
+    assert_eq!(v["constraints"]["max_tilt"].as_f64(), Some(1e-6));
+    let b = &v["best"]["breaches"][0];
+    assert_eq!(b["constraint"], "max_tilt", "{v}");
+    assert!(b["by"].as_f64().is_some_and(|x| x > 0.0), "{v}");
+    // The text says so.
+    let mut args = base.to_vec();
+    args.extend(["--max-tilt", "1e-6"]);
+    let o = sosmc(&args);
+    assert_eq!(o.code, Some(0), "{}", o.all());
+    assert!(o.stdout.contains("INFEASIBLE"), "{}", o.stdout);
+    // A loose bound: the unconstrained answer, feasible.
+    let mut args = base.to_vec();
+    args.push("--json");
+    let free = json(&sosmc(&args));
+    args.extend(["--max-tilt", "10"]);
+    let loose = json(&sosmc(&args));
+    assert_eq!(loose["infeasible"], false);
+    assert_eq!(free["best"], loose["best"]);
+    assert_eq!(free["infeasible"], false);
+    // A bound no flight can meet by its value is refused, exit 2, by name.
+    for bad in ["0", "-0.1", "nan"] {
+        let mut args = base.to_vec();
+        args.extend(["--max-tilt", bad]);
+        let o = sosmc(&args);
+        assert_eq!(o.code, Some(2), "{}", o.all());
+        assert!(o.stderr.contains("--max-tilt"), "{}", o.stderr);
+    }
+}
