@@ -304,8 +304,11 @@ fn fastest_of(a: &OptimizeArgs, base: sosmc::Scenario) -> Result<u8, BadInput> {
         .map(|n| (n.name().to_string(), n.coefficients()))
         .collect();
     let found = fastest(&base, &shapes, &b, &r, &runner).map_err(BadInput::new)?;
-    // Not even the slowest speed of any shape meets the bounds.
-    let infeasible = found.iter().all(|f| f.omega0.is_none());
+    // The answer: the fastest shape, or (not even the slowest speed of any
+    // shape meets the bounds) the least-violating one, flagged.
+    let answer = sosmc::fastest::fastest_of(&found);
+    let infeasible = answer.is_some_and(|(_, inf)| inf);
+    let answer_name = answer.map(|(i, _)| found[i].name.clone());
     if a.json {
         let v = serde_json::json!({
             "question": "fastest design within the bounds",
@@ -313,6 +316,7 @@ fn fastest_of(a: &OptimizeArgs, base: sosmc::Scenario) -> Result<u8, BadInput> {
             "realisable": b.realisable,
             "settled": b.settled,
             "infeasible": infeasible,
+            "answer": answer_name,
             "range": [r.lo, r.hi],
             "steps": r.steps,
             "shapes": found,
@@ -352,12 +356,20 @@ fn fastest_of(a: &OptimizeArgs, base: sosmc::Scenario) -> Result<u8, BadInput> {
         ]);
     }
     out.push_str(&t.render());
-    if infeasible {
-        out.push_str(&format!(
-            "\nINFEASIBLE: no shape meets the bounds even at the slowest speed, ω0 = {} rad/s \
-             (each row says what broke there)\n",
-            crate::table::num(r.lo)
-        ));
+    match (answer, infeasible) {
+        (Some((i, false)), _) => out.push_str(&format!(
+            "\nthe fastest within the bounds: {} at ω0 = {} rad/s\n",
+            found[i].name,
+            found[i].omega0.map_or("-".into(), crate::table::num)
+        )),
+        (Some((i, true)), _) => out.push_str(&format!(
+            "\nINFEASIBLE: no shape meets the bounds even at the slowest speed, ω0 = {} rad/s; \
+             the least violating there is {} ({})\n",
+            crate::table::num(r.lo),
+            found[i].name,
+            found[i].why
+        )),
+        (None, _) => {}
     }
     emit(&out);
     Ok(0)

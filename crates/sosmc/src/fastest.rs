@@ -237,6 +237,10 @@ pub struct Fastest {
     /// RMSE x, y at `omega0` (the flight inside), m: how well the fastest
     /// design within the bounds tracks, the shapes compared at equal tilt.
     pub rmse: Option<[f64; 2]>,
+    /// When even `lo` is outside: how far ([`violation`] of its breaches),
+    /// so the least-violating shape can be named.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub violation: Option<f64>,
 }
 
 /// RMSE x, y of a row that has them, m.
@@ -273,6 +277,35 @@ pub fn validate(b: &Bounds, r: &Range) -> Result<(), (&'static str, String)> {
         ));
     }
     Ok(())
+}
+
+/// The index of the answer to "the fastest design within the bounds": the
+/// shape with the largest ω0 inside (ties: the lower RMSE x + y there), and
+/// false; with none inside, the least-violating shape at `lo`, and true
+/// (infeasible). None for no shapes.
+pub fn fastest_of(found: &[Fastest]) -> Option<(usize, bool)> {
+    let rmse = |f: &Fastest| f.rmse.map_or(f64::INFINITY, |[x, y]| x + y);
+    let inside = found
+        .iter()
+        .enumerate()
+        .filter(|(_, f)| f.omega0.is_some())
+        .max_by(|(_, a), (_, b)| {
+            a.omega0
+                .unwrap_or(0.0)
+                .total_cmp(&b.omega0.unwrap_or(0.0))
+                .then(rmse(b).total_cmp(&rmse(a)))
+        });
+    if let Some((i, _)) = inside {
+        return Some((i, false));
+    }
+    found
+        .iter()
+        .enumerate()
+        .min_by(|(_, a), (_, b)| {
+            let v = |f: &Fastest| f.violation.unwrap_or(f64::INFINITY);
+            v(a).total_cmp(&v(b))
+        })
+        .map(|(i, _)| (i, true))
 }
 
 /// The fastest speed of each named shape (a2, a1) on `base` (y–φ linked).
@@ -319,6 +352,7 @@ pub fn fastest(
             outside: None,
             why: String::new(),
             rmse: None,
+            violation: None,
         })
         .collect();
     // Both ends first.
@@ -333,6 +367,11 @@ pub fn fastest(
             (Some(why), _) => {
                 f.outside = Some(r.lo);
                 f.why = why;
+                f.violation = Some(violation(&breaches(
+                    lo,
+                    &b.constraints(),
+                    base.duration / base.dt,
+                )));
             }
             (None, None) => {
                 f.omega0 = Some(r.hi);

@@ -102,3 +102,45 @@ fn bounds_that_cannot_be_searched_are_refused_by_name() {
         assert!(e.starts_with(needle), "{e}");
     }
 }
+
+#[test]
+fn bounds_no_shape_meets_name_the_least_violating_shape_flagged_infeasible() {
+    let runner = |s: &Spec| run_serial(s, 0..s.len());
+    let shapes = vec![
+        ("binomial".to_string(), [3.0, 3.0]),
+        ("butterworth".to_string(), [2.0, 2.0]),
+    ];
+    let b = Bounds {
+        max_tilt: 1e-6,
+        ..Bounds::default()
+    };
+    let r = Range {
+        lo: 0.5,
+        hi: 2.0,
+        steps: 2,
+    };
+    let found = fastest(&short(), &shapes, &b, &r, &runner).expect("searched");
+    assert!(found.iter().all(|f| f.omega0.is_none()));
+    let (i, infeasible) = sosmc::fastest::fastest_of(&found).expect("an answer");
+    assert!(infeasible);
+    // Its violation is the relative tilt excess at lo, flown again here.
+    let row = flown(found[i].a2, found[i].a1, r.lo);
+    let tilt = row
+        .value("peak_tilt.phi")
+        .expect("phi")
+        .max(row.value("peak_tilt.theta").expect("theta"));
+    let v = found[i].violation.expect("measured");
+    assert!(v >= (tilt - 1e-6) / 1e-6 * (1.0 - 1e-12), "{v} {tilt}");
+    for f in &found {
+        assert!(v <= f.violation.expect("measured"));
+    }
+    // A loose bound: the answer is feasible and the fastest shape.
+    let loose = fastest(&short(), &shapes, &Bounds::default(), &r, &runner).expect("searched");
+    let (j, infeasible) = sosmc::fastest::fastest_of(&loose).expect("an answer");
+    assert!(!infeasible);
+    assert!(
+        loose
+            .iter()
+            .all(|f| f.omega0.unwrap_or(0.0) <= loose[j].omega0.unwrap_or(0.0))
+    );
+}
