@@ -17,6 +17,7 @@
 use crate::app::SosmcApp;
 use crate::model::lab::{Side, propose_in, with_design};
 use crate::study::hook::Command;
+use crate::study::questions::Question;
 use crate::study::reproduce::Prepared;
 use crate::study::{CentreTab, Robustness};
 use crate::ui::action::StudyAction;
@@ -108,6 +109,34 @@ impl Plan {
                 }
                 .map_err(|e| format!("study.optimise.apply: {e}"))?;
                 propose_in(&pair, Side::B, with_design(&b(&pair), d))?;
+            }
+        }
+        if let Some(c) = &cmd.question {
+            let s = c.settings(app.questions.settings);
+            let weights = cmd
+                .optimise
+                .as_ref()
+                .map_or(app.optimiser.settings, |o| {
+                    o.settings(app.optimiser.settings)
+                })
+                .weights;
+            let asked = c.ask.unwrap_or(Question::AtSpeed);
+            if c.touches() || c.ask.is_some() {
+                s.job(asked, &b(&pair), weights.cost())
+                    .map_err(|e| format!("study.question: {e}"))?;
+            }
+            if let Some(to) = c.apply {
+                if c.ask.is_some() {
+                    return Err("study.question.apply: apply once the answer is in".into());
+                }
+                // A stop drops an answer under way: one still running has none.
+                let d = app
+                    .questions
+                    .check_apply()
+                    .map(|o| o.design)
+                    .map_err(|e| format!("study.question.apply: {e}"))?;
+                let side = to.side();
+                propose_in(&pair, side, with_design(&pair[side.index()], d))?;
             }
         }
         Ok(())
@@ -222,6 +251,19 @@ impl SosmcApp {
             }
             if c.apply {
                 self.optimiser.apply(&mut self.lab)?;
+            }
+        }
+        if let Some(c) = &cmd.question {
+            self.questions.settings = c.settings(self.questions.settings);
+            if c.stop {
+                self.questions.stop();
+            }
+            if let Some(q) = c.ask {
+                let cost = self.optimiser.settings.weights.cost();
+                self.questions.start(q, &self.lab, cost, c.frames)?;
+            }
+            if let Some(to) = c.apply {
+                self.questions.apply(&mut self.lab, to.side())?;
             }
         }
         Ok(cells)

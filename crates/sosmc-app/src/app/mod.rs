@@ -57,6 +57,8 @@ pub struct SosmcApp {
     pub sweep: SweepStudy,
     /// The optimiser of B's poles (its path shows on the s-plane).
     pub optimiser: Optimiser,
+    /// The two questions of "optimum" (the Sweep tab, under the optimiser).
+    pub questions: crate::study::questions::Questions,
     /// "Reproduce the paper" (the menu bar's button and its window).
     pub reproduce: Reproduce,
     pub dark: bool,
@@ -99,6 +101,7 @@ impl SosmcApp {
             study: Robustness::default(),
             sweep: SweepStudy::default(),
             optimiser: Optimiser::default(),
+            questions: Default::default(),
             reproduce: Reproduce::default(),
             dark,
             notice: None,
@@ -207,6 +210,15 @@ impl SosmcApp {
                 Ok(())
             }
             SweepAction::Apply => self.optimiser.apply(&mut self.lab),
+            SweepAction::Ask(q) => {
+                let cost = self.optimiser.settings.weights.cost();
+                self.questions.start(q, &self.lab, cost, false)
+            }
+            SweepAction::StopQuestion => {
+                self.questions.stop();
+                Ok(())
+            }
+            SweepAction::ApplyAnswer(side) => self.questions.apply(&mut self.lab, side),
         };
         if let Err(e) = r {
             self.notice = Some((format!("Refused: {e}"), true));
@@ -305,7 +317,7 @@ impl SosmcApp {
             // what the user was told, for the browser tests to read.
             "notice": self.notice.as_ref().map(|(text, error)| json!({"text": text, "error": error})),
             "version": lab.version,
-            "study": crate::study::hook::state(&self.study, &self.sweep, &self.optimiser, &self.reproduce, self.centre_tab, lab),
+            "study": crate::study::hook::state(&self.study, &self.sweep, &self.optimiser, &self.questions, &self.reproduce, self.centre_tab, lab),
         })
     }
 
@@ -519,10 +531,11 @@ impl SosmcApp {
                 }
             }
         }
-        let studies: [&mut dyn Study; 4] = [
+        let studies: [&mut dyn Study; 5] = [
             &mut self.study,
             &mut self.sweep,
             &mut self.optimiser,
+            &mut self.questions,
             &mut self.reproduce,
         ];
         for s in studies {
@@ -635,7 +648,13 @@ impl SosmcApp {
                 actions.extend(asked.into_iter().map(Action::Study));
             }
             CentreTab::Sweep => {
-                let asked = sweep_ui(ui, &mut self.sweep, &mut self.optimiser, &self.lab);
+                let asked = sweep_ui(
+                    ui,
+                    &mut self.sweep,
+                    &mut self.optimiser,
+                    &mut self.questions,
+                    &self.lab,
+                );
                 actions.extend(asked.into_iter().map(Action::Sweep));
             }
             CentreTab::View3d => {

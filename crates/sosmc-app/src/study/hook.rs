@@ -38,6 +38,8 @@ pub struct Command {
     pub sweep_pick: Option<usize>,
     /// The optimiser: settings, run, stop, apply to B.
     pub optimise: Option<super::sweep_hook::OptCommand>,
+    /// The two questions of "optimum": settings, ask, stop, apply to a side.
+    pub question: Option<super::questions::QuestionCommand>,
     /// "Reproduce the paper": start (natively into a named folder), cancel.
     pub reproduce: Option<super::reproduce::Command>,
 }
@@ -121,6 +123,7 @@ pub fn state(
     study: &Robustness,
     sweep: &super::sweep::SweepStudy,
     opt: &super::optimise::Optimiser,
+    questions: &super::questions::Questions,
     repro: &super::reproduce::Reproduce,
     tab: CentreTab,
     lab: &Lab,
@@ -129,6 +132,7 @@ pub fn state(
     v["tab"] = json!(tab.key());
     v["sweep"] = sweep.hook_state(lab);
     v["optimise"] = opt.hook_state(lab);
+    v["question"] = questions.hook_state(lab);
     v["reproduce"] = repro.hook_state(lab);
     v
 }

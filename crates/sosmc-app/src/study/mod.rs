@@ -18,6 +18,7 @@ pub mod hook;
 pub mod optimise;
 #[cfg(target_arch = "wasm32")]
 pub mod optimise_worker;
+pub mod questions;
 pub mod reproduce;
 #[cfg(target_arch = "wasm32")]
 pub mod reproduce_worker;
@@ -154,6 +155,25 @@ impl Study for optimise::Optimiser {
     }
     fn hook_state(&self, lab: &Lab) -> Value {
         sweep_hook::optimise_state(self, lab)
+    }
+}
+
+impl Study for questions::Questions {
+    fn tick(&mut self) -> bool {
+        questions::Questions::tick(self)
+    }
+    fn running(&self) -> bool {
+        questions::Questions::running(self)
+    }
+    /// The answer under way is dropped.
+    fn cancel(&mut self) {
+        self.stop()
+    }
+    fn repaint_after(&self) -> Option<Duration> {
+        (self.backend() != "frames").then(|| Duration::from_millis(50))
+    }
+    fn hook_state(&self, lab: &Lab) -> Value {
+        questions::Questions::hook_state(self, lab)
     }
 }
 

@@ -80,6 +80,13 @@ pub enum SweepAction {
     Optimise,
     Stop,
     Apply,
+    /// Ask one of the two questions of "optimum" (the optimum shape at ω0,
+    /// the fastest within the bounds).
+    Ask(crate::study::questions::Question),
+    /// Stop the question under way.
+    StopQuestion,
+    /// Give a side the question's answer.
+    ApplyAnswer(Side),
 }
 
 /// What the report's window (or its button) asks for.

@@ -9,6 +9,7 @@
 
 pub mod optimise_ui;
 pub mod progress;
+pub mod questions_ui;
 pub mod reproduce_ui;
 pub mod robustness;
 pub mod sweep_ui;

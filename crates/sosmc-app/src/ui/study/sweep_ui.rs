@@ -167,6 +167,7 @@ pub fn sweep_ui(
     ui: &mut Ui,
     study: &mut SweepStudy,
     opt: &mut Optimiser,
+    questions: &mut crate::study::questions::Questions,
     lab: &Lab,
 ) -> Vec<SweepAction> {
     let mut actions = Vec::new();
@@ -202,6 +203,8 @@ pub fn sweep_ui(
             }
             ui.separator();
             super::optimise_ui::optimise_ui(ui, opt, lab, &mut actions);
+            ui.separator();
+            super::questions_ui::questions_ui(ui, questions, opt, lab, &mut actions);
         });
     actions
 }
