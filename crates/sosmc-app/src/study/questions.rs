@@ -127,6 +127,14 @@ impl QuestionSettings {
                         self.max_evals
                     ));
                 }
+                // The core's least budget: every candidate and a first simplex.
+                let least = ShapeName::all().len() + 3;
+                if self.max_evals < least {
+                    return Err(format!(
+                        "max_evals: at least {least} (every prototype and preset shape and a first simplex), got {}",
+                        self.max_evals
+                    ));
+                }
                 Job::AtSpeed {
                     base,
                     omega0: self.omega0,

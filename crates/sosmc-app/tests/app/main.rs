@@ -12,6 +12,7 @@ mod margins;
 mod mutation;
 mod num_row;
 mod pid;
+mod questions;
 mod reference_editor;
 mod reproduce;
 mod study;

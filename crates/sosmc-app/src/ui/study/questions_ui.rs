@@ -64,7 +64,7 @@ fn settings_ui(ui: &mut Ui, q: &mut Questions) {
             let l = ui.label("ω0 (rad/s)");
             ui.add(
                 egui::DragValue::new(&mut s.omega0)
-                    .range(0.05..=20.0)
+                    .range(1e-3..=1e3)
                     .speed(0.01)
                     .max_decimals(3),
             )
@@ -82,7 +82,7 @@ fn settings_ui(ui: &mut Ui, q: &mut Questions) {
             let l = ui.label("max tilt (rad)");
             ui.add(
                 egui::DragValue::new(&mut s.max_tilt)
-                    .range(0.001..=1.5)
+                    .range(1e-6..=1.5)
                     .speed(0.001)
                     .max_decimals(4),
             )
