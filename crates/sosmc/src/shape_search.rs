@@ -99,6 +99,8 @@ pub struct ShapeFound {
     /// True when no design seen met the constraints: `best` is then the
     /// least-violating one, its breaches say which and by how much.
     pub infeasible: bool,
+    /// The constraints searched under.
+    pub constraints: Constraints,
 }
 
 impl ShapeSearch {
@@ -288,6 +290,7 @@ pub fn optimum_shape(
     Ok(ShapeFound {
         omega0: s.omega0,
         infeasible: !best.feasible(),
+        constraints: s.constraints,
         best,
         candidates,
         evals,

@@ -317,23 +317,29 @@ impl Answer {
     /// at its fastest ω0 (second).
     pub fn lines(&self) -> Vec<Line> {
         match self {
-            Answer::AtSpeed(f) => f
-                .candidates
-                .iter()
-                .map(|c| Line {
-                    name: c.name.clone(),
-                    a2: c.a2,
-                    a1: c.a1,
-                    omega0: Some(f.omega0),
-                    value: Some(c.cost),
-                    constraints: if c.feasible() {
-                        "met".into()
-                    } else {
-                        breach_text(&c.breaches)
-                    },
-                    feasible: c.feasible(),
-                })
-                .collect(),
+            Answer::AtSpeed(f) => {
+                let met = if f.constraints.none() {
+                    "none asked"
+                } else {
+                    "met"
+                };
+                f.candidates
+                    .iter()
+                    .map(|c| Line {
+                        name: c.name.clone(),
+                        a2: c.a2,
+                        a1: c.a1,
+                        omega0: Some(f.omega0),
+                        value: Some(c.cost),
+                        constraints: if c.feasible() {
+                            met.into()
+                        } else {
+                            breach_text(&c.breaches)
+                        },
+                        feasible: c.feasible(),
+                    })
+                    .collect()
+            }
             Answer::Fastest(v) => v
                 .iter()
                 .map(|f| Line {

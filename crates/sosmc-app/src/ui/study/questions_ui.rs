@@ -22,7 +22,7 @@ pub fn questions_ui(
     ui.label(RichText::new("Two questions of \"optimum\"").strong());
     ui.label(
         RichText::new(
-            "On B's scenario, as `sosmc optimize --omega0 W` and `--fastest` ask them: \
+            "On B's scenario, as sosmc optimize --omega0 W and --fastest ask them: \
              the best shape μ³ + a2μ² + a1μ + 1 at a fixed speed ω0 (priced by the cost \
              above), and the largest ω0 of every shape within the bounds. The constraints \
              are hard: a design that breaks one is never the answer while one that meets \
@@ -84,7 +84,7 @@ fn settings_ui(ui: &mut Ui, q: &mut Questions) {
                 egui::DragValue::new(&mut s.max_tilt)
                     .range(1e-6..=1.5)
                     .speed(0.001)
-                    .max_decimals(4),
+                    .max_decimals(6),
             )
             .labelled_by(l.id)
             .on_hover_text("largest peak |φ|, |θ|: always a bound of the fastest design");
@@ -160,7 +160,16 @@ fn answer_ui(ui: &mut Ui, q: &Questions, lab: &Lab, actions: &mut Vec<SweepActio
     let fastest = job.question() == Question::Fastest;
     let value_name = if fastest { "RMSE x + y (m)" } else { "cost" };
     if let Some(o) = answer.optimum() {
-        let head = if fastest {
+        let head = if fastest && o.infeasible {
+            format!(
+                "no shape is within the bounds even at ω0 = {}: the least violating is {} \
+                 (a2 {}, a1 {})",
+                fmt_num(o.omega0, 4),
+                o.name,
+                fmt_num(o.a2, 4),
+                fmt_num(o.a1, 4),
+            )
+        } else if fastest {
             format!(
                 "fastest within the bounds: {} (a2 {}, a1 {}) at ω0 = {}, {value_name} {}",
                 o.name,
@@ -181,6 +190,13 @@ fn answer_ui(ui: &mut Ui, q: &Questions, lab: &Lab, actions: &mut Vec<SweepActio
         };
         let r = ui.label(RichText::new(head).strong());
         crate::ui::widgets::record(ui, "q_optimum", r.rect);
+        let asked = match answer {
+            crate::study::questions::Answer::AtSpeed(f) => f.constraints,
+            crate::study::questions::Answer::Fastest(_) => {
+                job.bounds().map(|b| b.constraints()).unwrap_or_default()
+            }
+        };
+        ui.label(RichText::new(format!("constraints: {}", asked.text())).weak());
         if o.infeasible {
             ui.label(
                 RichText::new(format!(
@@ -218,6 +234,19 @@ fn answer_ui(ui: &mut Ui, q: &Questions, lab: &Lab, actions: &mut Vec<SweepActio
             }
         });
     }
+    // The breaches can be wider than the centre: scroll them sideways.
+    egui::ScrollArea::horizontal()
+        .id_salt("q_lines_scroll")
+        .show(ui, |ui| lines_ui(ui, answer, fastest, value_name));
+}
+
+/// Every prototype and preset shape at the answer's speed or at its own fastest.
+fn lines_ui(
+    ui: &mut Ui,
+    answer: &crate::study::questions::Answer,
+    fastest: bool,
+    value_name: &str,
+) {
     egui::Grid::new("q_lines")
         .num_columns(6)
         .striped(true)
@@ -239,13 +268,24 @@ fn answer_ui(ui: &mut Ui, q: &Questions, lab: &Lab, actions: &mut Vec<SweepActio
                 ui.label(fmt_num(l.a1, 3));
                 ui.label(l.omega0.map_or("none".into(), |w| fmt_num(w, 3)));
                 ui.label(l.value.map_or("–".into(), sosmc::table::number));
-                let c = RichText::new(&l.constraints);
-                ui.label(if l.feasible {
+                let c = RichText::new(compact(&l.constraints));
+                let r = ui.label(if l.feasible {
                     c.weak()
                 } else {
                     c.color(warn_color(ui))
                 });
+                if !l.feasible {
+                    r.on_hover_text(&l.constraints);
+                }
                 ui.end_row();
             }
         });
+}
+
+/// A breach as short as the table's last column allows (the whole text
+/// on hover): `phi 0.0010 > 1.0e-5 rad`.
+fn compact(text: &str) -> String {
+    text.replace("peak_tilt.", "")
+        .replace(" rad above ", " > ")
+        .replace(" never settled to 2 % before the next", " unsettled")
 }
