@@ -203,6 +203,10 @@ pub fn violation(b: &[Breach]) -> f64 {
     b.iter().map(|b| b.by).sum()
 }
 
+/// With `settled`, a shape outside at `lo` is probed at lo + k(hi − lo)/GRID,
+/// k = 1 … GRID − 1, before the bisection (settling breaks at slow speeds).
+pub const SETTLE_GRID: usize = 8;
+
 /// The search's range and resolution.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Range {
@@ -383,6 +387,54 @@ pub fn fastest(
                 f.outside = Some(r.hi);
                 f.why = why;
                 open.push(i);
+            }
+        }
+    }
+    // Settling breaks at slow speeds, not fast ones: with `settled`, a
+    // shape outside at lo may be inside further up. Probe a coarse grid
+    // lo + k(hi − lo)/GRID for it and bisect above the largest speed inside
+    // (between it and the next grid speed). Without `settled` every bound
+    // breaks only faster, and nothing here runs.
+    const GRID: usize = SETTLE_GRID;
+    let stuck: Vec<usize> = (0..shapes.len())
+        .filter(|&i| b.settled && out[i].omega0.is_none())
+        .collect();
+    if !stuck.is_empty() {
+        let w = |k: usize| r.lo + (r.hi - r.lo) * k as f64 / GRID as f64;
+        let probes: Vec<(usize, f64)> = stuck
+            .iter()
+            .flat_map(|&i| (1..GRID).map(move |k| (i, w(k))))
+            .collect();
+        let grid = fly(&probes)?;
+        for (n, &i) in stuck.iter().enumerate() {
+            let at = &grid[n * (GRID - 1)..(n + 1) * (GRID - 1)];
+            let Some(j) = (0..GRID - 1).rev().find(|&j| breach(&at[j], b).is_none()) else {
+                continue;
+            };
+            let f = &mut out[i];
+            f.omega0 = Some(w(j + 1));
+            f.rmse = rmse_of(&at[j]);
+            f.violation = None;
+            match at.get(j + 1).map(|row| breach(row, b)) {
+                Some(Some(why)) => {
+                    f.outside = Some(w(j + 2));
+                    f.why = why;
+                    open.push(i);
+                }
+                // The grid's top is inside: hi (flown first) decides.
+                _ => match breach(&rows[2 * i + 1], b) {
+                    Some(why) => {
+                        f.outside = Some(r.hi);
+                        f.why = why;
+                        open.push(i);
+                    }
+                    None => {
+                        f.omega0 = Some(r.hi);
+                        f.rmse = rmse_of(&rows[2 * i + 1]);
+                        f.outside = None;
+                        f.why = String::new();
+                    }
+                },
             }
         }
     }

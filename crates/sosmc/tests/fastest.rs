@@ -144,3 +144,44 @@ fn bounds_no_shape_meets_name_the_least_violating_shape_flagged_infeasible() {
             .all(|f| f.omega0.unwrap_or(0.0) <= loose[j].omega0.unwrap_or(0.0))
     );
 }
+
+#[test]
+fn settling_breaks_slow_speeds_and_the_search_finds_the_fastest_inside_above_them() {
+    let runner = |s: &Spec| run_serial(s, 0..s.len());
+    // The paper's run: every step has its whole 10 s leg to settle in.
+    let sc = Scenario::default();
+    let shapes = vec![("binomial".to_string(), [3.0, 3.0])];
+    let b = Bounds {
+        settled: true,
+        ..Bounds::default()
+    };
+    let r = Range {
+        lo: 0.25,
+        hi: 6.0,
+        steps: 4,
+    };
+    let fly = |w: f64| {
+        let mut s = sc.clone();
+        s.controller.placement.x_theta = custom(3.0, 3.0, w).expect("Hurwitz");
+        s.controller.placement.y_phi = None;
+        run_one(
+            &Spec::List(vec![Variant {
+                name: "one".into(),
+                scenario: s,
+            }]),
+            0,
+        )
+        .expect("a row")
+    };
+    // Too slow to settle within a step at lo.
+    let why = breach(&fly(r.lo), &b).expect("outside at lo");
+    assert!(why.contains("never settled"), "{why}");
+    let found = fastest(&sc, &shapes, &b, &r, &runner).expect("searched");
+    let w = found[0].omega0.expect("inside somewhere above lo");
+    assert!(w > r.lo);
+    assert_eq!(breach(&fly(w), &b), None);
+    let out = found[0].outside.expect("tilts past 0.1 rad by 6 rad/s");
+    assert!(out > w);
+    assert!(breach(&fly(out), &b).is_some());
+    assert_eq!(found[0].violation, None);
+}

@@ -249,7 +249,14 @@ impl Job {
     pub fn flights(&self) -> usize {
         match self {
             Job::AtSpeed { max_evals, .. } => *max_evals,
-            Job::Fastest { .. } => shapes().len() * (2 + Range::default().steps),
+            Job::Fastest { settled, .. } => {
+                let grid = if *settled {
+                    sosmc::fastest::SETTLE_GRID - 1
+                } else {
+                    0
+                };
+                shapes().len() * (2 + grid + Range::default().steps)
+            }
         }
     }
 
