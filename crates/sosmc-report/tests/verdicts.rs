@@ -276,6 +276,7 @@ fn the_optimum_verdict_reads_both_questions() {
         &sosmc::fastest::Bounds {
             max_tilt: sosmc_report::optimum::MAX_TILT,
             realisable: false,
+            settled: false,
         },
         &sosmc::fastest::Range::default(),
         &runner,
