@@ -791,6 +791,9 @@ impl SosmcApp {
                     ))
                     .weak(),
                 );
+            } else if self.questions.running() {
+                let (n, max) = self.questions.progress();
+                ui.label(RichText::new(format!("answering: {n} / at most {max} flights")).weak());
             } else if self.study.viewing.is_some() && self.centre_tab == CentreTab::Robustness {
                 ui.label(RichText::new("(a study run is loaded in the 3D view)").weak());
             }

@@ -768,3 +768,64 @@ impl QuestionCommand {
             || self.settled.is_some()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_job_is_a_serde_message_that_refuses_unknown_fields() {
+        let s = QuestionSettings::default();
+        for q in [Question::AtSpeed, Question::Fastest] {
+            let job = s
+                .job(q, &Scenario::default(), Ok(Cost::default()))
+                .expect("the defaults are a job");
+            let text = serde_json::to_string(&job).expect("serialises");
+            let back: Job = serde_json::from_str(&text).expect("reads back");
+            assert_eq!(back, job);
+            let mut v: serde_json::Value = serde_json::from_str(&text).expect("JSON");
+            v["bogus"] = 1.into();
+            let e = serde_json::from_value::<Job>(v).expect_err("an unknown field");
+            assert!(e.to_string().contains("bogus"), "{e}");
+        }
+        // Constraints on their own refuse unknown fields too.
+        let e = serde_json::from_str::<Constraints>(r#"{"max_tilt": 0.1, "tilt": 1}"#)
+            .expect_err("unknown");
+        assert!(e.to_string().contains("tilt"), "{e}");
+    }
+
+    #[test]
+    fn bad_settings_are_refused_by_name_before_anything_flies() {
+        let b = Scenario::default();
+        let s = QuestionSettings {
+            omega0: 0.0,
+            ..QuestionSettings::default()
+        };
+        let e = s
+            .job(Question::AtSpeed, &b, Ok(Cost::default()))
+            .unwrap_err();
+        assert!(e.starts_with("omega0"), "{e}");
+        // ω0 is not the fastest question's: it is not refused there.
+        assert!(s.job(Question::Fastest, &b, Ok(Cost::default())).is_ok());
+        let s = QuestionSettings {
+            max_tilt: -1.0,
+            ..QuestionSettings::default()
+        };
+        let e = s
+            .job(Question::Fastest, &b, Ok(Cost::default()))
+            .unwrap_err();
+        assert!(e.starts_with("max-tilt"), "{e}");
+        let s = QuestionSettings {
+            max_evals: 3,
+            ..QuestionSettings::default()
+        };
+        let e = s
+            .job(Question::AtSpeed, &b, Ok(Cost::default()))
+            .unwrap_err();
+        assert!(e.starts_with("max_evals"), "{e}");
+        let e = QuestionSettings::default()
+            .job(Question::AtSpeed, &b, Err("every weight is 0".into()))
+            .unwrap_err();
+        assert!(e.starts_with("cost"), "{e}");
+    }
+}
