@@ -12,7 +12,6 @@ use sosmc::batch::{Row, Spec, run_serial};
 use sosmc::control::shape::{ShapeName, custom};
 use sosmc::fastest::{Bounds, Constraints, Range, fastest, fastest_of};
 use sosmc::shape_search::{ShapeSearch, optimum_shape};
-use sosmc_app::study::questions::Question;
 use sosmc_app::study::sweep::Weights;
 use sosmc_app::ui::panels::fmt_num;
 use sosmc_app::{Side, SosmcApp};
@@ -180,8 +179,26 @@ fn in_frames_a_question_gets_the_threads_answer_and_bad_commands_are_refused() {
     let thread = go(&mut h, false);
     let frames = go(&mut h, true);
     assert_eq!(thread, frames);
+    // Through the hook: apply to B, which then flies the answer.
+    let reply = set(&mut h, json!({"study": {"question": {"apply": "b"}}}));
+    assert_eq!(reply["rerun"], json!([]));
+    let want = custom(
+        thread["a2"].as_f64().expect("a2"),
+        thread["a1"].as_f64().expect("a1"),
+        2.5,
+    )
+    .expect("Hurwitz");
+    assert_eq!(
+        h.state().lab.scenario(Side::B).controller.placement.x_theta,
+        want
+    );
     for (change, needle) in [
         (json!({"question": {"bogus": 1}}), "study.question.bogus"),
+        (json!({"question": {"apply": "c"}}), "study.question.apply"),
+        (
+            json!({"question": {"ask": "fastest", "apply": "a"}}),
+            "apply once",
+        ),
         (json!({"question": {"ask": "slowest"}}), "study.question"),
         (
             json!({"question": {"ask": "fastest", "max_tilt": -1}}),
@@ -199,5 +216,4 @@ fn in_frames_a_question_gets_the_threads_answer_and_bad_commands_are_refused() {
         let e = reply["error"].as_str().unwrap_or_default();
         assert!(e.contains(needle), "{e}");
     }
-    let _ = Question::AtSpeed;
 }
