@@ -37,6 +37,7 @@ fn the_fastest_speed_is_inside_and_the_next_one_outside() {
     let b = Bounds {
         max_tilt: 0.06,
         realisable: false,
+        settled: false,
     };
     let r = Range {
         lo: 0.5,
@@ -73,6 +74,7 @@ fn bounds_that_cannot_be_searched_are_refused_by_name() {
             Bounds {
                 max_tilt: 0.0,
                 realisable: false,
+                settled: false,
             },
             Range::default(),
             "--max-tilt",
@@ -99,4 +101,87 @@ fn bounds_that_cannot_be_searched_are_refused_by_name() {
         let e = fastest(&short(), &shapes, &b, &r, &runner).unwrap_err();
         assert!(e.starts_with(needle), "{e}");
     }
+}
+
+#[test]
+fn bounds_no_shape_meets_name_the_least_violating_shape_flagged_infeasible() {
+    let runner = |s: &Spec| run_serial(s, 0..s.len());
+    let shapes = vec![
+        ("binomial".to_string(), [3.0, 3.0]),
+        ("butterworth".to_string(), [2.0, 2.0]),
+    ];
+    let b = Bounds {
+        max_tilt: 1e-6,
+        ..Bounds::default()
+    };
+    let r = Range {
+        lo: 0.5,
+        hi: 2.0,
+        steps: 2,
+    };
+    let found = fastest(&short(), &shapes, &b, &r, &runner).expect("searched");
+    assert!(found.iter().all(|f| f.omega0.is_none()));
+    let (i, infeasible) = sosmc::fastest::fastest_of(&found).expect("an answer");
+    assert!(infeasible);
+    // Its violation is the relative tilt excess at lo, flown again here.
+    let row = flown(found[i].a2, found[i].a1, r.lo);
+    let tilt = row
+        .value("peak_tilt.phi")
+        .expect("phi")
+        .max(row.value("peak_tilt.theta").expect("theta"));
+    let v = found[i].violation.expect("measured");
+    assert!(v >= (tilt - 1e-6) / 1e-6 * (1.0 - 1e-12), "{v} {tilt}");
+    for f in &found {
+        assert!(v <= f.violation.expect("measured"));
+    }
+    // A loose bound: the answer is feasible and the fastest shape.
+    let loose = fastest(&short(), &shapes, &Bounds::default(), &r, &runner).expect("searched");
+    let (j, infeasible) = sosmc::fastest::fastest_of(&loose).expect("an answer");
+    assert!(!infeasible);
+    assert!(
+        loose
+            .iter()
+            .all(|f| f.omega0.unwrap_or(0.0) <= loose[j].omega0.unwrap_or(0.0))
+    );
+}
+
+#[test]
+fn settling_breaks_slow_speeds_and_the_search_finds_the_fastest_inside_above_them() {
+    let runner = |s: &Spec| run_serial(s, 0..s.len());
+    // The paper's run: every step has its whole 10 s leg to settle in.
+    let sc = Scenario::default();
+    let shapes = vec![("binomial".to_string(), [3.0, 3.0])];
+    let b = Bounds {
+        settled: true,
+        ..Bounds::default()
+    };
+    let r = Range {
+        lo: 0.25,
+        hi: 6.0,
+        steps: 4,
+    };
+    let fly = |w: f64| {
+        let mut s = sc.clone();
+        s.controller.placement.x_theta = custom(3.0, 3.0, w).expect("Hurwitz");
+        s.controller.placement.y_phi = None;
+        run_one(
+            &Spec::List(vec![Variant {
+                name: "one".into(),
+                scenario: s,
+            }]),
+            0,
+        )
+        .expect("a row")
+    };
+    // Too slow to settle within a step at lo.
+    let why = breach(&fly(r.lo), &b).expect("outside at lo");
+    assert!(why.contains("never settled"), "{why}");
+    let found = fastest(&sc, &shapes, &b, &r, &runner).expect("searched");
+    let w = found[0].omega0.expect("inside somewhere above lo");
+    assert!(w > r.lo);
+    assert_eq!(breach(&fly(w), &b), None);
+    let out = found[0].outside.expect("tilts past 0.1 rad by 6 rad/s");
+    assert!(out > w);
+    assert!(breach(&fly(out), &b).is_some());
+    assert_eq!(found[0].violation, None);
 }
