@@ -7,6 +7,7 @@ use crate::svg::{self, BoxSeries, COLOR_A, COLOR_B, COLOR_REF, Rgb, Series};
 use crate::verdict::{Findings, Scores, Verdict, verdicts};
 use sosmc::Sample;
 use sosmc::batch::{Cell, Status};
+use sosmc::quantity;
 use sosmc::state::idx;
 use sosmc::table::{MetricRow, best};
 use std::fmt::Write;
@@ -411,137 +412,6 @@ pub(crate) fn nominal_summary(f: &Flown) -> Summary {
     }
 }
 
-/// A quantity of the trajectory drawn for every preset.
-struct Quantity {
-    name: &'static str,
-    title: &'static str,
-    unit: &'static str,
-    get: fn(&Sample) -> f64,
-    reference: Option<fn(&Sample) -> f64>,
-}
-
-const QUANTITIES: [Quantity; 17] = [
-    Quantity {
-        name: "x",
-        title: "x against the reference",
-        unit: "x (m)",
-        get: |s| s.x[idx::X],
-        reference: Some(|s| s.r[0]),
-    },
-    Quantity {
-        name: "y",
-        title: "y against the reference",
-        unit: "y (m)",
-        get: |s| s.x[idx::Y],
-        reference: Some(|s| s.r[1]),
-    },
-    Quantity {
-        name: "z",
-        title: "z against the reference",
-        unit: "z (m)",
-        get: |s| s.x[idx::Z],
-        reference: Some(|s| s.r[2]),
-    },
-    Quantity {
-        name: "psi",
-        title: "ψ against the reference",
-        unit: "ψ (rad)",
-        get: |s| s.x[idx::PSI],
-        reference: Some(|s| s.r[3]),
-    },
-    Quantity {
-        name: "phi",
-        title: "roll φ",
-        unit: "φ (rad)",
-        get: |s| s.x[idx::PHI],
-        reference: None,
-    },
-    Quantity {
-        name: "theta",
-        title: "pitch θ",
-        unit: "θ (rad)",
-        get: |s| s.x[idx::THETA],
-        reference: None,
-    },
-    Quantity {
-        name: "vx",
-        title: "velocity ẋ",
-        unit: "ẋ (m/s)",
-        get: |s| s.x[idx::DX],
-        reference: None,
-    },
-    Quantity {
-        name: "vy",
-        title: "velocity ẏ",
-        unit: "ẏ (m/s)",
-        get: |s| s.x[idx::DY],
-        reference: None,
-    },
-    Quantity {
-        name: "vz",
-        title: "velocity ż",
-        unit: "ż (m/s)",
-        get: |s| s.x[idx::DZ],
-        reference: None,
-    },
-    Quantity {
-        name: "u1",
-        title: "thrust u1 (commanded)",
-        unit: "u1 (N)",
-        get: |s| s.u[0],
-        reference: None,
-    },
-    Quantity {
-        name: "u2",
-        title: "roll input u2 (commanded)",
-        unit: "u2",
-        get: |s| s.u[1],
-        reference: None,
-    },
-    Quantity {
-        name: "u3",
-        title: "pitch input u3 (commanded)",
-        unit: "u3",
-        get: |s| s.u[2],
-        reference: None,
-    },
-    Quantity {
-        name: "u4",
-        title: "yaw input u4 (commanded)",
-        unit: "u4",
-        get: |s| s.u[3],
-        reference: None,
-    },
-    Quantity {
-        name: "s1",
-        title: "sliding surface s1 (z)",
-        unit: "s1",
-        get: |s| s.s[0],
-        reference: None,
-    },
-    Quantity {
-        name: "s2",
-        title: "sliding surface s2 (ψ)",
-        unit: "s2",
-        get: |s| s.s[1],
-        reference: None,
-    },
-    Quantity {
-        name: "s3",
-        title: "sliding surface s3 (x–θ)",
-        unit: "s3",
-        get: |s| s.s[2],
-        reference: None,
-    },
-    Quantity {
-        name: "s4",
-        title: "sliding surface s4 (y–φ)",
-        unit: "s4",
-        get: |s| s.s[3],
-        reference: None,
-    },
-];
-
 /// At most this many points per line: the samples are every 10 ms.
 const MAX_POINTS: usize = 1000;
 
@@ -591,26 +461,26 @@ pub fn figures(s: &Study) -> Vec<Figure> {
         svg::line_plot("fig-path", "path seen from above (x–y)", "x (m)", "y (m)", &series),
         "The flown paths projected on the x–y plane (the paper's 3D figure seen from above), the setpoints dashed.".to_string(),
     ));
-    for q in &QUANTITIES {
+    for q in quantity::paper() {
         let mut series = Vec::new();
-        if let (Some(rf), Some(r)) = (q.reference, longest) {
+        if let (Some(rf), Some(r)) = (q.setpoint, longest) {
             series.push(Series {
                 name: "setpoint".into(),
                 color: COLOR_REF,
                 width: 1.0,
                 dashed: false,
-                points: decimated(&r.result.samples, |p| (p.t, rf(p))),
+                points: decimated(&r.result.samples, |p| (p.t, p.r[rf])),
             });
         }
         series.extend(
             s.presets
                 .iter()
-                .map(|f| preset_series(f, |p| (p.t, (q.get)(p)))),
+                .map(|f| preset_series(f, |p| (p.t, q.value(p)))),
         );
         let id = format!("fig-{}", q.name);
         out.push((
             format!("{id}.svg"),
-            svg::line_plot(&id, q.title, "t (s)", q.unit, &series),
+            svg::line_plot(&id, q.title, "t (s)", q.label, &series),
             format!("{}: every preset on the paper's scenario.", q.title),
         ));
     }
@@ -1156,7 +1026,7 @@ pub fn blocks(s: &Study) -> (Vec<Block>, Vec<Figure>, Vec<Verdict>) {
          colours as in the lab: `reference` blue (the lab's A), `s33` orange (B), the setpoint grey.\n"
             .into(),
     ));
-    let n_traj = QUANTITIES.len() + 1;
+    let n_traj = quantity::paper().count() + 1;
     for (i, (_, _, cap)) in figs.iter().enumerate().take(n_traj) {
         b.push(Block::Figure(i, cap.clone()));
     }

@@ -39,6 +39,7 @@ pub mod params;
 pub mod patch;
 pub mod path;
 pub mod plant;
+pub mod quantity;
 pub mod record;
 pub mod reference;
 pub mod scenario;

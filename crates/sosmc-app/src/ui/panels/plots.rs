@@ -5,7 +5,7 @@ use crate::model::lab::{Lab, Side};
 use egui::{Id, Ui};
 use egui_plot::{AxisHints, Legend, Line, Plot, PlotPoints, VLine};
 use sosmc::Sample;
-use sosmc::state::idx;
+use sosmc::quantity::{self, Quantity};
 
 /// The groups of plots, one shown at a time.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -43,99 +43,23 @@ impl PlotTab {
     }
 }
 
-/// One plotted quantity, read from a sample; `reference` is its setpoint if it has one.
-struct Quantity {
-    title: &'static str,
-    get: fn(&Sample) -> f64,
-    reference: Option<fn(&Sample) -> f64>,
-    /// The state it plots, if it is one: its estimate is drawn too when the
-    /// run flew on sensors.
-    state: Option<usize>,
-}
-
-const fn q(title: &'static str, get: fn(&Sample) -> f64) -> Quantity {
-    Quantity {
-        title,
-        get,
-        reference: None,
-        state: None,
-    }
-}
-
-/// A state's plot: its sample reader and the index of its estimate.
-const fn st(title: &'static str, get: fn(&Sample) -> f64, i: usize) -> Quantity {
-    Quantity {
-        title,
-        get,
-        reference: None,
-        state: Some(i),
-    }
-}
-
-fn quantities(tab: PlotTab) -> Vec<Quantity> {
-    match tab {
-        PlotTab::Position => vec![
-            Quantity {
-                title: "x (m)",
-                get: |s| s.x[idx::X],
-                reference: Some(|s| s.r[0]),
-                state: Some(idx::X),
-            },
-            Quantity {
-                title: "y (m)",
-                get: |s| s.x[idx::Y],
-                reference: Some(|s| s.r[1]),
-                state: Some(idx::Y),
-            },
-            Quantity {
-                title: "z (m)",
-                get: |s| s.x[idx::Z],
-                reference: Some(|s| s.r[2]),
-                state: Some(idx::Z),
-            },
-            Quantity {
-                title: "ψ (rad)",
-                get: |s| s.x[idx::PSI],
-                reference: Some(|s| s.r[3]),
-                state: Some(idx::PSI),
-            },
-        ],
-        PlotTab::Attitude => vec![
-            st("φ (rad)", |s| s.x[idx::PHI], idx::PHI),
-            st("θ (rad)", |s| s.x[idx::THETA], idx::THETA),
-        ],
-        PlotTab::Velocity => vec![
-            st("ẋ (m/s)", |s| s.x[idx::DX], idx::DX),
-            st("ẏ (m/s)", |s| s.x[idx::DY], idx::DY),
-            st("ż (m/s)", |s| s.x[idx::DZ], idx::DZ),
-            st("φ̇ (rad/s)", |s| s.x[idx::DPHI], idx::DPHI),
-            st("θ̇ (rad/s)", |s| s.x[idx::DTHETA], idx::DTHETA),
-            st("ψ̇ (rad/s)", |s| s.x[idx::DPSI], idx::DPSI),
-        ],
-        PlotTab::Inputs => vec![
-            q("u1 (N)", |s| s.u[0]),
-            q("u2", |s| s.u[1]),
-            q("u3", |s| s.u[2]),
-            q("u4", |s| s.u[3]),
-        ],
-        PlotTab::Surfaces => vec![
-            q("s1", |s| s.s[0]),
-            q("s2", |s| s.s[1]),
-            q("s3", |s| s.s[2]),
-            q("s4", |s| s.s[3]),
-        ],
-        PlotTab::Rotors => vec![
-            q("ω1² (rad²/s²)", |s| s.omega_sq[0]),
-            q("ω2²", |s| s.omega_sq[1]),
-            q("ω3²", |s| s.omega_sq[2]),
-            q("ω4²", |s| s.omega_sq[3]),
-        ],
+/// The quantities of a tab, from the core's catalogue (the report draws the
+/// same ones); the velocities tab shows the angular rates too.
+fn quantities(tab: PlotTab) -> Vec<&'static Quantity> {
+    let groups: &[&[Quantity]] = match tab {
+        PlotTab::Position => &[quantity::POSITION],
+        PlotTab::Attitude => &[quantity::ATTITUDE],
+        PlotTab::Velocity => &[quantity::VELOCITY, quantity::RATES],
+        PlotTab::Inputs => &[quantity::INPUTS],
+        PlotTab::Surfaces => &[quantity::SURFACES],
+        PlotTab::Rotors => &[quantity::ROTORS],
         // Spectra, not time plots: drawn by `chattering_ui`.
-        PlotTab::Chattering => Vec::new(),
-    }
+        PlotTab::Chattering => &[],
+    };
+    groups.iter().copied().flatten().collect()
 }
 
-fn series(samples: &[Sample], f: fn(&Sample) -> f64) -> PlotPoints<'static> {
+fn series(samples: &[Sample], f: impl Fn(&Sample) -> f64) -> PlotPoints<'static> {
     PlotPoints::new(samples.iter().map(|s| [s.t, f(s)]).collect())
 }
 
@@ -186,20 +110,20 @@ pub fn plots_ui(ui: &mut Ui, lab: &Lab, t_play: f64, tab: &mut PlotTab) -> egui:
         for row in qs.chunks(cols) {
             ui.horizontal(|ui| {
                 for qu in row {
-                    Plot::new(("sosmc_plot", qu.title))
+                    Plot::new(("sosmc_plot", qu.label))
                         .width(w)
                         .height(h)
                         .link_axis(group, [true, false])
                         .link_cursor(group, [true, false])
-                        .y_axis_label(qu.title)
+                        .y_axis_label(qu.label)
                         // Time labels every 10 s fit in a narrow plot.
                         .custom_x_axes(vec![AxisHints::new_x().label_spacing(24.0..=36.0)])
                         .y_axis_min_width(36.0)
                         .legend(Legend::default())
                         .show(ui, |pui| {
-                            if let (Some(rf), Some(r)) = (qu.reference, longest) {
+                            if let (Some(rf), Some(r)) = (qu.setpoint, longest) {
                                 pui.line(
-                                    Line::new("ref", series(&r.samples, rf))
+                                    Line::new("ref", series(&r.samples, |s| s.r[rf]))
                                         .color(COLOR_REF)
                                         .width(1.0),
                                 );
@@ -216,12 +140,12 @@ pub fn plots_ui(ui: &mut Ui, lab: &Lab, t_play: f64, tab: &mut PlotTab) -> egui:
                                     pui.line(
                                         Line::new(
                                             side_title(lab, side),
-                                            series(&r.samples, qu.get),
+                                            series(&r.samples, |s| qu.value(s)),
                                         )
                                         .color(side_color(side))
                                         .width(1.4),
                                     );
-                                    if let (Some(i), false) = (qu.state, r.estimated.is_empty()) {
+                                    if let (Some(i), false) = (qu.state(), r.estimated.is_empty()) {
                                         pui.line(
                                             // One legend entry for both sides' estimates.
                                             Line::new(
