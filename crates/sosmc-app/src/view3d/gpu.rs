@@ -106,60 +106,89 @@ fn supports_samples(adapter: &wgpu::Adapter, format: wgpu::TextureFormat, n: u32
         .sample_count_supported(n)
 }
 
-impl Gpu {
-    pub fn new(render_state: &egui_wgpu::RenderState) -> Self {
-        let device = &render_state.device;
-        let sample_count = if supports_samples(&render_state.adapter, COLOR_FORMAT, WANTED_SAMPLES)
-            && supports_samples(&render_state.adapter, DEPTH_FORMAT, WANTED_SAMPLES)
-        {
-            WANTED_SAMPLES
-        } else {
-            1
-        };
+/// ×4 MSAA where both offscreen formats support it, else none.
+fn sample_count(adapter: &wgpu::Adapter) -> u32 {
+    if supports_samples(adapter, COLOR_FORMAT, WANTED_SAMPLES)
+        && supports_samples(adapter, DEPTH_FORMAT, WANTED_SAMPLES)
+    {
+        WANTED_SAMPLES
+    } else {
+        1
+    }
+}
 
+/// The uniform block's buffer, its layout and the bind group that binds it at 0
+/// for both stages.
+fn globals(device: &wgpu::Device) -> (wgpu::Buffer, wgpu::BindGroupLayout, wgpu::BindGroup) {
+    let uniform = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        label: Some("view3d_globals"),
+        contents: bytemuck::bytes_of(&Globals::zeroed()),
+        usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+    });
+    let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some("view3d_globals_layout"),
+        entries: &[wgpu::BindGroupLayoutEntry {
+            binding: 0,
+            visibility: wgpu::ShaderStages::VERTEX | wgpu::ShaderStages::FRAGMENT,
+            ty: wgpu::BindingType::Buffer {
+                ty: wgpu::BufferBindingType::Uniform,
+                has_dynamic_offset: false,
+                min_binding_size: std::num::NonZeroU64::new(std::mem::size_of::<Globals>() as u64),
+            },
+            count: None,
+        }],
+    });
+    let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("view3d_globals"),
+        layout: &layout,
+        entries: &[wgpu::BindGroupEntry {
+            binding: 0,
+            resource: uniform.as_entire_binding(),
+        }],
+    });
+    (uniform, layout, bind_group)
+}
+
+/// The two pipelines' shared parts: the shader and the layout over the globals.
+struct PipelineParts<'a> {
+    device: &'a wgpu::Device,
+    shader: wgpu::ShaderModule,
+    layout: wgpu::PipelineLayout,
+    sample_count: u32,
+}
+
+impl<'a> PipelineParts<'a> {
+    fn new(
+        device: &'a wgpu::Device,
+        globals_layout: &wgpu::BindGroupLayout,
+        sample_count: u32,
+    ) -> Self {
         let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("view3d_shader"),
             source: wgpu::ShaderSource::Wgsl(include_str!("shader.wgsl").into()),
         });
-        let uniform = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("view3d_globals"),
-            contents: bytemuck::bytes_of(&Globals::zeroed()),
-            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-        });
-        let bind_group_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("view3d_globals_layout"),
-            entries: &[wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::VERTEX | wgpu::ShaderStages::FRAGMENT,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Uniform,
-                    has_dynamic_offset: false,
-                    min_binding_size: std::num::NonZeroU64::new(
-                        std::mem::size_of::<Globals>() as u64
-                    ),
-                },
-                count: None,
-            }],
-        });
-        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("view3d_globals"),
-            layout: &bind_group_layout,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 0,
-                resource: uniform.as_entire_binding(),
-            }],
-        });
         let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("view3d_layout"),
-            bind_group_layouts: &[Some(&bind_group_layout)],
+            bind_group_layouts: &[Some(globals_layout)],
             immediate_size: 0,
         });
-        let pipeline = |label, topology| {
-            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        Self {
+            device,
+            shader,
+            layout,
+            sample_count,
+        }
+    }
+
+    /// A pipeline drawing `topology` with depth test and write, into the
+    /// offscreen formats at the view's sample count.
+    fn pipeline(&self, label: &str, topology: wgpu::PrimitiveTopology) -> wgpu::RenderPipeline {
+        self.device
+            .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
                 label: Some(label),
-                layout: Some(&layout),
+                layout: Some(&self.layout),
                 vertex: wgpu::VertexState {
-                    module: &shader,
+                    module: &self.shader,
                     entry_point: Some("vs_main"),
                     buffers: &[Some(wgpu::VertexBufferLayout {
                         array_stride: std::mem::size_of::<Vertex>() as u64,
@@ -183,12 +212,12 @@ impl Gpu {
                     bias: Default::default(),
                 }),
                 multisample: wgpu::MultisampleState {
-                    count: sample_count,
+                    count: self.sample_count,
                     mask: !0,
                     alpha_to_coverage_enabled: false,
                 },
                 fragment: Some(wgpu::FragmentState {
-                    module: &shader,
+                    module: &self.shader,
                     entry_point: Some("fs_main"),
                     targets: &[Some(wgpu::ColorTargetState {
                         format: COLOR_FORMAT,
@@ -200,10 +229,20 @@ impl Gpu {
                 multiview_mask: None,
                 cache: None,
             })
-        };
-        let line_pipeline = pipeline("view3d_lines", wgpu::PrimitiveTopology::LineList);
-        let triangle_pipeline = pipeline("view3d_triangles", wgpu::PrimitiveTopology::TriangleList);
+    }
+}
 
+impl Gpu {
+    /// The view's GPU side: the sample count, the globals, the two pipelines
+    /// and empty vertex buffers; the offscreen target comes with the first size.
+    pub fn new(render_state: &egui_wgpu::RenderState) -> Self {
+        let device = &render_state.device;
+        let sample_count = sample_count(&render_state.adapter);
+        let (uniform, globals_layout, bind_group) = globals(device);
+        let parts = PipelineParts::new(device, &globals_layout, sample_count);
+        let line_pipeline = parts.pipeline("view3d_lines", wgpu::PrimitiveTopology::LineList);
+        let triangle_pipeline =
+            parts.pipeline("view3d_triangles", wgpu::PrimitiveTopology::TriangleList);
         Self {
             render_state: render_state.clone(),
             line_pipeline,
