@@ -19,12 +19,11 @@
 // Closing line: `files-e2e: N passed, N failed`; target/e2e/files.json.
 
 import { spawn } from "node:child_process";
-import { existsSync, mkdirSync, mkdtempSync, readFileSync, writeFileSync } from "node:fs";
+import { mkdirSync, mkdtempSync, readFileSync, writeFileSync } from "node:fs";
 import { tmpdir } from "node:os";
 import path from "node:path";
-import { chromium } from "playwright-core";
 import {
-    root, dist, outDir, chromiumPath, viewport, launchArgs, fail, checker, overallGuard, missingFromDist,
+    root, dist, outDir, viewport, fail, checker, overallGuard, distHas, haveChromium, launchLab, pageErrors,
     startServer, state, waitState, openLab, started, endAll, runChecks,
 } from "./harness.mjs";
 
@@ -115,37 +114,16 @@ function sosmcRun(args) {
 async function main() {
     overallGuard(overallTimeoutMs, cleanup);
     mkdirSync(outDir, { recursive: true });
-    const missing = missingFromDist(["index.html", "pkg/sosmc_app_bg.wasm"]);
-    if (missing) {
-        console.log(`FAIL no ${missing} in ${dist}: run scripts/web --build-only first`);
-        tally.failed += 1;
-        return;
-    }
-    if (!existsSync(chromiumPath)) {
-        console.log(`FAIL no Chromium at ${chromiumPath}: run scripts/install-deps`);
-        tally.failed += 1;
-        return;
-    }
+    if (!distHas(tally) || !haveChromium(tally)) return;
     const workDir = mkdtempSync(path.join(tmpdir(), "sosmc-e2e-files-"));
     live.dirs.push(workDir);
     const server = await startServer();
     live.server = server;
-    const context = await chromium.launchPersistentContext(path.join(workDir, "profile"), {
-        executablePath: chromiumPath,
-        headless: true,
-        args: launchArgs,
-        viewport,
-        deviceScaleFactor: 1,
-        acceptDownloads: true,
-    });
+    const context = await launchLab(path.join(workDir, "profile"));
     live.browser = context;
     await context.grantPermissions(["clipboard-read", "clipboard-write"], { origin: new URL(server.url).origin });
     const page = context.pages()[0] ?? await context.newPage();
-    const consoleErrors = [];
-    page.on("console", (msg) => {
-        if (msg.type() === "error") consoleErrors.push(msg.text());
-    });
-    page.on("pageerror", (err) => consoleErrors.push(`uncaught: ${err.message}`));
+    const consoleErrors = pageErrors(page);
     console.log(`serving ${dist} at ${server.url} (pid ${server.proc.pid}); Chromium ${context.browser()?.version() ?? ""}`);
 
     await check("page loads and the first frame is drawn", async () => {

@@ -1,12 +1,14 @@
 // What the browser tests (lab, files, serve, workers) share: the paths, the
-// Chromium flags this machine needs, the check runner with its tally, the
-// project's static server (web/serve.py) on a free port, and talking to the
-// app through its test hook `window.sosmcLab`.
+// Chromium flags this machine needs and its launch, the checks that dist/ and
+// Chromium are there, the check runner with its tally, the project's static
+// server (web/serve.py) on a free port, and talking to the app through its
+// test hook `window.sosmcLab`.
 
 import { spawn } from "node:child_process";
 import { existsSync, mkdirSync, rmSync, writeFileSync } from "node:fs";
 import path from "node:path";
 import { fileURLToPath } from "node:url";
+import { chromium } from "playwright-core";
 
 export const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), "../..");
 export const dist = path.resolve(process.env.SOSMC_E2E_DIST ?? path.join(root, "dist"));
@@ -136,6 +138,58 @@ export async function runChecks(label, file, { tally, report }, main, cleanup) {
 /** The first of `files` (paths inside dist/) that is missing, or null. */
 export function missingFromDist(files) {
     return files.find((f) => !existsSync(path.join(dist, f))) ?? null;
+}
+
+/** What a test of the lab's page needs in dist/. */
+export const pageFiles = ["index.html", "pkg/sosmc_app_bg.wasm"];
+
+/** Whether dist/ holds `files`; if not, prints the FAIL line with the way out and counts it. */
+export function distHas(tally, files = pageFiles) {
+    const missing = missingFromDist(files);
+    if (missing) {
+        console.log(`FAIL no ${missing} in ${dist}: run scripts/web --build-only first`);
+        tally.failed += 1;
+        return false;
+    }
+    return true;
+}
+
+/** Whether Chromium is at `chromiumPath`; if not, prints the FAIL line and counts it. */
+export function haveChromium(tally) {
+    if (!existsSync(chromiumPath)) {
+        console.log(`FAIL no Chromium at ${chromiumPath}: run scripts/install-deps`);
+        tally.failed += 1;
+        return false;
+    }
+    return true;
+}
+
+/** Headless Chromium with this machine's flags and a profile in `profileDir`, the
+ * viewport at scale 1, downloads accepted (the File menu's, the report's). */
+export function launchLab(profileDir) {
+    return chromium.launchPersistentContext(profileDir, {
+        executablePath: chromiumPath,
+        headless: true,
+        args: launchArgs,
+        viewport,
+        deviceScaleFactor: 1,
+        acceptDownloads: true,
+    });
+}
+
+/** Headless Chromium with this machine's flags and no profile of its own. */
+export function launchBrowser() {
+    return chromium.launch({ executablePath: chromiumPath, headless: true, args: launchArgs });
+}
+
+/** The page's console errors and uncaught exceptions, gathered into the array returned. */
+export function pageErrors(page) {
+    const errors = [];
+    page.on("console", (msg) => {
+        if (msg.type() === "error") errors.push(msg.text());
+    });
+    page.on("pageerror", (err) => errors.push(`uncaught: ${err.message}`));
+    return errors;
 }
 
 // --- talking to the app --------------------------------------------------------

@@ -21,11 +21,10 @@
 // target/e2e/report.json.
 
 import { spawn } from "node:child_process";
-import { mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync, existsSync } from "node:fs";
+import { mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from "node:fs";
 import { tmpdir } from "node:os";
 import path from "node:path";
-import { chromium } from "playwright-core";
-import { root, dist, outDir, chromiumPath, viewport, launchArgs, fail, checker, overallGuard, missingFromDist, stopServer, startServer, state, setParams, waitState, brief, openLab, runChecks } from "./harness.mjs";
+import { root, dist, outDir, viewport, fail, checker, overallGuard, distHas, haveChromium, launchLab, pageErrors, stopServer, startServer, state, setParams, waitState, brief, openLab, runChecks } from "./harness.mjs";
 
 /** Hard limit on a re-simulation inside the browser: one 60 Hz frame. */
 const simBudgetMs = Number(process.env.SOSMC_E2E_SIM_BUDGET_MS ?? 16.7);
@@ -131,35 +130,14 @@ async function main() {
     overallGuard(overallTimeoutMs, cleanup);
 
     mkdirSync(outDir, { recursive: true });
-    const missing = missingFromDist(["index.html", "pkg/sosmc_app_bg.wasm"]);
-    if (missing) {
-        console.log(`FAIL no ${missing} in ${dist}: run scripts/web --build-only first`);
-        tally.failed += 1;
-        return;
-    }
-    if (!existsSync(chromiumPath)) {
-        console.log(`FAIL no Chromium at ${chromiumPath}: run scripts/install-deps`);
-        tally.failed += 1;
-        return;
-    }
+    if (!distHas(tally) || !haveChromium(tally)) return;
 
     server = await startServer();
     profileDir = mkdtempSync(path.join(tmpdir(), "sosmc-e2e-profile-"));
-    context = await chromium.launchPersistentContext(profileDir, {
-        executablePath: chromiumPath,
-        headless: true,
-        args: launchArgs,
-        viewport,
-        deviceScaleFactor: 1,
-        // "Reproduce the paper" offers its report as a download.
-        acceptDownloads: true,
-    });
+    // Downloads accepted: "Reproduce the paper" offers its report as one.
+    context = await launchLab(profileDir);
     const page = context.pages()[0] ?? await context.newPage();
-    const consoleErrors = [];
-    page.on("console", (msg) => {
-        if (msg.type() === "error") consoleErrors.push(msg.text());
-    });
-    page.on("pageerror", (err) => consoleErrors.push(`uncaught: ${err.message}`));
+    const consoleErrors = pageErrors(page);
     page.on("response", (res) => {
         if (res.status() >= 400) consoleErrors.push(`HTTP ${res.status()} for ${res.url()}`);
     });

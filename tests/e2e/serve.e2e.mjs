@@ -25,12 +25,11 @@
 // Each check prints one line; the first failure stops the run. Closing line:
 // `serve-e2e: N passed, N failed`. Writes target/e2e/serve-report.json.
 
-import { existsSync, mkdirSync, readdirSync, readFileSync, statSync, writeFileSync } from "node:fs";
+import { mkdirSync, readdirSync, readFileSync, statSync, writeFileSync } from "node:fs";
 import http from "node:http";
 import path from "node:path";
 import zlib from "node:zlib";
-import { chromium } from "playwright-core";
-import { dist, outDir, chromiumPath, viewport, launchArgs, fail, checker, overallGuard, missingFromDist, stopServer, startServer as startLocalServer, runChecks } from "./harness.mjs";
+import { dist, outDir, viewport, fail, checker, overallGuard, distHas, haveChromium, launchBrowser, stopServer, startServer as startLocalServer, runChecks } from "./harness.mjs";
 
 const loads = Number(process.env.SOSMC_E2E_LOADS ?? 3);
 const simChanges = Number(process.env.SOSMC_E2E_SIM_CHANGES ?? 12);
@@ -238,12 +237,7 @@ async function main() {
     overallGuard(overallTimeoutMs, cleanup);
 
     mkdirSync(outDir, { recursive: true });
-    const missing = missingFromDist(["index.html", "pkg/sosmc_app_bg.wasm"]);
-    if (missing) {
-        console.log(`FAIL no ${missing} in ${dist}: run scripts/web --build-only first`);
-        tally.failed += 1;
-        return;
-    }
+    if (!distHas(tally)) return;
     server = await startServer();
     console.log(externalUrl ? `checking ${server.url} against ${dist}` : `serving ${dist} at ${server.url} (pid ${server.proc.pid})`);
 
@@ -326,12 +320,8 @@ async function main() {
         return "listing 200 raw, missing 404, /pkg → 301";
     });
 
-    if (!existsSync(chromiumPath)) {
-        console.log(`FAIL no Chromium at ${chromiumPath}: run scripts/install-deps`);
-        tally.failed += 1;
-        return;
-    }
-    browser = await chromium.launch({ executablePath: chromiumPath, headless: true, args: launchArgs });
+    if (!haveChromium(tally)) return;
+    browser = await launchBrowser();
     console.log(`Chromium ${browser.version()}`);
 
     await check(`${loads} cold loads in Chromium: encoding and where the time to the first frame goes`, async () => {
