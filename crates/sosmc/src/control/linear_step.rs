@@ -60,9 +60,11 @@ const DECAYS: f64 = 40.0;
 /// At most this many RK4 steps (a shape with a pole near the axis is not worth more).
 const MAX_STEPS: usize = 2_000_000;
 
-/// IAE, ISE and ITAE of the unit step of `loop_` with polynomial `c`; None
-/// when `c` is not Hurwitz (the integrals diverge).
-pub fn step_integrals(c: &Cubic, loop_: Loop) -> Option<StepIntegrals> {
+/// The RK4 step h and the number of steps for the free response of `c` at
+/// `per_unit` steps per time unit 1/ω0 (ω0 = p0^(1/3)), until the slowest
+/// mode has decayed by e^−40: n = ⌈(40/σ)/h⌉, σ the smallest |Re λ|, at most
+/// [`MAX_STEPS`]. None when `c` is not Hurwitz (the response never decays).
+fn horizon(c: &Cubic, per_unit: f64) -> Option<(f64, usize)> {
     if !c.is_hurwitz() {
         return None;
     }
@@ -72,48 +74,60 @@ pub fn step_integrals(c: &Cubic, loop_: Loop) -> Option<StepIntegrals> {
         .map(|r| -r.re)
         .fold(f64::INFINITY, f64::min);
     let w0 = libm::cbrt(c.p0);
-    let h = 1.0 / (STEPS_PER_UNIT * w0);
+    let h = 1.0 / (per_unit * w0);
     let n = ((DECAYS / sigma) / h).ceil();
     if !(n.is_finite() && sigma > 0.0) {
         return None;
     }
-    let n = (n as usize).min(MAX_STEPS);
-    let (p2, p1, p0) = (c.p2, c.p1, c.p0);
-    // y = [e, ė, ë, ∫|e|, ∫e², ∫t|e|]; the integrands depend on t and e only.
-    let f = |t: f64, y: &[f64; 6]| -> [f64; 6] {
-        let e = y[0];
-        [
-            y[1],
-            y[2],
-            -p2 * y[2] - p1 * y[1] - p0 * e,
-            e.abs(),
-            e * e,
-            t * e.abs(),
-        ]
-    };
-    let mut y = [
+    Some((h, (n as usize).min(MAX_STEPS)))
+}
+
+/// The error's start (e, ė, ë) after a unit step of `loop_`: (1, 0, 0) held,
+/// (1, 0, −p1) with the derivative fed forward (see the module doc).
+fn start(c: &Cubic, loop_: Loop) -> [f64; 3] {
+    [
         1.0,
         0.0,
         match loop_ {
             Loop::Held => 0.0,
-            Loop::FedForward => -p1,
+            Loop::FedForward => -c.p1,
         },
-        0.0,
-        0.0,
-        0.0,
-    ];
-    let add = |y: &[f64; 6], k: &[f64; 6], s: f64| -> [f64; 6] {
+    ]
+}
+
+/// d/dt (e, ė, ë) of the free response e‴ + p2 ë + p1 ė + p0 e = 0.
+fn free(c: &Cubic, y: &[f64]) -> [f64; 3] {
+    [y[1], y[2], -c.p2 * y[2] - c.p1 * y[1] - c.p0 * y[0]]
+}
+
+/// One classic RK4 step of ẏ = f(t, y) from t over h, in place.
+fn rk4<const N: usize>(f: impl Fn(f64, &[f64; N]) -> [f64; N], t: f64, h: f64, y: &mut [f64; N]) {
+    let add = |y: &[f64; N], k: &[f64; N], s: f64| -> [f64; N] {
         std::array::from_fn(|i| y[i] + s * k[i])
     };
+    let k1 = f(t, y);
+    let k2 = f(t + 0.5 * h, &add(y, &k1, 0.5 * h));
+    let k3 = f(t + 0.5 * h, &add(y, &k2, 0.5 * h));
+    let k4 = f(t + h, &add(y, &k3, h));
+    for j in 0..N {
+        y[j] += h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
+    }
+}
+
+/// IAE, ISE and ITAE of the unit step of `loop_` with polynomial `c`; None
+/// when `c` is not Hurwitz (the integrals diverge).
+pub fn step_integrals(c: &Cubic, loop_: Loop) -> Option<StepIntegrals> {
+    let (h, n) = horizon(c, STEPS_PER_UNIT)?;
+    // y = [e, ė, ë, ∫|e|, ∫e², ∫t|e|]; the integrands depend on t and e only.
+    let f = |t: f64, y: &[f64; 6]| -> [f64; 6] {
+        let [de, dde, ddde] = free(c, y);
+        let e = y[0];
+        [de, dde, ddde, e.abs(), e * e, t * e.abs()]
+    };
+    let [e, de, dde] = start(c, loop_);
+    let mut y = [e, de, dde, 0.0, 0.0, 0.0];
     for i in 0..n {
-        let t = i as f64 * h;
-        let k1 = f(t, &y);
-        let k2 = f(t + 0.5 * h, &add(&y, &k1, 0.5 * h));
-        let k3 = f(t + 0.5 * h, &add(&y, &k2, 0.5 * h));
-        let k4 = f(t + h, &add(&y, &k3, h));
-        for j in 0..6 {
-            y[j] += h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
-        }
+        rk4(f, i as f64 * h, h, &mut y);
     }
     Some(StepIntegrals {
         iae: y[3],
@@ -147,34 +161,9 @@ const SHAPE_STEPS_PER_UNIT: f64 = 2000.0;
 /// passes the step where e < 0, and a band's settling time is the last
 /// crossing of |e| = band, placed by linear interpolation within its step.
 pub fn step_shape(c: &Cubic, loop_: Loop) -> Option<StepShape> {
-    if !c.is_hurwitz() {
-        return None;
-    }
-    let sigma = c
-        .roots()
-        .iter()
-        .map(|r| -r.re)
-        .fold(f64::INFINITY, f64::min);
-    let w0 = libm::cbrt(c.p0);
-    let h = 1.0 / (SHAPE_STEPS_PER_UNIT * w0);
-    let n = ((DECAYS / sigma) / h).ceil();
-    if !(n.is_finite() && sigma > 0.0) {
-        return None;
-    }
-    let n = (n as usize).min(MAX_STEPS);
-    let (p2, p1, p0) = (c.p2, c.p1, c.p0);
-    let f = |y: &[f64; 3]| -> [f64; 3] { [y[1], y[2], -p2 * y[2] - p1 * y[1] - p0 * y[0]] };
-    let add = |y: &[f64; 3], k: &[f64; 3], s: f64| -> [f64; 3] {
-        std::array::from_fn(|i| y[i] + s * k[i])
-    };
-    let mut y = [
-        1.0,
-        0.0,
-        match loop_ {
-            Loop::Held => 0.0,
-            Loop::FedForward => -p1,
-        },
-    ];
+    let (h, n) = horizon(c, SHAPE_STEPS_PER_UNIT)?;
+    let f = |_: f64, y: &[f64; 3]| free(c, y);
+    let mut y = start(c, loop_);
     let bands = [0.05, 0.02];
     // The last time |e| was above each band (0 if it starts inside: it never is, e(0) = 1).
     let mut last_out = [0.0f64; 2];
@@ -182,13 +171,7 @@ pub fn step_shape(c: &Cubic, loop_: Loop) -> Option<StepShape> {
     for i in 0..n {
         let t = i as f64 * h;
         let e0 = y[0].abs();
-        let k1 = f(&y);
-        let k2 = f(&add(&y, &k1, 0.5 * h));
-        let k3 = f(&add(&y, &k2, 0.5 * h));
-        let k4 = f(&add(&y, &k3, h));
-        for j in 0..3 {
-            y[j] += h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
-        }
+        rk4(f, t, h, &mut y);
         peak = peak.max(-y[0]);
         let e1 = y[0].abs();
         for (b, band) in bands.iter().enumerate() {
