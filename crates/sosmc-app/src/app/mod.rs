@@ -5,10 +5,10 @@
 //! line. Changes from outside the frame (the browser hook, uploads) are applied
 //! between frames through the same methods ([`SosmcApp::apply_change`],
 //! [`SosmcApp::import_text`]).
+//!
+//! The actions it applies are defined beside the UI that returns them
+//! ([`crate::ui::action`]), so that the UI never imports the app.
 
-/// The actions the app applies, defined beside the UI that returns them
-/// ([`crate::ui::action`]), so that the UI never imports the app.
-pub use crate::ui::action;
 mod hook_change;
 
 use crate::model::files::FileAction;

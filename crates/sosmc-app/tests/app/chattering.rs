@@ -25,7 +25,7 @@ fn the_chattering_tab_shows_the_cores_measured_and_predicted_cycle() {
     sc.mixer.control_period = Some(0.004);
     sc.mixer.motor = Some(sosmc::actuation::MotorConfig::lag(0.03));
     sc.duration = 12.0;
-    h.state_mut().apply_edit(sosmc_app::app::action::Edit::Set(
+    h.state_mut().apply_edit(sosmc_app::ui::action::Edit::Set(
         Side::A,
         Box::new(sc.clone()),
     ));

@@ -9,9 +9,9 @@
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use sosmc::{ControlUpdate, ControllerKind, Design, RunOptions};
-use sosmc_app::app::action::Edit;
 use sosmc_app::model::files::FileAction;
 use sosmc_app::model::firmware::{self, FORMATS, Format};
+use sosmc_app::ui::action::Edit;
 use sosmc_app::{Side, SosmcApp};
 
 fn harness() -> Harness<'static, SosmcApp> {

@@ -52,7 +52,7 @@ fn the_loop_section_samples_the_law_adds_motors_and_refuses_what_the_core_refuse
     // RK45 then motors: the core refuses motors with RK45; nothing changes.
     sc = h.state().lab.scenario(Side::A).clone();
     sc.integrator = Method::Rk45;
-    h.state_mut().apply_edit(sosmc_app::app::action::Edit::Set(
+    h.state_mut().apply_edit(sosmc_app::ui::action::Edit::Set(
         Side::A,
         Box::new(sc.clone()),
     ));

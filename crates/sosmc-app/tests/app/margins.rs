@@ -68,7 +68,7 @@ fn the_margins_open_under_the_s_plane_and_follow_an_edit() {
     sc.controller.placement.x_theta =
         sosmc::control::shape::retime(&sc.controller.placement.x_theta, 2.0).expect("re-timed");
     h.state_mut()
-        .apply_edit(sosmc_app::app::action::Edit::Set(Side::B, Box::new(sc)));
+        .apply_edit(sosmc_app::ui::action::Edit::Set(Side::B, Box::new(sc)));
     h.run();
     h.run();
     let b2 = delay_ms(&h.state().lab, Side::B);

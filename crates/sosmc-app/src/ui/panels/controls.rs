@@ -9,10 +9,9 @@ use super::super_twisting::super_twisting_ui;
 use super::{shared::shared_ui, side_color};
 use crate::model::firmware::SOSMC_FIRMWARE_LABEL;
 use crate::model::lab::{Lab, Side, kind_label};
+use crate::ui::action::Edit;
 use egui::{CollapsingHeader, RichText, Ui};
 use sosmc::{ControllerKind, Preset, Scenario};
-
-pub use crate::ui::action::Edit;
 
 /// The accessible name of the switch that makes `side` fly `kind`
 /// ("controller B: PID"): the visible text ("PID") is the same on both rows.
