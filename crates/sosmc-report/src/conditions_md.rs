@@ -1,9 +1,10 @@
 //! The report's section "Where the claims stop holding": each claim read
 //! from the flight, judged under each condition of [`crate::conditions`].
 
+use crate::findings::scores_of;
 use crate::fmt::{cell, num};
-use crate::render::{row_of, scores_of};
 use crate::study::Study;
+use crate::tables::row_of;
 use crate::verdict::{Claim, Holds, Verdict, compare, holds};
 use sosmc::batch::Status;
 use std::fmt::Write;

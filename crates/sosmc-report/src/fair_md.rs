@@ -4,8 +4,8 @@
 
 use crate::fair::margin_values;
 use crate::fmt::{cell, num, short};
-use crate::render::{nominal_summary, row_of};
 use crate::study::{Study, Summary};
+use crate::tables::{nominal_summary, row_of};
 use sosmc::batch::Status;
 use sosmc::control::shape;
 use sosmc::margins::Margins;

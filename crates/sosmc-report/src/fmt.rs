@@ -36,3 +36,11 @@ mod tests {
         assert_eq!(num(0.001465), "0.001465");
     }
 }
+
+/// `s` with its first letter upper-case (a sentence that starts with a name).
+pub fn capitalise(s: &str) -> String {
+    let mut c = s.chars();
+    c.next()
+        .map(|f| f.to_uppercase().collect::<String>() + c.as_str())
+        .unwrap_or_default()
+}

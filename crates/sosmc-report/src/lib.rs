@@ -32,17 +32,24 @@ pub mod conditions;
 pub mod conditions_md;
 pub mod fair;
 mod fair_md;
+pub mod figures;
+pub mod findings;
 pub mod fmt;
 pub mod optimum;
+mod options_md;
 pub mod readings;
 pub mod readings_md;
 pub mod render;
+mod robustness_md;
 pub mod sensitivity;
+mod setup_md;
 pub mod study;
 pub mod svg;
+pub mod tables;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod threads;
 pub mod verdict;
+mod verdict_md;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod write;
 
@@ -124,7 +131,7 @@ pub fn from_study(s: &Study) -> Report {
         html: render::html(&blocks, &figs),
         figures: figs.into_iter().map(|(n, svg, _)| (n, svg)).collect(),
         verdicts,
-        readme_table: render::readme_table(&flown),
+        readme_table: tables::readme_table(&flown),
     }
 }
 
@@ -143,5 +150,5 @@ pub fn readme_table() -> Result<String, String> {
             realised: None,
         });
     }
-    Ok(render::readme_table(&flown.iter().collect::<Vec<_>>()))
+    Ok(tables::readme_table(&flown.iter().collect::<Vec<_>>()))
 }

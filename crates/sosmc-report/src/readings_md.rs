@@ -1,10 +1,11 @@
 //! The claims' further readings as the verdicts read them
 //! ([`crate::verdict::Reading`]), and their sections of the report.
 
+use crate::findings::scores_of;
 use crate::fmt::{cell, num, short};
 use crate::readings::{FORCE, HOLD, LinearStep, Offset};
-use crate::render::{row_of, scores_of};
 use crate::study::Study;
+use crate::tables::row_of;
 use crate::verdict::{Claim, Reading, Scores};
 use sosmc::batch::Status;
 use sosmc::control::shape;
@@ -183,7 +184,7 @@ pub fn section4_md(s: &Study) -> String {
         "## §4's condition\n\n{}. Every preset at its own speed, re-timed to ω0 = {}, and with the pure \
          sign (Φ = 0) for the chattering claim; each verdict above states the claim in this condition \
          too, by the same rule.\n\n",
-        crate::render::capitalise(&crate::readings::section4_text()),
+        crate::fmt::capitalise(&crate::readings::section4_text()),
         short(s.fair.omega0)
     );
     let mut runs: Vec<crate::study::Summary> = Vec::new();
@@ -197,7 +198,7 @@ pub fn section4_md(s: &Study) -> String {
             ..x.clone()
         }));
     }
-    out.push_str(&crate::render::key_table(&runs.iter().collect::<Vec<_>>()));
+    out.push_str(&crate::tables::key_table(&runs.iter().collect::<Vec<_>>()));
     out
 }
 
@@ -340,7 +341,7 @@ pub fn step_md(s: &Study) -> String {
     let own: Vec<crate::study::Summary> = s
         .presets
         .iter()
-        .map(crate::render::nominal_summary)
+        .map(crate::tables::nominal_summary)
         .collect();
     step_rows(&mut out, &r.linear_own, &r.no_drag_own, &own, "(own speed)");
     step_rows(

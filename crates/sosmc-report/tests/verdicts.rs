@@ -1,7 +1,7 @@
 //! The verdicts follow from the report's own numbers: recomputed from the
 //! study they are the report's, and changing one metric moves them.
 
-use sosmc_report::render::findings;
+use sosmc_report::findings::findings;
 use sosmc_report::verdict::{Claim, Holds, REFERENCE, verdict, verdicts};
 use sosmc_report::{Options, from_study, study};
 
