@@ -26,6 +26,7 @@ pub mod disturbance;
 pub mod eigen;
 pub mod fastest;
 pub mod integrate;
+pub mod job;
 pub mod linearize;
 pub mod lockstep;
 pub mod margins;

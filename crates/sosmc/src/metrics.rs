@@ -46,8 +46,9 @@ impl Axes {
     }
 }
 
-/// Axis names in the order of [`Axes::to_array`].
-pub const AXES: [&str; 4] = ["x", "y", "z", "psi"];
+/// Axis names in the order of [`Axes::to_array`] (defined with the state, so
+/// that `oscillation`, which this module builds on, needs nothing of it).
+pub use crate::state::AXES;
 /// The state index of each axis: e = reference − x[AXIS_STATE[a]].
 pub(crate) const AXIS_STATE: [usize; 4] = [idx::X, idx::Y, idx::Z, idx::PSI];
 

@@ -32,7 +32,7 @@
 //! the least whole period longer than the scenario's jitter, which must stay
 //! shorter than the period.
 
-use crate::batch::{Job, Variant};
+use crate::job::{Job, Variant};
 use crate::noise::Pcg32;
 use serde::{Deserialize, Serialize};
 

@@ -4,10 +4,21 @@
 //!
 //! A path, when a scenario gives one (`reference.path`), replaces the waypoints
 //! as the reference; its velocity and acceleration are fed forward.
+//!
+//! Owns the paths and the reference sample ([`RefSample`]); imports nothing of
+//! the crate (`reference` builds on it).
 
-use crate::reference::RefSample;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::{PI, TAU};
+
+/// Desired (x, y, z, ψ) and their first two derivatives at one instant: what
+/// a path here and the waypoints of [`crate::reference`] both produce.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct RefSample {
+    pub pos: [f64; 4],
+    pub vel: [f64; 4],
+    pub acc: [f64; 4],
+}
 
 /// How ψ is commanded along a circle or figure-eight.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]

@@ -1,5 +1,8 @@
 //! The reference trajectory: waypoints with times, and the shape between them.
 
+/// The sample both kinds of reference produce, defined with the paths (the
+/// lower of the two modules) so that `path` needs nothing of this one.
+pub use crate::path::RefSample;
 use crate::path::{Compiled, Path};
 use serde::{Deserialize, Serialize};
 
@@ -81,14 +84,6 @@ impl Default for ReferenceConfig {
             path: None,
         }
     }
-}
-
-/// Desired (x, y, z, ψ) and their first two derivatives at one instant.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct RefSample {
-    pub pos: [f64; 4],
-    pub vel: [f64; 4],
-    pub acc: [f64; 4],
 }
 
 #[derive(Clone, Copy, Debug)]

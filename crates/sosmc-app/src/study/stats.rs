@@ -82,10 +82,7 @@ pub fn cell_text(c: Cell) -> String {
 
 /// The label of a metric key with its unit (`RMSE x (m)`), the key itself if unknown.
 pub fn metric_label(key: &str) -> String {
-    sosmc::table::metric_rows(&sosmc::Metrics::default())
-        .into_iter()
-        .find(|r| r.key == key)
-        .map_or_else(|| key.to_string(), |r| r.label())
+    sosmc::table::label(key).unwrap_or_else(|| key.to_string())
 }
 
 /// The rows in the per-run list's order: diverged and refused runs first

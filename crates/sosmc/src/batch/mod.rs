@@ -18,6 +18,8 @@ pub use output::{Format, Header, Merged, Part, PartFile, merge, merge_files, sid
 pub use shard::Shard;
 pub use summary::{GroupSummary, Stat, groups, quantile, summarise};
 
+pub use crate::job::{Job, Variant};
+
 use crate::montecarlo::MonteCarlo;
 use crate::scenario::{Scenario, ScenarioError};
 use crate::sim::Outcome;
@@ -25,13 +27,6 @@ use crate::sweep::Sweep;
 use crate::table::{Reading, metric_rows};
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
-
-/// A scenario with the name its rows carry in the `group` column.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Variant {
-    pub name: String,
-    pub scenario: Scenario,
-}
 
 /// What a batch runs.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -50,16 +45,6 @@ pub enum Spec {
     MonteCarlo(MonteCarlo),
     /// A grid over two parameters of the x–θ polynomial.
     Sweep(Box<Sweep>),
-}
-
-/// One run of a batch, ready to simulate.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Job {
-    pub index: usize,
-    pub group: String,
-    /// Values of [`Spec::param_columns`], in order.
-    pub params: Vec<f64>,
-    pub scenario: Result<Scenario, ScenarioError>,
 }
 
 impl Spec {

@@ -28,9 +28,9 @@
 //!
 //! Run k is cell (ix, iy) = (k mod nx, k / nx): rows of constant y.
 
-use crate::batch::Job;
 use crate::control::placement::Design;
 use crate::control::shape;
+use crate::job::Job;
 use crate::scenario::Scenario;
 use serde::{Deserialize, Serialize};
 

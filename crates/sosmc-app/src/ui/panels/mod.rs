@@ -1,5 +1,8 @@
-//! The lab's panels. Each is one `fn ..._ui(ui, ..)` in its own file; panels
-//! edit drafts and return them, the app decides what to re-run.
+//! The lab's panels, a file each: a panel's `fn ..._ui(ui, ..)` entry (a few
+//! files hold two or three small ones of one kind: the banners, the gains, a
+//! channel's poles) with its private parts beside it (the reference editor's
+//! waypoints, shapes and CSV). Panels edit drafts and return them, the app
+//! decides what to re-run.
 
 pub mod banner;
 pub mod chattering;
