@@ -80,8 +80,26 @@ pub fn findings(s: &Study) -> Findings {
             )
         })
         .collect();
-    let robust = s
-        .robustness
+    let robust = robust_scores(s);
+    let (fastest, at_speed) = optimum_scores(s);
+    Findings {
+        nominal,
+        options,
+        robust,
+        robust_set: robust_set_text(s),
+        equal_speed,
+        omega0: s.fair.omega0,
+        pure_sign,
+        fastest,
+        at_speed,
+        readings: crate::readings_md::readings(s),
+    }
+}
+
+/// Each robustness variant's scores: the share that diverged, the p95 and
+/// mean of each metric, the sensitivity's p95 |Δ| and the stability boundary.
+fn robust_scores(s: &Study) -> Vec<Scores> {
+    s.robustness
         .summaries
         .iter()
         .map(|g| {
@@ -115,7 +133,12 @@ pub fn findings(s: &Study) -> Findings {
                 values,
             }
         })
-        .collect();
+        .collect()
+}
+
+/// The optimum's scores: each shape's RMSE at its fastest ω0, and the cost of
+/// each candidate at the reference's speed beside the optimum's.
+fn optimum_scores(s: &Study) -> (Vec<Scores>, Vec<Scores>) {
     let fastest = s
         .optimum
         .fastest
@@ -145,24 +168,13 @@ pub fn findings(s: &Study) -> Findings {
         .map(|c| priced(&c.name, c.cost))
         .chain(std::iter::once(priced("optimum", found.best.cost)))
         .collect();
-    Findings {
-        nominal,
-        options,
-        robust,
-        robust_set: robust_set_text(s),
-        equal_speed,
-        omega0: s.fair.omega0,
-        pure_sign,
-        fastest,
-        at_speed,
-        readings: crate::readings_md::readings(s),
-    }
+    (fastest, at_speed)
 }
 
 /// y's error carried into the t = 10 s switch (where x steps), and how far
 /// the peak of that segment rises above it: the off-axis excursion without
 /// the steady-state error the design brought along.
-pub(crate) fn rise_at_10(f: &Flown) -> Option<(f64, f64)> {
+fn rise_at_10(f: &Flown) -> Option<(f64, f64)> {
     let seg = f
         .result
         .metrics

@@ -319,10 +319,95 @@ pub fn gather_until_robustness(
     }
 
     progress(0.1, "the lab's options and the PID baseline");
-    let quiet = |mut sc: Scenario| {
-        sc.record_every = u32::MAX;
-        sc
-    };
+    let (option_sets, pid_summary) = gather_options(&base, runner)?;
+
+    progress(
+        0.15,
+        "every preset at the reference's speed, the margins, the pure sign",
+    );
+    let fair = crate::fair::gather(&base, runner)?;
+    progress(
+        0.17,
+        "every preset through a realistic loop (rate, delay, motors, implicit)",
+    );
+    let conditions = crate::conditions::gather(&base, runner)?;
+    progress(
+        0.18,
+        "every preset without drag, in §4's condition, and holding the last waypoint under a constant force",
+    );
+    let readings = crate::readings::gather(&base, runner)?;
+    progress(
+        0.19,
+        "the optimum shape at ω0 = 2 and every shape's fastest speed within the tilt bound",
+    );
+    let optimum = crate::optimum::gather(&base, runner)?;
+    progress(
+        0.195,
+        "the chattering's lines against the describing function's cycles",
+    );
+    let chattering = crate::chattering::gather(&base);
+
+    progress(0.2, "the optimiser (Nelder–Mead from the presets)");
+    let optimised = gather_optimised(&base, opts, runner)?;
+
+    let mut mc_base = base.clone();
+    if opts.noise {
+        mc_base.noise = Options::noise_config();
+    }
+    let mc_variants = robust_variants(&mc_base, &optimised);
+    let nominal_spec = Spec::List(
+        mc_variants
+            .iter()
+            .map(|v| Variant {
+                name: v.name.clone(),
+                scenario: quiet(v.scenario.clone()),
+            })
+            .collect(),
+    );
+    let robust_nominal = runner(&nominal_spec);
+    progress(
+        0.3,
+        "each preset's stability boundary (bisection over the plant spread)",
+    );
+    let designs: Vec<(String, Design)> = Preset::ALL
+        .iter()
+        .map(|p| (p.name().to_string(), p.design()))
+        .collect();
+    let boundary = crate::boundary::gather(&base, &designs, runner)?;
+    let study = opts.robust_set(mc_variants, &mc_base);
+    study
+        .validate()
+        .map_err(|(k, m)| format!("robustness set: --{k}: {m}"))?;
+    Ok(Pending {
+        options: opts.clone(),
+        base,
+        presets,
+        option_sets,
+        pid: pid_summary,
+        optimised,
+        fair,
+        conditions,
+        optimum,
+        chattering,
+        readings,
+        study,
+        robust_nominal,
+        boundary,
+    })
+}
+
+/// A batch run's scenario with no trajectory kept: its row needs the metrics only.
+fn quiet(mut sc: Scenario) -> Scenario {
+    sc.record_every = u32::MAX;
+    sc
+}
+
+/// The lab's options, each on every preset, and the PID baseline, in one
+/// batch: the option sets' rows and the PID's.
+fn gather_options(
+    base: &Scenario,
+    runner: &dyn Fn(&Spec) -> Vec<Row>,
+) -> Result<(Vec<OptionSet>, Summary), String> {
     type Setter = fn(&mut Scenario);
     let sets: [(&'static str, &'static str, &'static str, Setter); 3] = [
         (
@@ -347,7 +432,7 @@ pub fn gather_until_robustness(
     let mut variants = Vec::new();
     for (name, _, _, set) in &sets {
         for p in Preset::ALL {
-            let mut sc = with_design(&base, p.design());
+            let mut sc = with_design(base, p.design());
             set(&mut sc);
             variants.push(Variant {
                 name: format!("{name}/{}", p.name()),
@@ -393,34 +478,16 @@ pub fn gather_until_robustness(
         .last()
         .cloned()
         .ok_or_else(|| "the options batch returned no PID run".to_string())?;
+    Ok((option_sets, pid_summary))
+}
 
-    progress(
-        0.15,
-        "every preset at the reference's speed, the margins, the pure sign",
-    );
-    let fair = crate::fair::gather(&base, runner)?;
-    progress(
-        0.17,
-        "every preset through a realistic loop (rate, delay, motors, implicit)",
-    );
-    let conditions = crate::conditions::gather(&base, runner)?;
-    progress(
-        0.18,
-        "every preset without drag, in §4's condition, and holding the last waypoint under a constant force",
-    );
-    let readings = crate::readings::gather(&base, runner)?;
-    progress(
-        0.19,
-        "the optimum shape at ω0 = 2 and every shape's fastest speed within the tilt bound",
-    );
-    let optimum = crate::optimum::gather(&base, runner)?;
-    progress(
-        0.195,
-        "the chattering's lines against the describing function's cycles",
-    );
-    let chattering = crate::chattering::gather(&base);
-
-    progress(0.2, "the optimiser (Nelder–Mead from the presets)");
+/// The optimiser's design on the nominal plant (Nelder–Mead from the
+/// presets, `opts.optimize_evals` evaluations), flown.
+fn gather_optimised(
+    base: &Scenario,
+    opts: &Options,
+    runner: &dyn Fn(&Spec) -> Vec<Row>,
+) -> Result<Optimised, String> {
     let mut problem = Problem::new(base.clone());
     problem.max_evals = opts.optimize_evals;
     problem
@@ -428,7 +495,7 @@ pub fn gather_until_robustness(
         .map_err(|(k, m)| format!("optimiser: --{k}: {m}"))?;
     let found = optimize(&problem, runner, &mut |_| true);
     let opt_flown = fly("optimised", problem.scenario(found.best.design))?;
-    let optimised = Optimised {
+    Ok(Optimised {
         cost: sosmc::cost::DEFAULT.to_string(),
         max_pole: problem.max_pole,
         min_zeta: problem.min_zeta,
@@ -436,17 +503,17 @@ pub fn gather_until_robustness(
         limits: problem.limits_at(&found.best.design),
         found,
         flown: opt_flown,
-    };
+    })
+}
 
-    let mut mc_base = base.clone();
-    if opts.noise {
-        mc_base.noise = Options::noise_config();
-    }
+/// The robustness set's variants on `mc_base`: every preset, the PID and the
+/// optimiser's design.
+fn robust_variants(mc_base: &Scenario, optimised: &Optimised) -> Vec<Variant> {
     let mut mc_variants: Vec<Variant> = Preset::ALL
         .iter()
         .map(|p| Variant {
             name: p.name().into(),
-            scenario: with_design(&mc_base, p.design()),
+            scenario: with_design(mc_base, p.design()),
         })
         .collect();
     let mut mc_pid = mc_base.clone();
@@ -457,47 +524,9 @@ pub fn gather_until_robustness(
     });
     mc_variants.push(Variant {
         name: "optimised".into(),
-        scenario: with_design(&mc_base, optimised.found.best.design),
+        scenario: with_design(mc_base, optimised.found.best.design),
     });
-    let nominal_spec = Spec::List(
-        mc_variants
-            .iter()
-            .map(|v| Variant {
-                name: v.name.clone(),
-                scenario: quiet(v.scenario.clone()),
-            })
-            .collect(),
-    );
-    let robust_nominal = runner(&nominal_spec);
-    progress(
-        0.3,
-        "each preset's stability boundary (bisection over the plant spread)",
-    );
-    let designs: Vec<(String, Design)> = Preset::ALL
-        .iter()
-        .map(|p| (p.name().to_string(), p.design()))
-        .collect();
-    let boundary = crate::boundary::gather(&base, &designs, runner)?;
-    let study = opts.robust_set(mc_variants, &mc_base);
-    study
-        .validate()
-        .map_err(|(k, m)| format!("robustness set: --{k}: {m}"))?;
-    Ok(Pending {
-        options: opts.clone(),
-        base,
-        presets,
-        option_sets,
-        pid: pid_summary,
-        optimised,
-        fair,
-        conditions,
-        optimum,
-        chattering,
-        readings,
-        study,
-        robust_nominal,
-        boundary,
-    })
+    mc_variants
 }
 
 impl Study {
