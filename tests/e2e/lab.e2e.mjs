@@ -24,7 +24,7 @@ import { spawn } from "node:child_process";
 import { mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from "node:fs";
 import { tmpdir } from "node:os";
 import path from "node:path";
-import { root, dist, outDir, viewport, fail, checker, overallGuard, distHas, haveChromium, launchLab, pageErrors, stopServer, startServer, state, setParams, waitState, brief, openLab, runChecks } from "./harness.mjs";
+import { root, dist, outDir, viewport, fail, checker, overallGuard, distHas, haveChromium, launchLab, pageErrors, endAll, startServer, state, setParams, waitState, brief, openLab, runChecks } from "./harness.mjs";
 
 /** Hard limit on a re-simulation inside the browser: one 60 Hz frame. */
 const simBudgetMs = Number(process.env.SOSMC_E2E_SIM_BUDGET_MS ?? 16.7);
@@ -56,19 +56,12 @@ let profileDir = null;
 
 // --- the static server ------------------------------------------------------
 
+/** Ends the browser, the server and the profile folder (the harness's `endAll`). */
 async function cleanup() {
-    if (context) {
-        await context.close().catch(() => {});
-        context = null;
-    }
-    if (server) {
-        stopServer(server);
-        server = null;
-    }
-    if (profileDir) {
-        rmSync(profileDir, { recursive: true, force: true });
-        profileDir = null;
-    }
+    await endAll({ browser: context, server, dirs: profileDir ? [profileDir] : [] });
+    context = null;
+    server = null;
+    profileDir = null;
 }
 
 // --- talking to the app -------------------------------------------------------

@@ -29,7 +29,7 @@ import { mkdirSync, readdirSync, readFileSync, statSync, writeFileSync } from "n
 import http from "node:http";
 import path from "node:path";
 import zlib from "node:zlib";
-import { dist, outDir, viewport, fail, checker, overallGuard, distHas, haveChromium, launchBrowser, stopServer, startServer as startLocalServer, runChecks } from "./harness.mjs";
+import { dist, outDir, viewport, fail, checker, overallGuard, distHas, haveChromium, launchBrowser, endAll, startServer as startLocalServer, runChecks } from "./harness.mjs";
 
 const loads = Number(process.env.SOSMC_E2E_LOADS ?? 3);
 const simChanges = Number(process.env.SOSMC_E2E_SIM_CHANGES ?? 12);
@@ -59,15 +59,11 @@ function startServer() {
     return startLocalServer();
 }
 
+/** Ends the browser and the server (the harness's `endAll`). */
 async function cleanup() {
-    if (browser) {
-        await browser.close().catch(() => {});
-        browser = null;
-    }
-    if (server) {
-        stopServer(server);
-        server = null;
-    }
+    await endAll({ browser, server, dirs: [] });
+    browser = null;
+    server = null;
 }
 
 /** One request; resolves to { status, headers, body } with the body's bytes as sent. */
