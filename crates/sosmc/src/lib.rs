@@ -17,6 +17,7 @@
 //! ```
 
 pub mod actuation;
+pub mod axes;
 pub mod batch;
 pub mod complex;
 pub mod control;

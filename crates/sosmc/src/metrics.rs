@@ -23,49 +23,12 @@ use crate::reference::Track;
 use crate::state::{Inputs, State, idx};
 use serde::{Deserialize, Serialize};
 
-/// One number per tracked axis.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
-pub struct Axes {
-    pub x: f64,
-    pub y: f64,
-    pub z: f64,
-    pub psi: f64,
-}
-
-impl Axes {
-    pub fn from_array(a: [f64; 4]) -> Self {
-        Self {
-            x: a[0],
-            y: a[1],
-            z: a[2],
-            psi: a[3],
-        }
-    }
-    pub fn to_array(self) -> [f64; 4] {
-        [self.x, self.y, self.z, self.psi]
-    }
-}
-
-/// Axis names in the order of [`Axes::to_array`] (defined with the state, so
-/// that `oscillation`, which this module builds on, needs nothing of it).
-pub use crate::state::AXES;
+/// The tracked axes' names and per-axis numbers, defined in `axes` so that
+/// `oscillation` and `yardstick`, which this module builds on, need nothing
+/// of it.
+pub use crate::axes::{AXES, Axes, AxesOpt};
 /// The state index of each axis: e = reference − x[AXIS_STATE[a]].
 pub(crate) const AXIS_STATE: [usize; 4] = [idx::X, idx::Y, idx::Z, idx::PSI];
-
-/// Optional number per axis (settling time may never come).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
-pub struct AxesOpt {
-    pub x: Option<f64>,
-    pub y: Option<f64>,
-    pub z: Option<f64>,
-    pub psi: Option<f64>,
-}
-
-impl AxesOpt {
-    pub fn to_array(self) -> [Option<f64>; 4] {
-        [self.x, self.y, self.z, self.psi]
-    }
-}
 
 /// Steady-state error in the 1 s before one switch.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]

@@ -62,7 +62,7 @@ pub struct SegmentOscillation {
     pub band: f64,
 }
 
-/// The run's oscillation metrics, per axis in the order of [`crate::state::AXES`].
+/// The run's oscillation metrics, per axis in the order of [`crate::axes::AXES`].
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Oscillation {
     /// Max |e| over the off-axis segments; None without one.
@@ -161,7 +161,7 @@ impl Tracker {
             self.close_lobe(a);
             let s = &mut self.axes[a];
             self.done.push(SegmentOscillation {
-                axis: crate::state::AXES[a].to_string(),
+                axis: crate::axes::AXES[a].to_string(),
                 t: s.k_start as f64 * dt,
                 stepped: s.stepped,
                 peak: self.hot.peak[a],
@@ -263,7 +263,7 @@ impl Tracker {
         self.close(dt);
         let mut o = Oscillation::default();
         for seg in &self.done {
-            let Some(a) = crate::state::AXES.iter().position(|n| *n == seg.axis) else {
+            let Some(a) = crate::axes::AXES.iter().position(|n| *n == seg.axis) else {
                 continue;
             };
             if !seg.stepped {

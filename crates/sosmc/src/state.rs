@@ -26,10 +26,6 @@ pub mod idx {
     pub const DZ: usize = 11;
 }
 
-/// The tracked axes' names, in the order of the reference (x, y, z, ψ) and
-/// of `metrics::Axes::to_array`.
-pub const AXES: [&str; 4] = ["x", "y", "z", "psi"];
-
 /// Column names of the state, in order (used by the CSV and JSON outputs).
 pub const STATE_NAMES: [&str; N_STATES] = [
     "phi", "dphi", "theta", "dtheta", "psi", "dpsi", "x", "dx", "y", "dy", "z", "dz",

@@ -206,7 +206,7 @@ pub fn metric_rows(m: &Metrics) -> Vec<MetricRow> {
             },
         });
     }
-    crate::yardstick::rows(m, &mut v);
+    yardstick_rows(m, &mut v);
     oscillation_rows(&m.oscillation, &mut v);
     let mut other = |key: &str, group: &'static str, name: String, unit: &'static str, x: f64| {
         v.push(MetricRow {
@@ -285,6 +285,44 @@ pub fn metric_rows(m: &Metrics) -> Vec<MetricRow> {
         m.unrealisable_steps as f64,
     );
     v
+}
+
+/// The yardsticks' rows of the metrics table ([`crate::yardstick`]): IAE,
+/// ISE, ITAE per axis, then the capped 5 % settling, which reads as its
+/// capped value.
+fn yardstick_rows(m: &Metrics, v: &mut Vec<MetricRow>) {
+    const UNITS: [[&str; 4]; 3] = [
+        ["m·s", "m·s", "m·s", "rad·s"],
+        ["m²·s", "m²·s", "m²·s", "rad²·s"],
+        ["m·s²", "m·s²", "m·s²", "rad·s²"],
+    ];
+    for (i, (group, key, vals)) in [
+        ("IAE", "iae", m.iae),
+        ("ISE", "ise", m.ise),
+        ("ITAE", "itae", m.itae),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        for (a, x) in vals.to_array().iter().enumerate() {
+            v.push(MetricRow {
+                key: format!("{key}.{}", AXES[a]),
+                group,
+                name: AXES[a].into(),
+                unit: UNITS[i][a],
+                reading: Reading::Value(*x),
+            });
+        }
+    }
+    for (a, s) in m.settling_5pct.to_array().iter().enumerate() {
+        v.push(MetricRow {
+            key: format!("settling_5pct.{}", AXES[a]),
+            group: "5 % settling (capped)",
+            name: AXES[a].into(),
+            unit: "s",
+            reading: s.map_or(Reading::Absent, Reading::Value),
+        });
+    }
 }
 
 /// The metrics table's rows of [`Oscillation`](crate::oscillation::Oscillation)

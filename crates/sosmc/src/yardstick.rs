@@ -24,8 +24,7 @@
 //! The per-step work is a few multiply-adds per axis and no allocation;
 //! records are pushed only at switches.
 
-use crate::metrics::{AXES, Axes, AxesOpt, Metrics};
-use crate::table::{MetricRow, Reading};
+use crate::axes::{AXES, Axes, AxesOpt};
 use serde::{Deserialize, Serialize};
 
 /// The settling band, as a fraction of the step.
@@ -244,43 +243,6 @@ impl Tracker {
         };
         y.segments = self.segments;
         y
-    }
-}
-
-/// The yardsticks' rows of the metrics table (IAE, ISE, ITAE per axis, then
-/// the capped 5 % settling, which reads as its capped value).
-pub fn rows(m: &Metrics, v: &mut Vec<MetricRow>) {
-    const UNITS: [[&str; 4]; 3] = [
-        ["m·s", "m·s", "m·s", "rad·s"],
-        ["m²·s", "m²·s", "m²·s", "rad²·s"],
-        ["m·s²", "m·s²", "m·s²", "rad·s²"],
-    ];
-    for (i, (group, key, vals)) in [
-        ("IAE", "iae", m.iae),
-        ("ISE", "ise", m.ise),
-        ("ITAE", "itae", m.itae),
-    ]
-    .into_iter()
-    .enumerate()
-    {
-        for (a, x) in vals.to_array().iter().enumerate() {
-            v.push(MetricRow {
-                key: format!("{key}.{}", AXES[a]),
-                group,
-                name: AXES[a].into(),
-                unit: UNITS[i][a],
-                reading: Reading::Value(*x),
-            });
-        }
-    }
-    for (a, s) in m.settling_5pct.to_array().iter().enumerate() {
-        v.push(MetricRow {
-            key: format!("settling_5pct.{}", AXES[a]),
-            group: "5 % settling (capped)",
-            name: AXES[a].into(),
-            unit: "s",
-            reading: s.map_or(Reading::Absent, Reading::Value),
-        });
     }
 }
 
