@@ -19,6 +19,14 @@ pub fn cell(s: &str) -> String {
     s.replace('|', "\\|")
 }
 
+/// `s` with its first letter upper-case (a sentence that starts with a name).
+pub fn capitalise(s: &str) -> String {
+    let mut c = s.chars();
+    c.next()
+        .map(|f| f.to_uppercase().collect::<String>() + c.as_str())
+        .unwrap_or_default()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -35,12 +43,4 @@ mod tests {
         assert_eq!(polynomial(&c), "λ³ + 4.9λ² + 11.88λ + 4.84");
         assert_eq!(num(0.001465), "0.001465");
     }
-}
-
-/// `s` with its first letter upper-case (a sentence that starts with a name).
-pub fn capitalise(s: &str) -> String {
-    let mut c = s.chars();
-    c.next()
-        .map(|f| f.to_uppercase().collect::<String>() + c.as_str())
-        .unwrap_or_default()
 }
