@@ -17,6 +17,7 @@
 //! ```
 
 pub mod actuation;
+pub mod axes;
 pub mod batch;
 pub mod complex;
 pub mod control;
@@ -26,6 +27,7 @@ pub mod disturbance;
 pub mod eigen;
 pub mod fastest;
 pub mod integrate;
+pub mod job;
 pub mod linearize;
 pub mod lockstep;
 pub mod margins;
@@ -39,6 +41,7 @@ pub mod params;
 pub mod patch;
 pub mod path;
 pub mod plant;
+pub mod quantity;
 pub mod record;
 pub mod reference;
 pub mod scenario;
