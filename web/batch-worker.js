@@ -1,10 +1,22 @@
 // A web worker that runs batch rows of the SOSMC core (a module worker:
 // `new Worker("./batch-worker.js", { type: "module" })`).
 //
-// It loads the core's small wasm (crates/sosmc-worker, built by scripts/web into
-// worker/sosmc_worker.js + worker/sosmc_worker_bg.wasm beside this file), parses
-// the batch spec once, and runs the indices it is given one at a time, yielding
-// between two runs so that a cancel (or more work) is read at once.
+// It loads the core's small wasm (crates/sosmc-worker, built by scripts/web twice:
+// worker/sosmc_worker_simd.js + _bg.wasm with wasm simd128, which flies a batch's
+// runs four at a time in lockstep, and worker/sosmc_worker.js + _bg.wasm, the
+// baseline build, one run at a time), parses the batch spec once, and runs the
+// indices it is given a group at a time (one lockstep group, or one run), yielding
+// between two groups so that a cancel (or more work) is read at once.
+//
+// Which build: wasm has no run-time feature test inside a module (a module with a
+// simd128 instruction anywhere does not compile where simd128 is missing), so the
+// browser is asked whether it validates a tiny simd128 module (SIMD_PROBE); the
+// simd build where it does, the baseline build where not. The same rows either way,
+// bit for bit (tests/e2e/workers.e2e.mjs). This script's own address may say:
+//   ?nosimd     the baseline build even where simd128 is there (the lab passes its
+//               page address's query on: `index.html?nosimd` tests the page without it)
+//   ?lanes=N    fly N runs at a time in lockstep (1: one at a time; default: the
+//               build's own, `lanes()`: 4 with simd128, 1 without)
 //
 // Messages in (from the page):
 //   { type: "spec", spec: "<serde JSON of sosmc::batch::Spec>" }
@@ -20,7 +32,9 @@
 //                                           the robustness set's rows (run by the page's pool):
 //                                           write the report
 // Messages out:
-//   { type: "ready", runs, version }        the wasm is loaded and the spec parsed
+//   { type: "ready", runs, version, simd128, lanes }
+//                                           the wasm is loaded and the spec parsed
+//                                           (simd128: which build; lanes: runs per group)
 //   { type: "row", index, row, ms }         run `index` done: `row` is its text
 //                                           (sosmc_worker::encode_row), `ms` its time
 //   { type: "need", queued }                its queue is running low: send more runs
@@ -32,23 +46,43 @@
 //   { type: "report-spec", spec }           the robustness set's batch for the page's pool
 //   { type: "report", report }              the report is built: sosmc_worker::report_text's JSON
 
-import init, { BatchRunner, ReportBuild, optimise, version } from "./worker/sosmc_worker.js";
+// A module of one function, `() -> v128` (f64x2.splat of 0.0): valid only where
+// the browser has wasm simd128.
+const SIMD_PROBE = new Uint8Array([
+    0x00, 0x61, 0x73, 0x6d, 0x01, 0x00, 0x00, 0x00, // "\0asm", version 1
+    0x01, 0x05, 0x01, 0x60, 0x00, 0x01, 0x7b,       // types: () -> v128
+    0x03, 0x02, 0x01, 0x00,                         // one function of type 0
+    0x0a, 0x0f, 0x01, 0x0d, 0x00,                   // its code, no locals:
+    0x44, 0, 0, 0, 0, 0, 0, 0, 0,                   //   f64.const 0
+    0xfd, 0x14, 0x0b,                               //   f64x2.splat, end
+]);
+const query = new URL(self.location.href).searchParams;
+const simd = !query.has("nosimd") && WebAssembly.validate(SIMD_PROBE);
+const lanesAsked = Math.max(0, Math.floor(Number(query.get("lanes") ?? 0)) || 0);
 
+let core = null;       // the wasm module's exports (BatchRunner, ...)
+let lanes = 1;         // runs per group
 let runner = null;
 let failed = false;
 const queue = [];
-let asked = false;     // a "need" is outstanding
+let needed = false;    // a "need" is outstanding
 let noMore = false;    // the page said there is no more work
 let lastChunk = 1;     // the size of the last chunk the page sent
 let pumping = false;
 let report = null;     // the report being built (a ReportBuild), between "report" and "report-rows"
 
 // The handler is in place before the wasm loads (a message that arrives during
-// `init()` waits on `loaded`, it is not lost).
-const loaded = init().catch((err) => {
-    failed = true;
-    postMessage({ type: "error", message: `the worker's wasm did not load: ${err?.message ?? err}` });
-});
+// the load waits on `loaded`, it is not lost).
+const loaded = import(simd ? "./worker/sosmc_worker_simd.js" : "./worker/sosmc_worker.js")
+    .then(async (m) => {
+        await m.default();
+        core = m;
+        lanes = lanesAsked || m.lanes();
+    })
+    .catch((err) => {
+        failed = true;
+        postMessage({ type: "error", message: `the worker's wasm did not load: ${err?.message ?? err}` });
+    });
 
 // A yield that lets queued messages in between two runs (a zero-delay
 // setTimeout is clamped to 4 ms once nested; a MessageChannel is not).
@@ -60,8 +94,8 @@ const yieldThenStep = () => tick.port2.postMessage(0);
 // between its frames, which in a slow browser are 100-300 ms apart, so asking
 // only at the last run left the worker idle for most of a frame per chunk.
 function askIfLow() {
-    if (!asked && !noMore && queue.length <= Math.max(1, lastChunk >> 1)) {
-        asked = true;
+    if (!needed && !noMore && queue.length <= Math.max(1, lastChunk >> 1)) {
+        needed = true;
         postMessage({ type: "need", queued: queue.length });
     }
 }
@@ -71,19 +105,23 @@ function step() {
         pumping = false;
         return;
     }
-    const index = queue.shift();
+    // One lockstep group (a lone run flies on its own: the same as run()).
+    const group = queue.splice(0, Math.min(lanes, queue.length));
     askIfLow();
     const t0 = performance.now();
-    let row;
+    let rows;
     try {
-        row = runner.run(index);
+        rows = group.length === 1 ? [runner.run(group[0])] : runner.run_many(Uint32Array.from(group), lanes);
     } catch (err) {
         failed = true;
         pumping = false;
-        postMessage({ type: "error", index, message: `run ${index}: ${err?.message ?? err}` });
+        const index = group[0];
+        postMessage({ type: "error", index, message: `run ${group.join(", ")}: ${err?.message ?? err}` });
         return;
     }
-    postMessage({ type: "row", index, row, ms: performance.now() - t0 });
+    // The group's time, shared by its runs.
+    const ms = (performance.now() - t0) / group.length;
+    group.forEach((index, i) => postMessage({ type: "row", index, row: rows[i], ms }));
     yieldThenStep();
 }
 
@@ -102,8 +140,8 @@ onmessage = async (ev) => {
         case "spec":
             try {
                 runner?.free();
-                runner = new BatchRunner(msg.spec);
-                postMessage({ type: "ready", runs: runner.len(), version: version() });
+                runner = new core.BatchRunner(msg.spec);
+                postMessage({ type: "ready", runs: runner.len(), version: core.version(), simd128: core.simd128(), lanes });
             } catch (err) {
                 failed = true;
                 postMessage({ type: "error", message: `the batch spec was refused: ${err?.message ?? err}` });
@@ -111,7 +149,7 @@ onmessage = async (ev) => {
             pump();
             break;
         case "runs":
-            asked = false;
+            needed = false;
             if (msg.indices.length === 0) noMore = true;
             else lastChunk = msg.indices.length;
             for (const k of msg.indices) queue.push(k);
@@ -120,7 +158,7 @@ onmessage = async (ev) => {
             break;
         case "optimise":
             try {
-                const done = optimise(msg.problem, (text) => postMessage({ type: "eval", eval: text }));
+                const done = core.optimise(msg.problem, (text) => postMessage({ type: "eval", eval: text }));
                 postMessage({ type: "optimised", done });
             } catch (err) {
                 postMessage({ type: "error", message: `the optimiser failed: ${err?.message ?? err}` });
@@ -129,7 +167,7 @@ onmessage = async (ev) => {
         case "report":
             try {
                 report?.free();
-                report = new ReportBuild((fraction, what, runs) =>
+                report = new core.ReportBuild((fraction, what, runs) =>
                     postMessage({ type: "progress", fraction, what, runs }));
                 postMessage({ type: "report-spec", spec: report.spec() });
             } catch (err) {

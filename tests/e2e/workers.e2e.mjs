@@ -11,21 +11,31 @@
 //
 // Checks, each one line; the first failure stops the run:
 //  1. the worker's files are served with JavaScript / wasm types;
-//  2. rows from the workers equal the rows of the same wasm run on the page's
-//     main thread (run_rows) and, unless SOSMC_E2E_NATIVE_ROWS=0, the native rows
-//     (`cargo run -p sosmc-worker --example native_rows`), for a small Monte Carlo
-//     study and a patch list with a refused patch;
-//  3. the speed goal: 200 draws × 2 variants (A = reference, B = s33, the paper's
+//  2. each build of the worker is the one asked for: the page as it is loads the
+//     simd128 build (worker/sosmc_worker_simd_bg.wasm, four runs at a time in
+//     lockstep) where the browser validates simd128, and `?nosimd` (the page
+//     without it, as a browser without simd128 sees it) only the baseline build;
+//     SOSMC_E2E_MODES adds pages (a comma list of page queries, `default` for
+//     none; e.g. `default,nosimd,nosimd&lanes=4,lanes=1`: other lane counts);
+//  3. on each of those pages, rows from the workers equal the rows of the baseline
+//     wasm run one at a time on the page's main thread (run_rows) and, unless
+//     SOSMC_E2E_NATIVE_ROWS=0, the native scalar rows (`cargo run -p sosmc-worker
+//     --example native_rows`), for a small Monte Carlo study and a patch list with
+//     a refused patch (bit for bit: lockstep and simd128 change no row);
+//  4. the speed goal: 200 draws × 2 variants (A = reference, B = s33, the paper's
 //     comparison: 400 runs) with 2 workers in ≤ SOSMC_E2E_WORKERS_GOAL_S (6) s,
-//     and the same with 1 worker (reported); the page's animation-frame
+//     and the same with 1 worker (reported), on each page (simd128 and
+//     baseline side by side, SOSMC_E2E_ROUNDS (1) rounds in alternation; the
+//     medians and the ratios to the baseline are printed); the page's animation-frame
 //     intervals while they run stay under SOSMC_E2E_FRAME_LIMIT_MS (50) ms, bar
 //     at most 1 % of them (the page polls the pool once per frame, as the lab
-//     does); both runs give the same rows;
+//     does); every run gives the same rows;
 //     With SOSMC_E2E_PLAYBACK=1 also (reported only): the frame intervals while the
 //     lab plays back, without workers and with 2 (headless Chromium draws with
 //     swiftshader on the CPU, so this measures the 2 cores shared three ways);
-//  4. cancel stops the workers; a spec the workers refuse is reported as error();
-//  5. warm-up: the first re-run of A a script triggers after load, with the
+//  5. cancel stops the workers; a spec the workers refuse is reported as error();
+//     a worker whose script or wasm (either build) cannot load is an error();
+//  6. warm-up: the first re-run of A a script triggers after load, with the
 //     warm-up (it waits until `window.sosmcWarmup` says done) and without it
 //     (`?nowarmup`), and the steady re-run after it, beside the native median of
 //     the paper run (`target/{fast,release,debug}/sosmc bench`, the first there is,
@@ -51,6 +61,14 @@ const warmAssert = process.env.SOSMC_E2E_WARM_ASSERT === "1";
 const nativeRows = process.env.SOSMC_E2E_NATIVE_ROWS !== "0";
 const playback = process.env.SOSMC_E2E_PLAYBACK === "1";
 const draws = Number(process.env.SOSMC_E2E_DRAWS ?? 200);
+const rounds = Math.max(1, Number(process.env.SOSMC_E2E_ROUNDS ?? 1));
+/** The pages compared: their queries ("" = the page as it is). */
+const modes = [...new Set((process.env.SOSMC_E2E_MODES ?? "default,nosimd").split(",")
+    .map((m) => m.trim()).filter((m) => m !== "").map((m) => (m === "default" ? "" : m)))];
+const modeName = (q) => (q === "" ? "default" : q);
+/** The worker wasm files of the two builds. */
+const simdWasm = "worker/sosmc_worker_simd_bg.wasm";
+const baseWasm = "worker/sosmc_worker_bg.wasm";
 const steadyRuns = 5;
 /** Pause between two re-runs: the frame that shows one (drawn by swiftshader on the CPU) is over before the next. */
 const rerunGapMs = 400;
@@ -96,6 +114,12 @@ async function openLab(url) {
     page.on("console", (msg) => { if (msg.type() === "error") errors.push(msg.text()); });
     page.on("pageerror", (err) => errors.push(`uncaught: ${err.message}`));
     page.on("response", (res) => { if (res.status() >= 400) errors.push(`HTTP ${res.status()} for ${res.url()}`); });
+    // Every .wasm fetched, the workers' too (a dedicated worker's requests are its context's).
+    const wasmFetched = [];
+    context.on("request", (req) => {
+        const u = new URL(req.url());
+        if (u.pathname.endsWith(".wasm")) wasmFetched.push(u.pathname.slice(1));
+    });
     await page.goto(url, { waitUntil: "load" });
     await page.waitForFunction(() => {
         const panic = document.getElementById("panic_message")?.textContent.trim();
@@ -104,7 +128,7 @@ async function openLab(url) {
     }, null, { timeout: hookTimeoutMs });
     const panic = await page.evaluate(() => document.getElementById("panic_message")?.textContent.trim());
     if (panic) fail(`the page shows an error: ${panic}`);
-    return { context, page, errors };
+    return { context, page, errors, wasmFetched };
 }
 
 async function labState(page) {
@@ -221,7 +245,7 @@ async function rerunTimes(page, startPhi) {
 async function main() {
     overallGuard(overallTimeoutMs, cleanup);
 
-    const missing = missingFromDist(["index.html", "batch-worker.js", "worker/sosmc_worker.js", "worker/sosmc_worker_bg.wasm"]);
+    const missing = missingFromDist(["index.html", "batch-worker.js", "worker/sosmc_worker.js", baseWasm, "worker/sosmc_worker_simd.js", simdWasm]);
     if (missing) {
         console.log(`FAIL no ${missing} in ${dist}: run scripts/web --build-only first`);
         tally.failed += 1;
@@ -235,7 +259,9 @@ async function main() {
         const want = {
             "batch-worker.js": /^(text|application)\/javascript/,
             "worker/sosmc_worker.js": /^(text|application)\/javascript/,
-            "worker/sosmc_worker_bg.wasm": /^application\/wasm/,
+            [baseWasm]: /^application\/wasm/,
+            "worker/sosmc_worker_simd.js": /^(text|application)\/javascript/,
+            [simdWasm]: /^application\/wasm/,
         };
         const seen = [];
         for (const [file, type] of Object.entries(want)) {
@@ -248,18 +274,29 @@ async function main() {
                 if (enc === "identity") seen.push(`${file}: ${ct}`);
             }
         }
-        const raw = await (await fetch(server.url + "worker/sosmc_worker_bg.wasm", { headers: { "Accept-Encoding": "identity" } })).arrayBuffer();
-        const br = await fetch(server.url + "worker/sosmc_worker_bg.wasm", { headers: { "Accept-Encoding": "br" } });
-        // fetch() decodes the body: the size on the wire is the header's.
-        const brBytes = Number(br.headers.get("content-length"));
-        await br.arrayBuffer();
-        report.figures.worker_wasm_bytes = { raw: raw.byteLength, br_over_the_wire: brBytes, encoding: br.headers.get("content-encoding") };
-        return `${seen.join("; ")}; worker wasm ${raw.byteLength} bytes raw (${br.headers.get("content-encoding")} ${brBytes})`;
+        const sizes = [];
+        for (const [key, file] of [["worker_wasm_bytes", baseWasm], ["worker_simd_wasm_bytes", simdWasm]]) {
+            const raw = await (await fetch(server.url + file, { headers: { "Accept-Encoding": "identity" } })).arrayBuffer();
+            const br = await fetch(server.url + file, { headers: { "Accept-Encoding": "br" } });
+            // fetch() decodes the body: the size on the wire is the header's.
+            const brBytes = Number(br.headers.get("content-length"));
+            await br.arrayBuffer();
+            report.figures[key] = { raw: raw.byteLength, br_over_the_wire: brBytes, encoding: br.headers.get("content-encoding") };
+            sizes.push(`${file} ${raw.byteLength} bytes raw (${br.headers.get("content-encoding")} ${brBytes})`);
+        }
+        return `${seen.join("; ")}; ${sizes.join("; ")}`;
     });
 
-    const lab = await openLab(server.url);
+    // One page per mode (its own context), all open at once, so that the modes can
+    // take turns in the speed rounds.
+    const labs = [];
+    for (const q of modes) {
+        const l = await openLab(server.url + (q === "" ? "" : `?${q}`));
+        await installHelpers(l.page);
+        labs.push({ q, ...l });
+    }
+    const lab = labs[0];
     const page = lab.page;
-    await installHelpers(page);
     const s0 = await labState(page);
     if (s0.presets?.a !== "reference" || s0.presets?.b !== "s33") {
         fail(`the lab's default presets are ${JSON.stringify(s0.presets)}, expected reference and s33`);
@@ -281,80 +318,138 @@ async function main() {
             },
         }),
     };
+    const browserSimd = await page.evaluate(() => WebAssembly.validate(new Uint8Array([
+        0, 0x61, 0x73, 0x6d, 1, 0, 0, 0, 1, 5, 1, 0x60, 0, 1, 0x7b, 3, 2, 1, 0,
+        10, 15, 1, 13, 0, 0x44, 0, 0, 0, 0, 0, 0, 0, 0, 0xfd, 0x14, 0x0b])));
+    report.figures.browser_simd128 = browserSimd;
 
-    await check("rows from the workers equal the main thread's and the native ones", async () => {
+    await check("each page's workers load the build asked for (simd128 where the browser has it, the baseline with ?nosimd)", async () => {
         const notes = [];
-        for (const [name, spec] of Object.entries(smallSpecs)) {
-            const n = JSON.parse(spec).monte_carlo ? 12 : 3;
-            const indices = [...Array(n).keys()];
-            const res = await page.evaluate(async ({ spec, indices }) => {
-                const main = window.__t.core.run_rows(spec, Uint32Array.from(indices));
-                const pool = await window.__t.runPool(spec, indices, 2);
-                return { main, pool };
-            }, { spec, indices });
-            if (res.pool.startError) fail(`${name}: the workers did not start: ${res.pool.startError}`);
-            if (res.pool.status.error) fail(`${name}: worker error: ${res.pool.status.error}`);
-            sameRows(`${name}: workers vs main thread`, res.pool.rows, res.main);
-            let native = "native not compared (SOSMC_E2E_NATIVE_ROWS=0)";
-            if (nativeRows) {
-                const dir = mkdtempSync(path.join(tmpdir(), "sosmc-workers-"));
-                tempDirs.push(dir);
-                const file = path.join(dir, `${name}.json`);
-                writeFileSync(file, spec);
-                const r = spawnSync("cargo", ["run", "-q", "-p", "sosmc-worker", "--example", "native_rows", "--", file],
-                    { cwd: root, encoding: "utf8", timeout: 600000, maxBuffer: 64 << 20 });
-                if (r.status !== 0) fail(`${name}: native_rows failed (${r.status}): ${r.stderr.slice(-800)}`);
-                sameRows(`${name}: workers vs native`, res.pool.rows, r.stdout);
-                native = "= native";
+        for (const l of labs) {
+            const before = l.wasmFetched.length;
+            const r = await l.page.evaluate(({ spec }) => window.__t.runPool(spec, [0, 1, 2, 3], 2), { spec: smallSpecs.montecarlo });
+            if (r.startError || r.status.error) fail(`${modeName(l.q)}: ${r.startError ?? r.status.error}`);
+            const fetched = l.wasmFetched.slice(before);
+            const simd = fetched.includes(simdWasm);
+            const base = fetched.includes(baseWasm);
+            const wantSimd = browserSimd && !/(^|&)nosimd(&|$)/.test(l.q);
+            if (simd !== wantSimd || base === wantSimd) {
+                fail(`${modeName(l.q)}: the workers fetched ${JSON.stringify(fetched)}; expected ${wantSimd ? simdWasm : baseWasm} only`);
             }
-            const statuses = JSON.parse(res.pool.rows).map((x) => x.row.status);
-            notes.push(`${name} ${n} rows (${[...new Set(statuses)].join("/")}) ${native}, per worker ${JSON.stringify(res.pool.status.per_worker)}`);
+            l.build = wantSimd ? "simd128" : "baseline";
+            notes.push(`${modeName(l.q)}: ${l.build} (${fetched.length} fetches of ${wantSimd ? simdWasm : baseWasm})`);
         }
-        return notes.join("; ");
+        return `browser validates simd128: ${browserSimd}; ${notes.join("; ")}`;
     });
+
+    // The native rows of each small spec, computed once.
+    const nativeOf = {};
+    const nativeRowsOf = (name, spec) => {
+        if (nativeOf[name]) return nativeOf[name];
+        const dir = mkdtempSync(path.join(tmpdir(), "sosmc-workers-"));
+        tempDirs.push(dir);
+        const file = path.join(dir, `${name}.json`);
+        writeFileSync(file, spec);
+        const r = spawnSync("cargo", ["run", "-q", "-p", "sosmc-worker", "--example", "native_rows", "--", file],
+            { cwd: root, encoding: "utf8", timeout: 600000, maxBuffer: 64 << 20 });
+        if (r.status !== 0) fail(`${name}: native_rows failed (${r.status}): ${r.stderr.slice(-800)}`);
+        nativeOf[name] = r.stdout;
+        return r.stdout;
+    };
+    for (const l of labs) {
+        await check(`${modeName(l.q)} (${l.build}): rows from the workers equal the main thread's and the native ones`, async () => {
+            const notes = [];
+            for (const [name, spec] of Object.entries(smallSpecs)) {
+                const n = JSON.parse(spec).monte_carlo ? 12 : 3;
+                const indices = [...Array(n).keys()];
+                const res = await l.page.evaluate(async ({ spec, indices }) => {
+                    const main = window.__t.core.run_rows(spec, Uint32Array.from(indices));
+                    const pool = await window.__t.runPool(spec, indices, 2);
+                    return { main, pool };
+                }, { spec, indices });
+                if (res.pool.startError) fail(`${name}: the workers did not start: ${res.pool.startError}`);
+                if (res.pool.status.error) fail(`${name}: worker error: ${res.pool.status.error}`);
+                sameRows(`${name}: workers vs main thread`, res.pool.rows, res.main);
+                let native = "native not compared (SOSMC_E2E_NATIVE_ROWS=0)";
+                if (nativeRows) {
+                    sameRows(`${name}: workers vs native`, res.pool.rows, nativeRowsOf(name, spec));
+                    native = "= native";
+                }
+                const statuses = JSON.parse(res.pool.rows).map((x) => x.row.status);
+                notes.push(`${name} ${n} rows (${[...new Set(statuses)].join("/")}) ${native}, per worker ${JSON.stringify(res.pool.status.per_worker)}`);
+            }
+            return notes.join("; ");
+        });
+    }
 
     const bigSpec = mcSpec(draws, 10, 0);
     const bigIdx = [...Array(draws * 2).keys()];
     let rows2 = null;
-    for (const count of [2, 1]) {
-        await check(`${draws} draws × 2 variants (${bigIdx.length} runs) on ${count} worker${count > 1 ? "s" : ""}`, async () => {
-            const r = await page.evaluate(({ spec, indices, count }) => window.__t.runPool(spec, indices, count),
-                { spec: bigSpec, indices: bigIdx, count });
-            if (r.startError) fail(`the workers did not start: ${r.startError}`);
-            if (r.status.error) fail(`worker error: ${r.status.error}`);
-            if (r.status.done !== bigIdx.length) fail(`${r.status.done} of ${bigIdx.length} rows`);
-            const iv = r.intervals.slice(1);
-            // The field's unit: quad-steps per second (one vehicle advanced one
-            // step), over the runs that flew the whole scenario (each duration/dt steps).
-            const stepsPerRun = Math.round(s0.params.a.duration / s0.params.a.dt);
-            const flown = JSON.parse(r.rows).filter((x) => x.row.status === "ok").length;
-            const fig = {
-                s: Number((r.ms / 1000).toFixed(2)),
-                quad_steps_per_s: Number(((flown * stepsPerRun) / (r.ms / 1000)).toPrecision(3)),
-                ms_per_run_per_worker: Number(((r.ms * count) / bigIdx.length).toFixed(2)),
-                per_worker: r.status.per_worker,
-                frames: iv.length,
-                frame_interval_ms: { median: Number(median(iv).toFixed(1)), p95: Number(pct(iv, 95).toFixed(1)), max: Number(Math.max(...iv).toFixed(1)) },
-            };
-            report.figures[`workers_${count}`] = fig;
-            if (count === 2) rows2 = r.rows;
-            else sameRows("1 worker vs 2 workers", r.rows, rows2);
-            // One late frame in a hundred is allowed: the machine may be shared.
-            const over = iv.filter((x) => x >= frameLimitMs).length;
-            fig.frames_over_limit = over;
-            // Where the late ones fell: frame number and ms since the start.
-            let at = 0;
-            fig.late_frames = iv.map((x) => { at += x; return [x, at]; })
-                .map(([x, t], i) => ({ i, ms: Number(x.toFixed(1)), at_ms: Math.round(t) }))
-                .filter((f) => f.ms >= frameLimitMs).slice(0, 10);
-            if (over > iv.length / 100) fail(`${over} of ${iv.length} frame intervals ≥ ${frameLimitMs} ms; ${JSON.stringify(fig)}`);
-            const note = `${fig.s} s (${fig.quad_steps_per_s} quad-steps/s, ${fig.ms_per_run_per_worker} ms per run per worker, per worker ${JSON.stringify(fig.per_worker)}), ` +
-                `frame intervals median ${fig.frame_interval_ms.median} / p95 ${fig.frame_interval_ms.p95} / max ${fig.frame_interval_ms.max} ms over ${iv.length} frames, ` +
-                `${over} ≥ ${frameLimitMs} ms`;
-            if (count === 2 && fig.s > goalS) fail(`${note}: over the ${goalS} s goal`);
-            return count === 2 ? `${note} (goal ≤ ${goalS} s)` : `${note}${count === 1 ? "; same rows as with 2" : ""}`;
-        });
+    const speed = {};
+    for (let round = 1; round <= rounds; round++) {
+        for (const l of labs) {
+            for (const count of [2, 1]) {
+                const label = `${modeName(l.q)} (${l.build})${rounds > 1 ? `, round ${round}` : ""}: ${draws} draws × 2 variants (${bigIdx.length} runs) on ${count} worker${count > 1 ? "s" : ""}`;
+                await check(label, async () => {
+                    const r = await l.page.evaluate(({ spec, indices, count }) => window.__t.runPool(spec, indices, count),
+                        { spec: bigSpec, indices: bigIdx, count });
+                    if (r.startError) fail(`the workers did not start: ${r.startError}`);
+                    if (r.status.error) fail(`worker error: ${r.status.error}`);
+                    if (r.status.done !== bigIdx.length) fail(`${r.status.done} of ${bigIdx.length} rows`);
+                    const iv = r.intervals.slice(1);
+                    // The field's unit: quad-steps per second (one vehicle advanced one
+                    // step), over the runs that flew the whole scenario (each duration/dt steps).
+                    const stepsPerRun = Math.round(s0.params.a.duration / s0.params.a.dt);
+                    const flown = JSON.parse(r.rows).filter((x) => x.row.status === "ok").length;
+                    const fig = {
+                        s: Number((r.ms / 1000).toFixed(2)),
+                        quad_steps_per_s: Number(((flown * stepsPerRun) / (r.ms / 1000)).toPrecision(3)),
+                        ms_per_run_per_worker: Number(((r.ms * count) / bigIdx.length).toFixed(2)),
+                        per_worker: r.status.per_worker,
+                        frames: iv.length,
+                        frame_interval_ms: { median: Number(median(iv).toFixed(1)), p95: Number(pct(iv, 95).toFixed(1)), max: Number(Math.max(...iv).toFixed(1)) },
+                    };
+                    const key = `${modeName(l.q)}/${count}`;
+                    (speed[key] ??= []).push(fig);
+                    // The first page's 2-worker and 1-worker figures under their old names.
+                    if (l === lab && round === 1) report.figures[`workers_${count}`] = fig;
+                    if (rows2 === null) rows2 = r.rows;
+                    else sameRows(`${label} vs the first run`, r.rows, rows2);
+                    // One late frame in a hundred is allowed: the machine may be shared.
+                    const over = iv.filter((x) => x >= frameLimitMs).length;
+                    fig.frames_over_limit = over;
+                    // Where the late ones fell: frame number and ms since the start.
+                    let at = 0;
+                    fig.late_frames = iv.map((x) => { at += x; return [x, at]; })
+                        .map(([x, t], i) => ({ i, ms: Number(x.toFixed(1)), at_ms: Math.round(t) }))
+                        .filter((f) => f.ms >= frameLimitMs).slice(0, 10);
+                    if (over > iv.length / 100) fail(`${over} of ${iv.length} frame intervals ≥ ${frameLimitMs} ms; ${JSON.stringify(fig)}`);
+                    const note = `${fig.s} s (${fig.quad_steps_per_s} quad-steps/s, ${fig.ms_per_run_per_worker} ms per run per worker, per worker ${JSON.stringify(fig.per_worker)}), ` +
+                        `frame intervals median ${fig.frame_interval_ms.median} / p95 ${fig.frame_interval_ms.p95} / max ${fig.frame_interval_ms.max} ms over ${iv.length} frames, ` +
+                        `${over} ≥ ${frameLimitMs} ms`;
+                    if (count === 2 && fig.s > goalS) fail(`${note}: over the ${goalS} s goal`);
+                    return count === 2 ? `${note} (goal ≤ ${goalS} s)` : `${note}; same rows as the first run`;
+                });
+            }
+        }
     }
+    // Medians over the rounds, and each mode against the baseline page (?nosimd).
+    const summary = {};
+    for (const [key, figs] of Object.entries(speed)) {
+        summary[key] = { quad_steps_per_s: Number(median(figs.map((f) => f.quad_steps_per_s)).toPrecision(3)), rounds: figs.map((f) => f.quad_steps_per_s) };
+    }
+    for (const [key, v] of Object.entries(summary)) {
+        const count = key.split("/").pop();
+        const base = summary[`nosimd/${count}`];
+        // The ratio of the medians, and the rounds' own ratios (modes alternate within a round).
+        if (base) {
+            v.vs_nosimd = Number((v.quad_steps_per_s / base.quad_steps_per_s).toFixed(2));
+            v.vs_nosimd_rounds = v.rounds.map((x, i) => Number((x / base.rounds[i]).toFixed(2)));
+        }
+    }
+    report.figures.speed = summary;
+    console.log(`speed (quad-steps/s, medians of ${rounds} round${rounds > 1 ? "s" : ""}): ` +
+        Object.entries(summary).map(([k, v]) => `${k} worker(s) ${v.quad_steps_per_s}${v.vs_nosimd ? ` (${v.vs_nosimd}× nosimd)` : ""} [${v.rounds.join(", ")}]`).join("; "));
 
     if (playback) await check("frame intervals while the lab plays back, without and with 2 workers (reported)", async () => {
         const s = await labState(page);
@@ -398,13 +493,15 @@ async function main() {
         if (!bad.status.error) fail(`a spread of 500 % gave no error: ${JSON.stringify(bad.status)}`);
         return `cancelled at ${r.cancelledAt} rows, ${r.after.done} done after 300 ms; refused: "${bad.status.error.slice(0, 120)}"`;
     });
-    if (lab.errors.length) fail(`console errors on the page: ${lab.errors.join(" | ")}`);
-    await lab.context.close();
+    for (const l of labs) {
+        if (l.errors.length) fail(`console errors on the page ${modeName(l.q)}: ${l.errors.join(" | ")}`);
+        await l.context.close();
+    }
 
     await check("a worker whose script or wasm cannot load is an error(), not a hang", async () => {
         const notes = [];
-        for (const missing of ["batch-worker.js", "worker/sosmc_worker_bg.wasm"]) {
-            const l = await openLab(server.url);
+        for (const [missing, q] of [["batch-worker.js", ""], [browserSimd ? simdWasm : baseWasm, ""], [baseWasm, "?nosimd"]]) {
+            const l = await openLab(server.url + q);
             await installHelpers(l.page);
             // From here on (the page's own copy of the worker wasm is already loaded).
             await l.context.route(`**/${missing}`, (route) => route.fulfill({ status: 404, body: "gone" }));
@@ -416,7 +513,7 @@ async function main() {
             if (r.hung) fail(`${missing} missing: the pool neither finished nor failed in 15 s`);
             if (r.startError) { notes.push(`${missing}: start() refused: ${r.startError}`); continue; }
             if (!r.status.error) fail(`${missing} missing: no error(): ${JSON.stringify(r.status)}`);
-            notes.push(`${missing} missing: "${r.status.error.slice(0, 100)}"`);
+            notes.push(`${missing} missing${q}: "${r.status.error.slice(0, 100)}"`);
         }
         return notes.join("; ");
     });

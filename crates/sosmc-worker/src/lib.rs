@@ -135,6 +135,45 @@ impl BatchRunner {
     pub fn run(&self, index: u32) -> Result<String, JsError> {
         rows_text_one(&self.spec, index as usize).map_err(|e| JsError::new(&e))
     }
+
+    /// Simulates the runs `indices` together, each row's text
+    /// ([`encode_row`]) in the order given: the runs the lockstep step covers
+    /// fly `lanes` at a time (0: this build's [`LANES`]; 1: one at a time),
+    /// the same rows bit for bit as [`BatchRunner::run`] gives one by one.
+    pub fn run_many(&self, indices: &[u32], lanes: usize) -> Result<Vec<String>, JsError> {
+        rows_texts(&self.spec, indices, lanes).map_err(|e| JsError::new(&e))
+    }
+}
+
+/// Lanes this build flies a batch on by default: [`sosmc::lockstep::DEFAULT_LANES`],
+/// four in the `simd128` build (two f64x2 per lane vector), one in the
+/// baseline build, where the lanes were measured no faster (README, "Speed").
+pub const LANES: usize = sosmc::lockstep::DEFAULT_LANES;
+
+/// [`LANES`], for the worker script.
+#[wasm_bindgen]
+pub fn lanes() -> usize {
+    LANES
+}
+
+/// True in the build compiled with wasm `simd128` (the worker script loads
+/// it only where the browser validates a `simd128` module).
+#[wasm_bindgen]
+pub fn simd128() -> bool {
+    cfg!(target_feature = "simd128")
+}
+
+/// [`BatchRunner::run_many`]'s rows; an index past the end is an error.
+pub fn rows_texts(spec: &Spec, indices: &[u32], lanes: usize) -> Result<Vec<String>, String> {
+    if let Some(&k) = indices.iter().find(|&&k| k as usize >= spec.len()) {
+        return Err(format!(
+            "run {k} is past the end of the batch ({} runs)",
+            spec.len()
+        ));
+    }
+    let lanes = if lanes == 0 { LANES } else { lanes };
+    let rows = batch::run_serial_lanes(spec, indices.iter().map(|&k| k as usize), lanes);
+    Ok(rows.iter().map(encode_row).collect())
 }
 
 fn rows_text_one(spec: &Spec, k: usize) -> Result<String, String> {
@@ -188,8 +227,10 @@ pub fn optimise(problem_json: &str, on_eval: &js_sys::Function) -> Result<String
 /// How often [`ReportBuild::new`] tells the page the runs flown so far.
 const REPORT_PROGRESS_EVERY: usize = 16;
 
-/// A runner of one run after another that counts the runs into `runs` and,
-/// every `REPORT_PROGRESS_EVERY` runs of a batch, calls `tell(runs_in_batch, batch_len)`.
+/// A runner of a batch's runs in slices of `REPORT_PROGRESS_EVERY`, each
+/// slice on this build's [`LANES`] (the same rows as one run after another),
+/// that counts the runs into `runs` and after every whole slice of a batch
+/// calls `tell(runs_in_batch, batch_len)`.
 fn counting_runner<'a>(
     runs: &'a std::cell::Cell<usize>,
     tell: &'a dyn Fn(usize, usize),
@@ -197,11 +238,12 @@ fn counting_runner<'a>(
     move |spec: &Spec| {
         let n = spec.len();
         let mut rows = Vec::with_capacity(n);
-        for k in 0..n {
-            rows.extend(batch::run_one(spec, k));
-            runs.set(runs.get() + 1);
-            if n > 1 && (k + 1) % REPORT_PROGRESS_EVERY == 0 {
-                tell(k + 1, n);
+        for first in (0..n).step_by(REPORT_PROGRESS_EVERY) {
+            let end = (first + REPORT_PROGRESS_EVERY).min(n);
+            rows.extend(batch::run_serial_lanes(spec, first..end, LANES));
+            runs.set(runs.get() + (end - first));
+            if n > 1 && end % REPORT_PROGRESS_EVERY == 0 {
+                tell(end, n);
             }
         }
         rows

@@ -26,6 +26,23 @@ use wasm_bindgen::prelude::*;
 
 /// The worker script, relative to the page.
 pub const WORKER_SCRIPT: &str = "./batch-worker.js";
+
+/// The worker script's address with the page query's switches for it: `nosimd`
+/// (the baseline wasm even where the browser has `simd128`: how the page is
+/// tested without it) and `lanes=N` (runs flown at a time), read by
+/// `web/batch-worker.js`; nothing else of the page's query is passed on.
+fn worker_url(page_query: &str) -> String {
+    let switches: Vec<&str> = page_query
+        .trim_start_matches('?')
+        .split('&')
+        .filter(|p| *p == "nosimd" || p.starts_with("lanes="))
+        .collect();
+    if switches.is_empty() {
+        WORKER_SCRIPT.to_string()
+    } else {
+        format!("{WORKER_SCRIPT}?{}", switches.join("&"))
+    }
+}
 /// Largest chunk handed to one worker at a time.
 const MAX_CHUNK: usize = 32;
 
@@ -262,7 +279,8 @@ pub(crate) fn spawn(name: &str) -> Result<web_sys::Worker, String> {
     let opts = web_sys::WorkerOptions::new();
     opts.set_type(web_sys::WorkerType::Module);
     opts.set_name(name);
-    web_sys::Worker::new_with_options(WORKER_SCRIPT, &opts).map_err(|e| js_text(&e))
+    let query = window.location().search().unwrap_or_default();
+    web_sys::Worker::new_with_options(&worker_url(&query), &opts).map_err(|e| js_text(&e))
 }
 
 /// One message from a [`SingleWorker`]: its fields.

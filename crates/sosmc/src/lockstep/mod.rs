@@ -41,13 +41,14 @@ use crate::scenario::{ControlUpdate, ControllerKind, Scenario, ScenarioError};
 use crate::sim::{RunOptions, SimResult};
 pub use lanes::LANES;
 
-/// Lanes a batch uses unless told otherwise: [`LANES`] natively, where the
-/// lockstep step was measured faster (README, "Speed"); 1 on wasm32, where it
-/// has not been measured yet (the same rows either way).
-#[cfg(not(target_arch = "wasm32"))]
+/// Lanes a batch uses unless told otherwise: [`LANES`] natively and on wasm32
+/// built with `simd128` (the browser's workers' second build: four lanes in
+/// two f64x2 registers), where the lockstep step was measured faster (README,
+/// "Speed"); 1 on baseline wasm32, where it was not (the same rows either way).
+#[cfg(any(not(target_arch = "wasm32"), target_feature = "simd128"))]
 pub const DEFAULT_LANES: usize = LANES;
-/// Lanes a batch uses unless told otherwise (see the native definition).
-#[cfg(target_arch = "wasm32")]
+/// Lanes a batch uses unless told otherwise (see the other definition).
+#[cfg(all(target_arch = "wasm32", not(target_feature = "simd128")))]
 pub const DEFAULT_LANES: usize = 1;
 
 /// True when the lockstep step covers this scenario: the ideal loop, RK4 with
