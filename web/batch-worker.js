@@ -3,7 +3,7 @@
 //
 // It loads the core's small wasm (crates/sosmc-worker, built by scripts/web twice:
 // worker/sosmc_worker_simd.js + _bg.wasm with wasm simd128, which flies a batch's
-// runs four at a time in lockstep, and worker/sosmc_worker.js + _bg.wasm, the
+// runs two at a time in lockstep, and worker/sosmc_worker.js + _bg.wasm, the
 // baseline build, one run at a time), parses the batch spec once, and runs the
 // indices it is given a group at a time (one lockstep group, or one run), yielding
 // between two groups so that a cancel (or more work) is read at once.
@@ -16,7 +16,7 @@
 //   ?nosimd     the baseline build even where simd128 is there (the lab passes its
 //               page address's query on: `index.html?nosimd` tests the page without it)
 //   ?lanes=N    fly N runs at a time in lockstep (1: one at a time; default: the
-//               build's own, `lanes()`: 4 with simd128, 1 without)
+//               build's own, `lanes()`: 2 with simd128, 1 without)
 //
 // Messages in (from the page):
 //   { type: "spec", spec: "<serde JSON of sosmc::batch::Spec>" }

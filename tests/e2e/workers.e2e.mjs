@@ -12,7 +12,7 @@
 // Checks, each one line; the first failure stops the run:
 //  1. the worker's files are served with JavaScript / wasm types;
 //  2. each build of the worker is the one asked for: the page as it is loads the
-//     simd128 build (worker/sosmc_worker_simd_bg.wasm, four runs at a time in
+//     simd128 build (worker/sosmc_worker_simd_bg.wasm, two runs at a time in
 //     lockstep) where the browser validates simd128, and `?nosimd` (the page
 //     without it, as a browser without simd128 sees it) only the baseline build;
 //     SOSMC_E2E_MODES adds pages (a comma list of page queries, `default` for
@@ -252,7 +252,10 @@ async function main() {
         return;
     }
     server = await startServer();
-    browser = await chromium.launch({ executablePath: chromiumPath, headless: true, args: launchArgs });
+    // SOSMC_E2E_JS_FLAGS: V8 flags for a measurement (e.g. `--no-liftoff`: every wasm
+    // function compiled by the optimising tier from the start).
+    const jsFlags = process.env.SOSMC_E2E_JS_FLAGS ? [`--js-flags=${process.env.SOSMC_E2E_JS_FLAGS}`] : [];
+    browser = await chromium.launch({ executablePath: chromiumPath, headless: true, args: [...launchArgs, ...jsFlags] });
     console.log(`serving ${dist} at ${server.url}; Chromium ${browser.version()}`);
 
     await check("the worker's files are served with their types", async () => {

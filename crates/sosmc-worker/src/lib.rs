@@ -146,8 +146,8 @@ impl BatchRunner {
 }
 
 /// Lanes this build flies a batch on by default: [`sosmc::lockstep::DEFAULT_LANES`],
-/// four in the `simd128` build (two f64x2 per lane vector), one in the
-/// baseline build, where the lanes were measured no faster (README, "Speed").
+/// two in the `simd128` build (one f64x2 register per lane vector), one in the
+/// baseline build, where lanes were measured slower (README, "Speed").
 pub const LANES: usize = sosmc::lockstep::DEFAULT_LANES;
 
 /// [`LANES`], for the worker script.

@@ -1,5 +1,5 @@
-//! Four f64 lanes, one run each: the structure-of-arrays value the lockstep
-//! step computes with.
+//! Four f64 lanes (two on wasm `simd128`: [`LANES`]), one run each: the
+//! structure-of-arrays value the lockstep step computes with.
 //!
 //! Every operation is the scalar IEEE operation applied to each lane on its
 //! own, in the order the expression is written: `a * b + c` is, per lane j,
@@ -15,11 +15,18 @@
 use std::ops::{Add, Div, Mul, Neg, Not, Sub};
 
 /// Lanes in a lockstep group.
+#[cfg(not(all(target_arch = "wasm32", target_feature = "simd128")))]
 pub const LANES: usize = 4;
+/// Lanes in a lockstep group on wasm `simd128`: one f64x2 register. Four
+/// lanes (two registers per value) were measured 0.65× one run at a time in
+/// headless Chromium, two 1.3–1.9× (README, "Speed").
+#[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+pub const LANES: usize = 2;
 
 /// One f64 per lane.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-#[repr(C, align(32))]
+#[cfg_attr(not(all(target_arch = "wasm32", target_feature = "simd128")), repr(C, align(32)))]
+#[cfg_attr(all(target_arch = "wasm32", target_feature = "simd128"), repr(C, align(16)))]
 pub struct F4(pub [f64; LANES]);
 
 /// One flag per lane, as a SIMD mask: all ones (set) or all zeros, so that

@@ -41,10 +41,11 @@ use crate::scenario::{ControlUpdate, ControllerKind, Scenario, ScenarioError};
 use crate::sim::{RunOptions, SimResult};
 pub use lanes::LANES;
 
-/// Lanes a batch uses unless told otherwise: [`LANES`] natively and on wasm32
-/// built with `simd128` (the browser's workers' second build: four lanes in
-/// two f64x2 registers), where the lockstep step was measured faster (README,
-/// "Speed"); 1 on baseline wasm32, where it was not (the same rows either way).
+/// Lanes a batch uses unless told otherwise: [`LANES`] natively (four) and on
+/// wasm32 built with `simd128` (the browser's workers' second build: two, one
+/// f64x2 register), where the lockstep step was measured faster (README,
+/// "Speed"); 1 on baseline wasm32, where four lanes of scalar code were
+/// measured slower than one run at a time (the same rows either way).
 #[cfg(any(not(target_arch = "wasm32"), target_feature = "simd128"))]
 pub const DEFAULT_LANES: usize = LANES;
 /// Lanes a batch uses unless told otherwise (see the other definition).
