@@ -386,6 +386,9 @@ async function main() {
     }
 
     const bigSpec = mcSpec(draws, 10, 0);
+    // The batch timed below, for a bench outside the browser (tests/e2e/bench-workers-wasm.mjs).
+    mkdirSync(outDir, { recursive: true });
+    writeFileSync(path.join(outDir, "workers-spec.json"), bigSpec);
     const bigIdx = [...Array(draws * 2).keys()];
     let rows2 = null;
     const speed = {};
@@ -430,8 +433,10 @@ async function main() {
                     const note = `${fig.s} s (${fig.quad_steps_per_s} quad-steps/s, ${fig.ms_per_run_per_worker} ms per run per worker, per worker ${JSON.stringify(fig.per_worker)}), ` +
                         `frame intervals median ${fig.frame_interval_ms.median} / p95 ${fig.frame_interval_ms.p95} / max ${fig.frame_interval_ms.max} ms over ${iv.length} frames, ` +
                         `${over} ≥ ${frameLimitMs} ms`;
-                    if (count === 2 && fig.s > goalS) fail(`${note}: over the ${goalS} s goal`);
-                    return count === 2 ? `${note} (goal ≤ ${goalS} s)` : `${note}; same rows as the first run`;
+                    // The goal holds for the lab's own settings (not for a lane count asked for).
+                    const goal = !/(^|&)lanes=/.test(l.q);
+                    if (goal && count === 2 && fig.s > goalS) fail(`${note}: over the ${goalS} s goal`);
+                    return count === 2 ? `${note}${goal ? ` (goal ≤ ${goalS} s)` : ""}` : `${note}; same rows as the first run`;
                 });
             }
         }
