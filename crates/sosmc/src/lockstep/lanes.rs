@@ -25,8 +25,14 @@ pub const LANES: usize = 2;
 
 /// One f64 per lane.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-#[cfg_attr(not(all(target_arch = "wasm32", target_feature = "simd128")), repr(C, align(32)))]
-#[cfg_attr(all(target_arch = "wasm32", target_feature = "simd128"), repr(C, align(16)))]
+#[cfg_attr(
+    not(all(target_arch = "wasm32", target_feature = "simd128")),
+    repr(C, align(32))
+)]
+#[cfg_attr(
+    all(target_arch = "wasm32", target_feature = "simd128"),
+    repr(C, align(16))
+)]
 pub struct F4(pub [f64; LANES]);
 
 /// One flag per lane, as a SIMD mask: all ones (set) or all zeros, so that
