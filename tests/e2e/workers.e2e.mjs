@@ -46,7 +46,7 @@
 // Writes target/e2e/workers-report.json. Closing line: `workers-e2e: N passed, N failed`.
 
 import { spawnSync } from "node:child_process";
-import { mkdirSync, mkdtempSync, rmSync, writeFileSync, existsSync } from "node:fs";
+import { mkdirSync, mkdtempSync, rmSync, writeFileSync, existsSync, readdirSync, readFileSync } from "node:fs";
 import { tmpdir } from "node:os";
 import path from "node:path";
 import { chromium } from "playwright-core";
@@ -105,6 +105,38 @@ const pct = (xs, p) => {
     return s.length ? s[Math.min(s.length - 1, Math.floor((p / 100) * s.length))] : NaN;
 };
 const f1 = (v) => (typeof v === "number" ? v.toFixed(1) : String(v));
+
+/**
+ * CPU seconds (user + system) used so far by this browser's renderer processes,
+ * from /proc (Linux; null elsewhere): the dedicated workers run as threads of
+ * their page's renderer, so the difference over a batch is the workers' CPU time
+ * (and their wasm's compilation), which a machine shared with other work does not
+ * stretch the way it stretches wall time.
+ */
+function rendererCpuS() {
+    try {
+        const procs = [];
+        for (const d of readdirSync("/proc")) {
+            if (!/^\d+$/.test(d)) continue;
+            try {
+                const stat = readFileSync(`/proc/${d}/stat`, "utf8");
+                // Fields after the command's closing parenthesis: state ppid ... utime(14) stime(15).
+                const f = stat.slice(stat.lastIndexOf(")") + 2).split(" ");
+                procs.push({ pid: Number(d), ppid: Number(f[1]), cpu: (Number(f[11]) + Number(f[12])) / 100, cmd: readFileSync(`/proc/${d}/cmdline`, "utf8") });
+            } catch {
+                // a process that ended meanwhile
+            }
+        }
+        const mine = new Set([process.pid]);
+        for (let grew = true; grew;) {
+            grew = false;
+            for (const p of procs) if (!mine.has(p.pid) && mine.has(p.ppid)) { mine.add(p.pid); grew = true; }
+        }
+        return procs.filter((p) => mine.has(p.pid) && p.cmd.includes("--type=renderer")).reduce((a, p) => a + p.cpu, 0);
+    } catch {
+        return null;
+    }
+}
 
 /** A fresh page (its own context: its own caches and compiled code) on the lab at `url`. */
 async function openLab(url) {
@@ -397,8 +429,10 @@ async function main() {
             for (const count of [2, 1]) {
                 const label = `${modeName(l.q)} (${l.build})${rounds > 1 ? `, round ${round}` : ""}: ${draws} draws × 2 variants (${bigIdx.length} runs) on ${count} worker${count > 1 ? "s" : ""}`;
                 await check(label, async () => {
+                    const cpu0 = rendererCpuS();
                     const r = await l.page.evaluate(({ spec, indices, count }) => window.__t.runPool(spec, indices, count),
                         { spec: bigSpec, indices: bigIdx, count });
+                    const cpuS = cpu0 === null ? null : rendererCpuS() - cpu0;
                     if (r.startError) fail(`the workers did not start: ${r.startError}`);
                     if (r.status.error) fail(`worker error: ${r.status.error}`);
                     if (r.status.done !== bigIdx.length) fail(`${r.status.done} of ${bigIdx.length} rows`);
@@ -410,6 +444,9 @@ async function main() {
                     const fig = {
                         s: Number((r.ms / 1000).toFixed(2)),
                         quad_steps_per_s: Number(((flown * stepsPerRun) / (r.ms / 1000)).toPrecision(3)),
+                        // Per CPU second of the renderers (the workers): steadier under load.
+                        cpu_s: cpuS === null ? null : Number(cpuS.toFixed(2)),
+                        quad_steps_per_cpu_s: cpuS ? Number(((flown * stepsPerRun) / cpuS).toPrecision(3)) : null,
                         ms_per_run_per_worker: Number(((r.ms * count) / bigIdx.length).toFixed(2)),
                         per_worker: r.status.per_worker,
                         frames: iv.length,
@@ -430,7 +467,7 @@ async function main() {
                         .map(([x, t], i) => ({ i, ms: Number(x.toFixed(1)), at_ms: Math.round(t) }))
                         .filter((f) => f.ms >= frameLimitMs).slice(0, 10);
                     if (over > iv.length / 100) fail(`${over} of ${iv.length} frame intervals ≥ ${frameLimitMs} ms; ${JSON.stringify(fig)}`);
-                    const note = `${fig.s} s (${fig.quad_steps_per_s} quad-steps/s, ${fig.ms_per_run_per_worker} ms per run per worker, per worker ${JSON.stringify(fig.per_worker)}), ` +
+                    const note = `${fig.s} s (${fig.quad_steps_per_s} quad-steps/s, ${fig.quad_steps_per_cpu_s} per CPU second, ${fig.ms_per_run_per_worker} ms per run per worker, per worker ${JSON.stringify(fig.per_worker)}), ` +
                         `frame intervals median ${fig.frame_interval_ms.median} / p95 ${fig.frame_interval_ms.p95} / max ${fig.frame_interval_ms.max} ms over ${iv.length} frames, ` +
                         `${over} ≥ ${frameLimitMs} ms`;
                     // The goal holds for the lab's own settings (not for a lane count asked for).
@@ -444,7 +481,12 @@ async function main() {
     // Medians over the rounds, and each mode against the baseline page (?nosimd).
     const summary = {};
     for (const [key, figs] of Object.entries(speed)) {
-        summary[key] = { quad_steps_per_s: Number(median(figs.map((f) => f.quad_steps_per_s)).toPrecision(3)), rounds: figs.map((f) => f.quad_steps_per_s) };
+        summary[key] = {
+            quad_steps_per_s: Number(median(figs.map((f) => f.quad_steps_per_s)).toPrecision(3)),
+            rounds: figs.map((f) => f.quad_steps_per_s),
+            quad_steps_per_cpu_s: Number(median(figs.map((f) => f.quad_steps_per_cpu_s)).toPrecision(3)),
+            cpu_rounds: figs.map((f) => f.quad_steps_per_cpu_s),
+        };
     }
     for (const [key, v] of Object.entries(summary)) {
         const count = key.split("/").pop();
@@ -453,11 +495,14 @@ async function main() {
         if (base) {
             v.vs_nosimd = Number((v.quad_steps_per_s / base.quad_steps_per_s).toFixed(2));
             v.vs_nosimd_rounds = v.rounds.map((x, i) => Number((x / base.rounds[i]).toFixed(2)));
+            v.cpu_vs_nosimd = Number((v.quad_steps_per_cpu_s / base.quad_steps_per_cpu_s).toFixed(2));
+            v.cpu_vs_nosimd_rounds = v.cpu_rounds.map((x, i) => Number((x / base.cpu_rounds[i]).toFixed(2)));
         }
     }
     report.figures.speed = summary;
     console.log(`speed (quad-steps/s, medians of ${rounds} round${rounds > 1 ? "s" : ""}): ` +
-        Object.entries(summary).map(([k, v]) => `${k} worker(s) ${v.quad_steps_per_s}${v.vs_nosimd ? ` (${v.vs_nosimd}× nosimd)` : ""} [${v.rounds.join(", ")}]`).join("; "));
+        Object.entries(summary).map(([k, v]) => `${k} worker(s) ${v.quad_steps_per_s}${v.vs_nosimd ? ` (${v.vs_nosimd}× nosimd)` : ""} [${v.rounds.join(", ")}], ` +
+            `per CPU second ${v.quad_steps_per_cpu_s}${v.cpu_vs_nosimd ? ` (${v.cpu_vs_nosimd}× nosimd, rounds ${v.cpu_vs_nosimd_rounds.join(", ")})` : ""}`).join("; "));
 
     if (playback) await check("frame intervals while the lab plays back, without and with 2 workers (reported)", async () => {
         const s = await labState(page);
