@@ -106,23 +106,31 @@ const pct = (xs, p) => {
 };
 const f1 = (v) => (typeof v === "number" ? v.toFixed(1) : String(v));
 
+/** utime + stime of a /proc stat line, in seconds, and the parent pid. */
+function procStat(file) {
+    const stat = readFileSync(file, "utf8");
+    // Fields after the command's closing parenthesis: state ppid ... utime(14) stime(15).
+    const f = stat.slice(stat.lastIndexOf(")") + 2).split(" ");
+    return { ppid: Number(f[1]), cpu: (Number(f[11]) + Number(f[12])) / 100 };
+}
+
 /**
- * CPU seconds (user + system) used so far by this browser's renderer processes,
- * from /proc (Linux; null elsewhere): the dedicated workers run as threads of
- * their page's renderer, so the difference over a batch is the workers' CPU time
- * (and their wasm's compilation), which a machine shared with other work does not
- * stretch the way it stretches wall time.
+ * A snapshot of this browser's renderer processes' CPU seconds (user + system),
+ * from /proc (Linux; null elsewhere): each process's total (which keeps the time
+ * of threads that have ended) and each of its live threads'. The dedicated
+ * workers run as threads of their page's renderer and end with the batch, so
+ * `workersCpuS(before, after)` is the renderers' CPU time over the batch less
+ * that of the threads alive at both ends (the page's own thread, the thread
+ * pool that compiles wasm): the workers' CPU time, which a machine shared with
+ * other work does not stretch the way it stretches wall time.
  */
-function rendererCpuS() {
+function rendererCpu() {
     try {
         const procs = [];
         for (const d of readdirSync("/proc")) {
             if (!/^\d+$/.test(d)) continue;
             try {
-                const stat = readFileSync(`/proc/${d}/stat`, "utf8");
-                // Fields after the command's closing parenthesis: state ppid ... utime(14) stime(15).
-                const f = stat.slice(stat.lastIndexOf(")") + 2).split(" ");
-                procs.push({ pid: Number(d), ppid: Number(f[1]), cpu: (Number(f[11]) + Number(f[12])) / 100, cmd: readFileSync(`/proc/${d}/cmdline`, "utf8") });
+                procs.push({ pid: Number(d), ...procStat(`/proc/${d}/stat`), cmd: readFileSync(`/proc/${d}/cmdline`, "utf8") });
             } catch {
                 // a process that ended meanwhile
             }
@@ -132,10 +140,28 @@ function rendererCpuS() {
             grew = false;
             for (const p of procs) if (!mine.has(p.pid) && mine.has(p.ppid)) { mine.add(p.pid); grew = true; }
         }
-        return procs.filter((p) => mine.has(p.pid) && p.cmd.includes("--type=renderer")).reduce((a, p) => a + p.cpu, 0);
+        const snap = { total: 0, threads: new Map() };
+        for (const p of procs.filter((p) => mine.has(p.pid) && p.cmd.includes("--type=renderer"))) {
+            snap.total += p.cpu;
+            for (const t of readdirSync(`/proc/${p.pid}/task`)) {
+                try {
+                    snap.threads.set(`${p.pid}/${t}`, procStat(`/proc/${p.pid}/task/${t}/stat`).cpu);
+                } catch {
+                    // a thread that ended meanwhile
+                }
+            }
+        }
+        return snap;
     } catch {
         return null;
     }
+}
+
+function workersCpuS(before, after) {
+    if (!before || !after) return null;
+    let kept = 0;
+    for (const [t, cpu] of after.threads) if (before.threads.has(t)) kept += cpu - before.threads.get(t);
+    return after.total - before.total - kept;
 }
 
 /** A fresh page (its own context: its own caches and compiled code) on the lab at `url`. */
@@ -429,10 +455,11 @@ async function main() {
             for (const count of [2, 1]) {
                 const label = `${modeName(l.q)} (${l.build})${rounds > 1 ? `, round ${round}` : ""}: ${draws} draws × 2 variants (${bigIdx.length} runs) on ${count} worker${count > 1 ? "s" : ""}`;
                 await check(label, async () => {
-                    const cpu0 = rendererCpuS();
+                    const cpu0 = rendererCpu();
                     const r = await l.page.evaluate(({ spec, indices, count }) => window.__t.runPool(spec, indices, count),
                         { spec: bigSpec, indices: bigIdx, count });
-                    const cpuS = cpu0 === null ? null : rendererCpuS() - cpu0;
+                    // The workers have ended when the pool says finished: their threads are gone.
+                    const cpuS = workersCpuS(cpu0, rendererCpu());
                     if (r.startError) fail(`the workers did not start: ${r.startError}`);
                     if (r.status.error) fail(`worker error: ${r.status.error}`);
                     if (r.status.done !== bigIdx.length) fail(`${r.status.done} of ${bigIdx.length} rows`);
@@ -444,7 +471,7 @@ async function main() {
                     const fig = {
                         s: Number((r.ms / 1000).toFixed(2)),
                         quad_steps_per_s: Number(((flown * stepsPerRun) / (r.ms / 1000)).toPrecision(3)),
-                        // Per CPU second of the renderers (the workers): steadier under load.
+                        // Per CPU second of the workers' threads: steadier under load.
                         cpu_s: cpuS === null ? null : Number(cpuS.toFixed(2)),
                         quad_steps_per_cpu_s: cpuS ? Number(((flown * stepsPerRun) / cpuS).toPrecision(3)) : null,
                         ms_per_run_per_worker: Number(((r.ms * count) / bigIdx.length).toFixed(2)),

@@ -242,7 +242,7 @@ fn counting_runner<'a>(
             let end = (first + REPORT_PROGRESS_EVERY).min(n);
             rows.extend(batch::run_serial_lanes(spec, first..end, LANES));
             runs.set(runs.get() + (end - first));
-            if n > 1 && end % REPORT_PROGRESS_EVERY == 0 {
+            if n > 1 && end.is_multiple_of(REPORT_PROGRESS_EVERY) {
                 tell(end, n);
             }
         }
