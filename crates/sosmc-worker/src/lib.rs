@@ -435,6 +435,24 @@ mod tests {
     }
 
     #[test]
+    fn run_many_gives_the_rows_of_one_at_a_time_on_any_lanes() {
+        let spec = parse_spec(&spec_json(5)).unwrap();
+        let one: Vec<String> = [4, 0, 2, 1, 3]
+            .iter()
+            .map(|&k| rows_text_one(&spec, k).unwrap())
+            .collect();
+        for lanes in [0, 1, 2, 4] {
+            assert_eq!(
+                rows_texts(&spec, &[4, 0, 2, 1, 3], lanes).unwrap(),
+                one,
+                "{lanes} lanes"
+            );
+        }
+        let e = rows_texts(&spec, &[0, 9], 4).unwrap_err();
+        assert!(e.contains("run 9 is past the end"), "{e}");
+    }
+
+    #[test]
     fn refusals_name_the_problem() {
         assert!(parse_spec("{").unwrap_err().contains("does not parse"));
         let e = parse_spec(&spec_json(0)).unwrap_err();
