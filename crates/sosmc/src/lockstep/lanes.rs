@@ -18,8 +18,9 @@ use std::ops::{Add, Div, Mul, Neg, Not, Sub};
 #[cfg(not(all(target_arch = "wasm32", target_feature = "simd128")))]
 pub const LANES: usize = 4;
 /// Lanes in a lockstep group on wasm `simd128`: one f64x2 register. Four
-/// lanes (two registers per value) were measured 0.65× one run at a time in
-/// headless Chromium, two 1.3–1.9× (README, "Speed").
+/// lanes (two registers per value) were measured at 0.65× one run at a time
+/// in headless Chromium (wall time), two at 1.10× per CPU second there and
+/// 1.79× in Node (README, "Speed").
 #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
 pub const LANES: usize = 2;
 
