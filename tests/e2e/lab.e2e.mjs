@@ -604,7 +604,7 @@ async function main() {
         const wall = (performance.now() - t0) / 1000;
         const r = s.study.reproduce;
         if (r.outcome?.kind !== "built") fail(`the report was not built: ${JSON.stringify(r)}`);
-        if (r.backend !== "worker") fail(`built on ${r.backend}, not in a web worker: ${r.note}`);
+        if (r.backend !== "workers") fail(`built on ${r.backend}, not in web workers: ${r.note}`);
         report.figures.reproduce_ms = Math.round(r.elapsed_ms);
         report.figures.reproduce_wall_s = Number(wall.toFixed(2));
         if (r.elapsed_ms > reportLimitMs) fail(`the report took ${(r.elapsed_ms / 1000).toFixed(1)} s, over ${reportLimitMs / 1000} s (three times the ${reportBudgetMs / 1000} s goal)`);
@@ -666,7 +666,7 @@ async function main() {
         if (res.ok !== true) fail(`set() refused the main-thread report: ${JSON.stringify(res)}`);
         // The notice is up before the frames that build (the page freezes then).
         const first = (await state(page)).study.reproduce;
-        if (first.backend !== "main_thread" || !String(first.note).includes("freezes the page")) {
+        if (first.backend !== "frames" || !String(first.note).includes("freezes the page")) {
             fail(`no freeze notice first: ${JSON.stringify(first)}`);
         }
         const s = await waitQuiet(page, "the main-thread report", (x) => !x.study.reproduce.running, 120000);

@@ -35,7 +35,7 @@
 //! backend, workers, elapsed_ms, note, settings {x, y, hold, metric, weights},
 //! refused, spec, counts {ok, unstable, diverged, no_pair, pending}, best {cell,
 //! ix, iy, value, coords, design}, picked, cells, values}` and
-//! `state().study.optimise` is `{running, backend ("thread" | "worker" |
+//! `state().study.optimise` is `{running, backend ("threads" | "workers" |
 //! "frames"), evals, max_evals, cost, robust, best_cost, best_design,
 //! best_limits, region {max_pole, min_zeta, min_decay}, presets, done, stopped,
 //! runs, applied, elapsed_ms, note, refused}`:
@@ -53,7 +53,8 @@
 //!
 //! The menu bar's "Reproduce the paper" ([`crate::study::reproduce`]) is in both
 //! too: `state().study.reproduce` is `{open, running, fraction, stage, runs,
-//! backend ("threads" | "worker" | "main_thread"), elapsed_ms, note, confirm,
+//! backend ("threads" | "workers" | "frames": every study names where it runs
+//! alike, `platform::background`), elapsed_ms, note, confirm,
 //! outcome}`, `outcome` null or `{kind: "built", place, verdicts, claims,
 //! figures, html_bytes, seconds}`, `{kind: "failed", message}` or `{kind:
 //! "cancelled"}`:

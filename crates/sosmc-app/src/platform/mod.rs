@@ -9,7 +9,9 @@
 //!   [`upload`] whose text arrives on a later frame in [`take_uploads`],
 //!   which the app drains in its logic step (nothing reaches into the app
 //!   or a panel from a callback);
-//! - background work in the browser: `workers` (the batch web-worker pool,
+//! - background work: [`background::Background`], how a study's work runs
+//!   (threads, web workers or frames, one name each, and the platform's
+//!   choice); in the browser `workers` (the batch web-worker pool,
 //!   and `SingleWorker`, the one-job worker the optimiser and the report run
 //!   on, with its messages and errors handled once) and `warmup` (the simulation's
 //!   code warmed up after the first frames); natively the studies use
@@ -19,6 +21,8 @@
 //! app, a panel or a study.
 
 use crate::model::lab::Side;
+
+pub mod background;
 
 #[cfg(not(target_arch = "wasm32"))]
 mod native;

@@ -94,11 +94,6 @@ pub trait Study {
     fn hook_state(&self, lab: &Lab) -> Value;
 }
 
-/// `ms` while a runner's work is off the frame; at once on the frame backend.
-fn unless_frames(backend: runner::Backend, ms: u64) -> Option<Duration> {
-    (backend != runner::Backend::Frames).then(|| Duration::from_millis(ms))
-}
-
 impl Study for Robustness {
     fn tick(&mut self) -> bool {
         Robustness::tick(self)
@@ -111,7 +106,7 @@ impl Study for Robustness {
     }
     /// Threads or workers only need the progress drawn.
     fn repaint_after(&self) -> Option<Duration> {
-        unless_frames(self.runner.backend(), 50)
+        self.runner.backend().repaint_after(50)
     }
     fn hook_state(&self, lab: &Lab) -> Value {
         hook::robustness_state(self, lab)
@@ -132,7 +127,7 @@ impl Study for sweep::SweepStudy {
     /// leave the cores to the runs (a software renderer in the browser takes
     /// a core of its own for every frame).
     fn repaint_after(&self) -> Option<Duration> {
-        unless_frames(self.runner.backend(), 500)
+        self.runner.backend().repaint_after(500)
     }
     fn hook_state(&self, lab: &Lab) -> Value {
         sweep_hook::sweep_state(self, lab)
@@ -151,7 +146,7 @@ impl Study for optimise::Optimiser {
         self.stop()
     }
     fn repaint_after(&self) -> Option<Duration> {
-        (self.backend() != optimise::OptBackend::Frames).then(|| Duration::from_millis(30))
+        self.backend().repaint_after(30)
     }
     fn hook_state(&self, lab: &Lab) -> Value {
         sweep_hook::optimise_state(self, lab)
@@ -170,7 +165,7 @@ impl Study for questions::Questions {
         self.stop()
     }
     fn repaint_after(&self) -> Option<Duration> {
-        (self.backend() != "frames").then(|| Duration::from_millis(50))
+        self.backend().repaint_after(50)
     }
     fn hook_state(&self, lab: &Lab) -> Value {
         questions::Questions::hook_state(self, lab)

@@ -19,9 +19,9 @@
 //!   result, one new evaluation (or part of a robust set) per frame, and the
 //!   page never freezes for longer than one run.
 
-use super::runner::FRAME_BUDGET_MS;
 use super::sweep::{Weights, b_design};
 use crate::model::lab::{Lab, Side};
+use crate::platform::background::{Background, FRAME_BUDGET_MS};
 use sosmc::batch::{Row, Spec, run_one};
 use sosmc::optimize::{Eval, Found, Problem, Robust, optimize};
 use sosmc::{Design, Preset, Scenario};
@@ -98,24 +98,6 @@ impl OptSettings {
     }
 }
 
-/// Where the search runs.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum OptBackend {
-    Thread,
-    Worker,
-    Frames,
-}
-
-impl OptBackend {
-    pub fn key(self) -> &'static str {
-        match self {
-            OptBackend::Thread => "thread",
-            OptBackend::Worker => "worker",
-            OptBackend::Frames => "frames",
-        }
-    }
-}
-
 #[cfg(not(target_arch = "wasm32"))]
 enum Msg {
     Eval(Eval),
@@ -168,7 +150,7 @@ pub struct Optimiser {
     /// Stop was asked for.
     pub stop_asked: bool,
     job: Job,
-    backend: OptBackend,
+    backend: Background,
     started: Option<Instant>,
     elapsed: f64,
     pub note: Option<String>,
@@ -184,7 +166,7 @@ impl Default for Optimiser {
             applied: false,
             stop_asked: false,
             job: Job::Idle,
-            backend: OptBackend::Thread,
+            backend: Background::OFF_FRAME,
             started: None,
             elapsed: 0.0,
             note: None,
@@ -212,7 +194,7 @@ impl Optimiser {
             match start_thread(problem.clone()) {
                 Ok(job) => {
                     self.job = job;
-                    self.backend = OptBackend::Thread;
+                    self.backend = Background::Threads;
                     return Ok(());
                 }
                 Err(e) => self.note = Some(format!("no thread could start ({e}): in frames")),
@@ -226,7 +208,7 @@ impl Optimiser {
             match started {
                 Ok(w) => {
                     self.job = Job::Worker(w);
-                    self.backend = OptBackend::Worker;
+                    self.backend = Background::Workers;
                     return Ok(());
                 }
                 Err(e) => self.note = Some(format!("{e}: searching in frames")),
@@ -234,7 +216,7 @@ impl Optimiser {
         }
         let _ = frames;
         self.job = Job::Frames(Box::new(Replay::new(problem)));
-        self.backend = OptBackend::Frames;
+        self.backend = Background::Frames;
         Ok(())
     }
 
@@ -273,7 +255,7 @@ impl Optimiser {
         !matches!(self.job, Job::Idle)
     }
 
-    pub fn backend(&self) -> OptBackend {
+    pub fn backend(&self) -> Background {
         self.backend
     }
 
@@ -318,7 +300,7 @@ impl Optimiser {
                         Some(p) => Job::Frames(Box::new(Replay::new(p.clone()))),
                         None => Job::Idle,
                     };
-                    self.backend = OptBackend::Frames;
+                    self.backend = Background::Frames;
                 } else if let Some(runs) = w.done()
                     && let Some(p) = &self.problem
                 {
@@ -442,16 +424,11 @@ fn start_thread(problem: Problem) -> std::io::Result<Job> {
     std::thread::Builder::new()
         .name("sosmc-optimise".into())
         .spawn(move || {
-            let threads = sosmc_batch::default_threads();
-            // One run: serially (no pool start-up); a robust set: every core.
-            let runner = |spec: &Spec| -> Vec<Row> {
-                if spec.len() == 1 {
-                    sosmc::batch::run_serial(spec, 0..1)
-                } else {
-                    let all: Vec<usize> = (0..spec.len()).collect();
-                    sosmc_batch::run(spec, &all, threads, &sosmc_batch::Progress::new()).rows
-                }
-            };
+            // One run serially (no pool start-up), a robust set on every
+            // core; Stop is the observer's answer, so the progress is never
+            // cancelled and every evaluation is priced whole.
+            let progress = sosmc_batch::Progress::new();
+            let runner = sosmc_batch::runner(sosmc_batch::default_threads(), &progress);
             let found = optimize(&problem, &runner, &mut |e| {
                 // The view may be gone: then nobody wants the rest.
                 tx.send(Msg::Eval(*e)).is_ok() && !s.load(Ordering::Relaxed)

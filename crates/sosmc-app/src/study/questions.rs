@@ -21,8 +21,8 @@
 //! optimiser worker runs the pole search only; these jobs are serde
 //! [`Job`]s so a worker can be given them as they are.)
 
-use super::runner::FRAME_BUDGET_MS;
 use crate::model::lab::{Lab, Side};
+use crate::platform::background::{Background, FRAME_BUDGET_MS};
 use serde::{Deserialize, Serialize};
 use sosmc::batch::{Row, Spec, run_one};
 use sosmc::control::shape::{ShapeName, custom};
@@ -428,7 +428,7 @@ pub struct Questions {
     pub note: Option<String>,
     running: Running,
     flown: usize,
-    backend: &'static str,
+    backend: Background,
     started: Option<Instant>,
     elapsed: f64,
 }
@@ -442,7 +442,7 @@ impl Default for Questions {
             note: None,
             running: Running::Idle,
             flown: 0,
-            backend: "thread",
+            backend: Background::Threads,
             started: None,
             elapsed: 0.0,
         }
@@ -473,7 +473,7 @@ impl Questions {
             match start_thread(job.clone()) {
                 Ok(t) => {
                     self.running = Running::Thread(t);
-                    self.backend = "thread";
+                    self.backend = Background::Threads;
                     return Ok(());
                 }
                 Err(e) => self.note = Some(format!("no thread could start ({e}): in frames")),
@@ -481,7 +481,7 @@ impl Questions {
         }
         let _ = frames;
         self.running = Running::Frames(Box::new(Replay::new(job)));
-        self.backend = "frames";
+        self.backend = Background::Frames;
         Ok(())
     }
 
@@ -503,8 +503,8 @@ impl Questions {
         !matches!(self.running, Running::Idle)
     }
 
-    /// `thread` or `frames`.
-    pub fn backend(&self) -> &'static str {
+    /// Threads, or frames (in the browser the questions have no worker).
+    pub fn backend(&self) -> Background {
         self.backend
     }
 
@@ -592,7 +592,7 @@ impl Questions {
         let s = &self.settings;
         json!({
             "running": self.running(),
-            "backend": self.backend,
+            "backend": self.backend.key(),
             "question": self.asked.as_ref().map(|j| j.question().key()),
             "flown": flown,
             "flights": total,
@@ -627,18 +627,15 @@ fn start_thread(job: Job) -> std::io::Result<ThreadJob> {
     std::thread::Builder::new()
         .name("sosmc-question".into())
         .spawn(move || {
-            let threads = sosmc_batch::default_threads();
+            let progress = sosmc_batch::Progress::new();
+            // One run serially, a longer batch on every core.
+            let batch = sosmc_batch::runner(sosmc_batch::default_threads(), &progress);
             let runner = |spec: &Spec| -> Vec<Row> {
                 if s.load(Ordering::Relaxed) {
                     // Stopped: fly nothing more (the answer is dropped).
                     return Vec::new();
                 }
-                let rows = if spec.len() == 1 {
-                    sosmc::batch::run_serial(spec, 0..1)
-                } else {
-                    let all: Vec<usize> = (0..spec.len()).collect();
-                    sosmc_batch::run(spec, &all, threads, &sosmc_batch::Progress::new()).rows
-                };
+                let rows = batch(spec);
                 f.fetch_add(rows.len(), Ordering::Relaxed);
                 rows
             };

@@ -24,6 +24,7 @@
 //! The browser hook (`{"study": {"reproduce": {...}}}`, [`parse`]) drives the
 //! same path, natively naming the folder instead of the dialog.
 
+use crate::platform::background::Background;
 use serde::Deserialize;
 use serde_json::{Value, json};
 use web_time::Instant;
@@ -34,36 +35,6 @@ pub const DOWNLOAD_NAME: &str = "sosmc-report.html";
 /// Frames the "the page freezes" notice is drawn before a main-thread build.
 #[cfg(target_arch = "wasm32")]
 const NOTICE_FRAMES: u8 = 3;
-
-/// Where the report is built.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Backend {
-    /// A native thread, batches on every core.
-    Threads,
-    /// A browser web worker.
-    Worker,
-    /// The page's own thread (no worker could start): the page freezes.
-    MainThread,
-}
-
-impl Backend {
-    pub fn key(self) -> &'static str {
-        match self {
-            Backend::Threads => "threads",
-            Backend::Worker => "worker",
-            Backend::MainThread => "main_thread",
-        }
-    }
-
-    /// Its words in the window.
-    pub fn label(self) -> &'static str {
-        match self {
-            Backend::Threads => "every core",
-            Backend::Worker => "web workers",
-            Backend::MainThread => "the page's own thread",
-        }
-    }
-}
 
 /// A report that was built and handed over.
 #[derive(Clone, Debug, PartialEq)]
@@ -148,7 +119,10 @@ pub struct Reproduce {
     /// Said beside the progress (the main-thread fallback).
     pub note: Option<String>,
     job: Job,
-    backend: Backend,
+    /// Where it is built: a native thread (batches on every core), a web
+    /// worker (its robustness set on the pool), or in the browser the page's
+    /// own thread in one frame when no worker starts (the page freezes).
+    backend: Background,
     started: Option<Instant>,
     elapsed: f64,
     /// The last report's page, for "download again" (browser only).
@@ -167,11 +141,7 @@ impl Default for Reproduce {
             typed: None,
             note: None,
             job: Job::Idle,
-            backend: if cfg!(target_arch = "wasm32") {
-                Backend::Worker
-            } else {
-                Backend::Threads
-            },
+            backend: Background::OFF_FRAME,
             started: None,
             elapsed: 0.0,
             html: None,
@@ -184,7 +154,7 @@ impl Reproduce {
         !matches!(self.job, Job::Idle)
     }
 
-    pub fn backend(&self) -> Backend {
+    pub fn backend(&self) -> Background {
         self.backend
     }
 
@@ -195,7 +165,7 @@ impl Reproduce {
             #[cfg(target_arch = "wasm32")]
             Job::MainThread(_) => true,
             #[cfg(target_arch = "wasm32")]
-            Job::Worker { batch: Some(b), .. } => b.backend() == super::runner::Backend::Frames,
+            Job::Worker { batch: Some(b), .. } => b.backend() == Background::Frames,
             _ => false,
         }
     }
@@ -228,7 +198,7 @@ impl Reproduce {
         self.html.is_some()
     }
 
-    fn begin(&mut self, backend: Backend) {
+    fn begin(&mut self, backend: Background) {
         self.open = true;
         self.fraction = 0.0;
         self.stage = "starting".into();
@@ -473,7 +443,7 @@ impl Reproduce {
             .spawn(move || build_and_write(staged, &p, &tx, &lock));
         match spawned {
             Ok(_) => {
-                self.begin(Backend::Threads);
+                self.begin(Background::Threads);
                 self.job = Job::Thread {
                     rx,
                     progress,
@@ -551,7 +521,7 @@ impl Reproduce {
         };
         match worker {
             Ok(w) => {
-                self.begin(Backend::Worker);
+                self.begin(Background::Workers);
                 self.job = Job::Worker {
                     report: w,
                     batch: None,
@@ -559,7 +529,7 @@ impl Reproduce {
                 };
             }
             Err(e) => {
-                self.begin(Backend::MainThread);
+                self.begin(Background::Frames);
                 self.note = Some(format!(
                     "No web worker ({e}): the report is built on this page's own thread, \
                      which freezes the page until it is done (16 s on a quiet 2-core machine)."

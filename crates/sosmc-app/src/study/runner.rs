@@ -2,7 +2,7 @@
 //!
 //! The view owns one [`Runner`] and calls [`Runner::poll`] every frame; the
 //! runner never blocks the frame. Where the runs happen depends on the
-//! platform:
+//! platform ([`Background`]):
 //!
 //! - native: a background `std::thread` calling [`sosmc_batch::run`] on every
 //!   core, one chunk of indices at a time, so rows stream in while it runs and
@@ -16,36 +16,11 @@
 //! rows put back in index order are the same (the tests compare them with
 //! [`sosmc::batch::run_serial`]).
 
+use crate::platform::background::{Background, FRAME_BUDGET_MS};
 use sosmc::batch::{Row, Spec, run_one};
 use std::collections::VecDeque;
 use std::sync::Arc;
 use web_time::Instant;
-
-/// Time spent on runs inside one frame by the frame backend, ms: half a 60 Hz
-/// frame, so the UI keeps drawing while a study runs on the main thread.
-pub const FRAME_BUDGET_MS: f64 = 8.0;
-
-/// Where a study's runs are computed.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Backend {
-    /// A native thread pool (`sosmc-batch`, all cores).
-    Threads,
-    /// Browser web workers.
-    Workers,
-    /// Runs inside the UI's frames, a time budget per frame.
-    Frames,
-}
-
-impl Backend {
-    /// The name the browser hook reports.
-    pub fn key(self) -> &'static str {
-        match self {
-            Backend::Threads => "threads",
-            Backend::Workers => "workers",
-            Backend::Frames => "frames",
-        }
-    }
-}
 
 /// What one [`Runner::poll`] saw.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -81,7 +56,7 @@ pub struct Runner {
     /// Rows received, in index order.
     rows: Vec<Row>,
     job: Job,
-    backend: Backend,
+    backend: Background,
     workers: usize,
     started: Option<Instant>,
     /// Wall time from start to the last row, s (frozen once finished).
@@ -98,7 +73,7 @@ impl Default for Runner {
             indices: Vec::new(),
             rows: Vec::new(),
             job: Job::Idle,
-            backend: Backend::Frames,
+            backend: Background::Frames,
             workers: 0,
             started: None,
             elapsed: 0.0,
@@ -113,18 +88,25 @@ impl Runner {
     /// study under way (it is cancelled first). Indices past the end are skipped.
     pub fn start(&mut self, spec: Arc<Spec>, indices: Vec<usize>) {
         self.reset(spec, indices);
-        #[cfg(not(target_arch = "wasm32"))]
-        self.start_threads();
-        #[cfg(target_arch = "wasm32")]
-        self.start_workers();
+        match Background::OFF_FRAME {
+            #[cfg(not(target_arch = "wasm32"))]
+            Background::Threads => self.start_threads(),
+            #[cfg(target_arch = "wasm32")]
+            Background::Workers => self.start_workers(),
+            _ => self.start_frames_here(),
+        }
     }
 
     /// Starts on the frame backend whatever the platform (what wasm32 falls
     /// back to; natively it lets the tests drive that path).
     pub fn start_frames(&mut self, spec: Arc<Spec>, indices: Vec<usize>) {
         self.reset(spec, indices);
+        self.start_frames_here();
+    }
+
+    fn start_frames_here(&mut self) {
         self.job = Job::Frames(self.indices.iter().copied().collect());
-        self.backend = Backend::Frames;
+        self.backend = Background::Frames;
     }
 
     fn reset(&mut self, spec: Arc<Spec>, indices: Vec<usize>) {
@@ -134,7 +116,7 @@ impl Runner {
         self.spec = Some(spec);
         self.rows.clear();
         self.job = Job::Idle;
-        self.backend = Backend::Frames;
+        self.backend = Background::Frames;
         self.workers = 0;
         self.started = Some(Instant::now());
         self.elapsed = 0.0;
@@ -177,13 +159,13 @@ impl Runner {
                     thread: Some(thread),
                     threads,
                 };
-                self.backend = Backend::Threads;
+                self.backend = Background::Threads;
                 self.workers = threads;
             }
             Err(e) => {
                 self.note = Some(format!("no thread could start ({e}): running in frames"));
                 self.job = Job::Frames(self.indices.iter().copied().collect());
-                self.backend = Backend::Frames;
+                self.backend = Background::Frames;
             }
         }
     }
@@ -201,12 +183,12 @@ impl Runner {
             Ok(w) => {
                 self.workers = w.worker_count();
                 self.job = Job::Workers(w);
-                self.backend = Backend::Workers;
+                self.backend = Background::Workers;
             }
             Err(e) => {
                 self.note = Some(format!("{e}: running in frames"));
                 self.job = Job::Frames(self.indices.iter().copied().collect());
-                self.backend = Backend::Frames;
+                self.backend = Background::Frames;
             }
         }
     }
@@ -254,7 +236,7 @@ impl Runner {
                     self.note = Some(format!(
                         "a web worker failed ({e}): the rest runs in frames"
                     ));
-                    self.backend = Backend::Frames;
+                    self.backend = Background::Frames;
                     self.workers = 0;
                     self.job = Job::Frames(rest);
                 } else if w.finished() {
@@ -348,7 +330,7 @@ impl Runner {
         self.spec.as_ref()
     }
 
-    pub fn backend(&self) -> Backend {
+    pub fn backend(&self) -> Background {
         self.backend
     }
 

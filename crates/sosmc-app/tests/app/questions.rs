@@ -73,7 +73,7 @@ fn the_optimum_shape_button_shows_the_core_answer_and_applies_to_a() {
     h.run();
     let q = answered(&mut h);
     assert_eq!(q["question"], json!("at_speed"));
-    assert_eq!(q["backend"], json!("thread"));
+    assert_eq!(q["backend"], json!("threads"));
     // The core's search of the same inputs.
     let s = ShapeSearch {
         base: base(&h),
@@ -172,7 +172,7 @@ fn in_frames_a_question_gets_the_threads_answer_and_bad_commands_are_refused() {
         let q = answered(h);
         assert_eq!(
             q["backend"],
-            json!(if frames { "frames" } else { "thread" })
+            json!(if frames { "frames" } else { "threads" })
         );
         q["optimum"].clone()
     };

@@ -247,7 +247,7 @@ fn a_short_optimisation_beats_every_preset_and_applies_to_b() {
         json!({"study": {"optimise": {"max_evals": 12, "weights": {"chattering": 0.01}, "run": true}}}),
     );
     let o = run_to_end(&mut h, "optimise");
-    assert_eq!(o["backend"], json!("thread"));
+    assert_eq!(o["backend"], json!("threads"));
     assert_eq!(o["done"], json!(true));
     assert_eq!(o["stopped"], json!(false));
     assert_eq!(o["evals"], json!(12));

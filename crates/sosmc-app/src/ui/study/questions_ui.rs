@@ -141,7 +141,7 @@ fn buttons_ui(
         Some(_) => format!(
             "{n} / at most {max} flights · {:.2} s · {}",
             q.elapsed(),
-            q.backend()
+            q.backend().key()
         ),
     };
     let frac = if max > 0 { n as f32 / max as f32 } else { 0.0 };
