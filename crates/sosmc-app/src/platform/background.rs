@@ -40,6 +40,18 @@ impl Background {
         Background::Threads
     };
 
+    /// Where a study starts: in frames when asked (the hook's `"frames":
+    /// true`, the tests that drive that path natively), else
+    /// [`Background::OFF_FRAME`]. A study that cannot start there falls back
+    /// to frames and says why.
+    pub fn asked(in_frames: bool) -> Background {
+        if in_frames {
+            Background::Frames
+        } else {
+            Background::OFF_FRAME
+        }
+    }
+
     /// The name the browser hook reports (`state().study.*.backend`) and the
     /// progress bars show.
     pub fn key(self) -> &'static str {
@@ -82,5 +94,7 @@ mod tests {
             Some(Duration::from_millis(50))
         );
         assert_ne!(Background::OFF_FRAME, Background::Frames);
+        assert_eq!(Background::asked(true), Background::Frames);
+        assert_eq!(Background::asked(false), Background::OFF_FRAME);
     }
 }

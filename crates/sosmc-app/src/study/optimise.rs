@@ -189,32 +189,32 @@ impl Optimiser {
         self.started = Some(Instant::now());
         self.elapsed = 0.0;
         self.problem = Some(problem.clone());
-        #[cfg(not(target_arch = "wasm32"))]
-        if !frames {
-            match start_thread(problem.clone()) {
-                Ok(job) => {
-                    self.job = job;
-                    self.backend = Background::Threads;
-                    return Ok(());
-                }
-                Err(e) => self.note = Some(format!("no thread could start ({e}): in frames")),
+        let want = Background::asked(frames);
+        let tried: Option<Result<Job, String>> = match want {
+            #[cfg(not(target_arch = "wasm32"))]
+            Background::Threads => Some(
+                start_thread(problem.clone())
+                    .map_err(|e| format!("no thread could start ({e}): in frames")),
+            ),
+            #[cfg(target_arch = "wasm32")]
+            Background::Workers => Some(
+                serde_json::to_string(&problem)
+                    .map_err(|e| e.to_string())
+                    .and_then(|t| super::optimise_worker::OptimiseWorker::start(&t))
+                    .map(Job::Worker)
+                    .map_err(|e| format!("{e}: searching in frames")),
+            ),
+            _ => None,
+        };
+        match tried {
+            Some(Ok(job)) => {
+                self.job = job;
+                self.backend = want;
+                return Ok(());
             }
+            Some(Err(note)) => self.note = Some(note),
+            None => {}
         }
-        #[cfg(target_arch = "wasm32")]
-        if !frames {
-            let started = serde_json::to_string(&problem)
-                .map_err(|e| e.to_string())
-                .and_then(|t| super::optimise_worker::OptimiseWorker::start(&t));
-            match started {
-                Ok(w) => {
-                    self.job = Job::Worker(w);
-                    self.backend = Background::Workers;
-                    return Ok(());
-                }
-                Err(e) => self.note = Some(format!("{e}: searching in frames")),
-            }
-        }
-        let _ = frames;
         self.job = Job::Frames(Box::new(Replay::new(problem)));
         self.backend = Background::Frames;
         Ok(())

@@ -468,18 +468,19 @@ impl Questions {
         self.started = Some(Instant::now());
         self.elapsed = 0.0;
         self.asked = Some(job.clone());
-        #[cfg(not(target_arch = "wasm32"))]
-        if !frames {
-            match start_thread(job.clone()) {
+        // In the browser the questions have no worker: frames.
+        match Background::asked(frames) {
+            #[cfg(not(target_arch = "wasm32"))]
+            Background::Threads => match start_thread(job.clone()) {
                 Ok(t) => {
                     self.running = Running::Thread(t);
                     self.backend = Background::Threads;
                     return Ok(());
                 }
                 Err(e) => self.note = Some(format!("no thread could start ({e}): in frames")),
-            }
+            },
+            _ => {}
         }
-        let _ = frames;
         self.running = Running::Frames(Box::new(Replay::new(job)));
         self.backend = Background::Frames;
         Ok(())
