@@ -4,7 +4,7 @@
 //!
 //! Off the frame the platform offers native threads (`sosmc-batch`'s pool
 //! on every core, or one thread for a single job) or, in the browser, web
-//! workers (the batch pool of [`super::workers`], or its `SingleWorker`);
+//! workers (the batch pool of `platform::workers`, built for wasm32 only, or its `SingleWorker`);
 //! where neither starts, the work runs in frames on the page's (or the
 //! window's) own thread, about [`FRAME_BUDGET_MS`] of it per frame so the
 //! UI keeps drawing. [`Background::OFF_FRAME`] is the platform's choice, the
