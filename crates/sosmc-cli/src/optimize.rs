@@ -186,6 +186,12 @@ fn shape_at(
         constraints,
     };
     let found = optimum_shape(&s, &runner).map_err(|e| BadInput::new(format!("--omega0: {e}")))?;
+    if a.json {
+        let v = sosmc::shape_search::summary_json(&s, &found)
+            .map_err(|e| BadInput::new(format!("--omega0: {e}")))?;
+        emit(&(serde_json::to_string_pretty(&v).unwrap_or_default() + "\n"));
+        return Ok(0);
+    }
     let best_design = s
         .scenario(found.best.a2, found.best.a1)
         .map_err(|e| BadInput::new(format!("--omega0: {e}")))?
@@ -193,23 +199,6 @@ fn shape_at(
         .placement
         .x_theta;
     let cubic = best_design.cubic();
-    if a.json {
-        let v = serde_json::json!({
-            "question": "optimum shape at fixed omega0",
-            "omega0": w,
-            "cost": cost.to_string(),
-            "best": found.best,
-            "polynomial": crate::table::polynomial(&cubic),
-            "cubic": cubic,
-            "poles": best_design.poles().map(crate::table::pole),
-            "candidates": found.candidates,
-            "evals": found.evals,
-            "constraints": constraints,
-            "infeasible": found.infeasible,
-        });
-        emit(&(serde_json::to_string_pretty(&v).unwrap_or_default() + "\n"));
-        return Ok(0);
-    }
     let mut out = format!(
         "optimum shape at ω0 = {} rad/s, cost {} ({} flights)\n\nbest: {} μ³ + {}μ² + {}μ + 1 = {} (poles {}), cost {}\n\n",
         crate::table::num(w),
@@ -287,40 +276,21 @@ fn breach_text(b: &[sosmc::fastest::Breach]) -> String {
 /// `--fastest`: the fastest speed of every prototype and preset shape within
 /// the tilt (and, with --realisable, rotor) bounds.
 fn fastest_of(a: &OptimizeArgs, base: sosmc::Scenario) -> Result<u8, BadInput> {
-    use sosmc::control::shape::ShapeName;
     use sosmc::fastest::{Bounds, Range, fastest};
     crate::study::install_ctrl_c();
     let progress = sosmc_batch::Progress::new();
     let runner = sosmc_batch::runner(a.threads, &progress);
     let c = constraints_of(a)?;
-    let b = Bounds {
-        max_tilt: c.max_tilt.unwrap_or(Bounds::default().max_tilt),
-        realisable: c.realisable,
-        settled: c.settled,
-    };
+    let b = Bounds::of(&c);
     let r = Range::default();
-    let shapes: Vec<(String, [f64; 2])> = ShapeName::all()
-        .into_iter()
-        .map(|n| (n.name().to_string(), n.coefficients()))
-        .collect();
+    let shapes = sosmc::fastest::all_shapes();
     let found = fastest(&base, &shapes, &b, &r, &runner).map_err(BadInput::new)?;
     // The answer: the fastest shape, or (not even the slowest speed of any
     // shape meets the bounds) the least-violating one, flagged.
     let answer = sosmc::fastest::fastest_of(&found);
     let infeasible = answer.is_some_and(|(_, inf)| inf);
-    let answer_name = answer.map(|(i, _)| found[i].name.clone());
     if a.json {
-        let v = serde_json::json!({
-            "question": "fastest design within the bounds",
-            "max_tilt": b.max_tilt,
-            "realisable": b.realisable,
-            "settled": b.settled,
-            "infeasible": infeasible,
-            "answer": answer_name,
-            "range": [r.lo, r.hi],
-            "steps": r.steps,
-            "shapes": found,
-        });
+        let v = sosmc::fastest::summary_json(&b, &r, &found);
         emit(&(serde_json::to_string_pretty(&v).unwrap_or_default() + "\n"));
         return Ok(0);
     }

@@ -41,6 +41,17 @@ impl Default for Bounds {
 }
 
 impl Bounds {
+    /// The bounds of [`Constraints`] as `--fastest` reads them: the tilt
+    /// bound is always on (the default 0.1 rad when not given), since an
+    /// unbounded tilt lets the fastest speed be the range's end.
+    pub fn of(c: &Constraints) -> Self {
+        Self {
+            max_tilt: c.max_tilt.unwrap_or(Self::default().max_tilt),
+            realisable: c.realisable,
+            settled: c.settled,
+        }
+    }
+
     /// The same bounds as [`Constraints`], the form the shape search shares.
     pub fn constraints(&self) -> Constraints {
         Constraints {
@@ -310,6 +321,34 @@ pub fn fastest_of(found: &[Fastest]) -> Option<(usize, bool)> {
             v(a).total_cmp(&v(b))
         })
         .map(|(i, _)| (i, true))
+}
+
+/// Every prototype and preset shape by name, (a2, a1): the shapes the
+/// question "the fastest design within the bounds" compares.
+pub fn all_shapes() -> Vec<(String, [f64; 2])> {
+    crate::control::shape::ShapeName::all()
+        .into_iter()
+        .map(|n| (n.name().to_string(), n.coefficients()))
+        .collect()
+}
+
+/// The answer as `sosmc optimize --fastest --json` prints it and
+/// `sosmc.optimize(fastest=True)` returns it (one copy for both): the
+/// bounds, the range searched, every shape's fastest ω0, the answer's name
+/// ([`fastest_of`]) and `infeasible` when not even `lo` met the bounds.
+pub fn summary_json(b: &Bounds, r: &Range, found: &[Fastest]) -> serde_json::Value {
+    let answer = fastest_of(found);
+    serde_json::json!({
+        "question": "fastest design within the bounds",
+        "max_tilt": b.max_tilt,
+        "realisable": b.realisable,
+        "settled": b.settled,
+        "infeasible": answer.is_some_and(|(_, inf)| inf),
+        "answer": answer.map(|(i, _)| found[i].name.clone()),
+        "range": [r.lo, r.hi],
+        "steps": r.steps,
+        "shapes": found,
+    })
 }
 
 /// The fastest speed of each named shape (a2, a1) on `base` (y–φ linked).

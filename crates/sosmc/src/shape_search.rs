@@ -113,6 +113,33 @@ impl ShapeSearch {
     }
 }
 
+/// The answer as `sosmc optimize --omega0 W --json` prints it and
+/// `sosmc.optimize(omega0=W)` returns it (one copy for both): the best
+/// shape, its design λ³ + a2ω0 λ² + a1ω0² λ + ω0³ (polynomial, cubic,
+/// poles), every candidate priced, the constraints and the `infeasible`
+/// flag with the best's breaches (the least-violating design when set).
+pub fn summary_json(s: &ShapeSearch, found: &ShapeFound) -> Result<serde_json::Value, String> {
+    let design = s
+        .scenario(found.best.a2, found.best.a1)?
+        .controller
+        .placement
+        .x_theta;
+    let cubic = design.cubic();
+    Ok(serde_json::json!({
+        "question": "optimum shape at fixed omega0",
+        "omega0": s.omega0,
+        "cost": s.cost.to_string(),
+        "best": found.best,
+        "polynomial": crate::table::polynomial(&cubic),
+        "cubic": cubic,
+        "poles": design.poles().map(crate::table::pole),
+        "candidates": found.candidates,
+        "evals": found.evals,
+        "constraints": found.constraints,
+        "infeasible": found.infeasible,
+    }))
+}
+
 struct Search<'a> {
     s: &'a ShapeSearch,
     runner: &'a dyn Fn(&Spec) -> Vec<Row>,
