@@ -965,7 +965,6 @@ fn patches_spec(
     })
 }
 
-/// The threads `threads=0` stands for here (one per core).
 /// The keywords of `sosmc.optimize` (the CLI's flags), one dict: the
 /// scenario's JSON text (None: the paper's), the cost (None: the core's
 /// default) and `weights` as `NAME=W,...`, the start presets' names, the
@@ -989,6 +988,71 @@ struct OptimizeOptions {
     phi: Option<f64>,
     dt: Option<f64>,
     threads: usize,
+    /// `--omega0 W`: the optimum shape at this fixed speed instead of the poles.
+    omega0: Option<f64>,
+    /// `--fastest`: the fastest design of every shape within the bounds.
+    fastest: bool,
+    /// `--max-tilt`, `--realisable`, `--settled`: the hard constraints of
+    /// either question (refused without one of them).
+    max_tilt: Option<f64>,
+    realisable: bool,
+    settled: bool,
+}
+
+/// Which of the three searches `sosmc.optimize` runs, as the CLI's flags
+/// pick it: the poles for a cost (no question), the optimum shape at a fixed
+/// ω0 (`omega0=W`), or the fastest design within the bounds (`fastest=True`).
+enum Question {
+    Poles,
+    ShapeAt(Box<sosmc::shape_search::ShapeSearch>),
+    Fastest(sosmc::fastest::Bounds),
+}
+
+/// The question the keywords ask, checked as the CLI checks its flags
+/// (ValueError naming the keyword): `omega0` and `fastest` exclude each
+/// other, ω0 is finite and > 0, the constraints are valid and only asked
+/// with one of the two questions (the poles' search has a region instead).
+fn question_of(
+    p: &sosmc::optimize::Problem,
+    omega0: Option<f64>,
+    fastest: bool,
+    constraints: sosmc::fastest::Constraints,
+) -> PyResult<Question> {
+    constraints
+        .validate()
+        .map_err(|(k, m)| value_error(format!("{}: {m}", k.replace('-', "_"))))?;
+    match (omega0, fastest) {
+        (Some(_), true) => Err(value_error(
+            "fastest: cannot be combined with omega0 (one question at a time)",
+        )),
+        (Some(w), false) if !(w.is_finite() && w > 0.0) => Err(value_error(format!(
+            "omega0: must be a finite speed > 0 rad/s, got {w}"
+        ))),
+        (Some(w), false) => Ok(Question::ShapeAt(Box::new(
+            sosmc::shape_search::ShapeSearch {
+                base: p.base.clone(),
+                omega0: w,
+                cost: p.cost.clone(),
+                max_evals: p.max_evals,
+                constraints,
+            },
+        ))),
+        (None, true) => Ok(Question::Fastest(sosmc::fastest::Bounds::of(&constraints))),
+        (None, false) if !constraints.none() => {
+            let k = if constraints.max_tilt.is_some() {
+                "max_tilt"
+            } else if constraints.realisable {
+                "realisable"
+            } else {
+                "settled"
+            };
+            Err(value_error(format!(
+                "{k}: a hard constraint of omega0= or fastest=True; the poles' search has \
+                 max_pole, min_zeta and min_decay instead"
+            )))
+        }
+        (None, false) => Ok(Question::Poles),
+    }
 }
 
 /// `sosmc optimize` from Python: Nelder–Mead over the x–θ poles (y–φ
@@ -1018,6 +1082,11 @@ fn optimize_json(py: Python<'_>, options: OptimizeOptions) -> PyResult<String> {
         phi,
         dt,
         threads,
+        omega0,
+        fastest,
+        max_tilt,
+        realisable,
+        settled,
     } = options;
     let (scenario, form) = (scenario.as_deref(), form.as_str());
     use sosmc::optimize::{Form, Settings, optimize, summary_json};
@@ -1044,18 +1113,39 @@ fn optimize_json(py: Python<'_>, options: OptimizeOptions) -> PyResult<String> {
     }
     .problem(base)
     .map_err(|(what, why)| value_error(format!("{}: {why}", what.replace('-', "_"))))?;
+    let constraints = sosmc::fastest::Constraints {
+        max_tilt,
+        realisable,
+        settled,
+    };
+    let question = question_of(&p, omega0, fastest, constraints)?;
     let stop = AtomicBool::new(false);
     let progress = sosmc_batch::Progress::new();
     let (done_tx, done_rx) = std::sync::mpsc::channel::<()>();
-    let (p, stop, progress) = (&p, &stop, &progress);
+    let (p, stop, progress, question) = (&p, &stop, &progress, &question);
     std::thread::scope(|scope| {
         let worker = scope.spawn(move || {
             let runner = sosmc_batch::runner(threads, progress);
-            let t0 = std::time::Instant::now();
-            let found = optimize(p, &runner, &mut |_| !stop.load(Ordering::Relaxed));
-            let seconds = t0.elapsed().as_secs_f64();
-            let out = sosmc::run(&p.scenario(found.best.design))
-                .map(|flown| summary_json(p, &found, &flown, seconds).to_string());
+            let out = match question {
+                Question::Poles => {
+                    let t0 = std::time::Instant::now();
+                    let found = optimize(p, &runner, &mut |_| !stop.load(Ordering::Relaxed));
+                    let seconds = t0.elapsed().as_secs_f64();
+                    sosmc::run(&p.scenario(found.best.design))
+                        .map(|flown| summary_json(p, &found, &flown, seconds).to_string())
+                        .map_err(|e| e.to_string())
+                }
+                Question::ShapeAt(s) => sosmc::shape_search::optimum_shape(s, &runner)
+                    .and_then(|found| sosmc::shape_search::summary_json(s, &found))
+                    .map(|v| v.to_string())
+                    .map_err(|e| format!("omega0: {e}")),
+                Question::Fastest(b) => {
+                    let r = sosmc::fastest::Range::default();
+                    sosmc::fastest::fastest(&p.base, &sosmc::fastest::all_shapes(), b, &r, &runner)
+                        .map(|found| sosmc::fastest::summary_json(b, &r, &found).to_string())
+                        .map_err(|e| format!("fastest: {e}"))
+                }
+            };
             let _ = done_tx.send(());
             out
         });
@@ -1068,7 +1158,7 @@ fn optimize_json(py: Python<'_>, options: OptimizeOptions) -> PyResult<String> {
         })?;
         match interrupt {
             Some(e) => Err(e),
-            None => out.map_err(|e| value_error(e.to_string())),
+            None => out.map_err(value_error),
         }
     })
 }

@@ -323,3 +323,73 @@ def test_optimize_refuses_bad_arguments_by_name():
     ]:
         with pytest.raises(ValueError, match=needle):
             sosmc.optimize(short_paper(2.0), **kwargs)
+
+
+def test_the_shape_question_equals_the_clis_json_with_its_constraints(cli, tmp_path):
+    sc = short_paper(6.0)
+    path = tmp_path / "short.json"
+    path.write_text(json.dumps(sc))
+    got = sosmc.optimize(sc, omega0=2.0, max_evals=15, max_tilt=0.06)
+    want = json.loads(run_cli(cli, "optimize", "--scenario", str(path), "--omega0", "2", "--max-evals", "15",
+                              "--max-tilt", "0.06", "--json"))
+    assert got == want
+    assert got["question"] == "optimum shape at fixed omega0"
+    assert got["constraints"] == {"max_tilt": 0.06, "realisable": False, "settled": False}
+    # Feasible: the best meets the bounds, no candidate that meets them is
+    # cheaper, and some candidate breaks them (the bound is not idle).
+    assert got["infeasible"] is False and not got["best"].get("breaches")
+    met = [c["cost"] for c in got["candidates"] if not c.get("breaches")]
+    assert met and all(got["best"]["cost"] <= c for c in met)
+    assert any(c.get("breaches") for c in got["candidates"])
+
+
+def test_the_shape_question_flags_an_impossible_bound_and_names_it(cli, tmp_path):
+    sc = short_paper(6.0)
+    path = tmp_path / "short.json"
+    path.write_text(json.dumps(sc))
+    got = sosmc.optimize(sc, omega0=2.0, max_evals=15, max_tilt=1e-4)
+    want = json.loads(run_cli(cli, "optimize", "--scenario", str(path), "--omega0", "2", "--max-evals", "15",
+                              "--max-tilt", "1e-4", "--json"))
+    assert got == want
+    assert got["infeasible"] is True
+    assert {b["constraint"] for b in got["best"]["breaches"]} == {"max_tilt"}
+
+
+def test_the_fastest_question_equals_the_clis_json_and_flags_an_impossible_bound(cli, tmp_path):
+    sc = short_paper(6.0)
+    path = tmp_path / "short.json"
+    path.write_text(json.dumps(sc))
+    for kwargs, flags in [
+        (dict(max_tilt=0.1, realisable=True), ["--max-tilt", "0.1", "--realisable"]),
+        (dict(max_tilt=1e-4), ["--max-tilt", "1e-4"]),
+    ]:
+        got = sosmc.optimize(sc, fastest=True, **kwargs)
+        want = json.loads(run_cli(cli, "optimize", "--scenario", str(path), "--fastest", *flags, "--json"))
+        assert got == want, kwargs
+        assert got["question"] == "fastest design within the bounds"
+        names = [s["name"] for s in got["shapes"]]
+        assert got["answer"] in names
+    # The last one: not even the slowest speed meets a 1e-4 rad tilt bound.
+    assert got["infeasible"] is True and got["max_tilt"] == 1e-4
+    assert all(s["omega0"] is None and "tilt" in s["why"] for s in got["shapes"])
+    feasible = sosmc.optimize(sc, fastest=True, max_tilt=0.1)
+    assert feasible["infeasible"] is False
+    best = next(s for s in feasible["shapes"] if s["name"] == feasible["answer"])
+    assert all(s["omega0"] is None or s["omega0"] <= best["omega0"] for s in feasible["shapes"])
+
+
+def test_the_questions_refuse_bad_arguments_by_keyword():
+    for kwargs, needle in [
+        (dict(omega0=2.0, fastest=True), "fastest"),
+        (dict(omega0=0.0), "omega0"),
+        (dict(omega0=-1.0), "omega0"),
+        (dict(omega0=float("nan")), "omega0"),
+        (dict(fastest=True, max_tilt=0.0), "max_tilt"),
+        (dict(omega0=2.0, max_tilt=-0.1), "max_tilt"),
+        (dict(max_tilt=0.1), "max_tilt"),
+        (dict(realisable=True), "realisable"),
+        (dict(settled=True), "settled"),
+        (dict(omega0=2.0, max_evals=3), "max_evals"),
+    ]:
+        with pytest.raises(ValueError, match=needle):
+            sosmc.optimize(short_paper(2.0), **kwargs)

@@ -892,8 +892,14 @@ def optimize(
     motor_tau: Optional[float] = None,
     sliding: Optional[str] = None,
     estimator: Optional[str] = None,
+    omega0: Optional[float] = None,
+    fastest: bool = False,
+    max_tilt: Optional[float] = None,
+    realisable: bool = False,
+    settled: bool = False,
 ) -> Dict[str, Any]:
-    """``sosmc optimize`` from Python: the x–θ poles (y–φ linked) that minimise a cost.
+    """``sosmc optimize`` from Python: the x–θ poles (y–φ linked) that minimise a cost,
+    or one of the two questions of "optimum", as the CLI's flags ask them.
 
     Nelder–Mead from the presets (``start``: their names; default all five),
     inside the region every Re p ≤ −``min_decay``, the pair's ζ ≥ ``min_zeta``
@@ -910,6 +916,29 @@ def optimize(
     ``seconds`` and the search ``path``. A bad argument raises ValueError
     naming it; Ctrl-C stops the search (KeyboardInterrupt). ``control_rate``,
     ``delay``, ``motor_tau``, ``sliding`` and ``estimator`` set the loop as in ``run()``.
+
+    The two questions (``sosmc optimize --omega0 W`` and ``--fastest``):
+
+    - ``omega0=W``: the optimum *shape* at this fixed speed (rad/s, > 0):
+      Nelder–Mead over (a2, a1) from the best prototype or preset shape at
+      ω0, priced by ``cost``/``weights`` within ``max_evals``. Returns the dict
+      of ``sosmc optimize --omega0 W --json``: ``best`` (``name``, ``a2``,
+      ``a1``, ``cost``, ``breaches``), ``polynomial``, ``cubic``, ``poles``,
+      ``candidates``, ``evals``, ``constraints``, ``infeasible``.
+    - ``fastest=True``: the fastest ω0 of every prototype and preset shape
+      within the bounds (bisection over 0.25…8 rad/s; the tilt bound is
+      0.1 rad unless ``max_tilt`` says otherwise). Returns the dict of
+      ``sosmc optimize --fastest --json``: ``answer`` (the shape's name),
+      ``shapes`` (each one's ``omega0``, ``outside``, ``why``, ``rmse``),
+      ``max_tilt``, ``realisable``, ``settled``, ``range``, ``steps``, ``infeasible``.
+
+    ``max_tilt`` (peak |φ|, |θ|, rad), ``realisable`` (no step needing ω² < 0)
+    and ``settled`` (every x, y step settled to 2 % before the next) are hard
+    constraints of either question. When no design meets them the answer is
+    the least-violating one with ``infeasible`` True (its ``breaches``, or the
+    shapes' ``why``, name the violated constraints). They are refused
+    (ValueError naming the keyword) without ``omega0`` or ``fastest``, as
+    ``fastest`` is with ``omega0``.
     """
     w = None
     if weights is not None:
@@ -933,6 +962,11 @@ def optimize(
         phi=_opt_float(phi, "phi"),
         dt=_opt_float(dt, "dt"),
         threads=int(threads),
+        omega0=_opt_float(omega0, "omega0"),
+        fastest=bool(fastest),
+        max_tilt=_opt_float(max_tilt, "max_tilt"),
+        realisable=bool(realisable),
+        settled=bool(settled),
     )
     loop = dict(
         dt=options["dt"], control_rate=control_rate, delay=delay, motor_tau=motor_tau, sliding=sliding, estimator=estimator

@@ -145,6 +145,11 @@ class OptimizeOptions(TypedDict):
     phi: Optional[float]
     dt: Optional[float]
     threads: int
+    omega0: Optional[float]
+    fastest: bool
+    max_tilt: Optional[float]
+    realisable: bool
+    settled: bool
 
 def optimize_json(options: OptimizeOptions) -> str: ...
 def default_threads() -> int: ...
