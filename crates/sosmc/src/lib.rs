@@ -30,6 +30,7 @@ pub mod integrate;
 pub mod job;
 pub mod linearize;
 pub mod lockstep;
+pub mod loop_config;
 pub mod margins;
 pub mod metrics;
 pub mod mixer;

@@ -18,27 +18,22 @@
 //! (the PID's integrators) advances them by N·dt per sample.
 
 pub mod motor;
-pub mod tau;
 pub mod timing;
-mod validate;
 
 pub use motor::{Lag, MotorConfig, Rotors, StepDecay};
-pub use tau::Tau;
-pub use validate::validate;
+pub use crate::loop_config::mixer::is_active;
+pub use crate::loop_config::tau;
+pub use crate::loop_config::tau::Tau;
+pub use crate::scenario::loop_checks::validate;
 
 use crate::control::ControlOutput;
 use crate::integrate::rk4_stage_step;
-use crate::mixer::{Mixed, Mixer, MixerConfig, inputs_from_omega_sq};
+use crate::mixer::{Mixed, Mixer, inputs_from_omega_sq};
 use crate::params::Derived;
 use crate::plant::Wrench;
 use crate::scenario::Scenario;
 use crate::state::State;
 use timing::{DelayLine, Jitter, delay_steps, whole_steps};
-
-/// True when the scenario asks for anything beyond the ideal loop.
-pub fn is_active(m: &MixerConfig) -> bool {
-    m.control_period.is_some() || m.delay != 0.0 || m.motor.is_some() || m.jitter != 0.0
-}
 
 /// What the simulation loop asks of the path from the law to the plant.
 /// [`Ideal`] answers with constants, so its loop is today's.

@@ -21,21 +21,7 @@
 use crate::state::Inputs;
 use std::collections::VecDeque;
 
-/// Relative tolerance when a time is read as a whole number of steps.
-pub const GRID_TOL: f64 = 1e-9;
-
-/// Steps in `t` seconds, if `t` is a whole number (≥ 1) of steps of `dt`.
-pub fn whole_steps(t: f64, dt: f64) -> Option<u64> {
-    let r = t / dt;
-    let n = libm::round(r);
-    (n >= 1.0 && (r - n).abs() <= GRID_TOL * n).then_some(n as u64)
-}
-
-/// The delay in steps, rounded up (module doc).
-pub fn delay_steps(delay: f64, dt: f64) -> u64 {
-    let r = delay / dt;
-    libm::ceil(r - GRID_TOL * r.max(1.0)).max(0.0) as u64
-}
+pub use crate::loop_config::grid::{GRID_TOL, delay_steps, whole_steps};
 
 /// The release times of a jittered law (module doc).
 #[derive(Clone, Debug)]

@@ -18,17 +18,16 @@
 //! The estimate is held between IMU reads; the law samples it at its own period.
 
 mod attitude;
-pub mod config;
 pub mod frames;
 mod imu;
 mod kalman;
 mod position;
-mod validate;
 
-pub use config::{AttitudeConfig, ImuConfig, KalmanConfig, PositionConfig, SensorsConfig};
-pub use validate::validate;
+pub use crate::loop_config::sensors as config;
+pub use crate::loop_config::{AttitudeConfig, ImuConfig, KalmanConfig, PositionConfig, SensorsConfig};
+pub use crate::scenario::sensor_checks::validate;
 
-use crate::actuation::timing::{delay_steps, whole_steps};
+use crate::loop_config::grid::{delay_steps, whole_steps};
 use crate::scenario::Scenario;
 use crate::state::{N_STATES, State, idx};
 use attitude::AttitudeFilter;

@@ -1,9 +1,10 @@
 //! Refusals for the loop's scenario fields (`mixer.control_period`,
 //! `mixer.delay`, `mixer.motor`), each naming its field.
 
-use super::timing::{GRID_TOL, whole_steps};
+use super::{ControlUpdate, Scenario, ScenarioError, invalid, readable};
+use crate::loop_config::grid::{GRID_TOL, whole_steps};
+use crate::loop_config::mixer::is_active;
 use crate::integrate::Method;
-use crate::scenario::{ControlUpdate, Scenario, ScenarioError, invalid, readable};
 
 /// Validates the loop's fields of a scenario whose `dt` and `duration` are valid.
 pub fn validate(sc: &Scenario) -> Result<(), ScenarioError> {
@@ -150,7 +151,7 @@ pub fn validate(sc: &Scenario) -> Result<(), ScenarioError> {
             ));
         }
     }
-    if super::is_active(m) && sc.control_update == ControlUpdate::Stage {
+    if is_active(m) && sc.control_update == ControlUpdate::Stage {
         return Err(invalid(
             "control_update",
             "\"stage\" evaluates the law inside each step; with a control period, delay or motor model the law is sampled: use \"held\"",
@@ -162,7 +163,7 @@ pub fn validate(sc: &Scenario) -> Result<(), ScenarioError> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::actuation::MotorConfig;
+    use crate::loop_config::MotorConfig;
     #[cfg(target_arch = "wasm32")]
     use wasm_bindgen_test::wasm_bindgen_test as test;
 
@@ -261,7 +262,7 @@ mod tests {
             .expect("valid");
         assert_eq!(
             sc.mixer.motor.map(|m| m.tau),
-            Some(crate::actuation::Tau([0.02, 0.03, 0.02, 0.03]))
+            Some(crate::loop_config::Tau([0.02, 0.03, 0.02, 0.03]))
         );
         let e = Scenario::from_json(r#"{"mixer": {"motor": {"tau": [0.02, -0.03, 0.02, 0.03]}}}"#)
             .expect_err("negative")

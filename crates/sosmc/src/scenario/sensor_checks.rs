@@ -1,9 +1,9 @@
 //! Refusals for the `sensors` section, each naming its field.
 
-use crate::actuation::timing::whole_steps;
-use crate::scenario::{
+use super::{
     Scenario, ScenarioError, all_finite, invalid, non_negative, positive, readable,
 };
+use crate::loop_config::grid::whole_steps;
 
 /// Longest accepted fix latency, s: the history it needs is one entry per step.
 pub const MAX_LATENCY: f64 = 1.0;

@@ -3,17 +3,19 @@
 //! Every field has a default (the paper's run), so a file only needs what it
 //! changes. Unknown fields are refused, so a typo is an error, not a silent default.
 
+pub(crate) mod loop_checks;
+pub(crate) mod sensor_checks;
+
 use crate::control::pid::PidGains;
 use crate::control::placement::{Design, Preset};
 use crate::control::sosmc::{Gains, Placement};
 use crate::control::super_twisting::SuperTwistingGains;
 use crate::disturbance::DisturbanceConfig;
 use crate::integrate::{Method, Rk45Tolerances};
-use crate::mixer::MixerConfig;
+use crate::loop_config::{MixerConfig, SensorsConfig};
 use crate::noise::NoiseConfig;
 use crate::params::QuadParams;
 use crate::reference::ReferenceConfig;
-use crate::sensing::SensorsConfig;
 use crate::state::{N_STATES, STATE_NAMES, State};
 use serde::{Deserialize, Serialize};
 
@@ -587,8 +589,8 @@ impl Scenario {
         non_negative("noise.sigma_position", n.sigma_position)?;
         non_negative("noise.sigma_velocity", n.sigma_velocity)?;
         positive("mixer.omega_sq_max", self.mixer.omega_sq_max)?;
-        crate::actuation::validate(self)?;
-        crate::sensing::validate(self)?;
+        loop_checks::validate(self)?;
+        sensor_checks::validate(self)?;
         positive("limits.max_translation", self.limits.max_translation)?;
         positive("limits.max_rate", self.limits.max_rate)?;
         Ok(())
