@@ -77,60 +77,11 @@ pub fn gather(
         .iter()
         .map(|(_, d)| with_design(&quiet, *d))
         .collect();
-    let nominal_rows = runner(&Spec::List(
-        designs
-            .iter()
-            .zip(&scenarios)
-            .map(|((n, _), sc)| Variant {
-                name: n.clone(),
-                scenario: sc.clone(),
-            })
-            .collect(),
-    ));
-    let mut out: Vec<Boundary> = Vec::new();
-    let mut nominal = Vec::new();
-    for ((name, _), r) in designs.iter().zip(&nominal_rows) {
-        let n = rmse_of(r)
-            .filter(|_| r.status == Status::Ok)
-            .ok_or_else(|| format!("{name}: the nominal run did not fly"))?;
-        nominal.push(n);
-        out.push(Boundary {
-            name: name.clone(),
-            nominal: n,
-            inside: 0.0,
-            outside: None,
-            why: String::new(),
-        });
-    }
+    let mut out = nominal(designs, &scenarios, runner)?;
     // Test MAX first, then bisect [inside, outside] for the designs outside it.
     let mut probe: Vec<f64> = vec![MAX_SPREAD_PCT; designs.len()];
     for step in 0..=STEPS {
-        let mut variants = Vec::new();
-        for (i, sc) in scenarios.iter().enumerate() {
-            if step > 0 && out[i].outside.is_none() {
-                continue;
-            }
-            let mc = MonteCarlo::new(
-                DRAWS,
-                probe[i],
-                SEED,
-                vec![Variant {
-                    name: designs[i].0.clone(),
-                    scenario: sc.clone(),
-                }],
-            );
-            for k in 0..mc.len() {
-                let job = mc.job(k);
-                let scenario = job.scenario.map_err(|e| format!("{}: {e}", designs[i].0))?;
-                variants.push((
-                    i,
-                    Variant {
-                        name: designs[i].0.clone(),
-                        scenario,
-                    },
-                ));
-            }
-        }
+        let variants = draws(designs, &scenarios, &out, &probe, step)?;
         if variants.is_empty() {
             break;
         }
@@ -153,7 +104,7 @@ pub fn gather(
             if mine.is_empty() {
                 continue;
             }
-            match breach(&mine, nominal[i]) {
+            match breach(&mine, b.nominal) {
                 None => b.inside = probe[i],
                 Some(why) => {
                     b.outside = Some(probe[i]);
@@ -164,4 +115,76 @@ pub fn gather(
         }
     }
     Ok(out)
+}
+
+/// Each design's boundary before the search: its nominal plant's RMSE flown
+/// (an error if it does not fly), nothing found inside or outside yet.
+fn nominal(
+    designs: &[(String, Design)],
+    scenarios: &[Scenario],
+    runner: &dyn Fn(&Spec) -> Vec<Row>,
+) -> Result<Vec<Boundary>, String> {
+    let rows = runner(&Spec::List(
+        designs
+            .iter()
+            .zip(scenarios)
+            .map(|((n, _), sc)| Variant {
+                name: n.clone(),
+                scenario: sc.clone(),
+            })
+            .collect(),
+    ));
+    let mut out: Vec<Boundary> = Vec::new();
+    for ((name, _), r) in designs.iter().zip(&rows) {
+        let n = rmse_of(r)
+            .filter(|_| r.status == Status::Ok)
+            .ok_or_else(|| format!("{name}: the nominal run did not fly"))?;
+        out.push(Boundary {
+            name: name.clone(),
+            nominal: n,
+            inside: 0.0,
+            outside: None,
+            why: String::new(),
+        });
+    }
+    Ok(out)
+}
+
+/// The plants of search step `step`, each with the index of its design: the
+/// same draws at each design's probed spread, for every design at the first
+/// step and after it only for those with a breach still to narrow.
+fn draws(
+    designs: &[(String, Design)],
+    scenarios: &[Scenario],
+    out: &[Boundary],
+    probe: &[f64],
+    step: usize,
+) -> Result<Vec<(usize, Variant)>, String> {
+    let mut variants = Vec::new();
+    for (i, sc) in scenarios.iter().enumerate() {
+        if step > 0 && out[i].outside.is_none() {
+            continue;
+        }
+        let mc = MonteCarlo::new(
+            DRAWS,
+            probe[i],
+            SEED,
+            vec![Variant {
+                name: designs[i].0.clone(),
+                scenario: sc.clone(),
+            }],
+        );
+        for k in 0..mc.len() {
+            let job = mc.job(k);
+            let scenario = job.scenario.map_err(|e| format!("{}: {e}", designs[i].0))?;
+            variants.push((
+                i,
+                Variant {
+                    name: designs[i].0.clone(),
+                    scenario,
+                },
+            ));
+        }
+    }
+    Ok(variants)
 }

@@ -30,6 +30,20 @@ fn rate(sc: &mut Scenario, hz: f64) {
 
 /// The conditions, from the paper's loop outwards.
 pub fn conditions() -> Vec<Condition> {
+    [
+        sampled_and_late(),
+        implicit_and_together(),
+        estimated(),
+        pure_sign(),
+    ]
+    .into_iter()
+    .flatten()
+    .collect()
+}
+
+/// The ideal loop, then one departure at a time: the law sampled slower,
+/// the rotors lagging, the output late.
+fn sampled_and_late() -> Vec<Condition> {
     vec![
         Condition {
             name: "ideal (the paper's)",
@@ -77,6 +91,12 @@ pub fn conditions() -> Vec<Condition> {
                 sc.mixer.delay = 0.008;
             },
         },
+    ]
+}
+
+/// The implicit reaching law, and the departures together.
+fn implicit_and_together() -> Vec<Condition> {
+    vec![
         Condition {
             name: "implicit reaching law",
             what: "controller.gains.sliding = implicit (the set-valued sign solved per sample)",
@@ -101,6 +121,12 @@ pub fn conditions() -> Vec<Condition> {
                 sc.controller.gains.sliding = Sliding::Implicit;
             },
         },
+    ]
+}
+
+/// The law on the estimate instead of the true state.
+fn estimated() -> Vec<Condition> {
+    vec![
         Condition {
             name: "sensors and estimator",
             what: "sensors = defaults: the law on the Mahony + Kalman estimate of a 1 kHz IMU and 100 Hz fixes 10 ms late",
@@ -116,6 +142,13 @@ pub fn conditions() -> Vec<Condition> {
                 sc.mixer.motor = Some(MotorConfig::lag(0.02));
             },
         },
+    ]
+}
+
+/// The pure sign (Φ = 0) where it chatters: sampled, then through the
+/// realistic loop.
+fn pure_sign() -> Vec<Condition> {
+    vec![
         Condition {
             name: "pure sign, 250 Hz",
             what: "boundary layer Φ = 0, control_period 4 ms",

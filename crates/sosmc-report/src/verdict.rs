@@ -516,24 +516,7 @@ pub fn verdict(f: &Findings, claim: Claim) -> Verdict {
     let mut keys: Vec<&str> = claim.keys().to_vec();
     let mut notes = Vec::new();
     if claim == Claim::Oscillation {
-        // Crossings and decay count only where some design's differ: a level
-        // 0 everywhere says no design oscillates, not that one oscillates less.
-        let swings = &keys[2..];
-        let level = compare(set, swings)
-            .iter()
-            .all(|d| d.outcome == Outcome::Level);
-        if level {
-            let sample = find(set, REFERENCE)
-                .and_then(|r| r.values.get("crossings.x"))
-                .copied();
-            notes.push(format!(
-                "Zero crossings and decay ratio are level for every design (the reference's x crossings: {}): \
-                 no design's x or y error changes sign beyond the 2 % band after a step, so they do not \
-                 oscillate in that sense and the claim is judged on the off-axis excursion alone.",
-                shown("crossings.x", sample)
-            ));
-            keys.truncate(2);
-        }
+        notes.extend(level_swings(set, &mut keys));
     }
     let designs = match claim {
         Claim::Chattering => compare_with_pure_sign(f, &keys),
@@ -550,51 +533,10 @@ pub fn verdict(f: &Findings, claim: Claim) -> Verdict {
         })
     };
     if claim == Claim::Oscillation {
-        let rise = compare(set, &["rise.y@10"]);
-        if !rise.is_empty() {
-            let at =
-                |n: &str, k: &str| shown(k, find(set, n).and_then(|s| s.values.get(k)).copied());
-            let parts: Vec<String> = std::iter::once(REFERENCE)
-                .chain(PAPER)
-                .map(|n| {
-                    format!(
-                        "`{n}` {} m carried, {} m added",
-                        at(n, "carried.y@10"),
-                        at(n, "rise.y@10")
-                    )
-                })
-                .collect();
-            notes.push(format!(
-                "The excursion includes the error an axis carries into the segment. At t = 10 s (x steps, y is not commanded): {}. Judged on the part the step adds alone, the same rule says the claim {}.",
-                parts.join("; "),
-                holds(&rise).text()
-            ));
-        }
+        notes.extend(added_rise(set));
     }
-    // The option sets have no margins and no pure-sign twins.
-    let under_options = if matches!(
-        claim,
-        Claim::Robustness | Claim::Stability | Claim::Chattering | Claim::Optimum
-    ) {
-        Vec::new()
-    } else {
-        f.options
-            .iter()
-            .map(|(name, s)| (name.clone(), holds(&compare(s, &keys))))
-            .collect()
-    };
-    if let (Some(a), Some(b)) = (
-        outcome_of(&designs, "eq19"),
-        outcome_of(&designs, "eq19-complex"),
-    ) && a.outcome != b.outcome
-    {
-        notes.push(format!(
-            "It depends on the reading of eq. 19: as printed, (λ + 2.2)²(λ + 0.5), the design {}; \
-             read with a complex pair, −2.2 ± 2.2j and −0.5 (whose coefficients round to §3.3's 5, 12, 5), it {}.",
-            a.outcome.text(),
-            b.outcome.text()
-        ));
-    }
+    let under_options = under_options(f, claim, &keys);
+    notes.extend(eq19_reading(&designs));
     let equal_note = equal_speed
         .as_ref()
         .filter(|_| claim != Claim::Optimum)
@@ -605,37 +547,7 @@ pub fn verdict(f: &Findings, claim: Claim) -> Verdict {
          print that study's polynomial (docs/model.md, \"What the paper does not state\")."
             .into(),
     );
-    if claim == Claim::Robustness {
-        notes.push(format!(
-            "The set is the lab's, not the paper's (the paper gives no magnitudes for its noise and \
-             disturbance): {}. Judged on sensitivity, not on absolute values: the share of runs that \
-             diverged, the stability boundary (the largest spread of mass, inertias and drag at which a \
-             fixed set of plants all fly within the spec of the report's \"Stability boundary\" table; higher \
-             is better) and, over the runs that flew the whole duration, the 95th percentile of |Δ|, how far \
-             a plant moves each metric from the same design's run on the nominal plant (`p95d.`). On the \
-             absolute 95th percentiles (which also reward a design that performs better everywhere) the \
-             same rule says the claim {}.",
-            f.robust_set,
-            holds(&compare(
-                &f.robust,
-                &[
-                    "diverged",
-                    "p95.rmse.x",
-                    "p95.rmse.y",
-                    "p95.steady_state_error.x",
-                    "p95.steady_state_error.y",
-                    "p95.off_axis_excursion.y",
-                ],
-            ))
-            .text()
-        ));
-    } else {
-        notes.push(
-            "On the paper's scenario as the lab reads it: setpoints held over the 10 s before each T, RK4 at \
-             dt = 1 ms with the control held over a step, boundary layer Φ = 0.05, no noise."
-                .into(),
-        );
-    }
+    notes.push(setting(f, claim));
     let also = f
         .readings
         .iter()
@@ -652,6 +564,120 @@ pub fn verdict(f: &Findings, claim: Claim) -> Verdict {
         condition: claim.condition(),
         also,
     }
+}
+
+/// The oscillation claim's swings (zero crossings, decay ratio) count only
+/// where some design's differ: a level 0 everywhere says no design
+/// oscillates, not that one oscillates less. Then they are dropped from
+/// `keys` and the note says so.
+fn level_swings(set: &[Scores], keys: &mut Vec<&str>) -> Option<String> {
+    let swings = &keys[2..];
+    let level = compare(set, swings)
+        .iter()
+        .all(|d| d.outcome == Outcome::Level);
+    if !level {
+        return None;
+    }
+    let sample = find(set, REFERENCE)
+        .and_then(|r| r.values.get("crossings.x"))
+        .copied();
+    keys.truncate(2);
+    Some(format!(
+        "Zero crossings and decay ratio are level for every design (the reference's x crossings: {}): \
+         no design's x or y error changes sign beyond the 2 % band after a step, so they do not \
+         oscillate in that sense and the claim is judged on the off-axis excursion alone.",
+        shown("crossings.x", sample)
+    ))
+}
+
+/// The oscillation claim judged on the part of the excursion the step at
+/// t = 10 s adds alone (the rise), beside the error each axis carries in.
+fn added_rise(set: &[Scores]) -> Option<String> {
+    let rise = compare(set, &["rise.y@10"]);
+    if rise.is_empty() {
+        return None;
+    }
+    let at = |n: &str, k: &str| shown(k, find(set, n).and_then(|s| s.values.get(k)).copied());
+    let parts: Vec<String> = std::iter::once(REFERENCE)
+        .chain(PAPER)
+        .map(|n| {
+            format!(
+                "`{n}` {} m carried, {} m added",
+                at(n, "carried.y@10"),
+                at(n, "rise.y@10")
+            )
+        })
+        .collect();
+    Some(format!(
+        "The excursion includes the error an axis carries into the segment. At t = 10 s (x steps, y is not commanded): {}. Judged on the part the step adds alone, the same rule says the claim {}.",
+        parts.join("; "),
+        holds(&rise).text()
+    ))
+}
+
+/// The claim under each option set (none for the claims those sets cannot
+/// judge: they have no margins and no pure-sign twins).
+fn under_options(f: &Findings, claim: Claim, keys: &[&str]) -> Vec<(String, Holds)> {
+    if matches!(
+        claim,
+        Claim::Robustness | Claim::Stability | Claim::Chattering | Claim::Optimum
+    ) {
+        return Vec::new();
+    }
+    f.options
+        .iter()
+        .map(|(name, s)| (name.clone(), holds(&compare(s, keys))))
+        .collect()
+}
+
+/// The note when the two readings of eq. 19 (as printed, with a complex
+/// pair) come out differently.
+fn eq19_reading(designs: &[DesignResult]) -> Option<String> {
+    let (a, b) = (
+        outcome_of(designs, "eq19")?,
+        outcome_of(designs, "eq19-complex")?,
+    );
+    (a.outcome != b.outcome).then(|| {
+        format!(
+            "It depends on the reading of eq. 19: as printed, (λ + 2.2)²(λ + 0.5), the design {}; \
+             read with a complex pair, −2.2 ± 2.2j and −0.5 (whose coefficients round to §3.3's 5, 12, 5), it {}.",
+            a.outcome.text(),
+            b.outcome.text()
+        )
+    })
+}
+
+/// What the claim was judged on: the robustness set (and the claim on its
+/// absolute percentiles), or the paper's scenario as the lab reads it.
+fn setting(f: &Findings, claim: Claim) -> String {
+    if claim != Claim::Robustness {
+        return "On the paper's scenario as the lab reads it: setpoints held over the 10 s before each T, RK4 at \
+                dt = 1 ms with the control held over a step, boundary layer Φ = 0.05, no noise."
+            .into();
+    }
+    format!(
+        "The set is the lab's, not the paper's (the paper gives no magnitudes for its noise and \
+         disturbance): {}. Judged on sensitivity, not on absolute values: the share of runs that \
+         diverged, the stability boundary (the largest spread of mass, inertias and drag at which a \
+         fixed set of plants all fly within the spec of the report's \"Stability boundary\" table; higher \
+         is better) and, over the runs that flew the whole duration, the 95th percentile of |Δ|, how far \
+         a plant moves each metric from the same design's run on the nominal plant (`p95d.`). On the \
+         absolute 95th percentiles (which also reward a design that performs better everywhere) the \
+         same rule says the claim {}.",
+        f.robust_set,
+        holds(&compare(
+            &f.robust,
+            &[
+                "diverged",
+                "p95.rmse.x",
+                "p95.rmse.y",
+                "p95.steady_state_error.x",
+                "p95.steady_state_error.y",
+                "p95.off_axis_excursion.y",
+            ],
+        ))
+        .text()
+    )
 }
 
 /// "Optimum" at the reference's speed: each paper reading's shape against
