@@ -32,7 +32,7 @@
 use crate::study::{Summary, with_design};
 use sosmc::batch::{Row, Spec, Variant};
 use sosmc::control::linear_step::{Loop, StepShape, step_shape};
-use sosmc::control::offset::{hold, layer_slopes, static_offset};
+use sosmc::control::offset::{layer_slopes, static_offset};
 use sosmc::control::shape;
 use sosmc::{Preset, Scenario};
 
@@ -89,7 +89,7 @@ pub struct Readings {
 
 /// The hold of design `d` on `base` (the runs of [`Readings::offset_own`]).
 pub fn offset_scenario(base: &Scenario, d: sosmc::Design) -> Scenario {
-    let mut sc = hold(&with_design(base, d), FORCE, HOLD);
+    let mut sc = with_design(base, d).held_under(FORCE, HOLD);
     sc.record_every = u32::MAX;
     sc
 }
@@ -143,11 +143,63 @@ fn linear(name: &str, d: sosmc::Design) -> LinearStep {
 
 fn predicted(sc: &Scenario, d: &sosmc::Design) -> [f64; 2] {
     let psi = sc.reference.waypoints.last().map_or(0.0, |w| w.psi);
-    static_offset(&d.cubic(), FORCE, sc.plant.m, psi, layer_slopes(sc))
+    static_offset(
+        &d.cubic(),
+        FORCE,
+        sc.plant.m,
+        psi,
+        layer_slopes(&sc.controller.gains),
+    )
 }
 
 /// Flies every reading on `base` through `runner`.
 pub fn gather(base: &Scenario, runner: &dyn Fn(&Spec) -> Vec<Row>) -> Result<Readings, String> {
+    let designs = own_and_equal()?;
+    let n = Preset::ALL.len();
+    let (variants, pred) = variants(base, &designs)?;
+    let spec = Spec::List(variants);
+    let rows = runner(&spec);
+    if rows.len() != spec.len() {
+        return Err(format!(
+            "the readings' batch returned {} of {} runs",
+            rows.len(),
+            spec.len()
+        ));
+    }
+    let named = |rows: &[Row]| -> Vec<Summary> {
+        rows.iter()
+            .zip(&designs)
+            .map(|(r, (name, _))| Summary {
+                name: name.to_string(),
+                ..Summary::of(r)
+            })
+            .collect()
+    };
+    let mut no_drag = named(&rows[..2 * n]);
+    let no_drag_equal = no_drag.split_off(n);
+    let mut section4 = named(&rows[2 * n..4 * n]);
+    let section4_equal = section4.split_off(n);
+    let section4_pure_sign = named(&rows[4 * n..5 * n]);
+    let mut lin: Vec<LinearStep> = designs.iter().map(|(name, d)| linear(name, *d)).collect();
+    let linear_equal = lin.split_off(n);
+    let mut offsets = offsets(&designs, &rows[5 * n..], pred);
+    let offset_equal = offsets.split_off(n);
+    Ok(Readings {
+        linear_own: lin,
+        linear_equal,
+        section4_own: section4,
+        section4_equal,
+        section4_pure_sign,
+        no_drag_own: no_drag,
+        no_drag_equal,
+        offset_own: offsets,
+        offset_equal,
+    })
+}
+
+/// Every preset's design as published, then each retimed to the
+/// reference's ω₀ (equal speed).
+fn own_and_equal() -> Result<Vec<(&'static str, sosmc::Design)>, String> {
     let omega0 = shape::omega0(&Preset::Reference.design().cubic());
     let mut designs = Vec::new();
     for p in Preset::ALL {
@@ -157,6 +209,17 @@ pub fn gather(base: &Scenario, runner: &dyn Fn(&Spec) -> Vec<Row>) -> Result<Rea
         let re = shape::retime(&p.design(), omega0).map_err(|e| format!("{}: {e}", p.name()))?;
         designs.push((p.name(), re));
     }
+    Ok(designs)
+}
+
+/// The readings' runs, in the order `gather` reads their rows: without drag,
+/// §4's scenario, §4's with the pure sign (own designs only), and the
+/// static-offset holds; with each hold's predicted offset.
+#[allow(clippy::type_complexity)]
+fn variants(
+    base: &Scenario,
+    designs: &[(&'static str, sosmc::Design)],
+) -> Result<(Vec<Variant>, Vec<[f64; 2]>), String> {
     let n = Preset::ALL.len();
     let mut variants = Vec::new();
     let mut pred = Vec::new();
@@ -187,44 +250,24 @@ pub fn gather(base: &Scenario, runner: &dyn Fn(&Spec) -> Vec<Row>) -> Result<Rea
         sc.validate()
             .map_err(|e| format!("static offset of {name}: {e}"))?;
         pred.push(predicted(&sc, d));
-        let tag = if i < Preset::ALL.len() {
-            "own"
-        } else {
-            "equal"
-        };
+        let tag = if i < n { "own" } else { "equal" };
         variants.push(Variant {
             name: format!("offset/{tag}/{name}"),
             scenario: sc,
         });
     }
-    let spec = Spec::List(variants);
-    let rows = runner(&spec);
-    if rows.len() != spec.len() {
-        return Err(format!(
-            "the readings' batch returned {} of {} runs",
-            rows.len(),
-            spec.len()
-        ));
-    }
-    let named = |rows: &[Row]| -> Vec<Summary> {
-        rows.iter()
-            .zip(&designs)
-            .map(|(r, (name, _))| Summary {
-                name: name.to_string(),
-                ..Summary::of(r)
-            })
-            .collect()
-    };
-    let mut no_drag = named(&rows[..2 * n]);
-    let no_drag_equal = no_drag.split_off(n);
-    let mut section4 = named(&rows[2 * n..4 * n]);
-    let section4_equal = section4.split_off(n);
-    let section4_pure_sign = named(&rows[4 * n..5 * n]);
-    let mut lin: Vec<LinearStep> = designs.iter().map(|(name, d)| linear(name, *d)).collect();
-    let linear_equal = lin.split_off(n);
-    let mut offsets: Vec<Offset> = designs
+    Ok((variants, pred))
+}
+
+/// Each design's static offset: the predicted one beside the flown hold's run.
+fn offsets(
+    designs: &[(&'static str, sosmc::Design)],
+    rows: &[Row],
+    pred: Vec<[f64; 2]>,
+) -> Vec<Offset> {
+    designs
         .iter()
-        .zip(&rows[5 * n..])
+        .zip(rows)
         .zip(pred)
         .map(|(((name, d), r), predicted)| Offset {
             name: name.to_string(),
@@ -235,17 +278,5 @@ pub fn gather(base: &Scenario, runner: &dyn Fn(&Spec) -> Vec<Row>) -> Result<Rea
                 ..Summary::of(r)
             },
         })
-        .collect();
-    let offset_equal = offsets.split_off(n);
-    Ok(Readings {
-        linear_own: lin,
-        linear_equal,
-        section4_own: section4,
-        section4_equal,
-        section4_pure_sign,
-        no_drag_own: no_drag,
-        no_drag_equal,
-        offset_own: offsets,
-        offset_equal,
-    })
+        .collect()
 }

@@ -259,7 +259,7 @@ pub fn offset_md(s: &Study) -> String {
             .offset_own
             .first()
             .map(|_| {
-                let k = sosmc::control::offset::layer_slopes(&s.base);
+                let k = sosmc::control::offset::layer_slopes(&s.base.controller.gains);
                 short(k[0])
             })
             .unwrap_or_default()

@@ -363,7 +363,13 @@ fn the_static_offset_is_the_flown_hold_and_the_derived_one() {
             let got = set.iter().find(|x| x.name == p.name()).expect("a design");
             assert_eq!(got.values[OFFSET_KEYS[0]], r.metrics.steady_state_error.x);
             assert_eq!(got.values[OFFSET_KEYS[1]], r.metrics.steady_state_error.y);
-            let want = static_offset(&d.cubic(), FORCE, sc.plant.m, 0.5, layer_slopes(&sc));
+            let want = static_offset(
+                &d.cubic(),
+                FORCE,
+                sc.plant.m,
+                0.5,
+                layer_slopes(&sc.controller.gains),
+            );
             for (k, w) in OFFSET_KEYS.iter().zip(want) {
                 let g = got.values[*k];
                 assert!(
@@ -385,7 +391,13 @@ fn the_static_offset_is_the_flown_hold_and_the_derived_one() {
                     p.design()
                 };
                 let sc = offset_scenario(&base, d);
-                let w = static_offset(&d.cubic(), FORCE, sc.plant.m, 0.5, layer_slopes(&sc));
+                let w = static_offset(
+                    &d.cubic(),
+                    FORCE,
+                    sc.plant.m,
+                    0.5,
+                    layer_slopes(&sc.controller.gains),
+                );
                 sosmc_report::verdict::Scores {
                     name: p.name().into(),
                     values: OFFSET_KEYS

@@ -20,11 +20,11 @@
 pub mod motor;
 pub mod timing;
 
-pub use motor::{Lag, MotorConfig, Rotors, StepDecay};
 pub use crate::loop_config::mixer::is_active;
 pub use crate::loop_config::tau;
 pub use crate::loop_config::tau::Tau;
 pub use crate::scenario::loop_checks::validate;
+pub use motor::{Lag, MotorConfig, Rotors, StepDecay};
 
 use crate::control::ControlOutput;
 use crate::integrate::rk4_stage_step;

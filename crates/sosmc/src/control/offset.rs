@@ -42,8 +42,7 @@
 //! 56.7 mm against 52.5 mm), so the formula is for a boundary layer.
 
 use super::placement::Cubic;
-use crate::Scenario;
-use crate::reference::Waypoint;
+use super::sosmc::Gains;
 
 /// The static error (e_x, e_y) = (x_d − x, y_d − y), m, that a constant
 /// horizontal world-frame force `force` (N) leaves at yaw `psi` (rad) for a
@@ -61,9 +60,8 @@ pub fn static_offset(c: &Cubic, force: [f64; 2], m: f64, psi: f64, k: [f64; 2]) 
 }
 
 /// The boundary-layer slopes k = ε/Φ + n of the x–θ and y–φ surfaces of
-/// `sc`'s gains (+∞ with the pure sign, Φ = 0, where the surface rests at 0).
-pub fn layer_slopes(sc: &Scenario) -> [f64; 2] {
-    let g = &sc.controller.gains;
+/// the gains `g` (+∞ with the pure sign, Φ = 0, where the surface rests at 0).
+pub fn layer_slopes(g: &Gains) -> [f64; 2] {
     if g.boundary_layer > 0.0 {
         [
             g.eps[2] / g.boundary_layer + g.n[2],
@@ -74,43 +72,11 @@ pub fn layer_slopes(sc: &Scenario) -> [f64; 2] {
     }
 }
 
-/// `base` turned into the hold the offset is measured on: the last waypoint
-/// held from t = 0 for `duration` s, the vehicle starting at rest on it (so
-/// the only thing that moves it is the force), and a constant world-frame
-/// force `force` (N) added to whatever wind `base` has.
-pub fn hold(base: &Scenario, force: [f64; 2], duration: f64) -> Scenario {
-    let mut sc = base.clone();
-    let last = base
-        .reference
-        .waypoints
-        .last()
-        .copied()
-        .unwrap_or(Waypoint {
-            t: 0.0,
-            x: 0.0,
-            y: 0.0,
-            z: 0.0,
-            psi: 0.0,
-        });
-    sc.reference.waypoints = vec![Waypoint { t: 0.0, ..last }];
-    sc.reference.path = None;
-    sc.duration = duration;
-    let mut x0 = [0.0; crate::state::N_STATES];
-    x0[crate::state::idx::X] = last.x;
-    x0[crate::state::idx::Y] = last.y;
-    x0[crate::state::idx::Z] = last.z;
-    x0[crate::state::idx::PSI] = last.psi;
-    sc.initial = x0;
-    sc.disturbance.wind_force[0] += force[0];
-    sc.disturbance.wind_force[1] += force[1];
-    sc
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::Preset;
     use crate::state::idx;
+    use crate::{Preset, Scenario};
     #[cfg(target_arch = "wasm32")]
     use wasm_bindgen_test::wasm_bindgen_test as test;
 
@@ -133,7 +99,7 @@ mod tests {
             }
             base.controller.gains.boundary_layer = layer;
             base.record_every = 1000;
-            let sc = hold(&base, force, 30.0);
+            let sc = base.held_under(force, 30.0);
             let r = crate::run(&sc).expect("flies");
             assert!(!r.outcome.is_diverged(), "{p:?}");
             let end = r.samples.last().expect("a sample");
@@ -143,7 +109,7 @@ mod tests {
                 force,
                 sc.plant.m,
                 psi,
-                layer_slopes(&sc),
+                layer_slopes(&sc.controller.gains),
             );
             for a in 0..2 {
                 let tol = 0.01 * want[0].abs().max(want[1].abs());
@@ -155,7 +121,7 @@ mod tests {
                 );
             }
             // The offset is the force's: the same hold without it stays put.
-            let still = crate::run(&hold(&base, [0.0, 0.0], 30.0)).expect("flies");
+            let still = crate::run(&base.held_under([0.0, 0.0], 30.0)).expect("flies");
             let e = still.samples.last().expect("a sample");
             assert!((e.r[0] - e.x[idx::X]).abs() < 1e-6, "{p:?}");
         }

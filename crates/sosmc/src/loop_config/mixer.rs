@@ -64,4 +64,3 @@ impl Default for MixerConfig {
 pub fn is_active(m: &MixerConfig) -> bool {
     m.control_period.is_some() || m.delay != 0.0 || m.motor.is_some() || m.jitter != 0.0
 }
-

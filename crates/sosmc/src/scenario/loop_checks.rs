@@ -2,9 +2,9 @@
 //! `mixer.delay`, `mixer.motor`), each naming its field.
 
 use super::{ControlUpdate, Scenario, ScenarioError, invalid, readable};
+use crate::integrate::Method;
 use crate::loop_config::grid::{GRID_TOL, whole_steps};
 use crate::loop_config::mixer::is_active;
-use crate::integrate::Method;
 
 /// Validates the loop's fields of a scenario whose `dt` and `duration` are valid.
 pub fn validate(sc: &Scenario) -> Result<(), ScenarioError> {

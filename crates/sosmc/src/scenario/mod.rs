@@ -3,6 +3,7 @@
 //! Every field has a default (the paper's run), so a file only needs what it
 //! changes. Unknown fields are refused, so a typo is an error, not a silent default.
 
+mod held;
 pub(crate) mod loop_checks;
 pub(crate) mod sensor_checks;
 

@@ -1,8 +1,6 @@
 //! Refusals for the `sensors` section, each naming its field.
 
-use super::{
-    Scenario, ScenarioError, all_finite, invalid, non_negative, positive, readable,
-};
+use super::{Scenario, ScenarioError, all_finite, invalid, non_negative, positive, readable};
 use crate::loop_config::grid::whole_steps;
 
 /// Longest accepted fix latency, s: the history it needs is one entry per step.

@@ -24,7 +24,9 @@ mod kalman;
 mod position;
 
 pub use crate::loop_config::sensors as config;
-pub use crate::loop_config::{AttitudeConfig, ImuConfig, KalmanConfig, PositionConfig, SensorsConfig};
+pub use crate::loop_config::{
+    AttitudeConfig, ImuConfig, KalmanConfig, PositionConfig, SensorsConfig,
+};
 pub use crate::scenario::sensor_checks::validate;
 
 use crate::loop_config::grid::{delay_steps, whole_steps};
