@@ -62,6 +62,15 @@ impl Background {
         }
     }
 
+    /// Its name with the `n` threads or workers computing (`threads ×2`);
+    /// the name alone for none (the frames compute on the page's thread).
+    pub fn counted(self, n: usize) -> String {
+        match n {
+            0 => self.key().to_string(),
+            n => format!("{} ×{n}", self.key()),
+        }
+    }
+
     /// Its words in a sentence ("built on …").
     pub fn label(self) -> &'static str {
         match self {

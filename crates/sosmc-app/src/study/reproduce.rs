@@ -579,7 +579,7 @@ impl Reproduce {
             self.stage = format!(
                 "{} ({done} of {total} runs, {})",
                 sosmc_report::study::ROBUSTNESS_STAGE,
-                super::runner::backend_label(b)
+                b.backend_label()
             );
             self.runs = *before + done;
             if let Some(n) = b.note() {

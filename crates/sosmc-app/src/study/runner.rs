@@ -334,6 +334,11 @@ impl Runner {
         self.backend
     }
 
+    /// The backend as the progress bars name it: `threads ×2`, `frames`.
+    pub fn backend_label(&self) -> String {
+        self.backend.counted(self.worker_count())
+    }
+
     /// Threads or workers computing (0 on the frame backend).
     pub fn worker_count(&self) -> usize {
         match &self.job {
@@ -358,13 +363,5 @@ impl Drop for Runner {
     /// A study nobody will read stops (its thread ends after the runs under way).
     fn drop(&mut self) {
         self.cancel();
-    }
-}
-
-/// The study's backend as the progress bars name it: `threads ×2`, `frames`.
-pub fn backend_label(runner: &Runner) -> String {
-    match runner.worker_count() {
-        0 => runner.backend().key().to_string(),
-        n => format!("{} ×{n}", runner.backend().key()),
     }
 }

@@ -43,6 +43,16 @@ fn rate_label(k: u32, dt: f64) -> String {
 /// The section. Returns true when the scenario changed.
 pub fn loop_ui(ui: &mut Ui, sc: &mut Scenario) -> bool {
     let mut cand = sc.clone();
+    rate_ui(ui, sc, &mut cand);
+    delay_ui(ui, sc, &mut cand);
+    motors_ui(ui, sc, &mut cand);
+    sensors_ui(ui, sc, &mut cand);
+    super::scenario::take_if_valid(ui, refusal_id(), sc, cand)
+}
+
+/// The control rate (the law every k steps) and, when sampled, its release
+/// jitter, into `cand`.
+fn rate_ui(ui: &mut Ui, sc: &Scenario, cand: &mut Scenario) {
     let mut every = every_of(sc);
     ui.horizontal(|ui| {
         let label = ui.label("control rate");
@@ -87,6 +97,10 @@ pub fn loop_ui(ui: &mut Ui, sc: &mut Scenario) -> bool {
         // Back to every step: a jitter has no period to live in.
         cand.mixer.jitter = 0.0;
     }
+}
+
+/// The computation delay, into `cand`.
+fn delay_ui(ui: &mut Ui, sc: &Scenario, cand: &mut Scenario) {
     let mut delay_ms = sc.mixer.delay * 1e3;
     if ui
         .add(
@@ -101,6 +115,10 @@ pub fn loop_ui(ui: &mut Ui, sc: &mut Scenario) -> bool {
     {
         cand.mixer.delay = delay_ms * 1e-3;
     }
+}
+
+/// The motors' lag (τ, one for all four) and their limits, into `cand`.
+fn motors_ui(ui: &mut Ui, sc: &Scenario, cand: &mut Scenario) {
     let mut motors = sc.mixer.motor.is_some();
     ui.checkbox(&mut motors, "motors with a lag").on_hover_text(
         "first-order lag on rotor speed: the mixer's ω² is what each motor is asked for, \
@@ -140,8 +158,6 @@ pub fn loop_ui(ui: &mut Ui, sc: &mut Scenario) -> bool {
             cand.mixer.motor = Some(MotorConfig { tau, ..limited });
         }
     }
-    sensors_ui(ui, sc, &mut cand);
-    super::scenario::take_if_valid(ui, refusal_id(), sc, cand)
 }
 
 /// The motors' limits: a speed range [ω_min, ω_max] (a demand outside it

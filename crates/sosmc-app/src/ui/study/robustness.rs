@@ -142,7 +142,7 @@ fn progress_ui(ui: &mut Ui, study: &Robustness, lab: &Lab, actions: &mut Vec<Act
         } else {
             0.0
         };
-        let backend = crate::study::runner::backend_label(&study.runner);
+        let backend = study.runner.backend_label();
         let text = if study.ran.is_none() {
             "not run yet".to_string()
         } else {

@@ -350,7 +350,7 @@ fn progress_ui(
         }
         let (done, total) = (study.runner.done(), study.runner.total());
         let elapsed = study.runner.elapsed();
-        let backend = crate::study::runner::backend_label(&study.runner);
+        let backend = study.runner.backend_label();
         let text = if study.ran.is_none() {
             "not run yet".to_string()
         } else {
