@@ -70,7 +70,13 @@ fn the_optimum_shape_button_shows_the_core_answer_and_applies_to_a() {
     let mut h = harness();
     short(&mut h);
     h.get_by_label("Optimum shape at ω0 = 2.5").click();
-    h.run();
+    // One frame, not `run()`: the question then runs on a thread and asks for
+    // frames until it ends, which `run()` would count as not settling.
+    h.step();
+    assert!(
+        h.state().questions.running(),
+        "the click starts the question"
+    );
     let q = answered(&mut h);
     assert_eq!(q["question"], json!("at_speed"));
     assert_eq!(q["backend"], json!("threads"));
@@ -130,7 +136,11 @@ fn the_fastest_button_flags_a_bound_no_shape_meets_and_a_loose_one_answers() {
         );
         h.run();
         h.get_by_label("Fastest within bounds").click();
-        h.run();
+        h.step();
+        assert!(
+            h.state().questions.running(),
+            "the click starts the question"
+        );
         let q = answered(&mut h);
         assert_eq!(q["question"], json!("fastest"));
         let shapes: Vec<(String, [f64; 2])> = ShapeName::all()
