@@ -8,11 +8,7 @@ use egui_kittest::kittest::Queryable;
 use sosmc_app::{Side, SosmcApp};
 
 fn harness() -> Harness<'static, SosmcApp> {
-    let mut h = Harness::builder()
-        .with_size([1280.0, 900.0])
-        .build_eframe(|cc| SosmcApp::new(cc));
-    h.run();
-    h
+    crate::support::harness(900.0)
 }
 
 #[test]

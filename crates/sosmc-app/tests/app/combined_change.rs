@@ -10,11 +10,7 @@ use sosmc_app::study::CentreTab;
 use sosmc_app::{Side, SosmcApp};
 
 fn harness() -> Harness<'static, SosmcApp> {
-    let mut h = Harness::builder()
-        .with_size([1280.0, 800.0])
-        .build_eframe(|cc| SosmcApp::new(cc));
-    h.run();
-    h
+    crate::support::harness(800.0)
 }
 
 /// Everything a refused change must leave as it was.

@@ -8,11 +8,7 @@ use sosmc_app::model::files::FileAction;
 use sosmc_app::{Side, SosmcApp};
 
 fn harness() -> Harness<'static, SosmcApp> {
-    let mut h = Harness::builder()
-        .with_size([1280.0, 800.0])
-        .build_eframe(|cc| SosmcApp::new(cc));
-    h.run();
-    h
+    crate::support::harness(800.0)
 }
 
 fn temp_path(name: &str) -> std::path::PathBuf {

@@ -9,7 +9,7 @@
 #[path = "../../../sosmc/tests/imports/graph.rs"]
 mod graph;
 
-use graph::{circle, file_graph, top_graph};
+use graph::{assert_no_top_circle, circle, file_graph, top_graph};
 
 #[test]
 fn the_top_modules_import_one_way() {
@@ -23,16 +23,7 @@ fn the_top_modules_import_one_way() {
     ] {
         assert!(g[a].contains(b), "{a} → {b} not seen: {g:?}");
     }
-    if let Some(c) = circle(&g) {
-        let steps: Vec<&String> = c
-            .windows(2)
-            .map(|w| &why[&(w[0].clone(), w[1].clone())])
-            .collect();
-        panic!(
-            "the top modules import in a circle {}: {steps:?}",
-            c.join(" → ")
-        );
-    }
+    assert_no_top_circle(&g, &why);
 }
 
 /// A file's use of its own folder's `mod.rs` (its parent, or further up) is

@@ -10,11 +10,7 @@ use sosmc::integrate::Method;
 use sosmc_app::{Side, SosmcApp};
 
 fn harness() -> Harness<'static, SosmcApp> {
-    let mut h = Harness::builder()
-        .with_size([1280.0, 1600.0])
-        .build_eframe(|cc| SosmcApp::new(cc));
-    h.run();
-    h
+    crate::support::harness(1600.0)
 }
 
 #[test]

@@ -8,11 +8,7 @@ use sosmc::margins::Margins;
 use sosmc_app::{Side, SosmcApp};
 
 fn harness() -> Harness<'static, SosmcApp> {
-    let mut h = Harness::builder()
-        .with_size([1280.0, 800.0])
-        .build_eframe(|cc| SosmcApp::new(cc));
-    h.run();
-    h
+    crate::support::harness(800.0)
 }
 
 fn delay_ms(lab: &sosmc_app::model::lab::Lab, side: Side) -> f64 {

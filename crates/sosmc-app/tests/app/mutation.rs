@@ -240,11 +240,7 @@ fn as_hash(payload: &[u8]) -> String {
 }
 
 fn harness() -> Harness<'static, SosmcApp> {
-    let mut h = Harness::builder()
-        .with_size([1280.0, 800.0])
-        .build_eframe(|cc| SosmcApp::new(cc));
-    h.run();
-    h
+    crate::support::harness(800.0)
 }
 
 fn scenarios(app: &SosmcApp) -> [Scenario; 2] {

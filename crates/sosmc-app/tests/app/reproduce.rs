@@ -13,11 +13,7 @@ use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 fn harness() -> Harness<'static, SosmcApp> {
-    let mut h = Harness::builder()
-        .with_size([1280.0, 800.0])
-        .build_eframe(|cc| SosmcApp::new(cc));
-    h.run();
-    h
+    crate::support::harness(800.0)
 }
 
 fn scratch(name: &str) -> PathBuf {

@@ -14,18 +14,10 @@ use sosmc_app::{Side, SosmcApp};
 use std::time::{Duration, Instant};
 
 fn harness() -> Harness<'static, SosmcApp> {
-    let mut h = Harness::builder()
-        .with_size([1280.0, 800.0])
-        .build_eframe(|cc| SosmcApp::new(cc));
-    h.run();
-    h
+    crate::support::harness(800.0)
 }
 
-fn set(h: &mut Harness<'_, SosmcApp>, change: Value) -> Value {
-    let reply = h.state_mut().hook_set(&change.to_string());
-    assert_eq!(reply["ok"], json!(true), "{change} → {reply}");
-    reply
-}
+use crate::support::set;
 
 fn study(h: &Harness<'_, SosmcApp>) -> Value {
     h.state().hook_state((0.0, 0.0))["study"].clone()

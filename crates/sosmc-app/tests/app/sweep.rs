@@ -18,18 +18,10 @@ use sosmc_app::{Side, SosmcApp};
 use std::time::{Duration, Instant};
 
 fn harness() -> Harness<'static, SosmcApp> {
-    let mut h = Harness::builder()
-        .with_size([1280.0, 900.0])
-        .build_eframe(|cc| SosmcApp::new(cc));
-    h.run();
-    h
+    crate::support::harness(900.0)
 }
 
-fn set(h: &mut Harness<'_, SosmcApp>, change: Value) -> Value {
-    let reply = h.state_mut().hook_set(&change.to_string());
-    assert_eq!(reply["ok"], json!(true), "{change} → {reply}");
-    reply
-}
+use crate::support::set;
 
 fn refused(h: &mut Harness<'_, SosmcApp>, change: Value) -> String {
     let reply = h.state_mut().hook_set(&change.to_string());

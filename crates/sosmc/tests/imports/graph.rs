@@ -500,3 +500,21 @@ pub fn top_graph(
     }
     (g, why)
 }
+
+/// Fails naming the circle, with the import that makes each of its edges,
+/// when the top-module graph of [`top_graph`] has one.
+pub fn assert_no_top_circle(
+    g: &BTreeMap<String, BTreeSet<String>>,
+    why: &BTreeMap<(String, String), String>,
+) {
+    if let Some(c) = circle(g) {
+        let steps: Vec<&String> = c
+            .windows(2)
+            .map(|w| &why[&(w[0].clone(), w[1].clone())])
+            .collect();
+        panic!(
+            "the top modules import in a circle {}: {steps:?}",
+            c.join(" → ")
+        );
+    }
+}

@@ -5,7 +5,7 @@
 
 mod graph;
 
-use graph::{absolute, circle, file_graph, tokens, top_graph, written};
+use graph::{absolute, assert_no_top_circle, circle, file_graph, tokens, top_graph, written};
 use std::collections::{BTreeMap, BTreeSet};
 
 #[test]
@@ -23,16 +23,7 @@ fn the_top_modules_import_one_way() {
     ] {
         assert!(g[a].contains(b), "{a} → {b} not seen: {g:?}");
     }
-    if let Some(c) = circle(&g) {
-        let steps: Vec<&String> = c
-            .windows(2)
-            .map(|w| &why[&(w[0].clone(), w[1].clone())])
-            .collect();
-        panic!(
-            "the top modules import in a circle {}: {steps:?}",
-            c.join(" → ")
-        );
-    }
+    assert_no_top_circle(&g, &why);
 }
 
 #[test]
