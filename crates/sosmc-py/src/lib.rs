@@ -470,6 +470,33 @@ fn run_indices(
     })
 }
 
+/// A batch's fingerprint when a Python object is its law: the spec's, then
+/// the object's qualified type name (`f3a…+python:mylaws.Pd`).
+fn python_law_fingerprint(spec_fp: &str, obj: &Bound<'_, PyAny>) -> PyResult<String> {
+    let ty = obj.get_type();
+    let module = ty.module().map(|m| m.to_string()).unwrap_or_default();
+    let name = ty.qualname().map(|n| n.to_string()).unwrap_or_default();
+    Ok(format!("{spec_fp}+python:{module}.{name}"))
+}
+
+/// The runs `indices` of `spec`, each flown by the Python object `obj` as its
+/// law (`sosmc::batch::run_job_with`), in order, with the interpreter
+/// attached. The first exception the law raises (Ctrl-C's
+/// `KeyboardInterrupt` too) stops the study and is raised.
+fn run_indices_with(spec: &Spec, indices: &[usize], obj: &Bound<'_, PyAny>) -> PyResult<Vec<Row>> {
+    let mut law = pyctl::PyLaw::new(obj)?;
+    let mut rows = Vec::with_capacity(indices.len());
+    for &i in indices {
+        let Some(job) = spec.job(i) else { continue };
+        let row = sosmc::batch::run_job_with(job, &mut law);
+        if let Some(e) = law.take_error() {
+            return Err(e);
+        }
+        rows.push(row);
+    }
+    Ok(rows)
+}
+
 #[pymethods]
 impl PySpec {
     /// Runs in the whole batch.
@@ -510,25 +537,35 @@ impl PySpec {
     }
 
     /// Runs the whole batch, or with `shard=(i, n)` the i-th (1-based) of n
-    /// interleaved slices, on `threads` threads (0: one per core).
-    #[pyo3(signature = (shard = None, threads = 0))]
+    /// interleaved slices, on `threads` threads (0: one per core). With
+    /// `controller` (an object with `update(t, state, reference)`, as
+    /// `sosmc.run` takes) every run is flown by that object instead of its
+    /// scenario's law, one after another on this thread (the law is Python);
+    /// the part's fingerprint then names the object's type, so that `merge`
+    /// never joins it with parts flown by another law.
+    #[pyo3(signature = (shard = None, threads = 0, controller = None))]
     fn run(
         &self,
         py: Python<'_>,
         shard: Option<(usize, usize)>,
         threads: usize,
+        controller: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<PyPart> {
         let shard = shard_of(shard)?;
         let indices: Vec<usize> = match shard {
             Some(s) => s.indices(self.spec.len()).collect(),
             None => (0..self.spec.len()).collect(),
         };
-        let rows = run_indices(py, &self.spec, &indices, threads)?;
+        let mut batch = self.spec.header(shard);
+        let rows = match controller {
+            None => run_indices(py, &self.spec, &indices, threads)?,
+            Some(obj) => {
+                batch.fingerprint = python_law_fingerprint(&batch.fingerprint, obj)?;
+                run_indices_with(&self.spec, &indices, obj)?
+            }
+        };
         Ok(PyPart {
-            part: Part {
-                batch: self.spec.header(shard),
-                rows,
-            },
+            part: Part { batch, rows },
         })
     }
 

@@ -351,3 +351,53 @@ fn a_design_that_is_not_hurwitz_is_flown_and_marked_unstable() {
     assert_eq!(p.rows[1].status, Status::Ok);
     assert_eq!(p.summary()[0].unstable, 1);
 }
+
+/// A law given from outside (`run_job_with`, what Python's `controller=`
+/// flies) gives each run the row its own law gives when it is that law; an
+/// unstable design flown by another law is not marked unstable.
+#[test]
+fn a_law_from_outside_gives_the_rows_of_the_same_law_inside() {
+    let spec = study(3, 20.0, 7);
+    for i in 0..spec.len() {
+        let job = spec.job(i).expect("job");
+        let c = job.scenario.as_ref().expect("valid").controller.clone();
+        let mut law =
+            sosmc::control::sosmc::ExplicitSosmc(sosmc::Sosmc::new(&c.model, c.gains, c.placement));
+        let inside = batch::run_job(spec.job(i).expect("job"));
+        let outside = batch::run_job_with(job, &mut law);
+        assert_eq!(inside, outside, "run {i}");
+    }
+    let mut bad = short(Preset::S33);
+    bad.controller.placement.x_theta = sosmc::Design::RealAndPair {
+        real: 3.0,
+        re: -2.0,
+        im: 2.0,
+    };
+    let spec = Spec::List(vec![Variant {
+        name: "rhp".into(),
+        scenario: bad,
+    }]);
+    assert_eq!(
+        batch::run_one(&spec, 0).expect("row").status,
+        Status::Unstable
+    );
+    let stable = short(Preset::S33).controller;
+    let mut other = sosmc::control::sosmc::ExplicitSosmc(sosmc::Sosmc::new(
+        &stable.model,
+        stable.gains,
+        stable.placement,
+    ));
+    let row = batch::run_job_with(spec.job(0).expect("job"), &mut other);
+    assert_eq!(row.status, Status::Ok, "{}", row.reason);
+    assert_eq!(
+        row,
+        batch::run_one(
+            &Spec::List(vec![Variant {
+                name: "rhp".into(),
+                scenario: short(Preset::S33),
+            }]),
+            0
+        )
+        .expect("row")
+    );
+}

@@ -662,6 +662,7 @@ def montecarlo(
     sensor_noise_spread: float = 0.0,
     estimator: Optional[str] = None,
     control_rate_spread: float = 0.0,
+    controller: Any = None,
 ) -> Study:
     """``sosmc montecarlo`` from Python: each variant flown on the same ``runs``
     plants drawn within ±``spread`` % of nominal (mass, inertias, drag).
@@ -682,13 +683,14 @@ def montecarlo(
     ``sensors``); ``control_rate_spread`` (%, ``--control-rate-spread``) draws
     each plant's control period within ± that, rounded to whole steps (it
     needs a sampled loop, ``control_rate``).
+    ``controller``: see :func:`batch`.
     """
     spec = montecarlo_spec(
         runs, spread, seed, presets, controllers, wind, vary_noise, scenario, phi, dt,
         control_rate, delay, motor_tau, sliding, motor_tau_spread, delay_spread, sensor_noise_spread,
         estimator, control_rate_spread,
     )
-    return Study(spec.run(_shard(shard), int(threads)))
+    return _run_spec(spec, shard, threads, controller)
 
 
 def _axis(a: Union[str, Sequence[Any]], what: str) -> str:
@@ -767,6 +769,7 @@ def sweep(
     motor_tau: Optional[float] = None,
     sliding: Optional[str] = None,
     estimator: Optional[str] = None,
+    controller: Any = None,
 ) -> Study:
     """``sosmc sweep`` from Python: one full run per cell of a grid over two
     parameters of the x–θ polynomial (y–φ linked), or of the loop.
@@ -781,9 +784,11 @@ def sweep(
     design (``preset``, or the scenario's), its im first. Run k is cell
     (k mod nx, k // nx); ``Study.grid(metric)`` gives the grid. ``control_rate``,
     ``delay``, ``motor_tau``, ``sliding`` and ``estimator`` set the base's loop as in ``run()``.
+    ``controller``: see :func:`batch` (a pole sweep then sweeps nothing the
+    object flies, a loop sweep does).
     """
     spec = sweep_spec(x, y, hold, preset, scenario, phi, dt, control_rate, delay, motor_tau, sliding, estimator)
-    return Study(spec.run(_shard(shard), int(threads)))
+    return _run_spec(spec, shard, threads, controller)
 
 
 def batch_spec(
@@ -856,6 +861,7 @@ def batch(
     dt: Optional[float] = None,
     shard: Optional[Tuple[int, int]] = None,
     threads: int = 0,
+    controller: Any = None,
 ) -> Study:
     """``sosmc batch`` from Python: each scenario once, or each merge patch onto ``base``.
 
@@ -864,9 +870,25 @@ def batch(
     one the core refuses raises ValueError naming it. ``patches`` is a list of
     merge patches (``{...}`` or ``{"name": ..., "patch": {...}}``) onto ``base``
     (the paper's by default); a patch the scenario refuses is an ``invalid`` row.
+
+    ``controller``, any object ``run(sc, controller=obj)`` takes, flies every
+    run instead of its scenario's own law: the same plant, loop, checks,
+    metrics and rows, the runs one after another on this thread (the law is
+    Python; ``threads`` is then unused). Its ``reset()``, if any, starts each
+    run; without one, whatever it holds carries over from run to run. No run
+    is ``unstable`` (the scenario's design does not fly). The part's
+    fingerprint gains ``+python:MODULE.CLASS``, so ``merge`` joins only parts
+    flown by the same kind of law. An exception in ``update`` (Ctrl-C too)
+    stops the study and is raised.
     """
     spec = batch_spec(scenarios, names=names, patches=patches, base=base, phi=phi, dt=dt)
-    return Study(spec.run(_shard(shard), int(threads)))
+    return _run_spec(spec, shard, threads, controller)
+
+
+def _run_spec(spec: Spec, shard: Optional[Tuple[int, int]], threads: int, controller: Any) -> Study:
+    if controller is None:
+        return Study(spec.run(_shard(shard), int(threads)))
+    return Study(spec.run(_shard(shard), int(threads), controller))
 
 
 def optimize(

@@ -309,7 +309,22 @@ pub fn run_job(job: Job) -> Row {
     match prepared(&job) {
         Ok(sc) => {
             let r = crate::sim::run(&sc);
-            row_of(job, &sc, r)
+            row_of(job, &sc, r, true)
+        }
+        Err(reason) => invalid_row(&job, reason),
+    }
+}
+
+/// Simulates one job with `ctl` as the law instead of the scenario's own (a
+/// law from outside the core, such as Python's `controller=` object), reduced
+/// to its row as [`run_job`] does: the same plant, loop, checks and metrics
+/// ([`crate::run_with_controller`], which resets `ctl` first). The scenario's
+/// SOSMC design does not fly, so no row is [`Status::Unstable`].
+pub fn run_job_with<C: crate::Controller>(job: Job, ctl: &mut C) -> Row {
+    match prepared(&job) {
+        Ok(sc) => {
+            let r = crate::sim::run_with_controller(&sc, ctl, crate::sim::RunOptions::default());
+            row_of(job, &sc, r, false)
         }
         Err(reason) => invalid_row(&job, reason),
     }
@@ -340,14 +355,21 @@ fn invalid_row(job: &Job, reason: String) -> Row {
     }
 }
 
-/// The row of a job flown as `sc` with result `r`.
-fn row_of(job: Job, sc: &Scenario, r: Result<crate::sim::SimResult, ScenarioError>) -> Row {
+/// The row of a job flown as `sc` with result `r`; `own_law`: by the
+/// scenario's own controller (whose SOSMC design can make the row unstable).
+fn row_of(
+    job: Job,
+    sc: &Scenario,
+    r: Result<crate::sim::SimResult, ScenarioError>,
+    own_law: bool,
+) -> Row {
     let r = match r {
         Ok(r) => r,
         Err(e) => return invalid_row(&job, e.to_string()),
     };
-    let unstable =
-        sc.controller.kind == crate::scenario::ControllerKind::Sosmc && !r.design_stable();
+    let unstable = own_law
+        && sc.controller.kind == crate::scenario::ControllerKind::Sosmc
+        && !r.design_stable();
     let (status, stopped_at, reason) = match r.outcome {
         Outcome::Completed => (Status::Ok, None, String::new()),
         Outcome::Diverged { t, reason, .. } => (Status::Diverged, Some(t), reason),
@@ -380,7 +402,7 @@ pub fn run_jobs(jobs: Vec<Job>, lanes: usize) -> Vec<Row> {
         .zip(prepared)
         .map(|(job, p)| match p {
             Ok(sc) => match results.next() {
-                Some(r) => row_of(job, &sc, r),
+                Some(r) => row_of(job, &sc, r, true),
                 None => invalid_row(&job, "the run gave no result".into()),
             },
             Err(reason) => invalid_row(&job, reason),
