@@ -126,6 +126,16 @@ impl Pid {
         }
     }
 
+    /// The controller's model of the quadrotor.
+    pub fn model(&self) -> &QuadParams {
+        &self.model
+    }
+
+    /// Its gains.
+    pub fn gains(&self) -> &PidGains {
+        &self.gains
+    }
+
     fn evaluate(&self, inp: &ControlInput) -> Evaluation {
         let (x, t, r) = (inp.x, inp.trig, inp.r);
         let (g, p, i) = (&self.gains, &self.model, &self.integral);

@@ -9,21 +9,56 @@ use super::lane::{Lane, LawInputs};
 use super::lanes::{F4, LANES, M4, State4, lane, set_lane};
 use super::metrics::Acc4;
 use super::mixer::Mixer4;
+use super::pid::Pid4;
 use super::plant::{Derived4, Wrench4, rk4_step};
-use super::sosmc::Sosmc4;
+use super::sosmc::{Output4, Ref4, Sosmc4};
 use super::trig::{Trig4, fresh_trig};
 use crate::control::ControlOutput;
+use crate::control::pid::Pid;
 use crate::control::sosmc::{COS_GUARD, Sosmc};
 use crate::mixer::Mixed;
 use crate::scenario::Scenario;
 use crate::sim::{RunOptions, SimResult};
 use crate::state::idx;
 
+/// A law the lanes fly: one run's law per lane, computed for all lanes at
+/// once with the scalar law's operations ([`Sosmc4`], [`Pid4`]).
+pub trait Law4: Default {
+    /// Puts the law of run `sc` into lane `j` (from its start: no state kept).
+    fn load(&mut self, j: usize, sc: &Scenario);
+    /// Every lane's output at the measured states `x` (sin/cos `t`), the
+    /// references `r` and the control periods `dt`; a law with state (the
+    /// PID's integrals) advances it, as the scalar `Controller::compute`.
+    fn compute(&mut self, x: &State4, t: &Trig4, r: &Ref4, dt: F4) -> Output4;
+}
+
+impl Law4 for Sosmc4 {
+    fn load(&mut self, j: usize, sc: &Scenario) {
+        let c = &sc.controller;
+        self.set_lane(j, &Sosmc::new(&c.model, c.gains, c.placement));
+    }
+    #[inline(always)]
+    fn compute(&mut self, x: &State4, t: &Trig4, r: &Ref4, _dt: F4) -> Output4 {
+        Sosmc4::compute(self, x, t, r)
+    }
+}
+
+impl Law4 for Pid4 {
+    fn load(&mut self, j: usize, sc: &Scenario) {
+        let c = &sc.controller;
+        self.set_lane(j, &Pid::new(&c.model, c.pid));
+    }
+    #[inline(always)]
+    fn compute(&mut self, x: &State4, t: &Trig4, r: &Ref4, dt: F4) -> Output4 {
+        Pid4::compute(self, x, t, r, dt)
+    }
+}
+
 /// Everything the lanes compute with: the runs' parameters and states.
 #[derive(Default)]
-struct Vectors {
+struct Vectors<L> {
     plant: Derived4,
-    law: Sosmc4,
+    law: L,
     mixer: Mixer4,
     dt: F4,
     x: State4,
@@ -39,13 +74,11 @@ struct Vectors {
     acc: Acc4,
 }
 
-impl Vectors {
+impl<L: Law4> Vectors<L> {
     /// Lane `j` takes the run `sc` from its initial state.
     fn load(&mut self, j: usize, sc: &Scenario) {
         self.plant.set_lane(j, &sc.plant.derived());
-        let c = &sc.controller;
-        self.law
-            .set_lane(j, &Sosmc::new(&c.model, c.gains, c.placement));
+        self.law.load(j, sc);
         self.mixer.set_lane(j, &sc.mixer, sc.plant.b, sc.plant.k);
         self.dt.0[j] = sc.dt;
         set_lane(&mut self.x, j, &sc.initial);
@@ -74,23 +107,23 @@ impl Vectors {
 }
 
 /// Runs every scenario of `runs` (each validated and qualifying, see
-/// [`super::qualifies`]) in lockstep on `lanes` lanes (1 to [`LANES`]);
-/// results in the order of `runs`.
-pub fn run_group(runs: &[&Scenario], lanes: usize, opts: RunOptions) -> Vec<SimResult> {
+/// [`super::qualifies`], all flown by the law `L`) in lockstep on `lanes`
+/// lanes (1 to [`LANES`]); results in the order of `runs`.
+pub fn run_group<L: Law4>(runs: &[&Scenario], lanes: usize, opts: RunOptions) -> Vec<SimResult> {
     #[cfg(target_arch = "x86_64")]
     if std::is_x86_feature_detected!("avx2") {
         // SAFETY: `run_group_avx2` needs AVX2, which the CPU was just seen to have.
-        return unsafe { run_group_avx2(runs, lanes, opts) };
+        return unsafe { run_group_avx2::<L>(runs, lanes, opts) };
     }
-    run_group_body(runs, lanes, opts)
+    run_group_body::<L>(runs, lanes, opts)
 }
 
 /// [`run_group_body`] compiled with AVX2 enabled: four f64 lanes in one
 /// register (the scalar loop's reason for the same, in [`crate::sim`]).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn run_group_avx2(runs: &[&Scenario], lanes: usize, opts: RunOptions) -> Vec<SimResult> {
-    run_group_body(runs, lanes, opts)
+fn run_group_avx2<L: Law4>(runs: &[&Scenario], lanes: usize, opts: RunOptions) -> Vec<SimResult> {
+    run_group_body::<L>(runs, lanes, opts)
 }
 
 /// The run in `slot` has ended: its result goes to its place.
@@ -103,12 +136,12 @@ fn retire(slot: &mut Option<Lane>, j: usize, acc: &Acc4, results: &mut [Option<S
 }
 
 #[inline(always)]
-fn run_group_body(runs: &[&Scenario], lanes: usize, opts: RunOptions) -> Vec<SimResult> {
+fn run_group_body<L: Law4>(runs: &[&Scenario], lanes: usize, opts: RunOptions) -> Vec<SimResult> {
     let width = lanes.clamp(1, LANES);
     let mut results: Vec<Option<SimResult>> = (0..runs.len()).map(|_| None).collect();
     let mut queue = runs.iter().enumerate();
     let mut slots: [Option<Lane>; LANES] = std::array::from_fn(|_| None);
-    let mut v = Vectors::default();
+    let mut v = Vectors::<L>::default();
     loop {
         for j in 0..width {
             if slots[j].is_none()
@@ -161,7 +194,7 @@ fn run_group_body(runs: &[&Scenario], lanes: usize, opts: RunOptions) -> Vec<Sim
             }
         }
         let law_x = if noisy { &v.law_in.x } else { &x };
-        let out = v.law.compute(law_x, &v.law_in.t, &v.law_in.r);
+        let out = v.law.compute(law_x, &v.law_in.t, &v.law_in.r, v.dt);
         let mixed = v.mixer.mix(&out.u);
         // Before the runs' step counters move on: which lanes' metrics are a
         // quiet step on the lanes, and each lane's step.

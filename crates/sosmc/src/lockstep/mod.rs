@@ -20,14 +20,16 @@
 //!
 //! What it covers: the ideal loop (no control period, delay or motors), RK4
 //! with the control held over the step (the default `control_update`), the
-//! SOSMC with the explicit reaching law (the default). Any other scenario
-//! runs through [`crate::sim`] as before ([`qualifies`]).
+//! SOSMC with the explicit reaching law (the default) and the PID baseline
+//! ([`pid`]), each law in groups of its own. Any other scenario runs through
+//! [`crate::sim`] as before ([`qualifies`]).
 
 pub mod group;
 pub mod lane;
 pub mod lanes;
 pub mod metrics;
 pub mod mixer;
+pub mod pid;
 pub mod plant;
 pub mod sosmc;
 pub mod trig;
@@ -53,15 +55,31 @@ pub const DEFAULT_LANES: usize = LANES;
 pub const DEFAULT_LANES: usize = 1;
 
 /// True when the lockstep step covers this scenario: the ideal loop, RK4 with
-/// the control held over the step, the SOSMC with explicit sliding, the law
-/// on the true state (no sensors).
+/// the control held over the step, the SOSMC with explicit sliding or the
+/// PID, the law on the true state (no sensors).
 pub fn qualifies(sc: &Scenario) -> bool {
     sc.integrator == Method::Rk4
         && sc.control_update == ControlUpdate::Held
         && !crate::actuation::is_active(&sc.mixer)
         && sc.sensors.is_none()
-        && sc.controller.kind == ControllerKind::Sosmc
-        && sc.controller.gains.sliding == Sliding::Explicit
+        && law_of(sc).is_some()
+}
+
+/// The lockstep law of a scenario's controller, if it has one.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Law {
+    Sosmc,
+    Pid,
+}
+
+fn law_of(sc: &Scenario) -> Option<Law> {
+    match sc.controller.kind {
+        ControllerKind::Sosmc if sc.controller.gains.sliding == Sliding::Explicit => {
+            Some(Law::Sosmc)
+        }
+        ControllerKind::Pid => Some(Law::Pid),
+        _ => None,
+    }
 }
 
 /// Runs every scenario as [`crate::sim::run_with`] would, the qualifying ones
@@ -74,21 +92,38 @@ pub fn run_all(
 ) -> Vec<Result<SimResult, ScenarioError>> {
     let mut out: Vec<Option<Result<SimResult, ScenarioError>>> =
         (0..scenarios.len()).map(|_| None).collect();
-    let mut group = Vec::new();
-    let mut at = Vec::new();
-    // A lone qualifying run would fly on one lane of four: it flies alone.
-    let lockstep = lanes > 1 && scenarios.iter().filter(|sc| qualifies(sc)).count() > 1;
+    // One group per law; a lone qualifying run of a law would fly on one
+    // lane of four: it flies alone.
+    let count = |law: Law| {
+        scenarios
+            .iter()
+            .filter(|sc| qualifies(sc) && law_of(sc) == Some(law))
+            .count()
+    };
+    let grouped = |law: Law| lanes > 1 && count(law) > 1;
+    let (sosmc_grouped, pid_grouped) = (grouped(Law::Sosmc), grouped(Law::Pid));
+    let (mut sosmc, mut pid) = ((Vec::new(), Vec::new()), (Vec::new(), Vec::new()));
     for (i, sc) in scenarios.iter().enumerate() {
-        match sc.validate() {
-            Err(e) => out[i] = Some(Err(e)),
-            Ok(()) if lockstep && qualifies(sc) => {
-                group.push(*sc);
-                at.push(i);
+        let law = if qualifies(sc) { law_of(sc) } else { None };
+        match (sc.validate(), law) {
+            (Err(e), _) => out[i] = Some(Err(e)),
+            (Ok(()), Some(Law::Sosmc)) if sosmc_grouped => {
+                sosmc.0.push(*sc);
+                sosmc.1.push(i);
             }
-            Ok(()) => out[i] = Some(crate::sim::run_with(sc, opts)),
+            (Ok(()), Some(Law::Pid)) if pid_grouped => {
+                pid.0.push(*sc);
+                pid.1.push(i);
+            }
+            (Ok(()), _) => out[i] = Some(crate::sim::run_with(sc, opts)),
         }
     }
-    for (i, r) in at.into_iter().zip(group::run_group(&group, lanes, opts)) {
+    let flown = group::run_group::<sosmc::Sosmc4>(&sosmc.0, lanes, opts);
+    for (i, r) in sosmc.1.into_iter().zip(flown) {
+        out[i] = Some(Ok(r));
+    }
+    let flown = group::run_group::<pid::Pid4>(&pid.0, lanes, opts);
+    for (i, r) in pid.1.into_iter().zip(flown) {
         out[i] = Some(Ok(r));
     }
     out.into_iter()

@@ -115,9 +115,10 @@ fn bits(r: &Result<SimResult, ScenarioError>) -> String {
     format!("{r:?}")
 }
 
-/// 60 random qualifying scenarios, interleaved with a few the lockstep path
-/// does not cover (RK45, per-stage control, the PID, a sampled loop, implicit
-/// sliding, sensors, a jittered loop) and one
+/// 60 random qualifying scenarios of the SOSMC and 16 of the PID, interleaved
+/// with a few the lockstep path does not cover (RK45, per-stage control, the
+/// super-twisting law, a sampled loop, implicit sliding, sensors, a jittered
+/// loop) and one
 /// refused: on 4, 3 and 2 lanes every result is the scalar run's (outcome,
 /// metrics, samples, the checksum of every state at every step), in order.
 #[test]
@@ -125,14 +126,31 @@ fn lockstep_lanes_equal_scalar_runs() {
     let opts = RunOptions { checksum: true };
     let mut rng = Pcg32::new(2026, 0);
     let mut scs: Vec<Scenario> = (0..60).map(|_| random_scenario(&mut rng)).collect();
+    // The PID's lanes: random scenarios flown by it, its gains varied too
+    // (some clamp the tilt, some leave it free; the integrals wind and clamp).
+    for _ in 0..16 {
+        let mut sc = random_scenario(&mut rng);
+        sc.controller.kind = ControllerKind::Pid;
+        let mut u = |a: f64, b: f64| a + (b - a) * rng.next_f64();
+        let g = &mut sc.controller.pid;
+        g.kp_xy *= u(0.5, 2.0);
+        g.ki_xy *= u(0.0, 3.0);
+        g.kp_att *= u(0.5, 1.5);
+        g.ki_z *= u(0.0, 3.0);
+        g.max_tilt = u(0.05, 0.5);
+        g.i_limit = u(0.01, 2.0);
+        g.i_band = u(0.01, 1.0);
+        let at = (u(0.0, 1.0) * scs.len() as f64) as usize;
+        scs.insert(at, sc);
+    }
     let mut odd = Scenario::default();
     odd.duration = 1.0;
     let mut rk45 = odd.clone();
     rk45.integrator = Method::Rk45;
     let mut stage = odd.clone();
     stage.control_update = ControlUpdate::Stage;
-    let mut pid = odd.clone();
-    pid.controller.kind = ControllerKind::Pid;
+    let mut twisting = odd.clone();
+    twisting.controller.kind = ControllerKind::SuperTwisting;
     let mut sampled = odd.clone();
     sampled.mixer.control_period = Some(0.004);
     let mut implicit = odd.clone();
@@ -151,9 +169,11 @@ fn lockstep_lanes_equal_scalar_runs() {
     clamped.mixer.saturate = true;
     clamped.mixer.omega_sq_max = 0.6;
     scs.insert(45, clamped);
-    for (at, sc) in [rk45, stage, pid, sampled, implicit, sensed, jittered, bad]
-        .into_iter()
-        .enumerate()
+    for (at, sc) in [
+        rk45, stage, twisting, sampled, implicit, sensed, jittered, bad,
+    ]
+    .into_iter()
+    .enumerate()
     {
         scs.insert(7 * at + 3, sc);
     }
@@ -217,6 +237,36 @@ fn what_qualifies() {
     let mut other = sc.clone();
     other.controller.kind = ControllerKind::SuperTwisting;
     assert!(!qualifies(&other));
+    let mut pid = sc.clone();
+    pid.controller.kind = ControllerKind::Pid;
+    assert!(qualifies(&pid));
+    pid.controller.gains.sliding = Sliding::Implicit;
+    assert!(qualifies(&pid), "the SOSMC's sliding is not the PID's");
+}
+
+/// PID runs fly in lockstep groups of their own beside the SOSMC's, each
+/// lane its scalar run bit for bit, and the lanes do take them: the group's
+/// law is the PID (its rows are not the SOSMC's).
+#[test]
+fn pid_runs_fly_in_their_own_lanes() {
+    let opts = RunOptions { checksum: true };
+    let mut short = Scenario::default();
+    short.duration = 4.0;
+    let mut pid = short.clone();
+    pid.controller.kind = ControllerKind::Pid;
+    let mut heavy = pid.clone();
+    heavy.plant.m *= 1.2;
+    let runs = [&pid, &short, &heavy, &short, &pid, &heavy];
+    let lock = run_all(&runs, 4, opts);
+    for (i, (a, sc)) in lock.iter().zip(runs).enumerate() {
+        assert_eq!(bits(a), bits(&crate::sim::run_with(sc, opts)), "run {i}");
+    }
+    let (a, b) = (
+        lock[0].as_ref().expect("pid"),
+        lock[1].as_ref().expect("sosmc"),
+    );
+    assert_ne!(a.checksum, b.checksum);
+    assert_eq!(a.samples[10].s, [0.0; 4], "the PID has no surfaces");
 }
 
 /// The paper run in a lane of a full group keeps the paper's checksum.
