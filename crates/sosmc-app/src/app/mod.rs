@@ -118,7 +118,7 @@ impl SosmcApp {
             frames: 0,
             widgets: Default::default(),
         };
-        #[cfg(target_arch = "wasm32")]
+        // Natively there is no address bar: its hash is "", which changes nothing.
         app.restore_from_hash(&crate::platform::location_hash());
         app
     }
@@ -229,23 +229,16 @@ impl SosmcApp {
     pub fn reproduce_action(&mut self, a: ReportAction) {
         match a {
             ReportAction::Start => {
-                #[cfg(not(target_arch = "wasm32"))]
-                self.reproduce.choose_and_start();
-                #[cfg(target_arch = "wasm32")]
-                if let Err(e) = self.reproduce.start_web(false) {
+                if let Err(e) = self.reproduce.start_here() {
                     self.notice = Some((format!("The report cannot start: {e}"), true));
                 }
             }
-            #[cfg(not(target_arch = "wasm32"))]
-            ReportAction::StartIn(dir, force) => self.reproduce.start_or_report(&dir, force),
             // The browser has no folders: its window never asks for one.
-            #[cfg(target_arch = "wasm32")]
-            ReportAction::StartIn(..) => {}
+            ReportAction::StartIn(dir, force) => self.reproduce.start_or_report(&dir, force),
             ReportAction::Cancel => self.reproduce.cancel(),
             ReportAction::Show => self.reproduce.open = true,
-            ReportAction::DownloadAgain =>
-            {
-                #[cfg(target_arch = "wasm32")]
+            // Natively the report is a folder: its window offers no download.
+            ReportAction::DownloadAgain => {
                 if let Err(e) = self.reproduce.download_again() {
                     self.notice = Some((format!("Download failed: {e}"), true));
                 }
@@ -869,7 +862,6 @@ impl eframe::App for SosmcApp {
     /// Closing the window mid-report cancels the build and removes its
     /// staging folder (the process does not wait for the build's thread).
     fn on_exit(&mut self) {
-        #[cfg(not(target_arch = "wasm32"))]
         self.reproduce.abandon();
     }
 

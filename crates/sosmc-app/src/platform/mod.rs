@@ -4,9 +4,9 @@
 //!
 //! - the address bar's hash ([`location_hash`], [`page_url_with_hash`],
 //!   [`after_frame`] keeps it on the experiment): the page's, none natively;
-//! - files: natively a dialog ([`open_path`], [`save_path`], [`pick_folder`])
-//!   and [`read_text`]/[`write_text`]; in the browser a [`download`] and an
-//!   [`upload`] whose text arrives on a later frame in [`take_uploads`],
+//! - files: natively a dialog (`open_path`, `save_path`, `pick_folder`, built
+//!   natively only) and `read_text`/`write_text`; in the browser a [`download`]
+//!   and an [`upload`] whose text arrives on a later frame in [`take_uploads`],
 //!   which the app drains in its logic step (nothing reaches into the app
 //!   or a panel from a callback);
 //! - background work: [`background::Background`], how a study's work runs
@@ -23,6 +23,8 @@
 use crate::model::lab::Side;
 
 pub mod background;
+pub mod job;
+pub mod pool;
 
 #[cfg(not(target_arch = "wasm32"))]
 mod native;
@@ -39,6 +41,20 @@ pub mod warmup;
 /// Web workers for the studies' batches.
 #[cfg(target_arch = "wasm32")]
 pub mod workers;
+
+/// Whether this platform writes files and folders by path (natively); the
+/// browser offers downloads instead.
+pub const PATHS: bool = !cfg!(target_arch = "wasm32");
+
+/// Why a folder could not be staged for the report.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum StageError {
+    /// It has something in it and `force` was not given: replace its
+    /// contents only once the user says so.
+    NotEmpty(String),
+    /// Not a folder, not writable, or no folders at all (the browser).
+    Other(String),
+}
 
 /// What a file chosen in the browser is for (its text arrives on a later frame).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

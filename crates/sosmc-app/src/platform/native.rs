@@ -78,3 +78,17 @@ pub fn read_text(path: &Path) -> Result<String, String> {
 pub fn write_text(path: &Path, text: &str) -> Result<(), String> {
     std::fs::write(path, text).map_err(|e| format!("cannot write {}: {e}", path.display()))
 }
+
+/// Natively the report's folder: staged beside the target, written whole or
+/// not at all (`sosmc_report::write`).
+pub use sosmc_report::write::Staged;
+
+/// Checks `dir` and stages the report's folder beside it (removed again if
+/// the value is dropped unused): a folder with something in it is refused
+/// unless `force`.
+pub fn stage_folder(dir: &Path, force: bool) -> Result<Staged, super::StageError> {
+    sosmc_report::write::stage(dir, force).map_err(|e| match e {
+        sosmc_report::WriteError::NotEmpty(_) => super::StageError::NotEmpty(e.to_string()),
+        e => super::StageError::Other(e.to_string()),
+    })
+}

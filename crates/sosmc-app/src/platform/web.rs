@@ -136,3 +136,32 @@ pub fn upload(ctx: &egui::Context, accept: &str, what: Upload) {
 pub fn take_uploads() -> Vec<(Upload, String)> {
     INBOX.with(|i| std::mem::take(&mut *i.borrow_mut()))
 }
+
+/// The browser has no folders: a staged folder is never made there.
+pub enum Staged {}
+
+impl Staged {
+    pub fn target(&self) -> &std::path::Path {
+        match *self {}
+    }
+
+    pub fn staging(&self) -> &std::path::Path {
+        match *self {}
+    }
+
+    pub fn write(self, _report: &sosmc_report::Report) -> Result<(), String> {
+        match self {}
+    }
+}
+
+/// The browser has no folders: always refused (it offers the report as a download).
+pub fn stage_folder(_dir: &std::path::Path, _force: bool) -> Result<Staged, super::StageError> {
+    Err(super::StageError::Other(
+        "the browser has no folders: it offers the report as a download".into(),
+    ))
+}
+
+/// The browser has no folder dialog: None.
+pub fn pick_folder(_title: &str) -> Option<std::path::PathBuf> {
+    None
+}

@@ -16,12 +16,8 @@
 pub mod command;
 pub mod hook;
 pub mod optimise;
-#[cfg(target_arch = "wasm32")]
-pub mod optimise_worker;
 pub mod questions;
 pub mod reproduce;
-#[cfg(target_arch = "wasm32")]
-pub mod reproduce_worker;
 pub mod runner;
 pub mod stats;
 pub mod sweep;

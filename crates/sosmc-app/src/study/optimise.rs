@@ -3,14 +3,15 @@
 //! evaluation reaching the view as it happens, so the search path can be
 //! drawn live on the s-plane and the heatmap.
 //!
-//! Where it runs:
+//! Where it runs, started through the platform's one job handle
+//! ([`crate::platform::job`]):
 //!
-//! - native: a background thread; each [`Eval`] comes through a channel, and
-//!   Stop makes the core's `observe` return false (the search ends after the
-//!   evaluation under way);
-//! - wasm32: a web worker (`super::optimise_worker::OptimiseWorker`, built for wasm32 only) runs the
-//!   whole search and posts each evaluation; Stop terminates it;
-//! - in frames (wasm32 without workers; natively on request, for the tests): argmin's
+//! - on a thread natively ([`job::on_thread`]): each [`Eval`] is an event,
+//!   and Stop makes the core's `observe` return false (the search ends
+//!   after the evaluation under way);
+//! - on a web worker in the browser ([`job::optimise_on_worker`]), which
+//!   runs the whole search and posts each evaluation; Stop terminates it;
+//! - in frames (where neither starts; natively on request, for the tests): argmin's
 //!   executor cannot pause, so each frame *replays* the search from the start
 //!   with every design priced so far remembered, and flies at most a frame's
 //!   budget of new runs before it stops the replay. A run is a function of its
@@ -18,10 +19,14 @@
 //!   same path as one uninterrupted search: the frames give the thread's
 //!   result, one new evaluation (or part of a robust set) per frame, and the
 //!   page never freezes for longer than one run.
+//!
+//! May import: the lab, the sweep's weights and design, the platform's job
+//! handle and backgrounds, the core.
 
 use super::sweep::{Weights, b_design};
 use crate::model::lab::{Lab, Side};
 use crate::platform::background::{Background, FRAME_BUDGET_MS};
+use crate::platform::job::{self, Ended, JobEvent, JobHandle, Stop, found_of};
 use sosmc::batch::{Row, Spec, run_one};
 use sosmc::optimize::{Eval, Found, Problem, Robust, optimize};
 use sosmc::{Design, Preset, Scenario};
@@ -98,42 +103,11 @@ impl OptSettings {
     }
 }
 
-#[cfg(not(target_arch = "wasm32"))]
-enum Msg {
-    Eval(Eval),
-    Done(Box<Found>),
-}
-
 enum Job {
     Idle,
-    #[cfg(not(target_arch = "wasm32"))]
-    Thread {
-        rx: std::sync::mpsc::Receiver<Msg>,
-        stop: std::sync::Arc<std::sync::atomic::AtomicBool>,
-    },
-    #[cfg(target_arch = "wasm32")]
-    Worker(super::optimise_worker::OptimiseWorker),
+    /// On a thread natively, on a web worker in the browser.
+    Off(JobHandle<Eval, Found>),
     Frames(Box<Replay>),
-}
-
-/// The result of a search from its path (what a worker reports is the path).
-#[cfg(target_arch = "wasm32")]
-fn found_of(problem: &Problem, path: Vec<Eval>, runs: usize, stopped: bool) -> Found {
-    let best = problem.best_of(&path);
-    let presets = problem
-        .presets
-        .iter()
-        .copied()
-        .zip(path.iter().filter(|e| e.start.is_none()))
-        .map(|(p, e)| (p, e.cost))
-        .collect();
-    Found {
-        best,
-        path,
-        presets,
-        runs,
-        stopped,
-    }
 }
 
 /// The optimiser's state.
@@ -190,26 +164,20 @@ impl Optimiser {
         self.elapsed = 0.0;
         self.problem = Some(problem.clone());
         let want = Background::asked(frames);
-        let tried: Option<Result<Job, String>> = match want {
-            #[cfg(not(target_arch = "wasm32"))]
+        let tried = match want {
             Background::Threads => Some(
                 start_thread(problem.clone())
                     .map_err(|e| format!("no thread could start ({e}): in frames")),
             ),
-            #[cfg(target_arch = "wasm32")]
             Background::Workers => Some(
-                serde_json::to_string(&problem)
-                    .map_err(|e| e.to_string())
-                    .and_then(|t| super::optimise_worker::OptimiseWorker::start(&t))
-                    .map(Job::Worker)
-                    .map_err(|e| format!("{e}: searching in frames")),
+                job::optimise_on_worker(&problem).map_err(|e| format!("{e}: searching in frames")),
             ),
-            _ => None,
+            Background::Frames => None,
         };
         match tried {
-            Some(Ok(job)) => {
-                self.job = job;
-                self.backend = want;
+            Some(Ok(handle)) => {
+                self.backend = handle.backend();
+                self.job = Job::Off(handle);
                 return Ok(());
             }
             Some(Err(note)) => self.note = Some(note),
@@ -225,21 +193,22 @@ impl Optimiser {
     pub fn stop(&mut self) {
         match &mut self.job {
             Job::Idle => {}
-            #[cfg(not(target_arch = "wasm32"))]
-            Job::Thread { stop, .. } => {
-                stop.store(true, std::sync::atomic::Ordering::Relaxed);
+            Job::Off(handle) => {
                 self.stop_asked = true;
-            }
-            #[cfg(target_arch = "wasm32")]
-            Job::Worker(w) => {
-                self.stop_asked = true;
-                w.stop();
-                self.path.extend(w.take_evals());
-                if let Some(p) = &self.problem {
-                    let runs = self.path.len() * p.robust.map_or(1, |r| r.draws);
-                    self.found = Some(found_of(p, self.path.clone(), runs, true));
+                // A thread ends after the evaluation under way, with its
+                // result; a worker at once: the search is the path so far.
+                if handle.cancel() == Ended::Now {
+                    for e in handle.poll() {
+                        if let JobEvent::Progress(e) = e {
+                            self.path.push(e);
+                        }
+                    }
+                    if let Some(p) = &self.problem {
+                        let runs = self.path.len() * p.robust.map_or(1, |r| r.draws);
+                        self.found = Some(found_of(p, self.path.clone(), runs, true));
+                    }
+                    self.job = Job::Idle;
                 }
-                self.job = Job::Idle;
             }
             Job::Frames(r) => {
                 self.stop_asked = true;
@@ -269,43 +238,40 @@ impl Optimiser {
     pub fn tick(&mut self) -> bool {
         match &mut self.job {
             Job::Idle => return false,
-            #[cfg(not(target_arch = "wasm32"))]
-            Job::Thread { rx, .. } => loop {
-                match rx.try_recv() {
-                    Ok(Msg::Eval(e)) => self.path.push(e),
-                    Ok(Msg::Done(f)) => {
-                        self.path = f.path.clone();
-                        self.found = Some(*f);
-                        self.job = Job::Idle;
-                        break;
+            Job::Off(handle) => {
+                for event in handle.poll() {
+                    match event {
+                        JobEvent::Progress(e) => self.path.push(e),
+                        JobEvent::Done(Ok(f)) => {
+                            self.path = f.path.clone();
+                            self.found = Some(f);
+                            self.job = Job::Idle;
+                            break;
+                        }
+                        JobEvent::Done(Err(e)) => {
+                            self.note = Some(e);
+                            self.job = Job::Idle;
+                            break;
+                        }
+                        JobEvent::Failed(e) if self.backend == Background::Workers => {
+                            // Search again in frames (the replay starts from the beginning).
+                            self.note = Some(format!(
+                                "the optimiser's worker failed ({e}): searching in frames"
+                            ));
+                            self.path.clear();
+                            self.job = match &self.problem {
+                                Some(p) => Job::Frames(Box::new(Replay::new(p.clone()))),
+                                None => Job::Idle,
+                            };
+                            self.backend = Background::Frames;
+                            break;
+                        }
+                        JobEvent::Failed(e) => {
+                            self.note = Some(e);
+                            self.job = Job::Idle;
+                            break;
+                        }
                     }
-                    Err(std::sync::mpsc::TryRecvError::Empty) => break,
-                    Err(std::sync::mpsc::TryRecvError::Disconnected) => {
-                        self.note = Some("the optimiser's thread stopped with an error".into());
-                        self.job = Job::Idle;
-                        break;
-                    }
-                }
-            },
-            #[cfg(target_arch = "wasm32")]
-            Job::Worker(w) => {
-                self.path.extend(w.take_evals());
-                if let Some(e) = w.error() {
-                    // Search again in frames (the replay starts from the beginning).
-                    self.note = Some(format!(
-                        "the optimiser's worker failed ({e}): searching in frames"
-                    ));
-                    self.path.clear();
-                    self.job = match &self.problem {
-                        Some(p) => Job::Frames(Box::new(Replay::new(p.clone()))),
-                        None => Job::Idle,
-                    };
-                    self.backend = Background::Frames;
-                } else if let Some(runs) = w.done()
-                    && let Some(p) = &self.problem
-                {
-                    self.found = Some(found_of(p, self.path.clone(), runs, false));
-                    self.job = Job::Idle;
                 }
             }
             Job::Frames(r) => match r.step(FRAME_BUDGET_MS) {
@@ -368,15 +334,14 @@ impl Optimiser {
     pub fn check_apply_after_stop(&self) -> Result<Design, String> {
         let found = match &self.job {
             Job::Idle => return self.check_apply(),
-            #[cfg(not(target_arch = "wasm32"))]
-            Job::Thread { .. } => return self.check_apply(),
-            #[cfg(target_arch = "wasm32")]
-            Job::Worker(w) => {
+            // A thread ends only after its evaluation under way.
+            Job::Off(h) if h.backend() != Background::Workers => return self.check_apply(),
+            Job::Off(h) => {
                 let Some(p) = &self.problem else {
                     return self.check_apply();
                 };
                 let mut path = self.path.clone();
-                path.extend(w.peek_evals());
+                path.extend(h.peek());
                 let runs = path.len() * p.robust.map_or(1, |r| r.draws);
                 found_of(p, path, runs, true)
             }
@@ -415,27 +380,22 @@ impl Optimiser {
     }
 }
 
-#[cfg(not(target_arch = "wasm32"))]
-fn start_thread(problem: Problem) -> std::io::Result<Job> {
-    use std::sync::atomic::{AtomicBool, Ordering};
-    let stop = std::sync::Arc::new(AtomicBool::new(false));
-    let (tx, rx) = std::sync::mpsc::channel();
-    let s = stop.clone();
-    std::thread::Builder::new()
-        .name("sosmc-optimise".into())
-        .spawn(move || {
-            // One run serially (no pool start-up), a robust set on every
-            // core; Stop is the observer's answer, so the progress is never
-            // cancelled and every evaluation is priced whole.
-            let progress = sosmc_batch::Progress::new();
-            let runner = sosmc_batch::runner(sosmc_batch::default_threads(), &progress);
-            let found = optimize(&problem, &runner, &mut |e| {
+/// The search on a thread: every evaluation reported as it happens; Stop
+/// is the observer's answer, so the batches are never cut and every
+/// evaluation is priced whole (one run serially, a robust set on every core).
+fn start_thread(problem: Problem) -> Result<JobHandle<Eval, Found>, String> {
+    job::on_thread(
+        "sosmc-optimise",
+        "the optimiser's thread stopped with an error",
+        Stop::BetweenSteps,
+        move |ctx| {
+            let runner = ctx.runner();
+            Ok(optimize(&problem, &runner, &mut |e| {
                 // The view may be gone: then nobody wants the rest.
-                tx.send(Msg::Eval(*e)).is_ok() && !s.load(Ordering::Relaxed)
-            });
-            let _ = tx.send(Msg::Done(Box::new(found)));
-        })?;
-    Ok(Job::Thread { rx, stop })
+                ctx.emit(*e) && !ctx.stopped()
+            }))
+        },
+    )
 }
 
 /// A search run in frames by replaying it with its priced designs remembered.

@@ -12,17 +12,23 @@
 //! The constraints are hard (the core's [`Constraints`]): with none met the
 //! answer is the least-violating design, flagged infeasible.
 //!
-//! Where it runs: natively on a background thread (Stop makes its runner
-//! fly nothing more, and the answer is dropped); in frames on wasm32 (and
-//! natively on request, for the tests): each frame replays the whole job
+//! Where it runs: natively on a background thread started through the
+//! platform's job handle ([`crate::platform::job::on_thread`]; Stop makes
+//! its runner fly nothing more, and the answer is dropped); in frames in the
+//! browser, which gives the questions no worker (and natively on request,
+//! for the tests): each frame replays the whole job
 //! with every flight so far remembered, flying at most a frame's budget of
 //! new ones. A flight is a function of its scenario alone and both searches
 //! are deterministic, so the replay's answer is the thread's. (The browser's
 //! optimiser worker runs the pole search only; these jobs are serde
 //! [`Job`]s so a worker can be given them as they are.)
+//!
+//! May import: the lab, the sweep's context check, the platform's job
+//! handle and backgrounds, the core.
 
 use crate::model::lab::{Lab, Side};
 use crate::platform::background::{Background, FRAME_BUDGET_MS};
+use crate::platform::job::{self, JobEvent, JobHandle, Stop};
 use serde::{Deserialize, Serialize};
 use sosmc::batch::{Row, Spec, run_one};
 use sosmc::control::shape::{ShapeName, custom};
@@ -404,17 +410,10 @@ impl Answer {
     }
 }
 
-#[cfg(not(target_arch = "wasm32"))]
-struct ThreadJob {
-    rx: std::sync::mpsc::Receiver<Result<Answer, String>>,
-    flown: std::sync::Arc<std::sync::atomic::AtomicUsize>,
-    stop: std::sync::Arc<std::sync::atomic::AtomicBool>,
-}
-
 enum Running {
     Idle,
-    #[cfg(not(target_arch = "wasm32"))]
-    Thread(ThreadJob),
+    /// On a thread (natively): its events are the flights so far.
+    Thread(JobHandle<usize, Answer>),
     Frames(Box<Replay>),
 }
 
@@ -469,17 +468,15 @@ impl Questions {
         self.elapsed = 0.0;
         self.asked = Some(job.clone());
         // In the browser the questions have no worker: frames.
-        match Background::asked(frames) {
-            #[cfg(not(target_arch = "wasm32"))]
-            Background::Threads => match start_thread(job.clone()) {
+        if Background::asked(frames) == Background::Threads {
+            match start_thread(job.clone()) {
                 Ok(t) => {
                     self.running = Running::Thread(t);
                     self.backend = Background::Threads;
                     return Ok(());
                 }
                 Err(e) => self.note = Some(format!("no thread could start ({e}): in frames")),
-            },
-            _ => {}
+            }
         }
         self.running = Running::Frames(Box::new(Replay::new(job)));
         self.backend = Background::Frames;
@@ -491,9 +488,9 @@ impl Questions {
     pub fn stop(&mut self) {
         match std::mem::replace(&mut self.running, Running::Idle) {
             Running::Idle => {}
-            #[cfg(not(target_arch = "wasm32"))]
-            Running::Thread(t) => {
-                t.stop.store(true, std::sync::atomic::Ordering::Relaxed);
+            Running::Thread(mut t) => {
+                // Its runner flies nothing more; the answer is dropped with it.
+                t.cancel();
                 self.note = Some("stopped: no answer".into());
             }
             Running::Frames(_) => self.note = Some("stopped: no answer".into()),
@@ -523,16 +520,16 @@ impl Questions {
     pub fn tick(&mut self) -> bool {
         let done = match &mut self.running {
             Running::Idle => return false,
-            #[cfg(not(target_arch = "wasm32"))]
             Running::Thread(t) => {
-                self.flown = t.flown.load(std::sync::atomic::Ordering::Relaxed);
-                match t.rx.try_recv() {
-                    Ok(r) => Some(r),
-                    Err(std::sync::mpsc::TryRecvError::Empty) => None,
-                    Err(std::sync::mpsc::TryRecvError::Disconnected) => {
-                        Some(Err("the question's thread stopped with an error".into()))
+                let mut done = None;
+                for e in t.poll() {
+                    match e {
+                        JobEvent::Progress(n) => self.flown = n,
+                        JobEvent::Done(r) => done = Some(r),
+                        JobEvent::Failed(e) => done = Some(Err(e)),
                     }
                 }
+                done
             }
             Running::Frames(r) => {
                 let out = r.step(FRAME_BUDGET_MS);
@@ -617,32 +614,30 @@ impl Questions {
     }
 }
 
-#[cfg(not(target_arch = "wasm32"))]
-fn start_thread(job: Job) -> std::io::Result<ThreadJob> {
-    use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
-    use std::sync::{Arc, mpsc};
-    let stop = Arc::new(AtomicBool::new(false));
-    let flown = Arc::new(AtomicUsize::new(0));
-    let (tx, rx) = mpsc::channel();
-    let (s, f) = (stop.clone(), flown.clone());
-    std::thread::Builder::new()
-        .name("sosmc-question".into())
-        .spawn(move || {
-            let progress = sosmc_batch::Progress::new();
-            // One run serially, a longer batch on every core.
-            let batch = sosmc_batch::runner(sosmc_batch::default_threads(), &progress);
+/// The job on a thread: one run serially, a longer batch on every core; a
+/// stop makes its runner fly nothing more (the answer is dropped). Each
+/// batch reports the flights so far.
+fn start_thread(asked: Job) -> Result<JobHandle<usize, Answer>, String> {
+    job::on_thread(
+        "sosmc-question",
+        "the question's thread stopped with an error",
+        Stop::BetweenSteps,
+        move |ctx| {
+            let batch = ctx.runner();
+            let flown = Cell::new(0usize);
             let runner = |spec: &Spec| -> Vec<Row> {
-                if s.load(Ordering::Relaxed) {
+                if ctx.stopped() {
                     // Stopped: fly nothing more (the answer is dropped).
                     return Vec::new();
                 }
                 let rows = batch(spec);
-                f.fetch_add(rows.len(), Ordering::Relaxed);
+                flown.set(flown.get() + rows.len());
+                ctx.emit(flown.get());
                 rows
             };
-            let _ = tx.send(job.run(&runner));
-        })?;
-    Ok(ThreadJob { rx, flown, stop })
+            asked.run(&runner)
+        },
+    )
 }
 
 /// The key of run `i` of a job's batch: its x–θ design's exact numbers (the

@@ -9,7 +9,7 @@
 //!   the CLI's runner), then written whole or not at all. Cancel stops the
 //!   batches; nothing is written.
 //! - In the browser: one web worker builds it (`{type: "report"}` to
-//!   `batch-worker.js`, `study::reproduce_worker`) but for its robustness
+//!   `batch-worker.js`, `platform::job::report_on_worker`) but for its robustness
 //!   set, the longest batch by far, which runs on the studies' pool of web
 //!   workers ([`super::runner::Runner`], every core: in one worker the whole
 //!   report took 34 s in headless Chromium on this project's 2-core machine
@@ -21,19 +21,30 @@
 //!   thread instead, once a few frames have shown that the page is about to
 //!   freeze until it is done: slow to look at, but the button still works.
 //!
+//! Both builds off the frame are one [`JobHandle`] (natively
+//! `platform::job::on_thread`, its batches cut by a cancel); only what truly
+//! differs for the user is per target: the folder natively (its dialog,
+//! staging and write), the download in the browser's hook command.
+//!
 //! The browser hook (`{"study": {"reproduce": {...}}}`, [`parse`]) drives the
 //! same path, natively naming the folder instead of the dialog.
+//!
+//! May import: the runner, the platform (job handle, backgrounds, dialogs,
+//! downloads), the report crate.
 
+use super::runner::Runner;
 use crate::platform::background::Background;
+use crate::platform::job::{self, Ctx, Ended, JobEvent, JobHandle, ReportEvent, Stage, Stop};
+use crate::platform::{self, StageError};
 use serde::Deserialize;
 use serde_json::{Value, json};
+use std::sync::{Arc, Mutex};
 use web_time::Instant;
 
 /// The name the browser offers the report under.
 pub const DOWNLOAD_NAME: &str = "sosmc-report.html";
 
 /// Frames the "the page freezes" notice is drawn before a main-thread build.
-#[cfg(target_arch = "wasm32")]
 const NOTICE_FRAMES: u8 = 3;
 
 /// A report that was built and handed over.
@@ -67,37 +78,40 @@ pub enum Outcome {
     Cancelled,
 }
 
-#[cfg(not(target_arch = "wasm32"))]
-enum Msg {
-    Stage(f64, String),
-    Done(Result<Built, String>),
+/// How a build off the frame ends.
+enum Finished {
+    /// Natively: built and written.
+    Built(Built),
+    /// Natively: cancelled before anything was written.
     Cancelled,
+    /// In the browser: the worker's answer (`sosmc_worker::report_text`'s
+    /// JSON), whose page is then offered as a download.
+    Page(String),
+}
+
+/// The staging folder a native build writes into at the end, and the lock
+/// the thread holds while it writes: [`Reproduce::abandon`] takes it so that
+/// it never deletes the folder under a write under way.
+type Staging = (std::path::PathBuf, Arc<Mutex<()>>);
+
+/// A build off the frame: natively a thread that builds and writes the
+/// folder, in the browser the report's web worker.
+struct Off {
+    handle: JobHandle<ReportEvent, Finished>,
+    /// The robustness set's batch on the pool, once the report's worker sent it.
+    batch: Option<Runner>,
+    /// Runs the report's worker flew before the batch.
+    before: usize,
+    /// Runs done when the robustness set's batch started, once it has (a
+    /// thread's build, whose runs the handle counts).
+    batch_from: Option<usize>,
+    staging: Option<Staging>,
 }
 
 enum Job {
     Idle,
-    #[cfg(not(target_arch = "wasm32"))]
-    Thread {
-        rx: std::sync::mpsc::Receiver<Msg>,
-        progress: std::sync::Arc<sosmc_batch::Progress>,
-        /// Runs done when the robustness set's batch started, once it has.
-        batch_from: Option<usize>,
-        /// The staging folder the thread writes into at the end.
-        staging: std::path::PathBuf,
-        /// Held by the thread while it writes; [`Reproduce::abandon`] takes it
-        /// so that it never deletes the folder under a write under way.
-        write_lock: std::sync::Arc<std::sync::Mutex<()>>,
-    },
-    #[cfg(target_arch = "wasm32")]
-    Worker {
-        report: super::reproduce_worker::ReportWorker,
-        /// The robustness set's batch on the pool, once the report's worker sent it.
-        batch: Option<super::runner::Runner>,
-        /// Runs the report's worker flew before the batch.
-        before: usize,
-    },
+    Off(Box<Off>),
     /// No worker: built on the page's thread after this many more frames.
-    #[cfg(target_arch = "wasm32")]
     MainThread(u8),
 }
 
@@ -162,10 +176,11 @@ impl Reproduce {
     /// browser's main-thread fallback, or the pool's fallback to frames).
     pub fn needs_frames(&self) -> bool {
         match &self.job {
-            #[cfg(target_arch = "wasm32")]
             Job::MainThread(_) => true,
-            #[cfg(target_arch = "wasm32")]
-            Job::Worker { batch: Some(b), .. } => b.backend() == Background::Frames,
+            Job::Off(o) => o
+                .batch
+                .as_ref()
+                .is_some_and(|b| b.backend() == Background::Frames),
             _ => false,
         }
     }
@@ -180,10 +195,13 @@ impl Reproduce {
         let ms = |n| Some(std::time::Duration::from_millis(n));
         match &self.job {
             _ if self.needs_frames() => None,
-            #[cfg(target_arch = "wasm32")]
-            Job::Worker { batch: Some(b), .. } if b.done() * 10 < b.total() * 9 => ms(1000),
-            #[cfg(target_arch = "wasm32")]
-            Job::Worker { .. } => ms(250),
+            Job::Off(o)
+                if o.batch
+                    .as_ref()
+                    .is_some_and(|b| b.done() * 10 < b.total() * 9) =>
+            {
+                ms(1000)
+            }
             _ => ms(250),
         }
     }
@@ -226,14 +244,13 @@ impl Reproduce {
     pub fn cancel(&mut self) {
         match &mut self.job {
             Job::Idle => {}
-            #[cfg(not(target_arch = "wasm32"))]
-            Job::Thread { progress, .. } => {
+            Job::Off(o) => match o.handle.cancel() {
                 // The thread answers Cancelled within a run or two.
-                progress.cancel();
-                self.stage = "cancelling".into();
-            }
-            #[cfg(target_arch = "wasm32")]
-            Job::Worker { .. } | Job::MainThread(_) => self.finish(Outcome::Cancelled),
+                Ended::Later => self.stage = "cancelling".into(),
+                // The worker was terminated.
+                Ended::Now => self.finish(Outcome::Cancelled),
+            },
+            Job::MainThread(_) => self.finish(Outcome::Cancelled),
         }
     }
 
@@ -247,59 +264,7 @@ impl Reproduce {
         }
         match &mut self.job {
             Job::Idle => return false,
-            #[cfg(not(target_arch = "wasm32"))]
-            Job::Thread {
-                rx,
-                progress,
-                batch_from,
-                ..
-            } => {
-                self.runs = progress.done();
-                loop {
-                    match rx.try_recv() {
-                        Ok(Msg::Stage(f, what)) => {
-                            self.fraction = f;
-                            self.stage = what;
-                            *batch_from = (self.stage == sosmc_report::study::ROBUSTNESS_STAGE)
-                                .then_some(self.runs);
-                        }
-                        Ok(Msg::Done(r)) => {
-                            self.finish(match r {
-                                Ok(b) => Outcome::Built(b),
-                                Err(e) => Outcome::Failed(e),
-                            });
-                            break;
-                        }
-                        Ok(Msg::Cancelled) => {
-                            self.finish(Outcome::Cancelled);
-                            break;
-                        }
-                        Err(std::sync::mpsc::TryRecvError::Empty) => {
-                            // The robustness set's runs move the bar through its stage.
-                            if let Some(from) = *batch_from {
-                                let total = sosmc_report::Options::default().robustness_runs();
-                                let done = self.runs.saturating_sub(from).min(total);
-                                self.fraction = batch_fraction(done, total);
-                                self.stage = format!(
-                                    "{} ({done} of {total} runs)",
-                                    sosmc_report::study::ROBUSTNESS_STAGE
-                                );
-                            }
-                            break;
-                        }
-                        Err(std::sync::mpsc::TryRecvError::Disconnected) => {
-                            self.finish(Outcome::Failed(
-                                "the report's thread stopped with an error (nothing written)"
-                                    .into(),
-                            ));
-                            break;
-                        }
-                    }
-                }
-            }
-            #[cfg(target_arch = "wasm32")]
-            Job::Worker { .. } => self.tick_worker(),
-            #[cfg(target_arch = "wasm32")]
+            Job::Off(_) => self.tick_off(),
             Job::MainThread(n) => {
                 if *n > 0 {
                     *n -= 1;
@@ -341,8 +306,20 @@ impl Reproduce {
     }
 }
 
-#[cfg(not(target_arch = "wasm32"))]
+/// The report's folder: natively chosen, staged and written; in the browser
+/// the platform refuses every folder, and none is ever asked for there.
 impl Reproduce {
+    /// The button: natively the folder dialog ([`Reproduce::choose_and_start`]),
+    /// in the browser the build with its download ([`Reproduce::start_web`]).
+    pub fn start_here(&mut self) -> Result<(), String> {
+        if platform::PATHS {
+            self.choose_and_start();
+            Ok(())
+        } else {
+            self.start_web(false)
+        }
+    }
+
     /// The folder dialog, then [`Reproduce::start_in`]; when no dialog opens
     /// (or it is cancelled) the window asks for a typed folder.
     pub fn choose_and_start(&mut self) {
@@ -350,7 +327,7 @@ impl Reproduce {
         if self.running() {
             return;
         }
-        let picked = crate::platform::pick_folder(
+        let picked = platform::pick_folder(
             "Reproduce the paper: the folder for report.html, report.md and the figures",
         );
         match picked {
@@ -374,28 +351,6 @@ impl Reproduce {
         }
     }
 
-    /// The app is closing: a build under way is cancelled and its staging
-    /// folder removed now, since the process will not wait for the build's
-    /// thread to drop it (that left a `.NAME.reproduce-PID` folder beside
-    /// the target). The target itself was never touched.
-    pub fn abandon(&mut self) {
-        if let Job::Thread {
-            progress,
-            staging,
-            write_lock,
-            ..
-        } = &self.job
-        {
-            progress.cancel();
-            // A write under way finishes first (milliseconds): the report is
-            // then in place, or its folder gone, and this removes nothing.
-            let _writing = write_lock
-                .lock()
-                .unwrap_or_else(std::sync::PoisonError::into_inner);
-            let _ = std::fs::remove_dir_all(staging);
-        }
-    }
-
     /// Checks and stages `dir` (a folder with something in it is refused
     /// unless `force`, and then [`Reproduce::confirm`] asks), then builds the
     /// report on a background thread and writes it there.
@@ -412,84 +367,79 @@ impl Reproduce {
         &mut self,
         dir: &std::path::Path,
         force: bool,
-    ) -> Result<sosmc_report::write::Staged, String> {
+    ) -> Result<platform::Staged, String> {
         self.open = true;
         if self.running() {
             return Err("a report is being built already".into());
         }
         self.typed = None;
-        match sosmc_report::write::stage(dir, force) {
+        match platform::stage_folder(dir, force) {
             Ok(s) => Ok(s),
-            Err(e @ sosmc_report::WriteError::NotEmpty(_)) => {
+            Err(StageError::NotEmpty(e)) => {
                 self.outcome = None;
                 self.confirm = Some(dir.to_path_buf());
                 Err(format!("{e}: replace its contents?"))
             }
-            Err(e) => Err(format!("{e} (nothing written)")),
+            Err(StageError::Other(e)) => Err(format!("{e} (nothing written)")),
         }
     }
 
     /// Builds the report on a background thread and writes it into the
     /// folder [`Reproduce::prepare_in`] staged.
-    pub fn start_staged(&mut self, staged: sosmc_report::write::Staged) -> Result<(), String> {
-        let progress = std::sync::Arc::new(sosmc_batch::Progress::new());
-        let (tx, rx) = std::sync::mpsc::channel();
-        let p = progress.clone();
+    pub fn start_staged(&mut self, staged: platform::Staged) -> Result<(), String> {
         let staging = staged.staging().to_path_buf();
-        let write_lock = std::sync::Arc::new(std::sync::Mutex::new(()));
+        let write_lock = Arc::new(Mutex::new(()));
         let lock = write_lock.clone();
-        let spawned = std::thread::Builder::new()
-            .name("sosmc-report".into())
-            .spawn(move || build_and_write(staged, &p, &tx, &lock));
-        match spawned {
-            Ok(_) => {
-                self.begin(Background::Threads);
-                self.job = Job::Thread {
-                    rx,
-                    progress,
-                    batch_from: None,
-                    staging,
-                    write_lock,
-                };
-                Ok(())
-            }
-            Err(e) => Err(format!("no thread could start: {e} (nothing written)")),
-        }
+        let handle = job::on_thread(
+            "sosmc-report",
+            "the report's thread stopped with an error (nothing written)",
+            Stop::InsideBatches,
+            move |ctx| build_and_write(staged, ctx, &lock),
+        )
+        .map_err(|e| format!("no thread could start: {e} (nothing written)"))?;
+        self.begin(Background::Threads);
+        self.job = Job::Off(Box::new(Off {
+            handle,
+            batch: None,
+            before: 0,
+            batch_from: None,
+            staging: Some((staging, write_lock)),
+        }));
+        Ok(())
     }
 }
 
 /// The background thread's work: build, then write (unless cancelled).
-#[cfg(not(target_arch = "wasm32"))]
 fn build_and_write(
-    staged: sosmc_report::write::Staged,
-    progress: &sosmc_batch::Progress,
-    tx: &std::sync::mpsc::Sender<Msg>,
-    write_lock: &std::sync::Mutex<()>,
-) {
+    staged: platform::Staged,
+    ctx: &Ctx<'_, ReportEvent, Finished>,
+    write_lock: &Mutex<()>,
+) -> Result<Finished, String> {
     let t0 = Instant::now();
-    let runner = sosmc_report::threads::runner(0, progress);
+    let runner = ctx.runner();
     let built =
         sosmc_report::build_with(&sosmc_report::Options::default(), &runner, &mut |f, w| {
             // The window is gone (the app closed): the build just finishes.
-            let _ = tx.send(Msg::Stage(f, w.to_string()));
+            ctx.emit(ReportEvent::Stage(Stage {
+                fraction: f,
+                what: w.to_string(),
+                runs: None,
+            }));
         });
     // Cancelled (or the app closing) is decided under the lock: once this
     // holds it, `abandon` waits for the write to end.
     let _writing = write_lock
         .lock()
         .unwrap_or_else(std::sync::PoisonError::into_inner);
-    if progress.is_cancelled() {
+    if ctx.stopped() {
         // `staged` is dropped: its folder goes, the target is untouched.
-        let _ = tx.send(Msg::Cancelled);
-        return;
+        return Ok(Finished::Cancelled);
     }
     let place = staged.target().display().to_string();
-    let done = built.and_then(|report| {
+    built.and_then(|report| {
         let html_bytes = report.html.len();
-        staged
-            .write(&report)
-            .map_err(|e| e.to_string())
-            .map(|()| Built {
+        staged.write(&report).map_err(|e| e.to_string()).map(|()| {
+            Finished::Built(Built {
                 place,
                 verdicts: report.verdict_line(),
                 claims: report
@@ -501,12 +451,30 @@ fn build_and_write(
                 html_bytes,
                 seconds: t0.elapsed().as_secs_f64(),
             })
-    });
-    let _ = tx.send(Msg::Done(done));
+        })
+    })
 }
 
-#[cfg(target_arch = "wasm32")]
 impl Reproduce {
+    /// The app is closing: a build under way is cancelled and its staging
+    /// folder removed now, since the process will not wait for the build's
+    /// thread to drop it (that left a `.NAME.reproduce-PID` folder beside
+    /// the target). The target itself was never touched. (The browser's
+    /// build has no folder: nothing to remove.)
+    pub fn abandon(&mut self) {
+        if let Job::Off(o) = &mut self.job
+            && let Some((staging, write_lock)) = &o.staging
+        {
+            o.handle.cancel();
+            // A write under way finishes first (milliseconds): the report is
+            // then in place, or its folder gone, and this removes nothing.
+            let _writing = write_lock
+                .lock()
+                .unwrap_or_else(std::sync::PoisonError::into_inner);
+            let _ = std::fs::remove_dir_all(staging);
+        }
+    }
+
     /// Builds the report in a web worker (or, with `main_thread` or when no
     /// worker starts, on the page's own thread) and offers it as a download.
     pub fn start_web(&mut self, main_thread: bool) -> Result<(), String> {
@@ -517,16 +485,18 @@ impl Reproduce {
         let worker = if main_thread {
             Err("asked to build on the page's own thread".to_string())
         } else {
-            super::reproduce_worker::ReportWorker::start()
+            job::report_on_worker(Finished::Page)
         };
         match worker {
-            Ok(w) => {
+            Ok(handle) => {
                 self.begin(Background::Workers);
-                self.job = Job::Worker {
-                    report: w,
+                self.job = Job::Off(Box::new(Off {
+                    handle,
                     batch: None,
                     before: 0,
-                };
+                    batch_from: None,
+                    staging: None,
+                }));
             }
             Err(e) => {
                 self.begin(Background::Frames);
@@ -540,36 +510,63 @@ impl Reproduce {
         Ok(())
     }
 
-    /// One frame of the worker's build: its progress, the robustness set's
-    /// batch started on the pool when it arrives and handed back when done,
-    /// then the report.
-    fn tick_worker(&mut self) {
-        let Job::Worker {
-            report,
-            batch,
-            before,
-        } = &mut self.job
-        else {
+    /// One frame of a build off the frame: its progress; in the browser the
+    /// robustness set's batch started on the pool when it arrives and handed
+    /// back when done; then the report (natively written by the thread, in
+    /// the browser offered here).
+    fn tick_off(&mut self) {
+        let Job::Off(o) = &mut self.job else {
             return;
         };
-        if let Some((f, what, runs)) = report.take_progress() {
-            self.fraction = f;
-            self.stage = what;
-            self.runs = runs;
-            *before = runs;
+        let Off {
+            handle,
+            batch,
+            before,
+            batch_from,
+            ..
+        } = &mut **o;
+        if let Some(n) = handle.runs() {
+            self.runs = n;
         }
-        let mut failed = report
-            .error()
-            .map(|e| format!("the report's web worker: {e}"));
-        if let Some(text) = report.take_spec() {
-            match serde_json::from_str::<sosmc::batch::Spec>(&text) {
-                Ok(spec) => {
-                    let n = spec.len();
-                    let mut r = super::runner::Runner::default();
-                    r.start(std::sync::Arc::new(spec), (0..n).collect());
-                    *batch = Some(r);
+        let on_worker = handle.backend() == Background::Workers;
+        let mut failed = None;
+        let mut ended = None;
+        let mut page = None;
+        for event in handle.poll() {
+            match event {
+                JobEvent::Progress(ReportEvent::Stage(s)) => {
+                    self.fraction = s.fraction;
+                    self.stage = s.what;
+                    match s.runs {
+                        Some(runs) => {
+                            self.runs = runs;
+                            *before = runs;
+                        }
+                        None => {
+                            *batch_from = (self.stage == sosmc_report::study::ROBUSTNESS_STAGE)
+                                .then_some(self.runs);
+                        }
+                    }
                 }
-                Err(e) => failed = Some(format!("the robustness set's batch: {e}")),
+                JobEvent::Progress(ReportEvent::Batch(text)) => {
+                    match serde_json::from_str::<sosmc::batch::Spec>(&text) {
+                        Ok(spec) => {
+                            let n = spec.len();
+                            let mut r = Runner::default();
+                            r.start(Arc::new(spec), (0..n).collect());
+                            *batch = Some(r);
+                        }
+                        Err(e) => failed = Some(format!("the robustness set's batch: {e}")),
+                    }
+                }
+                JobEvent::Done(Ok(Finished::Page(text))) => page = Some(text),
+                JobEvent::Done(Ok(Finished::Built(b))) => ended = Some(Outcome::Built(b)),
+                JobEvent::Done(Ok(Finished::Cancelled)) => ended = Some(Outcome::Cancelled),
+                JobEvent::Done(Err(e)) => ended = Some(Outcome::Failed(e)),
+                JobEvent::Failed(e) if on_worker => {
+                    failed = Some(format!("the report's web worker: {e}"));
+                }
+                JobEvent::Failed(e) => ended = Some(Outcome::Failed(e)),
             }
         }
         if let Some(b) = batch {
@@ -586,12 +583,7 @@ impl Reproduce {
                 self.note = Some(n.to_string());
             }
             if b.finished() {
-                let rows: Vec<Value> = b
-                    .rows()
-                    .iter()
-                    .map(crate::platform::workers::encode_row)
-                    .collect();
-                match report.send_rows(&Value::Array(rows).to_string()) {
+                match handle.send_rows(b.rows()) {
                     Ok(()) => {
                         self.fraction = 0.95;
                         self.stage = "writing the report".into();
@@ -600,11 +592,23 @@ impl Reproduce {
                 }
                 *batch = None;
             }
+        } else if ended.is_none()
+            && let Some(from) = *batch_from
+        {
+            // The robustness set's runs move the bar through its stage.
+            let total = sosmc_report::Options::default().robustness_runs();
+            let done = self.runs.saturating_sub(from).min(total);
+            self.fraction = batch_fraction(done, total);
+            self.stage = format!(
+                "{} ({done} of {total} runs)",
+                sosmc_report::study::ROBUSTNESS_STAGE
+            );
         }
-        let built = report.take_report();
         if let Some(e) = failed {
             self.finish(Outcome::Failed(e));
-        } else if let Some(text) = built {
+        } else if let Some(outcome) = ended {
+            self.finish(outcome);
+        } else if let Some(text) = page {
             let seconds = self.elapsed;
             self.deliver(&text, seconds);
         }
@@ -657,7 +661,7 @@ impl Reproduce {
             html_bytes: html.len(),
             seconds,
         };
-        let offered = crate::platform::download(DOWNLOAD_NAME, "text/html", &html);
+        let offered = platform::download(DOWNLOAD_NAME, "text/html", &html);
         self.html = Some(html);
         self.finish(match offered {
             Ok(()) => Outcome::Built(built),
@@ -668,7 +672,7 @@ impl Reproduce {
     /// Offers the last report's page again.
     pub fn download_again(&self) -> Result<(), String> {
         match &self.html {
-            Some(h) => crate::platform::download(DOWNLOAD_NAME, "text/html", h),
+            Some(h) => platform::download(DOWNLOAD_NAME, "text/html", h),
             None => Err("no report has been built yet".into()),
         }
     }
@@ -715,10 +719,8 @@ pub enum Prepared {
     /// The command starts nothing.
     Nothing,
     /// Natively: the staged folder the build writes into.
-    #[cfg(not(target_arch = "wasm32"))]
-    Staged(sosmc_report::write::Staged),
+    Staged(platform::Staged),
     /// In the browser: start, on the page's own thread if true.
-    #[cfg(target_arch = "wasm32")]
     Web(bool),
 }
 
@@ -726,7 +728,7 @@ impl Command {
     /// Refuses what this build cannot do: a folder in the browser (it
     /// offers the report as a download).
     pub fn check_here(&self) -> Result<(), String> {
-        if cfg!(target_arch = "wasm32") && self.dir.is_some() {
+        if !platform::PATHS && self.dir.is_some() {
             return Err("study.reproduce.dir: the browser offers the report as a download".into());
         }
         Ok(())
@@ -736,18 +738,19 @@ impl Command {
     /// refusal to start (a build under way, a folder that is busy or not a
     /// folder, a run natively without a folder).
     pub fn prepare(&self, r: &mut Reproduce) -> Result<Prepared, String> {
-        #[cfg(not(target_arch = "wasm32"))]
-        if let Some(dir) = &self.dir {
-            // Natively a cancel takes a run or two: a build under way still
-            // refuses the start, as it would after the cancel.
-            return r
-                .prepare_in(std::path::Path::new(dir), self.force)
-                .map(Prepared::Staged);
+        if platform::PATHS {
+            if let Some(dir) = &self.dir {
+                // Natively a cancel takes a run or two: a build under way still
+                // refuses the start, as it would after the cancel.
+                return r
+                    .prepare_in(std::path::Path::new(dir), self.force)
+                    .map(Prepared::Staged);
+            } else if self.run {
+                return Err(
+                    "study.reproduce.run: natively the hook names the folder (\"dir\")".into(),
+                );
+            }
         } else if self.run {
-            return Err("study.reproduce.run: natively the hook names the folder (\"dir\")".into());
-        }
-        #[cfg(target_arch = "wasm32")]
-        if self.run {
             // In the browser a cancel ends the build at once.
             if r.running() && !self.cancel {
                 r.open = true;
@@ -766,9 +769,7 @@ impl Command {
         }
         match start {
             Prepared::Nothing => Ok(()),
-            #[cfg(not(target_arch = "wasm32"))]
             Prepared::Staged(staged) => r.start_staged(staged),
-            #[cfg(target_arch = "wasm32")]
             Prepared::Web(main_thread) => r.start_web(main_thread),
         }
     }

@@ -4,21 +4,24 @@
 //! runner never blocks the frame. Where the runs happen depends on the
 //! platform ([`Background`]):
 //!
-//! - native: a background `std::thread` calling [`sosmc_batch::run`] on every
-//!   core, one chunk of indices at a time, so rows stream in while it runs and
-//!   a cancel keeps every run that finished;
-//! - wasm32: web workers (`crate::platform::workers::Workers`, built for wasm32 only) when they start, and
-//!   otherwise (or for the runs left when a worker fails) a few runs of
-//!   [`sosmc::batch::run_one`] inside each frame, ~[`FRAME_BUDGET_MS`] of them,
-//!   so the page never freezes.
+//! - the platform's pool ([`crate::platform::pool::Pool`]): natively a
+//!   background thread on every core, one chunk of indices at a time, so rows
+//!   stream in while it runs and a cancel keeps every run that finished; in
+//!   the browser web workers;
+//! - otherwise (no pool starts, or for the runs left when a web worker
+//!   fails, or on request) a few runs of [`sosmc::batch::run_one`] inside
+//!   each frame, ~[`FRAME_BUDGET_MS`] of them, so the page never freezes.
+//!
+//! May import: the platform's pool and backgrounds, the core.
 //!
 //! Every row depends only on the spec and its index, so whatever ran it, the
 //! rows put back in index order are the same (the tests compare them with
 //! [`sosmc::batch::run_serial`]).
 
 use crate::platform::background::{Background, FRAME_BUDGET_MS};
+use crate::platform::pool::{Pool, PoolState};
 use sosmc::batch::{Row, Spec, run_one};
-use std::collections::VecDeque;
+use std::collections::{HashSet, VecDeque};
 use std::sync::Arc;
 use web_time::Instant;
 
@@ -36,15 +39,8 @@ pub struct Poll {
 /// The backend's own state while it runs.
 enum Job {
     Idle,
-    #[cfg(not(target_arch = "wasm32"))]
-    Threads {
-        progress: Arc<sosmc_batch::Progress>,
-        rows: std::sync::mpsc::Receiver<Vec<Row>>,
-        thread: Option<std::thread::JoinHandle<()>>,
-        threads: usize,
-    },
-    #[cfg(target_arch = "wasm32")]
-    Workers(crate::platform::workers::Workers),
+    /// The platform's pool: threads natively, web workers in the browser.
+    Pool(Pool),
     Frames(VecDeque<usize>),
 }
 
@@ -84,16 +80,24 @@ impl Default for Runner {
 }
 
 impl Runner {
-    /// Starts `indices` of `spec` on the platform's best backend, dropping any
-    /// study under way (it is cancelled first). Indices past the end are skipped.
+    /// Starts `indices` of `spec` on the platform's pool, dropping any
+    /// study under way (it is cancelled first); in frames when no pool
+    /// starts. Indices past the end are skipped.
     pub fn start(&mut self, spec: Arc<Spec>, indices: Vec<usize>) {
         self.reset(spec, indices);
-        match Background::OFF_FRAME {
-            #[cfg(not(target_arch = "wasm32"))]
-            Background::Threads => self.start_threads(),
-            #[cfg(target_arch = "wasm32")]
-            Background::Workers => self.start_workers(),
-            _ => self.start_frames_here(),
+        let Some(spec) = self.spec.clone() else {
+            return;
+        };
+        match Pool::start(&spec, &self.indices) {
+            Ok(pool) => {
+                self.workers = pool.worker_count();
+                self.job = Job::Pool(pool);
+                self.backend = Pool::BACKEND;
+            }
+            Err(e) => {
+                self.note = Some(format!("{e}: running in frames"));
+                self.start_frames_here();
+            }
         }
     }
 
@@ -124,75 +128,6 @@ impl Runner {
         self.note = None;
     }
 
-    #[cfg(not(target_arch = "wasm32"))]
-    fn start_threads(&mut self) {
-        let Some(spec) = self.spec.clone() else {
-            return;
-        };
-        let threads = sosmc_batch::default_threads();
-        let progress = Arc::new(sosmc_batch::Progress::new());
-        let (tx, rx) = std::sync::mpsc::channel();
-        let indices = self.indices.clone();
-        let p = progress.clone();
-        // A few runs per thread per chunk: rows arrive every few tens of ms,
-        // and the pool's start-up per chunk stays negligible beside the runs.
-        let chunk = (threads * 4).max(8);
-        let spawned = std::thread::Builder::new()
-            .name("sosmc-study".into())
-            .spawn(move || {
-                for part in indices.chunks(chunk) {
-                    if p.is_cancelled() {
-                        break;
-                    }
-                    let out = sosmc_batch::run(&spec, part, threads, &p);
-                    // The receiver is gone: nobody wants the rows any more.
-                    if tx.send(out.rows).is_err() || out.cancelled {
-                        break;
-                    }
-                }
-            });
-        match spawned {
-            Ok(thread) => {
-                self.job = Job::Threads {
-                    progress,
-                    rows: rx,
-                    thread: Some(thread),
-                    threads,
-                };
-                self.backend = Background::Threads;
-                self.workers = threads;
-            }
-            Err(e) => {
-                self.note = Some(format!("no thread could start ({e}): running in frames"));
-                self.job = Job::Frames(self.indices.iter().copied().collect());
-                self.backend = Background::Frames;
-            }
-        }
-    }
-
-    #[cfg(target_arch = "wasm32")]
-    fn start_workers(&mut self) {
-        let text = match &self.spec {
-            Some(spec) => serde_json::to_string(&**spec),
-            None => return,
-        };
-        let started = text
-            .map_err(|e| e.to_string())
-            .and_then(|t| crate::platform::workers::Workers::start(&t, &self.indices, 0));
-        match started {
-            Ok(w) => {
-                self.workers = w.worker_count();
-                self.job = Job::Workers(w);
-                self.backend = Background::Workers;
-            }
-            Err(e) => {
-                self.note = Some(format!("{e}: running in frames"));
-                self.job = Job::Frames(self.indices.iter().copied().collect());
-                self.backend = Background::Frames;
-            }
-        }
-    }
-
     /// Takes what finished since the last call (for the frame backend: runs
     /// up to [`FRAME_BUDGET_MS`] now, at least one). Cheap when idle.
     pub fn poll(&mut self) -> Poll {
@@ -200,47 +135,34 @@ impl Runner {
         let mut finished = false;
         match &mut self.job {
             Job::Idle => {}
-            #[cfg(not(target_arch = "wasm32"))]
-            Job::Threads { rows, thread, .. } => loop {
-                match rows.try_recv() {
-                    Ok(mut r) => new.append(&mut r),
-                    Err(std::sync::mpsc::TryRecvError::Empty) => break,
-                    Err(std::sync::mpsc::TryRecvError::Disconnected) => {
+            Job::Pool(pool) => {
+                let state;
+                (new, state) = pool.take_rows();
+                match state {
+                    PoolState::Running => {}
+                    PoolState::Finished { lost } => {
                         finished = true;
-                        // The thread has ended (its sender is dropped); a
-                        // panic in it would show here.
-                        if let Some(t) = thread.take()
-                            && t.join().is_err()
-                        {
-                            self.note = Some("the study's thread stopped with an error".into());
+                        if lost.is_some() {
+                            self.note = lost;
                         }
-                        break;
                     }
-                }
-            },
-            #[cfg(target_arch = "wasm32")]
-            Job::Workers(w) => {
-                new = w.take_rows();
-                if let Some(e) = w.error() {
-                    // Finish what the workers did not on the frame backend.
-                    w.cancel();
-                    let mut have: std::collections::HashSet<usize> =
-                        self.rows.iter().map(|r| r.run).collect();
-                    have.extend(new.iter().map(|r| r.run));
-                    let rest: VecDeque<usize> = self
-                        .indices
-                        .iter()
-                        .copied()
-                        .filter(|i| !have.contains(i))
-                        .collect();
-                    self.note = Some(format!(
-                        "a web worker failed ({e}): the rest runs in frames"
-                    ));
-                    self.backend = Background::Frames;
-                    self.workers = 0;
-                    self.job = Job::Frames(rest);
-                } else if w.finished() {
-                    finished = true;
+                    PoolState::Failed(e) => {
+                        // Finish what the pool did not on the frame backend.
+                        let mut have: HashSet<usize> = self.rows.iter().map(|r| r.run).collect();
+                        have.extend(new.iter().map(|r| r.run));
+                        let rest: VecDeque<usize> = self
+                            .indices
+                            .iter()
+                            .copied()
+                            .filter(|i| !have.contains(i))
+                            .collect();
+                        self.note = Some(format!(
+                            "a web worker failed ({e}): the rest runs in frames"
+                        ));
+                        self.backend = Background::Frames;
+                        self.workers = 0;
+                        self.job = Job::Frames(rest);
+                    }
                 }
             }
             Job::Frames(queue) => {
@@ -286,10 +208,7 @@ impl Runner {
         self.cancelled = true;
         match &mut self.job {
             Job::Idle => {}
-            #[cfg(not(target_arch = "wasm32"))]
-            Job::Threads { progress, .. } => progress.cancel(),
-            #[cfg(target_arch = "wasm32")]
-            Job::Workers(w) => w.cancel(),
+            Job::Pool(pool) => pool.cancel(),
             Job::Frames(queue) => queue.clear(),
         }
     }
@@ -307,10 +226,7 @@ impl Runner {
     /// Runs finished so far.
     pub fn done(&self) -> usize {
         match &self.job {
-            #[cfg(not(target_arch = "wasm32"))]
-            Job::Threads { progress, .. } => progress.done().max(self.rows.len()),
-            #[cfg(target_arch = "wasm32")]
-            Job::Workers(w) => w.done().max(self.rows.len()),
+            Job::Pool(pool) => pool.done().max(self.rows.len()),
             Job::Idle | Job::Frames(_) => self.rows.len(),
         }
     }
@@ -341,11 +257,7 @@ impl Runner {
 
     /// Threads or workers computing (0 on the frame backend).
     pub fn worker_count(&self) -> usize {
-        match &self.job {
-            #[cfg(not(target_arch = "wasm32"))]
-            Job::Threads { threads, .. } => *threads,
-            _ => self.workers,
-        }
+        self.workers
     }
 
     /// Wall time since the start, s (frozen when it finished).
