@@ -362,19 +362,20 @@ impl SosmcApp {
                 }
             }
         };
-        #[cfg(not(target_arch = "wasm32"))]
-        let _ = (ctx, text);
-        #[cfg(not(target_arch = "wasm32"))]
-        match crate::platform::dialog_path(action) {
-            Some(path) => self.file_action_at(action, &path),
-            None => {
-                self.prompt = Some(PathPrompt {
-                    action,
-                    path: action.default_name(),
-                });
+        if crate::platform::PATHS {
+            // Natively the dialog, or a typed path when none opens; the
+            // text is made again for the path chosen.
+            match crate::platform::dialog_path(action) {
+                Some(path) => self.file_action_at(action, &path),
+                None => {
+                    self.prompt = Some(PathPrompt {
+                        action,
+                        path: action.default_name(),
+                    });
+                }
             }
+            return;
         }
-        #[cfg(target_arch = "wasm32")]
         match (action, text) {
             (FileAction::Import(side), _) => crate::platform::upload(
                 ctx,
@@ -396,8 +397,7 @@ impl SosmcApp {
         }
     }
 
-    /// Performs a file action on a path.
-    #[cfg(not(target_arch = "wasm32"))]
+    /// Performs a file action on a path (natively: the browser has none).
     pub fn file_action_at(&mut self, action: FileAction, path: &std::path::Path) {
         if let FileAction::Import(side) = action {
             match crate::platform::read_text(path) {
@@ -675,11 +675,21 @@ impl SosmcApp {
     }
 
     /// Does what the reference editor asked for: natively the dialog and the
-    /// read, in the browser the file picker; the answer goes back to the
-    /// editor (a file's text on a later frame in the browser).
-    #[cfg(not(target_arch = "wasm32"))]
+    /// read, in the browser the file picker (a typed path never shows
+    /// there); the answer goes back to the editor (a file's text on a later
+    /// frame in the browser).
     fn reference_csv(&mut self, ctx: &egui::Context, r: crate::ui::panels::reference::CsvRequest) {
         use crate::ui::panels::reference::{CsvReply, CsvRequest, offer_reply};
+        if !crate::platform::PATHS {
+            if r == CsvRequest::Pick {
+                crate::platform::upload(
+                    ctx,
+                    ".csv,text/csv,text/plain",
+                    crate::platform::Upload::ReferenceCsv,
+                );
+            }
+            return;
+        }
         let path = match r {
             CsvRequest::Pick => {
                 crate::platform::open_path("Import reference (CSV t,x,y,z,psi)", "CSV", "csv")
@@ -696,18 +706,6 @@ impl SosmcApp {
         offer_reply(ctx, reply);
     }
 
-    /// In the browser: the file picker (a typed path never shows there).
-    #[cfg(target_arch = "wasm32")]
-    fn reference_csv(&mut self, ctx: &egui::Context, r: crate::ui::panels::reference::CsvRequest) {
-        if r == crate::ui::panels::reference::CsvRequest::Pick {
-            crate::platform::upload(
-                ctx,
-                ".csv,text/csv,text/plain",
-                crate::platform::Upload::ReferenceCsv,
-            );
-        }
-    }
-
     /// Applies one action: the one place the panels' requests change the lab.
     pub fn apply(&mut self, ctx: &egui::Context, a: Action) {
         match a {
@@ -716,11 +714,8 @@ impl SosmcApp {
             Action::Sweep(a) => self.sweep_action(a),
             Action::Report(a) => self.reproduce_action(a),
             Action::File(a) => self.file_action(ctx, a),
-            #[cfg(not(target_arch = "wasm32"))]
-            Action::FileAt(a, path) => self.file_action_at(a, &path),
             // The browser has no typed paths: its prompt never shows.
-            #[cfg(target_arch = "wasm32")]
-            Action::FileAt(..) => {}
+            Action::FileAt(a, path) => self.file_action_at(a, &path),
             Action::ReferenceCsv(r) => self.reference_csv(ctx, r),
             Action::ResetLab => {
                 self.lab = Lab::default();
@@ -729,10 +724,11 @@ impl SosmcApp {
                 self.unread_link = None;
             }
             Action::CopyLink => {
-                #[cfg(target_arch = "wasm32")]
-                ctx.copy_text(crate::platform::page_url_with_hash(
-                    &crate::model::hash::encode(&self.lab),
-                ));
+                if crate::platform::ADDRESS_BAR {
+                    ctx.copy_text(crate::platform::page_url_with_hash(
+                        &crate::model::hash::encode(&self.lab),
+                    ));
+                }
                 self.notice = Some(("Link copied.".into(), false));
             }
             Action::ToggleTheme => self.dark = !self.dark,
@@ -823,8 +819,7 @@ fn file_menu_ui(ui: &mut Ui) -> Option<Action> {
             }
         }
     });
-    #[cfg(target_arch = "wasm32")]
-    {
+    if crate::platform::ADDRESS_BAR {
         ui.separator();
         let r = ui.button("Copy link to this experiment");
         crate::ui::widgets::record(ui, "file_copy_link", r.rect);

@@ -1,24 +1,31 @@
 //! The platform behind one door: what differs between the native window and
-//! the browser page. The app calls the same functions on both targets; this
-//! module (and its files) is where the `cfg(target_arch)` code lives.
+//! the browser page. The app and the studies call the same functions on both
+//! targets; this module (and its files) is where the `cfg(target_arch)` code
+//! lives.
 //!
 //! - the address bar's hash ([`location_hash`], [`page_url_with_hash`],
-//!   [`after_frame`] keeps it on the experiment): the page's, none natively;
-//! - files: natively a dialog (`open_path`, `save_path`, `pick_folder`, built
-//!   natively only) and `read_text`/`write_text`; in the browser a [`download`]
-//!   and an [`upload`] whose text arrives on a later frame in [`take_uploads`],
-//!   which the app drains in its logic step (nothing reaches into the app
-//!   or a panel from a callback);
-//! - background work: [`background::Background`], how a study's work runs
-//!   (threads, web workers or frames, one name each, and the platform's
-//!   choice); in the browser `workers` (the batch web-worker pool,
-//!   and `SingleWorker`, the one-job worker the optimiser and the report run
-//!   on, with its messages and errors handled once) and `warmup` (the simulation's
-//!   code warmed up after the first frames); natively the studies use
-//!   threads (`sosmc-batch`).
+//!   [`after_frame`] keeps it on the experiment; [`ADDRESS_BAR`]): the
+//!   page's, none natively;
+//! - files ([`PATHS`]): natively a dialog ([`dialog_path`], [`open_path`],
+//!   [`pick_folder`]), [`read_text`]/[`write_text`] and the report's folder
+//!   staged and written whole ([`stage_folder`], [`Staged`]); in the browser,
+//!   where those answer None or Err, a [`download`] and an [`upload`] whose
+//!   text arrives on a later frame in [`take_uploads`], which the app drains
+//!   in its logic step (nothing reaches into the app or a panel from a
+//!   callback);
+//! - background work, one way to start it: [`background::Background`], how
+//!   a study's work runs (threads, web workers or frames, one name each, and
+//!   the platform's choice); [`pool::Pool`], a batch on every core (a thread
+//!   over `sosmc-batch` natively, the web workers in the browser);
+//!   [`job::JobHandle`], one job off the frame (the optimiser's search, a
+//!   question, the report) on a thread natively or on the single web worker
+//!   in the browser. In the browser only, `workers` (the batch web-worker
+//!   pool and `SingleWorker`, the one-job worker, with its messages and
+//!   errors handled once) and `warmup` (the simulation's code warmed up after
+//!   the first frames).
 //!
-//! May import: the lab (the hash it writes) and `files::FileAction`; never the
-//! app, a panel or a study.
+//! May import: the lab (the hash it writes), `files::FileAction`, the core,
+//! `sosmc-report` and `sosmc-batch`; never the app, a panel or a study.
 
 use crate::model::lab::Side;
 
@@ -38,13 +45,16 @@ pub use web::*;
 
 #[cfg(target_arch = "wasm32")]
 pub mod warmup;
-/// Web workers for the studies' batches.
 #[cfg(target_arch = "wasm32")]
 pub mod workers;
 
-/// Whether this platform writes files and folders by path (natively); the
-/// browser offers downloads instead.
+/// Whether this platform reads and writes files and folders by path, through
+/// dialogs (natively); the browser uploads and offers downloads instead.
 pub const PATHS: bool = !cfg!(target_arch = "wasm32");
+
+/// Whether the lab has an address bar whose link reopens the experiment (the
+/// browser's page); natively a link is only read (`--link`).
+pub const ADDRESS_BAR: bool = cfg!(target_arch = "wasm32");
 
 /// Why a folder could not be staged for the report.
 #[derive(Clone, Debug, PartialEq, Eq)]

@@ -1,5 +1,5 @@
 //! A batch's runs on the platform's pool, the same API on both targets:
-//! natively a background `std::thread` calling [`sosmc_batch::run`] on every
+//! natively a background `std::thread` calling `sosmc_batch::run` on every
 //! core, one chunk of indices at a time (rows stream in while it runs, and a
 //! cancel keeps every run that finished); in the browser the web workers of
 //! `platform::workers` (built for wasm32 only), which a cancel terminates.

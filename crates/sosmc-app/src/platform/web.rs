@@ -165,3 +165,32 @@ pub fn stage_folder(_dir: &std::path::Path, _force: bool) -> Result<Staged, supe
 pub fn pick_folder(_title: &str) -> Option<std::path::PathBuf> {
     None
 }
+
+/// The browser has no file dialog: None (its files go through [`upload`]
+/// and [`download`]).
+pub fn dialog_path(_action: crate::model::files::FileAction) -> Option<std::path::PathBuf> {
+    None
+}
+
+/// The browser has no file dialog: None (a reference CSV is an [`upload`]).
+pub fn open_path(_title: &str, _filter: &str, _ext: &str) -> Option<std::path::PathBuf> {
+    None
+}
+
+/// The browser reads no paths: Err naming the path (never asked: its
+/// files arrive through [`upload`]).
+pub fn read_text(path: &std::path::Path) -> Result<String, String> {
+    Err(format!(
+        "cannot read {}: the browser reads files it is given, not paths",
+        path.display()
+    ))
+}
+
+/// The browser writes no paths: Err naming the path (never asked: its
+/// files leave through [`download`]).
+pub fn write_text(path: &std::path::Path, _text: &str) -> Result<(), String> {
+    Err(format!(
+        "cannot write {}: the browser offers downloads, not paths",
+        path.display()
+    ))
+}

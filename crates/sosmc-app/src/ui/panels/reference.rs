@@ -54,8 +54,8 @@ struct EditorState {
     hint: Option<String>,
     /// Why the last import was refused.
     csv_message: Option<String>,
-    /// The typed-path prompt shown when no native file dialog opens.
-    #[cfg(not(target_arch = "wasm32"))]
+    /// The typed-path prompt shown when no native file dialog opens (the
+    /// browser never answers `NoDialog`: it has no dialog to fail).
     typed_path: Option<String>,
 }
 
@@ -186,10 +186,7 @@ pub fn reference_ui(ui: &mut Ui, r: &mut ReferenceConfig, duration: f64) -> bool
     {
         Some(CsvReply::Text(text)) => changed |= take_csv(r, &mut st, &text),
         Some(CsvReply::Failed(e)) => st.csv_message = Some(e),
-        #[cfg(not(target_arch = "wasm32"))]
         Some(CsvReply::NoDialog) => st.typed_path = Some("reference.csv".into()),
-        #[cfg(target_arch = "wasm32")]
-        Some(CsvReply::NoDialog) => {}
         None => {}
     }
 
@@ -481,7 +478,6 @@ fn csv_ui(ui: &mut Ui, r: &mut ReferenceConfig, st: &mut EditorState) {
             ask(ui, CsvRequest::Pick);
         }
     });
-    #[cfg(not(target_arch = "wasm32"))]
     typed_path_ui(ui, st);
     match &r.path {
         Some(Path::Samples(s)) => {
@@ -504,7 +500,6 @@ fn csv_ui(ui: &mut Ui, r: &mut ReferenceConfig, st: &mut EditorState) {
 }
 
 /// The path typed by hand when no file dialog opened; "load" asks for it.
-#[cfg(not(target_arch = "wasm32"))]
 fn typed_path_ui(ui: &mut Ui, st: &mut EditorState) {
     let Some(mut path) = st.typed_path.take() else {
         return;
