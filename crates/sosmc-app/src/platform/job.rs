@@ -83,8 +83,10 @@ pub enum ReportEvent {
     Batch(String),
 }
 
-/// A job under way. Dropping it stops it (natively the thread ends after
-/// its step under way; in the browser the worker is terminated).
+/// A job under way. Dropping it stops reading it: in the browser the worker
+/// is terminated; natively the thread runs on, its [`Ctx::emit`] answering
+/// false from then on (the optimiser's search stops there; a question's or
+/// the report's work runs to its end, as it did on its own thread).
 pub struct JobHandle<E, T> {
     backend: Background,
     inner: Inner<E, T>,
@@ -284,16 +286,6 @@ mod imp {
         /// Natively the report's batch is flown on its own thread: Err.
         pub fn send_rows(&self, _rows: &[Row]) -> Result<(), String> {
             Err("natively the report flies its own batch".into())
-        }
-    }
-
-    impl<E, T> Drop for Inner<E, T> {
-        /// A job nobody will read stops (its thread ends after its step).
-        fn drop(&mut self) {
-            self.stop.store(true, Ordering::Relaxed);
-            if self.mode == Stop::InsideBatches {
-                self.progress.cancel();
-            }
         }
     }
 }
