@@ -171,6 +171,13 @@ fn motors_ui(ui: &mut Ui, sc: &Scenario, cand: &mut Scenario) {
 /// (min ≤ max, r > 0) decides whether the scenario takes it.
 fn limits_ui(ui: &mut Ui, sc: &Scenario, m: MotorConfig) -> MotorConfig {
     let hover = sc.plant.hover_omega_sq().max(0.0).sqrt();
+    let next = speed_limits_ui(ui, m, hover);
+    slew_limit_ui(ui, m, next, hover)
+}
+
+/// The speed range's switch and its two rows ([`limits_ui`]): `m` with
+/// `omega_min` and `omega_max` as the rows leave them.
+fn speed_limits_ui(ui: &mut Ui, m: MotorConfig, hover: f64) -> MotorConfig {
     let mut next = m;
     let mut speed = m.omega_min.is_some() || m.omega_max.is_some();
     ui.checkbox(&mut speed, "rotor speed limits").on_hover_text(
@@ -216,6 +223,12 @@ fn limits_ui(ui: &mut Ui, sc: &Scenario, m: MotorConfig) -> MotorConfig {
             next.omega_max = Some(hi);
         }
     }
+    next
+}
+
+/// The slew limit's switch and its row ([`limits_ui`]): `next` with the
+/// `slew` the row leaves, read from the motor as it was drawn, `m`.
+fn slew_limit_ui(ui: &mut Ui, m: MotorConfig, mut next: MotorConfig, hover: f64) -> MotorConfig {
     let mut slew = m.slew.is_some();
     ui.checkbox(&mut slew, "rotor slew limit")
         .on_hover_text("the rotor's acceleration is at most r: ω̇ = clamp((ω_d − ω)/τ, −r, r)");
@@ -270,6 +283,16 @@ fn sensors_ui(ui: &mut Ui, sc: &Scenario, cand: &mut Scenario) {
         return;
     };
     let mut next = cur;
+    fix_rows_ui(ui, &cur, &mut next);
+    imu_noise_ui(ui, &cur, &mut next);
+    if next != cur {
+        cand.sensors = Some(next);
+    }
+}
+
+/// The position fixes' rows ([`sensors_ui`]): their rate, latency and noise,
+/// read from `cur` and written into `next`.
+fn fix_rows_ui(ui: &mut Ui, cur: &SensorsConfig, next: &mut SensorsConfig) {
     ui.horizontal(|ui| {
         let label = ui.label("fixes");
         egui::ComboBox::from_id_salt("fix_rate")
@@ -315,6 +338,10 @@ fn sensors_ui(ui: &mut Ui, sc: &Scenario, cand: &mut Scenario) {
     {
         next.position.sigma_position = sigma_mm * 1e-3;
     }
+}
+
+/// The IMU's noise row ([`sensors_ui`]), read from `cur` and written into `next`.
+fn imu_noise_ui(ui: &mut Ui, cur: &SensorsConfig, next: &mut SensorsConfig) {
     // The IMU's noise as a multiple of the defaults (a BMI088's datasheet densities).
     let base = ImuConfig::default();
     let mut scale = cur.imu.gyro_noise / base.gyro_noise;
@@ -331,8 +358,5 @@ fn sensors_ui(ui: &mut Ui, sc: &Scenario, cand: &mut Scenario) {
     {
         next.imu.gyro_noise = base.gyro_noise * scale;
         next.imu.accel_noise = base.accel_noise * scale;
-    }
-    if next != cur {
-        cand.sensors = Some(next);
     }
 }
