@@ -709,63 +709,77 @@ fn optimum_at_speed(f: &Findings) -> Option<(Holds, Vec<DesignResult>)> {
 fn claim_notes(f: &Findings, claim: Claim, equal: Option<Holds>) -> Vec<String> {
     let mut notes = Vec::new();
     match claim {
-        Claim::StepResponse => notes.push(
+        Claim::Optimum => notes.push(optimum_note(f)),
+        c => notes.extend(judged_on(c).map(String::from)),
+    }
+    if let Some(h) = equal {
+        notes.push(equal_speed_note(f, h));
+    }
+    notes
+}
+
+/// How a claim's metrics are read, for the claims whose note is the same
+/// for every study (None for the others).
+fn judged_on(claim: Claim) -> Option<&'static str> {
+    match claim {
+        Claim::StepResponse => Some(
             "Judged on the flight's steps: the overshoot past each commanded step of x and y, and the \
              time to enter and stay within 5 % of it (capped at the step's length, so a step that never \
              settles reads as its length, not as infinity). The design ignores drag (K = 1), the plant \
-             has it."
-                .into(),
+             has it.",
         ),
-        Claim::Stability => notes.push(
+        Claim::Stability => Some(
             "Judged on the margins of the whole 12-state loop linearised at hover on the last waypoint, \
              broken at the actuator input of the x–θ and y–φ channels: the delay margin (the smallest \
              input delay that destabilises the loop) and the phase margin, higher being better; an \
              unstable loop has none (0). The paper calls a design stable when its poles are in the left \
-             half plane; every preset is, so the margins are what can tell them apart."
-                .into(),
+             half plane; every preset is, so the margins are what can tell them apart.",
         ),
-        Claim::Optimum => {
-            let at = |n: &str, k: &str| find(&f.fastest, n).and_then(|s| s.values.get(k)).copied();
-            let parts: Vec<String> = std::iter::once(REFERENCE)
-                .chain(PAPER)
-                .map(|n| {
-                    format!(
-                        "`{n}` ω0 = {}",
-                        at(n, "omega0").map_or("none".into(), crate::fmt::short)
-                    )
-                })
-                .collect();
-            notes.push(format!(
-                "\"Optimum\" asks two questions, each answered here. What a user flying the law wants: \
-                 the fastest design of each shape whose flight keeps peak |φ|, |θ| within {} rad (a hard \
-                 bound, found by bisection over ω0), judged on how well it tracks there, so the shapes \
-                 are compared at an equal tilt budget ({}); that is the verdict above. What the title \
-                 claims, asked so that speed cannot win it: the best shape at the reference's speed \
-                 (Nelder–Mead over the Hurwitz shapes from every prototype and preset, priced by {}); \
-                 a reading holds if it is level with that optimum, which is the verdict at equal speed.",
-                crate::fmt::short(crate::optimum::MAX_TILT),
-                parts.join(", "),
-                crate::optimum::COST
-            ));
-        }
-        Claim::Chattering => notes.push(
+        Claim::Chattering => Some(
             "Each design flown with the boundary layer Φ = 0.05 (the saturation function) against the same \
              design with Φ = 0 (the pure sign), on the chattering Σ|Δu| of the commanded torques u2, u3: \
              the claim holds when the saturation function lowers both for every reading, the reference's \
-             (λ + 2)³ included. It is a claim about the switching term, not about the poles."
-                .into(),
+             (λ + 2)³ included. It is a claim about the switching term, not about the poles.",
         ),
-        _ => {}
+        _ => None,
     }
-    if let Some(h) = equal {
-        notes.push(format!(
-            "At equal speed (every design re-timed to the reference's ω0 = p0^(1/3) = {}, its shape kept, \
-             so the comparison is of shapes alone) the same rule says the claim {}.",
-            crate::fmt::short(f.omega0),
-            h.text()
-        ));
-    }
-    notes
+}
+
+/// The two questions of "optimum", with the fastest ω0 of the reference and
+/// the paper's designs.
+fn optimum_note(f: &Findings) -> String {
+    let at = |n: &str, k: &str| find(&f.fastest, n).and_then(|s| s.values.get(k)).copied();
+    let parts: Vec<String> = std::iter::once(REFERENCE)
+        .chain(PAPER)
+        .map(|n| {
+            format!(
+                "`{n}` ω0 = {}",
+                at(n, "omega0").map_or("none".into(), crate::fmt::short)
+            )
+        })
+        .collect();
+    format!(
+        "\"Optimum\" asks two questions, each answered here. What a user flying the law wants: \
+         the fastest design of each shape whose flight keeps peak |φ|, |θ| within {} rad (a hard \
+         bound, found by bisection over ω0), judged on how well it tracks there, so the shapes \
+         are compared at an equal tilt budget ({}); that is the verdict above. What the title \
+         claims, asked so that speed cannot win it: the best shape at the reference's speed \
+         (Nelder–Mead over the Hurwitz shapes from every prototype and preset, priced by {}); \
+         a reading holds if it is level with that optimum, which is the verdict at equal speed.",
+        crate::fmt::short(crate::optimum::MAX_TILT),
+        parts.join(", "),
+        crate::optimum::COST
+    )
+}
+
+/// The equal-speed verdict's sentence.
+fn equal_speed_note(f: &Findings, h: Holds) -> String {
+    format!(
+        "At equal speed (every design re-timed to the reference's ω0 = p0^(1/3) = {}, its shape kept, \
+         so the comparison is of shapes alone) the same rule says the claim {}.",
+        crate::fmt::short(f.omega0),
+        h.text()
+    )
 }
 
 /// Every claim's verdict.
