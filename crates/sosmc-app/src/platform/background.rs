@@ -4,8 +4,9 @@
 //!
 //! Off the frame the platform offers native threads (`sosmc-batch`'s pool
 //! on every core, or one thread for a single job) or, in the browser, web
-//! workers (the batch pool of `platform::workers`, built for wasm32 only, or its `SingleWorker`);
-//! where neither starts, the work runs in frames on the page's (or the
+//! workers (the batch pool, or one worker for a single job), both started
+//! the same way on both targets: a batch through [`super::pool::Pool`], a
+//! job through [`super::job::JobHandle`]; where neither starts, the work runs in frames on the page's (or the
 //! window's) own thread, about [`FRAME_BUDGET_MS`] of it per frame so the
 //! UI keeps drawing. [`Background::OFF_FRAME`] is the platform's choice, the
 //! one `cfg(target_arch)` decision every study starts from.

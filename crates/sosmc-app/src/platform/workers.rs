@@ -15,6 +15,10 @@
 //! 1…32 runs).
 //!
 //! [`SosmcWorkers`] is the same pool for page scripts (the browser test).
+//! The lab starts the pool through `platform::pool` and the single worker
+//! through `platform::job`, never directly.
+//!
+//! May import: the core's batch types, web-sys; nothing of the lab.
 
 use serde_json::{Value, json};
 use sosmc::batch::{Cell, Row};
