@@ -497,3 +497,112 @@ mod imp {
         }
     }
 }
+
+#[cfg(all(test, not(target_arch = "wasm32")))]
+mod tests {
+    use super::*;
+
+    /// Polls until the job's last event (`Done` or `Failed`), all events in order.
+    fn wait<E: Clone, T>(h: &mut JobHandle<E, T>) -> Vec<JobEvent<E, T>> {
+        let mut all = Vec::new();
+        loop {
+            let got = h.poll();
+            let end = got
+                .iter()
+                .any(|e| matches!(e, JobEvent::Done(_) | JobEvent::Failed(_)));
+            all.extend(got);
+            if end {
+                return all;
+            }
+            std::thread::yield_now();
+        }
+    }
+
+    #[test]
+    fn a_thread_s_events_come_in_order_then_its_answer_and_nothing_after() {
+        let mut h = on_thread("sosmc-test", "lost", Stop::BetweenSteps, |ctx| {
+            for i in 0..3 {
+                ctx.emit(i);
+            }
+            Ok("answer")
+        })
+        .expect("a thread starts");
+        assert_eq!(h.backend(), Background::Threads);
+        let events = wait(&mut h);
+        assert_eq!(
+            events,
+            [0, 1, 2]
+                .map(JobEvent::Progress)
+                .into_iter()
+                .chain([JobEvent::Done(Ok("answer"))])
+                .collect::<Vec<_>>()
+        );
+        // The thread has ended since: no `Failed` follows its answer.
+        assert!(h.poll().is_empty());
+    }
+
+    #[test]
+    fn a_thread_that_ends_without_its_answer_fails_with_the_words_given() {
+        let mut h = on_thread::<u8, u8>(
+            "sosmc-test",
+            "the test's thread stopped with an error",
+            Stop::BetweenSteps,
+            |_| panic!("no answer"),
+        )
+        .expect("a thread starts");
+        assert_eq!(
+            wait(&mut h),
+            [JobEvent::Failed(
+                "the test's thread stopped with an error".into()
+            )]
+        );
+    }
+
+    #[test]
+    fn a_cancel_is_read_by_the_work_which_ends_with_its_answer() {
+        for mode in [Stop::BetweenSteps, Stop::InsideBatches] {
+            let mut h = on_thread("sosmc-test", "lost", mode, |ctx| {
+                ctx.emit(1);
+                while !ctx.stopped() {
+                    std::thread::yield_now();
+                }
+                Ok(())
+            })
+            .expect("a thread starts");
+            assert_eq!(h.cancel(), Ended::Later);
+            let events = wait(&mut h);
+            assert_eq!(events.last(), Some(&JobEvent::Done(Ok(()))), "{mode:?}");
+            assert_eq!(h.runs(), Some(0));
+        }
+    }
+
+    #[test]
+    fn peek_leaves_the_events_for_poll() {
+        let mut h = on_thread("sosmc-test", "lost", Stop::BetweenSteps, |ctx| {
+            ctx.emit(5);
+            Ok(())
+        })
+        .expect("a thread starts");
+        let events = wait(&mut h);
+        assert_eq!(events[0], JobEvent::Progress(5));
+        assert!(h.peek().is_empty());
+        // A second handle: peek before poll sees the step, poll still gets it.
+        let mut h = on_thread("sosmc-test", "lost", Stop::BetweenSteps, |ctx| {
+            ctx.emit(6);
+            Ok(())
+        })
+        .expect("a thread starts");
+        while h.peek().is_empty() {
+            std::thread::yield_now();
+        }
+        assert_eq!(h.peek(), [6]);
+        assert_eq!(h.poll().first(), Some(&JobEvent::Progress(6)));
+    }
+
+    #[test]
+    fn natively_no_web_worker_starts() {
+        assert!(report_on_worker(|t| t).is_err());
+        let problem = Problem::new(sosmc::Scenario::default());
+        assert!(optimise_on_worker(&problem).is_err());
+    }
+}
