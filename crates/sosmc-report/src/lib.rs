@@ -10,9 +10,9 @@
 //!
 //! Pure Rust with no files, threads or clock, so the lab can build the same
 //! report in the browser: batches go through the caller's `runner` (all
-//! cores natively with [`threads::runner`], `sosmc::batch::run_serial` in a
+//! cores natively with `threads::runner`, `sosmc::batch::run_serial` in a
 //! web worker on wasm32), and the caller writes the files (natively with
-//! [`write::write_dir`], whole or not at all; the browser offers the HTML as
+//! `write::write_dir`, whole or not at all; the browser offers the HTML as
 //! a download). The two native-only modules are what `sosmc reproduce` and
 //! the lab's "Reproduce the paper" button share.
 //!
