@@ -136,3 +136,61 @@ pub fn upload(ctx: &egui::Context, accept: &str, what: Upload) {
 pub fn take_uploads() -> Vec<(Upload, String)> {
     INBOX.with(|i| std::mem::take(&mut *i.borrow_mut()))
 }
+
+/// The browser has no folders: a staged folder is never made there.
+pub enum Staged {}
+
+impl Staged {
+    pub fn target(&self) -> &std::path::Path {
+        match *self {}
+    }
+
+    pub fn staging(&self) -> &std::path::Path {
+        match *self {}
+    }
+
+    pub fn write(self, _report: &sosmc_report::Report) -> Result<(), String> {
+        match self {}
+    }
+}
+
+/// The browser has no folders: always refused (it offers the report as a download).
+pub fn stage_folder(_dir: &std::path::Path, _force: bool) -> Result<Staged, super::StageError> {
+    Err(super::StageError::Other(
+        "the browser has no folders: it offers the report as a download".into(),
+    ))
+}
+
+/// The browser has no folder dialog: None.
+pub fn pick_folder(_title: &str) -> Option<std::path::PathBuf> {
+    None
+}
+
+/// The browser has no file dialog: None (its files go through [`upload`]
+/// and [`download`]).
+pub fn dialog_path(_action: crate::model::files::FileAction) -> Option<std::path::PathBuf> {
+    None
+}
+
+/// The browser has no file dialog: None (a reference CSV is an [`upload`]).
+pub fn open_path(_title: &str, _filter: &str, _ext: &str) -> Option<std::path::PathBuf> {
+    None
+}
+
+/// The browser reads no paths: Err naming the path (never asked: its
+/// files arrive through [`upload`]).
+pub fn read_text(path: &std::path::Path) -> Result<String, String> {
+    Err(format!(
+        "cannot read {}: the browser reads files it is given, not paths",
+        path.display()
+    ))
+}
+
+/// The browser writes no paths: Err naming the path (never asked: its
+/// files leave through [`download`]).
+pub fn write_text(path: &std::path::Path, _text: &str) -> Result<(), String> {
+    Err(format!(
+        "cannot write {}: the browser offers downloads, not paths",
+        path.display()
+    ))
+}
