@@ -53,11 +53,11 @@ export function checker(report) {
     return { tally, check };
 }
 
-/** Starts web/serve.py on a free port over dist/; resolves to { proc, url, host, port }. */
-export function startServer() {
+/** Starts web/serve.py on a free port over `dir` (dist/ unless told); resolves to { proc, url, host, port }. */
+export function startServer(dir = dist) {
     return new Promise((resolve, reject) => {
         const proc = spawn("python3", [path.join(root, "web/serve.py"), "--port", "0",
-            "--dir", dist, "--quiet"], { stdio: ["ignore", "pipe", "pipe"] });
+            "--dir", dir, "--quiet"], { stdio: ["ignore", "pipe", "pipe"] });
         let out = "";
         let errText = "";
         const timer = setTimeout(() => reject(new Error(`server printed no URL in 10 s: ${errText}`)), 10000);
