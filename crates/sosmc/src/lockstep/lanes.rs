@@ -74,9 +74,56 @@ impl F4 {
     }
 
     /// `f64::max` per lane (NaN loses to a number, as in the scalar code).
+    #[cfg(not(all(target_arch = "wasm32", target_feature = "simd128")))]
     #[inline(always)]
     pub fn max(self, o: Self) -> Self {
         self.zip(o, f64::max)
+    }
+
+    /// `f64::max` per lane on wasm `simd128`, three vector instructions.
+    ///
+    /// wasm32 has no instruction for `f64::max` (IEEE maxNum: a NaN loses to
+    /// a number); `f64x2.max` propagates NaN instead. So rustc calls libm's
+    /// `fmax` for it, the scalar loop and the lanes alike (one call per lane,
+    /// each lane taken out of its register and put back), which is
+    ///
+    /// ```text
+    /// fmax(x, y) = y           if x is NaN
+    ///              x < y ? y : x  otherwise
+    /// ```
+    ///
+    /// and `x < y ? y : x` is, lane by lane, the definition of `f64x2.pmax(x, y)`
+    /// (one `maxpd` on x86): here it is pmax with the NaN lanes of x replaced
+    /// by y, the same choice between the same two values for every input,
+    /// signed zeros and NaN included (test `max_and_clamp_are_the_scalar_functions`).
+    #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+    #[inline(always)]
+    pub fn max(self, o: Self) -> Self {
+        use std::arch::wasm32::{f64x2_ne, f64x2_pmax, v128_bitselect};
+        let (x, y) = (simd::to(self), simd::to(o));
+        simd::from(v128_bitselect(y, f64x2_pmax(x, y), f64x2_ne(x, x)))
+    }
+
+    /// `f64::clamp(lo, hi)` per lane (NaN stays NaN), for lo ≤ hi.
+    #[cfg(not(all(target_arch = "wasm32", target_feature = "simd128")))]
+    #[inline(always)]
+    pub fn clamp(self, lo: f64, hi: f64) -> Self {
+        self.map(|v| v.clamp(lo, hi))
+    }
+
+    /// `f64::clamp(lo, hi)` per lane on wasm `simd128`: two vector instructions.
+    ///
+    /// `f64::clamp` is `if x < lo { x = lo }; if x > hi { x = hi }`; the first
+    /// is `f64x2.pmax(x, lo)` (x < lo ? lo : x) and the second `f64x2.pmin(x, hi)`
+    /// (hi < x ? hi : x), by those instructions' definitions: the same
+    /// comparisons choosing between the same values, NaN and signed zeros included.
+    #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+    #[inline(always)]
+    pub fn clamp(self, lo: f64, hi: f64) -> Self {
+        use std::arch::wasm32::{f64x2_pmax, f64x2_pmin, f64x2_splat};
+        debug_assert!(lo <= hi);
+        let x = f64x2_pmax(simd::to(self), f64x2_splat(lo));
+        simd::from(f64x2_pmin(x, f64x2_splat(hi)))
     }
 
     /// Per lane: `self[j] <= o[j]` (false for NaN).
@@ -136,15 +183,32 @@ impl M4 {
     }
 
     /// True when every lane is set.
+    #[cfg(not(all(target_arch = "wasm32", target_feature = "simd128")))]
     #[inline(always)]
     pub fn all(self) -> bool {
         self.0.iter().fold(SET, |a, &b| a & b) != 0
     }
 
     /// True when some lane is set.
+    #[cfg(not(all(target_arch = "wasm32", target_feature = "simd128")))]
     #[inline(always)]
     pub fn any(self) -> bool {
         self.0.iter().fold(0, |a, &b| a | b) != 0
+    }
+
+    /// True when every lane is set: one `i64x2.all_true` on wasm `simd128`
+    /// (a lane is all ones or all zeros, so "nonzero" is "set").
+    #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+    #[inline(always)]
+    pub fn all(self) -> bool {
+        std::arch::wasm32::i64x2_all_true(std::arch::wasm32::u64x2(self.0[0], self.0[1]))
+    }
+
+    /// True when some lane is set: one `v128.any_true` on wasm `simd128`.
+    #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+    #[inline(always)]
+    pub fn any(self) -> bool {
+        std::arch::wasm32::v128_any_true(std::arch::wasm32::u64x2(self.0[0], self.0[1]))
     }
 
     /// Per lane: `yes[j]` where set, else `no[j]`, by the bits (a choice, no
@@ -205,6 +269,24 @@ impl Neg for F4 {
     }
 }
 
+/// The lanes as one wasm `v128` register and back (the two lanes are the
+/// register's two f64 lanes, in order).
+#[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+mod simd {
+    use super::F4;
+    use std::arch::wasm32::{f64x2, f64x2_extract_lane, v128};
+
+    #[inline(always)]
+    pub fn to(v: F4) -> v128 {
+        f64x2(v.0[0], v.0[1])
+    }
+
+    #[inline(always)]
+    pub fn from(v: v128) -> F4 {
+        F4([f64x2_extract_lane::<0>(v), f64x2_extract_lane::<1>(v)])
+    }
+}
+
 /// A 12-state vector, one run per lane (index with [`crate::state::idx`]).
 pub type State4 = [F4; crate::state::N_STATES];
 
@@ -231,19 +313,73 @@ mod tests {
     /// Each lane is its own scalar expression, rounding and NaN rules included.
     #[test]
     fn lanes_are_scalar_expressions() {
-        let a = F4([1.0, -0.0, f64::NAN, 3.0e300]);
-        let b = F4([3.0, 2.0, 1.0, 1.0e10]);
-        let c = F4([0.1, f64::INFINITY, 0.0, -1.0]);
+        // The first LANES of four values (two on wasm simd128).
+        let of = |v: [f64; 4]| F4::from_fn(|j| v[j]);
+        let a = of([1.0, -0.0, f64::NAN, 3.0e300]);
+        let b = of([3.0, 2.0, 1.0, 1.0e10]);
+        let c = of([0.1, f64::INFINITY, 0.0, -1.0]);
         let v = a * b + c / b - 2.0 * a;
         for j in 0..LANES {
             let s = a.0[j] * b.0[j] + c.0[j] / b.0[j] - 2.0 * a.0[j];
             assert_eq!(v.0[j].to_bits(), s.to_bits(), "lane {j}");
         }
         let m = a.max(F4::splat(0.5));
-        assert_eq!(m.0, [1.0, 0.5, 0.5, 3.0e300]);
+        assert_eq!(m.0[..], [1.0, 0.5, 0.5, 3.0e300][..LANES]);
         let pick = a.gt(F4::splat(0.0)).select(b, c);
         assert_eq!(pick.0[0], 3.0);
         assert_eq!(pick.0[1], f64::INFINITY);
-        assert_eq!(pick.0[2], 0.0, "NaN > 0 is false");
+        if LANES > 2 {
+            assert_eq!(pick.0[2], 0.0, "NaN > 0 is false");
+        }
+    }
+
+    /// `F4::max` and `F4::clamp` give each lane the scalar `f64::max` and
+    /// `f64::clamp`, bit for bit, over every pair of a set of awkward values
+    /// (NaN, ±0, ±∞, the subnormals, the guard's neighbours): on wasm
+    /// `simd128` they are vector instructions, not the scalar functions.
+    #[test]
+    fn max_and_clamp_are_the_scalar_functions() {
+        let g = crate::control::sosmc::COS_GUARD;
+        let vals = [
+            f64::NAN,
+            -f64::NAN,
+            0.0,
+            -0.0,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::MIN_POSITIVE / 4.0,
+            -f64::MIN_POSITIVE / 4.0,
+            1.0,
+            -1.0,
+            1.0 + f64::EPSILON,
+            -1.0 - f64::EPSILON,
+            g,
+            -g,
+            f64::from_bits(g.to_bits() + 1),
+            f64::from_bits(g.to_bits() - 1),
+            0.3,
+            -7.5e300,
+        ];
+        let bits = |v: F4| v.0.map(f64::to_bits);
+        for (i, &a) in vals.iter().enumerate() {
+            for (k, &b) in vals.iter().enumerate() {
+                // Each lane a different pair, so that a swap of lanes shows.
+                let x = F4::from_fn(|j| vals[(i + j) % vals.len()]);
+                let y = F4::from_fn(|j| vals[(k + 3 * j) % vals.len()]);
+                let want = F4::from_fn(|j| x.0[j].max(y.0[j]));
+                assert_eq!(
+                    bits(x.max(y)),
+                    bits(want),
+                    "max({a}, {b}) and the next lanes"
+                );
+            }
+            let x = F4::from_fn(|j| vals[(i + j) % vals.len()]);
+            let want = F4::from_fn(|j| x.0[j].clamp(-1.0, 1.0));
+            assert_eq!(
+                bits(x.clamp(-1.0, 1.0)),
+                bits(want),
+                "clamp({a}) and the next lanes"
+            );
+        }
     }
 }

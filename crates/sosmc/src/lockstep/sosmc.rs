@@ -7,13 +7,15 @@
 //! scalar law branches on a run's settings (Φ = 0 or not, the yaw frame, the
 //! thrust schedule and its guard), both sides are computed for the lanes and
 //! each lane keeps the side its own run takes; the other side's result is
-//! thrown away, never mixed in. The guards (`guard_cos`, `sat`, `max`) are the
-//! scalar functions applied per lane.
+//! thrown away, never mixed in. The guards are the scalar functions'
+//! operations on the lanes (`guard_cos`'s max and sign, `sat`'s clamp: [`F4::max`],
+//! [`F4::clamp`], each lane's bits those of the scalar function), or, for the
+//! sign function of Φ = 0, the scalar function applied per lane.
 
 use super::lanes::{F4, M4, State4};
 use super::trig::Trig4;
 use crate::control::placement::SURFACE_C3;
-use crate::control::sosmc::{COS_GUARD, Schedule, Sosmc, THRUST_GUARD, guard_cos, sat};
+use crate::control::sosmc::{COS_GUARD, Schedule, Sosmc, THRUST_GUARD, sat};
 use crate::reference::RefSample;
 use crate::state::idx;
 
@@ -81,6 +83,16 @@ pub struct Sosmc4 {
     unit_y: [F4; 4],
 }
 
+/// [`crate::control::sosmc::guard_cos`] per lane, in its operations: m = max(|c|, guard), then m
+/// where c ≥ 0 and −m elsewhere (NaN: −guard). Lane ops rather than the
+/// scalar function on each lane, so that on wasm `simd128` the max is one
+/// vector choice ([`F4::max`]) and not a libm call per lane.
+#[inline(always)]
+fn guard_cos4(c: F4) -> F4 {
+    let m = c.abs().max(F4::splat(COS_GUARD));
+    c.ge(F4::splat(0.0)).select(m, -m)
+}
+
 impl Sosmc4 {
     /// Puts one run's law into lane `j`.
     pub fn set_lane(&mut self, j: usize, law: &Sosmc) {
@@ -125,7 +137,7 @@ impl Sosmc4 {
     /// made only when some lane has Φ = 0.
     #[inline(always)]
     fn sat(&self, s: F4) -> F4 {
-        let layer = F4::from_fn(|j| (s.0[j] * self.inv_bl.0[j]).clamp(-1.0, 1.0));
+        let layer = (s * self.inv_bl).clamp(-1.0, 1.0);
         if self.layer.all() {
             return layer;
         }
@@ -147,8 +159,8 @@ impl Sosmc4 {
     /// 1/gx and 1/gy per lane, as `Sosmc::inv_gains`.
     #[inline(always)]
     fn inv_gains(&self, n: F4, rcc: F4, u1: F4, t: &Trig4) -> (F4, F4) {
-        let gphi = t.cphi.map(guard_cos);
-        let gpsi = t.cpsi.map(guard_cos);
+        let gphi = guard_cos4(t.cphi);
+        let gpsi = guard_cos4(t.cpsi);
         let fx = self.yaw.select(gphi, gphi * gpsi);
         let fy = self.yaw.select(F4::splat(1.0), gpsi);
         let fast = (!self.hover).and(u1.ge(self.floor));
@@ -249,6 +261,41 @@ impl Sosmc4 {
             u: [u1, u2, u3, u4],
             s: [s1, s2, s3, s4],
             c,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    /// The lanes' guard is the scalar `guard_cos` bit for bit, NaN and ±0 included.
+    #[test]
+    fn guard_cos4_is_the_scalar_guard() {
+        let vals = [
+            f64::NAN,
+            0.0,
+            -0.0,
+            COS_GUARD,
+            -COS_GUARD,
+            f64::from_bits(COS_GUARD.to_bits() - 1),
+            -f64::from_bits(COS_GUARD.to_bits() + 1),
+            0.05,
+            -0.05,
+            1.0,
+            -1.0,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        ];
+        for i in 0..vals.len() {
+            let c = F4::from_fn(|j| vals[(i + j) % vals.len()]);
+            let got = guard_cos4(c);
+            for j in 0..crate::lockstep::LANES {
+                let want = crate::control::sosmc::guard_cos(c.0[j]);
+                assert_eq!(got.0[j].to_bits(), want.to_bits(), "guard_cos({})", c.0[j]);
+            }
         }
     }
 }
