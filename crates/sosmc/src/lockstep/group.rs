@@ -37,6 +37,11 @@ struct Vectors {
     max_rate: F4,
     /// The runs' per-step metrics on quiet steps.
     acc: Acc4,
+    /// Each lane's step number k as f64 (exact: k < 2⁵³), counted on the
+    /// lanes (0 at a run's load, +1 a step) rather than converted from each
+    /// run's u64 counter every step: a conversion and a lane insert per lane
+    /// that wasm `simd128` makes one scalar instruction at a time.
+    k: F4,
 }
 
 impl Vectors {
@@ -52,6 +57,7 @@ impl Vectors {
         self.w.set_lane(j, &crate::plant::Wrench::default());
         self.max_translation.0[j] = sc.limits.max_translation.min(f64::MAX);
         self.max_rate.0[j] = sc.limits.max_rate.min(f64::MAX);
+        self.k.0[j] = 0.0;
     }
 
     /// Per lane, the filter of [`crate::sim`]'s divergence checks: every
@@ -166,7 +172,10 @@ fn run_group_body(runs: &[&Scenario], lanes: usize, opts: RunOptions) -> Vec<Sim
         // Before the runs' step counters move on: which lanes' metrics are a
         // quiet step on the lanes, and each lane's step.
         let quiet = M4::from_fn(|j| slots[j].as_ref().is_some_and(Lane::quiet));
-        let k = F4::from_fn(|j| slots[j].as_ref().map_or(0.0, |r| r.k as f64));
+        // Each running lane's step, as its run's own counter says (idle
+        // lanes count on; nothing reads them).
+        let k = v.k;
+        debug_assert!((0..LANES).all(|j| slots[j].as_ref().is_none_or(|r| r.k as f64 == k.0[j])));
         for j in 0..LANES {
             let Some(run) = slots[j].as_mut() else {
                 continue;
@@ -203,6 +212,7 @@ fn run_group_body(runs: &[&Scenario], lanes: usize, opts: RunOptions) -> Vec<Sim
         v.prev_ang = ang;
         v.prev_trig = trig;
         v.x = rk4_step(&v.plant, &x, &trig, &mixed.u, &v.w, v.dt, idle);
+        v.k = v.k + 1.0;
     }
     results.into_iter().flatten().collect()
 }
