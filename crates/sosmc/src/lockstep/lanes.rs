@@ -328,8 +328,8 @@ mod tests {
         let pick = a.gt(F4::splat(0.0)).select(b, c);
         assert_eq!(pick.0[0], 3.0);
         assert_eq!(pick.0[1], f64::INFINITY);
-        if LANES > 2 {
-            assert_eq!(pick.0[2], 0.0, "NaN > 0 is false");
+        if let Some(&v) = pick.0.get(2) {
+            assert_eq!(v, 0.0, "NaN > 0 is false");
         }
     }
 
