@@ -17,10 +17,11 @@
 // medians, and each page's per-round ratios to the first page; writes
 // target/e2e/bench-pages.json.
 
-import { mkdirSync, readFileSync, readdirSync, writeFileSync, existsSync } from "node:fs";
+import { mkdirSync, writeFileSync, existsSync } from "node:fs";
 import { loadavg } from "node:os";
 import path from "node:path";
 import { chromium } from "playwright-core";
+import { rendererCpu, workersCpuS } from "./worker-cpu.mjs";
 import { root, outDir, chromiumPath, viewport, launchArgs, startServer, stopServer } from "./harness.mjs";
 
 const args = process.argv.slice(2);
@@ -51,49 +52,6 @@ const median = (xs) => {
     const n = s.length;
     return n === 0 ? NaN : n % 2 ? s[(n - 1) / 2] : (s[n / 2 - 1] + s[n / 2]) / 2;
 };
-
-/** utime + stime of a /proc stat line, in seconds, and the parent pid. */
-function procStat(file) {
-    const stat = readFileSync(file, "utf8");
-    const f = stat.slice(stat.lastIndexOf(")") + 2).split(" ");
-    return { ppid: Number(f[1]), cpu: (Number(f[11]) + Number(f[12])) / 100 };
-}
-
-/** This process's renderers' CPU seconds: each one's total and each live thread's. */
-function rendererCpu() {
-    const procs = [];
-    for (const d of readdirSync("/proc")) {
-        if (!/^\d+$/.test(d)) continue;
-        try {
-            procs.push({ pid: Number(d), ...procStat(`/proc/${d}/stat`), cmd: readFileSync(`/proc/${d}/cmdline`, "utf8") });
-        } catch {
-            // ended meanwhile
-        }
-    }
-    const mine = new Set([process.pid]);
-    for (let grew = true; grew;) {
-        grew = false;
-        for (const p of procs) if (!mine.has(p.pid) && mine.has(p.ppid)) { mine.add(p.pid); grew = true; }
-    }
-    const snap = { total: 0, threads: new Map() };
-    for (const p of procs.filter((p) => mine.has(p.pid) && p.cmd.includes("--type=renderer"))) {
-        snap.total += p.cpu;
-        for (const t of readdirSync(`/proc/${p.pid}/task`)) {
-            try {
-                snap.threads.set(`${p.pid}/${t}`, procStat(`/proc/${p.pid}/task/${t}/stat`).cpu);
-            } catch {
-                // ended meanwhile
-            }
-        }
-    }
-    return snap;
-}
-
-function workersCpuS(before, after) {
-    let kept = 0;
-    for (const [t, cpu] of after.threads) if (before.threads.has(t)) kept += cpu - before.threads.get(t);
-    return after.total - before.total - kept;
-}
 
 const servers = [];
 let browser = null;

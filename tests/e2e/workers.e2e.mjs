@@ -46,10 +46,11 @@
 // Writes target/e2e/workers-report.json. Closing line: `workers-e2e: N passed, N failed`.
 
 import { spawnSync } from "node:child_process";
-import { mkdirSync, mkdtempSync, rmSync, writeFileSync, existsSync, readdirSync, readFileSync } from "node:fs";
+import { mkdirSync, mkdtempSync, rmSync, writeFileSync, existsSync } from "node:fs";
 import { tmpdir } from "node:os";
 import path from "node:path";
 import { chromium } from "playwright-core";
+import { rendererCpu, workersCpuS } from "./worker-cpu.mjs";
 import { root, dist, outDir, chromiumPath, viewport, launchArgs, fail, CheckFailed, checker, overallGuard, missingFromDist, stopServer, startServer } from "./harness.mjs";
 
 const goalS = Number(process.env.SOSMC_E2E_WORKERS_GOAL_S ?? 6);
@@ -105,64 +106,6 @@ const pct = (xs, p) => {
     return s.length ? s[Math.min(s.length - 1, Math.floor((p / 100) * s.length))] : NaN;
 };
 const f1 = (v) => (typeof v === "number" ? v.toFixed(1) : String(v));
-
-/** utime + stime of a /proc stat line, in seconds, and the parent pid. */
-function procStat(file) {
-    const stat = readFileSync(file, "utf8");
-    // Fields after the command's closing parenthesis: state ppid ... utime(14) stime(15).
-    const f = stat.slice(stat.lastIndexOf(")") + 2).split(" ");
-    return { ppid: Number(f[1]), cpu: (Number(f[11]) + Number(f[12])) / 100 };
-}
-
-/**
- * A snapshot of this browser's renderer processes' CPU seconds (user + system),
- * from /proc (Linux; null elsewhere): each process's total (which keeps the time
- * of threads that have ended) and each of its live threads'. The dedicated
- * workers run as threads of their page's renderer and end with the batch, so
- * `workersCpuS(before, after)` is the renderers' CPU time over the batch less
- * that of the threads alive at both ends (the page's own thread, the thread
- * pool that compiles wasm): the workers' CPU time, which a machine shared with
- * other work does not stretch the way it stretches wall time.
- */
-function rendererCpu() {
-    try {
-        const procs = [];
-        for (const d of readdirSync("/proc")) {
-            if (!/^\d+$/.test(d)) continue;
-            try {
-                procs.push({ pid: Number(d), ...procStat(`/proc/${d}/stat`), cmd: readFileSync(`/proc/${d}/cmdline`, "utf8") });
-            } catch {
-                // a process that ended meanwhile
-            }
-        }
-        const mine = new Set([process.pid]);
-        for (let grew = true; grew;) {
-            grew = false;
-            for (const p of procs) if (!mine.has(p.pid) && mine.has(p.ppid)) { mine.add(p.pid); grew = true; }
-        }
-        const snap = { total: 0, threads: new Map() };
-        for (const p of procs.filter((p) => mine.has(p.pid) && p.cmd.includes("--type=renderer"))) {
-            snap.total += p.cpu;
-            for (const t of readdirSync(`/proc/${p.pid}/task`)) {
-                try {
-                    snap.threads.set(`${p.pid}/${t}`, procStat(`/proc/${p.pid}/task/${t}/stat`).cpu);
-                } catch {
-                    // a thread that ended meanwhile
-                }
-            }
-        }
-        return snap;
-    } catch {
-        return null;
-    }
-}
-
-function workersCpuS(before, after) {
-    if (!before || !after) return null;
-    let kept = 0;
-    for (const [t, cpu] of after.threads) if (before.threads.has(t)) kept += cpu - before.threads.get(t);
-    return after.total - before.total - kept;
-}
 
 /** A fresh page (its own context: its own caches and compiled code) on the lab at `url`. */
 async function openLab(url) {
