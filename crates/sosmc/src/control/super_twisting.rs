@@ -101,6 +101,16 @@ impl SuperTwisting {
         }
     }
 
+    /// The surfaces (the SOSMC's, whose reaching term this law replaces).
+    pub(crate) fn surfaces(&self) -> &Sosmc {
+        &self.surfaces
+    }
+
+    /// k1 and k2 of the four surfaces.
+    pub(crate) fn gains(&self) -> &SuperTwistingGains {
+        &self.gains
+    }
+
     fn evaluate(&self, inp: &ControlInput) -> ControlOutput {
         let twist = Twist {
             gains: &self.gains,

@@ -12,17 +12,19 @@ use super::mixer::Mixer4;
 use super::pid::Pid4;
 use super::plant::{Derived4, Wrench4, rk4_step};
 use super::sosmc::{Output4, Ref4, Sosmc4};
+use super::super_twisting::SuperTwisting4;
 use super::trig::{Trig4, fresh_trig};
 use crate::control::ControlOutput;
 use crate::control::pid::Pid;
 use crate::control::sosmc::{COS_GUARD, Sosmc};
+use crate::control::super_twisting::SuperTwisting;
 use crate::mixer::Mixed;
 use crate::scenario::Scenario;
 use crate::sim::{RunOptions, SimResult};
 use crate::state::idx;
 
 /// A law the lanes fly: one run's law per lane, computed for all lanes at
-/// once with the scalar law's operations ([`Sosmc4`], [`Pid4`]).
+/// once with the scalar law's operations ([`Sosmc4`], [`Pid4`], [`SuperTwisting4`]).
 pub trait Law4: Default {
     /// Puts the law of run `sc` into lane `j` (from its start: no state kept).
     fn load(&mut self, j: usize, sc: &Scenario);
@@ -51,6 +53,18 @@ impl Law4 for Pid4 {
     #[inline(always)]
     fn compute(&mut self, x: &State4, t: &Trig4, r: &Ref4, dt: F4) -> Output4 {
         Pid4::compute(self, x, t, r, dt)
+    }
+}
+
+impl Law4 for SuperTwisting4 {
+    fn load(&mut self, j: usize, sc: &Scenario) {
+        let c = &sc.controller;
+        let law = SuperTwisting::new(&c.model, c.gains, c.placement, c.super_twisting);
+        self.set_lane(j, &law);
+    }
+    #[inline(always)]
+    fn compute(&mut self, x: &State4, t: &Trig4, r: &Ref4, dt: F4) -> Output4 {
+        SuperTwisting4::compute(self, x, t, r, dt)
     }
 }
 

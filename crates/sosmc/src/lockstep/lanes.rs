@@ -73,6 +73,13 @@ impl F4 {
         self.map(f64::abs)
     }
 
+    /// √x per lane: IEEE square root, correctly rounded on every target, so
+    /// the vector instruction gives each lane the scalar `f64::sqrt`'s bits.
+    #[inline(always)]
+    pub fn sqrt(self) -> Self {
+        self.map(f64::sqrt)
+    }
+
     /// `f64::max` per lane (NaN loses to a number, as in the scalar code).
     #[cfg(not(all(target_arch = "wasm32", target_feature = "simd128")))]
     #[inline(always)]

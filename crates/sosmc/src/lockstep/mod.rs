@@ -20,8 +20,9 @@
 //!
 //! What it covers: the ideal loop (no control period, delay or motors), RK4
 //! with the control held over the step (the default `control_update`), the
-//! SOSMC with the explicit reaching law (the default) and the PID baseline
-//! ([`pid`]), each law in groups of its own. Any other scenario runs through
+//! SOSMC with the explicit reaching law (the default), the PID baseline
+//! ([`pid`]) and the super-twisting law ([`super_twisting`]), each law in
+//! groups of its own. Any other scenario runs through
 //! [`crate::sim`] as before ([`qualifies`]).
 
 pub mod group;
@@ -32,6 +33,7 @@ pub mod mixer;
 pub mod pid;
 pub mod plant;
 pub mod sosmc;
+pub mod super_twisting;
 pub mod trig;
 
 #[cfg(all(test, not(target_arch = "wasm32")))]
@@ -55,8 +57,8 @@ pub const DEFAULT_LANES: usize = LANES;
 pub const DEFAULT_LANES: usize = 1;
 
 /// True when the lockstep step covers this scenario: the ideal loop, RK4 with
-/// the control held over the step, the SOSMC with explicit sliding or the
-/// PID, the law on the true state (no sensors).
+/// the control held over the step, the SOSMC with explicit sliding, the PID
+/// or the super-twisting law, the law on the true state (no sensors).
 pub fn qualifies(sc: &Scenario) -> bool {
     sc.integrator == Method::Rk4
         && sc.control_update == ControlUpdate::Held
@@ -70,6 +72,22 @@ pub fn qualifies(sc: &Scenario) -> bool {
 enum Law {
     Sosmc,
     Pid,
+    SuperTwisting,
+}
+
+impl Law {
+    const ALL: [Law; 3] = [Law::Sosmc, Law::Pid, Law::SuperTwisting];
+
+    /// Flies a group of this law's runs (see [`group::run_group`]).
+    fn run_group(self, runs: &[&Scenario], lanes: usize, opts: RunOptions) -> Vec<SimResult> {
+        match self {
+            Law::Sosmc => group::run_group::<sosmc::Sosmc4>(runs, lanes, opts),
+            Law::Pid => group::run_group::<pid::Pid4>(runs, lanes, opts),
+            Law::SuperTwisting => {
+                group::run_group::<super_twisting::SuperTwisting4>(runs, lanes, opts)
+            }
+        }
+    }
 }
 
 fn law_of(sc: &Scenario) -> Option<Law> {
@@ -77,8 +95,10 @@ fn law_of(sc: &Scenario) -> Option<Law> {
         ControllerKind::Sosmc if sc.controller.gains.sliding == Sliding::Explicit => {
             Some(Law::Sosmc)
         }
+        ControllerKind::Sosmc => None,
         ControllerKind::Pid => Some(Law::Pid),
-        _ => None,
+        // The super-twisting's reaching term is its own: `sliding` is not read.
+        ControllerKind::SuperTwisting => Some(Law::SuperTwisting),
     }
 }
 
@@ -92,39 +112,31 @@ pub fn run_all(
 ) -> Vec<Result<SimResult, ScenarioError>> {
     let mut out: Vec<Option<Result<SimResult, ScenarioError>>> =
         (0..scenarios.len()).map(|_| None).collect();
+    let law = |sc: &Scenario| if qualifies(sc) { law_of(sc) } else { None };
     // One group per law; a lone qualifying run of a law would fly on one
     // lane of four: it flies alone.
-    let count = |law: Law| {
-        scenarios
-            .iter()
-            .filter(|sc| qualifies(sc) && law_of(sc) == Some(law))
-            .count()
-    };
-    let grouped = |law: Law| lanes > 1 && count(law) > 1;
-    let (sosmc_grouped, pid_grouped) = (grouped(Law::Sosmc), grouped(Law::Pid));
-    let (mut sosmc, mut pid) = ((Vec::new(), Vec::new()), (Vec::new(), Vec::new()));
+    let grouped =
+        |l: Law| lanes > 1 && scenarios.iter().filter(|sc| law(sc) == Some(l)).count() > 1;
+    let grouped = Law::ALL.map(grouped);
+    // Each law's runs and their places in `scenarios`.
+    let mut groups: [(Vec<&Scenario>, Vec<usize>); 3] = Default::default();
     for (i, sc) in scenarios.iter().enumerate() {
-        let law = if qualifies(sc) { law_of(sc) } else { None };
-        match (sc.validate(), law) {
+        match (sc.validate(), law(sc)) {
             (Err(e), _) => out[i] = Some(Err(e)),
-            (Ok(()), Some(Law::Sosmc)) if sosmc_grouped => {
-                sosmc.0.push(*sc);
-                sosmc.1.push(i);
-            }
-            (Ok(()), Some(Law::Pid)) if pid_grouped => {
-                pid.0.push(*sc);
-                pid.1.push(i);
+            (Ok(()), Some(l)) if grouped[l as usize] => {
+                groups[l as usize].0.push(*sc);
+                groups[l as usize].1.push(i);
             }
             (Ok(()), _) => out[i] = Some(crate::sim::run_with(sc, opts)),
         }
     }
-    let flown = group::run_group::<sosmc::Sosmc4>(&sosmc.0, lanes, opts);
-    for (i, r) in sosmc.1.into_iter().zip(flown) {
-        out[i] = Some(Ok(r));
-    }
-    let flown = group::run_group::<pid::Pid4>(&pid.0, lanes, opts);
-    for (i, r) in pid.1.into_iter().zip(flown) {
-        out[i] = Some(Ok(r));
+    for (l, (runs, places)) in Law::ALL.into_iter().zip(groups) {
+        if runs.is_empty() {
+            continue;
+        }
+        for (i, r) in places.into_iter().zip(l.run_group(&runs, lanes, opts)) {
+            out[i] = Some(Ok(r));
+        }
     }
     out.into_iter()
         .map(|r| {

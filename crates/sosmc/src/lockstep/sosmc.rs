@@ -46,6 +46,35 @@ pub struct Output4 {
     pub c: [F4; 8],
 }
 
+/// The reaching term R of each surface on the lanes, as the scalar
+/// `control::sosmc::Reaching`: `term` is R of surface `i` (0…3 for s1…s4) at
+/// `s`, `plus` is `base + R` for the fully actuated surfaces, summed as the
+/// scalar law sums it.
+pub trait Reach4 {
+    fn term(&self, i: usize, s: F4) -> F4;
+    #[inline(always)]
+    fn plus(&self, base: F4, i: usize, s: F4) -> F4 {
+        base + self.term(i, s)
+    }
+}
+
+/// The explicit term ε·sat(s/Φ) + n·s, with the scalar `Explicit`'s sums.
+struct Explicit4<'a>(&'a Sosmc4);
+
+impl Reach4 for Explicit4<'_> {
+    #[inline(always)]
+    fn term(&self, i: usize, s: F4) -> F4 {
+        let l = self.0;
+        l.eps[i] * l.sat(s) + l.n[i] * s
+    }
+    /// (base + ε·sat(s/Φ)) + n·s, the explicit law's sum for u1 and u4.
+    #[inline(always)]
+    fn plus(&self, base: F4, i: usize, s: F4) -> F4 {
+        let l = self.0;
+        base + l.eps[i] * l.sat(s) + l.n[i] * s
+    }
+}
+
 /// Each lane's law: its model's coefficients, gains and design.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Sosmc4 {
@@ -144,18 +173,6 @@ impl Sosmc4 {
         self.layer.select(layer, s.map(|v| sat(v, 0.0)))
     }
 
-    /// ε·sat(s/Φ) + n·s of surface `i`.
-    #[inline(always)]
-    fn term(&self, i: usize, s: F4) -> F4 {
-        self.eps[i] * self.sat(s) + self.n[i] * s
-    }
-
-    /// (base + ε·sat(s/Φ)) + n·s, the explicit law's sum for u1 and u4.
-    #[inline(always)]
-    fn plus(&self, base: F4, i: usize, s: F4) -> F4 {
-        base + self.eps[i] * self.sat(s) + self.n[i] * s
-    }
-
     /// 1/gx and 1/gy per lane, as `Sosmc::inv_gains`.
     #[inline(always)]
     fn inv_gains(&self, n: F4, rcc: F4, u1: F4, t: &Trig4) -> (F4, F4) {
@@ -175,17 +192,24 @@ impl Sosmc4 {
         (fast.select(igx, sx), fast.select(igy, sy))
     }
 
-    /// The law at the step's start, per lane: `x` the measured states, `t`
-    /// their sin/cos, `r` the references.
+    /// The explicit law at the step's start, per lane: `x` the measured
+    /// states, `t` their sin/cos, `r` the references.
     #[inline(always)]
     pub fn compute(&self, x: &State4, t: &Trig4, r: &Ref4) -> Output4 {
+        self.law(x, t, r, &Explicit4(self))
+    }
+
+    /// The law on the SOSMC's surfaces with the reaching term `reach`, per
+    /// lane (`Sosmc::law`): the explicit one, or the super-twisting's.
+    #[inline(always)]
+    pub fn law<R: Reach4>(&self, x: &State4, t: &Trig4, r: &Ref4, reach: &R) -> Output4 {
         let (dphi, dtheta, dpsi) = (x[idx::DPHI], x[idx::DTHETA], x[idx::DPSI]);
 
         let ez = r.pos[2] - x[idx::Z];
         let dez = r.vel[2] - x[idx::DZ];
         let s1 = self.cz * ez + dez;
         let rcc = 1.0 / (t.cphi * t.ctheta).max(F4::splat(COS_GUARD));
-        let n1 = self.plus(
+        let n1 = reach.plus(
             self.g + r.acc[2] + self.cz * dez - self.a11 * x[idx::DZ],
             0,
             s1,
@@ -196,7 +220,7 @@ impl Sosmc4 {
         let depsi = r.vel[3] - dpsi;
         let s2 = self.cpsi * epsi + depsi;
         let u4 = self.jz
-            * self.plus(
+            * reach.plus(
                 r.acc[3] + self.cpsi * depsi - self.a7 * dphi * dtheta - self.a8 * dpsi,
                 1,
                 s2,
@@ -251,11 +275,11 @@ impl Sosmc4 {
         let s3 = igx * (k1 * dex + k0 * ex) - (c3 * dtheta + c4 * x[idx::THETA]);
         let rest3 = igx * (k1 * eax + k0 * dex_rate) / c3
             - (c4 * dtheta / c3 + self.a4 * dphi * dpsi + self.a5 * dphi + self.a6 * dtheta);
-        let u3 = self.jy_l * (rest3 + self.term(2, s3) / c3);
+        let u3 = self.jy_l * (rest3 + reach.term(2, s3) / c3);
         let s4 = igy * (k5 * dey + k4 * ey) - (c7 * dphi + c8 * x[idx::PHI]);
         let rest4 = igy * (k5 * eay + k4 * dey_rate) / c7
             - (c8 * dphi / c7 + self.a1 * dtheta * dpsi + self.a2 * dtheta + self.a3 * dphi);
-        let u2 = self.jx_l * (rest4 + self.term(3, s4) / c7);
+        let u2 = self.jx_l * (rest4 + reach.term(3, s4) / c7);
 
         Output4 {
             u: [u1, u2, u3, u4],

@@ -115,10 +115,10 @@ fn bits(r: &Result<SimResult, ScenarioError>) -> String {
     format!("{r:?}")
 }
 
-/// 60 random qualifying scenarios of the SOSMC and 16 of the PID, interleaved
-/// with a few the lockstep path does not cover (RK45, per-stage control, the
-/// super-twisting law, a sampled loop, implicit sliding, sensors, a jittered
-/// loop) and one
+/// 60 random qualifying scenarios of the SOSMC, 16 of the PID and 16 of the
+/// super-twisting law, interleaved with a few the lockstep path does not
+/// cover (RK45, per-stage control, a sampled loop, implicit sliding, sensors,
+/// a jittered loop) and one
 /// refused: on 4, 3 and 2 lanes every result is the scalar run's (outcome,
 /// metrics, samples, the checksum of every state at every step), in order.
 #[test]
@@ -143,14 +143,26 @@ fn lockstep_lanes_equal_scalar_runs() {
         let at = (u(0.0, 1.0) * scs.len() as f64) as usize;
         scs.insert(at, sc);
     }
+    // The super-twisting's lanes: random scenarios flown by it, k1 and k2
+    // varied (some too weak to hold the surfaces, some chattering hard).
+    for _ in 0..16 {
+        let mut sc = random_scenario(&mut rng);
+        sc.controller.kind = ControllerKind::SuperTwisting;
+        let mut u = |a: f64, b: f64| a + (b - a) * rng.next_f64();
+        let g = &mut sc.controller.super_twisting;
+        for i in 0..4 {
+            g.k1[i] *= u(0.2, 3.0);
+            g.k2[i] *= u(0.0, 3.0);
+        }
+        let at = (u(0.0, 1.0) * scs.len() as f64) as usize;
+        scs.insert(at, sc);
+    }
     let mut odd = Scenario::default();
     odd.duration = 1.0;
     let mut rk45 = odd.clone();
     rk45.integrator = Method::Rk45;
     let mut stage = odd.clone();
     stage.control_update = ControlUpdate::Stage;
-    let mut twisting = odd.clone();
-    twisting.controller.kind = ControllerKind::SuperTwisting;
     let mut sampled = odd.clone();
     sampled.mixer.control_period = Some(0.004);
     let mut implicit = odd.clone();
@@ -169,11 +181,9 @@ fn lockstep_lanes_equal_scalar_runs() {
     clamped.mixer.saturate = true;
     clamped.mixer.omega_sq_max = 0.6;
     scs.insert(45, clamped);
-    for (at, sc) in [
-        rk45, stage, twisting, sampled, implicit, sensed, jittered, bad,
-    ]
-    .into_iter()
-    .enumerate()
+    for (at, sc) in [rk45, stage, sampled, implicit, sensed, jittered, bad]
+        .into_iter()
+        .enumerate()
     {
         scs.insert(7 * at + 3, sc);
     }
@@ -234,9 +244,11 @@ fn what_qualifies() {
     let mut other = sc.clone();
     other.mixer.delay = 0.002;
     assert!(!qualifies(&other));
-    let mut other = sc.clone();
-    other.controller.kind = ControllerKind::SuperTwisting;
-    assert!(!qualifies(&other));
+    let mut twisting = sc.clone();
+    twisting.controller.kind = ControllerKind::SuperTwisting;
+    assert!(qualifies(&twisting));
+    twisting.control_update = ControlUpdate::Stage;
+    assert!(!qualifies(&twisting));
     let mut pid = sc.clone();
     pid.controller.kind = ControllerKind::Pid;
     assert!(qualifies(&pid));
@@ -267,6 +279,33 @@ fn pid_runs_fly_in_their_own_lanes() {
     );
     assert_ne!(a.checksum, b.checksum);
     assert_eq!(a.samples[10].s, [0.0; 4], "the PID has no surfaces");
+}
+
+/// The three laws' runs, interleaved, fly in groups of their own, each lane
+/// its scalar run bit for bit; the super-twisting's lanes carry their
+/// integrals (its surfaces' values are not the SOSMC's on the same scenario).
+#[test]
+fn super_twisting_runs_fly_in_their_own_lanes() {
+    let opts = RunOptions { checksum: true };
+    let mut short = Scenario::default();
+    short.duration = 4.0;
+    let mut st = short.clone();
+    st.controller.kind = ControllerKind::SuperTwisting;
+    let mut pid = short.clone();
+    pid.controller.kind = ControllerKind::Pid;
+    let mut strong = st.clone();
+    strong.controller.super_twisting.k2 = [3.0, 3.0, 4.0, 4.0];
+    let runs = [&st, &short, &pid, &strong, &st, &pid, &strong, &short, &st];
+    let lock = run_all(&runs, 4, opts);
+    for (i, (a, sc)) in lock.iter().zip(runs).enumerate() {
+        assert_eq!(bits(a), bits(&crate::sim::run_with(sc, opts)), "run {i}");
+    }
+    let (a, b) = (
+        lock[0].as_ref().expect("st"),
+        lock[1].as_ref().expect("sosmc"),
+    );
+    assert_ne!(a.checksum, b.checksum);
+    assert_ne!(a.samples[100].s, b.samples[100].s);
 }
 
 /// The paper run in a lane of a full group keeps the paper's checksum.
