@@ -11,7 +11,7 @@ use super::metrics::Acc4;
 use super::mixer::Mixer4;
 use super::pid::Pid4;
 use super::plant::{Derived4, Wrench4, rk4_step};
-use super::sosmc::{Output4, Ref4, Sosmc4};
+use super::sosmc::{ImplicitSosmc4, Output4, Ref4, Sosmc4};
 use super::super_twisting::SuperTwisting4;
 use super::trig::{Trig4, fresh_trig};
 use crate::control::ControlOutput;
@@ -24,7 +24,7 @@ use crate::sim::{RunOptions, SimResult};
 use crate::state::idx;
 
 /// A law the lanes fly: one run's law per lane, computed for all lanes at
-/// once with the scalar law's operations ([`Sosmc4`], [`Pid4`], [`SuperTwisting4`]).
+/// once with the scalar law's operations ([`Sosmc4`], [`ImplicitSosmc4`], [`Pid4`], [`SuperTwisting4`]).
 pub trait Law4: Default {
     /// Puts the law of run `sc` into lane `j` (from its start: no state kept).
     fn load(&mut self, j: usize, sc: &Scenario);
@@ -53,6 +53,18 @@ impl Law4 for Pid4 {
     #[inline(always)]
     fn compute(&mut self, x: &State4, t: &Trig4, r: &Ref4, dt: F4) -> Output4 {
         Pid4::compute(self, x, t, r, dt)
+    }
+}
+
+impl Law4 for ImplicitSosmc4 {
+    fn load(&mut self, j: usize, sc: &Scenario) {
+        let c = &sc.controller;
+        self.0
+            .set_lane(j, &Sosmc::new(&c.model, c.gains, c.placement));
+    }
+    #[inline(always)]
+    fn compute(&mut self, x: &State4, t: &Trig4, r: &Ref4, dt: F4) -> Output4 {
+        ImplicitSosmc4::compute(self, x, t, r, dt)
     }
 }
 

@@ -20,9 +20,9 @@
 //!
 //! What it covers: the ideal loop (no control period, delay or motors), RK4
 //! with the control held over the step (the default `control_update`), the
-//! SOSMC with the explicit reaching law (the default), the PID baseline
-//! ([`pid`]) and the super-twisting law ([`super_twisting`]), each law in
-//! groups of its own. Any other scenario runs through
+//! SOSMC with the explicit reaching law (the default) or the implicit one,
+//! the PID baseline ([`pid`]) and the super-twisting law
+//! ([`super_twisting`]), each law in groups of its own. Any other scenario runs through
 //! [`crate::sim`] as before ([`qualifies`]).
 
 pub mod group;
@@ -57,8 +57,8 @@ pub const DEFAULT_LANES: usize = LANES;
 pub const DEFAULT_LANES: usize = 1;
 
 /// True when the lockstep step covers this scenario: the ideal loop, RK4 with
-/// the control held over the step, the SOSMC with explicit sliding, the PID
-/// or the super-twisting law, the law on the true state (no sensors).
+/// the control held over the step, the SOSMC (explicit or implicit sliding),
+/// the PID or the super-twisting law, the law on the true state (no sensors).
 pub fn qualifies(sc: &Scenario) -> bool {
     sc.integrator == Method::Rk4
         && sc.control_update == ControlUpdate::Held
@@ -71,17 +71,19 @@ pub fn qualifies(sc: &Scenario) -> bool {
 #[derive(Clone, Copy, PartialEq, Eq)]
 enum Law {
     Sosmc,
+    SosmcImplicit,
     Pid,
     SuperTwisting,
 }
 
 impl Law {
-    const ALL: [Law; 3] = [Law::Sosmc, Law::Pid, Law::SuperTwisting];
+    const ALL: [Law; 4] = [Law::Sosmc, Law::SosmcImplicit, Law::Pid, Law::SuperTwisting];
 
     /// Flies a group of this law's runs (see [`group::run_group`]).
     fn run_group(self, runs: &[&Scenario], lanes: usize, opts: RunOptions) -> Vec<SimResult> {
         match self {
             Law::Sosmc => group::run_group::<sosmc::Sosmc4>(runs, lanes, opts),
+            Law::SosmcImplicit => group::run_group::<sosmc::ImplicitSosmc4>(runs, lanes, opts),
             Law::Pid => group::run_group::<pid::Pid4>(runs, lanes, opts),
             Law::SuperTwisting => {
                 group::run_group::<super_twisting::SuperTwisting4>(runs, lanes, opts)
@@ -92,10 +94,10 @@ impl Law {
 
 fn law_of(sc: &Scenario) -> Option<Law> {
     match sc.controller.kind {
-        ControllerKind::Sosmc if sc.controller.gains.sliding == Sliding::Explicit => {
-            Some(Law::Sosmc)
-        }
-        ControllerKind::Sosmc => None,
+        ControllerKind::Sosmc => Some(match sc.controller.gains.sliding {
+            Sliding::Explicit => Law::Sosmc,
+            Sliding::Implicit => Law::SosmcImplicit,
+        }),
         ControllerKind::Pid => Some(Law::Pid),
         // The super-twisting's reaching term is its own: `sliding` is not read.
         ControllerKind::SuperTwisting => Some(Law::SuperTwisting),
@@ -119,7 +121,7 @@ pub fn run_all(
         |l: Law| lanes > 1 && scenarios.iter().filter(|sc| law(sc) == Some(l)).count() > 1;
     let grouped = Law::ALL.map(grouped);
     // Each law's runs and their places in `scenarios`.
-    let mut groups: [(Vec<&Scenario>, Vec<usize>); 3] = Default::default();
+    let mut groups: [(Vec<&Scenario>, Vec<usize>); 4] = Default::default();
     for (i, sc) in scenarios.iter().enumerate() {
         match (sc.validate(), law(sc)) {
             (Err(e), _) => out[i] = Some(Err(e)),

@@ -58,6 +58,16 @@ pub trait Reach4 {
     }
 }
 
+/// `sat(s, 0)` per lane, the sign function with sign(0) = 0: 1 where s > 0,
+/// −1 where s < 0, else +0 (−0 and NaN included), the scalar function's two
+/// comparisons as lane masks.
+#[inline(always)]
+pub(crate) fn sign4(s: F4) -> F4 {
+    let zero = F4::splat(0.0);
+    let neg = zero.gt(s).select(F4::splat(-1.0), zero);
+    s.gt(zero).select(F4::splat(1.0), neg)
+}
+
 /// The explicit term ε·sat(s/Φ) + n·s, with the scalar `Explicit`'s sums.
 struct Explicit4<'a>(&'a Sosmc4);
 
@@ -72,6 +82,44 @@ impl Reach4 for Explicit4<'_> {
     fn plus(&self, base: F4, i: usize, s: F4) -> F4 {
         let l = self.0;
         base + l.eps[i] * l.sat(s) + l.n[i] * s
+    }
+}
+
+/// The implicit term ([`crate::control::sliding::implicit_reach`]) at each
+/// lane's control period `h`: with grow = 1 + h·n and d = Φ·grow + h·ε,
+/// R = (ε·v + n·s)/grow, v = clamp(s/d, −1, 1) where d > 0, else sign(s).
+struct Implicit4<'a> {
+    law: &'a Sosmc4,
+    h: F4,
+}
+
+impl Reach4 for Implicit4<'_> {
+    #[inline(always)]
+    fn term(&self, i: usize, s: F4) -> F4 {
+        let (l, h) = (self.law, self.h);
+        let (eps, n) = (l.eps[i], l.n[i]);
+        // 1 + h·n as the scalar sum (IEEE addition commutes: the same bits).
+        let grow = h * n + 1.0;
+        let d = l.bl * grow + h * eps;
+        let v = d
+            .gt(F4::splat(0.0))
+            .select((s / d).clamp(-1.0, 1.0), sign4(s));
+        (eps * v + n * s) / grow
+    }
+}
+
+/// The SOSMC with the implicit reaching law on the lanes: what the scalar
+/// loop flies for `sliding: "implicit"` (`Sosmc::compute`).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct ImplicitSosmc4(pub Sosmc4);
+
+impl ImplicitSosmc4 {
+    /// Every lane's output at the step's start, its term at the lane's
+    /// control period `dt`.
+    #[inline(always)]
+    pub fn compute(&self, x: &State4, t: &Trig4, r: &Ref4, dt: F4) -> Output4 {
+        let law = &self.0;
+        law.law(x, t, r, &Implicit4 { law, h: dt })
     }
 }
 
@@ -102,6 +150,8 @@ pub struct Sosmc4 {
     /// Φ > 0 (else sat is the sign function), and 1/Φ.
     layer: M4,
     inv_bl: F4,
+    /// Φ itself, for the implicit term.
+    bl: F4,
     /// The guarded schedule's floor 0.1·m·g and the hover thrust m·g, made
     /// by the scalar law's operations once per run instead of every step.
     floor: F4,
@@ -155,6 +205,7 @@ impl Sosmc4 {
         }
         self.layer.set(j, g.boundary_layer > 0.0);
         put(&mut self.inv_bl, law.inv_bl);
+        put(&mut self.bl, g.boundary_layer);
         put(&mut self.floor, THRUST_GUARD * d.p.m * d.p.g);
         put(&mut self.mg, d.p.m * d.p.g);
         self.yaw.set(j, law.placement.yaw_frame);

@@ -13,7 +13,7 @@
 //! 1, −1 and 0 made by the scalar function's comparisons ([`sign4`]).
 
 use super::lanes::{F4, State4};
-use super::sosmc::{Output4, Reach4, Ref4, Sosmc4};
+use super::sosmc::{Output4, Reach4, Ref4, Sosmc4, sign4};
 use super::trig::Trig4;
 use crate::control::super_twisting::SuperTwisting;
 
@@ -24,16 +24,6 @@ pub struct SuperTwisting4 {
     k1: [F4; 4],
     k2: [F4; 4],
     v: [F4; 4],
-}
-
-/// `sat(s, 0)` per lane, the sign function with sign(0) = 0: 1 where s > 0,
-/// −1 where s < 0, else +0 (−0 and NaN included), the scalar function's two
-/// comparisons as lane masks.
-#[inline(always)]
-pub(crate) fn sign4(s: F4) -> F4 {
-    let zero = F4::splat(0.0);
-    let neg = zero.gt(s).select(F4::splat(-1.0), zero);
-    s.gt(zero).select(F4::splat(1.0), neg)
 }
 
 /// The reaching term of the super-twisting's surfaces.

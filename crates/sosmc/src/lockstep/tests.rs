@@ -115,10 +115,10 @@ fn bits(r: &Result<SimResult, ScenarioError>) -> String {
     format!("{r:?}")
 }
 
-/// 60 random qualifying scenarios of the SOSMC, 16 of the PID and 16 of the
-/// super-twisting law, interleaved with a few the lockstep path does not
-/// cover (RK45, per-stage control, a sampled loop, implicit sliding, sensors,
-/// a jittered loop) and one
+/// 60 random qualifying scenarios of the SOSMC, 16 of the PID, 16 of the
+/// super-twisting law and 12 of the SOSMC with implicit sliding, interleaved
+/// with a few the lockstep path does not cover (RK45, per-stage control, a
+/// sampled loop, sensors, a jittered loop) and one
 /// refused: on 4, 3 and 2 lanes every result is the scalar run's (outcome,
 /// metrics, samples, the checksum of every state at every step), in order.
 #[test]
@@ -157,6 +157,14 @@ fn lockstep_lanes_equal_scalar_runs() {
         let at = (u(0.0, 1.0) * scs.len() as f64) as usize;
         scs.insert(at, sc);
     }
+    // The SOSMC's implicit reaching law: random scenarios with it (Φ = 0 in
+    // some: the set-valued sign solved at each sample).
+    for _ in 0..12 {
+        let mut sc = random_scenario(&mut rng);
+        sc.controller.gains.sliding = Sliding::Implicit;
+        let at = (rng.next_f64() * scs.len() as f64) as usize;
+        scs.insert(at, sc);
+    }
     let mut odd = Scenario::default();
     odd.duration = 1.0;
     let mut rk45 = odd.clone();
@@ -165,8 +173,6 @@ fn lockstep_lanes_equal_scalar_runs() {
     stage.control_update = ControlUpdate::Stage;
     let mut sampled = odd.clone();
     sampled.mixer.control_period = Some(0.004);
-    let mut implicit = odd.clone();
-    implicit.controller.gains.sliding = Sliding::Implicit;
     let mut sensed = odd.clone();
     sensed.sensors = Some(crate::sensing::SensorsConfig::default());
     let mut jittered = sampled.clone();
@@ -181,7 +187,7 @@ fn lockstep_lanes_equal_scalar_runs() {
     clamped.mixer.saturate = true;
     clamped.mixer.omega_sq_max = 0.6;
     scs.insert(45, clamped);
-    for (at, sc) in [rk45, stage, sampled, implicit, sensed, jittered, bad]
+    for (at, sc) in [rk45, stage, sampled, sensed, jittered, bad]
         .into_iter()
         .enumerate()
     {
@@ -249,6 +255,9 @@ fn what_qualifies() {
     assert!(qualifies(&twisting));
     twisting.control_update = ControlUpdate::Stage;
     assert!(!qualifies(&twisting));
+    let mut implicit = sc.clone();
+    implicit.controller.gains.sliding = Sliding::Implicit;
+    assert!(qualifies(&implicit));
     let mut pid = sc.clone();
     pid.controller.kind = ControllerKind::Pid;
     assert!(qualifies(&pid));
@@ -281,11 +290,12 @@ fn pid_runs_fly_in_their_own_lanes() {
     assert_eq!(a.samples[10].s, [0.0; 4], "the PID has no surfaces");
 }
 
-/// The three laws' runs, interleaved, fly in groups of their own, each lane
+/// The four laws' runs (the SOSMC explicit and implicit, the PID, the
+/// super-twisting), interleaved, fly in groups of their own, each lane
 /// its scalar run bit for bit; the super-twisting's lanes carry their
 /// integrals (its surfaces' values are not the SOSMC's on the same scenario).
 #[test]
-fn super_twisting_runs_fly_in_their_own_lanes() {
+fn the_four_laws_fly_in_their_own_lanes() {
     let opts = RunOptions { checksum: true };
     let mut short = Scenario::default();
     short.duration = 4.0;
@@ -295,7 +305,12 @@ fn super_twisting_runs_fly_in_their_own_lanes() {
     pid.controller.kind = ControllerKind::Pid;
     let mut strong = st.clone();
     strong.controller.super_twisting.k2 = [3.0, 3.0, 4.0, 4.0];
-    let runs = [&st, &short, &pid, &strong, &st, &pid, &strong, &short, &st];
+    let mut implicit = short.clone();
+    implicit.controller.gains.sliding = Sliding::Implicit;
+    implicit.controller.gains.boundary_layer = 0.0;
+    let runs = [
+        &st, &short, &pid, &strong, &implicit, &st, &pid, &strong, &short, &implicit, &st,
+    ];
     let lock = run_all(&runs, 4, opts);
     for (i, (a, sc)) in lock.iter().zip(runs).enumerate() {
         assert_eq!(bits(a), bits(&crate::sim::run_with(sc, opts)), "run {i}");
