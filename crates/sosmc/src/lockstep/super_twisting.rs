@@ -81,6 +81,41 @@ mod tests {
     #[cfg(target_arch = "wasm32")]
     use wasm_bindgen_test::wasm_bindgen_test as test;
 
+    /// On this target (natively, and on wasm32 with or without `simd128`,
+    /// where the big lockstep test does not run): short super-twisting and
+    /// implicit-SOSMC runs in lanes are their scalar runs bit for bit.
+    #[test]
+    fn reaching_laws_in_lanes_are_their_scalar_runs_here() {
+        use crate::control::sliding::Sliding;
+        use crate::scenario::{ControllerKind, Scenario};
+        use crate::sim::{RunOptions, run_with};
+        let opts = RunOptions { checksum: true };
+        let mut base = Scenario::default();
+        base.duration = 1.5;
+        for w in &mut base.reference.waypoints {
+            w.t *= 0.05;
+        }
+        let mut runs = Vec::new();
+        for (i, m) in [1.0, 1.15, 0.9].into_iter().enumerate() {
+            let mut st = base.clone();
+            st.controller.kind = ControllerKind::SuperTwisting;
+            st.plant.m *= m;
+            st.controller.super_twisting.k2[i] *= 2.0;
+            let mut im = base.clone();
+            im.controller.gains.sliding = Sliding::Implicit;
+            im.controller.gains.boundary_layer = [0.0, 0.05, 0.2][i];
+            im.plant.m *= m;
+            runs.push(st);
+            runs.push(im);
+        }
+        let refs: Vec<&Scenario> = runs.iter().collect();
+        let lock = crate::lockstep::run_all(&refs, LANES, opts);
+        for (i, (a, sc)) in lock.iter().zip(&runs).enumerate() {
+            let b = run_with(sc, opts);
+            assert_eq!(format!("{a:?}"), format!("{b:?}"), "run {i}");
+        }
+    }
+
     /// The lanes' sign and square root are the scalar functions bit for bit,
     /// NaN, ±0, ±∞ and subnormals included.
     #[test]
