@@ -10,7 +10,7 @@
 //!
 //! The same IEEE operations in the same order as the scalar law: √ is
 //! correctly rounded everywhere ([`F4::sqrt`]), and sign is a choice between
-//! 1, −1 and 0 made by the scalar function's comparisons ([`sign4`]).
+//! 1, −1 and 0 made by the scalar function's comparisons (`sign4`).
 
 use super::lanes::{F4, State4};
 use super::sosmc::{Output4, Reach4, Ref4, Sosmc4, sign4};
