@@ -14,6 +14,7 @@ use super::plant::{Derived4, Wrench4, rk4_step};
 use super::sosmc::{ImplicitSosmc4, Output4, Ref4, Sosmc4};
 use super::super_twisting::SuperTwisting4;
 use super::trig::{Trig4, fresh_trig};
+use crate::actuation::{self, Loop};
 use crate::control::ControlOutput;
 use crate::control::pid::Pid;
 use crate::control::sosmc::{COS_GUARD, Sosmc};
@@ -30,8 +31,9 @@ pub trait Law4: Default {
     fn load(&mut self, j: usize, sc: &Scenario);
     /// Every lane's output at the measured states `x` (sin/cos `t`), the
     /// references `r` and the control periods `dt`; a law with state (the
-    /// PID's integrals) advances it, as the scalar `Controller::compute`.
-    fn compute(&mut self, x: &State4, t: &Trig4, r: &Ref4, dt: F4) -> Output4;
+    /// PID's integrals) advances it in the lanes of `commit`, those whose
+    /// law samples at this step, as the scalar `Controller::compute`.
+    fn compute(&mut self, x: &State4, t: &Trig4, r: &Ref4, dt: F4, commit: M4) -> Output4;
 }
 
 impl Law4 for Sosmc4 {
@@ -40,7 +42,7 @@ impl Law4 for Sosmc4 {
         self.set_lane(j, &Sosmc::new(&c.model, c.gains, c.placement));
     }
     #[inline(always)]
-    fn compute(&mut self, x: &State4, t: &Trig4, r: &Ref4, _dt: F4) -> Output4 {
+    fn compute(&mut self, x: &State4, t: &Trig4, r: &Ref4, _dt: F4, _: M4) -> Output4 {
         Sosmc4::compute(self, x, t, r)
     }
 }
@@ -51,8 +53,8 @@ impl Law4 for Pid4 {
         self.set_lane(j, &Pid::new(&c.model, c.pid));
     }
     #[inline(always)]
-    fn compute(&mut self, x: &State4, t: &Trig4, r: &Ref4, dt: F4) -> Output4 {
-        Pid4::compute(self, x, t, r, dt)
+    fn compute(&mut self, x: &State4, t: &Trig4, r: &Ref4, dt: F4, commit: M4) -> Output4 {
+        Pid4::compute(self, x, t, r, dt, commit)
     }
 }
 
@@ -63,7 +65,7 @@ impl Law4 for ImplicitSosmc4 {
             .set_lane(j, &Sosmc::new(&c.model, c.gains, c.placement));
     }
     #[inline(always)]
-    fn compute(&mut self, x: &State4, t: &Trig4, r: &Ref4, dt: F4) -> Output4 {
+    fn compute(&mut self, x: &State4, t: &Trig4, r: &Ref4, dt: F4, _: M4) -> Output4 {
         ImplicitSosmc4::compute(self, x, t, r, dt)
     }
 }
@@ -75,8 +77,8 @@ impl Law4 for SuperTwisting4 {
         self.set_lane(j, &law);
     }
     #[inline(always)]
-    fn compute(&mut self, x: &State4, t: &Trig4, r: &Ref4, dt: F4) -> Output4 {
-        SuperTwisting4::compute(self, x, t, r, dt)
+    fn compute(&mut self, x: &State4, t: &Trig4, r: &Ref4, dt: F4, commit: M4) -> Output4 {
+        SuperTwisting4::compute(self, x, t, r, dt, commit)
     }
 }
 
@@ -98,6 +100,12 @@ struct Vectors<L> {
     max_rate: F4,
     /// The runs' per-step metrics on quiet steps.
     acc: Acc4,
+    /// Each lane's control period N·dt (dt in the ideal loop): the law's dt.
+    law_dt: F4,
+    /// Each lane's output as last sampled: what a lane whose law does not
+    /// sample at a step holds (the sampled loop's zero-order hold; kept only
+    /// while some lane flies a sampled loop, whose first step samples).
+    held: Output4,
     /// Each lane's step number k as f64 (exact: k < 2⁵³), counted on the
     /// lanes (0 at a run's load, +1 a step) rather than converted from each
     /// run's u64 counter every step: a conversion and a lane insert per lane
@@ -112,6 +120,8 @@ impl<L: Law4> Vectors<L> {
         self.law.load(j, sc);
         self.mixer.set_lane(j, &sc.mixer, sc.plant.b, sc.plant.k);
         self.dt.0[j] = sc.dt;
+        // The scalar loop's `control_dt`: dt, or N·dt in a sampled loop.
+        self.law_dt.0[j] = Loop::new(sc).map_or(sc.dt, |l| l.period as f64 * sc.dt);
         set_lane(&mut self.x, j, &sc.initial);
         self.w.set_lane(j, &crate::plant::Wrench::default());
         self.max_translation.0[j] = sc.limits.max_translation.min(f64::MAX);
@@ -142,20 +152,54 @@ impl<L: Law4> Vectors<L> {
 /// [`super::qualifies`], all flown by the law `L`) in lockstep on `lanes`
 /// lanes (1 to [`LANES`]); results in the order of `runs`.
 pub fn run_group<L: Law4>(runs: &[&Scenario], lanes: usize, opts: RunOptions) -> Vec<SimResult> {
+    // The ideal loop's groups (the common case) compile without the sampled
+    // loop's per-step choices: measured 3 % more instructions with them.
+    if runs.iter().any(|sc| actuation::is_active(&sc.mixer)) {
+        run_group_on::<L, true>(runs, lanes, opts)
+    } else {
+        run_group_on::<L, false>(runs, lanes, opts)
+    }
+}
+
+#[inline(always)]
+fn run_group_on<L: Law4, const LOOPED: bool>(
+    runs: &[&Scenario],
+    lanes: usize,
+    opts: RunOptions,
+) -> Vec<SimResult> {
     #[cfg(target_arch = "x86_64")]
     if std::is_x86_feature_detected!("avx2") {
         // SAFETY: `run_group_avx2` needs AVX2, which the CPU was just seen to have.
-        return unsafe { run_group_avx2::<L>(runs, lanes, opts) };
+        return unsafe { run_group_avx2::<L, LOOPED>(runs, lanes, opts) };
     }
-    run_group_body::<L>(runs, lanes, opts)
+    run_group_body::<L, LOOPED>(runs, lanes, opts)
 }
 
 /// [`run_group_body`] compiled with AVX2 enabled: four f64 lanes in one
 /// register (the scalar loop's reason for the same, in [`crate::sim`]).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn run_group_avx2<L: Law4>(runs: &[&Scenario], lanes: usize, opts: RunOptions) -> Vec<SimResult> {
-    run_group_body::<L>(runs, lanes, opts)
+fn run_group_avx2<L: Law4, const LOOPED: bool>(
+    runs: &[&Scenario],
+    lanes: usize,
+    opts: RunOptions,
+) -> Vec<SimResult> {
+    run_group_body::<L, LOOPED>(runs, lanes, opts)
+}
+
+/// Per lane, `fresh` where the law sampled (`sampled`), else `held`.
+#[inline(always)]
+fn hold(sampled: M4, fresh: &Output4, held: &Output4) -> Output4 {
+    let pick = |a: &[F4], b: &[F4], o: &mut [F4]| {
+        for i in 0..o.len() {
+            o[i] = sampled.select(a[i], b[i]);
+        }
+    };
+    let mut o = Output4::default();
+    pick(&fresh.u, &held.u, &mut o.u);
+    pick(&fresh.s, &held.s, &mut o.s);
+    pick(&fresh.c, &held.c, &mut o.c);
+    o
 }
 
 /// The run in `slot` has ended: its result goes to its place.
@@ -168,7 +212,11 @@ fn retire(slot: &mut Option<Lane>, j: usize, acc: &Acc4, results: &mut [Option<S
 }
 
 #[inline(always)]
-fn run_group_body<L: Law4>(runs: &[&Scenario], lanes: usize, opts: RunOptions) -> Vec<SimResult> {
+fn run_group_body<L: Law4, const LOOPED: bool>(
+    runs: &[&Scenario],
+    lanes: usize,
+    opts: RunOptions,
+) -> Vec<SimResult> {
     let width = lanes.clamp(1, LANES);
     let mut results: Vec<Option<SimResult>> = (0..runs.len()).map(|_| None).collect();
     let mut queue = runs.iter().enumerate();
@@ -226,8 +274,43 @@ fn run_group_body<L: Law4>(runs: &[&Scenario], lanes: usize, opts: RunOptions) -
             }
         }
         let law_x = if noisy { &v.law_in.x } else { &x };
-        let out = v.law.compute(law_x, &v.law_in.t, &v.law_in.r, v.dt);
-        let mixed = v.mixer.mix(&out.u);
+        // In the ideal loop every law samples at every step. With a sampled
+        // loop in some lane: the lanes whose law samples at this step, the
+        // others holding their last output (`Actuation::held`), and each
+        // looped lane's u through its run's delay line.
+        let looped = LOOPED && slots.iter().flatten().any(Lane::looped);
+        let sampled = if looped {
+            M4::from_fn(|j| slots[j].as_ref().is_some_and(Lane::sampled))
+        } else {
+            M4::splat(true)
+        };
+        let (t, r, dt) = (&v.law_in.t, &v.law_in.r, v.law_dt);
+        let out = if !looped {
+            v.law.compute(law_x, t, r, dt, sampled)
+        } else if !sampled.any() {
+            // No lane's law samples (their periods in step): all hold, and
+            // a law with state would change none of it.
+            v.held
+        } else {
+            let fresh = v.law.compute(law_x, t, r, dt, sampled);
+            v.held = hold(sampled, &fresh, &v.held);
+            v.held
+        };
+        let mixed = if looped {
+            let mut u = out.u;
+            for j in 0..LANES {
+                if let Some(run) = slots[j].as_mut()
+                    && let Some(a) = run.applied(lane(&out.u, j), sampled.get(j))
+                {
+                    for (i, v) in a.into_iter().enumerate() {
+                        u[i].0[j] = v;
+                    }
+                }
+            }
+            v.mixer.mix(&u)
+        } else {
+            v.mixer.mix(&out.u)
+        };
         // Before the runs' step counters move on: which lanes' metrics are a
         // quiet step on the lanes, and each lane's step.
         let quiet = M4::from_fn(|j| slots[j].as_ref().is_some_and(Lane::quiet));

@@ -14,6 +14,8 @@ use super::metrics::Acc4;
 use super::plant::Wrench4;
 use super::sosmc::Ref4;
 use super::trig::Trig4;
+use crate::actuation::Loop;
+use crate::actuation::timing::DelayLine;
 use crate::control::ControlOutput;
 use crate::metrics::Accumulator;
 use crate::mixer::Mixed;
@@ -69,6 +71,10 @@ pub struct Lane<'a> {
     /// True while the lanes ([`Acc4`]) hold this run's per-step metrics and
     /// `acc`'s copy of them is stale.
     on_lanes: bool,
+    /// The law's period in steps (1 in the ideal loop).
+    period: u64,
+    /// A sampled loop's delay line (`None`: the ideal loop).
+    line: Option<DelayLine>,
 }
 
 impl<'a> Lane<'a> {
@@ -88,6 +94,7 @@ impl<'a> Lane<'a> {
         );
         let every = u64::from(sc.record_every);
         let target = track.target(None);
+        let lp = Loop::new(sc);
         Self {
             slot,
             sc,
@@ -113,6 +120,8 @@ impl<'a> Lane<'a> {
             quiet_until: 0,
             in_window: false,
             on_lanes: false,
+            period: lp.as_ref().map_or(1, |l| l.period),
+            line: lp.map(|l| DelayLine::new(l.delay)),
             track,
         }
     }
@@ -122,6 +131,31 @@ impl<'a> Lane<'a> {
     #[inline(always)]
     pub fn noisy(&self) -> bool {
         self.noisy
+    }
+
+    /// True when the law samples at this step (`Actuation::samples_at`:
+    /// every step in the ideal loop, every N-th in a sampled one).
+    #[inline(always)]
+    pub fn sampled(&self) -> bool {
+        self.line.is_none() || self.k.is_multiple_of(self.period)
+    }
+
+    /// True in a sampled loop (a control period or a delay).
+    #[inline(always)]
+    pub fn looped(&self) -> bool {
+        self.line.is_some()
+    }
+
+    /// In a sampled loop, the u the plant gets at this step (`Loop::actuate`):
+    /// the law's output `u` goes on the delay line when the law `sampled`,
+    /// and the line gives the latest output due. `None` in the ideal loop.
+    #[inline(always)]
+    pub fn applied(&mut self, u: [f64; 4], sampled: bool) -> Option<[f64; 4]> {
+        let line = self.line.as_mut()?;
+        if sampled {
+            line.push(self.k, u);
+        }
+        Some(line.at(self.k))
     }
 
     /// True when this step's sin/cos are fresh libm values, not rotated on.
@@ -188,7 +222,8 @@ impl<'a> Lane<'a> {
                 law.r.set_lane(j, &self.r);
             }
         }
-        if self.noisy {
+        // The noise is drawn when the law samples, as in the scalar loop.
+        if self.noisy && self.sampled() {
             let xm = corrupt(&mut self.rng, &lane(x4, j), &self.sigma);
             set_lane(&mut law.x, j, &xm);
             law.t.set_lane(j, &Trig::of(&xm));

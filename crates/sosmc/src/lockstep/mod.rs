@@ -18,12 +18,14 @@
 //! `lockstep_lanes_equal_scalar_runs` holds every lane to its scalar run over
 //! random scenarios, diverging ones and ones of different lengths included.
 //!
-//! What it covers: the ideal loop (no control period, delay or motors), RK4
-//! with the control held over the step (the default `control_update`), the
-//! SOSMC with the explicit reaching law (the default) or the implicit one,
-//! the PID baseline ([`pid`]) and the super-twisting law
-//! ([`super_twisting`]), each law in groups of its own. Any other scenario runs through
-//! [`crate::sim`] as before ([`qualifies`]).
+//! What it covers: the ideal loop and the sampled one (a control period and
+//! a delay, without the rotors' dynamics or jitter: each lane's law samples
+//! at its own steps, the others hold their last output, and each run's delay
+//! line is its own), RK4 with the control held over the step (the default
+//! `control_update`), the SOSMC with the explicit reaching law (the default)
+//! or the implicit one, the PID baseline ([`pid`]) and the super-twisting law
+//! ([`super_twisting`]), each law in groups of its own. Any other scenario
+//! runs through [`crate::sim`] as before ([`qualifies`]).
 
 pub mod group;
 pub mod lane;
@@ -38,6 +40,8 @@ pub mod trig;
 
 #[cfg(all(test, not(target_arch = "wasm32")))]
 mod tests;
+#[cfg(test)]
+mod tests_on_every_target;
 
 use crate::control::sliding::Sliding;
 use crate::integrate::Method;
@@ -56,13 +60,15 @@ pub const DEFAULT_LANES: usize = LANES;
 #[cfg(all(target_arch = "wasm32", not(target_feature = "simd128")))]
 pub const DEFAULT_LANES: usize = 1;
 
-/// True when the lockstep step covers this scenario: the ideal loop, RK4 with
-/// the control held over the step, the SOSMC (explicit or implicit sliding),
-/// the PID or the super-twisting law, the law on the true state (no sensors).
+/// True when the lockstep step covers this scenario: the ideal loop or a
+/// sampled one without motors or jitter, RK4 with the control held over the
+/// step, the SOSMC (explicit or implicit sliding), the PID or the
+/// super-twisting law, the law on the true state (no sensors).
 pub fn qualifies(sc: &Scenario) -> bool {
     sc.integrator == Method::Rk4
         && sc.control_update == ControlUpdate::Held
-        && !crate::actuation::is_active(&sc.mixer)
+        && sc.mixer.motor.is_none()
+        && sc.mixer.jitter == 0.0
         && sc.sensors.is_none()
         && law_of(sc).is_some()
 }

@@ -77,10 +77,11 @@ impl Pid4 {
     }
 
     /// The command of every lane at its state `x` (sin/cos `t`), reference
-    /// `r` and control period `dt`, and each lane's integrals advanced: the
+    /// `r` and control period `dt`, and the integrals of the lanes in
+    /// `commit` advanced (the lanes whose law samples at this step): the
     /// scalar `Pid::compute`.
     #[inline(always)]
-    pub fn compute(&mut self, x: &State4, t: &Trig4, r: &Ref4, dt: F4) -> Output4 {
+    pub fn compute(&mut self, x: &State4, t: &Trig4, r: &Ref4, dt: F4, commit: M4) -> Output4 {
         let i = self.integral;
         let e = [
             r.pos[0] - x[idx::X],
@@ -123,8 +124,10 @@ impl Pid4 {
         let hold = |a: usize| clamped.select(zero, still(a));
         let rate = [hold(0), hold(1), still(2)];
         let lim = self.i_limit;
+        let all = commit.all();
         for (v, rt) in self.integral.iter_mut().zip(rate) {
-            *v = clamp(*v + rt * dt, -lim, lim);
+            let next = clamp(*v + rt * dt, -lim, lim);
+            *v = if all { next } else { commit.select(next, *v) };
         }
         Output4 {
             u: [u1, u2, u3, u4],

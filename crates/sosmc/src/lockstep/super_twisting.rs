@@ -12,7 +12,7 @@
 //! correctly rounded everywhere ([`F4::sqrt`]), and sign is a choice between
 //! 1, −1 and 0 made by the scalar function's comparisons (`sign4`).
 
-use super::lanes::{F4, State4};
+use super::lanes::{F4, M4, State4};
 use super::sosmc::{Output4, Reach4, Ref4, Sosmc4, sign4};
 use super::trig::Trig4;
 use crate::control::super_twisting::SuperTwisting;
@@ -52,10 +52,11 @@ impl SuperTwisting4 {
         }
     }
 
-    /// Every lane's output at the step's start, then its integrals advanced
-    /// over the control period `dt`.
+    /// Every lane's output at the step's start, then the integrals of the
+    /// lanes in `commit` (those whose law samples at this step) advanced over
+    /// the control period `dt`.
     #[inline(always)]
-    pub fn compute(&mut self, x: &State4, t: &Trig4, r: &Ref4, dt: F4) -> Output4 {
+    pub fn compute(&mut self, x: &State4, t: &Trig4, r: &Ref4, dt: F4, commit: M4) -> Output4 {
         let out = self.surfaces.law(
             x,
             t,
@@ -65,9 +66,15 @@ impl SuperTwisting4 {
                 v: &self.v,
             },
         );
+        let all = commit.all();
         for i in 0..4 {
             let rate = -self.k2[i] * sign4(out.s[i]);
-            self.v[i] = self.v[i] + rate * dt;
+            let next = self.v[i] + rate * dt;
+            self.v[i] = if all {
+                next
+            } else {
+                commit.select(next, self.v[i])
+            };
         }
         out
     }
@@ -80,41 +87,6 @@ mod tests {
     use crate::lockstep::LANES;
     #[cfg(target_arch = "wasm32")]
     use wasm_bindgen_test::wasm_bindgen_test as test;
-
-    /// On this target (natively, and on wasm32 with or without `simd128`,
-    /// where the big lockstep test does not run): short super-twisting and
-    /// implicit-SOSMC runs in lanes are their scalar runs bit for bit.
-    #[test]
-    fn reaching_laws_in_lanes_are_their_scalar_runs_here() {
-        use crate::control::sliding::Sliding;
-        use crate::scenario::{ControllerKind, Scenario};
-        use crate::sim::{RunOptions, run_with};
-        let opts = RunOptions { checksum: true };
-        let mut base = Scenario::default();
-        base.duration = 1.5;
-        for w in &mut base.reference.waypoints {
-            w.t *= 0.05;
-        }
-        let mut runs = Vec::new();
-        for (i, m) in [1.0, 1.15, 0.9].into_iter().enumerate() {
-            let mut st = base.clone();
-            st.controller.kind = ControllerKind::SuperTwisting;
-            st.plant.m *= m;
-            st.controller.super_twisting.k2[i] *= 2.0;
-            let mut im = base.clone();
-            im.controller.gains.sliding = Sliding::Implicit;
-            im.controller.gains.boundary_layer = [0.0, 0.05, 0.2][i];
-            im.plant.m *= m;
-            runs.push(st);
-            runs.push(im);
-        }
-        let refs: Vec<&Scenario> = runs.iter().collect();
-        let lock = crate::lockstep::run_all(&refs, LANES, opts);
-        for (i, (a, sc)) in lock.iter().zip(&runs).enumerate() {
-            let b = run_with(sc, opts);
-            assert_eq!(format!("{a:?}"), format!("{b:?}"), "run {i}");
-        }
-    }
 
     /// The lanes' sign and square root are the scalar functions bit for bit,
     /// NaN, ±0, ±∞ and subnormals included.

@@ -116,9 +116,9 @@ fn bits(r: &Result<SimResult, ScenarioError>) -> String {
 }
 
 /// 60 random qualifying scenarios of the SOSMC, 16 of the PID, 16 of the
-/// super-twisting law and 12 of the SOSMC with implicit sliding, interleaved
-/// with a few the lockstep path does not cover (RK45, per-stage control, a
-/// sampled loop, sensors, a jittered loop) and one
+/// super-twisting law, 12 of the SOSMC with implicit sliding and 24 of the
+/// four in a sampled loop, interleaved with a few the lockstep path does not
+/// cover (RK45, per-stage control, motors, sensors, a jittered loop) and one
 /// refused: on 4, 3 and 2 lanes every result is the scalar run's (outcome,
 /// metrics, samples, the checksum of every state at every step), in order.
 #[test]
@@ -165,12 +165,37 @@ fn lockstep_lanes_equal_scalar_runs() {
         let at = (rng.next_f64() * scs.len() as f64) as usize;
         scs.insert(at, sc);
     }
+    // The sampled loop (a control period of 1–6 steps, a delay of 0–3 steps,
+    // whole or not): random scenarios of each law with it, the noise drawn
+    // and the integrals advanced only at samples.
+    for i in 0..24 {
+        let mut sc = random_scenario(&mut rng);
+        let mut u = |a: f64, b: f64| a + (b - a) * rng.next_f64();
+        sc.controller.kind = [
+            ControllerKind::Sosmc,
+            ControllerKind::Pid,
+            ControllerKind::SuperTwisting,
+        ][i % 3];
+        if i % 4 == 3 {
+            sc.controller.gains.sliding = Sliding::Implicit;
+        }
+        sc.mixer.control_period = Some(sc.dt * (1.0 + u(0.0, 6.0).floor()));
+        sc.mixer.delay = if u(0.0, 1.0) < 0.3 {
+            0.0
+        } else {
+            u(0.0, 3.0) * sc.dt
+        };
+        let at = (u(0.0, 1.0) * scs.len() as f64) as usize;
+        scs.insert(at, sc);
+    }
     let mut odd = Scenario::default();
     odd.duration = 1.0;
     let mut rk45 = odd.clone();
     rk45.integrator = Method::Rk45;
     let mut stage = odd.clone();
     stage.control_update = ControlUpdate::Stage;
+    let mut motors = odd.clone();
+    motors.mixer.motor = Some(crate::actuation::MotorConfig::lag(0.02));
     let mut sampled = odd.clone();
     sampled.mixer.control_period = Some(0.004);
     let mut sensed = odd.clone();
@@ -187,7 +212,7 @@ fn lockstep_lanes_equal_scalar_runs() {
     clamped.mixer.saturate = true;
     clamped.mixer.omega_sq_max = 0.6;
     scs.insert(45, clamped);
-    for (at, sc) in [rk45, stage, sampled, sensed, jittered, bad]
+    for (at, sc) in [rk45, stage, motors, sensed, jittered, bad]
         .into_iter()
         .enumerate()
     {
@@ -249,7 +274,13 @@ fn what_qualifies() {
     assert!(!qualifies(&other));
     let mut other = sc.clone();
     other.mixer.delay = 0.002;
-    assert!(!qualifies(&other));
+    other.mixer.control_period = Some(0.004);
+    assert!(qualifies(&other), "the sampled loop");
+    other.mixer.motor = Some(crate::actuation::MotorConfig::lag(0.02));
+    assert!(!qualifies(&other), "the rotors' dynamics");
+    other.mixer.motor = None;
+    other.mixer.jitter = 0.001;
+    assert!(!qualifies(&other), "jitter");
     let mut twisting = sc.clone();
     twisting.controller.kind = ControllerKind::SuperTwisting;
     assert!(qualifies(&twisting));
