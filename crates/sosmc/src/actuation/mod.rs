@@ -125,6 +125,14 @@ impl Loop {
     }
 }
 
+impl Loop {
+    /// The jittered law's release clock, as this loop starts it (`None`
+    /// without jitter): for a caller that keeps a run's sampling itself.
+    pub(crate) fn jitter_clock(&self) -> Option<Jitter> {
+        self.jitter.clone()
+    }
+}
+
 impl Actuation for Loop {
     #[inline]
     fn samples_at(&self, k: u64) -> bool {

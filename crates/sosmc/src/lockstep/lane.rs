@@ -15,7 +15,7 @@ use super::plant::Wrench4;
 use super::sosmc::Ref4;
 use super::trig::Trig4;
 use crate::actuation::Loop;
-use crate::actuation::timing::DelayLine;
+use crate::actuation::timing::{DelayLine, Jitter};
 use crate::control::ControlOutput;
 use crate::metrics::Accumulator;
 use crate::mixer::Mixed;
@@ -75,6 +75,8 @@ pub struct Lane<'a> {
     period: u64,
     /// A sampled loop's delay line (`None`: the ideal loop).
     line: Option<DelayLine>,
+    /// A jittered loop's release clock: the law samples at its `next` step.
+    jitter: Option<Jitter>,
 }
 
 impl<'a> Lane<'a> {
@@ -121,6 +123,7 @@ impl<'a> Lane<'a> {
             in_window: false,
             on_lanes: false,
             period: lp.as_ref().map_or(1, |l| l.period),
+            jitter: lp.as_ref().and_then(Loop::jitter_clock),
             line: lp.map(|l| DelayLine::new(l.delay)),
             track,
         }
@@ -134,10 +137,14 @@ impl<'a> Lane<'a> {
     }
 
     /// True when the law samples at this step (`Actuation::samples_at`:
-    /// every step in the ideal loop, every N-th in a sampled one).
+    /// every step in the ideal loop, every N-th in a sampled one, at the
+    /// release clock's next step in a jittered one).
     #[inline(always)]
     pub fn sampled(&self) -> bool {
-        self.line.is_none() || self.k.is_multiple_of(self.period)
+        match &self.jitter {
+            Some(j) => self.k == j.next,
+            None => self.line.is_none() || self.k.is_multiple_of(self.period),
+        }
     }
 
     /// True in a sampled loop (a control period or a delay).
@@ -147,13 +154,17 @@ impl<'a> Lane<'a> {
     }
 
     /// In a sampled loop, the u the plant gets at this step (`Loop::actuate`):
-    /// the law's output `u` goes on the delay line when the law `sampled`,
-    /// and the line gives the latest output due. `None` in the ideal loop.
+    /// the law's output `u` goes on the delay line when the law `sampled`
+    /// (and a jittered clock draws its next release), and the line gives
+    /// the latest output due. `None` in the ideal loop.
     #[inline(always)]
     pub fn applied(&mut self, u: [f64; 4], sampled: bool) -> Option<[f64; 4]> {
         let line = self.line.as_mut()?;
         if sampled {
             line.push(self.k, u);
+            if let Some(j) = self.jitter.as_mut() {
+                j.advance();
+            }
         }
         Some(line.at(self.k))
     }

@@ -18,10 +18,10 @@
 //! `lockstep_lanes_equal_scalar_runs` holds every lane to its scalar run over
 //! random scenarios, diverging ones and ones of different lengths included.
 //!
-//! What it covers: the ideal loop and the sampled one (a control period and
-//! a delay, without the rotors' dynamics or jitter: each lane's law samples
+//! What it covers: the ideal loop and the sampled one (a control period, a
+//! delay and jitter, without the rotors' dynamics: each lane's law samples
 //! at its own steps, the others hold their last output, and each run's delay
-//! line is its own), RK4 with the control held over the step (the default
+//! line and release clock are its own), RK4 with the control held over the step (the default
 //! `control_update`), the SOSMC with the explicit reaching law (the default)
 //! or the implicit one, the PID baseline ([`pid`]) and the super-twisting law
 //! ([`super_twisting`]), each law in groups of its own. Any other scenario
@@ -61,14 +61,13 @@ pub const DEFAULT_LANES: usize = LANES;
 pub const DEFAULT_LANES: usize = 1;
 
 /// True when the lockstep step covers this scenario: the ideal loop or a
-/// sampled one without motors or jitter, RK4 with the control held over the
+/// sampled one without motors, RK4 with the control held over the
 /// step, the SOSMC (explicit or implicit sliding), the PID or the
 /// super-twisting law, the law on the true state (no sensors).
 pub fn qualifies(sc: &Scenario) -> bool {
     sc.integrator == Method::Rk4
         && sc.control_update == ControlUpdate::Held
         && sc.mixer.motor.is_none()
-        && sc.mixer.jitter == 0.0
         && sc.sensors.is_none()
         && law_of(sc).is_some()
 }

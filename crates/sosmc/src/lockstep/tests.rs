@@ -117,8 +117,9 @@ fn bits(r: &Result<SimResult, ScenarioError>) -> String {
 
 /// 60 random qualifying scenarios of the SOSMC, 16 of the PID, 16 of the
 /// super-twisting law, 12 of the SOSMC with implicit sliding and 24 of the
-/// four in a sampled loop, interleaved with a few the lockstep path does not
-/// cover (RK45, per-stage control, motors, sensors, a jittered loop) and one
+/// four in a sampled loop (some jittered), interleaved with a few the
+/// lockstep path does not cover (RK45, per-stage control, motors, sensors)
+/// and one
 /// refused: on 4, 3 and 2 lanes every result is the scalar run's (outcome,
 /// metrics, samples, the checksum of every state at every step), in order.
 #[test]
@@ -185,6 +186,12 @@ fn lockstep_lanes_equal_scalar_runs() {
         } else {
             u(0.0, 3.0) * sc.dt
         };
+        if i % 3 == 1 {
+            // Jitter: each sample up to J late, J below the period.
+            let p = sc.mixer.control_period.unwrap_or(sc.dt);
+            sc.mixer.jitter = u(0.05, 0.95) * p;
+            sc.mixer.jitter_seed = u(0.0, 1e6) as u64;
+        }
         let at = (u(0.0, 1.0) * scs.len() as f64) as usize;
         scs.insert(at, sc);
     }
@@ -200,8 +207,6 @@ fn lockstep_lanes_equal_scalar_runs() {
     sampled.mixer.control_period = Some(0.004);
     let mut sensed = odd.clone();
     sensed.sensors = Some(crate::sensing::SensorsConfig::default());
-    let mut jittered = sampled.clone();
-    jittered.mixer.jitter = 0.002;
     let mut bad = odd.clone();
     bad.dt = -1.0;
     // Whole paper runs (50 s, every switch, window and lobe), among them.
@@ -212,7 +217,7 @@ fn lockstep_lanes_equal_scalar_runs() {
     clamped.mixer.saturate = true;
     clamped.mixer.omega_sq_max = 0.6;
     scs.insert(45, clamped);
-    for (at, sc) in [rk45, stage, motors, sensed, jittered, bad]
+    for (at, sc) in [rk45, stage, motors, sensed, sampled, bad]
         .into_iter()
         .enumerate()
     {
@@ -280,7 +285,7 @@ fn what_qualifies() {
     assert!(!qualifies(&other), "the rotors' dynamics");
     other.mixer.motor = None;
     other.mixer.jitter = 0.001;
-    assert!(!qualifies(&other), "jitter");
+    assert!(qualifies(&other), "jitter");
     let mut twisting = sc.clone();
     twisting.controller.kind = ControllerKind::SuperTwisting;
     assert!(qualifies(&twisting));

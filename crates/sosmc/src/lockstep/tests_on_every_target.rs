@@ -31,11 +31,16 @@ fn laws_and_loops_in_lanes_are_their_scalar_runs_here() {
         let mut pid = base.clone();
         pid.controller.kind = ControllerKind::Pid;
         pid.plant.m *= m;
-        // A sampled loop: 2–4 steps a sample, a delay of 0–2.5 steps.
+        // A sampled loop: 2–4 steps a sample, a delay of 0–2.5 steps, some jittered.
         let mut looped = [st.clone(), im.clone(), pid.clone(), base.clone()];
         for (n, sc) in looped.iter_mut().enumerate() {
             sc.mixer.control_period = Some(sc.dt * (2 + (i + n) % 3) as f64);
             sc.mixer.delay = sc.dt * [0.0, 1.0, 2.5][(i + 2 * n) % 3];
+            if n % 2 == 1 {
+                // Jittered: each sample up to 0.6 of a period late.
+                sc.mixer.jitter = 0.6 * sc.mixer.control_period.unwrap_or(sc.dt);
+                sc.mixer.jitter_seed = 7 + i as u64;
+            }
         }
         runs.extend([st, im, pid]);
         runs.extend(looped);
