@@ -32,7 +32,7 @@ use crate::mixer::{Mixed, Mixer, inputs_from_omega_sq};
 use crate::params::Derived;
 use crate::plant::Wrench;
 use crate::scenario::Scenario;
-use crate::state::State;
+use crate::state::{Inputs, State};
 use timing::{DelayLine, Jitter, delay_steps, whole_steps};
 
 /// What the simulation loop asks of the path from the law to the plant.
@@ -126,10 +126,18 @@ impl Loop {
 }
 
 impl Loop {
-    /// The jittered law's release clock, as this loop starts it (`None`
-    /// without jitter): for a caller that keeps a run's sampling itself.
-    pub(crate) fn jitter_clock(&self) -> Option<Jitter> {
-        self.jitter.clone()
+    /// The u the actuators get at step `k`: when the law `sampled`, its
+    /// output `u` goes on the delay line (and a jittered clock draws its next
+    /// release); the line gives the latest output due. Shared by
+    /// [`Actuation::actuate`] and the lockstep lanes.
+    pub(crate) fn delayed(&mut self, k: u64, sampled: bool, u: Inputs) -> Inputs {
+        if sampled {
+            self.line.push(k, u);
+            if let Some(j) = self.jitter.as_mut() {
+                j.advance();
+            }
+        }
+        self.line.at(k)
     }
 }
 
@@ -151,12 +159,8 @@ impl Actuation for Loop {
     fn actuate(&mut self, k: u64, sampled: bool, out: &ControlOutput, mixer: &Mixer) -> Mixed {
         if sampled {
             self.held = *out;
-            self.line.push(k, out.u);
-            if let Some(j) = self.jitter.as_mut() {
-                j.advance();
-            }
         }
-        let mut mixed = mixer.mix(&self.line.at(k));
+        let mut mixed = mixer.mix(&self.delayed(k, sampled, out.u));
         if let Some(r) = self.rotors.as_mut() {
             let demand = match self.saturate {
                 Some(max) => mixed.omega_sq.map(|v| v.clamp(0.0, max)),

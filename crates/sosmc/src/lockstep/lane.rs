@@ -14,8 +14,7 @@ use super::metrics::Acc4;
 use super::plant::Wrench4;
 use super::sosmc::Ref4;
 use super::trig::Trig4;
-use crate::actuation::Loop;
-use crate::actuation::timing::{DelayLine, Jitter};
+use crate::actuation::{Actuation, Loop};
 use crate::control::ControlOutput;
 use crate::metrics::Accumulator;
 use crate::mixer::Mixed;
@@ -71,12 +70,9 @@ pub struct Lane<'a> {
     /// True while the lanes ([`Acc4`]) hold this run's per-step metrics and
     /// `acc`'s copy of them is stale.
     on_lanes: bool,
-    /// The law's period in steps (1 in the ideal loop).
-    period: u64,
-    /// A sampled loop's delay line (`None`: the ideal loop).
-    line: Option<DelayLine>,
-    /// A jittered loop's release clock: the law samples at its `next` step.
-    jitter: Option<Jitter>,
+    /// A sampled loop (its period, delay line and jitter clock; `None`: the
+    /// ideal loop), whose sampling and delay the lanes use as the scalar loop does.
+    sampling: Option<Loop>,
 }
 
 impl<'a> Lane<'a> {
@@ -96,7 +92,6 @@ impl<'a> Lane<'a> {
         );
         let every = u64::from(sc.record_every);
         let target = track.target(None);
-        let lp = Loop::new(sc);
         Self {
             slot,
             sc,
@@ -122,9 +117,7 @@ impl<'a> Lane<'a> {
             quiet_until: 0,
             in_window: false,
             on_lanes: false,
-            period: lp.as_ref().map_or(1, |l| l.period),
-            jitter: lp.as_ref().and_then(Loop::jitter_clock),
-            line: lp.map(|l| DelayLine::new(l.delay)),
+            sampling: Loop::new(sc),
             track,
         }
     }
@@ -141,16 +134,13 @@ impl<'a> Lane<'a> {
     /// release clock's next step in a jittered one).
     #[inline(always)]
     pub fn sampled(&self) -> bool {
-        match &self.jitter {
-            Some(j) => self.k == j.next,
-            None => self.line.is_none() || self.k.is_multiple_of(self.period),
-        }
+        self.sampling.as_ref().is_none_or(|l| l.samples_at(self.k))
     }
 
     /// True in a sampled loop (a control period or a delay).
     #[inline(always)]
     pub fn looped(&self) -> bool {
-        self.line.is_some()
+        self.sampling.is_some()
     }
 
     /// In a sampled loop, the u the plant gets at this step (`Loop::actuate`):
@@ -159,14 +149,8 @@ impl<'a> Lane<'a> {
     /// the latest output due. `None` in the ideal loop.
     #[inline(always)]
     pub fn applied(&mut self, u: [f64; 4], sampled: bool) -> Option<[f64; 4]> {
-        let line = self.line.as_mut()?;
-        if sampled {
-            line.push(self.k, u);
-            if let Some(j) = self.jitter.as_mut() {
-                j.advance();
-            }
-        }
-        Some(line.at(self.k))
+        let k = self.k;
+        Some(self.sampling.as_mut()?.delayed(k, sampled, u))
     }
 
     /// True when this step's sin/cos are fresh libm values, not rotated on.

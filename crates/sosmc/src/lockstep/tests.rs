@@ -1,5 +1,6 @@
 //! Every lane of a lockstep group gives its scalar run's result, bit for bit.
 
+use super::tests_on_every_target::lanes_are_scalar_runs;
 use super::*;
 use crate::disturbance::Gust;
 use crate::noise::Pcg32;
@@ -306,7 +307,6 @@ fn what_qualifies() {
 /// law is the PID (its rows are not the SOSMC's).
 #[test]
 fn pid_runs_fly_in_their_own_lanes() {
-    let opts = RunOptions { checksum: true };
     let mut short = Scenario::default();
     short.duration = 4.0;
     let mut pid = short.clone();
@@ -314,10 +314,7 @@ fn pid_runs_fly_in_their_own_lanes() {
     let mut heavy = pid.clone();
     heavy.plant.m *= 1.2;
     let runs = [&pid, &short, &heavy, &short, &pid, &heavy];
-    let lock = run_all(&runs, 4, opts);
-    for (i, (a, sc)) in lock.iter().zip(runs).enumerate() {
-        assert_eq!(bits(a), bits(&crate::sim::run_with(sc, opts)), "run {i}");
-    }
+    let lock = lanes_are_scalar_runs(&runs, 4);
     let (a, b) = (
         lock[0].as_ref().expect("pid"),
         lock[1].as_ref().expect("sosmc"),
@@ -332,7 +329,6 @@ fn pid_runs_fly_in_their_own_lanes() {
 /// integrals (its surfaces' values are not the SOSMC's on the same scenario).
 #[test]
 fn the_four_laws_fly_in_their_own_lanes() {
-    let opts = RunOptions { checksum: true };
     let mut short = Scenario::default();
     short.duration = 4.0;
     let mut st = short.clone();
@@ -347,10 +343,7 @@ fn the_four_laws_fly_in_their_own_lanes() {
     let runs = [
         &st, &short, &pid, &strong, &implicit, &st, &pid, &strong, &short, &implicit, &st,
     ];
-    let lock = run_all(&runs, 4, opts);
-    for (i, (a, sc)) in lock.iter().zip(runs).enumerate() {
-        assert_eq!(bits(a), bits(&crate::sim::run_with(sc, opts)), "run {i}");
-    }
+    let lock = lanes_are_scalar_runs(&runs, 4);
     let (a, b) = (
         lock[0].as_ref().expect("st"),
         lock[1].as_ref().expect("sosmc"),

@@ -5,14 +5,13 @@
 
 use super::{LANES, run_all};
 use crate::control::sliding::Sliding;
-use crate::scenario::{ControllerKind, Scenario};
-use crate::sim::{RunOptions, run_with};
+use crate::scenario::{ControllerKind, Scenario, ScenarioError};
+use crate::sim::{RunOptions, SimResult, run_with};
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
 #[test]
 fn laws_and_loops_in_lanes_are_their_scalar_runs_here() {
-    let opts = RunOptions { checksum: true };
     let mut base = Scenario::default();
     base.duration = 1.5;
     for w in &mut base.reference.waypoints {
@@ -46,9 +45,22 @@ fn laws_and_loops_in_lanes_are_their_scalar_runs_here() {
         runs.extend(looped);
     }
     let refs: Vec<&Scenario> = runs.iter().collect();
-    let lock = run_all(&refs, LANES, opts);
-    for (i, (a, sc)) in lock.iter().zip(&runs).enumerate() {
+    lanes_are_scalar_runs(&refs, LANES);
+}
+
+/// Flies `runs` in lockstep on `lanes` lanes (with every state's checksum)
+/// and asserts each result is its scalar run's, bit for bit (the Debug form
+/// prints every f64 so that it reads back to the same bits); the results.
+pub(super) fn lanes_are_scalar_runs(
+    runs: &[&Scenario],
+    lanes: usize,
+) -> Vec<Result<SimResult, ScenarioError>> {
+    let opts = RunOptions { checksum: true };
+    let lock = run_all(runs, lanes, opts);
+    assert_eq!(lock.len(), runs.len());
+    for (i, (a, sc)) in lock.iter().zip(runs).enumerate() {
         let b = run_with(sc, opts);
-        assert_eq!(format!("{a:?}"), format!("{b:?}"), "run {i}");
+        assert_eq!(format!("{a:?}"), format!("{b:?}"), "{lanes} lanes, run {i}");
     }
+    lock
 }
