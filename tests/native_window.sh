@@ -10,6 +10,8 @@
 # Fails when the app exits early or the screen stays blank for $TIMEOUT seconds.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# shellcheck source=scripts/lib.sh
+source scripts/lib.sh
 
 out_dir=target/native
 shot=$out_dir/window.png
@@ -69,7 +71,7 @@ if [[ $profile == dev ]]; then
 else
     cargo build --profile "$profile" -p sosmc-app --bin sosmc-app
 fi
-target_dir=$(cargo metadata --format-version 1 --no-deps | python3 -c 'import json,sys; print(json.load(sys.stdin)["target_directory"])')
+target_dir=$(cargo_target_dir)
 # Cargo's output folder for the dev profile is `debug`.
 [[ $profile == dev ]] && out_profile=debug || out_profile=$profile
 bin=$target_dir/$out_profile/sosmc-app

@@ -24,7 +24,7 @@ import { tmpdir } from "node:os";
 import path from "node:path";
 import {
     root, dist, outDir, viewport, fail, checker, overallGuard, distHas, haveChromium, launchLab, pageErrors,
-    startServer, state, waitState, openLab, started, endAll, runChecks,
+    startServer, state, waitState, openLab, started, endAll, runChecks, nativeCommand,
 } from "./harness.mjs";
 
 /** Whole-run guard so a stuck browser can never hang CI. */
@@ -101,10 +101,11 @@ async function upload(page, click, file) {
     await chooser.setFiles(file);
 }
 
-/** `sosmc run` of this checkout through cargo (no stale binary is compared); exit code, or -1 without cargo. */
+/** `sosmc run` of this checkout's CLI ([`nativeCommand`]); exit code, or -1 when it cannot be started. */
 function sosmcRun(args) {
+    const [cmd, pre] = nativeCommand("SOSMC_CLI", ["-p", "sosmc-cli", "--bin", "sosmc"]);
     return new Promise((resolve) => {
-        const p = spawn("cargo", ["run", "-q", "-p", "sosmc-cli", "--bin", "sosmc", "--", "run", ...args],
+        const p = spawn(cmd, [...pre, "run", ...args],
             { cwd: root, stdio: "ignore" });
         p.on("exit", resolve);
         p.on("error", () => resolve(-1));
@@ -164,7 +165,7 @@ async function main() {
         const csv = path.join(workDir, "a-native.csv");
         writeFileSync(sc, JSON.stringify(scenarioA));
         const code = await sosmcRun(["--scenario", sc, "--csv", csv]);
-        if (code === -1) return `${lines.length - 1} rows; native comparison skipped: cargo could not be started`;
+        if (code === -1) return `${lines.length - 1} rows; native comparison skipped: the CLI could not be started`;
         if (code !== 0) fail(`sosmc run --scenario --csv exited with ${code}`);
         const native = readFileSync(csv, "utf8");
         if (native !== d.text) {

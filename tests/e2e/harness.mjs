@@ -26,6 +26,20 @@ export const launchArgs = ["--no-sandbox", "--disable-gpu", "--disable-quic", "-
 /** A check's own failure (its message is the whole story; other errors print their stack). */
 export class CheckFailed extends Error {}
 
+/**
+ * The command that runs this checkout's native binary `name` (the CLI `sosmc`,
+ * or the worker's example `native_rows`): the file in the environment variable
+ * `envVar` when set (scripts/test sets SOSMC_CLI and SOSMC_NATIVE_ROWS to the
+ * binaries its `cargo test --workspace` built, which a `cargo run -p` of the one
+ * package would compile again under its own feature set), else `cargo run`, so
+ * that a stale binary left in target/ is never the one compared.
+ * Returns [command, leading arguments].
+ */
+export function nativeCommand(envVar, cargoArgs) {
+    const file = process.env[envVar];
+    return file ? [file, []] : ["cargo", ["run", "-q", ...cargoArgs, "--"]];
+}
+
 export function fail(msg) {
     throw new CheckFailed(msg);
 }

@@ -24,7 +24,7 @@ import { spawn } from "node:child_process";
 import { mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from "node:fs";
 import { tmpdir } from "node:os";
 import path from "node:path";
-import { root, dist, outDir, viewport, fail, checker, overallGuard, distHas, haveChromium, launchLab, pageErrors, endAll, startServer, state, setParams, waitState, brief, openLab, runChecks } from "./harness.mjs";
+import { root, dist, outDir, viewport, fail, checker, overallGuard, distHas, haveChromium, launchLab, pageErrors, endAll, startServer, state, setParams, waitState, brief, openLab, runChecks, nativeCommand } from "./harness.mjs";
 
 /** Hard limit on a re-simulation inside the browser: one 60 Hz frame. */
 const simBudgetMs = Number(process.env.SOSMC_E2E_SIM_BUDGET_MS ?? 16.7);
@@ -636,20 +636,19 @@ async function main() {
     });
 
     await check("the browser's report is the native one, byte for byte", async () => {
-        // `sosmc reproduce` of this checkout's CLI, through cargo so that a stale
-        // binary left in target/ is never the one compared (scripts/test's
-        // checksum step has built it already: nothing to compile here).
-        const bin = "cargo run -q -p sosmc-cli --bin sosmc --";
+        // `sosmc reproduce` of this checkout's CLI.
+        const [cmd, pre] = nativeCommand("SOSMC_CLI", ["-p", "sosmc-cli", "--bin", "sosmc"]);
+        const bin = [cmd, ...pre].join(" ");
         const out = mkdtempSync(path.join(tmpdir(), "sosmc-e2e-native-report-"));
         try {
             const dir = path.join(out, "report");
             const code = await new Promise((resolve) => {
-                const p = spawn("cargo", ["run", "-q", "-p", "sosmc-cli", "--bin", "sosmc", "--", "reproduce", "--out", dir],
+                const p = spawn(cmd, [...pre, "reproduce", "--out", dir],
                     { cwd: root, stdio: "ignore" });
                 p.on("exit", resolve);
                 p.on("error", () => resolve(-1));
             });
-            if (code === -1) return "skipped: cargo could not be started";
+            if (code === -1) return `skipped: ${cmd} could not be started`;
             if (code !== 0) fail(`${bin} reproduce exited with ${code}`);
             const native = readFileSync(path.join(dir, "report.html"));
             const web = readFileSync(path.join(outDir, "paper-report.html"));

@@ -20,7 +20,7 @@
 //  3. on each of those pages, rows from the workers equal the rows of the baseline
 //     wasm run one at a time on the page's main thread (run_rows) and, unless
 //     SOSMC_E2E_NATIVE_ROWS=0, the native scalar rows (`cargo run -p sosmc-worker
-//     --example native_rows`), for a small Monte Carlo study and a patch list with
+//     --example native_rows`, or the binary in $SOSMC_NATIVE_ROWS), for a small Monte Carlo study and a patch list with
 //     a refused patch (bit for bit: lockstep and simd128 change no row);
 //  4. the speed goal: 200 draws × 2 variants (A = reference, B = s33, the paper's
 //     comparison: 400 runs) with 2 workers in ≤ SOSMC_E2E_WORKERS_GOAL_S (6) s,
@@ -51,7 +51,7 @@ import { tmpdir } from "node:os";
 import path from "node:path";
 import { chromium } from "playwright-core";
 import { rendererCpu, workersCpuS } from "./worker-cpu.mjs";
-import { root, dist, outDir, chromiumPath, viewport, launchArgs, fail, CheckFailed, checker, overallGuard, missingFromDist, stopServer, startServer } from "./harness.mjs";
+import { root, dist, outDir, chromiumPath, viewport, launchArgs, fail, CheckFailed, checker, overallGuard, missingFromDist, stopServer, startServer, nativeCommand } from "./harness.mjs";
 
 const goalS = Number(process.env.SOSMC_E2E_WORKERS_GOAL_S ?? 6);
 const frameLimitMs = Number(process.env.SOSMC_E2E_FRAME_LIMIT_MS ?? 50);
@@ -354,8 +354,8 @@ async function main() {
         tempDirs.push(dir);
         const file = path.join(dir, `${name}.json`);
         writeFileSync(file, spec);
-        const r = spawnSync("cargo", ["run", "-q", "-p", "sosmc-worker", "--example", "native_rows", "--", file],
-            { cwd: root, encoding: "utf8", timeout: 600000, maxBuffer: 64 << 20 });
+        const [cmd, pre] = nativeCommand("SOSMC_NATIVE_ROWS", ["-p", "sosmc-worker", "--example", "native_rows"]);
+        const r = spawnSync(cmd, [...pre, file], { cwd: root, encoding: "utf8", timeout: 600000, maxBuffer: 64 << 20 });
         if (r.status !== 0) fail(`${name}: native_rows failed (${r.status}): ${r.stderr.slice(-800)}`);
         nativeOf[name] = r.stdout;
         return r.stdout;
