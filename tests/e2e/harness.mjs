@@ -33,10 +33,12 @@ export class CheckFailed extends Error {}
  * binaries its `cargo test --workspace` built, which a `cargo run -p` of the one
  * package would compile again under its own feature set), else `cargo run`, so
  * that a stale binary left in target/ is never the one compared.
- * Returns [command, leading arguments].
+ * Returns [command, leading arguments]; a check fails (not skips) when `envVar`
+ * names a file that is not there.
  */
 export function nativeCommand(envVar, cargoArgs) {
     const file = process.env[envVar];
+    if (file && !existsSync(file)) fail(`${envVar}=${file}: no such file (scripts/test sets it after its test step)`);
     return file ? [file, []] : ["cargo", ["run", "-q", ...cargoArgs, "--"]];
 }
 
