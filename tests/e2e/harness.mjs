@@ -27,9 +27,9 @@ export const launchArgs = ["--no-sandbox", "--disable-gpu", "--disable-quic", "-
 export class CheckFailed extends Error {}
 
 /**
- * The command that runs this checkout's native binary `name` (the CLI `sosmc`,
- * or the worker's example `native_rows`): the file in the environment variable
- * `envVar` when set (scripts/test sets SOSMC_CLI and SOSMC_NATIVE_ROWS to the
+ * The command that runs one of this checkout's native binaries (the CLI `sosmc`,
+ * or the worker's example `native_rows`, which `cargoArgs` name for `cargo run`):
+ * the file in the environment variable `envVar` when set (scripts/test sets SOSMC_CLI and SOSMC_NATIVE_ROWS to the
  * binaries its `cargo test --workspace` built, which a `cargo run -p` of the one
  * package would compile again under its own feature set), else `cargo run`, so
  * that a stale binary left in target/ is never the one compared.
