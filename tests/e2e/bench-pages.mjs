@@ -22,19 +22,13 @@ import { loadavg } from "node:os";
 import path from "node:path";
 import { chromium } from "playwright-core";
 import { rendererCpu, workersCpuS } from "./worker-cpu.mjs";
+import { takeOption, median } from "./bench-common.mjs";
 import { root, outDir, chromiumPath, viewport, launchArgs, startServer, stopServer } from "./harness.mjs";
 
 const args = process.argv.slice(2);
-const opt = (name, dflt) => {
-    const i = args.indexOf(name);
-    if (i < 0) return dflt;
-    const v = args[i + 1];
-    args.splice(i, 2);
-    return v;
-};
-const rounds = Number(opt("--rounds", 3));
-const workerCounts = opt("--workers", "1,2").split(",").map(Number);
-const draws = Number(opt("--draws", 200));
+const rounds = Number(takeOption(args, "--rounds", 3));
+const workerCounts = takeOption(args, "--workers", "1,2").split(",").map(Number);
+const draws = Number(takeOption(args, "--draws", 200));
 if (!(rounds >= 1) || workerCounts.some((c) => !(c >= 1)) || !(draws >= 1)) {
     throw new Error("--rounds, --workers and --draws need positive numbers");
 }
@@ -47,11 +41,6 @@ const pages = args.map((a) => {
 });
 if (pages.length === 0) throw new Error("give at least one NAME=DIR[?QUERY]");
 
-const median = (xs) => {
-    const s = [...xs].sort((a, b) => a - b);
-    const n = s.length;
-    return n === 0 ? NaN : n % 2 ? s[(n - 1) / 2] : (s[n / 2 - 1] + s[n / 2]) / 2;
-};
 
 const servers = [];
 let browser = null;

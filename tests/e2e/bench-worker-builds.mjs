@@ -16,31 +16,19 @@
 // round, then each mode's median and its per-round ratios to the first DIST's
 // baseline.
 
-import { existsSync, readFileSync, writeFileSync, mkdtempSync, cpSync, rmSync } from "node:fs";
+import { existsSync, writeFileSync, mkdtempSync, cpSync, rmSync } from "node:fs";
 import { tmpdir } from "node:os";
 import path from "node:path";
 import { chromium } from "playwright-core";
 import { rendererCpu } from "./worker-cpu.mjs";
 import { root, chromiumPath, launchArgs, startServer, stopServer } from "./harness.mjs";
+import { takeOption, takeCount, median, loadBatchSpec } from "./bench-common.mjs";
 
 const args = process.argv.slice(2);
-const opt = (name, dflt) => {
-    const i = args.indexOf(name);
-    if (i < 0) return dflt;
-    const v = args[i + 1];
-    args.splice(i, 2);
-    return v;
-};
-const rounds = Number(opt("--rounds", 5));
-const draws = Number(opt("--draws", 200));
-const specFile = opt("--spec", path.join(root, "target", "e2e", "workers-spec.json"));
-if (!(rounds >= 1) || !(draws >= 1)) throw new Error("--rounds and --draws need positive numbers");
-const spec = JSON.parse(readFileSync(specFile, "utf8"));
-if (!spec.monte_carlo) throw new Error(`${specFile}: not a Monte Carlo spec`);
-spec.monte_carlo.draws = draws;
-const specText = JSON.stringify(spec);
-const sc = spec.monte_carlo.variants[0].scenario;
-const stepsPerRun = Math.round(sc.duration / sc.dt);
+const rounds = takeCount(args, "--rounds", 5);
+const draws = takeCount(args, "--draws", 200);
+const specFile = takeOption(args, "--spec", path.join(root, "target", "e2e", "workers-spec.json"));
+const { spec, specText, stepsPerRun } = loadBatchSpec(specFile, draws);
 
 // One folder served: each DIST's worker files under its own name, and a blank page.
 const serveDir = mkdtempSync(path.join(tmpdir(), "sosmc-worker-builds-"));
@@ -57,11 +45,6 @@ const dists = args.map((a) => {
 });
 if (dists.length === 0) throw new Error("give at least one NAME=DIST");
 
-const median = (xs) => {
-    const s = [...xs].sort((a, b) => a - b);
-    const n = s.length;
-    return n % 2 ? s[(n - 1) / 2] : (s[n / 2 - 1] + s[n / 2]) / 2;
-};
 
 let browser = null;
 let server = null;

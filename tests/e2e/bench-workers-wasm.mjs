@@ -17,25 +17,13 @@
 import { readFileSync } from "node:fs";
 import path from "node:path";
 import { root, dist } from "./harness.mjs";
+import { takeCount, median, loadBatchSpec } from "./bench-common.mjs";
 
 const args = process.argv.slice(2);
-const opt = (name, dflt) => {
-    const i = args.indexOf(name);
-    if (i < 0) return dflt;
-    const v = Number(args[i + 1]);
-    args.splice(i, 2);
-    if (!Number.isFinite(v) || v < 1) throw new Error(`${name} needs a positive number`);
-    return v;
-};
-const rounds = opt("--rounds", 3);
-const draws = opt("--draws", 200);
+const rounds = takeCount(args, "--rounds", 3);
+const draws = takeCount(args, "--draws", 200);
 const specFile = args[0] ?? path.join(root, "target", "e2e", "workers-spec.json");
-const spec = JSON.parse(readFileSync(specFile, "utf8"));
-if (!spec.monte_carlo) throw new Error(`${specFile}: not a Monte Carlo spec`);
-spec.monte_carlo.draws = draws;
-const specText = JSON.stringify(spec);
-const sc = spec.monte_carlo.variants[0].scenario;
-const stepsPerRun = Math.round(sc.duration / sc.dt);
+const { spec, specText, stepsPerRun } = loadBatchSpec(specFile, draws);
 
 async function load(name) {
     const m = await import(path.join(dist, "worker", `${name}.js`));
@@ -70,11 +58,6 @@ function runAll(mode) {
     return { rows, qps: (ok * stepsPerRun) / cpuS, cpuS };
 }
 
-const median = (xs) => {
-    const s = [...xs].sort((a, b) => a - b);
-    const n = s.length;
-    return n % 2 ? s[(n - 1) / 2] : (s[n / 2 - 1] + s[n / 2]) / 2;
-};
 const figs = modes.map(() => []);
 // The reference rows: the baseline build, one run at a time (also a warm-up).
 const reference = runAll(modes[2]).rows;
